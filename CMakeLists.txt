@@ -1,0 +1,81 @@
+cmake_minimum_required(VERSION 3.25)
+project(covsim VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(COVSIM_WERROR "Treat warnings as errors" OFF)
+option(COVSIM_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+
+add_library(covsim_warnings INTERFACE)
+target_compile_options(covsim_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+  -Wno-sign-conversion $<$<BOOL:${COVSIM_WERROR}>:-Werror>)
+if(COVSIM_SANITIZE)
+  target_compile_options(covsim_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
+    -fno-sanitize-recover=undefined)
+  target_link_options(covsim_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(yaml-cpp REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+find_package(Threads REQUIRED)
+
+# core: the pure model. Eigen (and OpenMP for the footprint passes) only.
+add_library(covsim_core STATIC
+  src/core/geometry.cpp
+  src/core/sensing.cpp
+  src/core/coverage_map.cpp
+  src/core/coverage_law.cpp
+  src/core/avoidance.cpp
+  src/core/strategy.cpp
+  src/core/safety.cpp
+  src/core/supervisor.cpp
+  src/core/team.cpp)
+target_include_directories(covsim_core PUBLIC src)
+target_link_libraries(covsim_core PUBLIC Eigen3::Eigen PRIVATE covsim_warnings OpenMP::OpenMP_CXX)
+# The footprint kernel is written for the auto-vectoriser; results do not depend on it.
+set_source_files_properties(src/core/coverage_law.cpp PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math")
+
+# world: the physical worlds behind one interface.
+add_library(covsim_world STATIC
+  src/world/kinematic_world.cpp)
+target_link_libraries(covsim_world PUBLIC covsim_core PRIVATE covsim_warnings)
+
+# io: scene files, logs, images, plots. yaml-cpp and OpenCV live here only.
+add_library(covsim_io STATIC
+  src/io/scene.cpp
+  src/io/output_dir.cpp
+  src/io/heatmap.cpp
+  src/io/plots.cpp
+  src/io/run_log.cpp)
+target_link_libraries(covsim_io PUBLIC covsim_core PRIVATE covsim_warnings yaml-cpp
+  opencv_core opencv_imgproc opencv_imgcodecs)
+target_include_directories(covsim_io SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+
+# app: the run loop and the command line.
+add_library(covsim_app STATIC
+  src/app/simulation.cpp
+  src/app/run.cpp
+  src/app/cli.cpp)
+target_link_libraries(covsim_app PUBLIC covsim_core covsim_world covsim_io PRIVATE covsim_warnings
+  OpenMP::OpenMP_CXX)
+
+add_executable(covsim src/app/main.cpp)
+target_link_libraries(covsim PRIVATE covsim_app covsim_warnings)
+
+if(PROJECT_IS_TOP_LEVEL)
+  include(CTest)
+  if(BUILD_TESTING)
+    add_subdirectory(tests)
+  endif()
+  find_package(benchmark REQUIRED)
+  add_executable(covsim-bench bench/covsim_bench.cpp)
+  target_link_libraries(covsim-bench PRIVATE covsim_app benchmark::benchmark covsim_warnings)
+endif()

@@ -1,0 +1,55 @@
+// Pairwise avoidance functions of spec section 3 (paper eqs 12-23), as free functions.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "core/geometry.hpp"
+
+namespace covsim {
+
+/// Safety radius r < detection radius R_d (metres), cone half-angles 0 < beta < alpha
+/// (radians). For an obstacle of radius r_o both radii grow by r_o, so that r and R_d bound
+/// the distance to its surface (see pair_radii).
+struct AvoidanceParams {
+  double r = 3.0;
+  double R_d = 6.0;
+  double alpha = 0.5235987755982988;
+  double beta = 0.2617993877991494;
+  double k_i = 10.0;  ///< backing-away speed |u_av|, m/s; must satisfy bound (27a)
+};
+
+/// r and R_d for one pair; a static obstacle's radius is added to both.
+struct PairRadii {
+  double r;
+  double R_d;
+};
+inline PairRadii pair_radii(const AvoidanceParams& ap, double obstacle_radius) {
+  return {ap.r + obstacle_radius, ap.R_d + obstacle_radius};
+}
+
+/// v = (min{0, (d^2 - R_d^2)/(d^2 - r^2)})^2 for d > r, +inf for d <= r.
+double avoidance_v(const PairRadii& pr, double d);
+/// V = 1 - exp(-v), in [0, 1].
+double avoidance_V(const PairRadii& pr, double d);
+/// dv/dp_i = Omega p_ij; Omega = 4 (R_d^2 - r^2)(d^2 - R_d^2)/(d^2 - r^2)^3 for r < d < R_d.
+double avoidance_Omega(const PairRadii& pr, double d);
+
+/// f(phi) = 2(alpha beta - phi^2)/(beta^2 - phi^2); w = (min{0, f})^2: w > 0 only for
+/// beta < |phi| < sqrt(alpha beta).
+double avoidance_w(double alpha, double beta, double phi);
+double avoidance_W(double alpha, double beta, double phi);
+/// dw/dphi = 16 phi beta (alpha - beta)(alpha beta - phi^2)/(beta^2 - phi^2)^3 where w > 0.
+double avoidance_dw_dphi(double alpha, double beta, double phi);
+
+/// sigma: 0 for |phi| < beta, linear to 1 at |phi| = alpha, 1 beyond.
+double avoidance_sigma(double alpha, double beta, double phi);
+/// A = sigma P + (1 - sigma) V with P = V W (eq. 22).
+double avoidance_A(const AvoidanceParams& ap, const PairRadii& pr, double d, double phi);
+
+/// Bearing of point pj in the body frame of an agent at qi, wrapped to (-pi, pi].
+double bearing(const Pose& qi, const Eigen::Vector2d& pj);
+
+/// Lower bound (27a) on k_i: 3 k_u alpha (C* R)^2 / cos(alpha).
+double backing_speed_bound(double k_u, double alpha, double c_star, double R);
+
+}  // namespace covsim

@@ -1,0 +1,54 @@
+// The coverage control law (11) and the fused footprint pass that evaluates it.
+#pragma once
+
+#include <cstdint>
+
+#include "core/coverage_map.hpp"
+#include "core/geometry.hpp"
+#include "core/sensing.hpp"
+
+namespace covsim {
+
+/// C* (dimensionless coverage level, 0.7 in the paper) and the gains of law (11).
+struct CoverageParams {
+  double c_star = 0.7;
+  double k_u = 0.3;      ///< m^-1 s^-1 per unit of the u-integral
+  double k_omega = 1.0;  ///< s^-1 per unit of the omega-integral
+};
+
+/// Footprint integrals at the start of a step, against the map the law uses.
+struct FootprintSums {
+  double a1 = 0.0;   ///< integral of h'(C* - Q) (dS/dx cos th + dS/dy sin th), paper's a1
+  double a2 = 0.0;   ///< integral of h'(C* - Q) dS/dtheta, paper's a2
+  double hS = 0.0;   ///< integral of h'(C* - Q) S over the footprint
+  std::int64_t cells_visited = 0;  ///< cells evaluated (the benchmark's unit of work)
+  std::int64_t cells_inside = 0;   ///< of those, strictly inside the sector and in D
+};
+
+/// One pass over the cells that can lie inside the agent's sector: evaluates S and its
+/// gradient at each cell centre, accumulates the law's integrals against `law_map` (read
+/// only), and writes S dt for each cell into `patch` (the rectangle rule over the step, with
+/// the footprint of the step's start pose). Cells outside D contribute nothing.
+FootprintSums footprint_pass(const SensingParams& sp, const CoverageParams& cp, const Pose& q,
+                             double dt, const CoverageMap& law_map, FootprintPatch& patch);
+
+/// Law (11): u = k_u a1, omega = k_omega a2.
+struct Command {
+  double u = 0.0;      ///< forward speed along the heading, m/s
+  double omega = 0.0;  ///< yaw rate, rad/s
+};
+inline Command coverage_command(const CoverageParams& cp, const FootprintSums& s) {
+  return {cp.k_u * s.a1, cp.k_omega * s.a2};
+}
+
+/// The Lyapunov-like error (8): -(S* int_D h' - int h' S), with S* > N sup S. Theorem 1:
+/// non-decreasing under law (11) for an agent with no neighbours.
+inline double modified_error(const CoverageMap& m, const FootprintSums& s, double s_star) {
+  return -(s_star * m.hprime_integral() - s.hS);
+}
+
+/// Cells of the patch (S > 0) whose value in `m` is below C*: does the footprint touch
+/// uncovered area of m?
+std::int64_t uncovered_in_patch(const CoverageMap& m, const FootprintPatch& p);
+
+}  // namespace covsim

@@ -1,0 +1,93 @@
+// A coverage map Q over a grid on D, with the sums the controller and the supervisor need
+// kept up to date incrementally (only footprint cells change in a step).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/geometry.hpp"
+
+namespace covsim {
+
+/// Regular grid over D. Cell (ix, iy) is the square [xmin + ix h, xmin + (ix + 1) h) x
+/// [ymin + iy h, ymin + (iy + 1) h); it is evaluated at its centre (xmin + (ix + 1/2) h, ...)
+/// and stands for the area h^2. Cells whose centre lies inside an obstacle are not in D.
+struct Grid {
+  double xmin = 0.0;
+  double ymin = 0.0;
+  double h = 0.05;  ///< cell size, metres
+  int nx = 0;
+  int ny = 0;
+
+  double cell_area() const { return h * h; }
+  double centre_x(int ix) const { return xmin + (ix + 0.5) * h; }
+  double centre_y(int iy) const { return ymin + (iy + 0.5) * h; }
+  std::size_t index(int ix, int iy) const {
+    return static_cast<std::size_t>(iy) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(ix);
+  }
+};
+
+/// Grid of cell size h over D; D's sides must be multiples of h to within 1e-6 h.
+Grid make_grid(const Domain& d, double h);
+
+/// 1 for cells of D (centre outside every obstacle), 0 for obstacle cells.
+std::vector<std::uint8_t> domain_mask(const Grid& g, const std::vector<Obstacle>& obstacles);
+
+/// The increments S dt of one footprint, row by row: row k covers cells
+/// (ix0[k] .. ix0[k] + count[k] - 1, iy[k]) and its values start at offset[k] in dq.
+struct FootprintPatch {
+  std::vector<int> iy, ix0, count, offset;
+  std::vector<float> dq;
+
+  void clear() {
+    iy.clear();
+    ix0.clear();
+    count.clear();
+    offset.clear();
+    dq.clear();
+  }
+};
+
+/// Q on a grid plus, for C* > 0, the sums over D of h(C* - Q), h'(C* - Q) and the number of
+/// cells with Q < C*. h(w) = max(0, w)^3.
+class CoverageMap {
+ public:
+  CoverageMap(const Grid& g, std::shared_ptr<const std::vector<std::uint8_t>> mask, double c_star);
+
+  const Grid& grid() const { return grid_; }
+  double c_star() const { return c_star_; }
+  const std::vector<float>& values() const { return q_; }
+  const std::vector<std::uint8_t>& mask() const { return *mask_; }
+  float at(int ix, int iy) const { return q_[grid_.index(ix, iy)]; }
+
+  /// Adds a footprint's increments; cells outside D (mask 0) are skipped.
+  void deposit(const FootprintPatch& p);
+
+  /// e = integral over D of h(C* - Q), m^2 (spec eq. 6).
+  double error() const { return sum_h_ * grid_.cell_area(); }
+  /// Integral over D of h'(C* - Q), m^2; the S*-part of the Lyapunov-like error (8).
+  double hprime_integral() const { return sum_hprime_ * grid_.cell_area(); }
+  /// Cells of D with Q < C*, and their fraction of D: the normalised global error E.
+  std::int64_t uncovered_cells() const { return uncovered_; }
+  std::int64_t domain_cells() const { return domain_cells_; }
+  double uncovered_fraction() const {
+    return domain_cells_ > 0 ? static_cast<double>(uncovered_) / static_cast<double>(domain_cells_) : 0.0;
+  }
+  /// Recomputes every sum from Q; the incremental sums must agree with it.
+  void recompute_sums();
+
+ private:
+  Grid grid_;
+  std::shared_ptr<const std::vector<std::uint8_t>> mask_;
+  double c_star_;
+  std::vector<float> q_;
+  double sum_h_ = 0.0;
+  double sum_hprime_ = 0.0;
+  std::int64_t uncovered_ = 0;
+  std::int64_t domain_cells_ = 0;
+};
+
+}  // namespace covsim

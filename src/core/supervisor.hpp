@@ -1,0 +1,100 @@
+// The supervisor of spec section 5: detects a stall of the global error E, sends every agent
+// to a waypoint in the uncovered area, turns it in place until its footprint touches
+// uncovered area, then hands it back to the coverage law.
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <optional>
+#include <random>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/coverage_law.hpp"
+#include "core/coverage_map.hpp"
+#include "core/geometry.hpp"
+
+namespace covsim {
+
+struct SupervisorParams {
+  bool enabled = true;
+  double stall_rate = 2e-4;           ///< |dE/dt| below this (1/s) over `window` is a stall
+  double window = 10.0;               ///< s
+  double obstacle_clearance = 3.5;    ///< min distance of a waypoint from an obstacle surface, m
+  double waypoint_separation = 3.0;   ///< min distance between two agents' waypoints, m
+  double arrive_tolerance = 0.25;     ///< m
+  double cruise_speed = 1.0;          ///< go-to-goal speed, m/s
+  double heading_gain = 2.0;          ///< go-to-goal heading gain, 1/s
+  double turn_rate = 1.0;             ///< in-place turn, rad/s
+  double give_up_progress = 1.0;      ///< m of progress expected within give_up_time
+  double give_up_time = 15.0;         ///< s
+};
+
+enum class AgentMode : std::uint8_t {
+  coverage,     ///< law (11)
+  to_waypoint,  ///< go-to-goal leg (avoidance stays active)
+  turning,      ///< in-place turn until the footprint touches uncovered area
+};
+const char* to_string(AgentMode m);
+
+/// A supervisor decision, for logs and plots.
+struct SupervisorEvent {
+  double t = 0.0;
+  enum class Kind : std::uint8_t { activated, arrived, resumed, gave_up } kind = Kind::activated;
+  int agent = -1;  ///< -1 for activation (all agents)
+  Eigen::Vector2d waypoint = Eigen::Vector2d::Zero();
+  bool random_pick = false;  ///< the closest-point search found nothing new
+};
+
+class Supervisor {
+ public:
+  Supervisor(const SupervisorParams& p, std::size_t agents, std::uint64_t seed);
+
+  /// Once per step after coverage integration. `touches_uncovered[i]`: agent i's footprint
+  /// overlaps cells with global Q < C*.
+  void update(double t, const CoverageMap& global, const std::vector<Pose>& poses,
+              const std::vector<Obstacle>& obstacles, const std::vector<bool>& touches_uncovered);
+
+  AgentMode mode(std::size_t i) const { return agents_[i].mode; }
+  std::optional<Eigen::Vector2d> waypoint(std::size_t i) const;
+  /// Nominal command of an agent that is not in coverage mode.
+  Command leg_command(std::size_t i, const Pose& q) const;
+
+  const std::vector<SupervisorEvent>& events() const { return events_; }
+  int activations() const { return activations_; }
+
+ private:
+  struct Agent {
+    AgentMode mode = AgentMode::coverage;
+    Eigen::Vector2d waypoint = Eigen::Vector2d::Zero();
+    std::optional<Eigen::Vector2d> last_waypoint;
+    double best_distance = 0.0;
+    double best_time = 0.0;
+    double turned = 0.0;
+  };
+
+  bool stalled(double t, double E) const;
+  void activate(double t, const CoverageMap& global, const std::vector<Pose>& poses,
+                const std::vector<Obstacle>& obstacles);
+  std::optional<Eigen::Vector2d> pick_closest(const CoverageMap& global, const Eigen::Vector2d& from,
+                                              const std::vector<Obstacle>& obstacles,
+                                              const std::vector<Eigen::Vector2d>& taken) const;
+  std::optional<Eigen::Vector2d> pick_random_interior(const CoverageMap& global,
+                                                      const std::vector<Obstacle>& obstacles,
+                                                      const std::vector<Eigen::Vector2d>& taken);
+  bool feasible(const Eigen::Vector2d& p, const std::vector<Obstacle>& obstacles,
+                const std::vector<Eigen::Vector2d>& taken) const;
+
+  SupervisorParams p_;
+  std::vector<Agent> agents_;
+  std::mt19937_64 rng_;
+  std::deque<std::pair<double, double>> history_;  ///< (t, E) samples
+  double idle_since_ = 0.0;                        ///< when all agents were last in coverage
+  double last_t_ = 0.0;
+  std::vector<Eigen::Vector2d> abandoned_;
+  std::vector<SupervisorEvent> events_;
+  int activations_ = 0;
+};
+
+}  // namespace covsim

@@ -1,0 +1,99 @@
+// A scene: everything that defines a run, as plain data, and its loader. The loader never
+// exits; it throws SceneError with a message that names the file, line, field and reason.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "core/avoidance.hpp"
+#include "core/coverage_law.hpp"
+#include "core/geometry.hpp"
+#include "core/safety.hpp"
+#include "core/sensing.hpp"
+#include "core/supervisor.hpp"
+
+namespace covsim {
+
+class SceneError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+enum class ControlMode { paper, safe };
+enum class WorldKind { kinematic };
+/// Which map law (11) integrates against: the agent's own Q_i (the paper) or Q = sum Q_j.
+enum class LawMap { own, global };
+
+/// Random placement of `count` robots inside D, at least `clearance` from each other and
+/// from obstacle surfaces and `margin` from D's edges, uniform headings; seeded by the scene.
+struct Placement {
+  int count = 0;
+  double clearance = 3.5;
+  double margin = 1.0;
+};
+
+struct Limits {
+  std::optional<double> u_max;      ///< m/s
+  std::optional<double> omega_max;  ///< rad/s
+};
+
+struct Outputs {
+  double record_every = 0.1;               ///< s of sim time between CSV rows
+  std::vector<double> heatmap_times;       ///< s; the final map is always written
+  bool robot_heatmaps = true;              ///< each robot's own map at the end
+  bool plots = true;
+  int heatmap_pixels_per_metre = 20;
+};
+
+struct Scene {
+  std::string name;          ///< output folder name; defaults to the file's stem
+  std::string source_path;   ///< the file it came from
+  std::uint64_t seed = 1;
+  ControlMode mode = ControlMode::paper;
+  WorldKind world = WorldKind::kinematic;
+
+  Domain domain;
+  double grid_resolution = 0.05;  ///< m
+  double dt = 0.01;               ///< s
+  double duration = 100.0;        ///< s
+  bool stop_when_covered = false; ///< end the run once E <= covered_threshold
+  double covered_threshold = 0.01;
+
+  SensingParams sensing;
+  CoverageParams coverage;
+  LawMap law_map = LawMap::own;
+  AvoidanceParams avoidance;      ///< k_i resolved (from bound (27a) when the file says auto)
+  double k_i_margin = 1.1;        ///< auto k_i = margin * bound (27a)
+  SafetyParams safety;
+  SupervisorParams supervisor;
+  Limits limits;
+
+  double body_radius = 0.4;       ///< m
+  int rear_rays = 16;
+  std::vector<Pose> robots;       ///< resolved initial poses (placement applied)
+  std::optional<Placement> placement;
+  std::vector<Obstacle> obstacles;
+
+  Outputs outputs;
+};
+
+/// A `key.path=value` override applied to the YAML tree before validation.
+struct Override {
+  std::string path;
+  std::string value;
+};
+Override parse_override(const std::string& text);
+
+/// Loads, applies overrides, validates and resolves (placement, auto k_i) a scene file.
+Scene load_scene(const std::string& path, const std::vector<Override>& overrides = {});
+/// Same from YAML text; `origin` names the source in messages.
+Scene load_scene_text(const std::string& yaml, const std::string& origin,
+                      const std::vector<Override>& overrides = {});
+
+/// The resolved scene as YAML that load_scene_text reads back to an equal Scene.
+std::string scene_to_yaml(const Scene& s);
+
+}  // namespace covsim
