@@ -1,0 +1,45 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Fast tests of the model and of the file layer: label `unit`.
+add_executable(covsim_unit_tests
+  core/geometry_test.cpp
+  core/sensing_test.cpp
+  core/coverage_map_test.cpp
+  core/coverage_law_test.cpp
+  core/avoidance_test.cpp
+  core/strategy_test.cpp
+  core/safety_test.cpp
+  core/supervisor_test.cpp
+  world/kinematic_world_test.cpp
+  io/scene_test.cpp
+  io/output_dir_test.cpp
+  io/heatmap_test.cpp
+  io/run_log_test.cpp)
+target_link_libraries(covsim_unit_tests PRIVATE covsim_app GTest::gtest_main covsim_warnings)
+target_compile_definitions(covsim_unit_tests PRIVATE
+  COVSIM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+  COVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(covsim_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# Whole runs in-process and through the covsim binary: label `scenario`.
+add_executable(covsim_scenario_tests
+  app/simulation_test.cpp
+  app/cli_test.cpp)
+target_link_libraries(covsim_scenario_tests PRIVATE covsim_app GTest::gtest_main covsim_warnings)
+target_compile_definitions(covsim_scenario_tests PRIVATE
+  COVSIM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+  COVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  COVSIM_BINARY="$<TARGET_FILE:covsim>")
+add_dependencies(covsim_scenario_tests covsim)
+gtest_discover_tests(covsim_scenario_tests PROPERTIES LABELS scenario DISCOVERY_TIMEOUT 60)
+
+# Each shipped scene, a short run through the binary; the outputs are checked file by file.
+file(GLOB shipped_scenes CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenes/*.yaml)
+foreach(scene ${shipped_scenes})
+  get_filename_component(stem ${scene} NAME_WE)
+  add_test(NAME smoke.${stem}
+    COMMAND ${CMAKE_COMMAND} -DCOVSIM=$<TARGET_FILE:covsim> -DSCENE=${scene}
+      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke/${stem} -P ${CMAKE_CURRENT_SOURCE_DIR}/smoke.cmake)
+  set_tests_properties(smoke.${stem} PROPERTIES LABELS "scenario;smoke" TIMEOUT 300)
+endforeach()
