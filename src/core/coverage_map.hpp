@@ -61,6 +61,7 @@ class CoverageMap {
   double c_star() const { return c_star_; }
   const std::vector<float>& values() const { return q_; }
   const std::vector<std::uint8_t>& mask() const { return *mask_; }
+  const std::shared_ptr<const std::vector<std::uint8_t>>& shared_mask() const { return mask_; }
   float at(int ix, int iy) const { return q_[grid_.index(ix, iy)]; }
 
   /// Adds a footprint's increments; cells outside D (mask 0) are skipped.
@@ -83,6 +84,7 @@ class CoverageMap {
   Grid grid_;
   std::shared_ptr<const std::vector<std::uint8_t>> mask_;
   double c_star_;
+  double c_star_f_;  ///< C* as the single-precision kernel sees it, so both agree on 'covered'
   std::vector<float> q_;
   double sum_h_ = 0.0;
   double sum_hprime_ = 0.0;

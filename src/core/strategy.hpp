@@ -49,10 +49,10 @@ struct StrategyResult {
 /// cone and the coverage law resumes.
 bool rear_blocked(const std::vector<RearReading>& rear, double stop_distance);
 
-/// Applies (26)-(27) for agent `self` at pose q with its own velocity `self_velocity`
-/// (m/s, used by (27b)). Of several neighbours in view, the closest decides.
-StrategyResult switching_strategy(const AvoidanceParams& ap, const Pose& q,
-                                  const Eigen::Vector2d& self_velocity, const Command& nominal,
+/// Applies (26)-(27) for an agent at pose q. Of several neighbours in view, the one nearest
+/// to its safety radius decides. (27b) uses the agent's commanded velocity u_av (cos th,
+/// sin th) and the neighbour's last known velocity.
+StrategyResult switching_strategy(const AvoidanceParams& ap, const Pose& q, const Command& nominal,
                                   const std::vector<Neighbour>& neighbours,
                                   const std::vector<RearReading>& rear, double turn_rate);
 

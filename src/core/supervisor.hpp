@@ -18,7 +18,7 @@
 namespace covsim {
 
 struct SupervisorParams {
-  bool enabled = true;
+  bool enabled = true;  ///< false: only watch for the first stall, never send waypoints
   double stall_rate = 2e-4;           ///< |dE/dt| below this (1/s) over `window` is a stall
   double window = 10.0;               ///< s
   double obstacle_clearance = 3.5;    ///< min distance of a waypoint from an obstacle surface, m
@@ -63,6 +63,10 @@ class Supervisor {
 
   const std::vector<SupervisorEvent>& events() const { return events_; }
   int activations() const { return activations_; }
+  /// The first time the stall test fired (also when the supervisor is disabled, which then
+  /// only watches), and E at that time.
+  std::optional<double> first_stall_time() const { return first_stall_time_; }
+  double uncovered_at_first_stall() const { return uncovered_at_first_stall_; }
 
  private:
   struct Agent {
@@ -95,6 +99,8 @@ class Supervisor {
   std::vector<Eigen::Vector2d> abandoned_;
   std::vector<SupervisorEvent> events_;
   int activations_ = 0;
+  std::optional<double> first_stall_time_;
+  double uncovered_at_first_stall_ = 0.0;
 };
 
 }  // namespace covsim

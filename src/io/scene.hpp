@@ -14,6 +14,7 @@
 #include "core/safety.hpp"
 #include "core/sensing.hpp"
 #include "core/supervisor.hpp"
+#include "core/team.hpp"
 
 namespace covsim {
 
@@ -24,8 +25,6 @@ class SceneError : public std::runtime_error {
 
 enum class ControlMode { paper, safe };
 enum class WorldKind { kinematic };
-/// Which map law (11) integrates against: the agent's own Q_i (the paper) or Q = sum Q_j.
-enum class LawMap { own, global };
 
 /// Random placement of `count` robots inside D, at least `clearance` from each other and
 /// from obstacle surfaces and `margin` from D's edges, uniform headings; seeded by the scene.

@@ -1,0 +1,104 @@
+#include "app/cli.hpp"
+
+#include <charconv>
+#include <exception>
+#include <optional>
+#include <ostream>
+
+#include "app/run.hpp"
+#include "io/scene.hpp"
+
+namespace covsim {
+
+namespace {
+
+constexpr const char* kUsage =
+    "usage: covsim run SCENE [options]\n"
+    "\n"
+    "Runs a scene file and writes its outputs (scene.yaml, timeseries.csv, global.csv,\n"
+    "events.csv, summary.json, heatmaps, plots) into one folder, atomically.\n"
+    "\n"
+    "options:\n"
+    "  --out DIR              output folder (default output/<scene name>)\n"
+    "  --set key.path=value   override a scene field, e.g. --set coverage.k_u=0.2\n"
+    "                         or --set obstacles.0.radius=2 (repeatable)\n"
+    "  --duration T           simulated seconds (same as --set time.duration=T)\n"
+    "  --seed N               random seed (same as --set seed=N)\n"
+    "  --threads N            threads for the coverage passes (results do not change)\n"
+    "  --quiet                no progress output\n"
+    "  -h, --help             this text\n"
+    "\n"
+    "exit status: 0 done, 1 run failed (e.g. output not writable), 2 bad input\n";
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+std::string need_value(const std::vector<std::string>& args, std::size_t& i) {
+  if (i + 1 >= args.size()) throw UsageError("option " + args[i] + " needs a value");
+  return args[++i];
+}
+
+int parse_int(const std::string& opt, const std::string& v) {
+  int x = 0;
+  const auto [p, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
+  if (ec != std::errc() || p != v.data() + v.size() || x < 1) {
+    throw UsageError("option " + opt + ": '" + v + "' is not a positive integer");
+  }
+  return x;
+}
+
+}  // namespace
+
+int cli_main(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+  try {
+    if (args.empty() || args[0] == "-h" || args[0] == "--help") {
+      (args.empty() ? err : out) << kUsage;
+      return args.empty() ? 2 : 0;
+    }
+    if (args[0] != "run") throw UsageError("unknown command '" + args[0] + "'");
+    std::optional<std::string> scene_path;
+    std::vector<Override> overrides;
+    RunOptions opt;
+    for (std::size_t i = 1; i < args.size(); ++i) {
+      const std::string& a = args[i];
+      if (a == "-h" || a == "--help") {
+        out << kUsage;
+        return 0;
+      } else if (a == "--out") {
+        opt.out_dir = need_value(args, i);
+      } else if (a == "--set") {
+        overrides.push_back(parse_override(need_value(args, i)));
+      } else if (a == "--duration") {
+        overrides.push_back({"time.duration", need_value(args, i)});
+      } else if (a == "--seed") {
+        overrides.push_back({"seed", need_value(args, i)});
+      } else if (a == "--threads") {
+        opt.threads = parse_int(a, need_value(args, i));
+      } else if (a == "--quiet") {
+        opt.quiet = true;
+      } else if (!a.empty() && a[0] == '-') {
+        throw UsageError("unknown option '" + a + "'");
+      } else if (!scene_path) {
+        scene_path = a;
+      } else {
+        throw UsageError("more than one scene given ('" + *scene_path + "' and '" + a + "')");
+      }
+    }
+    if (!scene_path) throw UsageError("no scene file given");
+    const Scene scene = load_scene(*scene_path, overrides);
+    run_scene(scene, opt);
+    return 0;
+  } catch (const UsageError& e) {
+    err << "covsim: " << e.what() << "\n\n" << kUsage;
+    return 2;
+  } catch (const SceneError& e) {
+    err << "covsim: " << e.what() << '\n';
+    return 2;
+  } catch (const std::exception& e) {
+    err << "covsim: error: " << e.what() << '\n';
+    return 1;
+  }
+}
+
+}  // namespace covsim

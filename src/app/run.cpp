@@ -1,0 +1,262 @@
+#include "app/run.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <limits>
+#include <optional>
+
+#include "app/simulation.hpp"
+#include "io/heatmap.hpp"
+#include "io/output_dir.hpp"
+#include "io/plots.hpp"
+#include "io/run_log.hpp"
+
+namespace covsim {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+const char* to_string(StrategyCase c) {
+  switch (c) {
+    case StrategyCase::coverage: return "coverage";
+    case StrategyCase::avoid: return "avoid";
+    case StrategyCase::avoid_ahead: return "avoid_ahead";
+    case StrategyCase::rear_blocked: return "rear_blocked";
+  }
+  return "unknown";
+}
+
+// The label of a robot's row: the supervisor's mode, or the avoidance branch when it rules.
+const char* mode_label(const RobotState& r) {
+  return r.strategy == StrategyCase::coverage ? to_string(r.mode) : to_string(r.strategy);
+}
+
+std::string heatmap_name(double t) {
+  char buf[64];
+  if (std::abs(t - std::round(t)) < 1e-9) {
+    std::snprintf(buf, sizeof buf, "heatmap_t%04ld.png", std::lround(t));
+  } else {
+    std::snprintf(buf, sizeof buf, "heatmap_t%07.2f.png", t);
+  }
+  return buf;
+}
+
+HeatmapOverlay overlay_of(const Simulation& sim) {
+  HeatmapOverlay o;
+  o.robots = sim.poses();
+  o.sensing = sim.scene().sensing;
+  o.obstacles = sim.scene().obstacles;
+  for (std::size_t i = 0; i < sim.robots().size(); ++i) {
+    if (auto w = sim.supervisor().waypoint(i)) o.waypoints.push_back(*w);
+  }
+  return o;
+}
+
+void write_global_heatmap(const Simulation& sim, const std::filesystem::path& file, const std::string& title) {
+  const CoverageMap& m = sim.team().global_map();
+  write_heatmap_png(file, m.grid(), m.values(), m.mask(), m.c_star(), overlay_of(sim),
+                    sim.scene().outputs.heatmap_pixels_per_metre, title);
+}
+
+// Progress on stderr: a bar on a terminal, a plain line every few seconds otherwise.
+class Progress {
+ public:
+  Progress(bool quiet, double duration) : quiet_(quiet), tty_(isatty(STDERR_FILENO) != 0), duration_(duration) {}
+  void update(const Simulation& sim, bool force = false) {
+    if (quiet_) return;
+    const auto now = Clock::now();
+    const double since = std::chrono::duration<double>(now - last_).count();
+    if (!force && since < (tty_ ? 0.2 : 5.0)) return;
+    last_ = now;
+    const double wall = std::chrono::duration<double>(now - start_).count();
+    const double speed = wall > 0.0 ? sim.time() / wall : 0.0;
+    const double frac = duration_ > 0.0 ? std::min(1.0, sim.time() / duration_) : 1.0;
+    if (tty_) {
+      const int width = 30;
+      const int filled = static_cast<int>(frac * width);
+      std::fprintf(stderr, "\r[%.*s%*s] t=%7.2f s  E=%6.4f  %6.1fx real time", filled,
+                   "##############################", width - filled, "", sim.time(), sim.global_error(), speed);
+      if (force) std::fputc('\n', stderr);
+    } else {
+      std::fprintf(stderr, "t=%.2f s of %.2f  E=%.4f  %.1fx real time\n", sim.time(), duration_, sim.global_error(),
+                   speed);
+    }
+    std::fflush(stderr);
+  }
+
+ private:
+  bool quiet_;
+  bool tty_;
+  double duration_;
+  Clock::time_point start_ = Clock::now();
+  Clock::time_point last_ = Clock::now();
+};
+
+JsonObject summary_of(const Simulation& sim, double wall_s, std::optional<double> time_to_covered, int threads,
+                      const std::vector<std::string>& warnings) {
+  const Scene& s = sim.scene();
+  const RunCounters& c = sim.counters();
+  auto finite_or_nan = [](double v) { return std::isfinite(v) ? v : std::numeric_limits<double>::quiet_NaN(); };
+  JsonObject coverage;
+  coverage.add("final_uncovered_fraction", sim.global_error());
+  if (auto st = sim.supervisor().first_stall_time()) {
+    coverage.add("first_stall_time", *st);
+    coverage.add("uncovered_at_first_stall", sim.supervisor().uncovered_at_first_stall());
+  } else {
+    coverage.add_null("first_stall_time");
+    coverage.add_null("uncovered_at_first_stall");
+  }
+  if (time_to_covered) {
+    coverage.add("time_to_covered", *time_to_covered);
+  } else {
+    coverage.add_null("time_to_covered");
+  }
+  coverage.add("covered_threshold", s.covered_threshold);
+  coverage.add("supervisor_activations", static_cast<std::int64_t>(sim.supervisor().activations()));
+
+  JsonObject safety;
+  safety.add("mode", s.mode == ControlMode::safe ? std::string("safe") : std::string("paper"));
+  safety.add("r", s.avoidance.r);
+  safety.add("min_pair_distance", finite_or_nan(c.min_pair_distance));
+  safety.add("min_obstacle_clearance", finite_or_nan(c.min_obstacle_clearance));
+  safety.add("contacts", c.contact_onsets);
+  safety.add("violations", c.violations);
+  safety.add("safety_interventions", c.safety_interventions);
+  safety.add("avoidance_steps", c.avoid_steps);
+  safety.add("rear_blocks", c.rear_blocks);
+
+  JsonObject limits;
+  limits.add("k_i", s.avoidance.k_i);
+  if (s.limits.u_max) limits.add("u_max", *s.limits.u_max); else limits.add_null("u_max");
+  if (s.limits.omega_max) limits.add("omega_max", *s.limits.omega_max); else limits.add_null("omega_max");
+  limits.add("u_binds", c.u_limit_binds);
+  limits.add("omega_binds", c.omega_limit_binds);
+
+  JsonObject out;
+  out.add("scene", s.name);
+  out.add("source", s.source_path);
+  out.add("seed", static_cast<std::int64_t>(s.seed));
+  out.add("world", std::string("kinematic"));
+  out.add("robots", static_cast<std::int64_t>(s.robots.size()));
+  out.add("sim_time", sim.time());
+  out.add("steps", sim.steps());
+  out.add("dt", s.dt);
+  out.add("threads", static_cast<std::int64_t>(threads));
+  out.add("wall_s", wall_s);
+  out.add("real_time_factor", wall_s > 0.0 ? sim.time() / wall_s : std::numeric_limits<double>::quiet_NaN());
+  out.add("coverage", coverage);
+  out.add("safety", safety);
+  out.add("limits", limits);
+  JsonObject warn;
+  for (std::size_t i = 0; i < warnings.size(); ++i) warn.add(std::to_string(i), warnings[i]);
+  out.add("warnings", warn);
+  return out;
+}
+
+}  // namespace
+
+void run_scene(const Scene& scene, const RunOptions& opt) {
+  const std::filesystem::path out = opt.out_dir.empty() ? std::filesystem::path("output") / scene.name : opt.out_dir;
+  StagedDir staged(out);
+  const std::filesystem::path dir = staged.path();
+  std::vector<std::string> warnings;
+  if (scene.limits.u_max && *scene.limits.u_max < scene.avoidance.k_i) {
+    warnings.push_back("limits.u_max = " + std::to_string(*scene.limits.u_max) + " is below k_i = " +
+                       std::to_string(scene.avoidance.k_i) +
+                       ": backing away is clipped and the guarantee of bound (27a) does not hold");
+  }
+  for (const std::string& w : warnings) std::cerr << "covsim: warning: " << w << '\n';
+
+  write_file_atomic(dir / "scene.yaml", scene_to_yaml(scene));
+  Simulation sim(scene, opt.threads);
+  CsvLog timeseries(dir / "timeseries.csv", kTimeseriesHeader);
+  CsvLog global(dir / "global.csv", kGlobalHeader);
+
+  const std::int64_t record_stride = std::max<std::int64_t>(1, std::llround(scene.outputs.record_every / scene.dt));
+  const std::int64_t total_steps = std::llround(scene.duration / scene.dt);
+  std::vector<double> heat_times = scene.outputs.heatmap_times;
+  std::sort(heat_times.begin(), heat_times.end());
+  std::size_t next_heat = 0;
+
+  auto record = [&]() {
+    for (std::size_t i = 0; i < sim.robots().size(); ++i) {
+      const RobotState& r = sim.robots()[i];
+      const Pose p = sim.world().pose(i);
+      timeseries.row(format_robot_row({sim.time(), static_cast<int>(i), p, r.cmd.u, r.cmd.omega, mode_label(r),
+                                       sim.team().own_map(i).error()}));
+    }
+    const StepMetrics& m = sim.metrics();
+    global.row(format_global_row({sim.time(), sim.global_error(), m.min_pair_distance, m.min_obstacle_clearance,
+                                  m.contacts}));
+  };
+
+  Progress progress(opt.quiet, scene.duration);
+  const auto start = Clock::now();
+  std::optional<double> time_to_covered;
+  record();
+  while (sim.steps() < total_steps) {
+    sim.step();
+    if (sim.steps() % record_stride == 0) record();
+    while (next_heat < heat_times.size() && sim.time() >= heat_times[next_heat] - 1e-9) {
+      write_global_heatmap(sim, dir / heatmap_name(heat_times[next_heat]),
+                           scene.name + "  t = " + std::to_string(heat_times[next_heat]).substr(0, 6) + " s");
+      ++next_heat;
+    }
+    if (!time_to_covered && sim.global_error() <= scene.covered_threshold) {
+      time_to_covered = sim.time();
+      if (scene.stop_when_covered) break;
+    }
+    progress.update(sim);
+  }
+  if (sim.steps() % record_stride != 0) record();
+  const double wall_s = std::chrono::duration<double>(Clock::now() - start).count();
+  progress.update(sim, true);
+  timeseries.close();
+  global.close();
+
+  CsvLog events(dir / "events.csv", kEventsHeader);
+  for (const SupervisorEvent& e : sim.supervisor().events()) events.row(format_event_row(e));
+  events.close();
+
+  write_global_heatmap(sim, dir / "heatmap_final.png", scene.name + "  final, t = " + std::to_string(sim.time()).substr(0, 6) + " s");
+  if (scene.outputs.robot_heatmaps) {
+    for (std::size_t i = 0; i < sim.robots().size(); ++i) {
+      const CoverageMap& m = sim.team().own_map(i);
+      HeatmapOverlay o = overlay_of(sim);
+      o.robots = {sim.world().pose(i)};
+      o.waypoints.clear();
+      write_heatmap_png(dir / ("robot_" + std::to_string(i) + "_final.png"), m.grid(), m.values(), m.mask(),
+                        m.c_star(), o, scene.outputs.heatmap_pixels_per_metre,
+                        scene.name + "  robot " + std::to_string(i) + " own map Q_" + std::to_string(i));
+    }
+  }
+  if (scene.outputs.plots) {
+    PlotInputs pi;
+    pi.dir = dir;
+    pi.r = scene.avoidance.r;
+    pi.R_d = scene.avoidance.R_d;
+    pi.robots = static_cast<int>(scene.robots.size());
+    pi.scene_name = scene.name;
+    pi.has_obstacles = !scene.obstacles.empty();
+    for (const std::string& w : write_plots(pi)) {
+      std::cerr << "covsim: warning: " << w << '\n';
+      warnings.push_back(w);
+    }
+  }
+  write_file_atomic(dir / "summary.json", summary_of(sim, wall_s, time_to_covered, opt.threads, warnings).dump());
+  staged.commit();
+  if (!opt.quiet) {
+    std::cerr << "covsim: " << scene.name << ": t = " << sim.time() << " s, E = " << sim.global_error()
+              << ", min pair distance " << sim.counters().min_pair_distance << ", min obstacle clearance "
+              << sim.counters().min_obstacle_clearance << '\n';
+  }
+  std::cout << "covsim: outputs in " << out.string() << '\n';
+}
+
+}  // namespace covsim

@@ -1,0 +1,179 @@
+#include "app/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/safety.hpp"
+#include "world/kinematic_world.hpp"
+
+namespace covsim {
+
+namespace {
+
+std::unique_ptr<World> make_world(const Scene& s) {
+  switch (s.world) {
+    case WorldKind::kinematic: return std::make_unique<KinematicWorld>(s.robots, s.body_radius, s.obstacles);
+  }
+  return nullptr;
+}
+
+double clamp_abs(double v, double limit, std::int64_t& binds) {
+  if (std::abs(v) <= limit) return v;
+  ++binds;
+  return std::copysign(limit, v);
+}
+
+}  // namespace
+
+Simulation::Simulation(const Scene& scene, int threads)
+    : scene_(scene),
+      threads_(std::max(1, threads)),
+      world_(make_world(scene)),
+      team_(make_grid(scene.domain, scene.grid_resolution), scene.obstacles, scene.robots.size(), scene.sensing,
+            scene.coverage, scene.law_map),
+      supervisor_(scene.supervisor, scene.robots.size(), scene.seed),
+      robots_(scene.robots.size()),
+      neighbours_(scene.robots.size()),
+      rear_(scene.robots.size()) {
+  const std::size_t n = scene.robots.size();
+  below_r_.assign(n * (n + scene.obstacles.size()), 0);
+  touching_.assign(n * (n + scene.obstacles.size()), 0);
+  counters_.min_pair_distance = std::numeric_limits<double>::infinity();
+  counters_.min_obstacle_clearance = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < n; ++i) robots_[i].pose = scene.robots[i];
+  measure();
+}
+
+Simulation::~Simulation() = default;
+
+std::vector<Pose> Simulation::poses() const {
+  std::vector<Pose> p(world_->robot_count());
+  for (std::size_t i = 0; i < p.size(); ++i) p[i] = world_->pose(i);
+  return p;
+}
+
+void Simulation::sense(std::vector<Pose>& poses) {
+  const std::size_t n = world_->robot_count();
+  poses = this->poses();
+  // The rear proximity fan spans the rear footprint: the forward sector mirrored about the
+  // body y axis, half-angle alpha, range R. All robots' rays go in one batch.
+  const int m = scene_.rear_rays;
+  const double alpha = scene_.sensing.alpha;
+  constexpr double kPi = 3.14159265358979323846;
+  rays_.resize(n * static_cast<std::size_t>(m));
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int k = 0; k < m; ++k) {
+      const double rel = kPi - alpha + 2.0 * alpha * k / (m - 1);
+      const double a = poses[i].theta + rel;
+      Ray& r = rays_[i * static_cast<std::size_t>(m) + static_cast<std::size_t>(k)];
+      r.origin = poses[i].position();
+      r.direction = {std::cos(a), std::sin(a)};
+      r.max_range = scene_.sensing.R;
+      r.ignore_robot = static_cast<int>(i);
+    }
+  }
+  world_->cast_rays(rays_, hits_);
+  for (std::size_t i = 0; i < n; ++i) {
+    rear_[i].resize(static_cast<std::size_t>(m));
+    for (int k = 0; k < m; ++k) {
+      const std::size_t idx = i * static_cast<std::size_t>(m) + static_cast<std::size_t>(k);
+      rear_[i][static_cast<std::size_t>(k)] = {wrap_angle(kPi - alpha + 2.0 * alpha * k / (m - 1)), hits_[idx].range};
+    }
+    // Neighbours from poses, as the paper assumes; obstacles are neighbours that do not move.
+    std::vector<Neighbour>& nb = neighbours_[i];
+    nb.clear();
+    for (std::size_t j = 0; j < n; ++j) {
+      if (j == i) continue;
+      nb.push_back({poses[j].position(), world_->velocity(j), 0.0, static_cast<int>(j), false});
+    }
+    for (std::size_t o = 0; o < scene_.obstacles.size(); ++o) {
+      nb.push_back({scene_.obstacles[o].centre, Eigen::Vector2d::Zero(), scene_.obstacles[o].radius,
+                    static_cast<int>(o), true});
+    }
+  }
+}
+
+void Simulation::step() {
+  const std::size_t n = world_->robot_count();
+  std::vector<Pose> poses;
+  sense(poses);
+
+  // Control. The coverage pass evaluates law (11) against Q(t) and, visiting the same cells,
+  // integrates Q over [t, t + dt] with the step's start footprint (rectangle rule).
+  team_.step(poses, scene_.dt, threads_);
+  std::vector<bool> touches(n);
+  for (std::size_t i = 0; i < n; ++i) touches[i] = uncovered_in_patch(team_.global_map(), team_.patch(i)) > 0;
+  supervisor_.update(t_, team_.global_map(), poses, scene_.obstacles, touches);
+
+  for (std::size_t i = 0; i < n; ++i) {
+    RobotState& rs = robots_[i];
+    rs.pose = poses[i];
+    rs.mode = supervisor_.mode(i);
+    const Command nominal = rs.mode == AgentMode::coverage ? coverage_command(scene_.coverage, team_.sums(i))
+                                                           : supervisor_.leg_command(i, poses[i]);
+    const StrategyResult sr = switching_strategy(scene_.avoidance, poses[i], nominal, neighbours_[i], rear_[i],
+                                                 scene_.supervisor.turn_rate);
+    rs.strategy = sr.which;
+    if (sr.which == StrategyCase::avoid || sr.which == StrategyCase::avoid_ahead) ++counters_.avoid_steps;
+    if (sr.which == StrategyCase::rear_blocked) ++counters_.rear_blocks;
+    Command c = sr.cmd;
+    if (scene_.limits.u_max) c.u = clamp_abs(c.u, *scene_.limits.u_max, counters_.u_limit_binds);
+    if (scene_.limits.omega_max) c.omega = clamp_abs(c.omega, *scene_.limits.omega_max, counters_.omega_limit_binds);
+    rs.safety_modified = false;
+    if (scene_.mode == ControlMode::safe) {
+      const SafetyResult f = safety_filter(scene_.safety, poses[i], c, neighbours_[i]);
+      c = f.cmd;
+      rs.safety_modified = f.modified;
+      if (f.modified) ++counters_.safety_interventions;
+    }
+    rs.cmd = c;
+    world_->set_command(i, c);
+  }
+
+  world_->step(scene_.dt);
+  ++steps_;
+  t_ = static_cast<double>(steps_) * scene_.dt;
+  measure();
+}
+
+void Simulation::measure() {
+  const std::size_t n = world_->robot_count();
+  const std::size_t stride = n + scene_.obstacles.size();
+  const double r = scene_.avoidance.r;
+  metrics_.min_pair_distance = std::numeric_limits<double>::infinity();
+  metrics_.min_obstacle_clearance = std::numeric_limits<double>::infinity();
+  auto track_below = [&](std::size_t slot, double dist) {
+    const bool below = dist < r;
+    if (below && !below_r_[slot]) ++counters_.violations;
+    below_r_[slot] = below;
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d pi = world_->pose(i).position();
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const double d = (pi - world_->pose(j).position()).norm();
+      metrics_.min_pair_distance = std::min(metrics_.min_pair_distance, d);
+      track_below(i * stride + j, d);
+    }
+    for (std::size_t o = 0; o < scene_.obstacles.size(); ++o) {
+      const double c = (pi - scene_.obstacles[o].centre).norm() - scene_.obstacles[o].radius;
+      metrics_.min_obstacle_clearance = std::min(metrics_.min_obstacle_clearance, c);
+      track_below(i * stride + n + o, c);
+    }
+  }
+  counters_.min_pair_distance = std::min(counters_.min_pair_distance, metrics_.min_pair_distance);
+  counters_.min_obstacle_clearance = std::min(counters_.min_obstacle_clearance, metrics_.min_obstacle_clearance);
+
+  const std::vector<Contact> contacts = world_->contacts();
+  metrics_.contacts = static_cast<int>(contacts.size());
+  std::vector<std::uint8_t> now(touching_.size(), 0);
+  for (const Contact& c : contacts) {
+    const std::size_t b = c.kind_b == HitKind::obstacle ? n + static_cast<std::size_t>(c.b) : static_cast<std::size_t>(c.b);
+    const std::size_t slot = static_cast<std::size_t>(c.a) * stride + b;
+    if (!touching_[slot]) ++counters_.contact_onsets;
+    now[slot] = 1;
+  }
+  touching_.swap(now);
+}
+
+}  // namespace covsim

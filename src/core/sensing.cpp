@@ -1,0 +1,107 @@
+#include "core/sensing.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace covsim {
+
+namespace {
+
+// Body-frame constraints of the sector; all positive strictly inside (spec eqs 2-3).
+struct Constraints {
+  double c1, c2, c3, phi, rho2, dx, dy;
+};
+
+Constraints constraints(const SensingParams& sp, const Pose& q, const Eigen::Vector2d& p) {
+  Constraints c{};
+  c.dx = p.x() - q.x;
+  c.dy = p.y() - q.y;
+  c.rho2 = c.dx * c.dx + c.dy * c.dy;
+  c.phi = wrap_angle(std::atan2(c.dy, c.dx) - q.theta);
+  c.c1 = sp.R * sp.R - c.rho2;
+  c.c2 = sp.alpha - c.phi;
+  c.c3 = sp.alpha + c.phi;
+  return c;
+}
+
+bool inside(const Constraints& c) { return c.rho2 > 0.0 && c.c1 > 0.0 && c.c2 > 0.0 && c.c3 > 0.0; }
+
+}  // namespace
+
+bool in_sector(const SensingParams& sp, const Pose& q, const Eigen::Vector2d& p) {
+  return inside(constraints(sp, q, p));
+}
+
+double sensing(const SensingParams& sp, const Pose& q, const Eigen::Vector2d& p) {
+  const Constraints c = constraints(sp, q, p);
+  if (!inside(c)) return 0.0;
+  return 1.0 / (1.0 / c.c1 + 1.0 / c.c2 + 1.0 / c.c3);
+}
+
+SensingValue sensing_with_gradient(const SensingParams& sp, const Pose& q, const Eigen::Vector2d& p) {
+  SensingValue v;
+  const Constraints c = constraints(sp, q, p);
+  if (!inside(c)) return v;
+  v.S = 1.0 / (1.0 / c.c1 + 1.0 / c.c2 + 1.0 / c.c3);
+  const double s2 = v.S * v.S;
+  const double k1 = 1.0 / (c.c1 * c.c1);
+  const double kphi = 1.0 / (c.c3 * c.c3) - 1.0 / (c.c2 * c.c2);
+  const Eigen::Vector3d dC1(2.0 * c.dx, 2.0 * c.dy, 0.0);
+  const Eigen::Vector3d dphi(c.dy / c.rho2, -c.dx / c.rho2, -1.0);
+  v.dS_dq = s2 * (k1 * dC1 + kphi * dphi);
+  return v;
+}
+
+double sensing_supremum(const SensingParams& sp) {
+  return 1.0 / (1.0 / (sp.R * sp.R) + 2.0 / sp.alpha);
+}
+
+Bounds sector_bounds(const SensingParams& sp, const Pose& q) {
+  Bounds b{q.x, q.x, q.y, q.y};
+  auto add = [&b](double x, double y) {
+    b.xmin = std::min(b.xmin, x);
+    b.xmax = std::max(b.xmax, x);
+    b.ymin = std::min(b.ymin, y);
+    b.ymax = std::max(b.ymax, y);
+  };
+  for (double side : {-1.0, 1.0}) {
+    const double a = q.theta + side * sp.alpha;
+    add(q.x + sp.R * std::cos(a), q.y + sp.R * std::sin(a));
+  }
+  // The arc reaches an axis extreme when that direction lies within the cone.
+  constexpr double kHalfPi = 1.57079632679489661923;
+  for (int k = 0; k < 4; ++k) {
+    const double a = k * kHalfPi;
+    if (std::abs(wrap_angle(a - q.theta)) <= sp.alpha) add(q.x + sp.R * std::cos(a), q.y + sp.R * std::sin(a));
+  }
+  return b;
+}
+
+bool sector_row_span(const SensingParams& sp, const Pose& q, double y, double& x0, double& x1) {
+  const double dy = y - q.y;
+  if (std::abs(dy) > sp.R) return false;
+  const double half = std::sqrt(sp.R * sp.R - dy * dy);
+  double lo = -half;
+  double hi = half;
+  // The wedge |phi| <= alpha < pi/2 is the intersection of two half-planes through the apex:
+  // left of the right edge and right of the left edge. Each is a half-line in dx for fixed dy.
+  const double er_x = std::cos(q.theta - sp.alpha), er_y = std::sin(q.theta - sp.alpha);
+  const double el_x = std::cos(q.theta + sp.alpha), el_y = std::sin(q.theta + sp.alpha);
+  const double a[2] = {-er_y, el_y};
+  const double b[2] = {er_x * dy, -el_x * dy};
+  for (int k = 0; k < 2; ++k) {
+    if (a[k] > 0.0) {
+      lo = std::max(lo, -b[k] / a[k]);
+    } else if (a[k] < 0.0) {
+      hi = std::min(hi, -b[k] / a[k]);
+    } else if (b[k] < 0.0) {
+      return false;
+    }
+  }
+  if (lo > hi) return false;
+  x0 = q.x + lo;
+  x1 = q.x + hi;
+  return true;
+}
+
+}  // namespace covsim

@@ -1,0 +1,201 @@
+#include "core/supervisor.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace covsim {
+
+namespace {
+constexpr double kTwoPi = 6.28318530717958647692;
+}
+
+const char* to_string(AgentMode m) {
+  switch (m) {
+    case AgentMode::coverage: return "coverage";
+    case AgentMode::to_waypoint: return "to_waypoint";
+    case AgentMode::turning: return "turning";
+  }
+  return "unknown";
+}
+
+Supervisor::Supervisor(const SupervisorParams& p, std::size_t agents, std::uint64_t seed)
+    : p_(p), agents_(agents), rng_(seed) {}
+
+std::optional<Eigen::Vector2d> Supervisor::waypoint(std::size_t i) const {
+  if (agents_[i].mode == AgentMode::coverage) return std::nullopt;
+  return agents_[i].waypoint;
+}
+
+Command Supervisor::leg_command(std::size_t i, const Pose& q) const {
+  const Agent& a = agents_[i];
+  if (a.mode == AgentMode::turning) return {0.0, p_.turn_rate};
+  if (a.mode != AgentMode::to_waypoint) return {};
+  const Eigen::Vector2d to = a.waypoint - q.position();
+  const double dist = to.norm();
+  const double err = wrap_angle(std::atan2(to.y(), to.x()) - q.theta);
+  // Slow down on arrival and when pointing away; turn on the spot if the goal is behind.
+  return {std::min(p_.cruise_speed, dist) * std::max(0.0, std::cos(err)), p_.heading_gain * err};
+}
+
+bool Supervisor::stalled(double t, double E) const {
+  if (E <= 0.0 || history_.empty() || t - idle_since_ < p_.window) return false;
+  const auto& [t0, e0] = history_.front();
+  if (t - t0 < p_.window) return false;
+  return std::abs(e0 - E) / (t - t0) < p_.stall_rate;
+}
+
+void Supervisor::update(double t, const CoverageMap& global, const std::vector<Pose>& poses,
+                        const std::vector<Obstacle>& obstacles, const std::vector<bool>& touches_uncovered) {
+  const double E = global.uncovered_fraction();
+  const double elapsed = t - last_t_;
+  last_t_ = t;
+
+  bool any_leg = false;
+  bool someone_resumed = false;
+  for (std::size_t i = 0; i < agents_.size(); ++i) {
+    Agent& a = agents_[i];
+    if (a.mode == AgentMode::to_waypoint) {
+      const double dist = (a.waypoint - poses[i].position()).norm();
+      if (dist < p_.arrive_tolerance) {
+        a.mode = AgentMode::turning;
+        a.turned = 0.0;
+        events_.push_back({t, SupervisorEvent::Kind::arrived, static_cast<int>(i), a.waypoint, false});
+      } else if (dist <= a.best_distance - p_.give_up_progress) {
+        a.best_distance = dist;
+        a.best_time = t;
+      } else if (t - a.best_time > p_.give_up_time) {
+        abandoned_.push_back(a.waypoint);
+        a.mode = AgentMode::coverage;
+        someone_resumed = true;
+        events_.push_back({t, SupervisorEvent::Kind::gave_up, static_cast<int>(i), a.waypoint, false});
+      }
+    } else if (a.mode == AgentMode::turning) {
+      a.turned += p_.turn_rate * elapsed;
+      if (touches_uncovered[i] || a.turned >= kTwoPi) {
+        a.mode = AgentMode::coverage;
+        someone_resumed = true;
+        events_.push_back({t, SupervisorEvent::Kind::resumed, static_cast<int>(i), a.waypoint, false});
+      }
+    }
+    any_leg = any_leg || a.mode != AgentMode::coverage;
+  }
+  if (someone_resumed && !any_leg) {
+    // The stall test starts afresh once the whole team is back on the coverage law.
+    idle_since_ = t;
+    history_.clear();
+  }
+  if (any_leg) return;
+
+  const double sample = p_.window / 100.0;
+  if (history_.empty() || t - history_.back().first >= sample) history_.emplace_back(t, E);
+  while (history_.size() > 1 && history_[1].first <= t - p_.window) history_.pop_front();
+
+  if (!stalled(t, E)) return;
+  if (!first_stall_time_) {
+    first_stall_time_ = t;
+    uncovered_at_first_stall_ = E;
+  }
+  if (p_.enabled) {
+    activate(t, global, poses, obstacles);
+  } else {
+    history_.clear();  // watching only: report the first stall, do not fire every step
+    idle_since_ = std::numeric_limits<double>::infinity();
+  }
+}
+
+bool Supervisor::feasible(const Eigen::Vector2d& p, const std::vector<Obstacle>& obstacles,
+                          const std::vector<Eigen::Vector2d>& taken) const {
+  for (const Obstacle& o : obstacles) {
+    if ((p - o.centre).norm() - o.radius < p_.obstacle_clearance) return false;
+  }
+  for (const Eigen::Vector2d& w : taken) {
+    if ((p - w).norm() < p_.waypoint_separation) return false;
+  }
+  for (const Eigen::Vector2d& w : abandoned_) {
+    if ((p - w).norm() < p_.give_up_progress) return false;
+  }
+  return true;
+}
+
+std::optional<Eigen::Vector2d> Supervisor::pick_closest(const CoverageMap& global, const Eigen::Vector2d& from,
+                                                        const std::vector<Obstacle>& obstacles,
+                                                        const std::vector<Eigen::Vector2d>& taken) const {
+  const Grid& g = global.grid();
+  const float c = static_cast<float>(global.c_star());
+  std::optional<Eigen::Vector2d> best;
+  double best_d2 = std::numeric_limits<double>::infinity();
+  for (int iy = 0; iy < g.ny; ++iy) {
+    for (int ix = 0; ix < g.nx; ++ix) {
+      const std::size_t k = g.index(ix, iy);
+      if (!global.mask()[k] || global.values()[k] >= c) continue;
+      const Eigen::Vector2d p(g.centre_x(ix), g.centre_y(iy));
+      const double d2 = (p - from).squaredNorm();
+      if (d2 >= best_d2 || !feasible(p, obstacles, taken)) continue;
+      best_d2 = d2;
+      best = p;
+    }
+  }
+  return best;
+}
+
+std::optional<Eigen::Vector2d> Supervisor::pick_random_interior(const CoverageMap& global,
+                                                                const std::vector<Obstacle>& obstacles,
+                                                                const std::vector<Eigen::Vector2d>& taken) {
+  const Grid& g = global.grid();
+  const float c = static_cast<float>(global.c_star());
+  auto uncovered = [&](int ix, int iy) {
+    if (ix < 0 || iy < 0 || ix >= g.nx || iy >= g.ny) return true;  // D's edge does not bound the region
+    const std::size_t k = g.index(ix, iy);
+    return global.mask()[k] && global.values()[k] < c;
+  };
+  // Interior: the cells half a metre away in the 8 principal directions are uncovered too.
+  const int m = std::max(1, static_cast<int>(std::lround(0.5 / g.h)));
+  std::vector<Eigen::Vector2d> interior, any;
+  for (int iy = 0; iy < g.ny; ++iy) {
+    for (int ix = 0; ix < g.nx; ++ix) {
+      const std::size_t k = g.index(ix, iy);
+      if (!global.mask()[k] || global.values()[k] >= c) continue;
+      const Eigen::Vector2d p(g.centre_x(ix), g.centre_y(iy));
+      if (!feasible(p, obstacles, taken)) continue;
+      any.push_back(p);
+      bool inner = true;
+      for (int dy = -1; dy <= 1 && inner; ++dy)
+        for (int dx = -1; dx <= 1 && inner; ++dx) inner = uncovered(ix + dx * m, iy + dy * m);
+      if (inner) interior.push_back(p);
+    }
+  }
+  const std::vector<Eigen::Vector2d>& pool = interior.empty() ? any : interior;
+  if (pool.empty()) return std::nullopt;
+  // Modulo, not a std distribution: the pick must be the same with every standard library.
+  return pool[static_cast<std::size_t>(rng_() % pool.size())];
+}
+
+void Supervisor::activate(double t, const CoverageMap& global, const std::vector<Pose>& poses,
+                          const std::vector<Obstacle>& obstacles) {
+  ++activations_;
+  events_.push_back({t, SupervisorEvent::Kind::activated, -1, Eigen::Vector2d::Zero(), false});
+  std::vector<Eigen::Vector2d> taken;
+  for (std::size_t i = 0; i < agents_.size(); ++i) {
+    Agent& a = agents_[i];
+    std::optional<Eigen::Vector2d> wp = pick_closest(global, poses[i].position(), obstacles, taken);
+    // The closest point is no news when it is where this agent was already sent.
+    bool random_pick = false;
+    if (!wp || (a.last_waypoint && (*wp - *a.last_waypoint).norm() < p_.give_up_progress)) {
+      if (auto r = pick_random_interior(global, obstacles, taken)) {
+        wp = r;
+        random_pick = true;
+      }
+    }
+    if (!wp) continue;
+    a.mode = AgentMode::to_waypoint;
+    a.waypoint = *wp;
+    a.last_waypoint = *wp;
+    a.best_distance = (*wp - poses[i].position()).norm();
+    a.best_time = t;
+    taken.push_back(*wp);
+    events_.push_back({t, SupervisorEvent::Kind::activated, static_cast<int>(i), *wp, random_pick});
+  }
+  history_.clear();
+}
+
+}  // namespace covsim

@@ -1,0 +1,244 @@
+#include "io/heatmap.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "io/output_dir.hpp"
+
+namespace covsim {
+namespace {
+
+const cv::Scalar kWhite(255, 255, 255);
+const cv::Scalar kBlack(0, 0, 0);
+const cv::Scalar kObstacleGrey(150, 150, 150);
+const cv::Vec3b kMaskGrey(128, 128, 128);
+constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
+constexpr double kFontScale = 0.45;
+constexpr double kTitleScale = 0.6;
+constexpr int kShift = 4;  // drawing coordinates in 1/16 pixel
+constexpr double kSub = 16.0;
+
+void check_sizes(const Grid& g, const std::vector<float>& q, const std::vector<std::uint8_t>& mask,
+                 double c_star) {
+  if (g.nx <= 0 || g.ny <= 0) throw std::invalid_argument("heatmap: empty grid");
+  const std::size_t cells = static_cast<std::size_t>(g.nx) * static_cast<std::size_t>(g.ny);
+  if (q.size() != cells) {
+    throw std::invalid_argument("heatmap: " + std::to_string(q.size()) + " values for a grid of " +
+                                std::to_string(cells) + " cells");
+  }
+  if (!mask.empty() && mask.size() != cells) {
+    throw std::invalid_argument("heatmap: mask of " + std::to_string(mask.size()) +
+                                " cells for a grid of " + std::to_string(cells));
+  }
+  if (!(c_star > 0.0) || !std::isfinite(c_star)) {
+    throw std::invalid_argument("heatmap: C* must be positive and finite");
+  }
+}
+
+// Q / C* in 0..255, then JET; row 0 = the top cell row. Mask-0 cells grey.
+cv::Mat colour_cells(const Grid& g, const std::vector<float>& q, const std::vector<std::uint8_t>& mask,
+                     double c_star) {
+  cv::Mat level(g.ny, g.nx, CV_8UC1);
+  for (int r = 0; r < g.ny; ++r) {
+    const int iy = g.ny - 1 - r;
+    auto* row = level.ptr<std::uint8_t>(r);
+    for (int ix = 0; ix < g.nx; ++ix) {
+      const double v = static_cast<double>(q[g.index(ix, iy)]) / c_star;
+      const double clamped = std::isnan(v) ? 0.0 : std::clamp(v, 0.0, 1.0);
+      row[ix] = static_cast<std::uint8_t>(std::lround(clamped * 255.0));
+    }
+  }
+  cv::Mat bgr;
+  cv::applyColorMap(level, bgr, cv::COLORMAP_JET);
+  if (!mask.empty()) {
+    for (int r = 0; r < g.ny; ++r) {
+      const int iy = g.ny - 1 - r;
+      auto* row = bgr.ptr<cv::Vec3b>(r);
+      for (int ix = 0; ix < g.nx; ++ix) {
+        if (mask[g.index(ix, iy)] == 0) row[ix] = kMaskGrey;
+      }
+    }
+  }
+  return bgr;
+}
+
+std::string tick_label(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", std::abs(v) < 1e-9 ? 0.0 : v);
+  return buf;
+}
+
+cv::Size text_size(const std::string& s, double scale) {
+  int baseline = 0;
+  return cv::getTextSize(s, kFont, scale, 1, &baseline);
+}
+
+void put_text(cv::Mat& img, const std::string& s, cv::Point at, double scale = kFontScale) {
+  cv::putText(img, s, at, kFont, scale, kBlack, 1, cv::LINE_AA);
+}
+
+// World metres to sub-pixel drawing coordinates inside the map area (y up).
+struct MapFrame {
+  double xmin, ymax, ppm;
+  cv::Point operator()(double x, double y) const {
+    const double px = (x - xmin) * ppm - 0.5;
+    const double py = (ymax - y) * ppm - 0.5;
+    return {static_cast<int>(std::lround(px * kSub)), static_cast<int>(std::lround(py * kSub))};
+  }
+  int len(double metres) const { return static_cast<int>(std::lround(metres * ppm * kSub)); }
+};
+
+void draw_overlay(cv::Mat& map, const MapFrame& f, const HeatmapOverlay& o) {
+  const int lw = std::max(1, static_cast<int>(std::lround(f.ppm / 12.0)));
+  for (const Obstacle& ob : o.obstacles) {
+    const cv::Point c = f(ob.centre.x(), ob.centre.y());
+    cv::circle(map, c, f.len(ob.radius), kObstacleGrey, cv::FILLED, cv::LINE_AA, kShift);
+    cv::circle(map, c, f.len(ob.radius), kBlack, lw, cv::LINE_AA, kShift);
+  }
+  if (o.draw_footprints) {
+    constexpr int kArcSegments = 32;
+    for (const Pose& p : o.robots) {
+      std::vector<cv::Point> outline;
+      outline.reserve(kArcSegments + 2);
+      outline.push_back(f(p.x, p.y));
+      for (int k = 0; k <= kArcSegments; ++k) {
+        const double a = p.theta - o.sensing.alpha + 2.0 * o.sensing.alpha * k / kArcSegments;
+        outline.push_back(f(p.x + o.sensing.R * std::cos(a), p.y + o.sensing.R * std::sin(a)));
+      }
+      cv::polylines(map, outline, true, kWhite, lw, cv::LINE_AA, kShift);
+    }
+  }
+  const double wp_r = std::max(4.0 / f.ppm, 0.5);
+  for (const Eigen::Vector2d& w : o.waypoints) {
+    cv::circle(map, f(w.x(), w.y()), f.len(wp_r), kBlack, lw + 1, cv::LINE_AA, kShift);
+  }
+  const double body = std::max(3.0 / f.ppm, 0.4);  // metres on the image
+  for (const Pose& p : o.robots) {
+    const cv::Point c = f(p.x, p.y);
+    const cv::Point tip = f(p.x + 3.5 * body * std::cos(p.theta), p.y + 3.5 * body * std::sin(p.theta));
+    cv::line(map, c, tip, kWhite, lw + 1, cv::LINE_AA, kShift);
+    cv::circle(map, c, f.len(body), kBlack, cv::FILLED, cv::LINE_AA, kShift);
+    cv::circle(map, c, f.len(body), kWhite, 1, cv::LINE_AA, kShift);
+  }
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> heatmap_bgr(const Grid& g, const std::vector<float>& q,
+                                      const std::vector<std::uint8_t>& mask, double c_star) {
+  check_sizes(g, q, mask, c_star);
+  const cv::Mat bgr = colour_cells(g, q, mask, c_star);
+  return std::vector<std::uint8_t>(bgr.datastart, bgr.dataend);
+}
+
+void write_heatmap_png(const std::filesystem::path& file, const Grid& g, const std::vector<float>& q,
+                       const std::vector<std::uint8_t>& mask, double c_star,
+                       const HeatmapOverlay& overlay, int pixels_per_metre, const std::string& title) {
+  check_sizes(g, q, mask, c_star);
+  if (pixels_per_metre < 1) throw std::invalid_argument("heatmap: pixels_per_metre must be >= 1");
+  const double ppm = pixels_per_metre;
+  const double width_m = g.nx * g.h;
+  const double height_m = g.ny * g.h;
+  const double ymax = g.ymin + height_m;
+  const int W = std::max(1, static_cast<int>(std::lround(width_m * ppm)));
+  const int H = std::max(1, static_cast<int>(std::lround(height_m * ppm)));
+  if (static_cast<double>(W) * H > 2.5e8) {
+    throw std::invalid_argument("heatmap: " + std::to_string(W) + "x" + std::to_string(H) +
+                                " pixels is too large; lower pixels_per_metre");
+  }
+
+  char cbuf[48];
+  std::snprintf(cbuf, sizeof cbuf, "C*=%g", c_star);
+  const std::string cstar_label = cbuf;
+  const int left = 60;
+  const int top = 50;
+  const int bottom = 50;
+  const int bar_gap = 18;
+  const int bar_w = 18;
+  const int right = bar_gap + bar_w + 10 + text_size(cstar_label, kFontScale).width + 10;
+  const int title_w = text_size(title, kTitleScale).width + 20;
+  const int canvas_w = std::max(left + W + right, title_w);
+  cv::Mat canvas(top + H + bottom, canvas_w, CV_8UC3, kWhite);
+
+  // The map itself.
+  const cv::Mat cells = colour_cells(g, q, mask, c_star);
+  cv::Mat map = canvas(cv::Rect(left, top, W, H));
+  cv::resize(cells, map, cv::Size(W, H), 0, 0, W >= g.nx ? cv::INTER_NEAREST : cv::INTER_AREA);
+  draw_overlay(map, MapFrame{g.xmin, ymax, ppm}, overlay);
+  cv::rectangle(canvas, cv::Rect(left - 1, top - 1, W + 2, H + 2), kBlack, 1);
+
+  // Axes: ticks every 5 m (coarser when they would crowd), labels in metres.
+  double step = 5.0;
+  while (step * ppm < 40.0) step *= 2.0;
+  for (double x = std::ceil(g.xmin / step - 1e-9) * step; x <= g.xmin + width_m + 1e-9; x += step) {
+    const int px = left + static_cast<int>(std::lround((x - g.xmin) * ppm));
+    cv::line(canvas, {px, top + H}, {px, top + H + 5}, kBlack, 1);
+    const std::string s = tick_label(x);
+    put_text(canvas, s, {px - text_size(s, kFontScale).width / 2, top + H + 20});
+  }
+  for (double y = std::ceil(g.ymin / step - 1e-9) * step; y <= ymax + 1e-9; y += step) {
+    const int py = top + static_cast<int>(std::lround((ymax - y) * ppm));
+    cv::line(canvas, {left - 6, py}, {left - 1, py}, kBlack, 1);
+    const std::string s = tick_label(y);
+    const cv::Size ts = text_size(s, kFontScale);
+    put_text(canvas, s, {left - 9 - ts.width, py + ts.height / 2});
+  }
+  const std::string xl = "x [m]";
+  put_text(canvas, xl, {left + W / 2 - text_size(xl, kFontScale).width / 2, top + H + 40});
+  put_text(canvas, "y [m]", {std::max(2, left - 45), top - 10});
+
+  // Colour bar: 0 at the bottom, C* at the top.
+  const int bx = left + W + bar_gap;
+  cv::Mat ramp(H, 1, CV_8UC1);
+  for (int r = 0; r < H; ++r) {
+    ramp.at<std::uint8_t>(r, 0) =
+        static_cast<std::uint8_t>(H > 1 ? std::lround(255.0 * (H - 1 - r) / (H - 1)) : 255);
+  }
+  cv::Mat ramp_bgr;
+  cv::applyColorMap(ramp, ramp_bgr, cv::COLORMAP_JET);
+  cv::Mat bar = canvas(cv::Rect(bx, top, bar_w, H));
+  cv::resize(ramp_bgr, bar, cv::Size(bar_w, H), 0, 0, cv::INTER_NEAREST);
+  cv::rectangle(canvas, cv::Rect(bx - 1, top - 1, bar_w + 2, H + 2), kBlack, 1);
+  const int label_x = bx + bar_w + 6;
+  put_text(canvas, cstar_label, {label_x, top + text_size(cstar_label, kFontScale).height});
+  put_text(canvas, "0", {label_x, top + H});
+  put_text(canvas, "Q", {bx + 3, top - 10});
+
+  put_text(canvas, title, {10, 24}, kTitleScale);
+
+  std::vector<std::uint8_t> png;
+  bool ok = false;
+  std::string reason = "PNG encoding failed";
+  try {
+    ok = cv::imencode(".png", canvas, png);
+  } catch (const cv::Exception& e) {
+    reason = e.what();
+  }
+  if (!ok) throw std::runtime_error("cannot write '" + file.string() + "': " + reason);
+  write_file_atomic(file, std::string(png.begin(), png.end()));
+}
+
+BgrImage read_image_bgr(const std::filesystem::path& file) {
+  cv::Mat img;
+  std::string reason = "not a readable image";
+  try {
+    img = cv::imread(file.string(), cv::IMREAD_COLOR);
+  } catch (const cv::Exception& e) {
+    reason = e.what();
+  }
+  if (img.empty()) throw std::runtime_error("cannot read '" + file.string() + "': " + reason);
+  if (!img.isContinuous()) img = img.clone();
+  BgrImage out;
+  out.width = img.cols;
+  out.height = img.rows;
+  out.bgr.assign(img.datastart, img.dataend);
+  return out;
+}
+
+}  // namespace covsim

@@ -1,0 +1,52 @@
+// Coverage maps as images in the paper's colours: dark blue for Q = 0 up to dark red for
+// Q >= C* (OpenCV's JET colour map on Q / C*). OpenCV stays inside heatmap.cpp.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/coverage_map.hpp"
+#include "core/geometry.hpp"
+#include "core/sensing.hpp"
+
+namespace covsim {
+
+/// What is drawn over the map: footprints (white sector outlines), obstacles (grey discs,
+/// black outline), robots (small discs with a heading line) and waypoints (black circles).
+struct HeatmapOverlay {
+  std::vector<Pose> robots;
+  SensingParams sensing;
+  bool draw_footprints = true;
+  std::vector<Obstacle> obstacles;
+  std::vector<Eigen::Vector2d> waypoints;
+};
+
+/// Writes `file` (PNG) showing values `q` on grid `g` (cells with mask 0 are obstacle cells,
+/// drawn grey), y up, at `pixels_per_metre` (>= 1), with axes ticked every 5 m, a colour bar
+/// from 0 to C*, and `title` above. Throws std::runtime_error naming the file when it cannot
+/// be written, std::invalid_argument on sizes that do not match the grid.
+void write_heatmap_png(const std::filesystem::path& file, const Grid& g, const std::vector<float>& q,
+                       const std::vector<std::uint8_t>& mask, double c_star,
+                       const HeatmapOverlay& overlay, int pixels_per_metre, const std::string& title);
+
+/// The same colours, one pixel per cell, no decorations: nx * ny * 3 bytes, BGR, rows from the
+/// top (row 0 = cell row ny - 1), cells with mask 0 mid grey. For tests and ground textures.
+std::vector<std::uint8_t> heatmap_bgr(const Grid& g, const std::vector<float>& q,
+                                      const std::vector<std::uint8_t>& mask, double c_star);
+
+/// An 8-bit BGR image, rows from the top, width * height * 3 bytes.
+struct BgrImage {
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint8_t> bgr;
+};
+
+/// Reads an image file (PNG, JPEG...) as BGR; throws std::runtime_error naming the file when it
+/// cannot. For tests and golden-image comparisons without OpenCV in their includes.
+BgrImage read_image_bgr(const std::filesystem::path& file);
+
+}  // namespace covsim

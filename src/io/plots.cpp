@@ -1,0 +1,284 @@
+#include "io/plots.hpp"
+
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include "io/output_dir.hpp"
+
+namespace fs = std::filesystem;
+
+namespace covsim {
+namespace {
+
+const char* const kMissingWarning = "gnuplot not found: plots skipped (install gnuplot-nox)";
+
+// Robot colours (one per robot, cycling): distinct on white.
+const char* const kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd",
+                                "#8c564b", "#e377c2", "#17becf", "#bcbd22", "#7f7f7f"};
+constexpr int kColourCount = sizeof kColours / sizeof kColours[0];
+constexpr int kMaxKeyedRobots = 12;  // more robots share one legend entry
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
+// A gnuplot single-quoted string: only the quote itself needs doubling.
+std::string gp_quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) {
+    if (c == '\'') out += "''";
+    else if (c == '\n' || c == '\r') out += ' ';
+    else out += c;
+  }
+  return out + "'";
+}
+
+// A shell single-quoted word.
+std::string sh_quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) {
+    if (c == '\'') out += "'\\''";
+    else out += c;
+  }
+  return out + "'";
+}
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cur;
+  std::istringstream in(line);
+  while (std::getline(in, cur, ',')) out.push_back(cur);
+  if (!line.empty() && line.back() == ',') out.emplace_back();
+  return out;
+}
+
+bool to_double(const std::string& s, double& v) {
+  if (s.empty()) return false;
+  char* end = nullptr;
+  v = std::strtod(s.c_str(), &end);
+  return end != s.c_str() && *end == '\0';
+}
+
+// Calls f(fields) for every data row of a CSV (header skipped); false when it cannot be read.
+template <typename F>
+bool for_each_row(const fs::path& file, F f) {
+  std::ifstream in(file);
+  if (!in) return false;
+  std::string line;
+  if (!std::getline(in, line)) return true;  // empty file: no header, no rows
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    f(split(line));
+  }
+  return true;
+}
+
+struct Track {
+  double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+};
+
+}  // namespace
+
+bool gnuplot_available() {
+  return std::system("gnuplot --version >/dev/null 2>&1") == 0;
+}
+
+std::vector<std::string> write_plots(const PlotInputs& in) {
+  if (!gnuplot_available()) return {kMissingWarning};
+  std::vector<std::string> warnings;
+  const fs::path global_csv = in.dir / "global.csv";
+  const fs::path series_csv = in.dir / "timeseries.csv";
+  const fs::path events_csv = in.dir / "events.csv";
+
+  // What the logs hold: the time range, activation times, each robot's first and last point.
+  double t0 = 0, t1 = 0;
+  std::size_t global_rows = 0;
+  if (!for_each_row(global_csv, [&](const std::vector<std::string>& f) {
+        double t;
+        if (f.empty() || !to_double(f[0], t)) return;
+        if (global_rows == 0) t0 = t;
+        t0 = std::min(t0, t);
+        t1 = std::max(t1, t);
+        ++global_rows;
+      })) {
+    warnings.push_back("cannot read " + global_csv.string() + ": error and distance plots skipped");
+  } else if (global_rows == 0) {
+    warnings.push_back(global_csv.string() + " has no rows: error and distance plots skipped");
+  }
+  std::vector<double> activations;
+  if (!for_each_row(events_csv, [&](const std::vector<std::string>& f) {
+        double t;
+        if (f.size() >= 2 && f[1] == "activated" && to_double(f[0], t)) activations.push_back(t);
+      })) {
+    warnings.push_back("cannot read " + events_csv.string() + ": no supervisor activations drawn");
+  }
+  std::map<int, Track> tracks;
+  if (!for_each_row(series_csv, [&](const std::vector<std::string>& f) {
+        double k, x, y;
+        if (f.size() < 4 || !to_double(f[1], k) || !to_double(f[2], x) || !to_double(f[3], y)) return;
+        const int robot = static_cast<int>(k);
+        auto it = tracks.find(robot);
+        if (it == tracks.end()) it = tracks.emplace(robot, Track{x, y, x, y}).first;
+        it->second.x1 = x;
+        it->second.y1 = y;
+      })) {
+    warnings.push_back("cannot read " + series_csv.string() + ": paths plot skipped");
+  } else if (tracks.empty()) {
+    warnings.push_back(series_csv.string() + " has no rows: paths plot skipped");
+  }
+  int robots = in.robots;
+  if (robots <= 0 && !tracks.empty()) robots = tracks.rbegin()->first + 1;
+
+  std::ostringstream gp;
+  gp << "# covsim plots of scene " << in.scene_name << ".\n"
+     << "# Re-run from this folder: gnuplot plots.gp\n"
+     << "set terminal pngcairo size 1000,700 font 'sans,12' enhanced\n"
+     << "set datafile separator comma\n"
+     << "# NaN is 'missing': a robot's path connects across the other robots' rows\n"
+     << "set datafile missing NaN\n"
+     << "set grid\n"
+     << "set key box opaque\n";
+  for (int k = 0; k < kColourCount; ++k) {
+    gp << "set linetype " << (k + 1) << " lc rgb '" << kColours[k] << "' lw 2\n";
+  }
+  gp << "set linetype cycle " << kColourCount << "\n";
+  const std::string scene = in.scene_name.empty() ? std::string() : " (" + in.scene_name + ")";
+  const std::string xr = t1 > t0 ? "set xrange [" + num(t0) + ":" + num(t1) + "]\n" : "";
+
+  if (global_rows > 0) {
+    // Fig. 10: the normalised global coverage error with the supervisor's activations.
+    gp << "\n# --- E(t) ---\n"
+       << "set output 'plot_error.png'\n"
+       << "set title " << gp_quote("Global coverage error E(t)" + scene) << " noenhanced\n"
+       << "set xlabel 't [s]'\n"
+       << "set ylabel 'E(t): fraction of D with Q < C* [-]'\n"
+       << xr << "set yrange [0:1.05]\n"
+       << "set key top right\n";
+    for (double t : activations) {
+      gp << "set arrow from " << num(t) << ", graph 0 to " << num(t)
+         << ", graph 1 nohead dt 2 lw 1.5 lc rgb '#404040'\n";
+    }
+    gp << "plot 'global.csv' skip 1 using 1:2 with lines lw 2 lc rgb '#1f77b4' title 'E(t)'";
+    if (!activations.empty()) {
+      gp << ", \\\n     NaN with lines dt 2 lw 1.5 lc rgb '#404040' title 'supervisor activation'";
+    }
+    gp << "\nunset arrow\n";
+
+    // Fig. 11A: minimum distances against the avoidance and detection radii.
+    gp << "\n# --- distances ---\n"
+       << "set output 'plot_distances.png'\n"
+       << "set title " << gp_quote("Minimum distances" + scene) << " noenhanced\n"
+       << "set xlabel 't [s]'\n"
+       << "set ylabel 'distance [m]'\n"
+       << xr << "set yrange [0:*]\n"
+       << "set key top right\n"
+       << "plot ";
+    std::vector<std::string> items;
+    if (robots >= 2) {
+      items.push_back("'global.csv' skip 1 using 1:3 with lines lw 2 lc rgb '#1f77b4' "
+                      "title 'min inter-agent distance'");
+    }
+    if (in.has_obstacles) {
+      items.push_back("'global.csv' skip 1 using 1:4 with lines lw 2 lc rgb '#ff7f0e' "
+                      "title 'min agent-obstacle clearance'");
+    }
+    items.push_back(num(in.r) + " with lines lw 2 dt 2 lc rgb 'red' title " +
+                    gp_quote("avoidance radius r = " + num(in.r) + " m"));
+    items.push_back(num(in.R_d) + " with lines lw 2 dt 2 lc rgb '#00a000' title " +
+                    gp_quote("detection radius R_d = " + num(in.R_d) + " m"));
+    for (std::size_t i = 0; i < items.size(); ++i) gp << (i > 0 ? ", \\\n     " : "") << items[i];
+    gp << "\n";
+    if (robots < 2 && !in.has_obstacles) {
+      warnings.push_back("one robot and no obstacles: the distance plot shows only r and R_d");
+    }
+  }
+
+  if (!tracks.empty()) {
+    // Fig. 11B: the paths, start dots and end crosses, equal scale.
+    gp << "\n# --- paths ---\n"
+       << "$ends << EOD\n";
+    for (const auto& [k, tr] : tracks) {
+      gp << num(tr.x0) << ',' << num(tr.y0) << ',' << num(tr.x1) << ',' << num(tr.y1) << ','
+         << (k % kColourCount + 1) << "\n";
+    }
+    gp << "EOD\n"
+       << "set output 'plot_paths.png'\n"
+       << "set title " << gp_quote("Robot paths" + scene) << " noenhanced\n"
+       << "set xlabel 'x [m]'\n"
+       << "set ylabel 'y [m]'\n"
+       << "set size ratio -1\n"
+       << "set key outside right top\n";
+    if (in.domain) {
+      const Domain& d = *in.domain;
+      gp << "set xrange [" << num(d.xmin) << ":" << num(d.xmax) << "]\n"
+         << "set yrange [" << num(d.ymin) << ":" << num(d.ymax) << "]\n";
+    } else {
+      gp << "set autoscale xy\n";
+    }
+    int object = 1;
+    for (const Obstacle& o : in.obstacles) {
+      gp << "set object " << object++ << " circle at " << num(o.centre.x()) << "," << num(o.centre.y())
+         << " size " << num(o.radius) << " front fc rgb '#b0b0b0' fs solid 0.8 border lc rgb 'black'\n";
+    }
+    gp << "plot ";
+    bool first = true;
+    for (int k = 0; k < robots; ++k) {
+      if (tracks.count(k) == 0) continue;
+      gp << (first ? "" : ", \\\n     ") << "'timeseries.csv' skip 1 using ($2==" << k
+         << " ? $3 : NaN):4 with lines lt " << (k % kColourCount + 1) << " "
+         << (k < kMaxKeyedRobots ? "title 'robot " + std::to_string(k) + "'" : std::string("notitle"));
+      first = false;
+    }
+    gp << ", \\\n     $ends using 1:2:5 with points pt 7 ps 1.6 lc variable notitle"
+       << ", \\\n     $ends using 3:4:5 with points pt 2 ps 2 lw 3 lc variable notitle"
+       << ", \\\n     NaN with points pt 7 ps 1.6 lc rgb 'black' title 'start'"
+       << ", \\\n     NaN with points pt 2 ps 2 lw 3 lc rgb 'black' title 'end'\n"
+       << "unset object\n";
+  }
+  gp << "\nunset output\n";
+
+  if (global_rows == 0 && tracks.empty()) return warnings;
+  const fs::path script = in.dir / "plots.gp";
+  write_file_atomic(script, gp.str());
+
+  const std::string cmd = "cd " + sh_quote(in.dir.string()) + " && gnuplot plots.gp 2>&1";
+  std::FILE* p = ::popen(cmd.c_str(), "r");
+  if (p == nullptr) throw std::runtime_error("cannot run gnuplot on '" + script.string() + "'");
+  std::string output;
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, p) != nullptr) output += buf;
+  const int status = ::pclose(p);
+  if (status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    throw std::runtime_error("gnuplot failed on '" + script.string() + "'" +
+                             (output.empty() ? std::string() : ":\n" + output));
+  }
+  std::istringstream lines(output);
+  std::string line;
+  while (std::getline(lines, line)) {
+    if (line.find_first_not_of(" \t^") != std::string::npos) warnings.push_back("gnuplot: " + line);
+  }
+  std::vector<std::string> expected;
+  if (global_rows > 0) expected = {"plot_error.png", "plot_distances.png"};
+  if (!tracks.empty()) expected.push_back("plot_paths.png");
+  for (const std::string& f : expected) {
+    std::error_code ec;
+    if (fs::file_size(in.dir / f, ec) == 0 || ec) {
+      throw std::runtime_error("gnuplot did not write '" + (in.dir / f).string() + "' from '" +
+                               script.string() + "'");
+    }
+  }
+  return warnings;
+}
+
+}  // namespace covsim

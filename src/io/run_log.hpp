@@ -1,0 +1,124 @@
+// The run's logs: CSV rows with fixed number formatting (the same run gives the same bytes)
+// and a small ordered JSON writer for summary.json.
+#pragma once
+
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "core/geometry.hpp"
+#include "core/supervisor.hpp"
+
+namespace covsim {
+
+/// One robot at one record time (timeseries.csv).
+struct RobotRow {
+  double t;            ///< s
+  int robot;           ///< 0 .. N-1
+  Pose pose;           ///< m, m, rad
+  double u;            ///< m/s
+  double omega;        ///< rad/s
+  const char* mode;    ///< to_string(AgentMode)
+  double e;            ///< the robot's own coverage error e_i, m^2
+};
+
+/// The team at one record time (global.csv).
+struct GlobalRow {
+  double t;                       ///< s
+  double E;                       ///< fraction of D with global Q < C*
+  double min_pair_distance;       ///< m; inf with fewer than two robots
+  double min_obstacle_clearance;  ///< m, centre to obstacle surface; inf without obstacles
+  int contacts;                   ///< body contacts in this record interval
+};
+
+inline constexpr char kTimeseriesHeader[] = "t,robot,x,y,theta,u,omega,mode,e";
+inline constexpr char kGlobalHeader[] = "t,E,min_pair_distance,min_obstacle_clearance,contacts";
+inline constexpr char kEventsHeader[] = "t,kind,agent,x,y,random";
+
+/// A double as printf "%.9g" ("nan", "inf", "-inf" for the non-finite): locale-free.
+std::string format_double(double v);
+
+std::string format_robot_row(const RobotRow& r);     ///< kTimeseriesHeader's columns
+std::string format_global_row(const GlobalRow& r);   ///< kGlobalHeader's columns
+/// kEventsHeader's columns; kind is activated|arrived|resumed|gave_up, random is 0 or 1.
+std::string format_event_row(const SupervisorEvent& e);
+
+/// A CSV file written row by row: the header line on open, then one line per row() ("\n"
+/// appended). Every failure (open, write, flush, close: a full disk included) throws
+/// std::runtime_error naming the file. The destructor closes without throwing.
+class CsvLog {
+ public:
+  CsvLog(std::filesystem::path file, const std::string& header_line);
+  ~CsvLog();
+  CsvLog(CsvLog&& other) noexcept;
+  CsvLog& operator=(CsvLog&& other) noexcept;
+  CsvLog(const CsvLog&) = delete;
+  CsvLog& operator=(const CsvLog&) = delete;
+
+  void row(const std::string& line);
+  /// Pushes buffered rows to the OS and checks for errors.
+  void flush();
+  /// Flushes and closes; a second call is a no-op.
+  void close();
+  const std::filesystem::path& file() const { return file_; }
+
+ private:
+  [[noreturn]] void fail(const char* what, int err);
+
+  std::filesystem::path file_;
+  std::FILE* f_ = nullptr;
+};
+
+/// An ordered JSON object: keys are written in insertion order (adding a key again replaces
+/// its value in place). Non-finite doubles are written as null.
+class JsonObject {
+ public:
+  JsonObject& add(const std::string& key, double v);
+  JsonObject& add(const std::string& key, bool v);
+  JsonObject& add(const std::string& key, const std::string& v);
+  JsonObject& add(const std::string& key, const char* v);
+  JsonObject& add(const std::string& key, const JsonObject& v);
+  JsonObject& add(const std::string& key, const std::vector<double>& v);
+  JsonObject& add(const std::string& key, const std::vector<std::string>& v);
+  JsonObject& add(const std::string& key, const std::vector<JsonObject>& v);
+  /// Any integer type but bool (int, std::int64_t, std::size_t ...), written exactly.
+  template <typename T, typename = std::enable_if_t<std::is_integral_v<T> && !std::is_same_v<T, bool>>>
+  JsonObject& add(const std::string& key, T v) {
+    if constexpr (std::is_signed_v<T>) {
+      return add_integer(key, static_cast<std::int64_t>(v));
+    } else {
+      return add_unsigned(key, static_cast<std::uint64_t>(v));
+    }
+  }
+  JsonObject& add_null(const std::string& key);
+
+  bool empty() const { return entries_.empty(); }
+  std::size_t size() const { return entries_.size(); }
+
+  /// The object as text; indent > 0 pretty-prints with that many spaces a level, indent <= 0
+  /// gives one line. No trailing newline.
+  std::string dump(int indent = 2) const;
+
+ private:
+  struct Entry {
+    std::string key;
+    enum class Kind { scalar, object, array } kind = Kind::scalar;
+    std::string scalar;                 ///< serialised token (scalar)
+    std::vector<std::string> tokens;    ///< serialised elements (array of scalars)
+    std::vector<JsonObject> objects;    ///< one (object) or the elements (array of objects)
+  };
+  JsonObject& add_integer(const std::string& key, std::int64_t v);
+  JsonObject& add_unsigned(const std::string& key, std::uint64_t v);
+  Entry& slot(const std::string& key);
+  void dump_to(std::string& out, int indent, int level) const;
+
+  std::vector<Entry> entries_;
+};
+
+/// `s` as a JSON string literal, quotes included.
+std::string json_quote(const std::string& s);
+
+}  // namespace covsim

@@ -1,0 +1,97 @@
+#include "world/kinematic_world.hpp"
+
+#include <cmath>
+
+namespace covsim {
+
+Pose integrate_unicycle(const Pose& q, const Command& c, double dt) {
+  Pose out = q;
+  const double dth = c.omega * dt;
+  if (std::abs(dth) < 1e-9) {
+    // Straight line; the arc formula loses precision as omega -> 0.
+    const double mid = q.theta + 0.5 * dth;
+    out.x += c.u * dt * std::cos(mid);
+    out.y += c.u * dt * std::sin(mid);
+  } else {
+    const double r = c.u / c.omega;
+    out.x += r * (std::sin(q.theta + dth) - std::sin(q.theta));
+    out.y += r * (std::cos(q.theta) - std::cos(q.theta + dth));
+  }
+  out.theta = wrap_angle(q.theta + dth);
+  return out;
+}
+
+KinematicWorld::KinematicWorld(std::vector<Pose> poses, double body_radius, std::vector<Obstacle> obstacles)
+    : poses_(std::move(poses)),
+      velocity_(poses_.size(), Eigen::Vector2d::Zero()),
+      commands_(poses_.size()),
+      body_radius_(body_radius),
+      obstacles_(std::move(obstacles)) {}
+
+void KinematicWorld::step(double dt) {
+  for (std::size_t i = 0; i < poses_.size(); ++i) {
+    const Pose next = integrate_unicycle(poses_[i], commands_[i], dt);
+    velocity_[i] = (next.position() - poses_[i].position()) / dt;
+    poses_[i] = next;
+  }
+}
+
+namespace {
+// Distance along a unit ray to a circle, if it is hit within max_range; 0 from inside.
+std::optional<double> ray_circle(const Ray& ray, const Eigen::Vector2d& c, double radius) {
+  const Eigen::Vector2d oc = ray.origin - c;
+  const double cc = oc.squaredNorm() - radius * radius;
+  if (cc <= 0.0) return 0.0;
+  const double b = oc.dot(ray.direction);
+  if (b >= 0.0) return std::nullopt;  // pointing away
+  const double disc = b * b - cc;
+  if (disc < 0.0) return std::nullopt;
+  const double s = -b - std::sqrt(disc);
+  if (s > ray.max_range) return std::nullopt;
+  return s;
+}
+}  // namespace
+
+void KinematicWorld::cast_rays(const std::vector<Ray>& rays, std::vector<RayHit>& hits) const {
+  hits.assign(rays.size(), RayHit{});
+  for (std::size_t k = 0; k < rays.size(); ++k) {
+    const Ray& ray = rays[k];
+    RayHit& hit = hits[k];
+    auto consider = [&hit](std::optional<double> s, HitKind kind, int id) {
+      if (s && (!hit.range || *s < *hit.range)) {
+        hit.range = s;
+        hit.kind = kind;
+        hit.id = id;
+      }
+    };
+    for (std::size_t j = 0; j < poses_.size(); ++j) {
+      if (static_cast<int>(j) == ray.ignore_robot) continue;
+      consider(ray_circle(ray, poses_[j].position(), body_radius_), HitKind::robot, static_cast<int>(j));
+    }
+    for (std::size_t j = 0; j < obstacles_.size(); ++j) {
+      consider(ray_circle(ray, obstacles_[j].centre, obstacles_[j].radius), HitKind::obstacle, static_cast<int>(j));
+    }
+  }
+}
+
+std::vector<Contact> KinematicWorld::contacts() const {
+  std::vector<Contact> out;
+  for (std::size_t i = 0; i < poses_.size(); ++i) {
+    for (std::size_t j = i + 1; j < poses_.size(); ++j) {
+      const double d = (poses_[i].position() - poses_[j].position()).norm();
+      if (d < 2.0 * body_radius_) {
+        out.push_back({HitKind::robot, static_cast<int>(i), HitKind::robot, static_cast<int>(j), 2.0 * body_radius_ - d});
+      }
+    }
+    for (std::size_t j = 0; j < obstacles_.size(); ++j) {
+      const double d = (poses_[i].position() - obstacles_[j].centre).norm();
+      const double reach = obstacles_[j].radius + body_radius_;
+      if (d < reach) {
+        out.push_back({HitKind::robot, static_cast<int>(i), HitKind::obstacle, static_cast<int>(j), reach - d});
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace covsim

@@ -1,0 +1,180 @@
+#include "core/coverage_law.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "core/team.hpp"
+#include "world/kinematic_world.hpp"
+
+namespace covsim {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+const SensingParams kSensing{6.0, kPi / 6.0};
+const CoverageParams kCoverage{0.7, 0.3, 1.0};
+
+std::shared_ptr<const std::vector<std::uint8_t>> mask_for(const Grid& g, const std::vector<Obstacle>& o) {
+  return std::make_shared<const std::vector<std::uint8_t>>(domain_mask(g, o));
+}
+
+// Law integrals by brute force over every cell of the grid, in double precision.
+FootprintSums reference_sums(const CoverageMap& m, const Pose& q) {
+  FootprintSums s;
+  const Grid& g = m.grid();
+  for (int iy = 0; iy < g.ny; ++iy) {
+    for (int ix = 0; ix < g.nx; ++ix) {
+      if (!m.mask()[g.index(ix, iy)]) continue;
+      const SensingValue v = sensing_with_gradient(kSensing, q, {g.centre_x(ix), g.centre_y(iy)});
+      if (v.S <= 0.0) continue;
+      const double rho = std::hypot(g.centre_x(ix) - q.x, g.centre_y(iy) - q.y);
+      const double w = std::max(0.0, m.c_star() - static_cast<double>(m.at(ix, iy)));
+      const double hp = 3.0 * w * w;
+      if (rho > g.h) {
+        s.a1 += hp * (v.dS_dq[0] * std::cos(q.theta) + v.dS_dq[1] * std::sin(q.theta));
+        s.a2 += hp * v.dS_dq[2];
+      }
+      s.hS += hp * v.S;
+      ++s.cells_inside;
+    }
+  }
+  s.a1 *= g.cell_area();
+  s.a2 *= g.cell_area();
+  s.hS *= g.cell_area();
+  return s;
+}
+
+// A map with a non-uniform coverage history, so that the law's integrals are far from zero.
+CoverageMap textured_map(const Grid& g, const std::vector<Obstacle>& obstacles) {
+  CoverageMap m(g, mask_for(g, obstacles), kCoverage.c_star);
+  FootprintPatch scratch;
+  for (int k = 0; k < 40; ++k) {
+    const Pose q{2.0 + 0.3 * k, 3.0 + 0.1 * k, 0.05 * k};
+    footprint_pass(kSensing, kCoverage, q, 0.5, m, scratch);
+    m.deposit(scratch);
+  }
+  return m;
+}
+
+TEST(FootprintPass, MatchesABruteForceQuadrature) {
+  const Grid g = make_grid(Domain{0, 0, 20, 16}, 0.05);
+  const std::vector<Obstacle> obstacles{Obstacle{{12.0, 9.0}, 1.0, 1.0}};
+  const CoverageMap m = textured_map(g, obstacles);
+  std::mt19937_64 rng(2);
+  std::uniform_real_distribution<double> ux(-2.0, 22.0), uy(-2.0, 18.0), ut(-kPi, kPi);
+  FootprintPatch patch;
+  for (int k = 0; k < 25; ++k) {
+    const Pose q{ux(rng), uy(rng), ut(rng)};
+    const FootprintSums fast = footprint_pass(kSensing, kCoverage, q, 0.01, m, patch);
+    const FootprintSums ref = reference_sums(m, q);
+    const double scale_u = std::abs(ref.a1) + 1e-3 * (std::abs(ref.hS) + 1e-9);
+    EXPECT_NEAR(fast.a1, ref.a1, 2e-4 * scale_u + 1e-9) << "pose " << q.x << "," << q.y << "," << q.theta;
+    EXPECT_NEAR(fast.a2, ref.a2, 2e-4 * std::abs(ref.a2) + 1e-6 * std::abs(ref.hS) + 1e-9);
+    EXPECT_NEAR(fast.hS, ref.hS, 1e-4 * std::abs(ref.hS) + 1e-9);
+    // Cells on the sector's boundary may fall either way in single precision.
+    EXPECT_NEAR(static_cast<double>(fast.cells_inside), static_cast<double>(ref.cells_inside), 4.0);
+    EXPECT_GE(fast.cells_visited, fast.cells_inside);
+    // The pass visits little more than the sector: its area is alpha R^2.
+    EXPECT_LT(static_cast<double>(fast.cells_visited) * g.cell_area(), kSensing.alpha * 36.0 * 1.2);
+    // The patch holds S dt at each inside cell.
+    for (std::size_t r = 0; r < patch.iy.size(); ++r) {
+      for (int c = 0; c < patch.count[r]; ++c) {
+        const int ix = patch.ix0[r] + c;
+        const double s = sensing(kSensing, q, {g.centre_x(ix), g.centre_y(patch.iy[r])});
+        const bool in_d = m.mask()[g.index(ix, patch.iy[r])] != 0;
+        // Single precision: C1 = R^2 - rho^2 loses ~1e-5 m^2 to cancellation near the arc.
+        EXPECT_NEAR(patch.dq[patch.offset[r] + c], in_d ? s * 0.01 : 0.0, 1e-5 * 0.01);
+      }
+    }
+  }
+}
+
+TEST(FootprintPass, LawVanishesWhenTheFootprintIsCovered) {
+  const Grid g = make_grid(Domain{0, 0, 12, 12}, 0.05);
+  CoverageMap m(g, mask_for(g, {}), kCoverage.c_star);
+  FootprintPatch all;
+  for (int iy = 0; iy < g.ny; ++iy) {
+    all.iy.push_back(iy);
+    all.ix0.push_back(0);
+    all.count.push_back(g.nx);
+    all.offset.push_back(static_cast<int>(all.dq.size()));
+    all.dq.insert(all.dq.end(), static_cast<std::size_t>(g.nx), 0.7f);  // exactly C* as float
+  }
+  m.deposit(all);
+  FootprintPatch patch;
+  const FootprintSums s = footprint_pass(kSensing, kCoverage, Pose{3.0, 4.0, 0.4}, 0.01, m, patch);
+  EXPECT_GT(s.cells_inside, 1000);
+  EXPECT_EQ(s.a1, 0.0);
+  EXPECT_EQ(s.a2, 0.0);
+  const Command c = coverage_command(kCoverage, s);
+  EXPECT_EQ(c.u, 0.0);
+  EXPECT_EQ(c.omega, 0.0);
+  EXPECT_EQ(m.uncovered_cells(), 0);
+}
+
+TEST(FootprintPass, ResultDoesNotDependOnThreadCount) {
+  const Grid g = make_grid(Domain{0, 0, 25, 25}, 0.05);
+  const std::vector<Pose> poses{{5, 5, 0.3}, {20, 5, 2.0}, {12, 12, -1.0}, {4, 20, -0.5}, {20, 20, 3.0}};
+  CoverageTeam one(g, {}, poses.size(), kSensing, kCoverage, LawMap::own);
+  CoverageTeam two(g, {}, poses.size(), kSensing, kCoverage, LawMap::own);
+  std::vector<Pose> p1 = poses, p2 = poses;
+  for (int step = 0; step < 50; ++step) {
+    one.step(p1, 0.01, 1);
+    two.step(p2, 0.01, 2);
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      ASSERT_EQ(one.sums(i).a1, two.sums(i).a1);
+      ASSERT_EQ(one.sums(i).a2, two.sums(i).a2);
+      p1[i] = integrate_unicycle(p1[i], coverage_command(kCoverage, one.sums(i)), 0.01);
+      p2[i] = integrate_unicycle(p2[i], coverage_command(kCoverage, two.sums(i)), 0.01);
+    }
+  }
+  EXPECT_EQ(one.global_map().values(), two.global_map().values());
+}
+
+// Theorem 1: with no neighbours, the modified error (8) never decreases under law (11).
+TEST(CoverageLaw, ModifiedErrorNeverDecreases) {
+  const Grid g = make_grid(Domain{0, 0, 25, 25}, 0.05);
+  const double s_star = 2.0 * sensing_supremum(kSensing);  // S* > N sup S with N = 1
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> up(3.0, 22.0), ut(-kPi, kPi);
+  for (int trial = 0; trial < 4; ++trial) {
+    CoverageTeam team(g, {Obstacle{{11, 15}, 1, 1}, Obstacle{{15, 5}, 1, 1}}, 1, kSensing, kCoverage, LawMap::own);
+    std::vector<Pose> q{{up(rng), up(rng), ut(rng)}};
+    double prev = -std::numeric_limits<double>::infinity();
+    double first = 0.0;
+    for (int step = 0; step < 1000; ++step) {
+      const double hp_before = team.own_map(0).hprime_integral();
+      team.step(q, 0.01, 1);
+      const FootprintSums& s = team.sums(0);
+      const double e_hat = -(s_star * hp_before - s.hS);
+      if (step == 0) first = e_hat;
+      // Tolerance: the float quadrature's noise, far below the steady rise per step.
+      ASSERT_GE(e_hat, prev - 1e-9 * std::abs(prev)) << "trial " << trial << " step " << step;
+      prev = e_hat;
+      q[0] = integrate_unicycle(q[0], coverage_command(kCoverage, s), 0.01);
+    }
+    EXPECT_GT(prev, first);
+  }
+}
+
+TEST(CoverageLaw, PaperGainsGiveModestSpeeds) {
+  // With k_u = 0.3 and k_omega = 1.0 on the paper's scene, |u| stays under ~0.5, |omega| under ~7.
+  const Grid g = make_grid(Domain{0, 0, 25, 25}, 0.05);
+  CoverageTeam team(g, {}, 1, kSensing, kCoverage, LawMap::own);
+  std::vector<Pose> q{{4.0, 4.0, 0.8}};
+  double umax = 0, wmax = 0;
+  for (int step = 0; step < 3000; ++step) {
+    team.step(q, 0.01, 1);
+    const Command c = coverage_command(kCoverage, team.sums(0));
+    umax = std::max(umax, std::abs(c.u));
+    wmax = std::max(wmax, std::abs(c.omega));
+    q[0] = integrate_unicycle(q[0], c, 0.01);
+  }
+  EXPECT_LT(umax, 0.6);
+  EXPECT_LT(wmax, 7.0);
+  EXPECT_GT(umax + wmax, 1e-3);  // it does move
+}
+
+}  // namespace
+}  // namespace covsim

@@ -1,0 +1,728 @@
+// Scene loading: values, defaults, placement, overrides, round trip, and one test per kind of
+// bad input, each checking that the message names the origin, the field and the reason.
+#include "io/scene.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+namespace covsim {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+const char* const kOrigin = "test.yaml";
+
+// A complete, valid scene; tests replace one line to make it bad.
+const std::string kGood = R"(name: good
+seed: 3
+mode: safe
+world: kinematic
+domain: {min: [0, 0], max: [25, 20]}
+grid: {resolution: 0.05}
+time: {dt: 0.01, duration: 500}
+stop_when_covered: true
+covered_threshold: 0.02
+sensing: {range: 6, half_angle: 0.5}
+coverage: {c_star: 0.7, k_u: 0.3, k_omega: 1.5, map: global}
+avoidance: {r: 3, detection_radius: 5.5, beta: 0.25, k_i: 12, k_i_margin: 1.2}
+safety: {margin: 0.1, gamma: 3.0}
+supervisor: {enabled: false, stall_rate: 1e-4, window: 8, give_up_time: 20}
+limits: {u_max: 2.0, omega_max: 5.0}
+robots:
+  body_radius: 0.3
+  rear_rays: 8
+  poses:
+    - [2, 3, 0.5]
+    - [10, 10, -1]
+obstacles:
+  - {centre: [11, 15], radius: 1, height: 2.0}
+  - {centre: [15, 5], radius: 1.5}
+outputs: {record_every: 0.5, heatmap_times: [1, 10], robot_heatmaps: false, plots: false, pixels_per_metre: 10}
+)";
+
+// The smallest valid scene: required fields only.
+const std::string kMinimal = R"(domain: {min: [0, 0], max: [10, 10]}
+grid: {resolution: 0.1}
+time: {dt: 0.01, duration: 5}
+robots:
+  poses: [[2, 2, 0]]
+)";
+
+/// kGood with the first line that starts with `prefix` (after indentation) replaced.
+std::string with_line(const std::string& base, const std::string& prefix, const std::string& line) {
+  std::string out;
+  std::size_t pos = 0;
+  bool done = false;
+  while (pos < base.size()) {
+    const std::size_t end = base.find('\n', pos);
+    std::string l = base.substr(pos, end - pos);
+    const std::size_t ind = l.find_first_not_of(' ');
+    if (!done && ind != std::string::npos && l.compare(ind, prefix.size(), prefix) == 0) {
+      l = l.substr(0, ind) + line;
+      done = true;
+    }
+    out += l + "\n";
+    pos = end == std::string::npos ? base.size() : end + 1;
+  }
+  EXPECT_TRUE(done) << "no line starts with " << prefix;
+  return out;
+}
+
+/// The SceneError message of loading `yaml`, or "" when it loads.
+std::string error_of(const std::string& yaml, const std::vector<Override>& ov = {}) {
+  try {
+    load_scene_text(yaml, kOrigin, ov);
+  } catch (const SceneError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+::testing::AssertionResult Mentions(const std::string& msg, std::initializer_list<const char*> parts) {
+  if (msg.empty()) return ::testing::AssertionFailure() << "no error was raised";
+  for (const char* p : parts)
+    if (msg.find(p) == std::string::npos)
+      return ::testing::AssertionFailure() << "message '" << msg << "' lacks '" << p << "'";
+  return ::testing::AssertionSuccess();
+}
+
+void expect_equal(const Scene& a, const Scene& b) {
+  EXPECT_EQ(a.name, b.name);
+  EXPECT_EQ(a.seed, b.seed);
+  EXPECT_EQ(a.mode, b.mode);
+  EXPECT_EQ(a.world, b.world);
+  EXPECT_EQ(a.domain.xmin, b.domain.xmin);
+  EXPECT_EQ(a.domain.ymin, b.domain.ymin);
+  EXPECT_EQ(a.domain.xmax, b.domain.xmax);
+  EXPECT_EQ(a.domain.ymax, b.domain.ymax);
+  EXPECT_EQ(a.grid_resolution, b.grid_resolution);
+  EXPECT_EQ(a.dt, b.dt);
+  EXPECT_EQ(a.duration, b.duration);
+  EXPECT_EQ(a.stop_when_covered, b.stop_when_covered);
+  EXPECT_EQ(a.covered_threshold, b.covered_threshold);
+  EXPECT_EQ(a.sensing.R, b.sensing.R);
+  EXPECT_EQ(a.sensing.alpha, b.sensing.alpha);
+  EXPECT_EQ(a.coverage.c_star, b.coverage.c_star);
+  EXPECT_EQ(a.coverage.k_u, b.coverage.k_u);
+  EXPECT_EQ(a.coverage.k_omega, b.coverage.k_omega);
+  EXPECT_EQ(a.law_map, b.law_map);
+  EXPECT_EQ(a.avoidance.r, b.avoidance.r);
+  EXPECT_EQ(a.avoidance.R_d, b.avoidance.R_d);
+  EXPECT_EQ(a.avoidance.alpha, b.avoidance.alpha);
+  EXPECT_EQ(a.avoidance.beta, b.avoidance.beta);
+  EXPECT_EQ(a.avoidance.k_i, b.avoidance.k_i);
+  EXPECT_EQ(a.k_i_margin, b.k_i_margin);
+  EXPECT_EQ(a.safety.r, b.safety.r);
+  EXPECT_EQ(a.safety.margin, b.safety.margin);
+  EXPECT_EQ(a.safety.gamma, b.safety.gamma);
+  const SupervisorParams &p = a.supervisor, &q = b.supervisor;
+  EXPECT_EQ(p.enabled, q.enabled);
+  EXPECT_EQ(p.stall_rate, q.stall_rate);
+  EXPECT_EQ(p.window, q.window);
+  EXPECT_EQ(p.obstacle_clearance, q.obstacle_clearance);
+  EXPECT_EQ(p.waypoint_separation, q.waypoint_separation);
+  EXPECT_EQ(p.arrive_tolerance, q.arrive_tolerance);
+  EXPECT_EQ(p.cruise_speed, q.cruise_speed);
+  EXPECT_EQ(p.heading_gain, q.heading_gain);
+  EXPECT_EQ(p.turn_rate, q.turn_rate);
+  EXPECT_EQ(p.give_up_progress, q.give_up_progress);
+  EXPECT_EQ(p.give_up_time, q.give_up_time);
+  EXPECT_EQ(a.limits.u_max, b.limits.u_max);
+  EXPECT_EQ(a.limits.omega_max, b.limits.omega_max);
+  EXPECT_EQ(a.body_radius, b.body_radius);
+  EXPECT_EQ(a.rear_rays, b.rear_rays);
+  ASSERT_EQ(a.robots.size(), b.robots.size());
+  for (std::size_t i = 0; i < a.robots.size(); ++i) {
+    EXPECT_EQ(a.robots[i].x, b.robots[i].x) << i;
+    EXPECT_EQ(a.robots[i].y, b.robots[i].y) << i;
+    EXPECT_EQ(a.robots[i].theta, b.robots[i].theta) << i;
+  }
+  ASSERT_EQ(a.obstacles.size(), b.obstacles.size());
+  for (std::size_t i = 0; i < a.obstacles.size(); ++i) {
+    EXPECT_EQ(a.obstacles[i].centre, b.obstacles[i].centre) << i;
+    EXPECT_EQ(a.obstacles[i].radius, b.obstacles[i].radius) << i;
+    EXPECT_EQ(a.obstacles[i].height, b.obstacles[i].height) << i;
+  }
+  EXPECT_EQ(a.outputs.record_every, b.outputs.record_every);
+  EXPECT_EQ(a.outputs.heatmap_times, b.outputs.heatmap_times);
+  EXPECT_EQ(a.outputs.robot_heatmaps, b.outputs.robot_heatmaps);
+  EXPECT_EQ(a.outputs.plots, b.outputs.plots);
+  EXPECT_EQ(a.outputs.heatmap_pixels_per_metre, b.outputs.heatmap_pixels_per_metre);
+}
+
+// ---- good input -------------------------------------------------------------------------
+
+TEST(SceneLoad, GoodSceneHasItsValues) {
+  const Scene s = load_scene_text(kGood, kOrigin);
+  EXPECT_EQ(s.name, "good");
+  EXPECT_EQ(s.source_path, kOrigin);
+  EXPECT_EQ(s.seed, 3u);
+  EXPECT_EQ(s.mode, ControlMode::safe);
+  EXPECT_EQ(s.domain.xmax, 25.0);
+  EXPECT_EQ(s.domain.ymax, 20.0);
+  EXPECT_EQ(s.grid_resolution, 0.05);
+  EXPECT_EQ(s.dt, 0.01);
+  EXPECT_EQ(s.duration, 500.0);
+  EXPECT_TRUE(s.stop_when_covered);
+  EXPECT_EQ(s.covered_threshold, 0.02);
+  EXPECT_EQ(s.sensing.R, 6.0);
+  EXPECT_EQ(s.sensing.alpha, 0.5);
+  EXPECT_EQ(s.coverage.k_omega, 1.5);
+  EXPECT_EQ(s.law_map, LawMap::global);
+  EXPECT_EQ(s.avoidance.r, 3.0);
+  EXPECT_EQ(s.avoidance.R_d, 5.5);
+  EXPECT_EQ(s.avoidance.alpha, 0.5);  // the sensing half-angle
+  EXPECT_EQ(s.avoidance.beta, 0.25);
+  EXPECT_EQ(s.avoidance.k_i, 12.0);
+  EXPECT_EQ(s.k_i_margin, 1.2);
+  EXPECT_EQ(s.safety.r, 3.0);  // the avoidance radius
+  EXPECT_EQ(s.safety.margin, 0.1);
+  EXPECT_EQ(s.safety.gamma, 3.0);
+  EXPECT_FALSE(s.supervisor.enabled);
+  EXPECT_EQ(s.supervisor.stall_rate, 1e-4);
+  EXPECT_EQ(s.supervisor.window, 8.0);
+  EXPECT_EQ(s.supervisor.give_up_time, 20.0);
+  EXPECT_EQ(s.supervisor.turn_rate, SupervisorParams{}.turn_rate);
+  EXPECT_EQ(s.limits.u_max, 2.0);
+  EXPECT_EQ(s.limits.omega_max, 5.0);
+  EXPECT_EQ(s.body_radius, 0.3);
+  EXPECT_EQ(s.rear_rays, 8);
+  ASSERT_EQ(s.robots.size(), 2u);
+  EXPECT_EQ(s.robots[1].x, 10.0);
+  EXPECT_EQ(s.robots[1].theta, -1.0);
+  EXPECT_FALSE(s.placement.has_value());
+  ASSERT_EQ(s.obstacles.size(), 2u);
+  EXPECT_EQ(s.obstacles[0].centre, Eigen::Vector2d(11, 15));
+  EXPECT_EQ(s.obstacles[0].height, 2.0);
+  EXPECT_EQ(s.obstacles[1].radius, 1.5);
+  EXPECT_EQ(s.obstacles[1].height, 1.0);
+  EXPECT_EQ(s.outputs.record_every, 0.5);
+  EXPECT_EQ(s.outputs.heatmap_times, (std::vector<double>{1, 10}));
+  EXPECT_FALSE(s.outputs.robot_heatmaps);
+  EXPECT_FALSE(s.outputs.plots);
+  EXPECT_EQ(s.outputs.heatmap_pixels_per_metre, 10);
+}
+
+TEST(SceneLoad, DefaultsFillEverythingOptional) {
+  const Scene s = load_scene_text(kMinimal, "dir/minimal.yaml");
+  EXPECT_EQ(s.name, "minimal");  // the file stem
+  EXPECT_EQ(s.seed, 1u);
+  EXPECT_EQ(s.mode, ControlMode::paper);
+  EXPECT_EQ(s.world, WorldKind::kinematic);
+  EXPECT_FALSE(s.stop_when_covered);
+  EXPECT_EQ(s.covered_threshold, 0.01);
+  EXPECT_EQ(s.sensing.R, 6.0);
+  EXPECT_DOUBLE_EQ(s.sensing.alpha, kPi / 6);
+  EXPECT_EQ(s.coverage.c_star, 0.7);
+  EXPECT_EQ(s.coverage.k_u, 0.3);
+  EXPECT_EQ(s.coverage.k_omega, 1.0);
+  EXPECT_EQ(s.law_map, LawMap::own);
+  EXPECT_EQ(s.avoidance.r, 3.0);
+  EXPECT_EQ(s.avoidance.R_d, 6.0);  // = sensing range
+  EXPECT_EQ(s.avoidance.beta, s.sensing.alpha / 2);
+  EXPECT_EQ(s.k_i_margin, 1.1);
+  EXPECT_DOUBLE_EQ(s.avoidance.k_i, 1.1 * backing_speed_bound(0.3, kPi / 6, 0.7, 6.0));
+  EXPECT_DOUBLE_EQ(s.avoidance.k_i, 1.1 * 3 * 0.3 * (kPi / 6) * (0.7 * 6) * (0.7 * 6) / std::cos(kPi / 6));
+  EXPECT_EQ(s.safety.r, 3.0);
+  EXPECT_EQ(s.safety.margin, 0.05);
+  EXPECT_EQ(s.safety.gamma, 2.0);
+  EXPECT_TRUE(s.supervisor.enabled);
+  EXPECT_EQ(s.supervisor.stall_rate, 2e-4);
+  EXPECT_EQ(s.supervisor.give_up_time, 15.0);
+  EXPECT_FALSE(s.limits.u_max.has_value());
+  EXPECT_FALSE(s.limits.omega_max.has_value());
+  EXPECT_EQ(s.body_radius, 0.4);
+  EXPECT_EQ(s.rear_rays, 16);
+  EXPECT_TRUE(s.obstacles.empty());
+  EXPECT_EQ(s.outputs.record_every, 0.1);
+  EXPECT_TRUE(s.outputs.heatmap_times.empty());
+  EXPECT_TRUE(s.outputs.robot_heatmaps);
+  EXPECT_TRUE(s.outputs.plots);
+  EXPECT_EQ(s.outputs.heatmap_pixels_per_metre, 20);
+}
+
+TEST(SceneLoad, AnglesInDegrees) {
+  const Scene s = load_scene_text(kMinimal + "sensing: {half_angle_deg: 40}\navoidance: {beta_deg: 10}\n",
+                                  kOrigin);
+  EXPECT_DOUBLE_EQ(s.sensing.alpha, 40 * kPi / 180);
+  EXPECT_DOUBLE_EQ(s.avoidance.beta, 10 * kPi / 180);
+  EXPECT_DOUBLE_EQ(s.avoidance.alpha, 40 * kPi / 180);
+}
+
+TEST(SceneLoad, AutoKiFollowsTheGains) {
+  const Scene s = load_scene_text(
+      kMinimal + "sensing: {range: 5}\ncoverage: {k_u: 0.5, c_star: 1}\navoidance: {k_i: auto, k_i_margin: 2, detection_radius: 5}\n",
+      kOrigin);
+  EXPECT_DOUBLE_EQ(s.avoidance.k_i, 2 * backing_speed_bound(0.5, kPi / 6, 1.0, 5.0));
+}
+
+// ---- bad input: one test per case -------------------------------------------------------
+
+TEST(SceneError, UnknownTopLevelKey) {
+  EXPECT_TRUE(Mentions(error_of(kGood + "sensnig: {range: 5}\n"),
+                       {"test.yaml:26:", "sensnig", "unknown key"}));
+}
+
+TEST(SceneError, UnknownNestedKey) {
+  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "sensing:", "sensing: {range: 6, half_angel: 0.5}")),
+                       {"test.yaml:10:", "sensing.half_angel", "unknown key", "half_angle_deg"}));
+}
+
+TEST(SceneError, UnknownKeyInListEntry) {
+  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "- {centre: [15, 5]", "- {centre: [15, 5], radius: 1, colour: red}")),
+                       {"test.yaml:24:", "obstacles.1.colour", "unknown key"}));
+}
+
+TEST(SceneError, DuplicateKey) {
+  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "sensing:", "sensing: {range: 6, range: 7}")),
+                       {"test.yaml:10:", "sensing.range", "duplicate key"}));
+}
+
+TEST(SceneError, MissingRequiredSection) {
+  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "time:", "")), {"test.yaml", "time", "missing required field"}));
+}
+
+TEST(SceneError, MissingRequiredField) {
+  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "time:", "time: {dt: 0.01}")),
+                       {"test.yaml:7:", "time.duration", "missing required field"}));
+}
+
+TEST(SceneError, MissingPosesAndPlacement) {
+  EXPECT_TRUE(Mentions(error_of(kMinimal.substr(0, kMinimal.find("robots:")) + "robots: {body_radius: 0.4}\n"),
+                       {"test.yaml:4:", "robots", "missing robots.poses or robots.placement"}));
+}
+
+TEST(SceneError, StringWhereNumber) {
+  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "sensing:", "sensing: {range: six, half_angle: 0.5}")),
+                       {"test.yaml:10:", "sensing.range", "expected a number", "six"}));
+}
+
+TEST(SceneError, QuotedNumberIsAString) {
+  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "sensing:", "sensing: {range: \"6\", half_angle: 0.5}")),
+                       {"test.yaml:10:", "sensing.range", "expected a number", "quoted string"}));
+}
+
+TEST(SceneError, MapWhereNumber) {
+  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "coverage:", "coverage: {c_star: {a: 1}}")),
+                       {"test.yaml:11:", "coverage.c_star", "expected a number, got a map"}));
+}
+
+TEST(SceneError, NumberWhereBool) {
+  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "stop_when_covered:", "stop_when_covered: 3")),
+                       {"test.yaml:8:", "stop_when_covered", "expected true or false"}));
+}
+
+TEST(SceneError, FractionWhereInteger) {
+  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "rear_rays:", "rear_rays: 8.5")),
+                       {"test.yaml:18:", "robots.rear_rays", "expected an integer"}));
+}
+
+TEST(SceneError, NegativeSeed) {
+  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "seed:", "seed: -3")),
+                       {"test.yaml:2:", "seed", "non-negative integer"}));
+}
+
+TEST(SceneError, BadEnum) {
+  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "mode:", "mode: careful")),
+                       {"test.yaml:3:", "mode", "paper | safe", "careful"}));
+}
+
+TEST(SceneError, NaN) {
+  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "time:", "time: {dt: .nan, duration: 500}")),
+                       {"test.yaml:7:", "time.dt", "finite"}));
+}
+
+TEST(SceneError, Infinity) {
+  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "time:", "time: {dt: 0.01, duration: .inf}")),
+                       {"test.yaml:7:", "time.duration", "finite"}));
+}
+
+TEST(SceneError, NonPositiveRange) {
+  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "sensing:", "sensing: {range: 0, half_angle: 0.5}")),
+                       {"test.yaml:10:", "sensing.range", "must be > 0"}));
+}
+
+TEST(SceneError, HalfAngleTooWide) {
+  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "sensing:", "sensing: {range: 6, half_angle: 1.6}")),
+                       {"test.yaml:10:", "sensing.half_angle", "(0, pi/2)"}));
+}
+
+TEST(SceneError, HalfAngleNotPositive) {
+  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "sensing:", "sensing: {range: 6, half_angle: 0}")),
+                       {"test.yaml:10:", "sensing.half_angle", "(0, pi/2)"}));
+}
+
+TEST(SceneError, HalfAngleDegreesTooWide) {
+  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "sensing:", "sensing: {range: 6, half_angle_deg: 90}")),
+                       {"test.yaml:10:", "sensing.half_angle_deg", "(0, 90) degrees"}));
+}
+
+TEST(SceneError, HalfAngleGivenTwice) {
+  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "sensing:", "sensing: {half_angle: 0.5, half_angle_deg: 30}")),
+                       {"test.yaml:10:", "sensing.half_angle_deg", "not both"}));
+}
+
+TEST(SceneError, BetaNotBelowAlpha) {
+  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "avoidance:", "avoidance: {r: 3, beta: 0.5}")),
+                       {"test.yaml:12:", "avoidance.beta", "must be in (0, sensing half-angle 0.5)"}));
+}
+
+TEST(SceneError, BetaNotPositive) {
+  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "avoidance:", "avoidance: {r: 3, beta_deg: -1}")),
+                       {"test.yaml:12:", "avoidance.beta_deg", "degrees"}));
+}
+
+TEST(SceneError, DetectionRadiusNotAboveSafetyRadius) {
+  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "avoidance:", "avoidance: {r: 3, detection_radius: 3}")),
+                       {"test.yaml:12:", "avoidance.detection_radius", "must exceed avoidance.r"}));
+}
+
+TEST(SceneError, DefaultedDetectionRadiusNotAboveSafetyRadius) {
+  EXPECT_TRUE(Mentions(error_of(kMinimal + "sensing: {range: 2}\n"),
+                       {"test.yaml", "avoidance.detection_radius", "defaulted to sensing.range"}));
+}
+
+TEST(SceneError, NonPositiveCStar) {
+  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "coverage:", "coverage: {c_star: -0.7}")),
+                       {"test.yaml:11:", "coverage.c_star", "must be > 0"}));
+}
+
+TEST(SceneError, NonPositiveKi) {
+  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "avoidance:", "avoidance: {k_i: 0}")),
+                       {"test.yaml:12:", "avoidance.k_i", "must be > 0"}));
+  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "avoidance:", "avoidance: {k_i: fast}")),
+                       {"test.yaml:12:", "avoidance.k_i", "a number or 'auto'"}));
+}
+
+TEST(SceneError, NonPositiveDt) {
+  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "time:", "time: {dt: 0, duration: 500}")),
+                       {"test.yaml:7:", "time.dt", "must be > 0"}));
+}
+
+TEST(SceneError, DtAboveDuration) {
+  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "time:", "time: {dt: 2, duration: 1}")),
+                       {"test.yaml:7:", "time.dt", "must not exceed time.duration"}));
+}
+
+TEST(SceneError, DomainMaxNotAboveMin) {
+  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "domain:", "domain: {min: [0, 0], max: [25, 0]}")),
+                       {"test.yaml:5:", "domain.max", "must exceed domain.min"}));
+}
+
+TEST(SceneError, DomainCornerNotAPair) {
+  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "domain:", "domain: {min: [0, 0, 0], max: [25, 20]}")),
+                       {"test.yaml:5:", "domain.min", "expected [x, y]"}));
+}
+
+TEST(SceneError, GridNotAMultiple) {
+  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "grid:", "grid: {resolution: 0.07}")),
+                       {"test.yaml:6:", "grid.resolution", "not a multiple of 0.07"}));
+}
+
+TEST(SceneError, CoveredThresholdOutOfRange) {
+  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "covered_threshold:", "covered_threshold: 1")),
+                       {"test.yaml:9:", "covered_threshold", "(0, 1)"}));
+}
+
+TEST(SceneError, EmptyRobotList) {
+  EXPECT_TRUE(Mentions(error_of(with_line(kMinimal, "poses:", "poses: []")),
+                       {"test.yaml:5:", "robots.poses", "empty"}));
+}
+
+TEST(SceneError, ZeroPlacementCount) {
+  EXPECT_TRUE(Mentions(error_of(with_line(kMinimal, "poses:", "placement: {count: 0}")),
+                       {"test.yaml:5:", "robots.placement.count", "empty"}));
+}
+
+TEST(SceneError, PosesAndPlacementBoth) {
+  EXPECT_TRUE(Mentions(error_of(kMinimal + "  placement: {count: 2}\n"),
+                       {"test.yaml:6:", "robots.placement", "not both"}));
+}
+
+TEST(SceneError, PoseNotATriple) {
+  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "- [10, 10, -1]", "- [10, 10]")),
+                       {"test.yaml:21:", "robots.poses.1", "expected [x, y, theta]"}));
+}
+
+TEST(SceneError, RobotsOverlap) {
+  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "- [10, 10, -1]", "- [2.5, 3, -1]")),
+                       {"test.yaml:21:", "robots.poses.1", "overlaps robot 0", "2 * body_radius"}));
+}
+
+TEST(SceneError, RobotOverlapsObstacle) {
+  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "- [10, 10, -1]", "- [11, 13.8, -1]")),
+                       {"test.yaml:21:", "robots.poses.1", "overlaps obstacle 0", "radius + body_radius"}));
+}
+
+TEST(SceneError, RobotOutsideDomain) {
+  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "- [2, 3, 0.5]", "- [0.2, 3, 0.5]")),
+                       {"test.yaml:20:", "robots.poses.0", "not at least body_radius 0.3 inside the domain"}));
+}
+
+TEST(SceneError, NonPositiveObstacleRadius) {
+  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "- {centre: [15, 5]", "- {centre: [15, 5], radius: 0}")),
+                       {"test.yaml:24:", "obstacles.1.radius", "must be > 0"}));
+}
+
+TEST(SceneError, SyntaxError) {
+  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "grid:", "grid: {resolution: 0.05")),
+                       {"test.yaml:", "YAML syntax error"}));
+  // An unclosed flow map is reported where the parser gives up; a bad indent on its line.
+  EXPECT_TRUE(Mentions(error_of("domain: {min: [0, 0], max: [1, 1]}\n  grid: 3\n"), {"test.yaml:2:", "YAML syntax error"}));
+}
+
+TEST(SceneError, EmptyDocument) {
+  EXPECT_TRUE(Mentions(error_of(""), {"test.yaml", "empty"}));
+  EXPECT_TRUE(Mentions(error_of("- 1\n- 2\n"), {"test.yaml:1:", "expected a map"}));
+}
+
+TEST(SceneError, MissingFile) {
+  const std::string path = COVSIM_TEST_DIR "/scenes/does_not_exist.yaml";
+  try {
+    load_scene(path);
+    FAIL() << "no error";
+  } catch (const SceneError& e) {
+    EXPECT_TRUE(Mentions(e.what(), {path.c_str(), "No such file or directory"}));
+  }
+}
+
+TEST(SceneError, DirectoryIsNotAFile) {
+  try {
+    load_scene(COVSIM_TEST_DIR "/scenes");
+    FAIL() << "no error";
+  } catch (const SceneError& e) {
+    EXPECT_TRUE(Mentions(e.what(), {COVSIM_TEST_DIR "/scenes", "Is a directory"}));
+  }
+}
+
+TEST(SceneError, SyntaxErrorInFileNamesTheFile) {
+  const auto path = std::filesystem::temp_directory_path() / "covsim_scene_test_bad.yaml";
+  {
+    std::ofstream out(path);
+    out << "domain: {min: [0, 0], max: [1, 1]}\ngrid: [\n";
+  }
+  try {
+    load_scene(path.string());
+    FAIL() << "no error";
+  } catch (const SceneError& e) {
+    EXPECT_TRUE(Mentions(e.what(), {path.string().c_str(), "YAML syntax error"}));
+  }
+  std::filesystem::remove(path);
+}
+
+// ---- placement --------------------------------------------------------------------------
+
+const std::string kPlaced = R"(seed: 5
+domain: {min: [0, 0], max: [20, 20]}
+grid: {resolution: 0.1}
+time: {dt: 0.01, duration: 5}
+robots:
+  placement: {count: 8, clearance: 3.2, margin: 1.5}
+obstacles:
+  - {centre: [10, 10], radius: 2}
+  - {centre: [4, 15], radius: 1}
+)";
+
+TEST(ScenePlacement, SameSeedSamePoses) {
+  const Scene a = load_scene_text(kPlaced, kOrigin);
+  const Scene b = load_scene_text(kPlaced, kOrigin);
+  ASSERT_EQ(a.robots.size(), 8u);
+  ASSERT_TRUE(a.placement.has_value());
+  EXPECT_EQ(a.placement->count, 8);
+  EXPECT_EQ(a.placement->clearance, 3.2);
+  for (std::size_t i = 0; i < a.robots.size(); ++i) {
+    EXPECT_EQ(a.robots[i].x, b.robots[i].x);
+    EXPECT_EQ(a.robots[i].y, b.robots[i].y);
+    EXPECT_EQ(a.robots[i].theta, b.robots[i].theta);
+  }
+}
+
+TEST(ScenePlacement, OtherSeedOtherPoses) {
+  const Scene a = load_scene_text(kPlaced, kOrigin);
+  const Scene b = load_scene_text(kPlaced, kOrigin, {parse_override("seed=6")});
+  ASSERT_EQ(a.robots.size(), b.robots.size());
+  int same = 0;
+  for (std::size_t i = 0; i < a.robots.size(); ++i) same += a.robots[i].x == b.robots[i].x;
+  EXPECT_EQ(same, 0);
+}
+
+TEST(ScenePlacement, RespectsClearancesMarginAndHeadingRange) {
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const Scene s = load_scene_text(kPlaced, kOrigin, {parse_override("seed=" + std::to_string(seed))});
+    ASSERT_EQ(s.robots.size(), 8u);
+    for (std::size_t i = 0; i < s.robots.size(); ++i) {
+      const Pose& q = s.robots[i];
+      EXPECT_GE(q.x, 1.5);
+      EXPECT_LE(q.x, 18.5);
+      EXPECT_GE(q.y, 1.5);
+      EXPECT_LE(q.y, 18.5);
+      EXPECT_GT(q.theta, -kPi);
+      EXPECT_LE(q.theta, kPi);
+      for (std::size_t j = 0; j < i; ++j)
+        EXPECT_GE((q.position() - s.robots[j].position()).norm(), 3.2);
+      for (const Obstacle& o : s.obstacles)
+        EXPECT_GE((q.position() - o.centre).norm() - o.radius, 3.2);
+    }
+  }
+}
+
+TEST(ScenePlacement, ImpossiblePlacementFails) {
+  EXPECT_TRUE(Mentions(error_of(kPlaced, {parse_override("robots.placement.count=60")}),
+                       {"test.yaml:6:", "robots.placement", "could not place robot", "attempts"}));
+  EXPECT_TRUE(Mentions(error_of(kPlaced, {parse_override("robots.placement.margin=10")}),
+                       {"test.yaml:6:", "robots.placement.margin", "no room"}));
+}
+
+// ---- overrides --------------------------------------------------------------------------
+
+TEST(SceneOverride, ParsesPathAndValue) {
+  const Override o = parse_override("sensing.range=5.5");
+  EXPECT_EQ(o.path, "sensing.range");
+  EXPECT_EQ(o.value, "5.5");
+  EXPECT_EQ(parse_override("outputs.heatmap_times=[1, 2]").value, "[1, 2]");
+  EXPECT_EQ(parse_override("name=a=b").value, "a=b");  // the first '=' splits
+}
+
+TEST(SceneOverride, MalformedTextFails) {
+  for (const char* bad : {"sensing.range", "=5", "sensing..range=5", ".range=5", "range.=5", "range=",
+                          "sensing.range=[1, 2", "sen sing=1"}) {
+    try {
+      parse_override(bad);
+      ADD_FAILURE() << "accepted '" << bad << "'";
+    } catch (const SceneError& e) {
+      EXPECT_TRUE(Mentions(e.what(), {bad})) << bad;
+    }
+  }
+}
+
+TEST(SceneOverride, SetsExistingAndNewKeys) {
+  const Scene s = load_scene_text(kGood, kOrigin,
+                                  {parse_override("sensing.range=5"), parse_override("limits.u_max=0.5"),
+                                   parse_override("outputs.heatmap_times=[2, 4, 8]"),
+                                   parse_override("mode=paper")});
+  EXPECT_EQ(s.sensing.R, 5.0);
+  EXPECT_EQ(s.limits.u_max, 0.5);
+  EXPECT_EQ(s.outputs.heatmap_times, (std::vector<double>{2, 4, 8}));
+  EXPECT_EQ(s.mode, ControlMode::paper);
+}
+
+TEST(SceneOverride, CreatesMissingSections) {
+  const Scene s = load_scene_text(kMinimal, kOrigin, {parse_override("safety.gamma=4")});
+  EXPECT_EQ(s.safety.gamma, 4.0);
+  const Scene p = load_scene_text(kPlaced, kOrigin, {parse_override("robots.placement.count=3")});
+  EXPECT_EQ(p.robots.size(), 3u);
+}
+
+TEST(SceneOverride, IndexesSequences) {
+  const Scene s = load_scene_text(kGood, kOrigin,
+                                  {parse_override("obstacles.0.radius=2"), parse_override("robots.poses.1.2=0.25")});
+  EXPECT_EQ(s.obstacles[0].radius, 2.0);
+  EXPECT_EQ(s.obstacles[1].radius, 1.5);
+  EXPECT_EQ(s.robots[1].theta, 0.25);
+  const Scene t = load_scene_text(kGood, kOrigin, {parse_override("obstacles.2={centre: [20, 15], radius: 1}")});
+  ASSERT_EQ(t.obstacles.size(), 3u);
+  EXPECT_EQ(t.obstacles[2].centre, Eigen::Vector2d(20, 15));
+}
+
+TEST(SceneOverride, IndexOutOfRangeFails) {
+  EXPECT_TRUE(Mentions(error_of(kGood, {parse_override("obstacles.5.radius=2")}),
+                       {"test.yaml", "obstacles.5", "out of range"}));
+  EXPECT_TRUE(Mentions(error_of(kGood, {parse_override("obstacles.first.radius=2")}),
+                       {"test.yaml", "obstacles", "not an index"}));
+}
+
+TEST(SceneOverride, UnknownPathFails) {
+  EXPECT_TRUE(Mentions(error_of(kGood, {parse_override("sensing.rnage=5")}),
+                       {"test.yaml", "sensing.rnage", "unknown key"}));
+  EXPECT_TRUE(Mentions(error_of(kGood, {parse_override("colour=red")}), {"test.yaml", "colour", "unknown key"}));
+  EXPECT_TRUE(Mentions(error_of(kGood, {parse_override("seed.low=2")}), {"test.yaml", "seed", "single value"}));
+}
+
+TEST(SceneOverride, ValueIsValidated) {
+  EXPECT_TRUE(Mentions(error_of(kGood, {parse_override("sensing.range=-1")}),
+                       {"test.yaml", "sensing.range", "must be > 0", "set by an override"}));
+  EXPECT_TRUE(Mentions(error_of(kGood, {parse_override("sensing.range=\"5\"")}),
+                       {"test.yaml", "sensing.range", "quoted string"}));
+}
+
+// ---- round trip and shipped files -------------------------------------------------------
+
+TEST(SceneRoundTrip, ExplicitPosesScene) {
+  const Scene a = load_scene_text(kGood, kOrigin);
+  const std::string text = scene_to_yaml(a);
+  const Scene b = load_scene_text(text, kOrigin);
+  expect_equal(a, b);
+  EXPECT_EQ(scene_to_yaml(b), text);
+}
+
+TEST(SceneRoundTrip, PlacedSceneWithDefaults) {
+  const Scene a = load_scene_text(kPlaced + "sensing: {half_angle_deg: 35}\n", "dir/placed.yaml");
+  const Scene b = load_scene_text(scene_to_yaml(a), "dir/placed.yaml");
+  expect_equal(a, b);
+  EXPECT_EQ(b.name, "placed");
+  EXPECT_FALSE(b.placement.has_value());  // the resolved file holds explicit poses
+}
+
+TEST(SceneRoundTrip, ShippedScenes) {
+  for (const auto& e : std::filesystem::directory_iterator(COVSIM_SOURCE_DIR "/scenes")) {
+    if (e.path().extension() != ".yaml") continue;
+    const Scene a = load_scene(e.path().string());
+    SCOPED_TRACE(e.path().string());
+    expect_equal(a, load_scene_text(scene_to_yaml(a), a.source_path));
+  }
+}
+
+TEST(SceneFiles, EveryShippedAndTestSceneLoads) {
+  int n = 0;
+  for (const char* dir : {COVSIM_SOURCE_DIR "/scenes", COVSIM_TEST_DIR "/scenes"}) {
+    for (const auto& e : std::filesystem::directory_iterator(dir)) {
+      if (e.path().extension() != ".yaml") continue;
+      ++n;
+      try {
+        const Scene s = load_scene(e.path().string());
+        EXPECT_EQ(s.name, e.path().stem().string());
+        EXPECT_FALSE(s.robots.empty());
+      } catch (const SceneError& err) {
+        ADD_FAILURE() << err.what();
+      }
+    }
+  }
+  EXPECT_GE(n, 5);
+}
+
+TEST(SceneFiles, PaperScene) {
+  const Scene s = load_scene(COVSIM_SOURCE_DIR "/scenes/panagou2015.yaml");
+  EXPECT_EQ(s.robots.size(), 5u);
+  EXPECT_EQ(s.domain.width(), 25.0);
+  EXPECT_EQ(s.obstacles.size(), 2u);
+  EXPECT_EQ(s.coverage.c_star, 0.7);
+  EXPECT_EQ(s.sensing.R, 6.0);
+  EXPECT_DOUBLE_EQ(s.sensing.alpha, kPi / 6);
+  EXPECT_DOUBLE_EQ(s.avoidance.beta, kPi / 12);
+  EXPECT_EQ(s.avoidance.r, 3.0);
+  EXPECT_TRUE(s.supervisor.enabled);
+  EXPECT_TRUE(s.stop_when_covered);
+  EXPECT_EQ(s.duration, 600.0);
+  const Scene local = load_scene(COVSIM_SOURCE_DIR "/scenes/panagou2015_local.yaml");
+  EXPECT_FALSE(local.supervisor.enabled);
+  EXPECT_EQ(local.duration, 250.0);
+  for (std::size_t i = 0; i < s.robots.size(); ++i) EXPECT_EQ(s.robots[i].x, local.robots[i].x);  // same start
+  const Scene crowded = load_scene(COVSIM_SOURCE_DIR "/scenes/crowded.yaml");
+  EXPECT_EQ(crowded.robots.size(), 12u);
+  EXPECT_EQ(crowded.mode, ControlMode::safe);
+}
+
+TEST(SceneFiles, SmallTestScene) {
+  const Scene s = load_scene(COVSIM_TEST_DIR "/scenes/small.yaml");
+  EXPECT_EQ(s.robots.size(), 2u);
+  EXPECT_EQ(s.domain.width(), 10.0);
+  EXPECT_EQ(s.grid_resolution, 0.1);
+  EXPECT_EQ(s.duration, 5.0);
+}
+
+}  // namespace
+}  // namespace covsim
