@@ -40,8 +40,11 @@ add_library(covsim_core STATIC
   src/core/team.cpp)
 target_include_directories(covsim_core PUBLIC src)
 target_link_libraries(covsim_core PUBLIC Eigen3::Eigen PRIVATE covsim_warnings OpenMP::OpenMP_CXX)
-# The footprint kernel is written for the auto-vectoriser; results do not depend on it.
-set_source_files_properties(src/core/coverage_law.cpp PROPERTIES COMPILE_OPTIONS "-O3;-fno-math-errno;-fno-trapping-math")
+# The per-cell loops (core/lanes.hpp) use GCC vector extensions with AVX2/SSE clones. These
+# flags allow the compiler min/max instructions and no errno; they never reassociate, so the
+# results stay bit-identical for every vector width and thread count.
+set_source_files_properties(src/core/coverage_law.cpp src/core/coverage_map.cpp PROPERTIES COMPILE_OPTIONS
+  "-O3;-fno-math-errno;-fno-trapping-math;-ffinite-math-only;-fno-signed-zeros;-Wno-psabi")
 
 # world: the physical worlds behind one interface.
 add_library(covsim_world STATIC
@@ -78,4 +81,5 @@ if(PROJECT_IS_TOP_LEVEL)
   find_package(benchmark REQUIRED)
   add_executable(covsim-bench bench/covsim_bench.cpp)
   target_link_libraries(covsim-bench PRIVATE covsim_app benchmark::benchmark covsim_warnings)
+  target_compile_definitions(covsim-bench PRIVATE COVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

@@ -153,9 +153,7 @@ JsonObject summary_of(const Simulation& sim, double wall_s, std::optional<double
   out.add("coverage", coverage);
   out.add("safety", safety);
   out.add("limits", limits);
-  JsonObject warn;
-  for (std::size_t i = 0; i < warnings.size(); ++i) warn.add(std::to_string(i), warnings[i]);
-  out.add("warnings", warn);
+  out.add("warnings", warnings);
   return out;
 }
 
@@ -244,12 +242,14 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
     pi.robots = static_cast<int>(scene.robots.size());
     pi.scene_name = scene.name;
     pi.has_obstacles = !scene.obstacles.empty();
+    pi.obstacles = scene.obstacles;
+    pi.domain = scene.domain;
     for (const std::string& w : write_plots(pi)) {
       std::cerr << "covsim: warning: " << w << '\n';
       warnings.push_back(w);
     }
   }
-  write_file_atomic(dir / "summary.json", summary_of(sim, wall_s, time_to_covered, opt.threads, warnings).dump());
+  write_file_atomic(dir / "summary.json", summary_of(sim, wall_s, time_to_covered, opt.threads, warnings).dump() + "\n");
   staged.commit();
   if (!opt.quiet) {
     std::cerr << "covsim: " << scene.name << ": t = " << sim.time() << " s, E = " << sim.global_error()

@@ -1,136 +1,152 @@
 #include "core/coverage_law.hpp"
 
+#include "core/lanes.hpp"
+
 #include <algorithm>
 #include <cmath>
-#include <vector>
+#include <cstring>
 
 namespace covsim {
 
 namespace {
 
-constexpr int kLanes = 8;
+using lanes::splat;
+using lanes::vb;
+using lanes::vf;
+using lanes::vi;
+using lanes::vmax;
+using lanes::vmin;
+using lanes::vselect;
+constexpr int kLanes = lanes::kWidth;
 
-// Per-row scratch; thread_local so that passes for different robots can run in parallel.
-struct RowScratch {
-  std::vector<float> mu, nu, hs, inside;
-  void reserve(std::size_t n) {
-    const std::size_t padded = (n + kLanes - 1) / kLanes * kLanes;
-    if (mu.size() < padded) {
-      mu.assign(padded, 0.0f);
-      nu.assign(padded, 0.0f);
-      hs.assign(padded, 0.0f);
-      inside.assign(padded, 0.0f);
-    }
-  }
-};
+// atan(t) for t in [0, 1]: t P(t^2) with P of degree 7, a least-squares fit in relative
+// error (|error| < 4e-8, below single precision). Estrin's scheme keeps the dependency chain
+// short, which is what bounds this loop.
+inline vf atan_unit(vf t) {
+  const vf z = t * t;
+  const vf z2 = z * z;
+  const vf z4 = z2 * z2;
+  const vf p01 = 0.9999993347899369f - 0.3332985361684279f * z;
+  const vf p23 = 0.19946477179988623f - 0.1390819091076637f * z;
+  const vf p45 = 0.09641109126103085f - 0.05589800054340731f * z;
+  const vf p67 = 0.021853388923843513f - 0.004052014882595998f * z;
+  const vf p03 = p01 + p23 * z2;
+  const vf p47 = p45 + p67 * z2;
+  return t * (p03 + p47 * z4);
+}
 
 struct RowConstants {
   float dx0, h, dy, c, s, R2, alpha, alpha2, c_star, dt, apex2;
 };
 
-struct RowSums {
-  double mu, nu, hs;
-  std::int64_t inside;
+struct Lanes {
+  vf mu{}, nu{}, hs{}, inside{};
+  lanes::CoverageDelta own;
 };
 
-// atan(t) for t in [0, 1]: t P(t^2), least-squares fit in relative error, |error| < 1e-8.
-inline float atan_unit(float t) {
-  const float z = t * t;
-  float p = 0.002385898318830596f;
-  p = p * z - 0.014100086267819056f;
-  p = p * z + 0.03925355681004482f;
-  p = p * z - 0.07185824360444884f;
-  p = p * z + 0.10473004282145232f;
-  p = p * z - 0.14153449018447017f;
-  p = p * z + 0.1998467157175759f;
-  p = p * z - 0.3333250940828037f;
-  p = p * z + 0.9999998685690514f;
-  return t * p;
+// Eight cells starting at dx: law integrands against ql, the own map qo updated in place,
+// S dt into dq. Lanes with in_d false (outside D, or past the row's end) change nothing.
+inline void cells8(const RowConstants& k, vf dx, vi in_d, vf ql, vf& qo, vf& dq, Lanes& acc) {
+  const vf bx = dx * k.c + k.dy * k.s;   // body frame: along the heading
+  const vf by = -dx * k.s + k.dy * k.c;  // body frame: to the left
+  const vf rho2 = vmax(dx * dx + k.dy * k.dy, splat(1e-30f));
+  const vf c1 = k.R2 - rho2;
+  const vi sign = lanes::bits(by) & static_cast<int>(0x80000000u);
+  const vf aby = lanes::from_bits(lanes::bits(by) ^ sign);  // |by|
+  // Points behind (bx <= 0) get |phi| >= pi/2 > alpha, so the cone test below rejects them.
+  const vf base = atan_unit(vmin(vmax(bx, splat(0.0f)), aby) / vmax(vmax(bx, aby), splat(1e-30f)));
+  const vf mag = vselect(aby > bx, 1.5707963267948966f - base, base);
+  const vf phi = lanes::from_bits(lanes::bits(mag) | sign);  // sign of by
+  const vf g = k.alpha2 - phi * phi;  // C2 C3 = alpha^2 - phi^2
+  const vf inside = lanes::ones((c1 > 0.0f) & (g > 0.0f) & in_d);
+  // One division for two reciprocals: 1/D and 1/rho^2 from 1/(D rho^2).
+  const vf den = vmax(g + 2.0f * k.alpha * c1, splat(1e-30f));
+  const vf r = 1.0f / (den * rho2);
+  const vf inv_den = inside * rho2 * r;  // 0 outside the sector
+  const vf inv_rho2 = den * r;
+  const vf sv = c1 * g * inv_den;  // S = 1/(1/C1 + 1/C2 + 1/C3)
+  const vf gd = g * inv_den;
+  const vf a1 = gd * gd;  // S^2 / C1^2
+  const vf cd = c1 * inv_den;
+  const vf b = -4.0f * k.alpha * phi * cd * cd;         // S^2 (1/C3^2 - 1/C2^2)
+  const vf ds_ds = 2.0f * a1 * bx + b * by * inv_rho2;  // dS/dx cos th + dS/dy sin th
+  const vf wl = vmax(k.c_star - ql, splat(0.0f));
+  const vf hp = inside * 3.0f * wl * wl;
+  // The gradient has an integrable 1/rho singularity at the apex, which the midpoint rule
+  // samples badly: a cell centre next to the apex would jolt u by several m/s.
+  const vf hp_law = vselect(rho2 > k.apex2, hp, splat(0.0f));
+  acc.mu += hp_law * ds_ds;
+  acc.nu -= hp_law * b;  // dS/dtheta = -b
+  acc.hs += hp * sv;
+  acc.inside += inside;
+  dq = sv * k.dt;
+  acc.own.add(qo, dq, k.c_star);
 }
 
-// The footprint kernel over one row of n cells. Written branch-free over plain arrays so
-// that the compiler vectorises it; the sums run in kLanes fixed lanes, so the result is the
-// same whatever the vector width.
-__attribute__((target_clones("avx2", "default"))) RowSums row_kernel(
-    const RowConstants& k, int n, const float* q, const std::uint8_t* mask, float* dq, RowScratch& s) {
-  float* mu = s.mu.data();
-  float* nu = s.nu.data();
-  float* hs = s.hs.data();
-  float* in = s.inside.data();
-  for (int i = 0; i < n; ++i) {
-    const float dx = k.dx0 + static_cast<float>(i) * k.h;
-    const float bx = dx * k.c + k.dy * k.s;   // body frame: along the heading
-    const float by = -dx * k.s + k.dy * k.c;  // body frame: to the left
-    const float rho2 = dx * dx + k.dy * k.dy;
-    const float c1 = k.R2 - rho2;
-    const float aby = std::fabs(by);
-    const float big = std::max(bx, aby);
-    const float small = std::min(std::max(bx, 0.0f), aby);
-    const float t = small / std::max(big, 1e-30f);
-    const float base = atan_unit(t);
-    const float mag = aby > bx ? 1.5707963267948966f - base : base;
-    const float phi = by < 0.0f ? -mag : mag;
-    const float g = k.alpha2 - phi * phi;  // C2 C3 = alpha^2 - phi^2
-    const bool inside = (c1 > 0.0f) & (g > 0.0f) & (bx > 0.0f) & (mask[i] != 0);
-    const float den = g + 2.0f * k.alpha * c1;
-    const float inv_den = 1.0f / (inside ? den : 1.0f);
-    const float inv_rho2 = 1.0f / (inside ? rho2 : 1.0f);
-    const float sv = c1 * g * inv_den;  // S = 1/(1/C1 + 1/C2 + 1/C3)
-    const float gd = g * inv_den;
-    const float a1 = gd * gd;                 // S^2 / C1^2
-    const float cd = c1 * inv_den;
-    const float b = -4.0f * k.alpha * phi * cd * cd;  // S^2 (1/C3^2 - 1/C2^2)
-    const float ds_ds = 2.0f * a1 * bx + b * by * inv_rho2;  // dS/dx cos th + dS/dy sin th
-    const float ds_dth = -b;
-    const float w = std::max(k.c_star - q[i], 0.0f);
-    const float hp = inside ? 3.0f * w * w : 0.0f;
-    // The gradient has an integrable 1/rho singularity at the apex, which the midpoint rule
-    // samples badly: a cell centre next to the apex would jolt u by several m/s.
-    const float hp_law = rho2 > k.apex2 ? hp : 0.0f;
-    mu[i] = hp_law * ds_ds;
-    nu[i] = hp_law * ds_dth;
-    hs[i] = hp * sv;
-    in[i] = inside ? 1.0f : 0.0f;
-    dq[i] = inside ? sv * k.dt : 0.0f;
+// One row of n cells. Whole groups of eight are loaded directly; the tail goes through
+// zero-padded copies, whose lanes have mask 0 and change nothing.
+__attribute__((target_clones("avx2", "default"))) void row_kernel(const RowConstants& k, int n,
+                                                                    const float* ql, float* qo,
+                                                                    const std::uint8_t* mask, float* dq,
+                                                                    bool law_is_own, Lanes& acc) {
+  const vf step = {0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f};
+  constexpr std::size_t kBytes = sizeof(vf);
+  int i = 0;
+  // Two independent groups per iteration: the loop is bound by the latency of one group's
+  // chain (two divisions and the polynomial), not by throughput.
+  for (; i + 2 * kLanes <= n; i += 2 * kLanes) {
+    vf o0, l0, d0, o1, l1, d1;
+    std::memcpy(&o0, qo + i, kBytes);
+    std::memcpy(&l0, ql + i, kBytes);
+    std::memcpy(&o1, qo + i + kLanes, kBytes);
+    std::memcpy(&l1, ql + i + kLanes, kBytes);
+    const vf dx0 = k.dx0 + (static_cast<float>(i) + step) * k.h;
+    const vf dx1 = k.dx0 + (static_cast<float>(i + kLanes) + step) * k.h;
+    cells8(k, dx0, lanes::mask_lanes(mask + i), law_is_own ? o0 : l0, o0, d0, acc);
+    cells8(k, dx1, lanes::mask_lanes(mask + i + kLanes), law_is_own ? o1 : l1, o1, d1, acc);
+    std::memcpy(qo + i, &o0, kBytes);
+    std::memcpy(dq + i, &d0, kBytes);
+    std::memcpy(qo + i + kLanes, &o1, kBytes);
+    std::memcpy(dq + i + kLanes, &d1, kBytes);
   }
-  const int padded = (n + kLanes - 1) / kLanes * kLanes;
-  for (int i = n; i < padded; ++i) mu[i] = nu[i] = hs[i] = in[i] = 0.0f;
-  float lmu[kLanes] = {}, lnu[kLanes] = {}, lhs[kLanes] = {}, lin[kLanes] = {};
-  for (int i = 0; i < padded; i += kLanes) {
-    for (int l = 0; l < kLanes; ++l) {
-      lmu[l] += mu[i + l];
-      lnu[l] += nu[i + l];
-      lhs[l] += hs[i + l];
-      lin[l] += in[i + l];
-    }
+  for (; i + kLanes <= n; i += kLanes) {
+    vf o, l, d;
+    std::memcpy(&o, qo + i, kBytes);
+    std::memcpy(&l, ql + i, kBytes);
+    const vf dx = k.dx0 + (static_cast<float>(i) + step) * k.h;
+    cells8(k, dx, lanes::mask_lanes(mask + i), law_is_own ? o : l, o, d, acc);
+    std::memcpy(qo + i, &o, kBytes);
+    std::memcpy(dq + i, &d, kBytes);
   }
-  RowSums r{0.0, 0.0, 0.0, 0};
-  double cnt = 0.0;
-  for (int l = 0; l < kLanes; ++l) {
-    r.mu += lmu[l];
-    r.nu += lnu[l];
-    r.hs += lhs[l];
-    cnt += lin[l];
+  if (i < n) {
+    const std::size_t m = static_cast<std::size_t>(n - i);
+    vf o{}, l{}, d{};
+    std::uint8_t mb[kLanes] = {};
+    std::memcpy(&o, qo + i, sizeof(float) * m);
+    std::memcpy(&l, ql + i, sizeof(float) * m);
+    std::memcpy(mb, mask + i, m);
+    const vf dx = k.dx0 + (static_cast<float>(i) + step) * k.h;
+    cells8(k, dx, lanes::mask_lanes(mb), law_is_own ? o : l, o, d, acc);
+    std::memcpy(qo + i, &o, sizeof(float) * m);
+    std::memcpy(dq + i, &d, sizeof(float) * m);
   }
-  r.inside = static_cast<std::int64_t>(cnt);
-  return r;
 }
 
 }  // namespace
 
 FootprintSums footprint_pass(const SensingParams& sp, const CoverageParams& cp, const Pose& q, double dt,
-                             const CoverageMap& law_map, FootprintPatch& patch) {
-  thread_local RowScratch scratch;
+                             CoverageMap& own, const CoverageMap* law_map, FootprintPatch& patch) {
   patch.clear();
   FootprintSums out;
-  const Grid& g = law_map.grid();
+  const Grid& g = own.grid();
   const Bounds b = sector_bounds(sp, q);
   // Rows whose centre lies within the sector's y-extent; a cell is inside only if its centre is.
   const int iy0 = std::max(0, static_cast<int>(std::floor((b.ymin - g.ymin) / g.h - 0.5)));
   const int iy1 = std::min(g.ny - 1, static_cast<int>(std::ceil((b.ymax - g.ymin) / g.h - 0.5)));
-  scratch.reserve(static_cast<std::size_t>(g.nx));
-  const std::vector<float>& qv = law_map.values();
-  const std::vector<std::uint8_t>& mv = law_map.mask();
+  const bool law_is_own = law_map == nullptr || law_map == &own;
+  const float* law_q = law_is_own ? own.q_.data() : law_map->values().data();
+  float* own_q = own.q_.data();
+  const std::uint8_t* mask = own.mask_->data();
 
   RowConstants k{};
   k.h = static_cast<float>(g.h);
@@ -142,11 +158,14 @@ FootprintSums footprint_pass(const SensingParams& sp, const CoverageParams& cp, 
   k.c_star = static_cast<float>(cp.c_star);
   k.dt = static_cast<float>(dt);
   k.apex2 = static_cast<float>(g.h * g.h);
-  double mu = 0.0, nu = 0.0, hs = 0.0;
+  const SectorScan scan = sector_scan(sp, q);
+  // Eight single-precision lanes over the whole footprint (a few thousand cells): their
+  // rounding is far below the grid's quadrature error.
+  Lanes acc;
   for (int iy = iy0; iy <= iy1; ++iy) {
     const double y = g.centre_y(iy);
     double x0 = 0.0, x1 = 0.0;
-    if (!sector_row_span(sp, q, y, x0, x1)) continue;
+    if (!sector_row_span(scan, y, x0, x1)) continue;
     // One cell of slack each side: the kernel's own test decides, the span only bounds it.
     const int ix0 = std::max(0, static_cast<int>(std::ceil((x0 - g.xmin) / g.h - 0.5)) - 1);
     const int ix1 = std::min(g.nx - 1, static_cast<int>(std::floor((x1 - g.xmin) / g.h - 0.5)) + 1);
@@ -161,17 +180,15 @@ FootprintSums footprint_pass(const SensingParams& sp, const CoverageParams& cp, 
     k.dx0 = static_cast<float>(g.centre_x(ix0) - q.x);
     k.dy = static_cast<float>(y - q.y);
     const std::size_t base = g.index(ix0, iy);
-    const RowSums r = row_kernel(k, n, qv.data() + base, mv.data() + base, patch.dq.data() + off, scratch);
-    mu += r.mu;
-    nu += r.nu;
-    hs += r.hs;
-    out.cells_inside += r.inside;
+    row_kernel(k, n, law_q + base, own_q + base, mask + base, patch.dq.data() + off, law_is_own, acc);
     out.cells_visited += n;
   }
   const double area = g.cell_area();
-  out.a1 = mu * area;
-  out.a2 = nu * area;
-  out.hS = hs * area;
+  out.a1 = lanes::sum(acc.mu) * area;
+  out.a2 = lanes::sum(acc.nu) * area;
+  out.hS = lanes::sum(acc.hs) * area;
+  out.cells_inside = static_cast<std::int64_t>(lanes::sum(acc.inside));
+  own.add_to_sums(lanes::sum(acc.own.dh), lanes::sum(acc.own.dhp), static_cast<std::int64_t>(lanes::sum(acc.own.covered)));
   return out;
 }
 
@@ -182,7 +199,7 @@ std::int64_t uncovered_in_patch(const CoverageMap& m, const FootprintPatch& p) {
   for (std::size_t r = 0; r < p.iy.size(); ++r) {
     const std::size_t base = g.index(p.ix0[r], p.iy[r]);
     for (int k = 0; k < p.count[r]; ++k) {
-      if (p.dq[p.offset[r] + k] > 0.0f && m.mask()[base + k] && m.values()[base + k] < c) ++n;
+      if (p.dq[p.offset[r] + k] > 0.0f && m.values()[base + k] < c) ++n;
     }
   }
   return n;

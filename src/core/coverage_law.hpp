@@ -26,13 +26,15 @@ struct FootprintSums {
 };
 
 /// One pass over the cells that can lie inside the agent's sector: evaluates S and its
-/// gradient at each cell centre, accumulates the law's integrals against `law_map` (read
-/// only), and writes S dt for each cell into `patch` (the rectangle rule over the step, with
-/// the footprint of the step's start pose). Cells outside D contribute nothing, and cells
+/// gradient at each cell centre, accumulates the law's integrals against Q(t) of `law_map`
+/// (the agent's own map when null), adds S dt to the agent's own map `own` (the rectangle
+/// rule over the step, with the footprint of the step's start pose) and records those
+/// increments in `patch` for the global map. Cells outside D contribute nothing, and cells
 /// within one cell size of the apex are left out of a1 and a2 (the gradient's 1/rho
 /// singularity there is integrable but the midpoint rule samples it badly).
 FootprintSums footprint_pass(const SensingParams& sp, const CoverageParams& cp, const Pose& q,
-                             double dt, const CoverageMap& law_map, FootprintPatch& patch);
+                             double dt, CoverageMap& own, const CoverageMap* law_map,
+                             FootprintPatch& patch);
 
 /// Law (11): u = k_u a1, omega = k_omega a2.
 struct Command {

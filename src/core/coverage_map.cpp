@@ -1,6 +1,9 @@
 #include "core/coverage_map.hpp"
 
+#include "core/lanes.hpp"
+
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -69,24 +72,43 @@ void CoverageMap::recompute_sums() {
   }
 }
 
+namespace {
+
+// Q += dq over one row, eight cells at a time; cells outside D (mask 0) are left alone.
+__attribute__((target_clones("avx2", "default"))) void deposit_row(float* q, const float* dq,
+                                                                     const std::uint8_t* mask, int n,
+                                                                     float c_star, lanes::CoverageDelta& acc) {
+  using lanes::vf;
+  int i = 0;
+  for (; i + lanes::kWidth <= n; i += lanes::kWidth) {
+    vf qv, d;
+    std::memcpy(&qv, q + i, sizeof qv);
+    std::memcpy(&d, dq + i, sizeof d);
+    acc.add(qv, lanes::vselect(lanes::mask_lanes(mask + i), d, lanes::splat(0.0f)), c_star);
+    std::memcpy(q + i, &qv, sizeof qv);
+  }
+  if (i < n) {
+    const std::size_t m = static_cast<std::size_t>(n - i);
+    vf qv{}, d{};
+    std::uint8_t mb[lanes::kWidth] = {};
+    std::memcpy(&qv, q + i, sizeof(float) * m);
+    std::memcpy(&d, dq + i, sizeof(float) * m);
+    std::memcpy(mb, mask + i, m);
+    acc.add(qv, lanes::vselect(lanes::mask_lanes(mb), d, lanes::splat(0.0f)), c_star);
+    std::memcpy(q + i, &qv, sizeof(float) * m);
+  }
+}
+
+}  // namespace
+
 void CoverageMap::deposit(const FootprintPatch& p) {
-  const std::vector<std::uint8_t>& m = *mask_;
+  lanes::CoverageDelta acc;
+  const float c = static_cast<float>(c_star_f_);
   for (std::size_t r = 0; r < p.iy.size(); ++r) {
     const std::size_t base = grid_.index(p.ix0[r], p.iy[r]);
-    const float* dq = p.dq.data() + p.offset[r];
-    for (int k = 0; k < p.count[r]; ++k) {
-      const float inc = dq[k];
-      const std::size_t idx = base + static_cast<std::size_t>(k);
-      if (inc == 0.0f || !m[idx]) continue;
-      const double w0 = c_star_f_ - static_cast<double>(q_[idx]);
-      q_[idx] += inc;
-      if (w0 <= 0.0) continue;  // already covered: h and h' stay zero
-      const double w1 = c_star_f_ - static_cast<double>(q_[idx]);
-      sum_h_ += h_of(w1) - h_of(w0);
-      sum_hprime_ += hprime_of(w1) - hprime_of(w0);
-      if (w1 <= 0.0) --uncovered_;
-    }
+    deposit_row(q_.data() + base, p.dq.data() + p.offset[r], mask_->data() + base, p.count[r], c, acc);
   }
+  add_to_sums(lanes::sum(acc.dh), lanes::sum(acc.dhp), static_cast<std::int64_t>(lanes::sum(acc.covered)));
 }
 
 }  // namespace covsim

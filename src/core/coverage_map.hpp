@@ -12,6 +12,11 @@
 
 namespace covsim {
 
+struct SensingParams;
+struct CoverageParams;
+struct FootprintSums;
+struct FootprintPatch;
+
 /// Regular grid over D. Cell (ix, iy) is the square [xmin + ix h, xmin + (ix + 1) h) x
 /// [ymin + iy h, ymin + (iy + 1) h); it is evaluated at its centre (xmin + (ix + 1/2) h, ...)
 /// and stands for the area h^2. Cells whose centre lies inside an obstacle are not in D.
@@ -64,7 +69,7 @@ class CoverageMap {
   const std::shared_ptr<const std::vector<std::uint8_t>>& shared_mask() const { return mask_; }
   float at(int ix, int iy) const { return q_[grid_.index(ix, iy)]; }
 
-  /// Adds a footprint's increments; cells outside D (mask 0) are skipped.
+  /// Adds a footprint's increments; cells outside D carry none (footprint_pass zeroes them).
   void deposit(const FootprintPatch& p);
 
   /// e = integral over D of h(C* - Q), m^2 (spec eq. 6).
@@ -81,6 +86,15 @@ class CoverageMap {
   void recompute_sums();
 
  private:
+  // The fused pass integrates an agent's own map in place while it evaluates the law.
+  friend FootprintSums footprint_pass(const SensingParams&, const CoverageParams&, const Pose&, double,
+                                      CoverageMap&, const CoverageMap*, FootprintPatch&);
+  void add_to_sums(double dh, double dhprime, std::int64_t newly_covered) {
+    sum_h_ += dh;
+    sum_hprime_ += dhprime;
+    uncovered_ -= newly_covered;
+  }
+
   Grid grid_;
   std::shared_ptr<const std::vector<std::uint8_t>> mask_;
   double c_star_;

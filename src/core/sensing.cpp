@@ -77,18 +77,26 @@ Bounds sector_bounds(const SensingParams& sp, const Pose& q) {
   return b;
 }
 
-bool sector_row_span(const SensingParams& sp, const Pose& q, double y, double& x0, double& x1) {
-  const double dy = y - q.y;
-  if (std::abs(dy) > sp.R) return false;
-  const double half = std::sqrt(sp.R * sp.R - dy * dy);
+SectorScan sector_scan(const SensingParams& sp, const Pose& q) {
+  return {q.x,
+          q.y,
+          sp.R,
+          std::cos(q.theta - sp.alpha),
+          std::sin(q.theta - sp.alpha),
+          std::cos(q.theta + sp.alpha),
+          std::sin(q.theta + sp.alpha)};
+}
+
+bool sector_row_span(const SectorScan& s, double y, double& x0, double& x1) {
+  const double dy = y - s.y;
+  if (std::abs(dy) > s.R) return false;
+  const double half = std::sqrt(s.R * s.R - dy * dy);
   double lo = -half;
   double hi = half;
   // The wedge |phi| <= alpha < pi/2 is the intersection of two half-planes through the apex:
   // left of the right edge and right of the left edge. Each is a half-line in dx for fixed dy.
-  const double er_x = std::cos(q.theta - sp.alpha), er_y = std::sin(q.theta - sp.alpha);
-  const double el_x = std::cos(q.theta + sp.alpha), el_y = std::sin(q.theta + sp.alpha);
-  const double a[2] = {-er_y, el_y};
-  const double b[2] = {er_x * dy, -el_x * dy};
+  const double a[2] = {-s.er_y, s.el_y};
+  const double b[2] = {s.er_x * dy, -s.el_x * dy};
   for (int k = 0; k < 2; ++k) {
     if (a[k] > 0.0) {
       lo = std::max(lo, -b[k] / a[k]);
@@ -99,9 +107,13 @@ bool sector_row_span(const SensingParams& sp, const Pose& q, double y, double& x
     }
   }
   if (lo > hi) return false;
-  x0 = q.x + lo;
-  x1 = q.x + hi;
+  x0 = s.x + lo;
+  x1 = s.x + hi;
   return true;
+}
+
+bool sector_row_span(const SensingParams& sp, const Pose& q, double y, double& x0, double& x1) {
+  return sector_row_span(sector_scan(sp, q), y, x0, x1);
 }
 
 }  // namespace covsim

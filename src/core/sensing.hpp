@@ -38,8 +38,17 @@ struct Bounds {
 };
 Bounds sector_bounds(const SensingParams& sp, const Pose& q);
 
+/// A sector with its edge directions worked out once, for scanning it row by row.
+struct SectorScan {
+  double x, y, R;
+  double er_x, er_y;  ///< unit vector of the right edge, heading - alpha
+  double el_x, el_y;  ///< unit vector of the left edge, heading + alpha
+};
+SectorScan sector_scan(const SensingParams& sp, const Pose& q);
+
 /// The x-interval [x0, x1] where the horizontal line at height y crosses the closed sector.
 /// The sector is convex (alpha < pi/2), so the crossing is one interval; false when empty.
+bool sector_row_span(const SectorScan& s, double y, double& x0, double& x1);
 bool sector_row_span(const SensingParams& sp, const Pose& q, double y, double& x0, double& x1);
 
 }  // namespace covsim

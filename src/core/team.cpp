@@ -18,15 +18,14 @@ CoverageTeam::CoverageTeam(const Grid& g, const std::vector<Obstacle>& obstacles
 
 void CoverageTeam::step(const std::vector<Pose>& poses, double dt, int threads) {
   const int n = static_cast<int>(own_.size());
-  // The passes read Q(t) only; own maps are written by their own agent alone, so agents
+  // Each pass writes only its own agent's map and reads Q(t) of the global one, so agents
   // are independent. The global map is written afterwards in agent order.
+  const CoverageMap* law = law_map_ == LawMap::global ? &global_ : nullptr;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads) if (threads > 1)
   for (int i = 0; i < n; ++i) {
     const std::size_t k = static_cast<std::size_t>(i);
-    sums_[k] = footprint_pass(sp_, cp_, poses[k], dt, law_map(k), patches_[k]);
+    sums_[k] = footprint_pass(sp_, cp_, poses[k], dt, own_[k], law, patches_[k]);
   }
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads) if (threads > 1)
-  for (int i = 0; i < n; ++i) own_[static_cast<std::size_t>(i)].deposit(patches_[static_cast<std::size_t>(i)]);
   for (std::size_t i = 0; i < own_.size(); ++i) global_.deposit(patches_[i]);
 }
 

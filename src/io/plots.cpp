@@ -88,6 +88,16 @@ struct Track {
   double x0 = 0, y0 = 0, x1 = 0, y1 = 0;
 };
 
+struct Box {
+  double xmin = INFINITY, xmax = -INFINITY, ymin = INFINITY, ymax = -INFINITY;
+  void add(double x, double y) {
+    xmin = std::min(xmin, x);
+    xmax = std::max(xmax, x);
+    ymin = std::min(ymin, y);
+    ymax = std::max(ymax, y);
+  }
+};
+
 }  // namespace
 
 bool gnuplot_available() {
@@ -124,12 +134,14 @@ std::vector<std::string> write_plots(const PlotInputs& in) {
     warnings.push_back("cannot read " + events_csv.string() + ": no supervisor activations drawn");
   }
   std::map<int, Track> tracks;
+  Box extent;  // of the paths and D
   if (!for_each_row(series_csv, [&](const std::vector<std::string>& f) {
         double k, x, y;
         if (f.size() < 4 || !to_double(f[1], k) || !to_double(f[2], x) || !to_double(f[3], y)) return;
         const int robot = static_cast<int>(k);
         auto it = tracks.find(robot);
         if (it == tracks.end()) it = tracks.emplace(robot, Track{x, y, x, y}).first;
+        extent.add(x, y);
         it->second.x1 = x;
         it->second.y1 = y;
       })) {
@@ -137,11 +149,17 @@ std::vector<std::string> write_plots(const PlotInputs& in) {
   } else if (tracks.empty()) {
     warnings.push_back(series_csv.string() + " has no rows: paths plot skipped");
   }
+  // One line per activation: the supervisor logs one row for the team and one per agent.
+  std::sort(activations.begin(), activations.end());
+  activations.erase(std::unique(activations.begin(), activations.end()), activations.end());
   int robots = in.robots;
   if (robots <= 0 && !tracks.empty()) robots = tracks.rbegin()->first + 1;
 
   std::ostringstream gp;
-  gp << "# covsim plots of scene " << in.scene_name << ".\n"
+  std::string one_line = in.scene_name;
+  std::replace(one_line.begin(), one_line.end(), '\n', ' ');
+  std::replace(one_line.begin(), one_line.end(), '\r', ' ');
+  gp << "# covsim plots of scene " << one_line << ".\n"
      << "# Re-run from this folder: gnuplot plots.gp\n"
      << "set terminal pngcairo size 1000,700 font 'sans,12' enhanced\n"
      << "set datafile separator comma\n"
@@ -164,7 +182,8 @@ std::vector<std::string> write_plots(const PlotInputs& in) {
        << "set xlabel 't [s]'\n"
        << "set ylabel 'E(t): fraction of D with Q < C* [-]'\n"
        << xr << "set yrange [0:1.05]\n"
-       << "set key top right\n";
+       << "set key default\n"
+       << "set key top right box opaque\n";
     for (double t : activations) {
       gp << "set arrow from " << num(t) << ", graph 0 to " << num(t)
          << ", graph 1 nohead dt 2 lw 1.5 lc rgb '#404040'\n";
@@ -182,7 +201,9 @@ std::vector<std::string> write_plots(const PlotInputs& in) {
        << "set xlabel 't [s]'\n"
        << "set ylabel 'distance [m]'\n"
        << xr << "set yrange [0:*]\n"
-       << "set key top right\n"
+       << "set key default\n"
+       << "set key top right box opaque\n"
+       << "set offsets 0, 0, graph 0.3, 0  # headroom for the key\n"
        << "plot ";
     std::vector<std::string> items;
     if (robots >= 2) {
@@ -218,15 +239,21 @@ std::vector<std::string> write_plots(const PlotInputs& in) {
        << "set xlabel 'x [m]'\n"
        << "set ylabel 'y [m]'\n"
        << "set size ratio -1\n"
-       << "set key outside right top\n";
-    if (in.domain) {
-      const Domain& d = *in.domain;
-      gp << "set xrange [" << num(d.xmin) << ":" << num(d.xmax) << "]\n"
-         << "set yrange [" << num(d.ymin) << ":" << num(d.ymax) << "]\n";
-    } else {
-      gp << "set autoscale xy\n";
-    }
+       << "set offsets 0, 0, 0, 0\n"
+       << "set key default\n"
+       << "set key outside right top box opaque\n";
     int object = 1;
+    if (in.domain) {
+      // D's outline; the view holds D and every path (robots may leave D), with a margin.
+      const Domain& d = *in.domain;
+      extent.add(d.xmin, d.ymin);
+      extent.add(d.xmax, d.ymax);
+      gp << "set object " << object++ << " rect from " << num(d.xmin) << "," << num(d.ymin) << " to "
+         << num(d.xmax) << "," << num(d.ymax) << " behind fs empty border lc rgb 'black' lw 1.5 dt 2\n";
+    }
+    const double margin = 0.03 * std::max({extent.xmax - extent.xmin, extent.ymax - extent.ymin, 1.0});
+    gp << "set xrange [" << num(extent.xmin - margin) << ":" << num(extent.xmax + margin) << "]\n"
+       << "set yrange [" << num(extent.ymin - margin) << ":" << num(extent.ymax + margin) << "]\n";
     for (const Obstacle& o : in.obstacles) {
       gp << "set object " << object++ << " circle at " << num(o.centre.x()) << "," << num(o.centre.y())
          << " size " << num(o.radius) << " front fc rgb '#b0b0b0' fs solid 0.8 border lc rgb 'black'\n";
@@ -243,7 +270,8 @@ std::vector<std::string> write_plots(const PlotInputs& in) {
     gp << ", \\\n     $ends using 1:2:5 with points pt 7 ps 1.6 lc variable notitle"
        << ", \\\n     $ends using 3:4:5 with points pt 2 ps 2 lw 3 lc variable notitle"
        << ", \\\n     NaN with points pt 7 ps 1.6 lc rgb 'black' title 'start'"
-       << ", \\\n     NaN with points pt 2 ps 2 lw 3 lc rgb 'black' title 'end'\n"
+       << ", \\\n     NaN with points pt 2 ps 2 lw 3 lc rgb 'black' title 'end'"
+       << (in.domain ? ", \\\n     NaN with lines lw 1.5 dt 2 lc rgb 'black' title 'domain D'" : "") << "\n"
        << "unset object\n";
   }
   gp << "\nunset output\n";

@@ -51,8 +51,7 @@ CoverageMap textured_map(const Grid& g, const std::vector<Obstacle>& obstacles) 
   FootprintPatch scratch;
   for (int k = 0; k < 40; ++k) {
     const Pose q{2.0 + 0.3 * k, 3.0 + 0.1 * k, 0.05 * k};
-    footprint_pass(kSensing, kCoverage, q, 0.5, m, scratch);
-    m.deposit(scratch);
+    footprint_pass(kSensing, kCoverage, q, 0.5, m, nullptr, scratch);
   }
   return m;
 }
@@ -60,14 +59,15 @@ CoverageMap textured_map(const Grid& g, const std::vector<Obstacle>& obstacles) 
 TEST(FootprintPass, MatchesABruteForceQuadrature) {
   const Grid g = make_grid(Domain{0, 0, 20, 16}, 0.05);
   const std::vector<Obstacle> obstacles{Obstacle{{12.0, 9.0}, 1.0, 1.0}};
-  const CoverageMap m = textured_map(g, obstacles);
+  const CoverageMap textured = textured_map(g, obstacles);
   std::mt19937_64 rng(2);
   std::uniform_real_distribution<double> ux(-2.0, 22.0), uy(-2.0, 18.0), ut(-kPi, kPi);
   FootprintPatch patch;
   for (int k = 0; k < 25; ++k) {
     const Pose q{ux(rng), uy(rng), ut(rng)};
-    const FootprintSums fast = footprint_pass(kSensing, kCoverage, q, 0.01, m, patch);
+    CoverageMap m = textured;
     const FootprintSums ref = reference_sums(m, q);
+    const FootprintSums fast = footprint_pass(kSensing, kCoverage, q, 0.01, m, nullptr, patch);
     const double scale_u = std::abs(ref.a1) + 1e-3 * (std::abs(ref.hS) + 1e-9);
     EXPECT_NEAR(fast.a1, ref.a1, 2e-4 * scale_u + 1e-9) << "pose " << q.x << "," << q.y << "," << q.theta;
     EXPECT_NEAR(fast.a2, ref.a2, 2e-4 * std::abs(ref.a2) + 1e-6 * std::abs(ref.hS) + 1e-9);
@@ -85,8 +85,18 @@ TEST(FootprintPass, MatchesABruteForceQuadrature) {
         const bool in_d = m.mask()[g.index(ix, patch.iy[r])] != 0;
         // Single precision: C1 = R^2 - rho^2 loses ~1e-5 m^2 to cancellation near the arc.
         EXPECT_NEAR(patch.dq[patch.offset[r] + c], in_d ? s * 0.01 : 0.0, 1e-5 * 0.01);
+        // The own map was integrated in place.
+        const std::size_t idx = g.index(ix, patch.iy[r]);
+        EXPECT_EQ(m.values()[idx], textured.values()[idx] + patch.dq[patch.offset[r] + c]);
       }
     }
+    // Its incremental sums agree with a rescan.
+    const double e = m.error(), hp = m.hprime_integral();
+    const std::int64_t unc = m.uncovered_cells();
+    m.recompute_sums();
+    EXPECT_NEAR(e, m.error(), 1e-6 * m.error());
+    EXPECT_NEAR(hp, m.hprime_integral(), 1e-6 * m.hprime_integral());
+    EXPECT_EQ(unc, m.uncovered_cells());
   }
 }
 
@@ -103,7 +113,7 @@ TEST(FootprintPass, LawVanishesWhenTheFootprintIsCovered) {
   }
   m.deposit(all);
   FootprintPatch patch;
-  const FootprintSums s = footprint_pass(kSensing, kCoverage, Pose{3.0, 4.0, 0.4}, 0.01, m, patch);
+  const FootprintSums s = footprint_pass(kSensing, kCoverage, Pose{3.0, 4.0, 0.4}, 0.01, m, nullptr, patch);
   EXPECT_GT(s.cells_inside, 1000);
   EXPECT_EQ(s.a1, 0.0);
   EXPECT_EQ(s.a2, 0.0);

@@ -40,7 +40,8 @@ TEST(CoverageMap, IncrementalSumsMatchARescan) {
   const Grid g = make_grid(Domain{0, 0, 4, 3}, 0.1);
   CoverageMap m(g, mask_for(g, {Obstacle{{2.0, 1.5}, 0.5, 1.0}}), 0.7);
   EXPECT_EQ(m.uncovered_cells(), m.domain_cells());
-  EXPECT_NEAR(m.error(), std::pow(0.7, 3) * m.domain_cells() * g.cell_area(), 1e-9);
+  // C* as single precision sees it (0.7f), so that the kernel and the map agree on 'covered'.
+  EXPECT_NEAR(m.error(), std::pow(static_cast<double>(0.7f), 3) * static_cast<double>(m.domain_cells()) * g.cell_area(), 1e-12);
   std::mt19937_64 rng(1);
   std::uniform_int_distribution<int> ix(0, g.nx - 10), iy(0, g.ny - 1);
   std::uniform_real_distribution<float> inc(0.0f, 0.05f);
@@ -59,8 +60,9 @@ TEST(CoverageMap, IncrementalSumsMatchARescan) {
   const std::int64_t unc = m.uncovered_cells();
   EXPECT_LT(unc, m.domain_cells());
   m.recompute_sums();
-  EXPECT_NEAR(e, m.error(), 1e-9 * (1 + m.error()));
-  EXPECT_NEAR(hp, m.hprime_integral(), 1e-9 * (1 + m.hprime_integral()));
+  // The increments are summed in single-precision lanes: agreement to ~1e-7 relative.
+  EXPECT_NEAR(e, m.error(), 1e-6 * m.error());
+  EXPECT_NEAR(hp, m.hprime_integral(), 1e-6 * m.hprime_integral());
   EXPECT_EQ(unc, m.uncovered_cells());
   // Obstacle cells never change.
   EXPECT_EQ(m.at(20, 15), 0.0f);

@@ -1,0 +1,123 @@
+#include "app/simulation.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "app/run.hpp"
+#include "io/scene.hpp"
+
+namespace covsim {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string scene_file(const std::string& name) { return std::string(COVSIM_SOURCE_DIR) + "/scenes/" + name; }
+std::string test_scene(const std::string& name) { return std::string(COVSIM_TEST_DIR) + "/scenes/" + name; }
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("covsim_sim_test_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  return d;
+}
+
+// A run is a pure function of its scene file: same scene, byte-identical log; the thread
+// count changes nothing.
+TEST(Simulation, RunsAreDeterministic) {
+  const Scene s = load_scene(test_scene("small_obstacle.yaml"), {{"outputs.plots", "false"}});
+  const fs::path a = temp_dir("det_a"), b = temp_dir("det_b"), c = temp_dir("det_c");
+  run_scene(s, {a, 1, true});
+  run_scene(s, {b, 1, true});
+  run_scene(s, {c, 2, true});
+  const std::string ta = slurp(a / "timeseries.csv");
+  EXPECT_GT(ta.size(), 1000u);
+  EXPECT_EQ(ta, slurp(b / "timeseries.csv"));
+  EXPECT_EQ(ta, slurp(c / "timeseries.csv"));
+  EXPECT_EQ(slurp(a / "global.csv"), slurp(c / "global.csv"));
+  for (const fs::path& d : {a, b, c}) fs::remove_all(d);
+}
+
+TEST(Simulation, ExtensiveQuantitiesAreConsistent) {
+  Scene s = load_scene(test_scene("small.yaml"));
+  Simulation sim(s, 1);
+  double prev_E = sim.global_error();
+  EXPECT_DOUBLE_EQ(prev_E, 1.0);
+  for (int k = 0; k < 300; ++k) {
+    sim.step();
+    // Coverage only accumulates: E never increases.
+    ASSERT_LE(sim.global_error(), prev_E);
+    prev_E = sim.global_error();
+  }
+  EXPECT_LT(prev_E, 1.0);
+  EXPECT_NEAR(sim.time(), 3.0, 1e-12);
+  // Q = sum of the Q_i, cell by cell.
+  const CoverageMap& g = sim.team().global_map();
+  for (std::size_t k = 0; k < g.values().size(); k += 97) {
+    float sum = 0.0f;
+    for (std::size_t i = 0; i < sim.team().size(); ++i) sum += sim.team().own_map(i).values()[k];
+    EXPECT_NEAR(g.values()[k], sum, 1e-5f);
+  }
+}
+
+// The paper's section 3 with the local law alone: the agents stall with part of D uncovered.
+TEST(PaperScenario, LocalLawStallsWithPartOfTheDomainUncovered) {
+  const Scene s = load_scene(scene_file("panagou2015_local.yaml"), {{"time.duration", "180"}});
+  Simulation sim(s, 2);
+  while (sim.time() < s.duration - 1e-9) sim.step();
+  const double E = sim.global_error();
+  EXPECT_GT(E, 0.05) << "the local law alone should leave part of D uncovered";
+  EXPECT_LT(E, 0.6);
+  ASSERT_TRUE(sim.supervisor().first_stall_time().has_value());
+  EXPECT_EQ(sim.supervisor().activations(), 0);
+}
+
+// With the supervisor the paper scene reaches E <= 1 %.
+TEST(PaperScenario, SupervisorDrivesTheErrorToOnePercent) {
+  const Scene s = load_scene(scene_file("panagou2015.yaml"));
+  Simulation sim(s, 2);
+  while (sim.time() < s.duration - 1e-9 && sim.global_error() > 0.01) sim.step();
+  EXPECT_LE(sim.global_error(), 0.01) << "at t = " << sim.time();
+  EXPECT_GE(sim.supervisor().activations(), 1);
+}
+
+// In safe mode no distance falls below r, in any shipped scene.
+class SafeModeScene : public ::testing::TestWithParam<std::string> {};
+TEST_P(SafeModeScene, NoDistanceBelowR) {
+  const Scene s = load_scene(scene_file(GetParam()), {{"mode", "safe"}, {"time.duration", "60"}});
+  Simulation sim(s, 2);
+  while (sim.time() < s.duration - 1e-9) sim.step();
+  EXPECT_EQ(sim.counters().violations, 0);
+  EXPECT_EQ(sim.counters().contact_onsets, 0);
+  if (s.robots.size() > 1) {
+    EXPECT_GE(sim.counters().min_pair_distance, s.avoidance.r);
+  }
+  if (!s.obstacles.empty()) {
+    EXPECT_GE(sim.counters().min_obstacle_clearance, s.avoidance.r);
+  }
+}
+INSTANTIATE_TEST_SUITE_P(Shipped, SafeModeScene,
+                         ::testing::Values("panagou2015.yaml", "panagou2015_local.yaml", "head_on.yaml",
+                                           "crowded.yaml"),
+                         [](const ::testing::TestParamInfo<std::string>& p) {
+                           return p.param.substr(0, p.param.find('.'));
+                         });
+
+TEST(HeadOn, PaperStrategyKeepsAHeadOnPairApart) {
+  const Scene s = load_scene(scene_file("head_on.yaml"));
+  Simulation sim(s, 1);
+  while (sim.time() < s.duration - 1e-9) sim.step();
+  EXPECT_GT(sim.counters().min_pair_distance, s.avoidance.r);
+  EXPECT_GT(sim.counters().avoid_steps, 0);
+}
+
+}  // namespace
+}  // namespace covsim

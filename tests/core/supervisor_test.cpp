@@ -1,0 +1,413 @@
+// The supervisor (spec section 5): stall detection, waypoint choice, the go-to-goal leg,
+// the in-place turn, giving up, and the deterministic random fallback.
+#include "core/supervisor.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <set>
+#include <utility>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "world/kinematic_world.hpp"
+
+namespace covsim {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDt = 0.01;
+
+// A 10 x 10 m domain at h = 0.1 with one obstacle; cells with x < 4 covered (Q = 1 > C*).
+struct Rig {
+  Grid g = make_grid(Domain{0.0, 0.0, 10.0, 10.0}, 0.1);
+  std::vector<Obstacle> obstacles = {{Eigen::Vector2d(4.5, 5.0), 0.5, 1.0}};
+  CoverageMap map{g, std::make_shared<const std::vector<std::uint8_t>>(domain_mask(g, obstacles)), 0.7};
+
+  Rig() { cover_columns(0, 40); }
+
+  // Deposits Q += 1 on columns [ix0, ix1) of every row, by a hand-built footprint patch.
+  void cover_columns(int ix0, int ix1) {
+    FootprintPatch p;
+    for (int iy = 0; iy < g.ny; ++iy) {
+      p.iy.push_back(iy);
+      p.ix0.push_back(ix0);
+      p.count.push_back(ix1 - ix0);
+      p.offset.push_back(static_cast<int>(p.dq.size()));
+      for (int ix = ix0; ix < ix1; ++ix) p.dq.push_back(1.0f);
+    }
+    map.deposit(p);
+  }
+
+  bool uncovered(const Eigen::Vector2d& p) const {
+    const int ix = static_cast<int>(std::floor((p.x() - g.xmin) / g.h));
+    const int iy = static_cast<int>(std::floor((p.y() - g.ymin) / g.h));
+    if (ix < 0 || iy < 0 || ix >= g.nx || iy >= g.ny) return false;
+    return map.mask()[g.index(ix, iy)] && map.at(ix, iy) < 0.7f;
+  }
+};
+
+SupervisorParams params(double window = 2.0) {
+  SupervisorParams p;
+  p.window = window;
+  p.obstacle_clearance = 2.0;
+  p.waypoint_separation = 3.0;
+  return p;
+}
+
+// Calls update every kDt from step k0 until pred() holds or t reaches t_end; returns the time
+// of the last update.
+template <class Pred>
+double run_until(Supervisor& s, const Rig& rig, const std::vector<Pose>& poses, const std::vector<bool>& touches,
+                 int& k, double t_end, Pred pred) {
+  double t = k * kDt;
+  for (; t <= t_end + 1e-9; ++k, t = k * kDt) {
+    s.update(t, rig.map, poses, rig.obstacles, touches);
+    if (pred()) {
+      ++k;
+      return t;
+    }
+  }
+  return t;
+}
+
+const std::vector<Pose> kPoses = {{1.0, 5.0, 0.0}, {1.0, 5.3, 0.0}, {2.0, 8.5, 0.0}};
+
+TEST(SupervisorStall, ActivatesAfterTheWindowAndNotBefore) {
+  const Rig rig;
+  ASSERT_GT(rig.map.uncovered_fraction(), 0.0);
+  for (double window : {2.0, 10.0}) {
+    Supervisor s(params(window), kPoses.size(), 1);
+    const std::vector<bool> touches(kPoses.size(), false);
+    int k = 0;
+    double t_act = -1.0;
+    for (; k * kDt <= window + 1.0; ++k) {
+      const double t = k * kDt;
+      s.update(t, rig.map, kPoses, rig.obstacles, touches);
+      if (s.activations() > 0) {
+        t_act = t;
+        break;
+      }
+      for (std::size_t i = 0; i < kPoses.size(); ++i) {
+        ASSERT_EQ(s.mode(i), AgentMode::coverage);
+        ASSERT_FALSE(s.waypoint(i).has_value());
+      }
+    }
+    EXPECT_GE(t_act, window - 1e-9) << "window " << window;
+    EXPECT_LE(t_act, window + kDt + 1e-9) << "window " << window;
+    ASSERT_TRUE(s.first_stall_time().has_value());
+    EXPECT_DOUBLE_EQ(*s.first_stall_time(), t_act);
+    EXPECT_DOUBLE_EQ(s.uncovered_at_first_stall(), rig.map.uncovered_fraction());
+    for (std::size_t i = 0; i < kPoses.size(); ++i) EXPECT_EQ(s.mode(i), AgentMode::to_waypoint);
+    ASSERT_FALSE(s.events().empty());
+    EXPECT_EQ(s.events().front().kind, SupervisorEvent::Kind::activated);
+    EXPECT_EQ(s.events().front().agent, -1);
+  }
+}
+
+TEST(SupervisorStall, NoActivationWhileEKeepsFalling) {
+  Rig rig;
+  Supervisor s(params(2.0), kPoses.size(), 1);
+  const std::vector<bool> touches(kPoses.size(), false);
+  // One more column covered every 0.1 s until t = 3 (|dE/dt| ~ 0.1/s), then nothing.
+  int next_col = 40;
+  double t_act = -1.0;
+  for (int k = 0; k * kDt <= 8.0; ++k) {
+    const double t = k * kDt;
+    if (t < 3.0 - 1e-9 && k % 10 == 0) {
+      rig.cover_columns(next_col, next_col + 1);
+      ++next_col;
+    }
+    s.update(t, rig.map, kPoses, rig.obstacles, touches);
+    if (s.activations() > 0) {
+      t_act = t;
+      break;
+    }
+  }
+  ASSERT_GT(next_col, 60);
+  // The last change was at t = 2.9; the window's rate test fires about one window later.
+  EXPECT_GT(t_act, 2.9 + 2.0 - 0.15);
+  EXPECT_LT(t_act, 2.9 + 2.0 + 0.15);
+}
+
+TEST(SupervisorStall, NoActivationWhenEverythingIsCovered) {
+  Rig rig;
+  rig.cover_columns(40, 100);
+  ASSERT_EQ(rig.map.uncovered_fraction(), 0.0);
+  Supervisor s(params(1.0), kPoses.size(), 1);
+  const std::vector<bool> touches(kPoses.size(), false);
+  for (int k = 0; k * kDt <= 3.0; ++k) s.update(k * kDt, rig.map, kPoses, rig.obstacles, touches);
+  EXPECT_EQ(s.activations(), 0);
+  EXPECT_FALSE(s.first_stall_time().has_value());
+}
+
+TEST(SupervisorStall, DisabledOnlyWatches) {
+  const Rig rig;
+  SupervisorParams p = params(2.0);
+  p.enabled = false;
+  Supervisor s(p, kPoses.size(), 1);
+  const std::vector<bool> touches(kPoses.size(), false);
+  for (int k = 0; k * kDt <= 7.0; ++k) {
+    s.update(k * kDt, rig.map, kPoses, rig.obstacles, touches);
+    for (std::size_t i = 0; i < kPoses.size(); ++i) ASSERT_EQ(s.mode(i), AgentMode::coverage);
+  }
+  EXPECT_EQ(s.activations(), 0);
+  ASSERT_TRUE(s.first_stall_time().has_value());
+  EXPECT_NEAR(*s.first_stall_time(), 2.0, kDt + 1e-9);
+  EXPECT_DOUBLE_EQ(s.uncovered_at_first_stall(), rig.map.uncovered_fraction());
+  EXPECT_TRUE(s.events().empty());
+}
+
+// Brute force: agents in index order each take the closest uncovered cell centre of D that
+// keeps obstacle_clearance from every obstacle surface and waypoint_separation from the
+// waypoints already taken.
+std::vector<Eigen::Vector2d> brute_force_waypoints(const Rig& rig, const SupervisorParams& p,
+                                                   const std::vector<Pose>& poses) {
+  std::vector<Eigen::Vector2d> taken;
+  for (const Pose& q : poses) {
+    double best = std::numeric_limits<double>::infinity();
+    Eigen::Vector2d best_p = Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
+    for (int iy = 0; iy < rig.g.ny; ++iy) {
+      for (int ix = 0; ix < rig.g.nx; ++ix) {
+        if (!rig.map.mask()[rig.g.index(ix, iy)] || rig.map.at(ix, iy) >= 0.7f) continue;
+        const Eigen::Vector2d c(rig.g.centre_x(ix), rig.g.centre_y(iy));
+        bool ok = true;
+        for (const Obstacle& o : rig.obstacles) ok = ok && (c - o.centre).norm() - o.radius >= p.obstacle_clearance;
+        for (const Eigen::Vector2d& w : taken) ok = ok && (c - w).norm() >= p.waypoint_separation;
+        const double d = (c - q.position()).norm();
+        if (ok && d < best) {
+          best = d;
+          best_p = c;
+        }
+      }
+    }
+    taken.push_back(best_p);
+  }
+  return taken;
+}
+
+TEST(SupervisorWaypoints, ClosestFeasibleUncoveredCellCentres) {
+  const Rig rig;
+  const SupervisorParams p = params(2.0);
+  Supervisor s(p, kPoses.size(), 1);
+  const std::vector<bool> touches(kPoses.size(), false);
+  int k = 0;
+  run_until(s, rig, kPoses, touches, k, 5.0, [&] { return s.activations() > 0; });
+  ASSERT_EQ(s.activations(), 1);
+  const std::vector<Eigen::Vector2d> ref = brute_force_waypoints(rig, p, kPoses);
+  std::vector<Eigen::Vector2d> wps;
+  for (std::size_t i = 0; i < kPoses.size(); ++i) {
+    ASSERT_TRUE(s.waypoint(i).has_value()) << i;
+    wps.push_back(*s.waypoint(i));
+    EXPECT_NEAR((wps[i] - ref[i]).norm(), 0.0, 1e-9) << "agent " << i << ": " << wps[i].transpose() << " vs "
+                                                     << ref[i].transpose();
+    EXPECT_TRUE(rig.uncovered(wps[i])) << i;
+    for (const Obstacle& o : rig.obstacles) EXPECT_GE((wps[i] - o.centre).norm() - o.radius, p.obstacle_clearance);
+    for (std::size_t j = 0; j < i; ++j) EXPECT_GE((wps[i] - wps[j]).norm(), p.waypoint_separation) << i << " " << j;
+  }
+  // The constraints bind in this scene: agent 0's unconstrained closest uncovered cell (just
+  // right of x = 4, beside the obstacle) is too near the obstacle, and agent 2's closest
+  // uncovered cell on its own is too near agent 1's waypoint.
+  const Eigen::Vector2d naive(4.05, 5.05);
+  EXPECT_LT((naive - rig.obstacles[0].centre).norm() - rig.obstacles[0].radius, p.obstacle_clearance);
+  EXPECT_GT((wps[0] - kPoses[0].position()).norm(), (naive - kPoses[0].position()).norm() + 0.5);
+  const Eigen::Vector2d alone = brute_force_waypoints(rig, p, {kPoses[2]})[0];
+  EXPECT_LT((alone - wps[1]).norm(), p.waypoint_separation);
+  EXPECT_GT((wps[2] - kPoses[2].position()).norm(), (alone - kPoses[2].position()).norm() + 0.5);
+  // Each agent's activation event names its waypoint.
+  int named = 0;
+  for (const SupervisorEvent& e : s.events()) {
+    if (e.kind != SupervisorEvent::Kind::activated || e.agent < 0) continue;
+    EXPECT_NEAR((e.waypoint - wps[static_cast<std::size_t>(e.agent)]).norm(), 0.0, 1e-12);
+    EXPECT_FALSE(e.random_pick);
+    ++named;
+  }
+  EXPECT_EQ(named, 3);
+}
+
+TEST(SupervisorLeg, CommandDrivesTowardTheWaypoint) {
+  const Rig rig;
+  const std::vector<Pose> poses = {{1.0, 5.0, 0.0}};
+  Supervisor s(params(2.0), 1, 1);
+  int k = 0;
+  run_until(s, rig, poses, {false}, k, 5.0, [&] { return s.activations() > 0; });
+  ASSERT_EQ(s.mode(0), AgentMode::to_waypoint);
+  const Eigen::Vector2d w = *s.waypoint(0);
+  const Eigen::Vector2d p0 = poses[0].position();
+  const double dir = std::atan2(w.y() - p0.y(), w.x() - p0.x());
+  // Facing it: full cruise speed (far away), no turn.
+  const Command ahead = s.leg_command(0, {p0.x(), p0.y(), dir});
+  EXPECT_NEAR(ahead.u, 1.0, 1e-12);
+  EXPECT_NEAR(ahead.omega, 0.0, 1e-12);
+  // Waypoint 45 degrees to the left: slower, turning left; to the right: turning right.
+  const Command left = s.leg_command(0, {p0.x(), p0.y(), dir - kPi / 4.0});
+  EXPECT_GT(left.u, 0.0);
+  EXPECT_LT(left.u, ahead.u);
+  EXPECT_NEAR(left.omega, 2.0 * kPi / 4.0, 1e-12);
+  const Command right = s.leg_command(0, {p0.x(), p0.y(), dir + kPi / 4.0});
+  EXPECT_LT(right.omega, 0.0);
+  // Behind: turn on the spot.
+  const Command behind = s.leg_command(0, {p0.x(), p0.y(), dir + kPi});
+  EXPECT_EQ(behind.u, 0.0);
+  EXPECT_NEAR(std::abs(behind.omega), 2.0 * kPi, 1e-9);
+  // Near the waypoint the speed falls to the remaining distance.
+  const Eigen::Vector2d near = w - 0.2 * Eigen::Vector2d(std::cos(dir), std::sin(dir));
+  EXPECT_NEAR(s.leg_command(0, {near.x(), near.y(), dir}).u, 0.2, 1e-9);
+}
+
+TEST(SupervisorLeg, ArriveTurnResume) {
+  const Rig rig;
+  std::vector<Pose> poses = {{1.0, 5.0, 2.5}};  // facing away from the uncovered side
+  Supervisor s(params(2.0), 1, 1);
+  int k = 0;
+  run_until(s, rig, poses, {false}, k, 5.0, [&] { return s.activations() > 0; });
+  ASSERT_EQ(s.mode(0), AgentMode::to_waypoint);
+  const Eigen::Vector2d w = *s.waypoint(0);
+  // Drive the leg with the exact integrator.
+  double dist_prev = (w - poses[0].position()).norm();
+  bool arrived = false;
+  for (int n = 0; n < 3000 && !arrived; ++n, ++k) {
+    poses[0] = integrate_unicycle(poses[0], s.leg_command(0, poses[0]), kDt);
+    s.update(k * kDt, rig.map, poses, rig.obstacles, {false});
+    arrived = s.mode(0) == AgentMode::turning;
+  }
+  ASSERT_TRUE(arrived);
+  EXPECT_LT((w - poses[0].position()).norm(), 0.25);
+  EXPECT_LT((w - poses[0].position()).norm(), dist_prev);
+  EXPECT_EQ(s.events().back().kind, SupervisorEvent::Kind::arrived);
+  EXPECT_EQ(s.events().back().agent, 0);
+  // Turning: u = 0 at the turn rate; it keeps turning while the footprint sees nothing new.
+  const Command turn = s.leg_command(0, poses[0]);
+  EXPECT_EQ(turn.u, 0.0);
+  EXPECT_EQ(turn.omega, 1.0);
+  for (int n = 0; n < 50; ++n, ++k) s.update(k * kDt, rig.map, poses, rig.obstacles, {false});
+  EXPECT_EQ(s.mode(0), AgentMode::turning);
+  // The footprint touches uncovered area: back to coverage.
+  s.update(k * kDt, rig.map, poses, rig.obstacles, {true});
+  ++k;
+  EXPECT_EQ(s.mode(0), AgentMode::coverage);
+  EXPECT_FALSE(s.waypoint(0).has_value());
+  EXPECT_EQ(s.events().back().kind, SupervisorEvent::Kind::resumed);
+  EXPECT_EQ(s.leg_command(0, poses[0]).u, 0.0);
+  EXPECT_EQ(s.leg_command(0, poses[0]).omega, 0.0);
+}
+
+TEST(SupervisorLeg, TurningStopsAfterAFullTurn) {
+  const Rig rig;
+  Supervisor s(params(2.0), 1, 1);
+  std::vector<Pose> poses = {{1.0, 5.0, 0.0}};
+  int k = 0;
+  run_until(s, rig, poses, {false}, k, 5.0, [&] { return s.activations() > 0; });
+  poses[0] = Pose{s.waypoint(0)->x(), s.waypoint(0)->y(), 0.0};
+  const double t_arr = run_until(s, rig, poses, {false}, k, 10.0, [&] { return s.mode(0) == AgentMode::turning; });
+  ASSERT_EQ(s.mode(0), AgentMode::turning);
+  const double t_res = run_until(s, rig, poses, {false}, k, 20.0, [&] { return s.mode(0) == AgentMode::coverage; });
+  ASSERT_EQ(s.mode(0), AgentMode::coverage);
+  EXPECT_NEAR(t_res - t_arr, 2.0 * kPi, 2.0 * kDt);  // turn_rate 1 rad/s
+  EXPECT_EQ(s.events().back().kind, SupervisorEvent::Kind::resumed);
+}
+
+TEST(SupervisorLeg, GivesUpWithoutProgressAndAvoidsThatWaypointNextTime) {
+  const Rig rig;
+  const SupervisorParams p = params(2.0);
+  Supervisor s(p, 1, 1);
+  const std::vector<Pose> poses = {{1.0, 5.0, 0.0}};  // never moves
+  int k = 0;
+  const double t_act = run_until(s, rig, poses, {false}, k, 5.0, [&] { return s.activations() > 0; });
+  const Eigen::Vector2d first = *s.waypoint(0);
+  const double t_gave =
+      run_until(s, rig, poses, {false}, k, 30.0, [&] { return s.mode(0) != AgentMode::to_waypoint; });
+  EXPECT_EQ(s.mode(0), AgentMode::coverage);
+  EXPECT_GT(t_gave - t_act, p.give_up_time);
+  EXPECT_LE(t_gave - t_act, p.give_up_time + 2.0 * kDt);
+  ASSERT_FALSE(s.events().empty());
+  EXPECT_EQ(s.events().back().kind, SupervisorEvent::Kind::gave_up);
+  EXPECT_NEAR((s.events().back().waypoint - first).norm(), 0.0, 1e-12);
+  // The stall test starts afresh: the next activation is a window later, elsewhere.
+  const double t_next = run_until(s, rig, poses, {false}, k, 40.0, [&] { return s.activations() > 1; });
+  ASSERT_EQ(s.activations(), 2);
+  EXPECT_NEAR(t_next - t_gave, p.window, 2.0 * kDt);
+  ASSERT_TRUE(s.waypoint(0).has_value());
+  EXPECT_GE((*s.waypoint(0) - first).norm(), p.give_up_progress);
+}
+
+TEST(SupervisorLeg, ProgressResetsTheGiveUpClock) {
+  const Rig rig;
+  const SupervisorParams p = params(2.0);
+  Supervisor s(p, 1, 1);
+  std::vector<Pose> poses = {{1.0, 1.0, 0.0}};
+  int k = 0;
+  const double t_act = run_until(s, rig, poses, {false}, k, 5.0, [&] { return s.activations() > 0; });
+  const Eigen::Vector2d w = *s.waypoint(0);
+  const double d0 = (w - poses[0].position()).norm();
+  ASSERT_GT(d0, 2.5);
+  // Creep 1.2 m towards the waypoint over 14 s, then stand still.
+  const Eigen::Vector2d start = poses[0].position();
+  const Eigen::Vector2d unit = (w - start) / d0;
+  for (; k * kDt <= t_act + 14.0; ++k) {
+    const double f = (k * kDt - t_act) / 14.0;
+    poses[0] = Pose{start.x() + 1.2 * f * unit.x(), start.y() + 1.2 * f * unit.y(), 0.0};
+    s.update(k * kDt, rig.map, poses, rig.obstacles, {false});
+  }
+  ASSERT_EQ(s.mode(0), AgentMode::to_waypoint);  // past 15 s would have given up without progress
+  const double t_gave = run_until(s, rig, poses, {false}, k, t_act + 40.0, [&] { return s.mode(0) != AgentMode::to_waypoint; });
+  // The 1 m of progress was made at about t_act + 14 * (1.0 / 1.2).
+  EXPECT_NEAR(t_gave, t_act + 14.0 / 1.2 + p.give_up_time, 0.1);
+  EXPECT_EQ(s.events().back().kind, SupervisorEvent::Kind::gave_up);
+}
+
+// One agent: activation, arrival (teleported onto the waypoint), resumed; E is unchanged, so
+// the next stall sends it to the same closest point, which is no news: the random interior
+// fallback picks instead.
+Eigen::Vector2d second_waypoint(const Rig& rig, std::uint64_t seed, bool* random_pick) {
+  Supervisor s(params(2.0), 1, seed);
+  std::vector<Pose> poses = {{1.0, 5.0, 0.0}};
+  int k = 0;
+  run_until(s, rig, poses, {false}, k, 5.0, [&] { return s.activations() > 0; });
+  poses[0] = Pose{s.waypoint(0)->x(), s.waypoint(0)->y(), 0.0};
+  run_until(s, rig, poses, {false}, k, 10.0, [&] { return s.mode(0) == AgentMode::turning; });
+  run_until(s, rig, poses, {true}, k, 10.0, [&] { return s.mode(0) == AgentMode::coverage; });
+  run_until(s, rig, poses, {false}, k, 20.0, [&] { return s.activations() > 1; });
+  EXPECT_EQ(s.activations(), 2);
+  EXPECT_TRUE(s.waypoint(0).has_value());
+  *random_pick = s.events().back().random_pick;
+  return s.waypoint(0).value_or(Eigen::Vector2d::Zero());
+}
+
+TEST(SupervisorRandom, FallbackIsDeterministicForASeedAndInTheInterior) {
+  const Rig rig;
+  const SupervisorParams p = params(2.0);
+  bool ra = false, rb = false;
+  const Eigen::Vector2d a = second_waypoint(rig, 99, &ra);
+  const Eigen::Vector2d b = second_waypoint(rig, 99, &rb);
+  EXPECT_TRUE(ra);
+  EXPECT_TRUE(rb);
+  EXPECT_EQ(a, b);
+  // Different seeds pick different points (the pool has thousands of cells).
+  std::set<std::pair<double, double>> picks;
+  for (std::uint64_t seed : {1u, 2u, 3u, 4u, 5u}) {
+    bool r = false;
+    const Eigen::Vector2d w = second_waypoint(rig, seed, &r);
+    EXPECT_TRUE(r);
+    picks.insert({w.x(), w.y()});
+    // Uncovered, feasible, and interior: the cells 0.5 m away in the 8 principal directions
+    // are uncovered too (or off the grid).
+    EXPECT_TRUE(rig.uncovered(w));
+    for (const Obstacle& o : rig.obstacles) EXPECT_GE((w - o.centre).norm() - o.radius, p.obstacle_clearance);
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        const Eigen::Vector2d q = w + 0.5 * Eigen::Vector2d(dx, dy);
+        if (rig.g.xmin < q.x() && q.x() < rig.g.xmin + rig.g.nx * rig.g.h && rig.g.ymin < q.y() &&
+            q.y() < rig.g.ymin + rig.g.ny * rig.g.h) {
+          EXPECT_TRUE(rig.uncovered(q)) << w.transpose() << " + " << dx << "," << dy;
+        }
+      }
+    }
+  }
+  EXPECT_GE(picks.size(), 2u);
+}
+
+}  // namespace
+}  // namespace covsim
