@@ -102,8 +102,11 @@ void Simulation::step() {
   // Control. The coverage pass evaluates law (11) against Q(t) and, visiting the same cells,
   // integrates Q over [t, t + dt] with the step's start footprint (rectangle rule).
   team_.step(poses, scene_.dt, threads_);
-  std::vector<bool> touches(n);
-  for (std::size_t i = 0; i < n; ++i) touches[i] = uncovered_in_patch(team_.global_map(), team_.patch(i)) > 0;
+  // Only a turning agent asks whether its footprint touches uncovered area.
+  std::vector<bool> touches(n, false);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (supervisor_.mode(i) == AgentMode::turning) touches[i] = uncovered_in_patch(team_.global_map(), team_.patch(i)) > 0;
+  }
   supervisor_.update(t_, team_.global_map(), poses, scene_.obstacles, touches);
 
   for (std::size_t i = 0; i < n; ++i) {

@@ -103,6 +103,41 @@ void Supervisor::update(double t, const CoverageMap& global, const std::vector<P
   }
 }
 
+void Supervisor::mark_regions(const CoverageMap& global) {
+  const Grid& g = global.grid();
+  const float c = static_cast<float>(global.c_star());
+  const std::size_t n = global.values().size();
+  auto uncovered = [&](std::size_t k) { return global.mask()[k] && global.values()[k] < c; };
+  candidate_.assign(n, 0);
+  std::vector<std::uint8_t> seen(n, 0);
+  std::vector<std::size_t> region, stack;
+  const auto min_cells = static_cast<std::size_t>(std::ceil(p_.min_region_area / g.cell_area()));
+  for (std::size_t start = 0; start < n; ++start) {
+    if (seen[start] || !uncovered(start)) continue;
+    region.clear();
+    stack.assign(1, start);
+    seen[start] = 1;
+    while (!stack.empty()) {
+      const std::size_t k = stack.back();
+      stack.pop_back();
+      region.push_back(k);
+      const int ix = static_cast<int>(k % static_cast<std::size_t>(g.nx));
+      const int iy = static_cast<int>(k / static_cast<std::size_t>(g.nx));
+      const int nb[4][2] = {{ix - 1, iy}, {ix + 1, iy}, {ix, iy - 1}, {ix, iy + 1}};
+      for (const auto& [jx, jy] : nb) {
+        if (jx < 0 || jy < 0 || jx >= g.nx || jy >= g.ny) continue;
+        const std::size_t j = g.index(jx, jy);
+        if (seen[j] || !uncovered(j)) continue;
+        seen[j] = 1;
+        stack.push_back(j);
+      }
+    }
+    if (region.size() >= min_cells) {
+      for (std::size_t k : region) candidate_[k] = 1;
+    }
+  }
+}
+
 bool Supervisor::feasible(const Eigen::Vector2d& p, const std::vector<Obstacle>& obstacles,
                           const std::vector<Eigen::Vector2d>& taken) const {
   for (const Obstacle& o : obstacles) {
@@ -121,13 +156,11 @@ std::optional<Eigen::Vector2d> Supervisor::pick_closest(const CoverageMap& globa
                                                         const std::vector<Obstacle>& obstacles,
                                                         const std::vector<Eigen::Vector2d>& taken) const {
   const Grid& g = global.grid();
-  const float c = static_cast<float>(global.c_star());
   std::optional<Eigen::Vector2d> best;
   double best_d2 = std::numeric_limits<double>::infinity();
   for (int iy = 0; iy < g.ny; ++iy) {
     for (int ix = 0; ix < g.nx; ++ix) {
-      const std::size_t k = g.index(ix, iy);
-      if (!global.mask()[k] || global.values()[k] >= c) continue;
+      if (!candidate_[g.index(ix, iy)]) continue;
       const Eigen::Vector2d p(g.centre_x(ix), g.centre_y(iy));
       const double d2 = (p - from).squaredNorm();
       if (d2 >= best_d2 || !feasible(p, obstacles, taken)) continue;
@@ -153,8 +186,7 @@ std::optional<Eigen::Vector2d> Supervisor::pick_random_interior(const CoverageMa
   std::vector<Eigen::Vector2d> interior, any;
   for (int iy = 0; iy < g.ny; ++iy) {
     for (int ix = 0; ix < g.nx; ++ix) {
-      const std::size_t k = g.index(ix, iy);
-      if (!global.mask()[k] || global.values()[k] >= c) continue;
+      if (!candidate_[g.index(ix, iy)]) continue;
       const Eigen::Vector2d p(g.centre_x(ix), g.centre_y(iy));
       if (!feasible(p, obstacles, taken)) continue;
       any.push_back(p);
@@ -173,6 +205,7 @@ std::optional<Eigen::Vector2d> Supervisor::pick_random_interior(const CoverageMa
 void Supervisor::activate(double t, const CoverageMap& global, const std::vector<Pose>& poses,
                           const std::vector<Obstacle>& obstacles) {
   ++activations_;
+  mark_regions(global);
   events_.push_back({t, SupervisorEvent::Kind::activated, -1, Eigen::Vector2d::Zero(), false});
   std::vector<Eigen::Vector2d> taken;
   for (std::size_t i = 0; i < agents_.size(); ++i) {

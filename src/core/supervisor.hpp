@@ -29,6 +29,7 @@ struct SupervisorParams {
   double turn_rate = 1.0;             ///< in-place turn, rad/s
   double give_up_progress = 1.0;      ///< m of progress expected within give_up_time
   double give_up_time = 15.0;         ///< s
+  double min_region_area = 0.25;      ///< m^2; smaller uncovered patches are not sent to
 };
 
 enum class AgentMode : std::uint8_t {
@@ -89,6 +90,9 @@ class Supervisor {
                                                       const std::vector<Eigen::Vector2d>& taken);
   bool feasible(const Eigen::Vector2d& p, const std::vector<Obstacle>& obstacles,
                 const std::vector<Eigen::Vector2d>& taken) const;
+  /// Marks the uncovered cells that belong to a 4-connected uncovered region of at least
+  /// min_region_area: isolated specks left by the quadrature are not worth a trip.
+  void mark_regions(const CoverageMap& global);
 
   SupervisorParams p_;
   std::vector<Agent> agents_;
@@ -97,6 +101,7 @@ class Supervisor {
   double idle_since_ = 0.0;                        ///< when all agents were last in coverage
   double last_t_ = 0.0;
   std::vector<Eigen::Vector2d> abandoned_;
+  std::vector<std::uint8_t> candidate_;  ///< per cell, from mark_regions
   std::vector<SupervisorEvent> events_;
   int activations_ = 0;
   std::optional<double> first_stall_time_;

@@ -537,7 +537,8 @@ Scene build_scene(const YAML::Node& root_node, const Reporter& rep, const std::s
     const Map m = top.sub("supervisor",
                           {"enabled", "stall_rate", "window", "obstacle_clearance",
                            "waypoint_separation", "arrive_tolerance", "cruise_speed",
-                           "heading_gain", "turn_rate", "give_up_progress", "give_up_time"});
+                           "heading_gain", "turn_rate", "give_up_progress", "give_up_time",
+                           "min_region_area"});
     SupervisorParams& p = s.supervisor;
     p.enabled = m.boolean("enabled", p.enabled);
     p.stall_rate = m.number("stall_rate", p.stall_rate);
@@ -551,7 +552,8 @@ Scene build_scene(const YAML::Node& root_node, const Reporter& rep, const std::s
         {"heading_gain", &p.heading_gain},
         {"turn_rate", &p.turn_rate},
         {"give_up_progress", &p.give_up_progress},
-        {"give_up_time", &p.give_up_time}};
+        {"give_up_time", &p.give_up_time},
+        {"min_region_area", &p.min_region_area}};
     for (const auto& [k, v] : pos) {
       *v = m.number(k, *v);
       positive(rep, m, k, *v);
@@ -822,7 +824,8 @@ std::string scene_to_yaml(const Scene& s) {
                              {"heading_gain", p.heading_gain},
                              {"turn_rate", p.turn_rate},
                              {"give_up_progress", p.give_up_progress},
-                             {"give_up_time", p.give_up_time}}) {
+                             {"give_up_time", p.give_up_time},
+                             {"min_region_area", p.min_region_area}}) {
     out << YAML::Key << k << YAML::Value;
     num(out, v);
   }

@@ -71,7 +71,7 @@ TEST(Simulation, ExtensiveQuantitiesAreConsistent) {
 // The paper's section 3 with the local law alone: the agents stall with part of D uncovered.
 TEST(PaperScenario, LocalLawStallsWithPartOfTheDomainUncovered) {
   const Scene s = load_scene(scene_file("panagou2015_local.yaml"), {{"time.duration", "180"}});
-  Simulation sim(s, 2);
+  Simulation sim(s, 1);
   while (sim.time() < s.duration - 1e-9) sim.step();
   const double E = sim.global_error();
   EXPECT_GT(E, 0.05) << "the local law alone should leave part of D uncovered";
@@ -83,7 +83,7 @@ TEST(PaperScenario, LocalLawStallsWithPartOfTheDomainUncovered) {
 // With the supervisor the paper scene reaches E <= 1 %.
 TEST(PaperScenario, SupervisorDrivesTheErrorToOnePercent) {
   const Scene s = load_scene(scene_file("panagou2015.yaml"));
-  Simulation sim(s, 2);
+  Simulation sim(s, 1);
   while (sim.time() < s.duration - 1e-9 && sim.global_error() > 0.01) sim.step();
   EXPECT_LE(sim.global_error(), 0.01) << "at t = " << sim.time();
   EXPECT_GE(sim.supervisor().activations(), 1);
@@ -93,7 +93,7 @@ TEST(PaperScenario, SupervisorDrivesTheErrorToOnePercent) {
 class SafeModeScene : public ::testing::TestWithParam<std::string> {};
 TEST_P(SafeModeScene, NoDistanceBelowR) {
   const Scene s = load_scene(scene_file(GetParam()), {{"mode", "safe"}, {"time.duration", "60"}});
-  Simulation sim(s, 2);
+  Simulation sim(s, 1);
   while (sim.time() < s.duration - 1e-9) sim.step();
   EXPECT_EQ(sim.counters().violations, 0);
   EXPECT_EQ(sim.counters().contact_onsets, 0);
