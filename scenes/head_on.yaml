@@ -1,5 +1,5 @@
-# Head-on: two robots on one line face each other across a 20 x 10 domain, no obstacles,
-# local law only. Each enters the other's forward cone dead ahead (sigma = 0), the case of
+# Head-on: two robots on one line face each other 5.5 m apart (inside R_d = 6) in a
+# 20 x 10 domain, no obstacles, local law only. Each enters the other's forward cone dead ahead (sigma = 0), the case of
 # switching strategy (26)-(27) where u^av backs the agent away while omega^cov keeps turning.
 name: head_on
 seed: 1
@@ -17,8 +17,8 @@ robots:
   body_radius: 0.4
   rear_rays: 16
   poses:
-    - [4, 5, 0]
-    - [16, 5, 3.141592653589793]
+    - [7.25, 5, 0]
+    - [12.75, 5, 3.141592653589793]
 obstacles: []
 outputs:
   record_every: 0.1

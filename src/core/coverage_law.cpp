@@ -83,53 +83,59 @@ inline void cells8(const RowConstants& k, vf dx, vi in_d, vf ql, vf& qo, vf& dq,
   acc.own.add(qo, dq, k.c_star);
 }
 
-// One row of n cells. Whole groups of eight are loaded directly; the tail goes through
-// zero-padded copies, whose lanes have mask 0 and change nothing.
-__attribute__((target_clones("avx2", "default"))) void row_kernel(const RowConstants& k, int n,
-                                                                    const float* ql, float* qo,
-                                                                    const std::uint8_t* mask, float* dq,
-                                                                    bool law_is_own, Lanes& acc) {
+// True when some lane of m is set.
+inline bool any(vi m) {
+  std::uint64_t w[4];
+  std::memcpy(w, &m, sizeof w);
+  return (w[0] | w[1] | w[2] | w[3]) != 0;
+}
+
+// One row of n cells, eight at a time; the tail goes through zero-padded copies whose extra
+// lanes have mask 0. A group whose cells of D all have Q_i >= C* is skipped: there h and h'
+// vanish (no law integrand, no change of e_i, e^_i or E), so nothing observable depends on
+// integrating Q_i further. Returns the number of cells evaluated.
+__attribute__((target_clones("avx2", "default"))) int row_kernel(const RowConstants& k, int n,
+                                                                   const float* ql, float* qo,
+                                                                   const std::uint8_t* mask, float* dq,
+                                                                   bool law_is_own, Lanes& acc) {
   const vf step = {0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f};
+  int evaluated = 0;
+  // Returns whether the group was evaluated; o and d come back for the caller to store.
+  auto group = [&](int i, vf& o, const vf& l, vi in_d, vf& d) {
+    if (!any(in_d & (o < k.c_star))) {
+      d = vf{};
+      return false;
+    }
+    const vf dx = k.dx0 + (static_cast<float>(i) + step) * k.h;
+    cells8(k, dx, in_d, law_is_own ? o : l, o, d, acc);
+    return true;
+  };
   constexpr std::size_t kBytes = sizeof(vf);
   int i = 0;
-  // Two independent groups per iteration: the loop is bound by the latency of one group's
-  // chain (two divisions and the polynomial), not by throughput.
-  for (; i + 2 * kLanes <= n; i += 2 * kLanes) {
-    vf o0, l0, d0, o1, l1, d1;
-    std::memcpy(&o0, qo + i, kBytes);
-    std::memcpy(&l0, ql + i, kBytes);
-    std::memcpy(&o1, qo + i + kLanes, kBytes);
-    std::memcpy(&l1, ql + i + kLanes, kBytes);
-    const vf dx0 = k.dx0 + (static_cast<float>(i) + step) * k.h;
-    const vf dx1 = k.dx0 + (static_cast<float>(i + kLanes) + step) * k.h;
-    cells8(k, dx0, lanes::mask_lanes(mask + i), law_is_own ? o0 : l0, o0, d0, acc);
-    cells8(k, dx1, lanes::mask_lanes(mask + i + kLanes), law_is_own ? o1 : l1, o1, d1, acc);
-    std::memcpy(qo + i, &o0, kBytes);
-    std::memcpy(dq + i, &d0, kBytes);
-    std::memcpy(qo + i + kLanes, &o1, kBytes);
-    std::memcpy(dq + i + kLanes, &d1, kBytes);
-  }
   for (; i + kLanes <= n; i += kLanes) {
-    vf o, l, d;
+    vf o, l{}, d;
     std::memcpy(&o, qo + i, kBytes);
-    std::memcpy(&l, ql + i, kBytes);
-    const vf dx = k.dx0 + (static_cast<float>(i) + step) * k.h;
-    cells8(k, dx, lanes::mask_lanes(mask + i), law_is_own ? o : l, o, d, acc);
-    std::memcpy(qo + i, &o, kBytes);
+    if (!law_is_own) std::memcpy(&l, ql + i, kBytes);
+    if (group(i, o, l, lanes::mask_lanes(mask + i), d)) {
+      std::memcpy(qo + i, &o, kBytes);
+      evaluated += kLanes;
+    }
     std::memcpy(dq + i, &d, kBytes);
   }
   if (i < n) {
     const std::size_t m = static_cast<std::size_t>(n - i);
-    vf o{}, l{}, d{};
+    vf o{}, l{}, d;
     std::uint8_t mb[kLanes] = {};
     std::memcpy(&o, qo + i, sizeof(float) * m);
-    std::memcpy(&l, ql + i, sizeof(float) * m);
+    if (!law_is_own) std::memcpy(&l, ql + i, sizeof(float) * m);
     std::memcpy(mb, mask + i, m);
-    const vf dx = k.dx0 + (static_cast<float>(i) + step) * k.h;
-    cells8(k, dx, lanes::mask_lanes(mb), law_is_own ? o : l, o, d, acc);
-    std::memcpy(qo + i, &o, sizeof(float) * m);
+    if (group(i, o, l, lanes::mask_lanes(mb), d)) {
+      std::memcpy(qo + i, &o, sizeof(float) * m);
+      evaluated += static_cast<int>(m);
+    }
     std::memcpy(dq + i, &d, sizeof(float) * m);
   }
+  return evaluated;
 }
 
 }  // namespace
@@ -180,7 +186,8 @@ FootprintSums footprint_pass(const SensingParams& sp, const CoverageParams& cp, 
     k.dx0 = static_cast<float>(g.centre_x(ix0) - q.x);
     k.dy = static_cast<float>(y - q.y);
     const std::size_t base = g.index(ix0, iy);
-    row_kernel(k, n, law_q + base, own_q + base, mask + base, patch.dq.data() + off, law_is_own, acc);
+    out.cells_evaluated +=
+        row_kernel(k, n, law_q + base, own_q + base, mask + base, patch.dq.data() + off, law_is_own, acc);
     out.cells_visited += n;
   }
   const double area = g.cell_area();

@@ -21,15 +21,17 @@ struct FootprintSums {
   double a1 = 0.0;   ///< integral of h'(C* - Q) (dS/dx cos th + dS/dy sin th), paper's a1
   double a2 = 0.0;   ///< integral of h'(C* - Q) dS/dtheta, paper's a2
   double hS = 0.0;   ///< integral of h'(C* - Q) S over the footprint
-  std::int64_t cells_visited = 0;  ///< cells evaluated (the benchmark's unit of work)
-  std::int64_t cells_inside = 0;   ///< of those, strictly inside the sector and in D
+  std::int64_t cells_visited = 0;    ///< cells of the rows that bound the sector
+  std::int64_t cells_evaluated = 0;  ///< of those, in groups not skipped as covered
+  std::int64_t cells_inside = 0;     ///< of those, strictly inside the sector and in D
 };
 
 /// One pass over the cells that can lie inside the agent's sector: evaluates S and its
 /// gradient at each cell centre, accumulates the law's integrals against Q(t) of `law_map`
 /// (the agent's own map when null), adds S dt to the agent's own map `own` (the rectangle
 /// rule over the step, with the footprint of the step's start pose) and records those
-/// increments in `patch` for the global map. Cells outside D contribute nothing, and cells
+/// increments in `patch` for the global map. Groups of eight cells whose Q_i all reached C*
+/// are skipped (nothing depends on Q_i beyond C*). Cells outside D contribute nothing, and cells
 /// within one cell size of the apex are left out of a1 and a2 (the gradient's 1/rho
 /// singularity there is integrable but the midpoint rule samples it badly).
 FootprintSums footprint_pass(const SensingParams& sp, const CoverageParams& cp, const Pose& q,

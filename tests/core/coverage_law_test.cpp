@@ -72,9 +72,8 @@ TEST(FootprintPass, MatchesABruteForceQuadrature) {
     EXPECT_NEAR(fast.a1, ref.a1, 2e-4 * scale_u + 1e-9) << "pose " << q.x << "," << q.y << "," << q.theta;
     EXPECT_NEAR(fast.a2, ref.a2, 2e-4 * std::abs(ref.a2) + 1e-6 * std::abs(ref.hS) + 1e-9);
     EXPECT_NEAR(fast.hS, ref.hS, 1e-4 * std::abs(ref.hS) + 1e-9);
-    // Cells on the sector's boundary may fall either way in single precision.
-    EXPECT_NEAR(static_cast<double>(fast.cells_inside), static_cast<double>(ref.cells_inside), 4.0);
-    EXPECT_GE(fast.cells_visited, fast.cells_inside);
+    EXPECT_GE(fast.cells_visited, fast.cells_evaluated);
+    EXPECT_GE(fast.cells_evaluated, fast.cells_inside);
     // The pass visits little more than the sector: its area is alpha R^2.
     EXPECT_LT(static_cast<double>(fast.cells_visited) * g.cell_area(), kSensing.alpha * 36.0 * 1.2);
     // The patch holds S dt at each inside cell.
@@ -84,7 +83,12 @@ TEST(FootprintPass, MatchesABruteForceQuadrature) {
         const double s = sensing(kSensing, q, {g.centre_x(ix), g.centre_y(patch.iy[r])});
         const bool in_d = m.mask()[g.index(ix, patch.iy[r])] != 0;
         // Single precision: C1 = R^2 - rho^2 loses ~1e-5 m^2 to cancellation near the arc.
-        EXPECT_NEAR(patch.dq[patch.offset[r] + c], in_d ? s * 0.01 : 0.0, 1e-5 * 0.01);
+        // A covered cell may sit in a skipped group of eight and get nothing.
+        const double got = patch.dq[patch.offset[r] + c];
+        const bool covered = textured.values()[g.index(ix, patch.iy[r])] >= static_cast<float>(kCoverage.c_star);
+        if (!(covered && got == 0.0)) {
+          EXPECT_NEAR(got, in_d ? s * 0.01 : 0.0, 1e-5 * 0.01);
+        }
         // The own map was integrated in place.
         const std::size_t idx = g.index(ix, patch.iy[r]);
         EXPECT_EQ(m.values()[idx], textured.values()[idx] + patch.dq[patch.offset[r] + c]);
@@ -97,6 +101,27 @@ TEST(FootprintPass, MatchesABruteForceQuadrature) {
     EXPECT_NEAR(e, m.error(), 1e-6 * m.error());
     EXPECT_NEAR(hp, m.hprime_integral(), 1e-6 * m.hprime_integral());
     EXPECT_EQ(unc, m.uncovered_cells());
+  }
+}
+
+TEST(FootprintPass, CountsTheSectorsCellsOnAFreshMap) {
+  const Grid g = make_grid(Domain{0, 0, 20, 16}, 0.05);
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> ux(-2.0, 22.0), uy(-2.0, 18.0), ut(-kPi, kPi);
+  FootprintPatch patch;
+  for (int k = 0; k < 20; ++k) {
+    CoverageMap m(g, mask_for(g, {Obstacle{{12.0, 9.0}, 1.0, 1.0}}), kCoverage.c_star);
+    const Pose q{ux(rng), uy(rng), ut(rng)};
+    const FootprintSums ref = reference_sums(m, q);
+    const FootprintSums fast = footprint_pass(kSensing, kCoverage, q, 0.01, m, nullptr, patch);
+    // Only groups of eight lying wholly in the obstacle are skipped on a fresh map.
+    EXPECT_LE(fast.cells_evaluated, fast.cells_visited);
+    EXPECT_GE(fast.cells_evaluated, fast.cells_visited * 9 / 10);  // 0 = 0 when the sector misses D
+    // Cells on the sector's boundary may fall either way in single precision.
+    EXPECT_NEAR(static_cast<double>(fast.cells_inside), static_cast<double>(ref.cells_inside), 4.0);
+    // On a fresh map the integrand's positive and negative parts nearly cancel (spec 6, "a
+    // degenerate start"): the float error scales with their size, about hS, not with a1.
+    EXPECT_NEAR(fast.a1, ref.a1, 2e-4 * std::abs(ref.a1) + 2e-5 * ref.hS + 1e-9);
   }
 }
 
@@ -114,7 +139,8 @@ TEST(FootprintPass, LawVanishesWhenTheFootprintIsCovered) {
   m.deposit(all);
   FootprintPatch patch;
   const FootprintSums s = footprint_pass(kSensing, kCoverage, Pose{3.0, 4.0, 0.4}, 0.01, m, nullptr, patch);
-  EXPECT_GT(s.cells_inside, 1000);
+  EXPECT_GT(s.cells_visited, 1000);
+  EXPECT_EQ(s.cells_evaluated, 0);  // every group is covered: skipped
   EXPECT_EQ(s.a1, 0.0);
   EXPECT_EQ(s.a2, 0.0);
   const Command c = coverage_command(kCoverage, s);

@@ -20,18 +20,24 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDt = 0.01;
 
-// A 10 x 10 m domain at h = 0.1 with one obstacle; cells with x < 4 covered (Q = 1 > C*).
+// A 10 x 10 m domain at h = 0.1 with one obstacle; by default cells with x < 4 covered
+// (Q = 1 > C*), otherwise the given column ranges [ix0, ix1).
 struct Rig {
   Grid g = make_grid(Domain{0.0, 0.0, 10.0, 10.0}, 0.1);
   std::vector<Obstacle> obstacles = {{Eigen::Vector2d(4.5, 5.0), 0.5, 1.0}};
   CoverageMap map{g, std::make_shared<const std::vector<std::uint8_t>>(domain_mask(g, obstacles)), 0.7};
 
-  Rig() { cover_columns(0, 40); }
+  explicit Rig(const std::vector<std::pair<int, int>>& covered = {{0, 40}}) {
+    for (const auto& [ix0, ix1] : covered) cover_columns(ix0, ix1);
+  }
 
   // Deposits Q += 1 on columns [ix0, ix1) of every row, by a hand-built footprint patch.
-  void cover_columns(int ix0, int ix1) {
+  void cover_columns(int ix0, int ix1) { cover_rect(ix0, ix1, 0, g.ny); }
+
+  // Deposits Q += 1 on the cells [ix0, ix1) x [iy0, iy1).
+  void cover_rect(int ix0, int ix1, int iy0, int iy1) {
     FootprintPatch p;
-    for (int iy = 0; iy < g.ny; ++iy) {
+    for (int iy = iy0; iy < iy1; ++iy) {
       p.iy.push_back(iy);
       p.ix0.push_back(ix0);
       p.count.push_back(ix1 - ix0);
@@ -162,7 +168,8 @@ TEST(SupervisorStall, DisabledOnlyWatches) {
 
 // Brute force: agents in index order each take the closest uncovered cell centre of D that
 // keeps obstacle_clearance from every obstacle surface and waypoint_separation from the
-// waypoints already taken.
+// waypoints already taken. (The scenes it is used on have no uncovered region smaller than
+// min_region_area.)
 std::vector<Eigen::Vector2d> brute_force_waypoints(const Rig& rig, const SupervisorParams& p,
                                                    const std::vector<Pose>& poses) {
   std::vector<Eigen::Vector2d> taken;
@@ -225,6 +232,31 @@ TEST(SupervisorWaypoints, ClosestFeasibleUncoveredCellCentres) {
     ++named;
   }
   EXPECT_EQ(named, 3);
+}
+
+TEST(SupervisorWaypoints, IgnoresUncoveredSpecksBelowMinRegionArea) {
+  // Covered x < 4 except two holes: A, 4 x 4 cells (0.16 m^2 < min_region_area 0.25) right
+  // next to the agent, and B, 6 x 6 cells (0.36 m^2) a little farther.
+  Rig rig(std::vector<std::pair<int, int>>{});
+  rig.cover_rect(0, 40, 0, 20);
+  rig.cover_rect(0, 40, 26, 48);
+  rig.cover_rect(0, 40, 52, 100);
+  rig.cover_rect(0, 12, 48, 52);
+  rig.cover_rect(16, 40, 48, 52);  // hole A: ix 12..15, iy 48..51
+  rig.cover_rect(0, 25, 20, 26);
+  rig.cover_rect(31, 40, 20, 26);  // hole B: ix 25..30, iy 20..25
+  ASSERT_TRUE(rig.uncovered({1.25, 4.95}));  // in A
+  ASSERT_TRUE(rig.uncovered({2.55, 2.55}));  // in B
+  ASSERT_FALSE(rig.uncovered({2.0, 4.0}));
+  ASSERT_GT(SupervisorParams{}.min_region_area, 0.16);
+  ASSERT_LT(SupervisorParams{}.min_region_area, 0.36);
+  const std::vector<Pose> poses = {{1.0, 5.0, 0.0}};
+  Supervisor s(params(2.0), 1, 1);
+  int k = 0;
+  run_until(s, rig, poses, {false}, k, 5.0, [&] { return s.activations() > 0; });
+  ASSERT_TRUE(s.waypoint(0).has_value());
+  // B's cell nearest to the agent, not A's.
+  EXPECT_NEAR((*s.waypoint(0) - Eigen::Vector2d(2.55, 2.55)).norm(), 0.0, 1e-9) << s.waypoint(0)->transpose();
 }
 
 TEST(SupervisorLeg, CommandDrivesTowardTheWaypoint) {
@@ -362,6 +394,8 @@ TEST(SupervisorLeg, ProgressResetsTheGiveUpClock) {
 // the next stall sends it to the same closest point, which is no news: the random interior
 // fallback picks instead.
 Eigen::Vector2d second_waypoint(const Rig& rig, std::uint64_t seed, bool* random_pick) {
+  // The first waypoint must be a plain closest-point pick.
+  EXPECT_TRUE(rig.uncovered(Eigen::Vector2d(1.05, 5.05)));
   Supervisor s(params(2.0), 1, seed);
   std::vector<Pose> poses = {{1.0, 5.0, 0.0}};
   int k = 0;
@@ -377,7 +411,10 @@ Eigen::Vector2d second_waypoint(const Rig& rig, std::uint64_t seed, bool* random
 }
 
 TEST(SupervisorRandom, FallbackIsDeterministicForASeedAndInTheInterior) {
-  const Rig rig;
+  // Uncovered: five stripes 0.3 m wide (no interior cells) and a 2 m wide band (columns
+  // 70..89, interior columns 75..84). Most uncovered cells are in stripes, so a pick that
+  // ignored the interior rule would land in one.
+  const Rig rig({{0, 10}, {13, 20}, {23, 30}, {33, 40}, {43, 50}, {53, 70}, {90, 100}});
   const SupervisorParams p = params(2.0);
   bool ra = false, rb = false;
   const Eigen::Vector2d a = second_waypoint(rig, 99, &ra);
