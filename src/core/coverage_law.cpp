@@ -46,7 +46,7 @@ struct Lanes {
 
 // Eight cells starting at dx: law integrands against ql, the own map qo updated in place,
 // S dt into dq. Lanes with in_d false (outside D, or past the row's end) change nothing.
-inline void cells8(const RowConstants& k, vf dx, vi in_d, vf ql, vf& qo, vf& dq, Lanes& acc) {
+__attribute__((always_inline)) inline void cells8(const RowConstants& k, vf dx, vi in_d, vf ql, vf& qo, vf& dq, Lanes& acc) {
   const vf bx = dx * k.c + k.dy * k.s;   // body frame: along the heading
   const vf by = -dx * k.s + k.dy * k.c;  // body frame: to the left
   const vf rho2 = vmax(dx * dx + k.dy * k.dy, splat(1e-30f));
@@ -83,13 +83,6 @@ inline void cells8(const RowConstants& k, vf dx, vi in_d, vf ql, vf& qo, vf& dq,
   acc.own.add(qo, dq, k.c_star);
 }
 
-// True when some lane of m is set.
-inline bool any(vi m) {
-  std::uint64_t w[4];
-  std::memcpy(w, &m, sizeof w);
-  return (w[0] | w[1] | w[2] | w[3]) != 0;
-}
-
 // One row of n cells, eight at a time; the tail goes through zero-padded copies whose extra
 // lanes have mask 0. A group whose cells of D all have Q_i >= C* is skipped: there h and h'
 // vanish (no law integrand, no change of e_i, e^_i or E), so nothing observable depends on
@@ -102,7 +95,7 @@ __attribute__((target_clones("avx2", "default"))) int row_kernel(const RowConsta
   int evaluated = 0;
   // Returns whether the group was evaluated; o and d come back for the caller to store.
   auto group = [&](int i, vf& o, const vf& l, vi in_d, vf& d) {
-    if (!any(in_d & (o < k.c_star))) {
+    if (!lanes::any(in_d & (o < k.c_star))) {
       d = vf{};
       return false;
     }
@@ -140,20 +133,39 @@ __attribute__((target_clones("avx2", "default"))) int row_kernel(const RowConsta
 
 }  // namespace
 
-FootprintSums footprint_pass(const SensingParams& sp, const CoverageParams& cp, const Pose& q, double dt,
-                             CoverageMap& own, const CoverageMap* law_map, FootprintPatch& patch) {
+void plan_footprint(const SensingParams& sp, const Pose& q, const Grid& g, FootprintPatch& patch) {
   patch.clear();
-  FootprintSums out;
-  const Grid& g = own.grid();
   const Bounds b = sector_bounds(sp, q);
   // Rows whose centre lies within the sector's y-extent; a cell is inside only if its centre is.
   const int iy0 = std::max(0, static_cast<int>(std::floor((b.ymin - g.ymin) / g.h - 0.5)));
   const int iy1 = std::min(g.ny - 1, static_cast<int>(std::ceil((b.ymax - g.ymin) / g.h - 0.5)));
+  const SectorScan scan = sector_scan(sp, q);
+  int used = 0;
+  for (int iy = iy0; iy <= iy1; ++iy) {
+    double x0 = 0.0, x1 = 0.0;
+    if (!sector_row_span(scan, g.centre_y(iy), x0, x1)) continue;
+    // One cell of slack each side: the kernel's own test decides, the span only bounds it.
+    const int ix0 = std::max(0, static_cast<int>(std::ceil((x0 - g.xmin) / g.h - 0.5)) - 1);
+    const int ix1 = std::min(g.nx - 1, static_cast<int>(std::floor((x1 - g.xmin) / g.h - 0.5)) + 1);
+    if (ix1 < ix0) continue;
+    patch.iy.push_back(iy);
+    patch.ix0.push_back(ix0);
+    patch.count.push_back(ix1 - ix0 + 1);
+    patch.offset.push_back(used);
+    used += ix1 - ix0 + 1;
+  }
+  // Grow only: the values are all written by the pass, so no need to clear them.
+  if (patch.dq.size() < static_cast<std::size_t>(used)) patch.dq.resize(static_cast<std::size_t>(used));
+}
+
+SliceSums evaluate_rows(const SensingParams& sp, const CoverageParams& cp, const Pose& q, double dt,
+                        CoverageMap& own, const CoverageMap* law_map, FootprintPatch& patch, std::size_t r0,
+                        std::size_t r1) {
+  const Grid& g = own.grid();
   const bool law_is_own = law_map == nullptr || law_map == &own;
   const float* law_q = law_is_own ? own.q_.data() : law_map->values().data();
   float* own_q = own.q_.data();
   const std::uint8_t* mask = own.mask_->data();
-
   RowConstants k{};
   k.h = static_cast<float>(g.h);
   k.c = static_cast<float>(std::cos(q.theta));
@@ -164,39 +176,55 @@ FootprintSums footprint_pass(const SensingParams& sp, const CoverageParams& cp, 
   k.c_star = static_cast<float>(cp.c_star);
   k.dt = static_cast<float>(dt);
   k.apex2 = static_cast<float>(g.h * g.h);
-  const SectorScan scan = sector_scan(sp, q);
-  // Eight single-precision lanes over the whole footprint (a few thousand cells): their
-  // rounding is far below the grid's quadrature error.
+  // Eight single-precision lanes over the slice (a thousand cells or two): their rounding is
+  // far below the grid's quadrature error.
   Lanes acc;
-  for (int iy = iy0; iy <= iy1; ++iy) {
-    const double y = g.centre_y(iy);
-    double x0 = 0.0, x1 = 0.0;
-    if (!sector_row_span(scan, y, x0, x1)) continue;
-    // One cell of slack each side: the kernel's own test decides, the span only bounds it.
-    const int ix0 = std::max(0, static_cast<int>(std::ceil((x0 - g.xmin) / g.h - 0.5)) - 1);
-    const int ix1 = std::min(g.nx - 1, static_cast<int>(std::floor((x1 - g.xmin) / g.h - 0.5)) + 1);
-    if (ix1 < ix0) continue;
-    const int n = ix1 - ix0 + 1;
-    const std::size_t off = patch.dq.size();
-    patch.iy.push_back(iy);
-    patch.ix0.push_back(ix0);
-    patch.count.push_back(n);
-    patch.offset.push_back(static_cast<int>(off));
-    patch.dq.resize(off + static_cast<std::size_t>(n));
-    k.dx0 = static_cast<float>(g.centre_x(ix0) - q.x);
-    k.dy = static_cast<float>(y - q.y);
-    const std::size_t base = g.index(ix0, iy);
-    out.cells_evaluated +=
-        row_kernel(k, n, law_q + base, own_q + base, mask + base, patch.dq.data() + off, law_is_own, acc);
-    out.cells_visited += n;
+  SliceSums out;
+  for (std::size_t r = r0; r < r1; ++r) {
+    const int n = patch.count[r];
+    k.dx0 = static_cast<float>(g.centre_x(patch.ix0[r]) - q.x);
+    k.dy = static_cast<float>(g.centre_y(patch.iy[r]) - q.y);
+    const std::size_t base = g.index(patch.ix0[r], patch.iy[r]);
+    out.law.cells_evaluated += row_kernel(k, n, law_q + base, own_q + base, mask + base,
+                                          patch.dq.data() + patch.offset[r], law_is_own, acc);
+    out.law.cells_visited += n;
   }
   const double area = g.cell_area();
-  out.a1 = lanes::sum(acc.mu) * area;
-  out.a2 = lanes::sum(acc.nu) * area;
-  out.hS = lanes::sum(acc.hs) * area;
-  out.cells_inside = static_cast<std::int64_t>(lanes::sum(acc.inside));
-  own.add_to_sums(lanes::sum(acc.own.dh), lanes::sum(acc.own.dhp), static_cast<std::int64_t>(lanes::sum(acc.own.covered)));
+  out.law.a1 = lanes::sum(acc.mu) * area;
+  out.law.a2 = lanes::sum(acc.nu) * area;
+  out.law.hS = lanes::sum(acc.hs) * area;
+  out.law.cells_inside = static_cast<std::int64_t>(lanes::sum(acc.inside));
+  out.dh = lanes::sum(acc.own.dh);
+  out.dhprime = lanes::sum(acc.own.dhp);
+  out.newly_covered = static_cast<std::int64_t>(lanes::sum(acc.own.covered));
   return out;
+}
+
+void add_slice(CoverageMap& own, const SliceSums& s, FootprintSums& total) {
+  own.add_to_sums(s.dh, s.dhprime, s.newly_covered);
+  total.a1 += s.law.a1;
+  total.a2 += s.law.a2;
+  total.hS += s.law.hS;
+  total.cells_visited += s.law.cells_visited;
+  total.cells_evaluated += s.law.cells_evaluated;
+  total.cells_inside += s.law.cells_inside;
+}
+
+std::pair<std::size_t, std::size_t> slice_rows(const FootprintPatch& p, int slice) {
+  const std::size_t n = p.iy.size();
+  const auto s = static_cast<std::size_t>(slice);
+  return {s * n / kPassSlices, (s + 1) * n / kPassSlices};
+}
+
+FootprintSums footprint_pass(const SensingParams& sp, const CoverageParams& cp, const Pose& q, double dt,
+                             CoverageMap& own, const CoverageMap* law_map, FootprintPatch& patch) {
+  plan_footprint(sp, q, own.grid(), patch);
+  FootprintSums total;
+  for (int s = 0; s < kPassSlices; ++s) {
+    const auto [r0, r1] = slice_rows(patch, s);
+    add_slice(own, evaluate_rows(sp, cp, q, dt, own, law_map, patch, r0, r1), total);
+  }
+  return total;
 }
 
 std::int64_t uncovered_in_patch(const CoverageMap& m, const FootprintPatch& p) {

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <utility>
 
 #include "core/coverage_map.hpp"
 #include "core/geometry.hpp"
@@ -37,6 +38,29 @@ struct FootprintSums {
 FootprintSums footprint_pass(const SensingParams& sp, const CoverageParams& cp, const Pose& q,
                              double dt, CoverageMap& own, const CoverageMap* law_map,
                              FootprintPatch& patch);
+
+/// A pass is evaluated in kPassSlices fixed slices of its rows, summed in slice order, so
+/// that a team can spread one agent's pass over threads with the same result on any count.
+constexpr int kPassSlices = 4;
+
+/// The footprint's rows (row spans of the sector, clipped to the grid) into `patch`.
+void plan_footprint(const SensingParams& sp, const Pose& q, const Grid& g, FootprintPatch& patch);
+
+/// One slice of a pass: its share of the law's integrals and of the own map's sums.
+struct SliceSums {
+  FootprintSums law;
+  double dh = 0.0, dhprime = 0.0;
+  std::int64_t newly_covered = 0;
+};
+/// Rows [r0, r1) of `slice_rows(patch, s)` of a planned patch: integrands against Q(t) of
+/// `law_map` (own map when null), S dt into the patch and onto `own`'s values. Slices of one
+/// agent touch disjoint rows and may run concurrently; their sums go in with add_slice.
+SliceSums evaluate_rows(const SensingParams& sp, const CoverageParams& cp, const Pose& q, double dt,
+                        CoverageMap& own, const CoverageMap* law_map, FootprintPatch& patch,
+                        std::size_t r0, std::size_t r1);
+std::pair<std::size_t, std::size_t> slice_rows(const FootprintPatch& p, int slice);
+/// Adds a slice to the own map's sums and to the pass's total; call in slice order.
+void add_slice(CoverageMap& own, const SliceSums& s, FootprintSums& total);
 
 /// Law (11): u = k_u a1, omega = k_omega a2.
 struct Command {

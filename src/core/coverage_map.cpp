@@ -50,8 +50,9 @@ std::vector<std::uint8_t> domain_mask(const Grid& g, const std::vector<Obstacle>
   return m;
 }
 
-CoverageMap::CoverageMap(const Grid& g, std::shared_ptr<const std::vector<std::uint8_t>> mask, double c_star)
-    : grid_(g), mask_(std::move(mask)), c_star_(c_star), c_star_f_(static_cast<float>(c_star)), q_(static_cast<std::size_t>(g.nx) * g.ny, 0.0f) {
+CoverageMap::CoverageMap(const Grid& g, std::shared_ptr<const std::vector<std::uint8_t>> mask, double c_star,
+                         Tracking tracking)
+    : grid_(g), mask_(std::move(mask)), c_star_(c_star), tracking_(tracking), c_star_f_(static_cast<float>(c_star)), q_(static_cast<std::size_t>(g.nx) * g.ny, 0.0f) {
   if (!mask_ || mask_->size() != q_.size()) throw std::invalid_argument("coverage map: mask size mismatch");
   recompute_sums();
 }
@@ -66,24 +67,27 @@ void CoverageMap::recompute_sums() {
     if (!m[k]) continue;
     ++domain_cells_;
     const double w = c_star_f_ - static_cast<double>(q_[k]);
+    if (w > 0.0) ++uncovered_;
+    if (tracking_ == Tracking::coverage_only) continue;
     sum_h_ += h_of(w);
     sum_hprime_ += hprime_of(w);
-    if (w > 0.0) ++uncovered_;
   }
 }
 
 namespace {
 
 // Q += dq over one row, eight cells at a time; cells outside D (mask 0) are left alone.
-__attribute__((target_clones("avx2", "default"))) void deposit_row(float* q, const float* dq,
-                                                                     const std::uint8_t* mask, int n,
-                                                                     float c_star, lanes::CoverageDelta& acc) {
+// Delta is lanes::CoverageDelta (all sums) or lanes::CoveredCount (the uncovered count only).
+// Inlined into each target clone of deposit_rows, so that it is compiled for that target.
+template <class Delta>
+__attribute__((always_inline)) inline void deposit_row(float* q, const float* dq, const std::uint8_t* mask, int n, float c_star, Delta& acc) {
   using lanes::vf;
   int i = 0;
   for (; i + lanes::kWidth <= n; i += lanes::kWidth) {
     vf qv, d;
-    std::memcpy(&qv, q + i, sizeof qv);
     std::memcpy(&d, dq + i, sizeof d);
+    if (!lanes::any(d != 0.0f)) continue;  // covered groups the pass skipped
+    std::memcpy(&qv, q + i, sizeof qv);
     acc.add(qv, lanes::vselect(lanes::mask_lanes(mask + i), d, lanes::splat(0.0f)), c_star);
     std::memcpy(q + i, &qv, sizeof qv);
   }
@@ -101,14 +105,50 @@ __attribute__((target_clones("avx2", "default"))) void deposit_row(float* q, con
 
 }  // namespace
 
-void CoverageMap::deposit(const FootprintPatch& p) {
-  lanes::CoverageDelta acc;
-  const float c = static_cast<float>(c_star_f_);
+// The rows of p with iy in [iy0, iy1).
+template <class Delta>
+__attribute__((target_clones("avx2", "default"))) void deposit_rows(const Grid& g, float* q, const FootprintPatch& p,
+                                                                      const std::uint8_t* mask, float c_star, int iy0,
+                                                                      int iy1, Delta& acc) {
   for (std::size_t r = 0; r < p.iy.size(); ++r) {
-    const std::size_t base = grid_.index(p.ix0[r], p.iy[r]);
-    deposit_row(q_.data() + base, p.dq.data() + p.offset[r], mask_->data() + base, p.count[r], c, acc);
+    if (p.iy[r] < iy0 || p.iy[r] >= iy1) continue;
+    const std::size_t base = g.index(p.ix0[r], p.iy[r]);
+    deposit_row(q + base, p.dq.data() + p.offset[r], mask + base, p.count[r], c_star, acc);
   }
+}
+
+constexpr int kDepositBands = 8;
+
+void CoverageMap::deposit(const FootprintPatch& p) {
+  const auto c = static_cast<float>(c_star_f_);
+  if (tracking_ == Tracking::coverage_only) {
+    lanes::CoveredCount acc;
+    deposit_rows(grid_, q_.data(), p, mask_->data(), c, 0, grid_.ny, acc);
+    add_to_sums(0.0, 0.0, static_cast<std::int64_t>(lanes::sum(acc.covered)));
+    return;
+  }
+  lanes::CoverageDelta acc;
+  deposit_rows(grid_, q_.data(), p, mask_->data(), c, 0, grid_.ny, acc);
   add_to_sums(lanes::sum(acc.dh), lanes::sum(acc.dhp), static_cast<std::int64_t>(lanes::sum(acc.covered)));
+}
+
+void CoverageMap::deposit_all(const std::vector<FootprintPatch>& patches, int threads) {
+  if (tracking_ != Tracking::coverage_only) {
+    for (const FootprintPatch& p : patches) deposit(p);
+    return;
+  }
+  const auto c = static_cast<float>(c_star_f_);
+  double covered[kDepositBands] = {};
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads) if (threads > 1)
+  for (int b = 0; b < kDepositBands; ++b) {
+    lanes::CoveredCount acc;
+    const int iy0 = b * grid_.ny / kDepositBands, iy1 = (b + 1) * grid_.ny / kDepositBands;
+    for (const FootprintPatch& p : patches) deposit_rows(grid_, q_.data(), p, mask_->data(), c, iy0, iy1, acc);
+    covered[b] = lanes::sum(acc.covered);
+  }
+  double total = 0.0;
+  for (double v : covered) total += v;
+  add_to_sums(0.0, 0.0, static_cast<std::int64_t>(total));
 }
 
 }  // namespace covsim

@@ -16,6 +16,7 @@ struct SensingParams;
 struct CoverageParams;
 struct FootprintSums;
 struct FootprintPatch;
+struct SliceSums;
 
 /// Regular grid over D. Cell (ix, iy) is the square [xmin + ix h, xmin + (ix + 1) h) x
 /// [ymin + iy h, ymin + (iy + 1) h); it is evaluated at its centre (xmin + (ix + 1/2) h, ...)
@@ -42,7 +43,8 @@ Grid make_grid(const Domain& d, double h);
 std::vector<std::uint8_t> domain_mask(const Grid& g, const std::vector<Obstacle>& obstacles);
 
 /// The increments S dt of one footprint, row by row: row k covers cells
-/// (ix0[k] .. ix0[k] + count[k] - 1, iy[k]) and its values start at offset[k] in dq.
+/// (ix0[k] .. ix0[k] + count[k] - 1, iy[k]) and its values start at offset[k] in dq
+/// (dq may be longer than the rows need: it is reused from step to step).
 struct FootprintPatch {
   std::vector<int> iy, ix0, count, offset;
   std::vector<float> dq;
@@ -52,7 +54,6 @@ struct FootprintPatch {
     ix0.clear();
     count.clear();
     offset.clear();
-    dq.clear();
   }
 };
 
@@ -60,7 +61,12 @@ struct FootprintPatch {
 /// cells with Q < C*. h(w) = max(0, w)^3.
 class CoverageMap {
  public:
-  CoverageMap(const Grid& g, std::shared_ptr<const std::vector<std::uint8_t>> mask, double c_star);
+  /// What the incremental sums cover: everything (an agent's map, whose e_i and e^_i the law
+  /// and the logs use) or only the uncovered count (the global map, for E).
+  enum class Tracking { errors, coverage_only };
+
+  CoverageMap(const Grid& g, std::shared_ptr<const std::vector<std::uint8_t>> mask, double c_star,
+              Tracking tracking = Tracking::errors);
 
   const Grid& grid() const { return grid_; }
   double c_star() const { return c_star_; }
@@ -71,10 +77,15 @@ class CoverageMap {
 
   /// Adds a footprint's increments; cells outside D carry none (footprint_pass zeroes them).
   void deposit(const FootprintPatch& p);
+  /// Adds several footprints' increments, in order, on up to `threads` threads: the map is
+  /// split into fixed row bands, so the result does not depend on the thread count.
+  void deposit_all(const std::vector<FootprintPatch>& patches, int threads);
 
-  /// e = integral over D of h(C* - Q), m^2 (spec eq. 6).
+  Tracking tracking() const { return tracking_; }
+  /// e = integral over D of h(C* - Q), m^2 (spec eq. 6); 0 for a coverage_only map.
   double error() const { return sum_h_ * grid_.cell_area(); }
-  /// Integral over D of h'(C* - Q), m^2; the S*-part of the Lyapunov-like error (8).
+  /// Integral over D of h'(C* - Q), m^2; the S*-part of the Lyapunov-like error (8); 0 for a
+  /// coverage_only map.
   double hprime_integral() const { return sum_hprime_ * grid_.cell_area(); }
   /// Cells of D with Q < C*, and their fraction of D: the normalised global error E.
   std::int64_t uncovered_cells() const { return uncovered_; }
@@ -87,8 +98,9 @@ class CoverageMap {
 
  private:
   // The fused pass integrates an agent's own map in place while it evaluates the law.
-  friend FootprintSums footprint_pass(const SensingParams&, const CoverageParams&, const Pose&, double,
-                                      CoverageMap&, const CoverageMap*, FootprintPatch&);
+  friend SliceSums evaluate_rows(const SensingParams&, const CoverageParams&, const Pose&, double,
+                                 CoverageMap&, const CoverageMap*, FootprintPatch&, std::size_t, std::size_t);
+  friend void add_slice(CoverageMap&, const SliceSums&, FootprintSums&);
   void add_to_sums(double dh, double dhprime, std::int64_t newly_covered) {
     sum_h_ += dh;
     sum_hprime_ += dhprime;
@@ -98,6 +110,7 @@ class CoverageMap {
   Grid grid_;
   std::shared_ptr<const std::vector<std::uint8_t>> mask_;
   double c_star_;
+  Tracking tracking_;
   double c_star_f_;  ///< C* as the single-precision kernel sees it, so both agree on 'covered'
   std::vector<float> q_;
   double sum_h_ = 0.0;

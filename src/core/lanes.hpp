@@ -37,6 +37,13 @@ inline vi mask_lanes(const std::uint8_t* p) {
   return __builtin_convertvector(b, vi) != 0;
 }
 
+/// True when some lane of m is set.
+inline bool any(vi m) {
+  std::uint64_t w[4];
+  std::memcpy(w, &m, sizeof w);
+  return (w[0] | w[1] | w[2] | w[3]) != 0;
+}
+
 inline double sum(vf v) {
   double s = 0.0;
   for (int l = 0; l < kWidth; ++l) s += static_cast<double>(v[l]);
@@ -55,6 +62,17 @@ struct CoverageDelta {
     dh += w1 * w1 * w1 - w0 * w0 * w0;
     dhp += 3.0f * (w1 * w1 - w0 * w0);
     covered += ones((w0 > 0.0f) & (w1 <= 0.0f));
+  }
+};
+
+/// Q += dq on eight cells, counting only the cells that reached C*.
+struct CoveredCount {
+  vf covered{};
+
+  void add(vf& q, vf dq, float c_star) {
+    const vi before = q < c_star;
+    q += dq;
+    covered += ones(before & (q >= c_star));
   }
 };
 

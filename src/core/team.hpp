@@ -28,6 +28,7 @@ class CoverageTeam {
   const FootprintSums& sums(std::size_t i) const { return sums_[i]; }
   const FootprintPatch& patch(std::size_t i) const { return patches_[i]; }
   const CoverageMap& own_map(std::size_t i) const { return own_[i]; }
+  /// Q = sum Q_i; tracks coverage only (E), not the error sums of the agents' maps.
   const CoverageMap& global_map() const { return global_; }
   const SensingParams& sensing() const { return sp_; }
   const CoverageParams& coverage() const { return cp_; }
@@ -42,6 +43,7 @@ class CoverageTeam {
   CoverageMap global_;
   std::vector<FootprintPatch> patches_;
   std::vector<FootprintSums> sums_;
+  std::vector<SliceSums> slices_;
 };
 
 }  // namespace covsim
