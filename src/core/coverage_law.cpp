@@ -42,6 +42,7 @@ struct RowConstants {
 struct Lanes {
   vf mu{}, nu{}, hs{}, inside{};
   lanes::CoverageDelta own;
+  lanes::CoveredCount global;
 };
 
 // Eight cells starting at dx: law integrands against ql, the own map qo updated in place,
@@ -88,7 +89,7 @@ __attribute__((always_inline)) inline void cells8(const RowConstants& k, vf dx, 
 // vanish (no law integrand, no change of e_i, e^_i or E), so nothing observable depends on
 // integrating Q_i further. Returns the number of cells evaluated.
 __attribute__((target_clones("avx2", "default"))) int row_kernel(const RowConstants& k, int n,
-                                                                   const float* ql, float* qo,
+                                                                   const float* ql, float* qo, float* qg,
                                                                    const std::uint8_t* mask, float* dq,
                                                                    bool law_is_own, Lanes& acc) {
   const vf step = {0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f};
@@ -111,6 +112,12 @@ __attribute__((target_clones("avx2", "default"))) int row_kernel(const RowConsta
     if (!law_is_own) std::memcpy(&l, ql + i, kBytes);
     if (group(i, o, l, lanes::mask_lanes(mask + i), d)) {
       std::memcpy(qo + i, &o, kBytes);
+      if (qg != nullptr) {
+        vf gv;
+        std::memcpy(&gv, qg + i, kBytes);
+        acc.global.add(gv, d, k.c_star);
+        std::memcpy(qg + i, &gv, kBytes);
+      }
       evaluated += kLanes;
     }
     std::memcpy(dq + i, &d, kBytes);
@@ -124,6 +131,12 @@ __attribute__((target_clones("avx2", "default"))) int row_kernel(const RowConsta
     std::memcpy(mb, mask + i, m);
     if (group(i, o, l, lanes::mask_lanes(mb), d)) {
       std::memcpy(qo + i, &o, sizeof(float) * m);
+      if (qg != nullptr) {
+        vf gv{};
+        std::memcpy(&gv, qg + i, sizeof(float) * m);
+        acc.global.add(gv, d, k.c_star);
+        std::memcpy(qg + i, &gv, sizeof(float) * m);
+      }
       evaluated += static_cast<int>(m);
     }
     std::memcpy(dq + i, &d, sizeof(float) * m);
@@ -159,9 +172,10 @@ void plan_footprint(const SensingParams& sp, const Pose& q, const Grid& g, Footp
 }
 
 SliceSums evaluate_rows(const SensingParams& sp, const CoverageParams& cp, const Pose& q, double dt,
-                        CoverageMap& own, const CoverageMap* law_map, FootprintPatch& patch, std::size_t r0,
-                        std::size_t r1) {
+                        CoverageMap& own, const CoverageMap* law_map, CoverageMap* global, FootprintPatch& patch,
+                        std::size_t r0, std::size_t r1) {
   const Grid& g = own.grid();
+  float* global_q = global != nullptr ? global->q_.data() : nullptr;
   const bool law_is_own = law_map == nullptr || law_map == &own;
   const float* law_q = law_is_own ? own.q_.data() : law_map->values().data();
   float* own_q = own.q_.data();
@@ -185,8 +199,8 @@ SliceSums evaluate_rows(const SensingParams& sp, const CoverageParams& cp, const
     k.dx0 = static_cast<float>(g.centre_x(patch.ix0[r]) - q.x);
     k.dy = static_cast<float>(g.centre_y(patch.iy[r]) - q.y);
     const std::size_t base = g.index(patch.ix0[r], patch.iy[r]);
-    out.law.cells_evaluated += row_kernel(k, n, law_q + base, own_q + base, mask + base,
-                                          patch.dq.data() + patch.offset[r], law_is_own, acc);
+    out.law.cells_evaluated += row_kernel(k, n, law_q + base, own_q + base, global_q ? global_q + base : nullptr,
+                                          mask + base, patch.dq.data() + patch.offset[r], law_is_own, acc);
     out.law.cells_visited += n;
   }
   const double area = g.cell_area();
@@ -197,6 +211,7 @@ SliceSums evaluate_rows(const SensingParams& sp, const CoverageParams& cp, const
   out.dh = lanes::sum(acc.own.dh);
   out.dhprime = lanes::sum(acc.own.dhp);
   out.newly_covered = static_cast<std::int64_t>(lanes::sum(acc.own.covered));
+  out.global_newly_covered = static_cast<std::int64_t>(lanes::sum(acc.global.covered));
   return out;
 }
 
@@ -210,10 +225,19 @@ void add_slice(CoverageMap& own, const SliceSums& s, FootprintSums& total) {
   total.cells_inside += s.law.cells_inside;
 }
 
+void add_to_global(CoverageMap& global, const SliceSums& s) { global.add_to_sums(0.0, 0.0, s.global_newly_covered); }
+
 std::pair<std::size_t, std::size_t> slice_rows(const FootprintPatch& p, int slice) {
+  // Equal shares of cells, not of rows: rows near the apex are short.
   const std::size_t n = p.iy.size();
-  const auto s = static_cast<std::size_t>(slice);
-  return {s * n / kPassSlices, (s + 1) * n / kPassSlices};
+  const long long cells = n == 0 ? 0 : p.offset[n - 1] + p.count[n - 1];
+  auto first_row_from = [&](int s) {
+    const long long target = cells * s / kPassSlices;
+    std::size_t r = 0;
+    while (r < n && p.offset[r] < target) ++r;
+    return r;
+  };
+  return {first_row_from(slice), slice + 1 == kPassSlices ? n : first_row_from(slice + 1)};
 }
 
 FootprintSums footprint_pass(const SensingParams& sp, const CoverageParams& cp, const Pose& q, double dt,
@@ -222,7 +246,7 @@ FootprintSums footprint_pass(const SensingParams& sp, const CoverageParams& cp, 
   FootprintSums total;
   for (int s = 0; s < kPassSlices; ++s) {
     const auto [r0, r1] = slice_rows(patch, s);
-    add_slice(own, evaluate_rows(sp, cp, q, dt, own, law_map, patch, r0, r1), total);
+    add_slice(own, evaluate_rows(sp, cp, q, dt, own, law_map, nullptr, patch, r0, r1), total);
   }
   return total;
 }

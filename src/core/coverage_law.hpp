@@ -51,16 +51,20 @@ struct SliceSums {
   FootprintSums law;
   double dh = 0.0, dhprime = 0.0;
   std::int64_t newly_covered = 0;
+  std::int64_t global_newly_covered = 0;  ///< cells of `global` that reached C*
 };
 /// Rows [r0, r1) of `slice_rows(patch, s)` of a planned patch: integrands against Q(t) of
-/// `law_map` (own map when null), S dt into the patch and onto `own`'s values. Slices of one
-/// agent touch disjoint rows and may run concurrently; their sums go in with add_slice.
+/// `law_map` (own map when null), S dt into the patch and onto the values of `own` and, when
+/// not null, of `global` (a coverage_only map: its count goes in with add_to_global). Slices
+/// of one agent touch disjoint rows and may run concurrently; their sums go in with add_slice.
 SliceSums evaluate_rows(const SensingParams& sp, const CoverageParams& cp, const Pose& q, double dt,
-                        CoverageMap& own, const CoverageMap* law_map, FootprintPatch& patch,
-                        std::size_t r0, std::size_t r1);
+                        CoverageMap& own, const CoverageMap* law_map, CoverageMap* global,
+                        FootprintPatch& patch, std::size_t r0, std::size_t r1);
 std::pair<std::size_t, std::size_t> slice_rows(const FootprintPatch& p, int slice);
 /// Adds a slice to the own map's sums and to the pass's total; call in slice order.
 void add_slice(CoverageMap& own, const SliceSums& s, FootprintSums& total);
+/// Adds a slice's count of newly covered cells to the global map it wrote.
+void add_to_global(CoverageMap& global, const SliceSums& s);
 
 /// Law (11): u = k_u a1, omega = k_omega a2.
 struct Command {

@@ -105,16 +105,29 @@ __attribute__((always_inline)) inline void deposit_row(float* q, const float* dq
 
 }  // namespace
 
-// The rows of p with iy in [iy0, iy1).
+// The rows of p with iy in [iy0, iy1). Not templates: GCC makes target clones of plain
+// functions only, and the lane code must be compiled for each target.
 template <class Delta>
-__attribute__((target_clones("avx2", "default"))) void deposit_rows(const Grid& g, float* q, const FootprintPatch& p,
-                                                                      const std::uint8_t* mask, float c_star, int iy0,
-                                                                      int iy1, Delta& acc) {
+__attribute__((always_inline)) inline void deposit_band(const Grid& g, float* q, const FootprintPatch& p,
+                                                        const std::uint8_t* mask, float c_star, int iy0, int iy1,
+                                                        Delta& acc) {
   for (std::size_t r = 0; r < p.iy.size(); ++r) {
     if (p.iy[r] < iy0 || p.iy[r] >= iy1) continue;
     const std::size_t base = g.index(p.ix0[r], p.iy[r]);
     deposit_row(q + base, p.dq.data() + p.offset[r], mask + base, p.count[r], c_star, acc);
   }
+}
+
+__attribute__((target_clones("avx2", "default"))) void deposit_rows(const Grid& g, float* q, const FootprintPatch& p,
+                                                                      const std::uint8_t* mask, float c_star, int iy0,
+                                                                      int iy1, lanes::CoverageDelta& acc) {
+  deposit_band(g, q, p, mask, c_star, iy0, iy1, acc);
+}
+
+__attribute__((target_clones("avx2", "default"))) void deposit_rows(const Grid& g, float* q, const FootprintPatch& p,
+                                                                      const std::uint8_t* mask, float c_star, int iy0,
+                                                                      int iy1, lanes::CoveredCount& acc) {
+  deposit_band(g, q, p, mask, c_star, iy0, iy1, acc);
 }
 
 constexpr int kDepositBands = 8;
@@ -139,7 +152,7 @@ void CoverageMap::deposit_all(const std::vector<FootprintPatch>& patches, int th
   }
   const auto c = static_cast<float>(c_star_f_);
   double covered[kDepositBands] = {};
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads) if (threads > 1)
+#pragma omp parallel for schedule(static, 1) num_threads(threads) if (threads > 1)
   for (int b = 0; b < kDepositBands; ++b) {
     lanes::CoveredCount acc;
     const int iy0 = b * grid_.ny / kDepositBands, iy1 = (b + 1) * grid_.ny / kDepositBands;

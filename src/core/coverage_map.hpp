@@ -99,8 +99,10 @@ class CoverageMap {
  private:
   // The fused pass integrates an agent's own map in place while it evaluates the law.
   friend SliceSums evaluate_rows(const SensingParams&, const CoverageParams&, const Pose&, double,
-                                 CoverageMap&, const CoverageMap*, FootprintPatch&, std::size_t, std::size_t);
+                                 CoverageMap&, const CoverageMap*, CoverageMap*, FootprintPatch&, std::size_t,
+                                 std::size_t);
   friend void add_slice(CoverageMap&, const SliceSums&, FootprintSums&);
+  friend void add_to_global(CoverageMap&, const SliceSums&);
   void add_to_sums(double dh, double dhprime, std::int64_t newly_covered) {
     sum_h_ += dh;
     sum_hprime_ += dhprime;

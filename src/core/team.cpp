@@ -1,5 +1,7 @@
 #include "core/team.hpp"
 
+#include <algorithm>
+
 namespace covsim {
 
 namespace {
@@ -12,36 +14,54 @@ CoverageTeam::CoverageTeam(const Grid& g, const std::vector<Obstacle>& obstacles
                            const SensingParams& sp, const CoverageParams& cp, LawMap law_map)
     : sp_(sp), cp_(cp), law_map_(law_map),
       global_(g, shared_mask(g, obstacles), cp.c_star, CoverageMap::Tracking::coverage_only),
-      patches_(agents), sums_(agents), slices_(agents * kPassSlices) {
+      patches_(agents), sums_(agents) {
   own_.reserve(agents);
   for (std::size_t i = 0; i < agents; ++i) own_.emplace_back(g, global_.shared_mask(), cp.c_star);
 }
 
+namespace {
+
+// The map is cut into fixed row bands; a band is the unit of parallel work.
+constexpr int kBands = 16;
+
+// Rows of p (sorted by iy) with iy in band b of a grid of ny rows.
+std::pair<std::size_t, std::size_t> band_rows(const FootprintPatch& p, int b, int ny) {
+  const int iy0 = b * ny / kBands, iy1 = (b + 1) * ny / kBands;
+  const auto lo = std::lower_bound(p.iy.begin(), p.iy.end(), iy0);
+  const auto hi = std::lower_bound(lo, p.iy.end(), iy1);
+  return {static_cast<std::size_t>(lo - p.iy.begin()), static_cast<std::size_t>(hi - p.iy.begin())};
+}
+
+}  // namespace
+
 void CoverageTeam::step(const std::vector<Pose>& poses, double dt, int threads) {
-  const int n = static_cast<int>(own_.size());
-  const CoverageMap* law = law_map_ == LawMap::global ? &global_ : nullptr;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads) if (threads > 1)
-  for (int i = 0; i < n; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    plan_footprint(sp_, poses[k], global_.grid(), patches_[k]);
-  }
-  // Work items are (agent, slice). Each writes only its agent's rows of its own map and reads
-  // Q(t) of the global one, so items are independent; their sums are combined in a fixed
-  // order afterwards and the global map is written in agent order.
-  const int items = n * kPassSlices;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads) if (threads > 1)
-  for (int w = 0; w < items; ++w) {
-    const auto k = static_cast<std::size_t>(w / kPassSlices);
-    const auto [r0, r1] = slice_rows(patches_[k], w % kPassSlices);
-    slices_[static_cast<std::size_t>(w)] = evaluate_rows(sp_, cp_, poses[k], dt, own_[k], law, patches_[k], r0, r1);
-  }
-  for (std::size_t k = 0; k < own_.size(); ++k) {
-    sums_[k] = FootprintSums{};
-    for (int s = 0; s < kPassSlices; ++s) {
-      add_slice(own_[k], slices_[k * kPassSlices + static_cast<std::size_t>(s)], sums_[k]);
+  const std::size_t n = own_.size();
+  const int ny = global_.grid().ny;
+  for (std::size_t k = 0; k < n; ++k) plan_footprint(sp_, poses[k], global_.grid(), patches_[k]);
+  slices_.resize(n * kBands);
+  const bool global_law = law_map_ == LawMap::global;
+  // A band's work is every agent's rows in that band, agent after agent. Bands are disjoint,
+  // so they run concurrently; within a band each cell of Q gets its increments in agent
+  // order, whatever the thread count. With the global law, the passes read Q(t), so Q is
+  // written only afterwards.
+#pragma omp parallel for schedule(static, 1) num_threads(threads) if (threads > 1)
+  for (int b = 0; b < kBands; ++b) {
+    for (std::size_t k = 0; k < n; ++k) {
+      const auto [r0, r1] = band_rows(patches_[k], b, ny);
+      slices_[k * kBands + static_cast<std::size_t>(b)] =
+          evaluate_rows(sp_, cp_, poses[k], dt, own_[k], global_law ? &global_ : nullptr,
+                        global_law ? nullptr : &global_, patches_[k], r0, r1);
     }
   }
-  global_.deposit_all(patches_, threads);
+  if (global_law) global_.deposit_all(patches_, threads);
+  for (std::size_t k = 0; k < n; ++k) {
+    sums_[k] = FootprintSums{};
+    for (int b = 0; b < kBands; ++b) {
+      const SliceSums& slice = slices_[k * kBands + static_cast<std::size_t>(b)];
+      add_slice(own_[k], slice, sums_[k]);
+      add_to_global(global_, slice);
+    }
+  }
 }
 
 }  // namespace covsim
