@@ -204,10 +204,9 @@ std::optional<Eigen::Vector2d> Supervisor::pick_random_interior(const CoverageMa
 
 void Supervisor::activate(double t, const CoverageMap& global, const std::vector<Pose>& poses,
                           const std::vector<Obstacle>& obstacles) {
-  ++activations_;
   mark_regions(global);
-  events_.push_back({t, SupervisorEvent::Kind::activated, -1, Eigen::Vector2d::Zero(), false});
   std::vector<Eigen::Vector2d> taken;
+  std::vector<SupervisorEvent> sent;
   for (std::size_t i = 0; i < agents_.size(); ++i) {
     Agent& a = agents_[i];
     std::optional<Eigen::Vector2d> wp = pick_closest(global, poses[i].position(), obstacles, taken);
@@ -226,9 +225,18 @@ void Supervisor::activate(double t, const CoverageMap& global, const std::vector
     a.best_distance = (*wp - poses[i].position()).norm();
     a.best_time = t;
     taken.push_back(*wp);
-    events_.push_back({t, SupervisorEvent::Kind::activated, static_cast<int>(i), *wp, random_pick});
+    sent.push_back({t, SupervisorEvent::Kind::activated, static_cast<int>(i), *wp, random_pick});
   }
   history_.clear();
+  if (sent.empty()) {
+    // Nothing left worth a trip (only specks below min_region_area, or nothing feasible):
+    // not an activation; the stall test starts afresh.
+    idle_since_ = t;
+    return;
+  }
+  ++activations_;
+  events_.push_back({t, SupervisorEvent::Kind::activated, -1, Eigen::Vector2d::Zero(), false});
+  events_.insert(events_.end(), sent.begin(), sent.end());
 }
 
 }  // namespace covsim

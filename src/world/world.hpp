@@ -28,7 +28,7 @@ struct Ray {
   int ignore_robot = -1;
 };
 
-/// Two bodies touching or interpenetrating.
+/// Two bodies that interpenetrate (depth > 0).
 struct Contact {
   HitKind kind_a = HitKind::robot;
   int a = -1;

@@ -149,6 +149,24 @@ TEST(SupervisorStall, NoActivationWhenEverythingIsCovered) {
   EXPECT_FALSE(s.first_stall_time().has_value());
 }
 
+// Only a speck below min_region_area is left: E > 0 stalls, but no trip is worth it, so the
+// supervisor sends nobody and does not count an activation.
+TEST(SupervisorStall, SpecksAloneAreNoActivation) {
+  Rig speck(std::vector<std::pair<int, int>>{});  // all covered but a 2 x 2-cell speck (0.04 m^2)
+  speck.cover_rect(0, 100, 0, 50);
+  speck.cover_rect(0, 100, 52, 100);
+  speck.cover_rect(0, 70, 50, 52);
+  speck.cover_rect(72, 100, 50, 52);
+  ASSERT_GT(speck.map.uncovered_fraction(), 0.0);
+  Supervisor s(params(1.0), kPoses.size(), 1);
+  const std::vector<bool> touches(kPoses.size(), false);
+  for (int k = 0; k * kDt <= 5.0; ++k) s.update(k * kDt, speck.map, kPoses, speck.obstacles, touches);
+  EXPECT_EQ(s.activations(), 0);
+  EXPECT_TRUE(s.events().empty());
+  for (std::size_t i = 0; i < kPoses.size(); ++i) EXPECT_EQ(s.mode(i), AgentMode::coverage);
+  EXPECT_TRUE(s.first_stall_time().has_value());
+}
+
 TEST(SupervisorStall, DisabledOnlyWatches) {
   const Rig rig;
   SupervisorParams p = params(2.0);
