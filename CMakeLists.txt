@@ -26,6 +26,11 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(yaml-cpp REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(Threads REQUIRED)
+find_package(assimp REQUIRED)
+find_package(PkgConfig REQUIRED)
+# Debian's BulletConfig.cmake is broken; pkg-config carries the right flags. The single-
+# precision build is chosen on purpose (see src/world/bullet_convert.hpp).
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)
 
 # core: the pure model. Eigen (and OpenMP for the footprint passes) only.
 add_library(covsim_core STATIC
@@ -37,7 +42,8 @@ add_library(covsim_core STATIC
   src/core/strategy.cpp
   src/core/safety.cpp
   src/core/supervisor.cpp
-  src/core/team.cpp)
+  src/core/team.cpp
+  src/core/neighbour_grid.cpp)
 target_include_directories(covsim_core PUBLIC src)
 target_link_libraries(covsim_core PUBLIC Eigen3::Eigen PRIVATE covsim_warnings OpenMP::OpenMP_CXX)
 # The per-cell loops (core/lanes.hpp) use GCC vector extensions with AVX2/SSE clones. These
@@ -48,18 +54,22 @@ set_source_files_properties(src/core/coverage_law.cpp src/core/coverage_map.cpp 
 
 # world: the physical worlds behind one interface.
 add_library(covsim_world STATIC
-  src/world/kinematic_world.cpp)
-target_link_libraries(covsim_world PUBLIC covsim_core PRIVATE covsim_warnings)
+  src/world/kinematic_world.cpp
+  src/world/bullet_world.cpp)
+target_link_libraries(covsim_world PUBLIC covsim_core PRIVATE covsim_warnings PkgConfig::BULLET)
 
 # io: scene files, logs, images, plots. yaml-cpp and OpenCV live here only.
 add_library(covsim_io STATIC
   src/io/scene.cpp
+  src/io/mesh_loader.cpp
   src/io/output_dir.cpp
   src/io/heatmap.cpp
   src/io/plots.cpp
   src/io/run_log.cpp)
-target_link_libraries(covsim_io PUBLIC covsim_core PRIVATE covsim_warnings yaml-cpp
+target_link_libraries(covsim_io PUBLIC covsim_core PRIVATE covsim_warnings yaml-cpp assimp::assimp
   opencv_core opencv_imgproc opencv_imgcodecs)
+# Scene files name meshes relative to themselves; the default robot and obstacle meshes live here.
+target_compile_definitions(covsim_io PRIVATE COVSIM_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
 target_include_directories(covsim_io SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 # app: the run loop and the command line.

@@ -4,11 +4,15 @@
 
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <string>
 
 #include "app/simulation.hpp"
 #include "core/team.hpp"
+#include "io/mesh_loader.hpp"
 #include "io/scene.hpp"
+#include "world/bullet_world.hpp"
+#include "world/kinematic_world.hpp"
 
 namespace covsim {
 namespace {
@@ -53,10 +57,12 @@ void BM_FootprintCells(benchmark::State& state) {
 BENCHMARK(BM_FootprintCells)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMicrosecond)->UseRealTime();
 
 // The paper scene with the supervisor until E <= 1 % (as `covsim run` does it), no file
-// output: simulated seconds per wall second.
+// output: simulated seconds per wall second, in the Bullet world (arg 1 = 0) or the
+// kinematic one (1).
 void BM_PaperRun(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(0));
-  const Scene scene = load_scene(paper_scene());
+  const bool kinematic = state.range(1) != 0;
+  const Scene scene = load_scene(paper_scene(), {{"world", kinematic ? "kinematic" : "bullet"}});
   double sim_s = 0.0, wall_s = 0.0;
   for (auto _ : state) {
     Simulation sim(scene, threads);
@@ -68,7 +74,68 @@ void BM_PaperRun(benchmark::State& state) {
   }
   state.counters["real_time_factor"] = sim_s / wall_s;
 }
-BENCHMARK(BM_PaperRun)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+BENCHMARK(BM_PaperRun)
+    ->Args({1, 1})
+    ->Args({1, 0})
+    ->Args({2, 1})
+    ->Args({2, 0})
+    ->ArgNames({"threads", "kinematic"})
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime()
+    ->Iterations(1);
+
+// The physical world alone: N robots at the paper's density (125 m^2 each) among N/2.5
+// cylinders, driven with fixed commands; one iteration = 1 s simulated (100 control steps at
+// 240 Hz substeps) plus each step's batch of 16 rear rays per robot. Arg 1: 0 = Bullet,
+// 1 = kinematic.
+void BM_WorldSecond(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const bool kinematic = state.range(1) != 0;
+  const double side = std::sqrt(125.0 * n);
+  const int per_row = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
+  const double pitch = side / per_row;
+  std::vector<Pose> poses;
+  std::vector<Obstacle> obstacles;
+  for (int i = 0; i < n; ++i) {
+    const double x = (i % per_row + 0.5) * pitch, y = (i / per_row + 0.5) * pitch;
+    poses.push_back({x, y, 0.7 * i});
+    if (i % 5 < 2) obstacles.push_back({{x + 0.5 * pitch, y + 0.5 * pitch}, 1.0, 1.0});
+  }
+  std::unique_ptr<World> world;
+  if (kinematic) {
+    world = std::make_unique<KinematicWorld>(poses, 0.4, obstacles);
+  } else {
+    const RobotBody body{load_mesh(std::string(COVSIM_SOURCE_DIR) + "/assets/robot.obj"), 0.4, 10.0, 0.5};
+    world = std::make_unique<BulletWorld>(poses, body, obstacles, BulletConfig{240.0, false, Domain{0, 0, side, side}, 0.5});
+  }
+  std::vector<Ray> rays(static_cast<std::size_t>(n) * 16);
+  std::vector<RayHit> hits;
+  for (auto _ : state) {
+    for (int step = 0; step < 100; ++step) {
+      for (int i = 0; i < n; ++i) {
+        const Pose q = world->pose(static_cast<std::size_t>(i));
+        world->set_command(static_cast<std::size_t>(i), {0.3, (i % 2 ? 0.2 : -0.2)});
+        for (int k = 0; k < 16; ++k) {
+          const double a = q.theta + kPi - kPi / 6.0 + (kPi / 3.0) * k / 15.0;
+          rays[static_cast<std::size_t>(i * 16 + k)] = {q.position(), {std::cos(a), std::sin(a)}, 6.0, i};
+        }
+      }
+      world->cast_rays(rays, hits);
+      world->step(0.01);
+    }
+    benchmark::DoNotOptimize(hits.data());
+  }
+  state.counters["sim_s_per_wall_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["rays_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()) * 100.0 * n * 16, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_WorldSecond)
+    ->Args({5, 0})
+    ->Args({5, 1})
+    ->Args({50, 0})
+    ->Args({500, 0})
+    ->ArgNames({"robots", "kinematic"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace covsim

@@ -4,7 +4,7 @@
 name: crowded
 seed: 1
 mode: safe
-world: kinematic
+world: bullet
 domain: {min: [0, 0], max: [20, 20]}
 grid: {resolution: 0.05}
 time: {dt: 0.01, duration: 120}

@@ -4,7 +4,7 @@
 name: head_on
 seed: 1
 mode: paper
-world: kinematic
+world: bullet
 domain: {min: [0, 0], max: [20, 10]}
 grid: {resolution: 0.05}
 time: {dt: 0.01, duration: 30}

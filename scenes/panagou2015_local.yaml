@@ -4,7 +4,7 @@
 name: panagou2015_local
 seed: 1
 mode: paper
-world: kinematic
+world: bullet
 domain: {min: [0, 0], max: [25, 25]}
 grid: {resolution: 0.05}
 time: {dt: 0.01, duration: 250}

@@ -12,14 +12,17 @@ add_executable(covsim_unit_tests
   core/safety_test.cpp
   core/supervisor_test.cpp
   world/kinematic_world_test.cpp
+  world/bullet_world_test.cpp
   io/scene_test.cpp
+  io/mesh_loader_test.cpp
   io/output_dir_test.cpp
   io/heatmap_test.cpp
   io/run_log_test.cpp)
 target_link_libraries(covsim_unit_tests PRIVATE covsim_app GTest::gtest_main covsim_warnings)
 target_compile_definitions(covsim_unit_tests PRIVATE
   COVSIM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
-  COVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  COVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  COVSIM_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
 gtest_discover_tests(covsim_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 # Whole runs in-process and through the covsim binary: label `scenario`.
@@ -38,8 +41,10 @@ gtest_discover_tests(covsim_scenario_tests PROPERTIES LABELS scenario DISCOVERY_
 file(GLOB shipped_scenes CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenes/*.yaml)
 foreach(scene ${shipped_scenes})
   get_filename_component(stem ${scene} NAME_WE)
-  add_test(NAME smoke.${stem}
-    COMMAND ${CMAKE_COMMAND} -DCOVSIM=$<TARGET_FILE:covsim> -DSCENE=${scene}
-      -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke/${stem} -P ${CMAKE_CURRENT_SOURCE_DIR}/smoke.cmake)
-  set_tests_properties(smoke.${stem} PROPERTIES LABELS "scenario;smoke" TIMEOUT 300)
+  foreach(world bullet kinematic)
+    add_test(NAME smoke.${world}.${stem}
+      COMMAND ${CMAKE_COMMAND} -DCOVSIM=$<TARGET_FILE:covsim> -DSCENE=${scene} -DWORLD=${world}
+        -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke/${world}/${stem} -P ${CMAKE_CURRENT_SOURCE_DIR}/smoke.cmake)
+    set_tests_properties(smoke.${world}.${stem} PROPERTIES LABELS "scenario;smoke" TIMEOUT 300)
+  endforeach()
 endforeach()

@@ -1,5 +1,5 @@
 # One shipped scene, a short run through the covsim binary, then its outputs file by file:
-#   cmake -DCOVSIM=<covsim> -DSCENE=<scene.yaml> -DOUT=<folder> -P smoke.cmake
+#   cmake -DCOVSIM=<covsim> -DSCENE=<scene.yaml> -DOUT=<folder> [-DWORLD=bullet|kinematic] -P smoke.cmake
 foreach(var COVSIM SCENE OUT)
   if(NOT DEFINED ${var} OR "${${var}}" STREQUAL "")
     message(FATAL_ERROR "smoke.cmake: -D${var}=... is required")
@@ -7,9 +7,12 @@ foreach(var COVSIM SCENE OUT)
 endforeach()
 
 file(REMOVE_RECURSE "${OUT}")
+if(NOT DEFINED WORLD OR WORLD STREQUAL "")
+  set(WORLD bullet)
+endif()
 execute_process(
   COMMAND "${COVSIM}" run "${SCENE}" --out "${OUT}" --duration 3 --quiet
-          --set "outputs.heatmap_times=[1]"
+          --set "outputs.heatmap_times=[1]" --set "world=${WORLD}"
   RESULT_VARIABLE rc
   OUTPUT_VARIABLE out
   ERROR_VARIABLE err)
@@ -17,7 +20,7 @@ if(NOT rc STREQUAL "0")
   message(FATAL_ERROR "smoke: covsim run ${SCENE} failed (exit ${rc})\nstdout:\n${out}\nstderr:\n${err}")
 endif()
 
-set(expected scene.yaml timeseries.csv global.csv summary.json events.csv
+set(expected scene.yaml timeseries.csv global.csv summary.json events.csv contacts.csv
     heatmap_final.png heatmap_t0001.png robot_0_final.png)
 find_program(GNUPLOT gnuplot)
 if(GNUPLOT)

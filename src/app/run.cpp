@@ -37,6 +37,16 @@ const char* mode_label(const RobotState& r) {
   return r.strategy == StrategyCase::coverage ? to_string(r.mode) : to_string(r.strategy);
 }
 
+std::string body_name(HitKind kind, int id) {
+  switch (kind) {
+    case HitKind::robot: return "robot_" + std::to_string(id);
+    case HitKind::obstacle: return "obstacle_" + std::to_string(id);
+    case HitKind::wall: return "wall_" + std::to_string(id);
+    case HitKind::none: break;
+  }
+  return "none";
+}
+
 std::string heatmap_name(double t) {
   char buf[64];
   if (std::abs(t - std::round(t)) < 1e-9) {
@@ -142,7 +152,7 @@ JsonObject summary_of(const Simulation& sim, double wall_s, std::optional<double
   out.add("scene", s.name);
   out.add("source", s.source_path);
   out.add("seed", static_cast<std::int64_t>(s.seed));
-  out.add("world", std::string("kinematic"));
+  out.add("world", std::string(s.world == WorldKind::bullet ? "bullet" : "kinematic"));
   out.add("robots", static_cast<std::int64_t>(s.robots.size()));
   out.add("sim_time", sim.time());
   out.add("steps", sim.steps());
@@ -175,6 +185,7 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
   Simulation sim(scene, opt.threads);
   CsvLog timeseries(dir / "timeseries.csv", kTimeseriesHeader);
   CsvLog global(dir / "global.csv", kGlobalHeader);
+  CsvLog contacts(dir / "contacts.csv", "t,body_a,body_b,depth");
 
   const std::int64_t record_stride = std::max<std::int64_t>(1, std::llround(scene.outputs.record_every / scene.dt));
   const std::int64_t total_steps = std::llround(scene.duration / scene.dt);
@@ -200,6 +211,10 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
   record();
   while (sim.steps() < total_steps) {
     sim.step();
+    for (const Contact& c : sim.contacts()) {
+      contacts.row(format_double(sim.time()) + "," + body_name(c.kind_a, c.a) + "," + body_name(c.kind_b, c.b) + "," +
+                   format_double(c.depth));
+    }
     if (sim.steps() % record_stride == 0) record();
     while (next_heat < heat_times.size() && sim.time() >= heat_times[next_heat] - 1e-9) {
       write_global_heatmap(sim, dir / heatmap_name(heat_times[next_heat]),
@@ -217,6 +232,7 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
   progress.update(sim, true);
   timeseries.close();
   global.close();
+  contacts.close();
 
   CsvLog events(dir / "events.csv", kEventsHeader);
   for (const SupervisorEvent& e : sim.supervisor().events()) events.row(format_event_row(e));

@@ -5,6 +5,8 @@
 #include <limits>
 
 #include "core/safety.hpp"
+#include "io/mesh_loader.hpp"
+#include "world/bullet_world.hpp"
 #include "world/kinematic_world.hpp"
 
 namespace covsim {
@@ -14,9 +16,19 @@ namespace {
 std::unique_ptr<World> make_world(const Scene& s) {
   switch (s.world) {
     case WorldKind::kinematic: return std::make_unique<KinematicWorld>(s.robots, s.body_radius, s.obstacles);
+    case WorldKind::bullet: {
+      const RobotBody body{load_mesh(s.robot_mesh), s.body_radius, s.robot_mass, s.robot_friction};
+      const BulletConfig config{s.physics.substep_hz, s.physics.walls, s.domain, s.physics.wall_height};
+      return std::make_unique<BulletWorld>(s.robots, body, s.obstacles, config);
+    }
   }
   return nullptr;
 }
+
+// Robots farther apart than this are not each other's neighbours: beyond R_d no branch of
+// the strategy looks at them, and the extra metre keeps every barrier of the safety layer
+// that could bind within one step (|u| <= k_i ~ 10 m/s, dt ~ 0.01 s).
+double neighbour_radius(const Scene& s) { return s.avoidance.R_d + 1.0; }
 
 double clamp_abs(double v, double limit, std::int64_t& binds) {
   if (std::abs(v) <= limit) return v;
@@ -34,6 +46,7 @@ Simulation::Simulation(const Scene& scene, int threads)
             scene.coverage, scene.law_map),
       supervisor_(scene.supervisor, scene.robots.size(), scene.seed),
       robots_(scene.robots.size()),
+      grid_(neighbour_radius(scene)),
       neighbours_(scene.robots.size()),
       rear_(scene.robots.size()) {
   const std::size_t n = scene.robots.size();
@@ -74,6 +87,9 @@ void Simulation::sense(std::vector<Pose>& poses) {
     }
   }
   world_->cast_rays(rays_, hits_);
+  positions_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) positions_[i] = poses[i].position();
+  grid_.build(positions_);
   for (std::size_t i = 0; i < n; ++i) {
     rear_[i].resize(static_cast<std::size_t>(m));
     for (int k = 0; k < m; ++k) {
@@ -83,10 +99,8 @@ void Simulation::sense(std::vector<Pose>& poses) {
     // Neighbours from poses, as the paper assumes; obstacles are neighbours that do not move.
     std::vector<Neighbour>& nb = neighbours_[i];
     nb.clear();
-    for (std::size_t j = 0; j < n; ++j) {
-      if (j == i) continue;
-      nb.push_back({poses[j].position(), world_->velocity(j), 0.0, static_cast<int>(j), false});
-    }
+    grid_.neighbours(i, near_);
+    for (std::size_t j : near_) nb.push_back({poses[j].position(), world_->velocity(j), 0.0, static_cast<int>(j), false});
     for (std::size_t o = 0; o < scene_.obstacles.size(); ++o) {
       nb.push_back({scene_.obstacles[o].centre, Eigen::Vector2d::Zero(), scene_.obstacles[o].radius,
                     static_cast<int>(o), true});
@@ -151,13 +165,29 @@ void Simulation::measure() {
     if (below && !below_r_[slot]) ++counters_.violations;
     below_r_[slot] = below;
   };
+  positions_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) positions_[i] = world_->pose(i).position();
+  grid_.build(positions_);
+  // Pairs nearer than the grid's radius come from the grid; only when there is none is the
+  // closest pair farther, and then all pairs are scanned (sparse teams only).
   for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector2d pi = world_->pose(i).position();
-    for (std::size_t j = i + 1; j < n; ++j) {
-      const double d = (pi - world_->pose(j).position()).norm();
+    grid_.neighbours(i, near_);
+    for (std::size_t j : near_) {
+      if (j <= i) continue;
+      const double d = (positions_[i] - positions_[j]).norm();
       metrics_.min_pair_distance = std::min(metrics_.min_pair_distance, d);
       track_below(i * stride + j, d);
     }
+  }
+  if (!std::isfinite(metrics_.min_pair_distance)) {
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = i + 1; j < n; ++j) {
+        metrics_.min_pair_distance = std::min(metrics_.min_pair_distance, (positions_[i] - positions_[j]).norm());
+      }
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d& pi = positions_[i];
     for (std::size_t o = 0; o < scene_.obstacles.size(); ++o) {
       const double c = (pi - scene_.obstacles[o].centre).norm() - scene_.obstacles[o].radius;
       metrics_.min_obstacle_clearance = std::min(metrics_.min_obstacle_clearance, c);
@@ -167,10 +197,10 @@ void Simulation::measure() {
   counters_.min_pair_distance = std::min(counters_.min_pair_distance, metrics_.min_pair_distance);
   counters_.min_obstacle_clearance = std::min(counters_.min_obstacle_clearance, metrics_.min_obstacle_clearance);
 
-  const std::vector<Contact> contacts = world_->contacts();
-  metrics_.contacts = static_cast<int>(contacts.size());
+  contacts_ = world_->contacts();
+  metrics_.contacts = static_cast<int>(contacts_.size());
   std::vector<std::uint8_t> now(touching_.size(), 0);
-  for (const Contact& c : contacts) {
+  for (const Contact& c : contacts_) {
     const std::size_t b = c.kind_b == HitKind::obstacle ? n + static_cast<std::size_t>(c.b) : static_cast<std::size_t>(c.b);
     const std::size_t slot = static_cast<std::size_t>(c.a) * stride + b;
     if (!touching_[slot]) ++counters_.contact_onsets;

@@ -7,6 +7,7 @@
 #include <optional>
 #include <vector>
 
+#include "core/neighbour_grid.hpp"
 #include "core/strategy.hpp"
 #include "core/supervisor.hpp"
 #include "core/team.hpp"
@@ -65,6 +66,8 @@ class Simulation {
   /// Global error E: fraction of D with Q < C*.
   double global_error() const { return team_.global_map().uncovered_fraction(); }
   std::vector<Pose> poses() const;
+  /// Bodies interpenetrating after the last step.
+  const std::vector<Contact>& contacts() const { return contacts_; }
 
  private:
   void sense(std::vector<Pose>& poses);
@@ -78,6 +81,10 @@ class Simulation {
   std::vector<RobotState> robots_;
   StepMetrics metrics_;
   RunCounters counters_;
+  NeighbourGrid grid_;
+  std::vector<Eigen::Vector2d> positions_;
+  std::vector<std::size_t> near_;
+  std::vector<Contact> contacts_;
   std::vector<std::vector<Neighbour>> neighbours_;
   std::vector<std::vector<RearReading>> rear_;
   std::vector<Ray> rays_;

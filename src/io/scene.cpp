@@ -1,6 +1,8 @@
 // Scene files: YAML -> overrides -> strict validation -> resolved Scene, and back to YAML.
 #include "io/scene.hpp"
 
+#include "io/mesh_loader.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -399,7 +401,7 @@ Scene build_scene(const YAML::Node& root_node, const Reporter& rep, const std::s
   const Map top(rep, root,
                 {"name", "seed", "mode", "world", "domain", "grid", "time", "stop_when_covered",
                  "covered_threshold", "sensing", "coverage", "avoidance", "safety", "supervisor",
-                 "limits", "robots", "obstacles", "outputs"});
+                 "limits", "robots", "obstacles", "outputs", "physics"});
 
   // name: the output folder's name, so keep it to a safe character set.
   if (top.has("name")) {
@@ -429,9 +431,16 @@ Scene build_scene(const YAML::Node& root_node, const Reporter& rep, const std::s
   if (top.has("mode"))
     s.mode = read_choice(rep, top.field("mode"), {"paper", "safe"}) == 0 ? ControlMode::paper
                                                                        : ControlMode::safe;
-  if (top.has("world")) {
-    read_choice(rep, top.field("world"), {"kinematic"});
-    s.world = WorldKind::kinematic;
+  if (top.has("world"))
+    s.world = read_choice(rep, top.field("world"), {"bullet", "kinematic"}) == 0 ? WorldKind::bullet
+                                                                                 : WorldKind::kinematic;
+  {
+    const Map m = top.sub("physics", {"substep_hz", "walls", "wall_height"});
+    s.physics.substep_hz = m.number("substep_hz", s.physics.substep_hz);
+    positive(rep, m, "substep_hz", s.physics.substep_hz);
+    s.physics.walls = m.boolean("walls", s.physics.walls);
+    s.physics.wall_height = m.number("wall_height", s.physics.wall_height);
+    positive(rep, m, "wall_height", s.physics.wall_height);
   }
 
   // Domain.
@@ -587,9 +596,27 @@ Scene build_scene(const YAML::Node& root_node, const Reporter& rep, const std::s
 
   // Robots.
   {
-    const Map m = top.required_sub("robots", {"body_radius", "rear_rays", "poses", "placement"});
+    const Map m = top.required_sub("robots", {"body_radius", "rear_rays", "poses", "placement", "mesh",
+                                              "mass", "friction"});
     s.body_radius = m.number("body_radius", s.body_radius);
     positive(rep, m, "body_radius", s.body_radius);
+    s.robot_mass = m.number("mass", s.robot_mass);
+    positive(rep, m, "mass", s.robot_mass);
+    s.robot_friction = m.number("friction", s.robot_friction);
+    non_negative(rep, m, "friction", s.robot_friction);
+    // A mesh path is relative to the scene file's folder; the default is the shipped robot.
+    std::filesystem::path mesh = std::filesystem::path(COVSIM_ASSET_DIR) / "robot.obj";
+    if (m.has("mesh")) {
+      const std::filesystem::path given = read_string(rep, m.field("mesh"));
+      mesh = given.is_absolute() ? given : std::filesystem::path(origin).parent_path() / given;
+    }
+    s.robot_mesh = mesh.lexically_normal().string();
+    try {
+      load_mesh(s.robot_mesh);
+    } catch (const AssetError& e) {
+      if (m.has("mesh")) rep.fail(m.field("mesh").node, m.field("mesh").path, e.what());
+      rep.fail(m.anchor(), join_path(m.path(), "mesh"), std::string("the default robot mesh: ") + e.what());
+    }
     if (m.has("rear_rays")) {
       const Field f = m.field("rear_rays");
       const long long n = read_integer(rep, f);
@@ -770,7 +797,14 @@ std::string scene_to_yaml(const Scene& s) {
   out << YAML::Key << "name" << YAML::Value << s.name;
   out << YAML::Key << "seed" << YAML::Value << s.seed;
   out << YAML::Key << "mode" << YAML::Value << (s.mode == ControlMode::paper ? "paper" : "safe");
-  out << YAML::Key << "world" << YAML::Value << "kinematic";
+  out << YAML::Key << "world" << YAML::Value << (s.world == WorldKind::bullet ? "bullet" : "kinematic");
+  out << YAML::Key << "physics" << YAML::Value << YAML::Flow << YAML::BeginMap;
+  out << YAML::Key << "substep_hz" << YAML::Value;
+  num(out, s.physics.substep_hz);
+  out << YAML::Key << "walls" << YAML::Value << s.physics.walls;
+  out << YAML::Key << "wall_height" << YAML::Value;
+  num(out, s.physics.wall_height);
+  out << YAML::EndMap;
 
   out << YAML::Key << "domain" << YAML::Value << YAML::Flow << YAML::BeginMap;
   out << YAML::Key << "min" << YAML::Value;
@@ -848,6 +882,11 @@ std::string scene_to_yaml(const Scene& s) {
   out << YAML::Key << "body_radius" << YAML::Value;
   num(out, s.body_radius);
   out << YAML::Key << "rear_rays" << YAML::Value << s.rear_rays;
+  out << YAML::Key << "mesh" << YAML::Value << s.robot_mesh;
+  out << YAML::Key << "mass" << YAML::Value;
+  num(out, s.robot_mass);
+  out << YAML::Key << "friction" << YAML::Value;
+  num(out, s.robot_friction);
   out << YAML::Key << "poses";
   if (s.placement)
     out << YAML::Comment("placed from seed " + std::to_string(s.seed) + ": count " +

@@ -24,7 +24,7 @@ class SceneError : public std::runtime_error {
 };
 
 enum class ControlMode { paper, safe };
-enum class WorldKind { kinematic };
+enum class WorldKind { kinematic, bullet };
 
 /// Random placement of `count` robots inside D, at least `clearance` from each other and
 /// from obstacle surfaces and `margin` from D's edges, uniform headings; seeded by the scene.
@@ -32,6 +32,13 @@ struct Placement {
   int count = 0;
   double clearance = 3.5;
   double margin = 1.0;
+};
+
+/// Settings of the Bullet world.
+struct Physics {
+  double substep_hz = 240.0;  ///< fixed physics substeps per second
+  bool walls = false;         ///< static walls on D's boundary (the paper has none)
+  double wall_height = 0.5;   ///< m
 };
 
 struct Limits {
@@ -52,7 +59,7 @@ struct Scene {
   std::string source_path;   ///< the file it came from
   std::uint64_t seed = 1;
   ControlMode mode = ControlMode::paper;
-  WorldKind world = WorldKind::kinematic;
+  WorldKind world = WorldKind::bullet;
 
   Domain domain;
   double grid_resolution = 0.05;  ///< m
@@ -71,7 +78,11 @@ struct Scene {
   Limits limits;
 
   double body_radius = 0.4;       ///< m
+  std::string robot_mesh;         ///< chassis mesh file, absolute (checked to load at scene load)
+  double robot_mass = 10.0;       ///< kg
+  double robot_friction = 0.5;
   int rear_rays = 16;
+  Physics physics;
   std::vector<Pose> robots;       ///< resolved initial poses (placement applied)
   std::optional<Placement> placement;
   std::vector<Obstacle> obstacles;

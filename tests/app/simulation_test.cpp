@@ -106,10 +106,70 @@ TEST_P(SafeModeScene, NoDistanceBelowR) {
 }
 INSTANTIATE_TEST_SUITE_P(Shipped, SafeModeScene,
                          ::testing::Values("panagou2015.yaml", "panagou2015_local.yaml", "head_on.yaml",
-                                           "crowded.yaml"),
+                                           "crowded.yaml", "obstacle_course.yaml"),
                          [](const ::testing::TestParamInfo<std::string>& p) {
                            return p.param.substr(0, p.param.find('.'));
                          });
+
+// Robot 0 faces robot 1 dead ahead inside R_d, so the strategy tells it to back away, but a
+// cylinder stands right behind it. In the Bullet world, with the rear rule running on the
+// ray-cast readings, it must never touch the cylinder.
+const std::string kBackedIn = R"(name: backed_in
+world: bullet
+mode: paper
+domain: {min: [0, 0], max: [20, 10]}
+grid: {resolution: 0.1}
+time: {dt: 0.01, duration: 5}
+supervisor: {enabled: false}
+robots:
+  poses: [[8, 5, 0], [13, 5, 3.141592653589793]]
+obstacles:
+  - {centre: [6.2, 5], radius: 1.0}
+outputs: {plots: false, robot_heatmaps: false, heatmap_times: []}
+)";
+
+TEST(RearRule, RobotDoesNotBackIntoWhatItsRearRaysSee) {
+  const Scene s = load_scene_text(kBackedIn, "backed_in.yaml");
+  Simulation sim(s, 1);
+  auto distance = [&] { return (sim.world().pose(0).position() - s.obstacles[0].centre).norm(); };
+  int blocked_steps = 0;
+  while (sim.time() < s.duration - 1e-9) {
+    const double before = distance();
+    sim.step();
+    if (sim.robots()[0].strategy != StrategyCase::rear_blocked) continue;
+    ++blocked_steps;
+    // Told to back away, it holds: no reverse command and no step towards the cylinder.
+    EXPECT_GE(sim.robots()[0].cmd.u, 0.0) << "t = " << sim.time();
+    EXPECT_GE(distance(), before - 1e-6) << "t = " << sim.time();
+  }
+  EXPECT_GT(blocked_steps, 0);
+  EXPECT_EQ(sim.counters().rear_blocks, blocked_steps);
+  EXPECT_EQ(sim.counters().contact_onsets, 0);
+}
+
+// The same geometry without the cylinder: the robot does back away, so the test above
+// shows the rear rule at work and not a robot that never moves.
+TEST(RearRule, WithNothingBehindTheRobotBacksAway) {
+  const Scene s = load_scene_text(kBackedIn, "backed_in.yaml", {{"obstacles", "[]"}});
+  Simulation sim(s, 1);
+  const double x0 = sim.world().pose(0).x;
+  for (int k = 0; k < 50; ++k) sim.step();
+  EXPECT_LT(sim.world().pose(0).x, x0 - 0.5);
+  EXPECT_EQ(sim.counters().rear_blocks, 0);
+}
+
+// Driven at a cylinder with the controllers on and mode: safe, a robot never touches it.
+TEST(SafeMode, RobotAimedAtACylinderNeverTouchesIt) {
+  const Scene s = load_scene_text(kBackedIn, "aimed.yaml",
+                                  {{"mode", "safe"},
+                                   {"robots.poses", "[[2, 5, 0]]"},
+                                   {"obstacles", "[{centre: [9, 5], radius: 1.0}]"},
+                                   {"time.duration", "30"}});
+  Simulation sim(s, 1);
+  while (sim.time() < s.duration - 1e-9) sim.step();
+  EXPECT_EQ(sim.counters().contact_onsets, 0);
+  EXPECT_GE(sim.counters().min_obstacle_clearance, s.avoidance.r);
+}
 
 TEST(HeadOn, PaperStrategyKeepsAHeadOnPairApart) {
   const Scene s = load_scene(scene_file("head_on.yaml"));

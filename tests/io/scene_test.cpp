@@ -212,7 +212,12 @@ TEST(SceneLoad, DefaultsFillEverythingOptional) {
   EXPECT_EQ(s.name, "minimal");  // the file stem
   EXPECT_EQ(s.seed, 1u);
   EXPECT_EQ(s.mode, ControlMode::paper);
-  EXPECT_EQ(s.world, WorldKind::kinematic);
+  EXPECT_EQ(s.world, WorldKind::bullet);
+  EXPECT_EQ(s.physics.substep_hz, 240.0);
+  EXPECT_FALSE(s.physics.walls);
+  EXPECT_EQ(s.robot_mass, 10.0);
+  EXPECT_EQ(s.robot_friction, 0.5);
+  EXPECT_EQ(std::filesystem::path(s.robot_mesh), std::filesystem::path(COVSIM_ASSET_DIR) / "robot.obj");
   EXPECT_FALSE(s.stop_when_covered);
   EXPECT_EQ(s.covered_threshold, 0.01);
   EXPECT_EQ(s.sensing.R, 6.0);
@@ -384,6 +389,44 @@ TEST(SceneError, DetectionRadiusNotAboveSafetyRadius) {
 TEST(SceneError, DefaultedDetectionRadiusNotAboveSafetyRadius) {
   EXPECT_TRUE(Mentions(error_of(kMinimal + "sensing: {range: 2}\n"),
                        {"test.yaml", "avoidance.detection_radius", "defaulted to sensing.range"}));
+}
+
+TEST(SceneError, UnknownWorld) {
+  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "world:", "world: ode")), {"test.yaml:4:", "world", "bullet"}));
+}
+
+// Mesh paths are relative to the scene file; these name the test meshes from tests/scenes/.
+std::string with_mesh(const std::string& mesh) {
+  return with_line(kGood, "body_radius:", "body_radius: 0.3\n  mesh: " + mesh);
+}
+std::string mesh_error(const std::string& mesh) {
+  try {
+    load_scene_text(with_mesh(mesh), std::string(COVSIM_TEST_DIR) + "/scenes/mesh.yaml");
+  } catch (const SceneError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(SceneError, MissingMesh) {
+  EXPECT_TRUE(Mentions(mesh_error("../io/assets/nothing_here.obj"), {"mesh.yaml:", "robots.mesh", "nothing_here.obj", "no such file"}));
+}
+
+TEST(SceneError, CorruptMesh) {
+  EXPECT_TRUE(Mentions(mesh_error("../io/assets/corrupt.obj"), {"robots.mesh", "corrupt.obj", "assimp cannot read it"}));
+}
+
+TEST(SceneError, MeshWithoutTriangles) {
+  EXPECT_TRUE(Mentions(mesh_error("../io/assets/empty.obj"), {"robots.mesh", "empty.obj", "no triangles"}));
+}
+
+TEST(SceneError, NonPositiveMass) {
+  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "body_radius:", "body_radius: 0.3\n  mass: 0")),
+                       {"test.yaml:", "robots.mass", "must be > 0"}));
+}
+
+TEST(SceneError, NonPositiveSubstepRate) {
+  EXPECT_TRUE(Mentions(error_of(kMinimal + "physics: {substep_hz: -1}\n"), {"physics.substep_hz", "must be > 0"}));
 }
 
 TEST(SceneError, NonPositiveCStar) {
