@@ -56,30 +56,40 @@ void BM_FootprintCells(benchmark::State& state) {
 }
 BENCHMARK(BM_FootprintCells)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMicrosecond)->UseRealTime();
 
-// The paper scene with the supervisor until E <= 1 % (as `covsim run` does it), no file
-// output: simulated seconds per wall second, in the Bullet world (arg 1 = 0) or the
-// kinematic one (1).
+// The paper scene with the supervisor, no file output: simulated seconds per wall second, in
+// the Bullet world (kinematic = 0) or the kinematic one (1). span = 0 runs until E <= 1 %
+// (as `covsim run` does); span = 200 runs exactly the first 200 s, where E is still above
+// 1 % in both worlds, so that the two worlds simulate the same span: their ratio is the cost
+// of the physics.
 void BM_PaperRun(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(0));
   const bool kinematic = state.range(1) != 0;
-  const Scene scene = load_scene(paper_scene(), {{"world", kinematic ? "kinematic" : "bullet"}});
+  const std::int64_t span = state.range(2);
+  std::vector<Override> overrides{{"world", kinematic ? "kinematic" : "bullet"}};
+  if (span > 0) overrides.push_back({"time.duration", std::to_string(span)});
+  const Scene scene = load_scene(paper_scene(), overrides);
   double sim_s = 0.0, wall_s = 0.0;
   for (auto _ : state) {
     Simulation sim(scene, threads);
     const auto t0 = std::chrono::steady_clock::now();
-    while (sim.time() < scene.duration - 1e-9 && sim.global_error() > scene.covered_threshold) sim.step();
+    while (sim.time() < scene.duration - 1e-9 && (span > 0 || sim.global_error() > scene.covered_threshold)) {
+      sim.step();
+    }
     wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     sim_s += sim.time();
     benchmark::DoNotOptimize(sim.global_error());
   }
   state.counters["real_time_factor"] = sim_s / wall_s;
+  state.counters["sim_s"] = sim_s / static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_PaperRun)
-    ->Args({1, 1})
-    ->Args({1, 0})
-    ->Args({2, 1})
-    ->Args({2, 0})
-    ->ArgNames({"threads", "kinematic"})
+    ->Args({1, 1, 0})
+    ->Args({1, 0, 0})
+    ->Args({2, 1, 0})
+    ->Args({2, 0, 0})
+    ->Args({1, 1, 200})
+    ->Args({1, 0, 200})
+    ->ArgNames({"threads", "kinematic", "span"})
     ->Unit(benchmark::kSecond)
     ->UseRealTime()
     ->Iterations(1);
