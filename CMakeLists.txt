@@ -31,6 +31,8 @@ find_package(PkgConfig REQUIRED)
 # Debian's BulletConfig.cmake is broken; pkg-config carries the right flags. The single-
 # precision build is chosen on purpose (see src/world/bullet_convert.hpp).
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)
+set(OpenGL_GL_PREFERENCE GLVND)
+find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
 
 # core: the pure model. Eigen (and OpenMP for the footprint passes) only.
 add_library(covsim_core STATIC
@@ -58,6 +60,12 @@ add_library(covsim_world STATIC
   src/world/bullet_world.cpp)
 target_link_libraries(covsim_world PUBLIC covsim_core PRIVATE covsim_warnings PkgConfig::BULLET)
 
+# render: EGL context and the OpenGL scene renderer. EGL/GL live here only.
+add_library(covsim_render STATIC
+  src/render/egl_context.cpp
+  src/render/renderer.cpp)
+target_link_libraries(covsim_render PUBLIC covsim_core PRIVATE covsim_warnings OpenGL::OpenGL OpenGL::EGL)
+
 # io: scene files, logs, images, plots. yaml-cpp and OpenCV live here only.
 add_library(covsim_io STATIC
   src/io/scene.cpp
@@ -65,9 +73,10 @@ add_library(covsim_io STATIC
   src/io/output_dir.cpp
   src/io/heatmap.cpp
   src/io/plots.cpp
-  src/io/run_log.cpp)
+  src/io/run_log.cpp
+  src/io/video.cpp)
 target_link_libraries(covsim_io PUBLIC covsim_core PRIVATE covsim_warnings yaml-cpp assimp::assimp
-  opencv_core opencv_imgproc opencv_imgcodecs)
+  opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
 # Scene files name meshes relative to themselves; the default robot and obstacle meshes live here.
 target_compile_definitions(covsim_io PRIVATE COVSIM_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
 target_include_directories(covsim_io SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
@@ -77,7 +86,7 @@ add_library(covsim_app STATIC
   src/app/simulation.cpp
   src/app/run.cpp
   src/app/cli.cpp)
-target_link_libraries(covsim_app PUBLIC covsim_core covsim_world covsim_io PRIVATE covsim_warnings
+target_link_libraries(covsim_app PUBLIC covsim_core covsim_world covsim_io covsim_render PRIVATE covsim_warnings
   OpenMP::OpenMP_CXX)
 
 add_executable(covsim src/app/main.cpp)

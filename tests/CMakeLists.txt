@@ -25,6 +25,18 @@ target_compile_definitions(covsim_unit_tests PRIVATE
   COVSIM_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
 gtest_discover_tests(covsim_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
+# Off-screen rendering through EGL (Mesa's llvmpipe where there is no GPU): label `render`.
+add_executable(covsim_render_tests
+  render/renderer_test.cpp)
+target_link_libraries(covsim_render_tests PRIVATE covsim_app GTest::gtest_main covsim_warnings)
+target_compile_definitions(covsim_render_tests PRIVATE
+  COVSIM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+  COVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  COVSIM_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
+# Mesa leaks a little in eglTerminate; LeakSanitizer would fail the asan preset on it.
+gtest_discover_tests(covsim_render_tests PROPERTIES LABELS render ENVIRONMENT ASAN_OPTIONS=detect_leaks=0
+  DISCOVERY_TIMEOUT 60)
+
 # Whole runs in-process and through the covsim binary: label `scenario`.
 add_executable(covsim_scenario_tests
   app/simulation_test.cpp

@@ -1,0 +1,105 @@
+// Off-screen rendering with EGL + OpenGL 3.3 core: each robot's forward camera (colour and
+// depth) and a top-down overview with the coverage map on the ground. EGL and GL live in
+// src/render and nowhere else; this header includes neither.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/geometry.hpp"
+#include "core/mesh.hpp"
+#include "core/sensing.hpp"
+
+namespace covsim {
+
+class RenderError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// 8-bit BGR pixels, rows top to bottom (OpenCV's layout), tightly packed.
+struct ColourImage {
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint8_t> bgr;
+};
+
+/// Distance along the camera's optical axis in metres per pixel, rows top to bottom; 0 where
+/// nothing lies between the near and far planes.
+struct DepthImage {
+  int width = 0;
+  int height = 0;
+  std::vector<float> metres;
+};
+
+/// A coverage map as an image over D: nx x ny BGR cells, row 0 = the top (y = ymax) row.
+struct GroundImage {
+  int nx = 0;
+  int ny = 0;
+  const std::vector<std::uint8_t>* bgr = nullptr;
+};
+
+/// Everything one frame shows, as plain data.
+struct RenderScene {
+  Domain domain;
+  std::vector<Pose> robots;
+  std::vector<Eigen::Vector3f> robot_colours;  ///< RGB in [0, 1], one per robot
+  std::vector<Obstacle> obstacles;
+  SensingParams sensing;
+  std::vector<Eigen::Vector2d> waypoints;
+  GroundImage overview_ground;                 ///< the global map; bgr null: plain ground
+  std::vector<GroundImage> robot_ground;       ///< per robot, its own map; empty: plain ground
+};
+
+/// A robot's forward camera: a pinhole at the mount (in the robot's body frame: +x forward,
+/// z up), looking along the heading, horizontal field of view 2 alpha (the sensing cone),
+/// far plane R.
+struct CameraSpec {
+  int width = 320;
+  int height = 240;
+  double mount_x = 0.30;  ///< m ahead of the robot's axis
+  double mount_z = 0.35;  ///< m above the ground
+  double pitch = 0.0;     ///< rad, positive looks down
+  double near_plane = 0.05;
+};
+
+struct RenderOptions {
+  std::optional<int> device;  ///< EGL device index; default: COVSIM_EGL_DEVICE, else the first GPU, else software
+  TriangleMesh robot_mesh;
+  TriangleMesh obstacle_mesh;  ///< unit cylinder (radius 1, height 1, base at z = 0)
+  CameraSpec camera;
+  int overview_width = 500;
+  int overview_height = 500;
+};
+
+class Renderer {
+ public:
+  /// Creates the EGL context and uploads the meshes. Throws RenderError that says what was
+  /// tried when no EGL display can be made, or names the bad setting (e.g. a resolution).
+  explicit Renderer(const RenderOptions& opt);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  /// The EGL device chosen (e.g. "EGL device 1 (software: llvmpipe)" or "surfaceless") and GL_RENDERER.
+  const std::string& device() const;
+  const std::string& gl_renderer() const;
+
+  /// What robot i's camera sees. Fills colour (and depth when not null) at the camera's size.
+  void robot_camera(const RenderScene& scene, std::size_t robot, ColourImage& colour, DepthImage* depth);
+  /// Top-down orthographic view of D: the ground shows scene.overview_ground, with obstacles,
+  /// robots, their footprints outlined in white and the waypoints.
+  void overview(const RenderScene& scene, ColourImage& colour);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace covsim
