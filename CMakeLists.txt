@@ -84,9 +84,10 @@ target_include_directories(covsim_io SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 # app: the run loop and the command line.
 add_library(covsim_app STATIC
   src/app/simulation.cpp
+  src/app/frames.cpp
   src/app/run.cpp
   src/app/cli.cpp)
-target_link_libraries(covsim_app PUBLIC covsim_core covsim_world covsim_io covsim_render PRIVATE covsim_warnings
+target_link_libraries(covsim_app PUBLIC covsim_core covsim_world covsim_io covsim_render PRIVATE covsim_warnings Threads::Threads
   OpenMP::OpenMP_CXX)
 
 add_executable(covsim src/app/main.cpp)

@@ -15,6 +15,7 @@ add_executable(covsim_unit_tests
   world/bullet_world_test.cpp
   io/scene_test.cpp
   io/mesh_loader_test.cpp
+  io/video_test.cpp
   io/output_dir_test.cpp
   io/heatmap_test.cpp
   io/run_log_test.cpp)
@@ -27,12 +28,15 @@ gtest_discover_tests(covsim_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 
 
 # Off-screen rendering through EGL (Mesa's llvmpipe where there is no GPU): label `render`.
 add_executable(covsim_render_tests
-  render/renderer_test.cpp)
+  render/renderer_test.cpp
+  render/frames_test.cpp)
 target_link_libraries(covsim_render_tests PRIVATE covsim_app GTest::gtest_main covsim_warnings)
 target_compile_definitions(covsim_render_tests PRIVATE
   COVSIM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   COVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  COVSIM_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
+  COVSIM_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets"
+  COVSIM_BINARY="$<TARGET_FILE:covsim>")
+add_dependencies(covsim_render_tests covsim)
 # Mesa leaks a little in eglTerminate; LeakSanitizer would fail the asan preset on it.
 gtest_discover_tests(covsim_render_tests PROPERTIES LABELS render ENVIRONMENT ASAN_OPTIONS=detect_leaks=0
   DISCOVERY_TIMEOUT 60)

@@ -25,6 +25,8 @@ constexpr const char* kUsage =
     "  --duration T           simulated seconds (same as --set time.duration=T)\n"
     "  --seed N               random seed (same as --set seed=N)\n"
     "  --threads N            threads for the coverage passes (results do not change)\n"
+    "  --no-render            no camera frames or videos, whatever the scene says\n"
+    "  --device N             EGL device for rendering (also COVSIM_EGL_DEVICE)\n"
     "  --quiet                no progress output\n"
     "  -h, --help             this text\n"
     "\n"
@@ -39,11 +41,11 @@ std::string need_value(const std::vector<std::string>& args, std::size_t& i) {
   return args[++i];
 }
 
-int parse_int(const std::string& opt, const std::string& v) {
+int parse_int(const std::string& opt, const std::string& v, int min = 1) {
   int x = 0;
   const auto [p, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
-  if (ec != std::errc() || p != v.data() + v.size() || x < 1) {
-    throw UsageError("option " + opt + ": '" + v + "' is not a positive integer");
+  if (ec != std::errc() || p != v.data() + v.size() || x < min) {
+    throw UsageError("option " + opt + ": '" + v + "' is not an integer >= " + std::to_string(min));
   }
   return x;
 }
@@ -75,6 +77,10 @@ int cli_main(const std::vector<std::string>& args, std::ostream& out, std::ostre
         overrides.push_back({"seed", need_value(args, i)});
       } else if (a == "--threads") {
         opt.threads = parse_int(a, need_value(args, i));
+      } else if (a == "--no-render") {
+        opt.render = false;
+      } else if (a == "--device") {
+        opt.device = parse_int(a, need_value(args, i) , 0);
       } else if (a == "--quiet") {
         opt.quiet = true;
       } else if (!a.empty() && a[0] == '-') {

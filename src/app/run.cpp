@@ -10,6 +10,7 @@
 #include <limits>
 #include <optional>
 
+#include "app/frames.hpp"
 #include "app/simulation.hpp"
 #include "io/heatmap.hpp"
 #include "io/output_dir.hpp"
@@ -109,7 +110,7 @@ class Progress {
 };
 
 JsonObject summary_of(const Simulation& sim, double wall_s, std::optional<double> time_to_covered, int threads,
-                      const std::vector<std::string>& warnings) {
+                      const JsonObject& render, const std::vector<std::string>& warnings) {
   const Scene& s = sim.scene();
   const RunCounters& c = sim.counters();
   auto finite_or_nan = [](double v) { return std::isfinite(v) ? v : std::numeric_limits<double>::quiet_NaN(); };
@@ -163,6 +164,7 @@ JsonObject summary_of(const Simulation& sim, double wall_s, std::optional<double
   out.add("coverage", coverage);
   out.add("safety", safety);
   out.add("limits", limits);
+  out.add("render", render);
   out.add("warnings", warnings);
   return out;
 }
@@ -183,6 +185,13 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
 
   write_file_atomic(dir / "scene.yaml", scene_to_yaml(scene));
   Simulation sim(scene, opt.threads);
+  std::optional<FrameRecorder> frames;
+  if (scene.render.enabled && opt.render) {
+    frames.emplace(scene, dir, opt.device);
+    if (!opt.quiet) {
+      std::cerr << "covsim: rendering on " << frames->device_line() << '\n';
+    }
+  }
   CsvLog timeseries(dir / "timeseries.csv", kTimeseriesHeader);
   CsvLog global(dir / "global.csv", kGlobalHeader);
   CsvLog contacts(dir / "contacts.csv", "t,body_a,body_b,depth");
@@ -209,8 +218,10 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
   const auto start = Clock::now();
   std::optional<double> time_to_covered;
   record();
+  if (frames) frames->maybe_capture(sim);
   while (sim.steps() < total_steps) {
     sim.step();
+    if (frames) frames->maybe_capture(sim);
     for (const Contact& c : sim.contacts()) {
       contacts.row(format_double(sim.time()) + "," + body_name(c.kind_a, c.a) + "," + body_name(c.kind_b, c.b) + "," +
                    format_double(c.depth));
@@ -233,6 +244,15 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
   timeseries.close();
   global.close();
   contacts.close();
+
+  JsonObject render;
+  if (frames) {
+    frames->close();
+    render = frames->summary();
+    for (const std::string& w : frames->warnings()) warnings.push_back(w);
+  } else {
+    render.add("enabled", false);
+  }
 
   CsvLog events(dir / "events.csv", kEventsHeader);
   for (const SupervisorEvent& e : sim.supervisor().events()) events.row(format_event_row(e));
@@ -265,7 +285,7 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
       warnings.push_back(w);
     }
   }
-  write_file_atomic(dir / "summary.json", summary_of(sim, wall_s, time_to_covered, opt.threads, warnings).dump() + "\n");
+  write_file_atomic(dir / "summary.json", summary_of(sim, wall_s, time_to_covered, opt.threads, render, warnings).dump() + "\n");
   staged.commit();
   if (!opt.quiet) {
     std::cerr << "covsim: " << scene.name << ": t = " << sim.time() << " s, E = " << sim.global_error()

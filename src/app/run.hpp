@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "io/scene.hpp"
@@ -13,6 +14,8 @@ struct RunOptions {
   std::filesystem::path out_dir;  ///< the run's folder; default output/<scene name>
   int threads = 1;
   bool quiet = false;
+  bool render = true;         ///< false: --no-render, no frames whatever the scene says
+  std::optional<int> device;  ///< EGL device index (--device)
 };
 
 /// Runs the scene to its duration (or until covered, if the scene asks) and writes every

@@ -45,13 +45,17 @@ void check_sizes(const Grid& g, const std::vector<float>& q, const std::vector<s
 cv::Mat colour_cells(const Grid& g, const std::vector<float>& q, const std::vector<std::uint8_t>& mask,
                      double c_star) {
   cv::Mat level(g.ny, g.nx, CV_8UC1);
+  // Single precision and a plain rounding: this runs for every video frame.
+  const auto scale = static_cast<float>(255.0 / c_star);
   for (int r = 0; r < g.ny; ++r) {
     const int iy = g.ny - 1 - r;
     auto* row = level.ptr<std::uint8_t>(r);
+    const float* src = q.data() + g.index(0, iy);
     for (int ix = 0; ix < g.nx; ++ix) {
-      const double v = static_cast<double>(q[g.index(ix, iy)]) / c_star;
-      const double clamped = std::isnan(v) ? 0.0 : std::clamp(v, 0.0, 1.0);
-      row[ix] = static_cast<std::uint8_t>(std::lround(clamped * 255.0));
+      float v = src[ix] * scale;
+      if (!(v >= 0.0f)) v = 0.0f;  // also NaN
+      if (v > 255.0f) v = 255.0f;
+      row[ix] = static_cast<std::uint8_t>(v + 0.5f);
     }
   }
   cv::Mat bgr;

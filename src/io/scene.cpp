@@ -401,7 +401,7 @@ Scene build_scene(const YAML::Node& root_node, const Reporter& rep, const std::s
   const Map top(rep, root,
                 {"name", "seed", "mode", "world", "domain", "grid", "time", "stop_when_covered",
                  "covered_threshold", "sensing", "coverage", "avoidance", "safety", "supervisor",
-                 "limits", "robots", "obstacles", "outputs", "physics"});
+                 "limits", "robots", "obstacles", "outputs", "physics", "render"});
 
   // name: the output folder's name, so keep it to a safe character set.
   if (top.has("name")) {
@@ -434,6 +434,52 @@ Scene build_scene(const YAML::Node& root_node, const Reporter& rep, const std::s
   if (top.has("world"))
     s.world = read_choice(rep, top.field("world"), {"bullet", "kinematic"}) == 0 ? WorldKind::bullet
                                                                                  : WorldKind::kinematic;
+  {
+    const Map m = top.sub("render", {"enabled", "rate", "overview", "robots", "png", "video", "depth",
+                                     "tint_ground", "camera", "overview_size", "obstacle_mesh"});
+    RenderSettings& r = s.render;
+    r.enabled = m.boolean("enabled", r.enabled);
+    r.rate = m.number("rate", r.rate);
+    positive(rep, m, "rate", r.rate);
+    r.overview = m.boolean("overview", r.overview);
+    r.robots = m.boolean("robots", r.robots);
+    r.png = m.boolean("png", r.png);
+    r.video = m.boolean("video", r.video);
+    r.depth = m.boolean("depth", r.depth);
+    r.tint_ground = m.boolean("tint_ground", r.tint_ground);
+    auto pixels = [&](const Map& mm, const char* key, int def) {
+      if (!mm.has(key)) return def;
+      const Field f = mm.field(key);
+      const long long v = read_integer(rep, f);
+      check(rep, v >= 16 && v <= 8192, f, "must be an integer in [16, 8192], got " + std::to_string(v));
+      return static_cast<int>(v);
+    };
+    const Map cam = m.sub("camera", {"width", "height", "mount_x", "mount_z", "pitch"});
+    r.camera_width = pixels(cam, "width", r.camera_width);
+    r.camera_height = pixels(cam, "height", r.camera_height);
+    r.camera_mount_x = cam.number("mount_x", r.camera_mount_x);
+    r.camera_mount_z = cam.number("mount_z", r.camera_mount_z);
+    positive(rep, cam, "mount_z", r.camera_mount_z);
+    r.camera_pitch = cam.number("pitch", r.camera_pitch);
+    check(rep, std::abs(r.camera_pitch) < kPi / 2, cam.field("pitch"), "must be in (-pi/2, pi/2), got " + fmt(r.camera_pitch));
+    const Map ov = m.sub("overview_size", {"width", "height"});
+    r.overview_width = pixels(ov, "width", r.overview_width);
+    r.overview_height = pixels(ov, "height", r.overview_height);
+    std::filesystem::path mesh = std::filesystem::path(COVSIM_ASSET_DIR) / "cylinder.obj";
+    if (m.has("obstacle_mesh")) {
+      const std::filesystem::path given = read_string(rep, m.field("obstacle_mesh"));
+      mesh = given.is_absolute() ? given : std::filesystem::path(origin).parent_path() / given;
+    }
+    r.obstacle_mesh = mesh.lexically_normal().string();
+    if (r.enabled) {
+      try {
+        load_mesh(r.obstacle_mesh);
+      } catch (const AssetError& e) {
+        rep.fail(m.has("obstacle_mesh") ? m.field("obstacle_mesh").node : m.anchor(),
+                 join_path(m.path(), "obstacle_mesh"), e.what());
+      }
+    }
+  }
   {
     const Map m = top.sub("physics", {"substep_hz", "walls", "wall_height"});
     s.physics.substep_hz = m.number("substep_hz", s.physics.substep_hz);
@@ -798,6 +844,35 @@ std::string scene_to_yaml(const Scene& s) {
   out << YAML::Key << "seed" << YAML::Value << s.seed;
   out << YAML::Key << "mode" << YAML::Value << (s.mode == ControlMode::paper ? "paper" : "safe");
   out << YAML::Key << "world" << YAML::Value << (s.world == WorldKind::bullet ? "bullet" : "kinematic");
+  {
+    const RenderSettings& r = s.render;
+    out << YAML::Key << "render" << YAML::Value << YAML::BeginMap;
+    out << YAML::Key << "enabled" << YAML::Value << r.enabled;
+    out << YAML::Key << "rate" << YAML::Value;
+    num(out, r.rate);
+    out << YAML::Key << "overview" << YAML::Value << r.overview;
+    out << YAML::Key << "robots" << YAML::Value << r.robots;
+    out << YAML::Key << "png" << YAML::Value << r.png;
+    out << YAML::Key << "video" << YAML::Value << r.video;
+    out << YAML::Key << "depth" << YAML::Value << r.depth;
+    out << YAML::Key << "tint_ground" << YAML::Value << r.tint_ground;
+    out << YAML::Key << "camera" << YAML::Value << YAML::Flow << YAML::BeginMap;
+    out << YAML::Key << "width" << YAML::Value << r.camera_width;
+    out << YAML::Key << "height" << YAML::Value << r.camera_height;
+    out << YAML::Key << "mount_x" << YAML::Value;
+    num(out, r.camera_mount_x);
+    out << YAML::Key << "mount_z" << YAML::Value;
+    num(out, r.camera_mount_z);
+    out << YAML::Key << "pitch" << YAML::Value;
+    num(out, r.camera_pitch);
+    out << YAML::EndMap;
+    out << YAML::Key << "overview_size" << YAML::Value << YAML::Flow << YAML::BeginMap;
+    out << YAML::Key << "width" << YAML::Value << r.overview_width;
+    out << YAML::Key << "height" << YAML::Value << r.overview_height;
+    out << YAML::EndMap;
+    out << YAML::Key << "obstacle_mesh" << YAML::Value << r.obstacle_mesh;
+    out << YAML::EndMap;
+  }
   out << YAML::Key << "physics" << YAML::Value << YAML::Flow << YAML::BeginMap;
   out << YAML::Key << "substep_hz" << YAML::Value;
   num(out, s.physics.substep_hz);

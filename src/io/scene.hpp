@@ -41,6 +41,26 @@ struct Physics {
   double wall_height = 0.5;   ///< m
 };
 
+/// Camera frames and videos (src/render draws them, src/io writes them).
+struct RenderSettings {
+  bool enabled = true;
+  double rate = 10.0;           ///< frames per second of simulated time
+  bool overview = true;         ///< the top-down view with the coverage map
+  bool robots = true;           ///< every robot's forward camera
+  bool png = false;             ///< PNG sequences under frames/
+  bool video = true;            ///< video/overview.mp4 and video/robots.mp4 (a mosaic)
+  bool depth = false;           ///< 16-bit depth PNGs (mm) under frames/robot_<i>_depth/
+  bool tint_ground = false;     ///< robot cameras see their own coverage map on the ground
+  int camera_width = 320;
+  int camera_height = 240;
+  double camera_mount_x = 0.30;  ///< m ahead of the robot's axis
+  double camera_mount_z = 0.35;  ///< m above the ground
+  double camera_pitch = 0.0;     ///< rad, positive looks down
+  int overview_width = 500;
+  int overview_height = 500;
+  std::string obstacle_mesh;     ///< unit cylinder for rendering, absolute
+};
+
 struct Limits {
   std::optional<double> u_max;      ///< m/s
   std::optional<double> omega_max;  ///< rad/s
@@ -88,6 +108,7 @@ struct Scene {
   std::vector<Obstacle> obstacles;
 
   Outputs outputs;
+  RenderSettings render;
 };
 
 /// A `key.path=value` override applied to the YAML tree before validation.

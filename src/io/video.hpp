@@ -1,1 +1,123 @@
-// placeholder being written
+// Frame output: numbered PNG sequences, 16-bit depth PNGs, MP4 (or AVI fallback) videos and
+// mosaics of several cameras. Plain data in and out; OpenCV stays inside video.cpp.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace covsim {
+
+/// 8-bit BGR, rows top to bottom, tightly packed: `*bgr` holds width * height * 3 bytes (the
+/// layout of render's ColourImage, so `{img.width, img.height, &img.bgr}` views one).
+struct FrameView {
+  int width = 0;
+  int height = 0;
+  const std::vector<std::uint8_t>* bgr = nullptr;
+};
+
+/// A numbered PNG sequence dir/000000.png, dir/000001.png, ... Each file is written whole
+/// (through a temporary sibling and a rename).
+class PngSequence {
+ public:
+  /// Creates `dir` (and its parents); throws std::runtime_error naming it when it cannot.
+  explicit PngSequence(std::filesystem::path dir);
+
+  /// Writes the next frame. Throws std::runtime_error naming the file when the frame is empty,
+  /// its buffer is not width * height * 3 bytes, its size differs from the first frame's, or
+  /// the file cannot be encoded or written; a frame that throws is not counted.
+  void write(const FrameView& frame);
+
+  /// Frames written so far.
+  std::int64_t frames() const { return frames_; }
+  const std::filesystem::path& dir() const { return dir_; }
+  /// The file frame `index` goes to: dir/%06d.png.
+  std::filesystem::path file(std::int64_t index) const;
+
+ private:
+  std::filesystem::path dir_;
+  int width_ = 0;
+  int height_ = 0;
+  std::int64_t frames_ = 0;
+};
+
+/// Writes `file` as a 16-bit single-channel PNG of depth in millimetres, rounded to nearest:
+/// 0 means nothing (depth <= 0, NaN or infinite), values above 65.535 m clamp to 65535.
+/// `metres` holds width * height values, rows top to bottom. Throws std::invalid_argument on
+/// sizes that do not match, std::runtime_error naming the file when it cannot be written.
+void write_depth_png(const std::filesystem::path& file, int width, int height,
+                     const std::vector<float>& metres);
+
+/// Reads a 16-bit single-channel PNG (as written by write_depth_png) into millimetres, rows top
+/// to bottom; throws std::runtime_error naming the file when it cannot or when the image is not
+/// 16-bit single-channel.
+std::vector<std::uint16_t> read_depth_png(const std::filesystem::path& file, int& width, int& height);
+
+/// A video file. The constructor tries, in order, H.264 'avc1' in .mp4, 'mp4v' (MPEG-4 part 2)
+/// in .mp4, then 'MJPG' in .avi: the file's extension is set to the container's (.mp4 or
+/// .avi) whatever `file` had, and path() gives the final name. MP4 needs an even width and
+/// height: an odd one is padded by one black column on the right / row at the bottom (the
+/// frames passed to write() keep the size given here; encoded_width/height() tell the file's).
+class VideoFile {
+ public:
+  /// Creates the parent folders of `file` and opens it at `fps` frames per second. Throws
+  /// std::invalid_argument on a non-positive size or fps, std::runtime_error naming the file
+  /// and each codec tried when none opens.
+  VideoFile(std::filesystem::path file, int width, int height, double fps);
+  /// Releases the file when close() was not called (without the check close() does; never
+  /// throws).
+  ~VideoFile();
+  VideoFile(const VideoFile&) = delete;
+  VideoFile& operator=(const VideoFile&) = delete;
+  VideoFile(VideoFile&&) noexcept;
+  VideoFile& operator=(VideoFile&&) noexcept;
+
+  /// Appends a frame. Throws std::runtime_error naming the file when the frame's size or buffer
+  /// length does not match the video's (OpenCV would drop such a frame silently) or when the
+  /// file is closed; a frame that throws is not counted.
+  void write(const FrameView& frame);
+
+  /// Finishes the file, then re-opens it for reading to check that it opens and holds the
+  /// frames written. A frame count off by more than one (some containers only estimate it),
+  /// or a different frame size, is reported through warning(); a file that cannot be re-opened
+  /// throws std::runtime_error naming it. Nothing is checked when no frame was written. A second
+  /// call is a no-op.
+  void close();
+
+  /// Frames written so far.
+  std::int64_t frames() const;
+  /// The file, with its final extension.
+  const std::filesystem::path& path() const;
+  /// The FourCC in use: "avc1", "mp4v" or "MJPG".
+  std::string codec() const;
+  /// The OpenCV backend writing the file (e.g. "FFMPEG").
+  std::string backend() const;
+  int width() const;
+  int height() const;
+  /// The size stored in the file (width/height rounded up to even for MP4).
+  int encoded_width() const;
+  int encoded_height() const;
+  double fps() const;
+  /// Empty when the first codec opened and close() found nothing amiss; otherwise what
+  /// happened ("avc1 in .mp4 failed, using mp4v", a frame count mismatch...), "; "-separated.
+  const std::string& warning() const;
+  bool closed() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// The number of frames in a video, counted by decoding them all (not the container's
+/// estimate). Throws std::runtime_error naming the file when it cannot be opened.
+std::int64_t count_video_frames(const std::filesystem::path& file);
+
+/// Tiles n >= 1 frames of one size into a mosaic of ceil(sqrt(n)) columns and as many rows as
+/// needed, left to right then top to bottom, unused cells black. Sets `width`, `height` and
+/// `out` (width * height * 3 bytes, BGR). Throws std::invalid_argument on no tiles, empty or
+/// mismatched tiles or buffers of the wrong length.
+void mosaic(const std::vector<FrameView>& tiles, int& width, int& height, std::vector<std::uint8_t>& out);
+
+}  // namespace covsim

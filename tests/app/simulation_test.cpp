@@ -35,9 +35,9 @@ fs::path temp_dir(const std::string& name) {
 TEST(Simulation, RunsAreDeterministic) {
   const Scene s = load_scene(test_scene("small_obstacle.yaml"), {{"outputs.plots", "false"}});
   const fs::path a = temp_dir("det_a"), b = temp_dir("det_b"), c = temp_dir("det_c");
-  run_scene(s, {a, 1, true});
-  run_scene(s, {b, 1, true});
-  run_scene(s, {c, 2, true});
+  run_scene(s, {a, 1, true, false, std::nullopt});
+  run_scene(s, {b, 1, true, false, std::nullopt});
+  run_scene(s, {c, 2, true, false, std::nullopt});
   const std::string ta = slurp(a / "timeseries.csv");
   EXPECT_GT(ta.size(), 1000u);
   EXPECT_EQ(ta, slurp(b / "timeseries.csv"));

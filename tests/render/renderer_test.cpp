@@ -1,1 +1,571 @@
-// placeholder being written
+// Off-screen rendering: camera geometry against the pinhole model, golden images, the overview's
+// ground against its image, failure paths and determinism. Runs on whatever EGL offers; on
+// Mesa's llvmpipe the output is byte-stable, a GPU needs the goldens' tolerance.
+//
+// COVSIM_UPDATE_GOLDEN=1 rewrites tests/render/golden/*.png from this machine's output.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <sys/wait.h>
+
+#include "io/heatmap.hpp"
+#include "io/mesh_loader.hpp"
+#include "io/video.hpp"
+#include "render/renderer.hpp"
+
+namespace fs = std::filesystem;
+using namespace covsim;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// With COVSIM_RENDER_TEST_CHILD=no-device this binary only tries to start a renderer and exits
+// 0 when that fails with a RenderError that mentions --no-render (see NoEglVendor below). It
+// runs before GoogleTest's main, in a process whose EGL has not loaded any vendor yet.
+const int kChildMode = [] {
+  const char* mode = std::getenv("COVSIM_RENDER_TEST_CHILD");
+  if (mode == nullptr || std::string(mode) != "no-device") return 0;
+  try {
+    Renderer r{RenderOptions{}};
+    std::printf("unexpectedly made a renderer on %s (%s)\n", r.device().c_str(), r.gl_renderer().c_str());
+    std::fflush(stdout);
+    std::_Exit(2);
+  } catch (const RenderError& e) {
+    std::printf("%s\n", e.what());
+    std::fflush(stdout);
+    std::_Exit(std::strstr(e.what(), "--no-render") != nullptr ? 0 : 3);
+  } catch (const std::exception& e) {
+    std::printf("not a RenderError: %s\n", e.what());
+    std::fflush(stdout);
+    std::_Exit(4);
+  }
+}();
+
+const TriangleMesh& robot_mesh() {
+  static const TriangleMesh m = load_mesh(fs::path(COVSIM_ASSET_DIR) / "robot.obj");
+  return m;
+}
+const TriangleMesh& cylinder_mesh() {
+  static const TriangleMesh m = load_mesh(fs::path(COVSIM_ASSET_DIR) / "cylinder.obj");
+  return m;
+}
+
+RenderOptions options(int cam_w, int cam_h, int ov_w, int ov_h) {
+  RenderOptions o;
+  o.robot_mesh = robot_mesh();
+  o.obstacle_mesh = cylinder_mesh();
+  o.camera.width = cam_w;
+  o.camera.height = cam_h;
+  o.overview_width = ov_w;
+  o.overview_height = ov_h;
+  return o;
+}
+
+std::size_t px(const ColourImage& img, int col, int row) {
+  return (static_cast<std::size_t>(row) * static_cast<std::size_t>(img.width) + static_cast<std::size_t>(col)) * 3;
+}
+
+float depth_at(const DepthImage& d, int col, int row) {
+  return d.metres[static_cast<std::size_t>(row) * static_cast<std::size_t>(d.width) + static_cast<std::size_t>(col)];
+}
+
+// ------------------------------------------------------------------------------------------------
+// Camera geometry: a thin marker cylinder in front of a robot at the origin heading +x.
+
+class CameraGeometry : public ::testing::Test {
+ protected:
+  static constexpr int kW = 320, kH = 240;
+  static constexpr double kMarkerR = 0.1, kMarkerH = 1.0;
+
+  void SetUp() override {
+    RenderOptions o = options(kW, kH, 64, 64);
+    o.camera.mount_x = 0.0;             // on the robot's axis: distances are from the robot
+    o.camera.mount_z = kMarkerH / 2.0;  // level with the marker's centre
+    o.camera.pitch = 0.0;
+    renderer_.emplace(o);
+    scene_.domain = {-10, -10, 10, 10};
+    scene_.robots = {Pose{0, 0, 0}};
+    scene_.robot_colours = {{0.9f, 0.2f, 0.2f}};
+    scene_.sensing.R = 6.0;
+    scene_.sensing.alpha = kPi / 6;
+  }
+
+  void render_marker(std::optional<Eigen::Vector2d> at, ColourImage& c, DepthImage& d) {
+    scene_.obstacles.clear();
+    if (at) scene_.obstacles.push_back(Obstacle{*at, kMarkerR, kMarkerH});
+    renderer_->robot_camera(scene_, 0, c, &d);
+  }
+  static Eigen::Vector2d polar(double phi, double dist) { return {dist * std::cos(phi), dist * std::sin(phi)}; }
+
+  std::optional<Renderer> renderer_;
+  RenderScene scene_;
+};
+
+TEST_F(CameraGeometry, MarkerAppearsAtThePinholeColumnAndDepth) {
+  const double alpha = scene_.sensing.alpha;
+  const int row = kH / 2 - 3;  // just above the horizon: only sky and the marker
+  for (double phi : {0.0, 0.25, -0.25, 0.45, -0.45}) {
+    for (double dist : {2.0, 4.5}) {
+      SCOPED_TRACE("phi " + std::to_string(phi) + ", d " + std::to_string(dist));
+      ColourImage c;
+      DepthImage d;
+      render_marker(polar(phi, dist), c, d);
+      ASSERT_EQ(c.width, kW);
+      ASSERT_EQ(c.height, kH);
+      ASSERT_EQ(d.width, kW);
+      ASSERT_EQ(d.metres.size(), static_cast<std::size_t>(kW * kH));
+      double sum = 0;
+      int n = 0;
+      for (int col = 0; col < kW; ++col) {
+        if (depth_at(d, col, row) > 0.0f) {
+          sum += col + 0.5;
+          ++n;
+        }
+      }
+      ASSERT_GT(n, 0) << "marker not seen";
+      const double u_measured = sum / n;
+      // Positive bearing (to the robot's left) is to the left of the image's centre.
+      const double u_predicted = kW / 2.0 - (kW / 2.0) * std::tan(phi) / std::tan(alpha);
+      EXPECT_NEAR(u_measured, u_predicted, 1.5);
+      // Width: the silhouette spans the two tangent bearings phi +- asin(r / d).
+      const double b = std::asin(kMarkerR / dist);
+      const double width = (kW / 2.0) * (std::tan(phi + b) - std::tan(phi - b)) / std::tan(alpha);
+      EXPECT_NEAR(n, width, 2.0);
+      // Depth along the optical axis of the marker's nearest point: (d - r) cos(phi), which is
+      // d cos(phi) - r to within r (1 - cos phi) < 1 cm.
+      const int col = std::clamp(static_cast<int>(std::floor(u_predicted)), 0, kW - 1);
+      EXPECT_NEAR(depth_at(d, col, row), (dist - kMarkerR) * std::cos(phi), 0.02);
+      // The marker's vertical extent: its top is at height 1, 0.5 m above the camera.
+      const double v_top = kH / 2.0 - (kH / 2.0) * (0.5 / ((dist - kMarkerR) * std::cos(phi))) /
+                                          (std::tan(alpha) / (static_cast<double>(kW) / kH));
+      const int top_row = static_cast<int>(std::ceil(v_top)) + 1;
+      ASSERT_GT(top_row, 3);
+      ASSERT_LT(top_row, row);
+      EXPECT_EQ(depth_at(d, col, top_row - 3), 0.0f) << "above the marker's top";
+      EXPECT_GT(depth_at(d, col, top_row + 1), 0.0f) << "just below the marker's top";
+    }
+  }
+}
+
+TEST_F(CameraGeometry, MarkerOutsideTheConeOrBeyondRIsNotSeen) {
+  ColourImage empty, c;
+  DepthImage empty_d, d;
+  render_marker(std::nullopt, empty, empty_d);
+  const double alpha = scene_.sensing.alpha, R = scene_.sensing.R;
+  const double dist = 3.0, b = std::asin(kMarkerR / dist);
+
+  // Just inside each limit it is seen ...
+  for (const Eigen::Vector2d& at : {polar(alpha - b - 0.02, dist), polar(-(alpha - b - 0.02), dist),
+                                    polar(0.0, R - 0.05 + kMarkerR - 0.1)}) {
+    render_marker(at, c, d);
+    EXPECT_NE(c.bgr, empty.bgr) << "marker at (" << at.x() << ", " << at.y() << ") should be seen";
+  }
+  // ... and just outside it is not: the image equals the empty scene's byte for byte.
+  for (const Eigen::Vector2d& at : {polar(alpha + b + 0.01, dist), polar(-(alpha + b + 0.01), dist),
+                                    polar(0.0, R + kMarkerR + 0.05), polar(0.2, R / std::cos(0.2) + kMarkerR + 0.05)}) {
+    render_marker(at, c, d);
+    EXPECT_EQ(c.bgr, empty.bgr) << "marker at (" << at.x() << ", " << at.y() << ") should not be seen";
+    EXPECT_EQ(d.metres, empty_d.metres);
+  }
+  // Nothing above the horizon in the empty scene: sky, depth 0.
+  for (int row = 0; row < kH / 2 - 1; ++row) {
+    for (int col = 0; col < kW; ++col) ASSERT_EQ(depth_at(empty_d, col, row), 0.0f);
+  }
+}
+
+TEST_F(CameraGeometry, OwnBodyDoesNotBlockTheCameraButOthersDo) {
+  // With the default mount the camera sits inside the robot's camera box: still a clear view.
+  RenderOptions o = options(kW, kH, 64, 64);
+  Renderer r(o);
+  ColourImage alone, with_other;
+  DepthImage d;
+  r.robot_camera(scene_, 0, alone, &d);
+  for (int row = 0; row < kH / 2 - 1; ++row) ASSERT_EQ(depth_at(d, kW / 2, row), 0.0f);
+  // A second robot 2 m ahead shows up in the centre, in its colour (red dominant).
+  scene_.robots.push_back(Pose{2.3, 0.0, kPi / 2});
+  scene_.robot_colours.push_back({0.9f, 0.1f, 0.1f});
+  r.robot_camera(scene_, 0, with_other, &d);
+  const int row = kH / 2 + 20;  // below the horizon: the other robot's chassis
+  EXPECT_NEAR(depth_at(d, kW / 2, row), 2.3 - 0.4 - 0.3, 0.03);  // its front, seen from the mount
+  const std::size_t i = px(with_other, kW / 2, row);
+  EXPECT_GT(with_other.bgr[i + 2], with_other.bgr[i + 1] + 60);  // R well above G
+  EXPECT_GT(with_other.bgr[i + 2], with_other.bgr[i + 0] + 60);  // and above B
+}
+
+// ------------------------------------------------------------------------------------------------
+// Golden images
+
+struct GoldenScene {
+  std::vector<std::uint8_t> checker, own;
+  RenderScene scene;
+
+  GoldenScene() {
+    scene.domain = {0, 0, 10, 8};
+    scene.robots = {Pose{3.0, 3.0, 0.3}, Pose{6.5, 4.5, 2.6}};
+    scene.robot_colours = {{0.12f, 0.47f, 0.71f}, {0.84f, 0.15f, 0.16f}};
+    scene.obstacles = {Obstacle{{5.5, 3.2}, 0.5, 1.2}};
+    scene.sensing.R = 6.0;
+    scene.sensing.alpha = kPi / 6;
+    scene.waypoints = {{8.5, 6.5}};
+    const int nx = 20, ny = 16;  // 0.5 m cells
+    checker.resize(nx * ny * 3);
+    own.resize(nx * ny * 3);
+    for (int r = 0; r < ny; ++r) {
+      for (int c = 0; c < nx; ++c) {
+        const std::size_t i = (static_cast<std::size_t>(r) * nx + static_cast<std::size_t>(c)) * 3;
+        const bool dark = ((r / 2) + (c / 2)) % 2 == 0;  // 1 m squares
+        const std::array<std::uint8_t, 3> a = dark ? std::array<std::uint8_t, 3>{120, 60, 30}
+                                                   : std::array<std::uint8_t, 3>{200, 220, 230};
+        std::copy(a.begin(), a.end(), checker.begin() + static_cast<std::ptrdiff_t>(i));
+        // The robots' own map: a gradient from green (left) to magenta (right).
+        own[i + 0] = static_cast<std::uint8_t>(40 + 10 * c);
+        own[i + 1] = static_cast<std::uint8_t>(230 - 10 * c);
+        own[i + 2] = static_cast<std::uint8_t>(40 + 10 * c);
+      }
+    }
+    scene.overview_ground = {nx, ny, &checker};
+    scene.robot_ground = {GroundImage{}, GroundImage{nx, ny, &own}};  // robot 0: none, falls back
+  }
+};
+
+fs::path golden_path(const std::string& name) { return fs::path(COVSIM_TEST_DIR) / "render" / "golden" / name; }
+
+void write_png(const fs::path& file, const ColourImage& img) {
+  const fs::path dir = fs::temp_directory_path() / ("covsim_golden_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  {
+    PngSequence seq(dir);
+    seq.write({img.width, img.height, &img.bgr});
+  }
+  fs::create_directories(file.parent_path());
+  fs::copy_file(dir / "000000.png", file, fs::copy_options::overwrite_existing);
+  fs::remove_all(dir);
+}
+
+void expect_golden(const ColourImage& img, const std::string& name) {
+  const fs::path file = golden_path(name);
+  const char* update = std::getenv("COVSIM_UPDATE_GOLDEN");
+  if (update != nullptr && std::string(update) == "1") {
+    write_png(file, img);
+    std::printf("wrote %s\n", file.string().c_str());
+    return;
+  }
+  BgrImage g;
+  ASSERT_NO_THROW(g = read_image_bgr(file)) << "missing golden " << file << " (COVSIM_UPDATE_GOLDEN=1 writes it)";
+  ASSERT_EQ(g.width, img.width);
+  ASSERT_EQ(g.height, img.height);
+  ASSERT_EQ(g.bgr.size(), img.bgr.size());
+  int max_diff = 0;
+  double sum = 0;
+  for (std::size_t i = 0; i < g.bgr.size(); ++i) {
+    const int diff = std::abs(static_cast<int>(g.bgr[i]) - static_cast<int>(img.bgr[i]));
+    max_diff = std::max(max_diff, diff);
+    sum += diff;
+  }
+  const double mean = sum / static_cast<double>(g.bgr.size());
+  // Mesa's llvmpipe reproduces the goldens exactly; a GPU rasterises edges a little differently.
+  const bool ok = max_diff <= 8 && mean <= 0.5;
+  EXPECT_TRUE(ok) << name << ": max per-channel difference " << max_diff << " (limit 8), mean " << mean
+                  << " (limit 0.5)";
+  if (!ok) {
+    const fs::path actual = fs::temp_directory_path() / ("covsim_actual_" + name);
+    write_png(actual, img);
+    std::printf("actual image written to %s\n", actual.string().c_str());
+  }
+}
+
+TEST(RendererGolden, RobotCamerasAndOverview) {
+  GoldenScene g;
+  RenderOptions o = options(160, 120, 128, 128);
+  o.camera.pitch = 0.15;
+  Renderer r(o);
+  ColourImage c0, c1, ov;
+  r.robot_camera(g.scene, 0, c0, nullptr);
+  r.robot_camera(g.scene, 1, c1, nullptr);
+  r.overview(g.scene, ov);
+  ASSERT_EQ(ov.width, 128);
+  ASSERT_EQ(ov.height, 128);
+  expect_golden(c0, "camera_robot0.png");
+  expect_golden(c1, "camera_robot1_own_ground.png");
+  expect_golden(ov, "overview.png");
+}
+
+// ------------------------------------------------------------------------------------------------
+// The overview: ground image, orientation, footprints
+
+// The overview frames D plus 4 % of its larger side on each side, with square pixels.
+struct OverviewFrame {
+  double x0, y1, mpp;  // left and top edges in metres, metres per pixel
+  OverviewFrame(const Domain& d, int w, int h) {
+    const double m = 0.04 * std::max(d.width(), d.height());
+    double hx = d.width() / 2 + m, hy = d.height() / 2 + m;
+    const double aspect = static_cast<double>(w) / h;
+    if (hx / hy < aspect) hx = hy * aspect;
+    else hy = hx / aspect;
+    x0 = (d.xmin + d.xmax) / 2 - hx;
+    y1 = (d.ymin + d.ymax) / 2 + hy;
+    mpp = 2 * hx / w;
+  }
+  int col(double x) const { return static_cast<int>(std::floor((x - x0) / mpp)); }
+  int row(double y) const { return static_cast<int>(std::floor((y1 - y) / mpp)); }
+};
+
+TEST(RendererOverview, GroundShowsTheImageRightWayUp) {
+  // 4 x 3 blocks of distinct colours, each block 5 x 5 cells; row 0 of the image is the top.
+  const int bx = 4, by = 3, cells = 5, nx = bx * cells, ny = by * cells;
+  std::vector<std::uint8_t> img(nx * ny * 3);
+  auto block_colour = [](int i, int j) {  // block column i (from the left), row j (from the top)
+    return std::array<std::uint8_t, 3>{static_cast<std::uint8_t>(30 + 60 * i), static_cast<std::uint8_t>(40 + 90 * j),
+                                       static_cast<std::uint8_t>(200 - 20 * i - 50 * j)};
+  };
+  for (int r = 0; r < ny; ++r) {
+    for (int c = 0; c < nx; ++c) {
+      const auto b = block_colour(c / cells, r / cells);
+      std::copy(b.begin(), b.end(), img.begin() + (static_cast<std::ptrdiff_t>(r) * nx + c) * 3);
+    }
+  }
+  RenderScene s;
+  s.domain = {-2, 1, 10, 10};  // 12 m x 9 m: 3 m blocks
+  s.overview_ground = {nx, ny, &img};
+  s.robots = {Pose{-1.5, 9.5, -0.5}};  // in the top-left block's corner, away from its centre
+  s.robot_colours = {{1, 1, 1}};
+  s.sensing.R = 1.0;
+  Renderer r(options(32, 32, 240, 180));
+  ColourImage ov;
+  r.overview(s, ov);
+  ASSERT_EQ(ov.width, 240);
+  ASSERT_EQ(ov.height, 180);
+  const OverviewFrame f(s.domain, 240, 180);
+  for (int j = 0; j < by; ++j) {
+    for (int i = 0; i < bx; ++i) {
+      const double x = s.domain.xmin + 3.0 * i + 1.5, y = s.domain.ymax - 3.0 * j - 1.5;
+      const auto want = block_colour(i, j);
+      for (int dy = -3; dy <= 3; dy += 3) {
+        for (int dx = -3; dx <= 3; dx += 3) {
+          const std::size_t k = px(ov, f.col(x) + dx, f.row(y) + dy);
+          for (int ch = 0; ch < 3; ++ch) {
+            EXPECT_NEAR(ov.bgr[k + ch], want[ch], 1) << "block (" << i << ", " << j << ") channel " << ch;
+          }
+        }
+      }
+    }
+  }
+  // Outside D: the darker ground, well below the mid grey of plain ground.
+  const std::size_t out = px(ov, 1, 1);
+  EXPECT_LT(ov.bgr[out], 80);
+  EXPECT_EQ(ov.bgr[out], ov.bgr[out + 1]);
+}
+
+TEST(RendererOverview, RobotsFootprintsAndWaypointsWhereTheyBelong) {
+  RenderScene s;
+  s.domain = {0, 0, 12, 9};
+  s.robots = {Pose{2, 7, 0}};
+  s.robot_colours = {{0.1f, 0.9f, 0.1f}};
+  s.obstacles = {Obstacle{{9, 2}, 0.8, 1.0}};
+  s.waypoints = {{3, 2}};
+  s.sensing.R = 6.0;
+  s.sensing.alpha = kPi / 6;
+  Renderer r(options(32, 32, 240, 180));
+  ColourImage ov;
+  r.overview(s, ov);
+  const OverviewFrame f(s.domain, 240, 180);
+  auto at = [&](double x, double y) { return px(ov, f.col(x), f.row(y)); };
+  // The robot (green chassis) at (2, 7): the upper left, not the lower left.
+  const std::size_t rb = at(1.85, 7.0);
+  EXPECT_GT(ov.bgr[rb + 1], ov.bgr[rb + 2] + 80);
+  const std::size_t mirror = at(1.85, 2.0);
+  EXPECT_EQ(ov.bgr[mirror + 1], ov.bgr[mirror + 2]) << "plain grey where the robot's mirror image would be";
+  // The footprint's arc crosses the axis at (2 + R, 7), its edges run at +-alpha: white there.
+  for (const Eigen::Vector2d& p : {Eigen::Vector2d(8.0, 7.0), Eigen::Vector2d(2 + 3 * std::cos(kPi / 6), 7 + 3 * std::sin(kPi / 6)),
+                                   Eigen::Vector2d(2 + 3 * std::cos(kPi / 6), 7 - 3 * std::sin(kPi / 6))}) {
+    const std::size_t k = at(p.x(), p.y());
+    for (int ch = 0; ch < 3; ++ch) EXPECT_EQ(ov.bgr[k + ch], 255) << "footprint at (" << p.x() << ", " << p.y() << ")";
+  }
+  // Inside the footprint, off its outline: plain ground.
+  const std::size_t inside = at(5.0, 7.0);
+  EXPECT_NEAR(ov.bgr[inside], 128, 1);
+  // The obstacle's top (lit grey-brown: red > blue) at (9, 2).
+  const std::size_t ob = at(9.0, 2.0);
+  EXPECT_GT(ov.bgr[ob + 2], ov.bgr[ob] + 20);
+  // The waypoint at (3, 2): a black cross through its centre.
+  const std::size_t wp = at(3.0, 2.0);
+  for (int ch = 0; ch < 3; ++ch) EXPECT_LT(ov.bgr[wp + ch], 10);
+}
+
+// ------------------------------------------------------------------------------------------------
+// Failure paths
+
+std::string self_exe() {
+  char buf[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) return {};
+  buf[n] = '\0';
+  return buf;
+}
+
+TEST(RendererFailure, NoEglVendorSaysRunWithNoRender) {
+  // GLVND reads its vendor list once per process: hide it from a fresh child of this binary.
+  const std::string exe = self_exe();
+  ASSERT_FALSE(exe.empty());
+  const std::string cmd = "env -u COVSIM_EGL_DEVICE __EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent.json "
+                          "__EGL_VENDOR_LIBRARY_DIRS=/nonexistent COVSIM_RENDER_TEST_CHILD=no-device '" +
+                          exe + "' 2>&1";
+  FILE* p = ::popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::string out;
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, p) != nullptr) out += buf;
+  const int status = ::pclose(p);
+  ASSERT_TRUE(WIFEXITED(status)) << out;
+  EXPECT_EQ(WEXITSTATUS(status), 0) << out;
+  EXPECT_NE(out.find("--no-render"), std::string::npos) << out;
+  EXPECT_NE(out.find("surfaceless"), std::string::npos) << "the message lists what was tried:\n" << out;
+}
+
+TEST(RendererFailure, BadDeviceIndexIsNamed) {
+  RenderOptions o = options(32, 32, 32, 32);
+  o.device = 99;
+  try {
+    Renderer r(o);
+    FAIL() << "made a renderer on device 99";
+  } catch (const RenderError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("EGL device 99"), std::string::npos) << m;
+    EXPECT_NE(m.find("exist"), std::string::npos) << "says how many there are: " << m;
+  }
+}
+
+TEST(RendererFailure, BadDeviceFromTheEnvironmentIsNamed) {
+  const char* old = std::getenv("COVSIM_EGL_DEVICE");
+  const std::optional<std::string> saved = old ? std::optional<std::string>(old) : std::nullopt;
+  for (const char* value : {"99", "gpu"}) {
+    ::setenv("COVSIM_EGL_DEVICE", value, 1);
+    try {
+      Renderer r(options(32, 32, 32, 32));
+      ADD_FAILURE() << "made a renderer with COVSIM_EGL_DEVICE=" << value;
+    } catch (const RenderError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("COVSIM_EGL_DEVICE"), std::string::npos) << m;
+      EXPECT_NE(m.find(value), std::string::npos) << m;
+    }
+  }
+  if (saved) ::setenv("COVSIM_EGL_DEVICE", saved->c_str(), 1);
+  else ::unsetenv("COVSIM_EGL_DEVICE");
+}
+
+TEST(RendererFailure, BadResolutionNamesTheSetting) {
+  struct Case {
+    int cw, ch, ow, oh;
+    const char* says;
+  };
+  for (const Case& c : {Case{0, 240, 500, 500, "camera.width = 0: must be in [16, 8192]"},
+                        Case{320, 8193, 500, 500, "camera.height = 8193: must be in [16, 8192]"},
+                        Case{320, 240, 15, 500, "overview_width = 15"},
+                        Case{320, 240, 500, -3, "overview_height = -3"}}) {
+    try {
+      Renderer r(options(c.cw, c.ch, c.ow, c.oh));
+      ADD_FAILURE() << "accepted " << c.says;
+    } catch (const RenderError& e) {
+      EXPECT_NE(std::string(e.what()).find(c.says), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(RendererFailure, BadFrameInputsAreNamed) {
+  Renderer r(options(32, 32, 32, 32));
+  GoldenScene g;
+  ColourImage c;
+  EXPECT_THROW(r.robot_camera(g.scene, 2, c, nullptr), RenderError);
+  std::vector<std::uint8_t> short_image(10);
+  RenderScene s = g.scene;
+  s.overview_ground = {20, 16, &short_image};
+  try {
+    r.overview(s, c);
+    ADD_FAILURE() << "accepted a 10-byte ground image";
+  } catch (const RenderError& e) {
+    EXPECT_NE(std::string(e.what()).find("overview_ground"), std::string::npos) << e.what();
+  }
+}
+
+// ------------------------------------------------------------------------------------------------
+// Determinism, device, speed
+
+TEST(RendererDeterminism, SameSceneSameBytes) {
+  GoldenScene g;
+  RenderOptions o = options(160, 120, 128, 128);
+  ColourImage a, b, c, ov_a, ov_b;
+  DepthImage da, db;
+  {
+    Renderer r(o);
+    r.robot_camera(g.scene, 0, a, &da);
+    r.overview(g.scene, ov_a);
+    r.robot_camera(g.scene, 1, c, nullptr);  // something else in between
+    r.robot_camera(g.scene, 0, b, &db);
+    r.overview(g.scene, ov_b);
+    EXPECT_EQ(a.bgr, b.bgr);
+    EXPECT_EQ(da.metres, db.metres);
+    EXPECT_EQ(ov_a.bgr, ov_b.bgr);
+  }
+  Renderer fresh(o);  // and from a fresh context, two renderers alive at once
+  Renderer other(o);
+  fresh.robot_camera(g.scene, 0, b, nullptr);
+  other.overview(g.scene, ov_b);
+  EXPECT_EQ(a.bgr, b.bgr);
+  EXPECT_EQ(ov_a.bgr, ov_b.bgr);
+}
+
+TEST(RendererInfo, ReportsDeviceAndRenderer) {
+  Renderer r(options(32, 32, 32, 32));
+  EXPECT_FALSE(r.device().empty());
+  EXPECT_FALSE(r.gl_renderer().empty());
+  std::printf("device: %s\nGL_RENDERER: %s\n", r.device().c_str(), r.gl_renderer().c_str());
+  RecordProperty("device", r.device());
+  RecordProperty("gl_renderer", r.gl_renderer());
+}
+
+TEST(RendererSpeed, FiveCamerasAndOverview) {
+  RenderScene s;
+  s.domain = {0, 0, 50, 50};
+  for (int i = 0; i < 5; ++i) {
+    s.robots.push_back(Pose{5.0 + 8.0 * i, 10.0 + 5.0 * i, 0.4 * i});
+    s.robot_colours.push_back({0.2f * static_cast<float>(i), 0.5f, 0.8f});
+  }
+  for (int i = 0; i < 6; ++i) s.obstacles.push_back(Obstacle{{8.0 + 7.0 * i, 14.0 + 4.0 * i}, 1.0, 1.5});
+  std::vector<std::uint8_t> ground(100 * 100 * 3, 90);
+  s.overview_ground = {100, 100, &ground};
+  Renderer r(options(320, 240, 500, 500));
+  ColourImage c;
+  DepthImage d;
+  using clock = std::chrono::steady_clock;
+  auto rate = [&](int frames, auto&& frame) {
+    frame(0);  // warm up
+    const auto t0 = clock::now();
+    for (int k = 0; k < frames; ++k) frame(k);
+    return frames / std::chrono::duration<double>(clock::now() - t0).count();
+  };
+  const double cam = rate(250, [&](int k) { r.robot_camera(s, static_cast<std::size_t>(k % 5), c, nullptr); });
+  const double cam_depth = rate(250, [&](int k) { r.robot_camera(s, static_cast<std::size_t>(k % 5), c, &d); });
+  const double ov = rate(60, [&](int) { r.overview(s, c); });
+  std::printf("%s: 5 cameras 320x240 colour: %.0f camera frames/s (%.0f team frames/s); colour + depth: %.0f "
+              "camera frames/s; overview 500x500: %.0f frames/s\n",
+              r.gl_renderer().c_str(), cam, cam / 5, cam_depth, ov);
+  RecordProperty("camera_fps", std::to_string(cam));
+  RecordProperty("camera_depth_fps", std::to_string(cam_depth));
+  RecordProperty("overview_fps", std::to_string(ov));
+  EXPECT_GT(cam, 1.0);
+  EXPECT_GT(ov, 1.0);
+}
+
+}  // namespace

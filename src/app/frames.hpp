@@ -1,0 +1,45 @@
+// Camera frames of a run: the overview and every robot's forward camera, rendered off screen
+// at the scene's frame rate and written as PNG sequences and/or videos.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/simulation.hpp"
+#include "io/run_log.hpp"
+#include "io/scene.hpp"
+
+namespace covsim {
+
+class FrameRecorder {
+ public:
+  /// Starts the renderer (throws RenderError with what was tried when EGL cannot start) and
+  /// opens the outputs under dir.
+  FrameRecorder(const Scene& scene, const std::filesystem::path& dir, std::optional<int> device);
+  ~FrameRecorder();
+  FrameRecorder(const FrameRecorder&) = delete;
+  FrameRecorder& operator=(const FrameRecorder&) = delete;
+
+  /// Renders and writes one frame of every stream when the simulation has reached the next
+  /// frame time; returns whether it did.
+  bool maybe_capture(const Simulation& sim);
+  /// Closes the videos and checks that they reopen with the frames written.
+  void close();
+  /// "<EGL device>, GL_RENDERER <renderer>", for the log at start.
+  std::string device_line() const;
+  /// render.* of summary.json: device, GL_RENDERER, frames per stream, video codec, warnings.
+  JsonObject summary() const;
+  const std::vector<std::string>& warnings() const { return warnings_; }
+
+ private:
+  void capture(const Simulation& sim);
+
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::vector<std::string> warnings_;
+};
+
+}  // namespace covsim

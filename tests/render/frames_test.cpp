@@ -1,0 +1,106 @@
+// A run's camera outputs end to end: the paper scene for a few seconds writes the expected
+// frames and videos, which reopen; a run whose EGL cannot start fails cleanly.
+#include "app/frames.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "app/run.hpp"
+#include "io/heatmap.hpp"
+#include "io/scene.hpp"
+#include "io/video.hpp"
+
+namespace covsim {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("covsim_frames_test_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  return d;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+const std::string kPaper = std::string(COVSIM_SOURCE_DIR) + "/scenes/panagou2015.yaml";
+
+TEST(Frames, PaperSceneWritesFramesAndVideosThatReopen) {
+  const Scene s = load_scene(kPaper, {{"time.duration", "3"},
+                                      {"render.png", "true"},
+                                      {"render.depth", "true"},
+                                      {"outputs.plots", "false"},
+                                      {"outputs.robot_heatmaps", "false"}});
+  const fs::path out = temp_dir("paper");
+  run_scene(s, {out, 1, true, true, std::nullopt});
+  // t = 0, 0.1, ..., 3.0: 31 frames of each stream.
+  for (const std::string stream : {"overview", "robot_0", "robot_4", "robot_2_depth"}) {
+    EXPECT_TRUE(fs::exists(out / "frames" / stream / "000000.png")) << stream;
+    EXPECT_TRUE(fs::exists(out / "frames" / stream / "000030.png")) << stream;
+    EXPECT_FALSE(fs::exists(out / "frames" / stream / "000031.png")) << stream;
+  }
+  const BgrImage cam = read_image_bgr(out / "frames" / "robot_0" / "000010.png");
+  EXPECT_EQ(cam.width, s.render.camera_width);
+  EXPECT_EQ(cam.height, s.render.camera_height);
+  const BgrImage over = read_image_bgr(out / "frames" / "overview" / "000030.png");
+  EXPECT_EQ(over.width, s.render.overview_width);
+  for (const char* v : {"overview.mp4", "robots.mp4"}) {
+    ASSERT_TRUE(fs::exists(out / "video" / v)) << v;
+    EXPECT_EQ(count_video_frames(out / "video" / v), 31) << v;
+  }
+  const std::string summary = slurp(out / "summary.json");
+  for (const char* key : {"\"render\"", "\"device\"", "\"gl_renderer\"", "\"frames\": 31"}) {
+    EXPECT_NE(summary.find(key), std::string::npos) << key << " in\n" << summary;
+  }
+  fs::remove_all(out);
+}
+
+TEST(Frames, NoRenderWritesNoFrames) {
+  const Scene s = load_scene(kPaper, {{"time.duration", "1"}, {"outputs.plots", "false"}});
+  const fs::path out = temp_dir("norender");
+  run_scene(s, {out, 1, true, false, std::nullopt});
+  EXPECT_FALSE(fs::exists(out / "video"));
+  EXPECT_FALSE(fs::exists(out / "frames"));
+  EXPECT_NE(slurp(out / "summary.json").find("\"enabled\": false"), std::string::npos);
+  fs::remove_all(out);
+}
+
+// Without EGL vendor files GLVND finds no implementation: the run fails with what was tried
+// and the way out, exit status 1, and leaves no output folder.
+TEST(Frames, NoEglDeviceFailsCleanly) {
+  const fs::path out = temp_dir("noegl");
+  const fs::path log = out.string() + ".log";
+  const std::string cmd = "__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent.json __EGL_VENDOR_LIBRARY_DIRS=/nonexistent " +
+                          std::string(COVSIM_BINARY) + " run " + kPaper + " --duration 1 --quiet --out " +
+                          out.string() + " > " + log.string() + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 1);
+  const std::string msg = slurp(log);
+  EXPECT_NE(msg.find("--no-render"), std::string::npos) << msg;
+  EXPECT_FALSE(fs::exists(out));
+  fs::remove(log);
+}
+
+TEST(Frames, UnwritableOutputFolderFailsCleanly) {
+  const fs::path base = temp_dir("unwritable");
+  fs::create_directories(base);
+  std::ofstream(base / "file") << "x";
+  const Scene s = load_scene(kPaper, {{"time.duration", "1"}});
+  EXPECT_THROW(run_scene(s, {base / "file" / "run", 1, true, true, std::nullopt}), std::exception);
+  EXPECT_FALSE(fs::exists(base / "file" / "run"));
+  fs::remove_all(base);
+}
+
+}  // namespace
+}  // namespace covsim
