@@ -2,15 +2,22 @@
 //   build/release/covsim-bench [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
 
+#include <unistd.h>
+
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 
+#include "app/run.hpp"
 #include "app/simulation.hpp"
 #include "core/team.hpp"
 #include "io/mesh_loader.hpp"
 #include "io/scene.hpp"
+#include "io/video.hpp"
+#include "render/renderer.hpp"
 #include "world/bullet_world.hpp"
 #include "world/kinematic_world.hpp"
 
@@ -146,6 +153,71 @@ BENCHMARK(BM_WorldSecond)
     ->ArgNames({"robots", "kinematic"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+
+// Five robot cameras at 320 x 240 in the paper scene's first pose. Arg 0: bare render and
+// readback; 1: the full path of a run, render, readback, mosaic and H.264 (or fallback)
+// encoding of video/robots.mp4 on this thread. Frames/s counts camera frames.
+void BM_RobotCameras(benchmark::State& state) {
+  const bool encode = state.range(0) != 0;
+  const Scene scene = load_scene(paper_scene());
+  RenderOptions opt;
+  opt.robot_mesh = load_mesh(scene.robot_mesh);
+  opt.obstacle_mesh = load_mesh(scene.render.obstacle_mesh);
+  Renderer renderer(opt);
+  RenderScene frame;
+  frame.domain = scene.domain;
+  frame.robots = scene.robots;
+  frame.obstacles = scene.obstacles;
+  frame.sensing = scene.sensing;
+  frame.robot_colours.assign(scene.robots.size(), Eigen::Vector3f(0.2f, 0.4f, 0.8f));
+  std::vector<ColourImage> cams(scene.robots.size());
+  std::vector<std::uint8_t> mosaic_bgr;
+  const std::filesystem::path file =
+      std::filesystem::temp_directory_path() / ("covsim_bench_" + std::to_string(::getpid()) + ".mp4");
+  std::optional<VideoFile> video;
+  std::int64_t frames = 0;
+  for (auto _ : state) {
+    std::vector<FrameView> tiles;
+    for (std::size_t i = 0; i < cams.size(); ++i) {
+      frame.robots[i].theta += 0.01;  // a new picture each time
+      renderer.robot_camera(frame, i, cams[i], nullptr);
+      tiles.push_back({cams[i].width, cams[i].height, &cams[i].bgr});
+    }
+    frames += static_cast<std::int64_t>(cams.size());
+    if (!encode) continue;
+    int w = 0, h = 0;
+    mosaic(tiles, w, h, mosaic_bgr);
+    if (!video) video.emplace(file, w, h, 10.0);
+    video->write({w, h, &mosaic_bgr});
+  }
+  if (video) {
+    state.SetLabel(video->codec());
+    video->close();
+    std::filesystem::remove(video->path());
+  }
+  state.counters["camera_frames_per_s"] = benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_RobotCameras)->Arg(0)->Arg(1)->ArgName("encode")->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The paper scene for 30 s as `covsim run` does it, with the overview and all 5 robot
+// cameras at 10 Hz into video/overview.mp4 and video/robots.mp4 (no plots, no heatmaps).
+void BM_PaperRunRendered(benchmark::State& state) {
+  const Scene scene = load_scene(paper_scene(), {{"time.duration", "30"},
+                                                 {"outputs.plots", "false"},
+                                                 {"outputs.robot_heatmaps", "false"},
+                                                 {"outputs.heatmap_times", "[]"}});
+  const std::filesystem::path out =
+      std::filesystem::temp_directory_path() / ("covsim_bench_run_" + std::to_string(::getpid()));
+  double wall = 0.0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    run_scene(scene, {out, 1, true, true, std::nullopt});
+    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::filesystem::remove_all(out);
+  }
+  state.counters["real_time_factor"] = 30.0 * static_cast<double>(state.iterations()) / wall;
+}
+BENCHMARK(BM_PaperRunRendered)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 
 }  // namespace
 }  // namespace covsim
