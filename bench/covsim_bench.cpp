@@ -154,11 +154,13 @@ BENCHMARK(BM_WorldSecond)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
-// Five robot cameras at 320 x 240 in the paper scene's first pose. Arg 0: bare render and
-// readback; 1: the full path of a run, render, readback, mosaic and H.264 (or fallback)
-// encoding of video/robots.mp4 on this thread. Frames/s counts camera frames.
+// Five robot cameras at 320 x 240 in the paper scene's first pose. encode 0: bare render
+// and readback; 1: the full path of a run, render, readback, mosaic and H.264 encoding of
+// video/robots.mp4 on this thread; 2: the same with MPEG-4 part 2 (mp4v). Frames/s counts
+// camera frames.
 void BM_RobotCameras(benchmark::State& state) {
   const bool encode = state.range(0) != 0;
+  const char* codec = state.range(0) == 2 ? "mp4v" : "avc1";
   const Scene scene = load_scene(paper_scene());
   RenderOptions opt;
   opt.robot_mesh = load_mesh(scene.robot_mesh);
@@ -187,7 +189,7 @@ void BM_RobotCameras(benchmark::State& state) {
     if (!encode) continue;
     int w = 0, h = 0;
     mosaic(tiles, w, h, mosaic_bgr);
-    if (!video) video.emplace(file, w, h, 10.0);
+    if (!video) video.emplace(file, w, h, 10.0, codec);
     video->write({w, h, &mosaic_bgr});
   }
   if (video) {
@@ -197,12 +199,14 @@ void BM_RobotCameras(benchmark::State& state) {
   }
   state.counters["camera_frames_per_s"] = benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_RobotCameras)->Arg(0)->Arg(1)->ArgName("encode")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RobotCameras)->Arg(0)->Arg(1)->Arg(2)->ArgName("encode")->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The paper scene for 30 s as `covsim run` does it, with the overview and all 5 robot
-// cameras at 10 Hz into video/overview.mp4 and video/robots.mp4 (no plots, no heatmaps).
+// cameras at 10 Hz into video/overview.mp4 and video/robots.mp4 (no plots, no heatmaps);
+// codec 0: H.264 (the default), 1: mp4v.
 void BM_PaperRunRendered(benchmark::State& state) {
   const Scene scene = load_scene(paper_scene(), {{"time.duration", "30"},
+                                                 {"render.codec", state.range(0) == 1 ? "mp4v" : "avc1"},
                                                  {"outputs.plots", "false"},
                                                  {"outputs.robot_heatmaps", "false"},
                                                  {"outputs.heatmap_times", "[]"}});
@@ -217,7 +221,7 @@ void BM_PaperRunRendered(benchmark::State& state) {
   }
   state.counters["real_time_factor"] = 30.0 * static_cast<double>(state.iterations()) / wall;
 }
-BENCHMARK(BM_PaperRunRendered)->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+BENCHMARK(BM_PaperRunRendered)->Arg(0)->Arg(1)->ArgName("codec")->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
 
 }  // namespace
 }  // namespace covsim

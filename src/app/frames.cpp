@@ -157,7 +157,8 @@ struct FrameRecorder::Impl {
     if (s.render.video) {
       std::filesystem::create_directories(d / "video");
       if (s.render.overview) {
-        overview_video.emplace(d / "video" / "overview.mp4", s.render.overview_width, s.render.overview_height, fps);
+        overview_video.emplace(d / "video" / "overview.mp4", s.render.overview_width, s.render.overview_height, fps,
+                               s.render.codec);
       }
       if (s.render.robots) {
         // The mosaic's size, from a mosaic of blank tiles.
@@ -167,7 +168,7 @@ struct FrameRecorder::Impl {
         const std::vector<FrameView> tiles(n, FrameView{s.render.camera_width, s.render.camera_height, &blank});
         int w = 0, h = 0;
         mosaic(tiles, w, h, mosaic_bgr);
-        robots_video.emplace(d / "video" / "robots.mp4", w, h, fps);
+        robots_video.emplace(d / "video" / "robots.mp4", w, h, fps, s.render.codec);
       }
       if (overview_video) overview_encoder.emplace(8);
       if (robots_video) robots_encoder.emplace(8);

@@ -436,7 +436,7 @@ Scene build_scene(const YAML::Node& root_node, const Reporter& rep, const std::s
                                                                                  : WorldKind::kinematic;
   {
     const Map m = top.sub("render", {"enabled", "rate", "overview", "robots", "png", "video", "depth",
-                                     "tint_ground", "camera", "overview_size", "obstacle_mesh"});
+                                     "tint_ground", "camera", "overview_size", "obstacle_mesh", "codec"});
     RenderSettings& r = s.render;
     r.enabled = m.boolean("enabled", r.enabled);
     r.rate = m.number("rate", r.rate);
@@ -447,6 +447,10 @@ Scene build_scene(const YAML::Node& root_node, const Reporter& rep, const std::s
     r.video = m.boolean("video", r.video);
     r.depth = m.boolean("depth", r.depth);
     r.tint_ground = m.boolean("tint_ground", r.tint_ground);
+    if (m.has("codec")) {
+      static const char* const kCodecs[] = {"avc1", "mp4v", "MJPG"};
+      r.codec = kCodecs[read_choice(rep, m.field("codec"), {"avc1", "mp4v", "MJPG"})];
+    }
     auto pixels = [&](const Map& mm, const char* key, int def) {
       if (!mm.has(key)) return def;
       const Field f = mm.field(key);
@@ -856,6 +860,7 @@ std::string scene_to_yaml(const Scene& s) {
     out << YAML::Key << "video" << YAML::Value << r.video;
     out << YAML::Key << "depth" << YAML::Value << r.depth;
     out << YAML::Key << "tint_ground" << YAML::Value << r.tint_ground;
+    out << YAML::Key << "codec" << YAML::Value << r.codec;
     out << YAML::Key << "camera" << YAML::Value << YAML::Flow << YAML::BeginMap;
     out << YAML::Key << "width" << YAML::Value << r.camera_width;
     out << YAML::Key << "height" << YAML::Value << r.camera_height;

@@ -51,6 +51,7 @@ struct RenderSettings {
   bool video = true;            ///< video/overview.mp4 and video/robots.mp4 (a mosaic)
   bool depth = false;           ///< 16-bit depth PNGs (mm) under frames/robot_<i>_depth/
   bool tint_ground = false;     ///< robot cameras see their own coverage map on the ground
+  std::string codec = "avc1";   ///< first choice of video codec: avc1 (H.264), mp4v or MJPG
   int camera_width = 320;
   int camera_height = 240;
   double camera_mount_x = 0.30;  ///< m ahead of the robot's axis

@@ -157,7 +157,8 @@ struct VideoFile::Impl {
   void warn(const std::string& w) { warning += (warning.empty() ? "" : "; ") + w; }
 };
 
-VideoFile::VideoFile(fs::path file, int width, int height, double fps) : impl_(std::make_unique<Impl>()) {
+VideoFile::VideoFile(fs::path file, int width, int height, double fps, const std::string& first_choice)
+    : impl_(std::make_unique<Impl>()) {
   if (width <= 0 || height <= 0) {
     throw std::invalid_argument("video " + quoted(file) + ": size " + size_string(width, height) +
                                 " is empty");
@@ -186,9 +187,15 @@ VideoFile::VideoFile(fs::path file, int width, int height, double fps) : impl_(s
     bool even;  // the encoder needs an even width and height (4:2:0 chroma)
     int api;    // MP4 through FFmpeg only (deterministic); the last resort through any backend
   };
-  static const Choice choices[] = {{"avc1", ".mp4", true, cv::CAP_FFMPEG},
-                                   {"mp4v", ".mp4", true, cv::CAP_FFMPEG},
-                                   {"MJPG", ".avi", false, cv::CAP_ANY}};
+  std::vector<Choice> choices{{"avc1", ".mp4", true, cv::CAP_FFMPEG},
+                              {"mp4v", ".mp4", true, cv::CAP_FFMPEG},
+                              {"MJPG", ".avi", false, cv::CAP_ANY}};
+  const auto first =
+      std::find_if(choices.begin(), choices.end(), [&](const Choice& c) { return first_choice == c.fourcc; });
+  if (first == choices.end()) {
+    throw std::invalid_argument("video " + quoted(file) + ": unknown codec '" + first_choice + "' (avc1, mp4v, MJPG)");
+  }
+  std::rotate(choices.begin(), first, first + 1);  // the first choice, then the others in order
   std::string tried;
   for (const Choice& c : choices) {
     fs::path p = file;

@@ -64,8 +64,9 @@ class VideoFile {
  public:
   /// Creates the parent folders of `file` and opens it at `fps` frames per second. Throws
   /// std::invalid_argument on a non-positive size or fps, std::runtime_error naming the file
-  /// and each codec tried when none opens.
-  VideoFile(std::filesystem::path file, int width, int height, double fps);
+  /// and each codec tried when none opens. `first_choice` ("avc1" = H.264, "mp4v" or "MJPG")
+  /// is tried first, then the others in that order; std::invalid_argument for another name.
+  VideoFile(std::filesystem::path file, int width, int height, double fps, const std::string& first_choice = "avc1");
   /// Releases the file when close() was not called (without the check close() does; never
   /// throws).
   ~VideoFile();

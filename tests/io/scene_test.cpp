@@ -391,6 +391,11 @@ TEST(SceneError, DefaultedDetectionRadiusNotAboveSafetyRadius) {
                        {"test.yaml", "avoidance.detection_radius", "defaulted to sensing.range"}));
 }
 
+TEST(SceneError, UnknownCodecAndBadResolution) {
+  EXPECT_TRUE(Mentions(error_of(kMinimal + "render: {codec: divx}\n"), {"render.codec", "avc1"}));
+  EXPECT_TRUE(Mentions(error_of(kMinimal + "render: {camera: {width: 0}}\n"), {"render.camera.width", "[16, 8192]"}));
+}
+
 TEST(SceneError, UnknownWorld) {
   EXPECT_TRUE(Mentions(error_of(with_line(kGood, "world:", "world: ode")), {"test.yaml:4:", "world", "bullet"}));
 }

@@ -169,6 +169,16 @@ TEST_F(VideoFileTest, MovingSquareWritesAndVerifies) {
             << " bytes" << (video.warning().empty() ? "" : ", warning: " + video.warning()) << "\n";
 }
 
+TEST_F(VideoFileTest, FirstChoiceOfCodecIsTriedFirst) {
+  VideoFile video(root_ / "mp4v.mp4", 64, 48, 10.0, "mp4v");
+  EXPECT_EQ(video.codec(), "mp4v");  // Debian's OpenCV has it; the fallback codec
+  const auto img = square_frame(64, 48, 3, 3);
+  for (int k = 0; k < 5; ++k) video.write({64, 48, &img});
+  video.close();
+  EXPECT_EQ(count_video_frames(video.path()), 5);
+  EXPECT_TRUE(contains(error_of([&] { VideoFile bad(root_ / "x.mp4", 64, 48, 10.0, "divx"); }), "unknown codec 'divx'"));
+}
+
 TEST_F(VideoFileTest, WrongFrameThrowsNamingFile) {
   VideoFile video(root_ / "v.mp4", 160, 120, 10.0);
   const auto ok = square_frame(160, 120, 0, 0);
