@@ -9,7 +9,7 @@ world: bullet
 physics: {substep_hz: 240, walls: false, wall_height: 0.5}
 domain: {min: [0, 0], max: [30, 30]}
 grid: {resolution: 0.05}
-time: {dt: 0.01, duration: 300}
+time: {dt: 0.01, duration: 600}
 stop_when_covered: true
 covered_threshold: 0.01
 sensing: {range: 6, half_angle: 0.5235987755982988}    # alpha = pi/6
