@@ -21,6 +21,7 @@ if(NOT rc STREQUAL "0")
 endif()
 
 set(expected scene.yaml timeseries.csv global.csv summary.json events.csv contacts.csv
+    video/overview.mp4 video/robots.mp4
     heatmap_final.png heatmap_t0001.png robot_0_final.png)
 find_program(GNUPLOT gnuplot)
 if(GNUPLOT)
