@@ -277,7 +277,6 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
     pi.R_d = scene.avoidance.R_d;
     pi.robots = static_cast<int>(scene.robots.size());
     pi.scene_name = scene.name;
-    pi.has_obstacles = !scene.obstacles.empty();
     pi.obstacles = scene.obstacles;
     pi.domain = scene.domain;
     for (const std::string& w : write_plots(pi)) {

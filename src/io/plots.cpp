@@ -210,7 +210,7 @@ std::vector<std::string> write_plots(const PlotInputs& in) {
       items.push_back("'global.csv' skip 1 using 1:3 with lines lw 2 lc rgb '#1f77b4' "
                       "title 'min inter-agent distance'");
     }
-    if (in.has_obstacles) {
+    if (!in.obstacles.empty()) {
       items.push_back("'global.csv' skip 1 using 1:4 with lines lw 2 lc rgb '#ff7f0e' "
                       "title 'min agent-obstacle clearance'");
     }
@@ -220,7 +220,7 @@ std::vector<std::string> write_plots(const PlotInputs& in) {
                     gp_quote("detection radius R_d = " + num(in.R_d) + " m"));
     for (std::size_t i = 0; i < items.size(); ++i) gp << (i > 0 ? ", \\\n     " : "") << items[i];
     gp << "\n";
-    if (robots < 2 && !in.has_obstacles) {
+    if (robots < 2 && !!in.obstacles.empty()) {
       warnings.push_back("one robot and no obstacles: the distance plot shows only r and R_d");
     }
   }

@@ -20,7 +20,6 @@ struct PlotInputs {
   double R_d = 0.0;           ///< detection radius, m (green line)
   int robots = 0;             ///< team size; <= 0: taken from timeseries.csv
   std::string scene_name;
-  bool has_obstacles = false;
   std::vector<Obstacle> obstacles;  ///< optional: drawn on the paths plot
   std::optional<Domain> domain;     ///< optional: the paths plot's extent and D's outline
 };

@@ -244,7 +244,7 @@ class PlotsTest : public ::testing::Test {
     in_.R_d = 3.0;
     in_.robots = 3;
     in_.scene_name = "unit_test";
-    in_.has_obstacles = true;
+    in_.obstacles = {Obstacle{{5.0, 5.0}, 1.0, 1.0}};
   }
   void TearDown() override { fs::remove_all(dir_); }
 
