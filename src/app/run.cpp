@@ -198,9 +198,25 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
 
   const std::int64_t record_stride = std::max<std::int64_t>(1, std::llround(scene.outputs.record_every / scene.dt));
   const std::int64_t total_steps = std::llround(scene.duration / scene.dt);
-  std::vector<double> heat_times = scene.outputs.heatmap_times;
+  std::vector<double> heat_times;
+  for (double t : scene.outputs.heatmap_times) {
+    if (t <= scene.duration + 1e-9) {
+      heat_times.push_back(t);
+    } else {
+      warnings.push_back("outputs.heatmap_times: " + std::to_string(t) + " s is after the end of the run (" +
+                         std::to_string(scene.duration) + " s): no heatmap for it");
+      std::cerr << "covsim: warning: " << warnings.back() << '\n';
+    }
+  }
   std::sort(heat_times.begin(), heat_times.end());
   std::size_t next_heat = 0;
+  auto heatmaps_due = [&]() {
+    while (next_heat < heat_times.size() && sim.time() >= heat_times[next_heat] - 1e-9) {
+      write_global_heatmap(sim, dir / heatmap_name(heat_times[next_heat]),
+                           scene.name + "  t = " + std::to_string(heat_times[next_heat]).substr(0, 6) + " s");
+      ++next_heat;
+    }
+  };
 
   auto record = [&]() {
     for (std::size_t i = 0; i < sim.robots().size(); ++i) {
@@ -218,6 +234,7 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
   const auto start = Clock::now();
   std::optional<double> time_to_covered;
   record();
+  heatmaps_due();
   if (frames) frames->maybe_capture(sim);
   while (sim.steps() < total_steps) {
     sim.step();
@@ -227,11 +244,7 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
                    format_double(c.depth));
     }
     if (sim.steps() % record_stride == 0) record();
-    while (next_heat < heat_times.size() && sim.time() >= heat_times[next_heat] - 1e-9) {
-      write_global_heatmap(sim, dir / heatmap_name(heat_times[next_heat]),
-                           scene.name + "  t = " + std::to_string(heat_times[next_heat]).substr(0, 6) + " s");
-      ++next_heat;
-    }
+    heatmaps_due();
     if (!time_to_covered && sim.global_error() <= scene.covered_threshold) {
       time_to_covered = sim.time();
       if (scene.stop_when_covered) break;

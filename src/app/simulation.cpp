@@ -25,6 +25,9 @@ std::unique_ptr<World> make_world(const Scene& s) {
   return nullptr;
 }
 
+// The Bullet world's walls on D's boundary, when the scene has them.
+constexpr std::size_t kWalls = 4;
+
 // Robots farther apart than this are not each other's neighbours: beyond R_d no branch of
 // the strategy looks at them, and the extra metre keeps every barrier of the safety layer
 // that could bind within one step (|u| <= k_i ~ 10 m/s, dt ~ 0.01 s).
@@ -51,7 +54,7 @@ Simulation::Simulation(const Scene& scene, int threads)
       rear_(scene.robots.size()) {
   const std::size_t n = scene.robots.size();
   below_r_.assign(n * (n + scene.obstacles.size()), 0);
-  touching_.assign(n * (n + scene.obstacles.size()), 0);
+  touching_.assign(n * (n + scene.obstacles.size() + kWalls), 0);
   counters_.min_pair_distance = std::numeric_limits<double>::infinity();
   counters_.min_obstacle_clearance = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < n; ++i) robots_[i].pose = scene.robots[i];
@@ -199,10 +202,20 @@ void Simulation::measure() {
 
   contacts_ = world_->contacts();
   metrics_.contacts = static_cast<int>(contacts_.size());
+  // One slot per (robot, body): bodies are robots, then obstacles, then the walls.
+  const std::size_t bodies = n + scene_.obstacles.size() + kWalls;
+  auto body = [&](HitKind kind, int id) {
+    const auto k = static_cast<std::size_t>(id);
+    return kind == HitKind::robot ? k : kind == HitKind::obstacle ? n + k : n + scene_.obstacles.size() + k;
+  };
   std::vector<std::uint8_t> now(touching_.size(), 0);
   for (const Contact& c : contacts_) {
-    const std::size_t b = c.kind_b == HitKind::obstacle ? n + static_cast<std::size_t>(c.b) : static_cast<std::size_t>(c.b);
-    const std::size_t slot = static_cast<std::size_t>(c.a) * stride + b;
+    const bool a_is_robot = c.kind_a == HitKind::robot;
+    if (!a_is_robot && c.kind_b != HitKind::robot) continue;  // worlds report robot contacts only
+    const std::size_t robot = static_cast<std::size_t>(a_is_robot ? c.a : c.b);
+    const std::size_t other = a_is_robot ? body(c.kind_b, c.b) : body(c.kind_a, c.a);
+    if (robot >= n || other >= bodies) continue;
+    const std::size_t slot = robot * bodies + other;
     if (!touching_[slot]) ++counters_.contact_onsets;
     now[slot] = 1;
   }

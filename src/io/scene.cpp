@@ -474,7 +474,7 @@ Scene build_scene(const YAML::Node& root_node, const Reporter& rep, const std::s
       const std::filesystem::path given = read_string(rep, m.field("obstacle_mesh"));
       mesh = given.is_absolute() ? given : std::filesystem::path(origin).parent_path() / given;
     }
-    r.obstacle_mesh = mesh.lexically_normal().string();
+    r.obstacle_mesh = std::filesystem::absolute(mesh).lexically_normal().string();
     if (r.enabled) {
       try {
         load_mesh(r.obstacle_mesh);
@@ -490,7 +490,8 @@ Scene build_scene(const YAML::Node& root_node, const Reporter& rep, const std::s
     positive(rep, m, "substep_hz", s.physics.substep_hz);
     s.physics.walls = m.boolean("walls", s.physics.walls);
     s.physics.wall_height = m.number("wall_height", s.physics.wall_height);
-    positive(rep, m, "wall_height", s.physics.wall_height);
+    // The rear rays run at half the lowest obstacle or wall: it must reach the robots' hulls.
+    check(rep, s.physics.wall_height >= 0.05, m.field("wall_height"), "must be >= 0.05 m, got " + fmt(s.physics.wall_height));
   }
 
   // Domain.
@@ -523,6 +524,22 @@ Scene build_scene(const YAML::Node& root_node, const Reporter& rep, const std::s
     positive(rep, m, "duration", s.duration);
     check(rep, s.dt <= s.duration, m.field("dt"),
           "must not exceed time.duration (" + fmt(s.duration) + "), got " + fmt(s.dt));
+    // A run takes duration / dt steps exactly: no overshoot, no silent rounding.
+    const double steps = s.duration / s.dt;
+    check(rep, steps <= 1e9, m.field("duration"),
+          "is " + fmt(steps) + " steps of time.dt = " + fmt(s.dt) + ", more than 1e9");
+    check(rep, std::abs(steps - std::round(steps)) <= 1e-6 * std::max(1.0, steps), m.field("duration"),
+          "must be a whole number of time.dt = " + fmt(s.dt) + " steps, got " + fmt(s.duration));
+  }
+  // Cross-checks against the time step, once both sections are read.
+  {
+    const Map r = top.sub("render", {"enabled", "rate", "overview", "robots", "png", "video", "depth",
+                                     "tint_ground", "camera", "overview_size", "obstacle_mesh", "codec"});
+    check(rep, s.render.rate * s.dt <= 1.0 + 1e-9, r.field("rate"),
+          "must not exceed one frame a step, 1 / time.dt = " + fmt(1.0 / s.dt) + ", got " + fmt(s.render.rate));
+    const Map p = top.sub("physics", {"substep_hz", "walls", "wall_height"});
+    check(rep, s.physics.substep_hz * s.dt <= 10000.0, p.field("substep_hz"),
+          "asks for more than 10000 substeps a step (time.dt = " + fmt(s.dt) + "), got " + fmt(s.physics.substep_hz));
   }
   s.stop_when_covered = top.boolean("stop_when_covered", s.stop_when_covered);
   s.covered_threshold = top.number("covered_threshold", s.covered_threshold);
@@ -639,7 +656,8 @@ Scene build_scene(const YAML::Node& root_node, const Reporter& rep, const std::s
       o.radius = m.required_number("radius");
       positive(rep, m, "radius", o.radius);
       o.height = m.number("height", o.height);
-      positive(rep, m, "height", o.height);
+      // The rear rays run at half the lowest obstacle or wall: it must reach the robots' hulls.
+      check(rep, o.height >= 0.05, m.field("height"), "must be >= 0.05 m, got " + fmt(o.height));
       s.obstacles.push_back(o);
     }
   }
@@ -660,7 +678,8 @@ Scene build_scene(const YAML::Node& root_node, const Reporter& rep, const std::s
       const std::filesystem::path given = read_string(rep, m.field("mesh"));
       mesh = given.is_absolute() ? given : std::filesystem::path(origin).parent_path() / given;
     }
-    s.robot_mesh = mesh.lexically_normal().string();
+    // Absolute, so that the resolved scene.yaml reads back from any folder.
+    s.robot_mesh = std::filesystem::absolute(mesh).lexically_normal().string();
     try {
       load_mesh(s.robot_mesh);
     } catch (const AssetError& e) {
@@ -752,6 +771,9 @@ Scene build_scene(const YAML::Node& root_node, const Reporter& rep, const std::s
       const long long n = read_integer(rep, f);
       check(rep, n >= 1 && n <= 10000, f, "must be an integer in [1, 10000], got " + std::to_string(n));
       o.heatmap_pixels_per_metre = static_cast<int>(n);
+      const double pixels = s.domain.width() * s.domain.height() * static_cast<double>(n) * static_cast<double>(n);
+      check(rep, pixels <= 1e8, f,
+            "makes heatmaps of " + fmt(pixels) + " pixels for this domain, more than 1e8");
     }
   }
   return s;

@@ -171,6 +171,26 @@ TEST(SafeMode, RobotAimedAtACylinderNeverTouchesIt) {
   EXPECT_GE(sim.counters().min_obstacle_clearance, s.avoidance.r);
 }
 
+// A robot pushed against the walls of its box: contacts with walls are counted in their own
+// slots (they once landed in robot slots, out of bounds for a single robot).
+TEST(Contacts, WallContactsAreCounted) {
+  const Scene s = load_scene(test_scene("walls.yaml"));
+  Simulation sim(s, 1);
+  int steps_touching = 0;
+  bool was = false;
+  std::int64_t onsets = 0;
+  while (sim.time() < s.duration - 1e-9) {
+    sim.step();
+    bool wall = false;
+    for (const Contact& c : sim.contacts()) wall = wall || c.kind_b == HitKind::wall || c.kind_a == HitKind::wall;
+    steps_touching += wall;
+    if (wall && !was) ++onsets;
+    was = wall;
+  }
+  ASSERT_GT(steps_touching, 0) << "the scene no longer drives the robot into a wall";
+  EXPECT_EQ(sim.counters().contact_onsets, onsets);
+}
+
 TEST(HeadOn, PaperStrategyKeepsAHeadOnPairApart) {
   const Scene s = load_scene(scene_file("head_on.yaml"));
   Simulation sim(s, 1);

@@ -396,6 +396,34 @@ TEST(SceneError, UnknownCodecAndBadResolution) {
   EXPECT_TRUE(Mentions(error_of(kMinimal + "render: {camera: {width: 0}}\n"), {"render.camera.width", "[16, 8192]"}));
 }
 
+TEST(SceneError, DurationNotAWholeNumberOfSteps) {
+  EXPECT_TRUE(Mentions(error_of(with_line(kMinimal, "time:", "time: {dt: 0.3, duration: 0.5}")),
+                       {"time.duration", "whole number of time.dt"}));
+  EXPECT_TRUE(Mentions(error_of(with_line(kMinimal, "time:", "time: {dt: 1e-300, duration: 1e300}")),
+                       {"time.duration", "more than 1e9"}));
+}
+
+TEST(SceneError, FrameRateAboveOneFrameAStep) {
+  EXPECT_TRUE(Mentions(error_of(kMinimal + "render: {rate: 1000}\n"), {"render.rate", "one frame a step"}));
+}
+
+TEST(SceneError, HeatmapsTooLarge) {
+  EXPECT_TRUE(Mentions(error_of(kMinimal + "outputs: {pixels_per_metre: 2000}\n"),
+                       {"outputs.pixels_per_metre", "more than 1e8"}));
+}
+
+TEST(SceneError, ObstacleTooLowForTheRearRays) {
+  EXPECT_TRUE(Mentions(error_of(kMinimal + "obstacles: [{centre: [8, 8], radius: 1, height: 0.001}]\n"),
+                       {"obstacles.0.height", ">= 0.05"}));
+  EXPECT_TRUE(Mentions(error_of(kMinimal + "physics: {substep_hz: 1e9}\n"), {"physics.substep_hz", "10000 substeps"}));
+}
+
+TEST(SceneLoad, MeshPathsAreAbsolute) {
+  const Scene s = load_scene_text(kMinimal, "minimal.yaml");
+  EXPECT_TRUE(std::filesystem::path(s.robot_mesh).is_absolute());
+  EXPECT_TRUE(std::filesystem::path(s.render.obstacle_mesh).is_absolute());
+}
+
 TEST(SceneError, UnknownWorld) {
   EXPECT_TRUE(Mentions(error_of(with_line(kGood, "world:", "world: ode")), {"test.yaml:4:", "world", "bullet"}));
 }
