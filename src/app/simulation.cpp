@@ -97,7 +97,8 @@ void Simulation::sense(std::vector<Pose>& poses) {
     rear_[i].resize(static_cast<std::size_t>(m));
     for (int k = 0; k < m; ++k) {
       const std::size_t idx = i * static_cast<std::size_t>(m) + static_cast<std::size_t>(k);
-      rear_[i][static_cast<std::size_t>(k)] = {wrap_angle(kPi - alpha + 2.0 * alpha * k / (m - 1)), hits_[idx].range};
+      rear_[i][static_cast<std::size_t>(k)] = {wrap_angle(kPi - alpha + 2.0 * alpha * k / (m - 1)), hits_[idx].range,
+                                               hits_[idx].kind, hits_[idx].id};
     }
     // Neighbours from poses, as the paper assumes; obstacles are neighbours that do not move.
     std::vector<Neighbour>& nb = neighbours_[i];

@@ -66,6 +66,8 @@ class Simulation {
   /// Global error E: fraction of D with Q < C*.
   double global_error() const { return team_.global_map().uncovered_fraction(); }
   std::vector<Pose> poses() const;
+  /// Robot i's rear proximity readings of the last step.
+  const std::vector<RearReading>& rear(std::size_t robot) const { return rear_[robot]; }
   /// Bodies interpenetrating after the last step.
   const std::vector<Contact>& contacts() const { return contacts_; }
 

@@ -35,6 +35,9 @@ struct Obstacle {
   double height = 1.0;  ///< metres, used by the physical and rendered worlds only
 };
 
+/// What a ray or a contact touched.
+enum class HitKind { none, robot, obstacle, wall };
+
 /// Maps an angle to (-pi, pi].
 double wrap_angle(double a);
 

@@ -27,6 +27,8 @@ struct Neighbour {
 struct RearReading {
   double bearing = 0.0;  ///< in the body frame, |bearing| > pi - alpha
   std::optional<double> range;
+  HitKind kind = HitKind::none;  ///< what the ray hit
+  int id = -1;                   ///< robot, obstacle or wall index
 };
 
 /// What the strategy decided, for logs and tests.

@@ -10,9 +10,6 @@
 
 namespace covsim {
 
-/// What a ray hit.
-enum class HitKind { none, robot, obstacle, wall };
-
 struct RayHit {
   std::optional<double> range;  ///< metres from the ray's origin, none when nothing in range
   HitKind kind = HitKind::none;

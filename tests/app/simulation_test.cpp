@@ -132,7 +132,14 @@ TEST(RearRule, RobotDoesNotBackIntoWhatItsRearRaysSee) {
   const Scene s = load_scene_text(kBackedIn, "backed_in.yaml");
   Simulation sim(s, 1);
   auto distance = [&] { return (sim.world().pose(0).position() - s.obstacles[0].centre).norm(); };
-  int blocked_steps = 0;
+  sim.step();
+  // Straight behind, 1.8 m from the centre of a cylinder of radius 1: the middle ray reads 0.8.
+  double nearest = 1e9;
+  for (const RearReading& r : sim.rear(0)) {
+    if (r.kind == HitKind::obstacle && r.range) nearest = std::min(nearest, *r.range);
+  }
+  EXPECT_NEAR(nearest, 0.8, 0.05);
+  int blocked_steps = sim.robots()[0].strategy == StrategyCase::rear_blocked ? 1 : 0;
   while (sim.time() < s.duration - 1e-9) {
     const double before = distance();
     sim.step();
@@ -144,6 +151,10 @@ TEST(RearRule, RobotDoesNotBackIntoWhatItsRearRaysSee) {
   }
   EXPECT_GT(blocked_steps, 0);
   EXPECT_EQ(sim.counters().rear_blocks, blocked_steps);
+  // The rear fan names what it saw.
+  bool saw_cylinder = false;
+  for (const RearReading& r : sim.rear(0)) saw_cylinder = saw_cylinder || (r.kind == HitKind::obstacle && r.id == 0 && r.range);
+  EXPECT_TRUE(saw_cylinder);
   EXPECT_EQ(sim.counters().contact_onsets, 0);
 }
 
