@@ -227,27 +227,11 @@ void add_slice(CoverageMap& own, const SliceSums& s, FootprintSums& total) {
 
 void add_to_global(CoverageMap& global, const SliceSums& s) { global.add_to_sums(0.0, 0.0, s.global_newly_covered); }
 
-std::pair<std::size_t, std::size_t> slice_rows(const FootprintPatch& p, int slice) {
-  // Equal shares of cells, not of rows: rows near the apex are short.
-  const std::size_t n = p.iy.size();
-  const long long cells = n == 0 ? 0 : p.offset[n - 1] + p.count[n - 1];
-  auto first_row_from = [&](int s) {
-    const long long target = cells * s / kPassSlices;
-    std::size_t r = 0;
-    while (r < n && p.offset[r] < target) ++r;
-    return r;
-  };
-  return {first_row_from(slice), slice + 1 == kPassSlices ? n : first_row_from(slice + 1)};
-}
-
 FootprintSums footprint_pass(const SensingParams& sp, const CoverageParams& cp, const Pose& q, double dt,
                              CoverageMap& own, const CoverageMap* law_map, FootprintPatch& patch) {
   plan_footprint(sp, q, own.grid(), patch);
   FootprintSums total;
-  for (int s = 0; s < kPassSlices; ++s) {
-    const auto [r0, r1] = slice_rows(patch, s);
-    add_slice(own, evaluate_rows(sp, cp, q, dt, own, law_map, nullptr, patch, r0, r1), total);
-  }
+  add_slice(own, evaluate_rows(sp, cp, q, dt, own, law_map, nullptr, patch, 0, patch.iy.size()), total);
   return total;
 }
 

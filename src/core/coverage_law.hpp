@@ -2,7 +2,6 @@
 #pragma once
 
 #include <cstdint>
-#include <utility>
 
 #include "core/coverage_map.hpp"
 #include "core/geometry.hpp"
@@ -39,10 +38,6 @@ FootprintSums footprint_pass(const SensingParams& sp, const CoverageParams& cp, 
                              double dt, CoverageMap& own, const CoverageMap* law_map,
                              FootprintPatch& patch);
 
-/// A pass is evaluated in kPassSlices fixed slices of its rows, summed in slice order, so
-/// that a team can spread one agent's pass over threads with the same result on any count.
-constexpr int kPassSlices = 4;
-
 /// The footprint's rows (row spans of the sector, clipped to the grid) into `patch`.
 void plan_footprint(const SensingParams& sp, const Pose& q, const Grid& g, FootprintPatch& patch);
 
@@ -53,14 +48,13 @@ struct SliceSums {
   std::int64_t newly_covered = 0;
   std::int64_t global_newly_covered = 0;  ///< cells of `global` that reached C*
 };
-/// Rows [r0, r1) of `slice_rows(patch, s)` of a planned patch: integrands against Q(t) of
+/// Rows [r0, r1) of a planned patch (CoverageTeam cuts them into fixed row bands): integrands against Q(t) of
 /// `law_map` (own map when null), S dt into the patch and onto the values of `own` and, when
 /// not null, of `global` (a coverage_only map: its count goes in with add_to_global). Slices
 /// of one agent touch disjoint rows and may run concurrently; their sums go in with add_slice.
 SliceSums evaluate_rows(const SensingParams& sp, const CoverageParams& cp, const Pose& q, double dt,
                         CoverageMap& own, const CoverageMap* law_map, CoverageMap* global,
                         FootprintPatch& patch, std::size_t r0, std::size_t r1);
-std::pair<std::size_t, std::size_t> slice_rows(const FootprintPatch& p, int slice);
 /// Adds a slice to the own map's sums and to the pass's total; call in slice order.
 void add_slice(CoverageMap& own, const SliceSums& s, FootprintSums& total);
 /// Adds a slice's count of newly covered cells to the global map it wrote.
