@@ -1,11 +1,14 @@
 #include "app/cli.hpp"
 
 #include <charconv>
+#include <cstdlib>
 #include <exception>
 #include <optional>
 #include <ostream>
 
+#include "app/resources.hpp"
 #include "app/run.hpp"
+#include "io/output_dir.hpp"
 #include "io/scene.hpp"
 
 namespace covsim {
@@ -19,7 +22,9 @@ constexpr const char* kUsage =
     "events.csv, summary.json, heatmaps, plots) into one folder, atomically.\n"
     "\n"
     "options:\n"
-    "  --out DIR              output folder (default output/<scene name>)\n"
+    "  --out DIR              output folder (default output/<scene name>/<seed>-<scene hash>);\n"
+    "                         it must be new, empty, or an earlier covsim run with --overwrite\n"
+    "  --overwrite            replace the earlier covsim run in --out DIR\n"
     "  --set key.path=value   override a scene field, e.g. --set coverage.k_u=0.2\n"
     "                         or --set obstacles.0.radius=2 (repeatable)\n"
     "  --duration T           simulated seconds (same as --set time.duration=T)\n"
@@ -27,6 +32,8 @@ constexpr const char* kUsage =
     "  --threads N            threads for the coverage passes (results do not change)\n"
     "  --no-render            no camera frames or videos, whatever the scene says\n"
     "  --device N             EGL device for rendering (also COVSIM_EGL_DEVICE)\n"
+    "  --max-memory SIZE      refuse scenes that would need more (e.g. 4G; default half of\n"
+    "                         physical memory, also COVSIM_MAX_MEMORY)\n"
     "  --quiet                no progress output\n"
     "  -h, --help             this text\n"
     "\n"
@@ -50,6 +57,12 @@ int parse_int(const std::string& opt, const std::string& v, int min = 1) {
   return x;
 }
 
+std::uint64_t memory_size(const std::string& what, const std::string& v) {
+  const std::optional<std::uint64_t> bytes = parse_size(v);
+  if (!bytes) throw UsageError(what + ": '" + v + "' is not a size (e.g. 4G, 512M or a number of bytes)");
+  return *bytes;
+}
+
 }  // namespace
 
 int cli_main(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
@@ -62,13 +75,26 @@ int cli_main(const std::vector<std::string>& args, std::ostream& out, std::ostre
     std::optional<std::string> scene_path;
     std::vector<Override> overrides;
     RunOptions opt;
+    std::uint64_t memory_limit = default_memory_limit();
+    std::string limit_source = "half of physical memory";
+    if (const char* env = std::getenv("COVSIM_MAX_MEMORY"); env != nullptr && *env != '\0') {
+      memory_limit = memory_size("COVSIM_MAX_MEMORY", env);
+      limit_source = "COVSIM_MAX_MEMORY";
+    }
     for (std::size_t i = 1; i < args.size(); ++i) {
       const std::string& a = args[i];
       if (a == "-h" || a == "--help") {
         out << kUsage;
         return 0;
       } else if (a == "--out") {
-        opt.out_dir = need_value(args, i);
+        const std::string dir = need_value(args, i);
+        if (dir.empty()) throw UsageError("option --out: the folder name is empty");
+        opt.out_dir = dir;
+      } else if (a == "--overwrite") {
+        opt.overwrite = true;
+      } else if (a == "--max-memory") {
+        memory_limit = memory_size("option --max-memory", need_value(args, i));
+        limit_source = "--max-memory";
       } else if (a == "--set") {
         overrides.push_back(parse_override(need_value(args, i)));
       } else if (a == "--duration") {
@@ -93,6 +119,7 @@ int cli_main(const std::vector<std::string>& args, std::ostream& out, std::ostre
     }
     if (!scene_path) throw UsageError("no scene file given");
     const Scene scene = load_scene(*scene_path, overrides);
+    check_memory(scene, opt.render, memory_limit, limit_source);
     run_scene(scene, opt);
     return 0;
   } catch (const UsageError& e) {
@@ -100,6 +127,9 @@ int cli_main(const std::vector<std::string>& args, std::ostream& out, std::ostre
     return 2;
   } catch (const SceneError& e) {
     err << "covsim: " << e.what() << '\n';
+    return 2;
+  } catch (const OutputRefused& e) {
+    err << "covsim: refusing the output folder: " << e.what() << '\n';
     return 2;
   } catch (const std::exception& e) {
     err << "covsim: error: " << e.what() << '\n';

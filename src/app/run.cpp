@@ -12,6 +12,7 @@
 
 #include "app/frames.hpp"
 #include "app/simulation.hpp"
+#include "app/state_check.hpp"
 #include "io/heatmap.hpp"
 #include "io/output_dir.hpp"
 #include "io/plots.hpp"
@@ -109,8 +110,18 @@ class Progress {
   Clock::time_point last_ = Clock::now();
 };
 
+// The state after the step, for the check that it is finite.
+std::optional<std::string> state_fault(const Simulation& sim) {
+  std::vector<RobotCheck> robots(sim.robots().size());
+  for (std::size_t i = 0; i < robots.size(); ++i) {
+    robots[i] = {sim.world().pose(i), sim.robots()[i].cmd, sim.team().own_map(i).error()};
+  }
+  return state_fault(sim.steps(), sim.time(), robots, sim.global_error());
+}
+
 JsonObject summary_of(const Simulation& sim, double wall_s, std::optional<double> time_to_covered, int threads,
-                      const JsonObject& render, const std::vector<std::string>& warnings) {
+                      const JsonObject& render, const std::vector<std::string>& warnings, RunStatus status,
+                      const std::optional<std::string>& failure) {
   const Scene& s = sim.scene();
   const RunCounters& c = sim.counters();
   auto finite_or_nan = [](double v) { return std::isfinite(v) ? v : std::numeric_limits<double>::quiet_NaN(); };
@@ -150,7 +161,10 @@ JsonObject summary_of(const Simulation& sim, double wall_s, std::optional<double
   limits.add("omega_binds", c.omega_limit_binds);
 
   JsonObject out;
+  out.add("status", std::string(to_string(status)));
+  if (failure) out.add("failure", *failure); else out.add_null("failure");
   out.add("scene", s.name);
+  out.add("scene_hash", scene_hash(s));
   out.add("source", s.source_path);
   out.add("seed", static_cast<std::int64_t>(s.seed));
   out.add("world", std::string(s.world == WorldKind::bullet ? "bullet" : "kinematic"));
@@ -171,9 +185,16 @@ JsonObject summary_of(const Simulation& sim, double wall_s, std::optional<double
 
 }  // namespace
 
+std::filesystem::path default_run_folder(const Scene& scene) {
+  return std::filesystem::path("output") / scene.name / (std::to_string(scene.seed) + "-" + scene_hash(scene).substr(0, 8));
+}
+
 void run_scene(const Scene& scene, const RunOptions& opt) {
-  const std::filesystem::path out = opt.out_dir.empty() ? std::filesystem::path("output") / scene.name : opt.out_dir;
-  StagedDir staged(out);
+  // The default folder is named by the resolved scene and seed, so what it holds is this
+  // very run (deterministic): replacing it loses nothing. An explicit folder is the user's.
+  const bool explicit_out = opt.out_dir.has_value();
+  const std::filesystem::path out = explicit_out ? *opt.out_dir : default_run_folder(scene);
+  StagedDir staged(out, opt.overwrite || !explicit_out);
   const std::filesystem::path dir = staged.path();
   std::vector<std::string> warnings;
   if (scene.limits.u_max && *scene.limits.u_max < scene.avoidance.k_i) {
@@ -233,11 +254,14 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
   Progress progress(opt.quiet, scene.duration);
   const auto start = Clock::now();
   std::optional<double> time_to_covered;
+  std::optional<std::string> failure;
   record();
   heatmaps_due();
   if (frames) frames->maybe_capture(sim);
   while (sim.steps() < total_steps) {
     sim.step();
+    failure = state_fault(sim);
+    if (failure) break;
     if (frames) frames->maybe_capture(sim);
     for (const Contact& c : sim.contacts()) {
       contacts.row(format_double(sim.time()) + "," + body_name(c.kind_a, c.a) + "," + body_name(c.kind_b, c.b) + "," +
@@ -251,7 +275,7 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
     }
     progress.update(sim);
   }
-  if (sim.steps() % record_stride != 0) record();
+  if (!failure && sim.steps() % record_stride != 0) record();
   const double wall_s = std::chrono::duration<double>(Clock::now() - start).count();
   progress.update(sim, true);
   timeseries.close();
@@ -297,8 +321,15 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
       warnings.push_back(w);
     }
   }
-  write_file_atomic(dir / "summary.json", summary_of(sim, wall_s, time_to_covered, opt.threads, render, warnings).dump() + "\n");
-  staged.commit();
+  const RunStatus status = failure ? RunStatus::failed : RunStatus::complete;
+  write_file_atomic(dir / "summary.json",
+                    summary_of(sim, wall_s, time_to_covered, opt.threads, render, warnings, status, failure).dump() +
+                        "\n");
+  staged.commit(status);
+  if (failure) {
+    throw std::runtime_error(scene.source_path + ": the simulation diverged at " + *failure +
+                             "; the run stopped there, its outputs are in " + out.string() + " (status failed)");
+  }
   if (!opt.quiet) {
     std::cerr << "covsim: " << scene.name << ": t = " << sim.time() << " s, E = " << sim.global_error()
               << ", min pair distance " << sim.counters().min_pair_distance << ", min obstacle clearance "

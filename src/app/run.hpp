@@ -11,15 +11,24 @@
 namespace covsim {
 
 struct RunOptions {
-  std::filesystem::path out_dir;  ///< the run's folder; default output/<scene name>
+  /// The run's folder; default output/<scene name>/<seed>-<scene hash>. An explicit folder
+  /// that holds an earlier run is replaced only with `overwrite`.
+  std::optional<std::filesystem::path> out_dir;
   int threads = 1;
   bool quiet = false;
   bool render = true;         ///< false: --no-render, no frames whatever the scene says
   std::optional<int> device;  ///< EGL device index (--device)
+  bool overwrite = false;     ///< --overwrite: an explicit out_dir may hold an earlier run
 };
 
+/// Where a run of the scene goes when no folder is named.
+std::filesystem::path default_run_folder(const Scene& scene);
+
 /// Runs the scene to its duration (or until covered, if the scene asks) and writes every
-/// output; throws on any failure, leaving no folder under out_dir's name.
+/// output. Throws OutputRefused before anything is written when the folder holds something
+/// that is not a replaceable run; on an I/O failure throws leaving no folder under its name.
+/// When the state stops being finite the run stops, its folder is written with status
+/// `failed`, and it throws naming the robot, the step and the quantity.
 void run_scene(const Scene& scene, const RunOptions& opt);
 
 }  // namespace covsim

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 
+#include "core/command.hpp"
 #include "core/coverage_map.hpp"
 #include "core/geometry.hpp"
 #include "core/sensing.hpp"
@@ -61,10 +62,6 @@ void add_slice(CoverageMap& own, const SliceSums& s, FootprintSums& total);
 void add_to_global(CoverageMap& global, const SliceSums& s);
 
 /// Law (11): u = k_u a1, omega = k_omega a2.
-struct Command {
-  double u = 0.0;      ///< forward speed along the heading, m/s
-  double omega = 0.0;  ///< yaw rate, rad/s
-};
 inline Command coverage_command(const CoverageParams& cp, const FootprintSums& s) {
   return {cp.k_u * s.a1, cp.k_omega * s.a2};
 }

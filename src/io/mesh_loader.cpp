@@ -1,12 +1,15 @@
 // Mesh files to TriangleMesh through assimp: read, check, post-process, merge with colours.
 #include "io/mesh_loader.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
 #include <limits>
 #include <string>
 #include <system_error>
+
+#include <Eigen/Eigenvalues>
 
 #include <assimp/Importer.hpp>
 #include <assimp/config.h>
@@ -132,6 +135,35 @@ TriangleMesh load_mesh(const std::filesystem::path& file) {
   }
   if (mesh.indices.empty()) fail(file, "the mesh has no triangles");
   return mesh;
+}
+
+void require_solid(const TriangleMesh& mesh, const std::filesystem::path& file) {
+  if (mesh.vertices.size() < 4) fail(file, "the mesh has fewer than 4 vertices: it encloses no volume");
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3f& v : mesh.vertices) mean += v.cast<double>();
+  mean /= static_cast<double>(mesh.vertices.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const Eigen::Vector3f& v : mesh.vertices) {
+    const Eigen::Vector3d d = v.cast<double>() - mean;
+    cov += d * d.transpose();
+  }
+  // The spread along the thinnest direction, relative to the widest: zero for a flat mesh
+  // (in any orientation), a line or a point.
+  const Eigen::Vector3d spread = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvalues();
+  if (!(spread(2) > 0.0) || !(spread(0) > 1e-10 * spread(2))) {
+    fail(file, "the mesh is flat (all its vertices lie in one plane): a robot body needs a volume");
+  }
+  double rmax = 0.0;
+  double zmin = std::numeric_limits<double>::infinity();
+  double zmax = -zmin;
+  for (const Eigen::Vector3f& v : mesh.vertices) {
+    rmax = std::max(rmax, std::hypot(static_cast<double>(v.x()), static_cast<double>(v.y())));
+    zmin = std::min(zmin, static_cast<double>(v.z()));
+    zmax = std::max(zmax, static_cast<double>(v.z()));
+  }
+  if (!(rmax > 1e-6 * (zmax - zmin)) || !(zmax - zmin > 1e-6 * rmax)) {
+    fail(file, "the mesh has no planar extent or no height about its origin (z is up)");
+  }
 }
 
 }  // namespace covsim

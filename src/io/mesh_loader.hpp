@@ -19,4 +19,8 @@ class AssetError : public std::runtime_error {
 /// missing, unreadable or corrupt file, or one with no triangles.
 TriangleMesh load_mesh(const std::filesystem::path& file);
 
+/// Throws AssetError naming `file` unless the mesh encloses a volume a rigid body can have:
+/// extent in every direction (not flat, not a line or a point).
+void require_solid(const TriangleMesh& mesh, const std::filesystem::path& file);
+
 }  // namespace covsim

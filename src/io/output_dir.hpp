@@ -1,20 +1,46 @@
-// Output folders that appear whole or not at all: a run writes into a temporary sibling and
-// commit() swaps it into place, so a crash or a full disk never leaves a half-written folder
-// where a complete one is expected.
+// Output folders that appear whole or not at all, and never at the cost of a user's data.
+// A run writes into a temporary sibling and commit() swaps it into place, so a crash or a
+// full disk never leaves a half-written folder where a complete one is expected; the swap
+// only ever replaces nothing, an empty folder, or a folder that carries covsim's marker.
 #pragma once
 
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 
 namespace covsim {
 
-/// A fresh temporary folder `<parent>/.<name>.partial-<pid>-<n>` next to `final_dir`.
+/// The output path may not be used: it holds something that is not a covsim run (or a run
+/// that may not be replaced). Bad input, exit 2; nothing was touched.
+class OutputRefused : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// How a run folder ended; written to its marker file and to summary.json.
+enum class RunStatus { complete, interrupted, failed };
+const char* to_string(RunStatus s);
+
+/// The marker file that makes a folder a covsim run folder.
+inline constexpr const char* kRunMarker = ".covsim-run";
+
+/// Whether `dir` is a folder (not a link) holding covsim's run marker.
+bool is_run_folder(const std::filesystem::path& dir);
+
+/// Why a run may not be written to `dir`, or an empty string when it may: `dir` is absent,
+/// an empty folder, or a covsim run folder and `replace_run` is set. A file, a device, a
+/// symbolic link or a folder with anything else in it is never replaced.
+std::string output_refusal(const std::filesystem::path& dir, bool replace_run);
+
+/// A fresh temporary folder `<parent>/.<name>.partial-<host>-<pid>-<n>` next to `final_dir`.
 /// commit() replaces `final_dir` by it; otherwise the destructor removes it.
 class StagedDir {
  public:
-  /// Creates the parents of `final_dir` and the temporary folder; throws std::runtime_error
-  /// naming the path and the reason when it cannot.
-  explicit StagedDir(std::filesystem::path final_dir);
+  /// Refuses (OutputRefused) a `final_dir` that output_refusal() refuses; removes stale
+  /// staging folders of runs on this host that are no longer alive from the parent; creates
+  /// the parents and the temporary folder. Throws std::runtime_error naming the path and the
+  /// reason when it cannot.
+  explicit StagedDir(std::filesystem::path final_dir, bool replace_run = false);
   ~StagedDir();
   StagedDir(const StagedDir&) = delete;
   StagedDir& operator=(const StagedDir&) = delete;
@@ -24,16 +50,24 @@ class StagedDir {
   const std::filesystem::path& final_path() const { return final_; }
   bool committed() const { return committed_; }
 
-  /// Moves an existing `final_dir` aside to `.<name>.old-<pid>`, renames the temporary folder
-  /// to `final_dir`, then removes the old one. Throws std::runtime_error naming the paths;
-  /// on failure the old folder is put back where possible. A second call is a no-op.
-  void commit();
+  /// Writes the run marker with `status`, moves an existing run folder at `final_dir` aside,
+  /// renames the temporary folder to `final_dir`, then removes the old one. The target is
+  /// checked again first: whatever appeared there meanwhile is refused, never removed.
+  /// Throws naming the paths; on failure the old folder is put back where possible. A
+  /// second call is a no-op.
+  void commit(RunStatus status = RunStatus::complete);
 
  private:
   std::filesystem::path final_;
   std::filesystem::path temp_;
+  bool replace_run_ = false;
   bool committed_ = false;
 };
+
+/// Removes `<parent>/.<anything>.partial-<host>-<pid>-<n>` and `.old-<host>-<pid>` folders
+/// whose process on this host is gone (killed, crashed); returns how many it removed.
+/// Folders of live processes, and of other hosts sharing the file system, are kept.
+int remove_stale_staging(const std::filesystem::path& parent);
 
 /// Writes `content` to `file` through a temporary sibling and a rename, so readers never see
 /// a partial file. Throws std::runtime_error naming the file on any failure (a full disk

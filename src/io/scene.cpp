@@ -10,6 +10,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -24,6 +25,21 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kPlacementAttempts = 100000;  // per robot
+
+// Bounds that keep every quantity physical and the arithmetic finite: beyond them a run
+// would be nonsense (NaN poses from t = 0) long before it was a study.
+constexpr double kMaxCoordinate = 1e5;    // m, domain corners, poses, obstacle centres
+constexpr double kMaxLength = 1e3;        // m, radii, ranges, clearances
+constexpr double kMaxGain = 1e3;          // k_u, k_omega, gamma, heading gain
+constexpr double kMaxSpeed = 1e4;         // m/s or rad/s, k_i and limits
+constexpr double kMaxTime = 1e7;          // s, durations, windows, output times
+constexpr double kMaxPoseAngle = 4.0 * kPi;  // rad, |theta| of a given pose
+constexpr std::size_t kMaxRobots = 10000;
+constexpr std::size_t kMaxObstacles = 10000;
+constexpr std::size_t kMaxHeatmapTimes = 10000;
+constexpr double kMaxHeatmapPixels = 1e8;
+constexpr std::size_t kMaxOverrideNodes = 100000;  // an override value, aliases expanded
+constexpr std::uintmax_t kMaxSceneBytes = 16u << 20;
 
 /// Shortest decimal text that reads back to exactly v (locale independent).
 std::string fmt(double v) {
@@ -215,12 +231,24 @@ class Map {
   std::map<std::string, YAML::Node> entries_;
 };
 
-/// Positive, non-negative and interval checks against a field's location.
-void positive(const Reporter& rep, const Map& m, const std::string& k, double v) {
-  check(rep, v > 0.0, m.field(k), "must be > 0, got " + fmt(v));
+/// `v` in (lo, hi] when `open_low`, else in [lo, hi]; `unit` follows the bound in messages.
+void within(const Reporter& rep, const Field& f, double v, double lo, double hi, bool open_low,
+            const std::string& unit) {
+  const std::string u = unit.empty() ? "" : " " + unit;
+  check(rep, open_low ? v > lo : v >= lo, f, std::string("must be ") + (open_low ? "> " : ">= ") + fmt(lo) + u + ", got " + fmt(v));
+  check(rep, v <= hi, f, "must be at most " + fmt(hi) + u + ", got " + fmt(v));
 }
-void non_negative(const Reporter& rep, const Map& m, const std::string& k, double v) {
-  check(rep, v >= 0.0, m.field(k), "must be >= 0, got " + fmt(v));
+void within(const Reporter& rep, const Map& m, const std::string& k, double v, double lo, double hi,
+            bool open_low, const std::string& unit) {
+  within(rep, m.field(k), v, lo, hi, open_low, unit);
+}
+/// A list of at most `max` entries.
+const YAML::Node& bounded_sequence(const Reporter& rep, const Field& f, std::size_t max) {
+  if (!f.node.IsSequence()) rep.fail(f.node, f.path, "expected a list, got " + describe(f.node));
+  if (f.node.size() > max)
+    rep.fail(f.node, f.path, "has " + std::to_string(f.node.size()) + " entries, more than the " +
+                                 std::to_string(max) + " allowed");
+  return f.node;
 }
 
 /// A list of exactly n numbers, e.g. [x, y].
@@ -235,10 +263,6 @@ std::vector<double> read_tuple(const Reporter& rep, const Field& f, std::size_t 
   return out;
 }
 
-const YAML::Node& require_sequence(const Reporter& rep, const Field& f) {
-  if (!f.node.IsSequence()) rep.fail(f.node, f.path, "expected a list, got " + describe(f.node));
-  return f.node;
-}
 
 /// An angle given in radians under `key` or in degrees under `key_deg` (at most one).
 std::optional<double> read_angle(const Reporter& rep, const Map& m, const std::string& key) {
@@ -271,6 +295,14 @@ std::vector<Pose> place_robots(const Reporter& rep, const Field& where, const Pl
   if (w <= 0.0 || h <= 0.0)
     rep.fail(where.where(), where.path + ".margin",
              "margin " + fmt(margin) + " leaves no room inside the domain");
+  // Discs of diameter `between` pack no denser than pi / (2 sqrt 3): more would search for ever.
+  const double area = (w + between) * (h + between);
+  const double need = pl.count * kPi * 0.25 * between * between;
+  if (need > 0.9069 * area)
+    rep.fail(where.where(), where.path,
+             std::to_string(pl.count) + " robots at least " + fmt(between) + " m apart cannot fit in the " + fmt(w) +
+                 " x " + fmt(h) + " m left inside the margin; lower count or clearance (" + fmt(pl.clearance) +
+                 ") or margin (" + fmt(pl.margin) + ")");
   std::mt19937_64 rng(seed);
   std::vector<Pose> poses;
   for (int k = 0; k < pl.count; ++k) {
@@ -319,19 +351,24 @@ bool parse_index(const std::string& s, std::size_t& idx) {
   return res.ec == std::errc() && res.ptr == s.data() + s.size();
 }
 
+struct TooLarge {};
+
 /// A copy without source marks: the value's own one-line text must not read as a file line.
-YAML::Node unmarked(const YAML::Node& n) {
+/// The copy expands aliases, so it is bounded by `budget` nodes (an alias bomb is refused).
+YAML::Node unmarked(const YAML::Node& n, std::size_t& budget) {
+  if (budget == 0) throw TooLarge{};
+  --budget;
   YAML::Node out;
   switch (n.Type()) {
     case YAML::NodeType::Scalar: out = YAML::Node(n.Scalar()); break;
     case YAML::NodeType::Sequence:
       out = YAML::Node(YAML::NodeType::Sequence);
-      for (const YAML::Node& e : n) out.push_back(unmarked(e));
+      for (const YAML::Node& e : n) out.push_back(unmarked(e, budget));
       break;
     case YAML::NodeType::Map:
       out = YAML::Node(YAML::NodeType::Map);
       for (auto it = n.begin(); it != n.end(); ++it)
-        out.force_insert(unmarked(it->first), unmarked(it->second));
+        out.force_insert(unmarked(it->first, budget), unmarked(it->second, budget));
       break;
     default: out = YAML::Node(YAML::NodeType::Null); break;
   }
@@ -340,11 +377,15 @@ YAML::Node unmarked(const YAML::Node& n) {
 }
 
 YAML::Node parse_override_value(const Override& o, const std::string& origin) {
+  std::size_t budget = kMaxOverrideNodes;
   try {
-    return unmarked(YAML::Load(o.value));
+    return unmarked(YAML::Load(o.value), budget);
   } catch (const YAML::Exception& e) {
     throw SceneError(origin + ": override '" + o.path + "=" + o.value + "': value is not valid YAML: " +
                      e.msg);
+  } catch (const TooLarge&) {
+    throw SceneError(origin + ": override '" + o.path + "': the value expands to more than " +
+                     std::to_string(kMaxOverrideNodes) + " YAML nodes (aliases included)");
   }
 }
 
@@ -440,7 +481,7 @@ Scene build_scene(const YAML::Node& root_node, const Reporter& rep, const std::s
     RenderSettings& r = s.render;
     r.enabled = m.boolean("enabled", r.enabled);
     r.rate = m.number("rate", r.rate);
-    positive(rep, m, "rate", r.rate);
+    within(rep, m, "rate", r.rate, 0.0, 1e4, true, "frames/s");
     r.overview = m.boolean("overview", r.overview);
     r.robots = m.boolean("robots", r.robots);
     r.png = m.boolean("png", r.png);
@@ -462,8 +503,9 @@ Scene build_scene(const YAML::Node& root_node, const Reporter& rep, const std::s
     r.camera_width = pixels(cam, "width", r.camera_width);
     r.camera_height = pixels(cam, "height", r.camera_height);
     r.camera_mount_x = cam.number("mount_x", r.camera_mount_x);
+    within(rep, cam, "mount_x", r.camera_mount_x, -100.0, 100.0, false, "m");
     r.camera_mount_z = cam.number("mount_z", r.camera_mount_z);
-    positive(rep, cam, "mount_z", r.camera_mount_z);
+    within(rep, cam, "mount_z", r.camera_mount_z, 0.0, 100.0, true, "m");
     r.camera_pitch = cam.number("pitch", r.camera_pitch);
     check(rep, std::abs(r.camera_pitch) < kPi / 2, cam.field("pitch"), "must be in (-pi/2, pi/2), got " + fmt(r.camera_pitch));
     const Map ov = m.sub("overview_size", {"width", "height"});
@@ -487,11 +529,12 @@ Scene build_scene(const YAML::Node& root_node, const Reporter& rep, const std::s
   {
     const Map m = top.sub("physics", {"substep_hz", "walls", "wall_height"});
     s.physics.substep_hz = m.number("substep_hz", s.physics.substep_hz);
-    positive(rep, m, "substep_hz", s.physics.substep_hz);
+    // The upper bound is per step (at most 10000 substeps), checked once time.dt is known.
+    within(rep, m, "substep_hz", s.physics.substep_hz, 0.0, std::numeric_limits<double>::max(), true, "Hz");
     s.physics.walls = m.boolean("walls", s.physics.walls);
     s.physics.wall_height = m.number("wall_height", s.physics.wall_height);
     // The rear rays run at half the lowest obstacle or wall: it must reach the robots' hulls.
-    check(rep, s.physics.wall_height >= 0.05, m.field("wall_height"), "must be >= 0.05 m, got " + fmt(s.physics.wall_height));
+    within(rep, m, "wall_height", s.physics.wall_height, 0.05, kMaxLength, false, "m");
   }
 
   // Domain.
@@ -499,6 +542,10 @@ Scene build_scene(const YAML::Node& root_node, const Reporter& rep, const std::s
     const Map m = top.required_sub("domain", {"min", "max"});
     const auto lo = read_tuple(rep, m.required("min"), 2, "[x, y]");
     const auto hi = read_tuple(rep, m.required("max"), 2, "[x, y]");
+    for (const auto& [key, v] : {std::pair<const char*, const std::vector<double>*>{"min", &lo}, {"max", &hi}})
+      for (std::size_t i = 0; i < 2; ++i)
+        within(rep, Field{m.field(key).node[i], join_path(m.field(key).path, std::to_string(i)), m.field(key).node},
+               (*v)[i], -kMaxCoordinate, kMaxCoordinate, false, "m");
     check(rep, hi[0] > lo[0] && hi[1] > lo[1], m.field("max"),
           "must exceed domain.min in both coordinates, got min [" + fmt(lo[0]) + ", " + fmt(lo[1]) +
               "] and max [" + fmt(hi[0]) + ", " + fmt(hi[1]) + "]");
@@ -507,11 +554,14 @@ Scene build_scene(const YAML::Node& root_node, const Reporter& rep, const std::s
   {
     const Map m = top.required_sub("grid", {"resolution"});
     s.grid_resolution = m.required_number("resolution");
-    positive(rep, m, "resolution", s.grid_resolution);
+    within(rep, m, "resolution", s.grid_resolution, 0.0, std::min(s.domain.width(), s.domain.height()), true, "m");
     const double h = s.grid_resolution;
     for (const auto& [side, len] : {std::pair<const char*, double>{"width", s.domain.width()},
                                     std::pair<const char*, double>{"height", s.domain.height()}}) {
       const double n = std::round(len / h);
+      // Cell indices are ints; the memory check bounds the total long before this.
+      check(rep, n <= 1e8, m.field("resolution"),
+            std::string("gives ") + fmt(n) + " cells along the domain " + side + ", more than 1e8");
       check(rep, n >= 1.0 && std::abs(len - n * h) <= 1e-6 * h, m.field("resolution"),
             std::string("the domain ") + side + " " + fmt(len) + " is not a multiple of " + fmt(h));
     }
@@ -520,8 +570,8 @@ Scene build_scene(const YAML::Node& root_node, const Reporter& rep, const std::s
     const Map m = top.required_sub("time", {"dt", "duration"});
     s.dt = m.required_number("dt");
     s.duration = m.required_number("duration");
-    positive(rep, m, "dt", s.dt);
-    positive(rep, m, "duration", s.duration);
+    within(rep, m, "dt", s.dt, 0.0, kMaxTime, true, "s");
+    within(rep, m, "duration", s.duration, 0.0, std::numeric_limits<double>::max(), true, "s");
     check(rep, s.dt <= s.duration, m.field("dt"),
           "must not exceed time.duration (" + fmt(s.duration) + "), got " + fmt(s.dt));
     // A run takes duration / dt steps exactly: no overshoot, no silent rounding.
@@ -530,6 +580,8 @@ Scene build_scene(const YAML::Node& root_node, const Reporter& rep, const std::s
           "is " + fmt(steps) + " steps of time.dt = " + fmt(s.dt) + ", more than 1e9");
     check(rep, std::abs(steps - std::round(steps)) <= 1e-6 * std::max(1.0, steps), m.field("duration"),
           "must be a whole number of time.dt = " + fmt(s.dt) + " steps, got " + fmt(s.duration));
+    within(rep, m, "dt", s.dt, 0.0, 1.0, true, "s");
+    within(rep, m, "duration", s.duration, 0.0, kMaxTime, true, "s");
   }
   // Cross-checks against the time step, once both sections are read.
   {
@@ -550,7 +602,7 @@ Scene build_scene(const YAML::Node& root_node, const Reporter& rep, const std::s
   {
     const Map m = top.sub("sensing", {"range", "half_angle", "half_angle_deg"});
     s.sensing.R = m.number("range", s.sensing.R);
-    positive(rep, m, "range", s.sensing.R);
+    within(rep, m, "range", s.sensing.R, 0.0, kMaxLength, true, "m");
     if (auto a = read_angle(rep, m, "half_angle")) s.sensing.alpha = *a;
     check(rep, s.sensing.alpha > 0.0 && s.sensing.alpha < kPi / 2.0, angle_field(m, "half_angle"),
           m.has("half_angle_deg")
@@ -562,9 +614,9 @@ Scene build_scene(const YAML::Node& root_node, const Reporter& rep, const std::s
     s.coverage.c_star = m.number("c_star", s.coverage.c_star);
     s.coverage.k_u = m.number("k_u", s.coverage.k_u);
     s.coverage.k_omega = m.number("k_omega", s.coverage.k_omega);
-    positive(rep, m, "c_star", s.coverage.c_star);
-    positive(rep, m, "k_u", s.coverage.k_u);
-    positive(rep, m, "k_omega", s.coverage.k_omega);
+    within(rep, m, "c_star", s.coverage.c_star, 0.0, 1e4, true, "");
+    within(rep, m, "k_u", s.coverage.k_u, 0.0, kMaxGain, true, "");
+    within(rep, m, "k_omega", s.coverage.k_omega, 0.0, kMaxGain, true, "");
     if (m.has("map"))
       s.law_map = read_choice(rep, m.field("map"), {"own", "global"}) == 0 ? LawMap::own
                                                                            : LawMap::global;
@@ -575,11 +627,12 @@ Scene build_scene(const YAML::Node& root_node, const Reporter& rep, const std::s
     AvoidanceParams& a = s.avoidance;
     a.alpha = s.sensing.alpha;
     a.r = m.number("r", a.r);
-    positive(rep, m, "r", a.r);
+    within(rep, m, "r", a.r, 0.0, kMaxLength, true, "m");
     a.R_d = m.number("detection_radius", s.sensing.R);
     check(rep, a.R_d > a.r, m.field("detection_radius"),
           "must exceed avoidance.r (" + fmt(a.r) + "), got " + fmt(a.R_d) +
               (m.has("detection_radius") ? "" : " (defaulted to sensing.range)"));
+    within(rep, m, "detection_radius", a.R_d, 0.0, kMaxLength, true, "m");
     a.beta = s.sensing.alpha / 2.0;
     if (auto b = read_angle(rep, m, "beta")) a.beta = *b;
     check(rep, a.beta > 0.0 && a.beta < a.alpha, angle_field(m, "beta"),
@@ -588,17 +641,21 @@ Scene build_scene(const YAML::Node& root_node, const Reporter& rep, const std::s
                     fmt(m.required_number("beta_deg"))
               : "must be in (0, sensing half-angle " + fmt(a.alpha) + ") radians, got " + fmt(a.beta));
     s.k_i_margin = m.number("k_i_margin", s.k_i_margin);
-    positive(rep, m, "k_i_margin", s.k_i_margin);
+    within(rep, m, "k_i_margin", s.k_i_margin, 0.0, 100.0, true, "");
     const Field ki = m.field("k_i");
     if (ki.present() && !(ki.node.IsScalar() && ki.node.Scalar() == "auto")) {
       double v = 0.0;
       if (!ki.node.IsScalar() || ki.node.Tag() == "!" || !YAML::convert<double>::decode(ki.node, v))
         rep.fail(ki.node, ki.path, "expected a number or 'auto', got " + describe(ki.node));
       a.k_i = read_number(rep, ki);
-      positive(rep, m, "k_i", a.k_i);
+      within(rep, m, "k_i", a.k_i, 0.0, kMaxSpeed, true, "m/s");
     } else {
       a.k_i = s.k_i_margin * backing_speed_bound(s.coverage.k_u, s.sensing.alpha,
                                                  s.coverage.c_star, s.sensing.R);
+      check(rep, a.k_i <= kMaxSpeed, ki,
+            "auto (k_i_margin x bound (27a) from coverage.k_u, coverage.c_star, sensing.range and "
+            "sensing.half_angle) gives " + fmt(a.k_i) + " m/s, more than " + fmt(kMaxSpeed) +
+                " m/s; lower those or give k_i as a number");
     }
   }
   {
@@ -606,8 +663,8 @@ Scene build_scene(const YAML::Node& root_node, const Reporter& rep, const std::s
     s.safety.r = s.avoidance.r;
     s.safety.margin = m.number("margin", s.safety.margin);
     s.safety.gamma = m.number("gamma", s.safety.gamma);
-    non_negative(rep, m, "margin", s.safety.margin);
-    positive(rep, m, "gamma", s.safety.gamma);
+    within(rep, m, "margin", s.safety.margin, 0.0, kMaxLength, false, "m");
+    within(rep, m, "gamma", s.safety.gamma, 0.0, kMaxGain, true, "1/s");
   }
   {
     const Map m = top.sub("supervisor",
@@ -618,35 +675,40 @@ Scene build_scene(const YAML::Node& root_node, const Reporter& rep, const std::s
     SupervisorParams& p = s.supervisor;
     p.enabled = m.boolean("enabled", p.enabled);
     p.stall_rate = m.number("stall_rate", p.stall_rate);
-    non_negative(rep, m, "stall_rate", p.stall_rate);
-    const std::pair<const char*, double*> pos[] = {
-        {"window", &p.window},
-        {"obstacle_clearance", &p.obstacle_clearance},
-        {"waypoint_separation", &p.waypoint_separation},
-        {"arrive_tolerance", &p.arrive_tolerance},
-        {"cruise_speed", &p.cruise_speed},
-        {"heading_gain", &p.heading_gain},
-        {"turn_rate", &p.turn_rate},
-        {"give_up_progress", &p.give_up_progress},
-        {"give_up_time", &p.give_up_time},
-        {"min_region_area", &p.min_region_area}};
-    for (const auto& [k, v] : pos) {
-      *v = m.number(k, *v);
-      positive(rep, m, k, *v);
+    within(rep, m, "stall_rate", p.stall_rate, 0.0, kMaxGain, false, "1/s");
+    struct Bound {
+      const char* key;
+      double* value;
+      double max;
+      const char* unit;
+    };
+    const Bound pos[] = {{"window", &p.window, kMaxTime, "s"},
+                         {"obstacle_clearance", &p.obstacle_clearance, kMaxLength, "m"},
+                         {"waypoint_separation", &p.waypoint_separation, kMaxLength, "m"},
+                         {"arrive_tolerance", &p.arrive_tolerance, kMaxLength, "m"},
+                         {"cruise_speed", &p.cruise_speed, kMaxSpeed, "m/s"},
+                         {"heading_gain", &p.heading_gain, kMaxGain, "1/s"},
+                         {"turn_rate", &p.turn_rate, kMaxSpeed, "rad/s"},
+                         {"give_up_progress", &p.give_up_progress, kMaxLength, "m"},
+                         {"give_up_time", &p.give_up_time, kMaxTime, "s"},
+                         {"min_region_area", &p.min_region_area, kMaxCoordinate * kMaxCoordinate, "m^2"}};
+    for (const Bound& b : pos) {
+      *b.value = m.number(b.key, *b.value);
+      within(rep, m, b.key, *b.value, 0.0, b.max, true, b.unit);
     }
   }
   {
     const Map m = top.sub("limits", {"u_max", "omega_max"});
     s.limits.u_max = m.opt_number("u_max");
     s.limits.omega_max = m.opt_number("omega_max");
-    if (s.limits.u_max) positive(rep, m, "u_max", *s.limits.u_max);
-    if (s.limits.omega_max) positive(rep, m, "omega_max", *s.limits.omega_max);
+    if (s.limits.u_max) within(rep, m, "u_max", *s.limits.u_max, 0.0, kMaxSpeed, true, "m/s");
+    if (s.limits.omega_max) within(rep, m, "omega_max", *s.limits.omega_max, 0.0, kMaxSpeed, true, "rad/s");
   }
 
   // Obstacles (before robots: placement and overlap checks need them).
   if (top.has("obstacles")) {
     const Field f = top.field("obstacles");
-    const YAML::Node& seq = require_sequence(rep, f);
+    const YAML::Node& seq = bounded_sequence(rep, f, kMaxObstacles);
     for (std::size_t i = 0; i < seq.size(); ++i) {
       const Map m(rep, {seq[i], join_path(f.path, std::to_string(i)), seq},
                   {"centre", "radius", "height"});
@@ -654,10 +716,16 @@ Scene build_scene(const YAML::Node& root_node, const Reporter& rep, const std::s
       const auto c = read_tuple(rep, m.required("centre"), 2, "[x, y]");
       o.centre = Eigen::Vector2d(c[0], c[1]);
       o.radius = m.required_number("radius");
-      positive(rep, m, "radius", o.radius);
+      within(rep, m, "radius", o.radius, 0.0, kMaxLength, true, "m");
       o.height = m.number("height", o.height);
       // The rear rays run at half the lowest obstacle or wall: it must reach the robots' hulls.
-      check(rep, o.height >= 0.05, m.field("height"), "must be >= 0.05 m, got " + fmt(o.height));
+      within(rep, m, "height", o.height, 0.05, kMaxLength, false, "m");
+      // Nearest point of D to the centre: an obstacle that misses D changes nothing but cost.
+      const double nx = std::clamp(o.centre.x(), s.domain.xmin, s.domain.xmax);
+      const double ny = std::clamp(o.centre.y(), s.domain.ymin, s.domain.ymax);
+      check(rep, std::hypot(o.centre.x() - nx, o.centre.y() - ny) < o.radius, m.field("centre"),
+            "obstacle at (" + fmt(o.centre.x()) + ", " + fmt(o.centre.y()) + ") with radius " + fmt(o.radius) +
+                " lies wholly outside the domain");
       s.obstacles.push_back(o);
     }
   }
@@ -667,11 +735,11 @@ Scene build_scene(const YAML::Node& root_node, const Reporter& rep, const std::s
     const Map m = top.required_sub("robots", {"body_radius", "rear_rays", "poses", "placement", "mesh",
                                               "mass", "friction"});
     s.body_radius = m.number("body_radius", s.body_radius);
-    positive(rep, m, "body_radius", s.body_radius);
+    within(rep, m, "body_radius", s.body_radius, 0.0, kMaxLength, true, "m");
     s.robot_mass = m.number("mass", s.robot_mass);
-    positive(rep, m, "mass", s.robot_mass);
+    within(rep, m, "mass", s.robot_mass, 0.0, 1e6, true, "kg");
     s.robot_friction = m.number("friction", s.robot_friction);
-    non_negative(rep, m, "friction", s.robot_friction);
+    within(rep, m, "friction", s.robot_friction, 0.0, 100.0, false, "");
     // A mesh path is relative to the scene file's folder; the default is the shipped robot.
     std::filesystem::path mesh = std::filesystem::path(COVSIM_ASSET_DIR) / "robot.obj";
     if (m.has("mesh")) {
@@ -681,7 +749,7 @@ Scene build_scene(const YAML::Node& root_node, const Reporter& rep, const std::s
     // Absolute, so that the resolved scene.yaml reads back from any folder.
     s.robot_mesh = std::filesystem::absolute(mesh).lexically_normal().string();
     try {
-      load_mesh(s.robot_mesh);
+      require_solid(load_mesh(s.robot_mesh), s.robot_mesh);
     } catch (const AssetError& e) {
       if (m.has("mesh")) rep.fail(m.field("mesh").node, m.field("mesh").path, e.what());
       rep.fail(m.anchor(), join_path(m.path(), "mesh"), std::string("the default robot mesh: ") + e.what());
@@ -689,7 +757,7 @@ Scene build_scene(const YAML::Node& root_node, const Reporter& rep, const std::s
     if (m.has("rear_rays")) {
       const Field f = m.field("rear_rays");
       const long long n = read_integer(rep, f);
-      check(rep, n >= 2 && n <= 100000, f, "must be an integer >= 2, got " + std::to_string(n));
+      check(rep, n >= 2 && n <= 1024, f, "must be an integer in [2, 1024], got " + std::to_string(n));
       s.rear_rays = static_cast<int>(n);
     }
     if (m.has("poses") && m.has("placement"))
@@ -701,11 +769,13 @@ Scene build_scene(const YAML::Node& root_node, const Reporter& rep, const std::s
     std::vector<Field> where;  // per robot, for the checks below
     if (m.has("poses")) {
       const Field f = m.field("poses");
-      const YAML::Node& seq = require_sequence(rep, f);
+      const YAML::Node& seq = bounded_sequence(rep, f, kMaxRobots);
       check(rep, seq.size() > 0, f, "the robot list is empty; give at least one pose");
       for (std::size_t i = 0; i < seq.size(); ++i) {
         const Field pf{seq[i], join_path(f.path, std::to_string(i)), seq};
         const auto v = read_tuple(rep, pf, 3, "[x, y, theta]");
+        within(rep, Field{pf.node[2], join_path(pf.path, "2"), pf.node}, v[2], -kMaxPoseAngle, kMaxPoseAngle,
+               false, "rad (theta)");
         s.robots.push_back(Pose{v[0], v[1], v[2]});
         where.push_back(pf);
       }
@@ -714,13 +784,14 @@ Scene build_scene(const YAML::Node& root_node, const Reporter& rep, const std::s
       Placement pl;
       const Field cf = p.required("count");
       const long long n = read_integer(rep, cf);
-      check(rep, n >= 1 && n <= 10000, cf,
-            "must be an integer >= 1 (the robot list is empty otherwise), got " + std::to_string(n));
+      check(rep, n >= 1 && n <= static_cast<long long>(kMaxRobots), cf,
+            "must be an integer in [1, " + std::to_string(kMaxRobots) +
+                "] (the robot list is empty otherwise), got " + std::to_string(n));
       pl.count = static_cast<int>(n);
       pl.clearance = p.number("clearance", pl.clearance);
-      non_negative(rep, p, "clearance", pl.clearance);
+      within(rep, p, "clearance", pl.clearance, 0.0, kMaxLength, false, "m");
       pl.margin = p.number("margin", pl.margin);
-      non_negative(rep, p, "margin", pl.margin);
+      within(rep, p, "margin", pl.margin, 0.0, kMaxLength, false, "m");
       s.robots = place_robots(rep, m.field("placement"), pl, s.seed, s.domain, br, s.obstacles);
       s.placement = pl;
       where.assign(s.robots.size(), m.field("placement"));
@@ -753,28 +824,32 @@ Scene build_scene(const YAML::Node& root_node, const Reporter& rep, const std::s
                                       "pixels_per_metre"});
     Outputs& o = s.outputs;
     o.record_every = m.number("record_every", o.record_every);
-    positive(rep, m, "record_every", o.record_every);
+    within(rep, m, "record_every", o.record_every, 0.0, kMaxTime, true, "s");
     if (m.has("heatmap_times")) {
       const Field f = m.field("heatmap_times");
-      const YAML::Node& seq = require_sequence(rep, f);
+      const YAML::Node& seq = bounded_sequence(rep, f, kMaxHeatmapTimes);
       for (std::size_t i = 0; i < seq.size(); ++i) {
         const Field tf{seq[i], join_path(f.path, std::to_string(i)), seq};
         const double t = read_number(rep, tf);
-        check(rep, t >= 0.0, tf, "must be >= 0, got " + fmt(t));
+        within(rep, tf, t, 0.0, kMaxTime, false, "s");
         o.heatmap_times.push_back(t);
       }
     }
     o.robot_heatmaps = m.boolean("robot_heatmaps", o.robot_heatmaps);
     o.plots = m.boolean("plots", o.plots);
-    if (m.has("pixels_per_metre")) {
-      const Field f = m.field("pixels_per_metre");
-      const long long n = read_integer(rep, f);
-      check(rep, n >= 1 && n <= 10000, f, "must be an integer in [1, 10000], got " + std::to_string(n));
+    const Field ppm = m.field("pixels_per_metre");
+    if (ppm.present()) {
+      const long long n = read_integer(rep, ppm);
+      check(rep, n >= 1 && n <= 10000, ppm, "must be an integer in [1, 10000], got " + std::to_string(n));
       o.heatmap_pixels_per_metre = static_cast<int>(n);
-      const double pixels = s.domain.width() * s.domain.height() * static_cast<double>(n) * static_cast<double>(n);
-      check(rep, pixels <= 1e8, f,
-            "makes heatmaps of " + fmt(pixels) + " pixels for this domain, more than 1e8");
     }
+    // Checked with the default too: a large domain at the default scale is as big.
+    const double scale = o.heatmap_pixels_per_metre;
+    const double pixels = s.domain.width() * s.domain.height() * scale * scale;
+    check(rep, pixels <= kMaxHeatmapPixels, ppm,
+          "makes heatmaps of " + fmt(pixels) + " pixels for this " + fmt(s.domain.width()) + " x " +
+              fmt(s.domain.height()) + " m domain at " + fmt(scale) + " pixels a metre" +
+              (ppm.present() ? "" : " (the default)") + ", more than 1e8; lower outputs.pixels_per_metre");
   }
   return s;
 }
@@ -826,7 +901,11 @@ Scene load_scene_text(const std::string& yaml, const std::string& origin,
   const Reporter rep(origin);
   YAML::Node root;
   try {
-    root = YAML::Load(yaml);
+    const std::vector<YAML::Node> docs = YAML::LoadAll(yaml);
+    if (docs.size() > 1)
+      rep.fail(docs[1], "", "the file holds " + std::to_string(docs.size()) +
+                                " YAML documents; a scene is one document (remove the '---' separators)");
+    if (!docs.empty()) root = docs[0];
   } catch (const YAML::ParserException& e) {
     rep.fail_line(e.mark.is_null() ? -1 : e.mark.line, "YAML syntax error: " + e.msg);
   } catch (const YAML::Exception& e) {
@@ -844,8 +923,19 @@ Scene load_scene_text(const std::string& yaml, const std::string& origin,
 
 Scene load_scene(const std::string& path, const std::vector<Override>& overrides) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec))
+  const auto st = std::filesystem::status(path, ec);
+  if (st.type() == std::filesystem::file_type::not_found)
+    throw SceneError(path + ": cannot open scene file: " + std::strerror(ENOENT));
+  if (st.type() == std::filesystem::file_type::directory)
     throw SceneError(path + ": cannot read scene file: " + std::strerror(EISDIR));
+  if (!ec && st.type() != std::filesystem::file_type::regular)
+    throw SceneError(path + ": cannot read scene file: not a regular file (a device, pipe or socket)");
+  if (!ec) {
+    const std::uintmax_t size = std::filesystem::file_size(path, ec);
+    if (!ec && size > kMaxSceneBytes)
+      throw SceneError(path + ": cannot read scene file: " + std::to_string(size) + " bytes, more than the " +
+                       std::to_string(kMaxSceneBytes) + " a scene file may have");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
     const int err = errno;
@@ -1030,6 +1120,24 @@ std::string scene_to_yaml(const Scene& s) {
 
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";
+}
+
+std::string scene_hash(const Scene& s) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  std::istringstream in(scene_to_yaml(s));
+  for (std::string line; std::getline(in, line);) {
+    // The resolver's comments hold no setting (a value may contain '#', but not after a blank).
+    if (line.rfind('#', 0) == 0) line.clear();
+    const std::size_t comment = line.find(" #");
+    if (comment != std::string::npos) line.erase(comment);
+    for (const char c : line + "\n") {
+      h ^= static_cast<unsigned char>(c);
+      h *= 0x100000001b3ULL;
+    }
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
 }
 
 }  // namespace covsim

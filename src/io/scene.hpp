@@ -128,4 +128,8 @@ Scene load_scene_text(const std::string& yaml, const std::string& origin,
 /// The resolved scene as YAML that load_scene_text reads back to an equal Scene.
 std::string scene_to_yaml(const Scene& s);
 
+/// 16 hex digits of a hash (64-bit FNV-1a) of the resolved scene without its comments, so
+/// that the same settings give the same hash whichever file they came from.
+std::string scene_hash(const Scene& s);
+
 }  // namespace covsim

@@ -70,7 +70,9 @@ TEST(Cli, UnwritableOutputFailsCleanly) {
 
 // Through the real binary: the outputs appear complete under their final name.
 TEST(Cli, BinaryWritesACompleteRunFolder) {
-  const fs::path out = temp_dir("binary");
+  const fs::path base = temp_dir("binary");
+  fs::create_directories(base);
+  const fs::path out = base / "run";
   const std::string cmd = std::string(COVSIM_BINARY) + " run " + kSmall + " --out " + out.string() +
                           " --duration 2 --seed 3 --quiet --set outputs.plots=false > /dev/null";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
@@ -85,11 +87,131 @@ TEST(Cli, BinaryWritesACompleteRunFolder) {
                           "\"final_uncovered_fraction\"", "\"time_to_covered\"", "\"violations\""}) {
     EXPECT_NE(s.str().find(key), std::string::npos) << key << " in\n" << s.str();
   }
-  // No staging folder is left beside it.
-  for (const auto& e : fs::directory_iterator(out.parent_path())) {
+  EXPECT_NE(s.str().find("\"status\": \"complete\""), std::string::npos) << s.str();
+  // No staging folder is left beside it (in this test's own folder).
+  for (const auto& e : fs::directory_iterator(base)) {
     EXPECT_EQ(e.path().filename().string().find(".partial"), std::string::npos) << e.path();
   }
-  fs::remove_all(out);
+  fs::remove_all(base);
+}
+
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Everything in `dir`, recursively, with contents: to show that nothing was touched.
+std::string snapshot(const fs::path& dir) {
+  std::string out;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    out += e.path().string() + "\n";
+    if (e.is_regular_file()) out += read_file(e.path()) + "\n";
+  }
+  return out;
+}
+
+const std::vector<std::string> kQuick = {"--duration", "0.2", "--quiet", "--set", "outputs.plots=false",
+                                         "--no-render"};
+
+std::vector<std::string> run_args(const fs::path& out) {
+  std::vector<std::string> a = {"run", kSmall, "--out", out.string()};
+  a.insert(a.end(), kQuick.begin(), kQuick.end());
+  return a;
+}
+
+TEST(Cli, OutRefusesWhatIsNotACovsimRunAndTouchesNothing) {
+  const fs::path base = temp_dir("refuse");
+  fs::create_directories(base / "thesis");
+  std::ofstream(base / "thesis" / "thesis.tex") << "\\chapter{One}";
+  std::ofstream(base / "notes.txt") << "keep me";
+  fs::create_symlink(base / "thesis", base / "link");
+  const std::string before = snapshot(base);
+  for (const fs::path& target : {base / "thesis", base / "notes.txt", base / "link", fs::path("/dev/null")}) {
+    for (bool overwrite : {false, true}) {
+      std::vector<std::string> a = run_args(target);
+      if (overwrite) a.push_back("--overwrite");
+      const Result r = run(a);
+      EXPECT_EQ(r.code, 2) << target << "\n" << r.err;
+      EXPECT_NE(r.err.find("refusing the output folder"), std::string::npos) << r.err;
+      EXPECT_NE(r.err.find(target.string()), std::string::npos) << r.err;
+    }
+  }
+  EXPECT_EQ(snapshot(base), before);
+  EXPECT_TRUE(fs::is_character_file("/dev/null"));
+  fs::remove_all(base);
+}
+
+TEST(Cli, EmptyOutIsAUsageError) {
+  std::vector<std::string> a = run_args("x");
+  a[3] = "";
+  const Result r = run(a);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("--out"), std::string::npos) << r.err;
+}
+
+TEST(Cli, AnEarlierRunIsReplacedOnlyWithOverwrite) {
+  const fs::path base = temp_dir("overwrite");
+  const fs::path out = base / "run";
+  ASSERT_EQ(run(run_args(out)).code, 0);
+  const std::string first = read_file(out / "timeseries.csv");
+  const Result again = run(run_args(out));
+  EXPECT_EQ(again.code, 2);
+  EXPECT_NE(again.err.find("--overwrite"), std::string::npos) << again.err;
+  std::vector<std::string> a = run_args(out);
+  a.insert(a.end(), {"--overwrite", "--seed", "5"});
+  ASSERT_EQ(run(a).code, 0);
+  EXPECT_NE(read_file(out / "summary.json").find("\"seed\": 5"), std::string::npos);
+  EXPECT_TRUE(fs::exists(out / ".covsim-run"));
+  EXPECT_FALSE(first.empty());
+  fs::remove_all(base);
+}
+
+TEST(Cli, DefaultFolderIsNamedBySceneSeedAndHash) {
+  const fs::path base = temp_dir("default");
+  fs::create_directories(base);
+  const std::string cmd = "cd " + base.string() + " && " + COVSIM_BINARY + " run " + kSmall +
+                          " --duration 0.2 --quiet --no-render --set outputs.plots=false --seed 7 > stdout.txt";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  ASSERT_EQ(std::system(cmd.c_str()), 0);  // the same run again replaces its own folder
+  std::vector<fs::path> runs;
+  for (const auto& e : fs::directory_iterator(base / "output" / "small")) runs.push_back(e.path());
+  ASSERT_EQ(runs.size(), 1u);
+  const std::string name = runs[0].filename().string();
+  EXPECT_EQ(name.rfind("7-", 0), 0u) << name;
+  EXPECT_EQ(name.size(), 2u + 8u) << name;
+  EXPECT_NE(read_file(base / "stdout.txt").find(runs[0].lexically_relative(base).string()), std::string::npos);
+  // Another seed is another folder.
+  const std::string other = "cd " + base.string() + " && " + COVSIM_BINARY + " run " + kSmall +
+                            " --duration 0.2 --quiet --no-render --set outputs.plots=false --seed 8 > /dev/null";
+  ASSERT_EQ(std::system(other.c_str()), 0);
+  EXPECT_EQ(std::distance(fs::directory_iterator(base / "output" / "small"), fs::directory_iterator()), 2);
+  fs::remove_all(base);
+}
+
+TEST(Cli, ScenesThatWouldNotFitInMemoryAreRefusedAtOnce) {
+  const fs::path out = temp_dir("memory");
+  std::vector<std::string> a = run_args(out);
+  a.insert(a.end(), {"--set", "grid.resolution=0.0001"});
+  const Result r = run(a);
+  EXPECT_EQ(r.code, 2);
+  for (const char* part : {"small.yaml", "would need about", "GB", "grid.resolution", "the limit of", "--max-memory"}) {
+    EXPECT_NE(r.err.find(part), std::string::npos) << part << " in " << r.err;
+  }
+  std::vector<std::string> tight = run_args(out);
+  tight.insert(tight.end(), {"--max-memory", "100K"});
+  const Result t = run(tight);
+  EXPECT_EQ(t.code, 2);
+  EXPECT_NE(t.err.find("102 kB (--max-memory)"), std::string::npos) << t.err;
+  for (const char* bad : {"lots", "-5G", "0", "1e400", "4X"}) {
+    std::vector<std::string> b = run_args(out);
+    b.insert(b.end(), {"--max-memory", bad});
+    const Result br = run(b);
+    EXPECT_EQ(br.code, 2) << bad;
+    EXPECT_NE(br.err.find("--max-memory"), std::string::npos) << br.err;
+  }
+  EXPECT_FALSE(fs::exists(out));
 }
 
 }  // namespace

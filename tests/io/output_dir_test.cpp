@@ -1,5 +1,7 @@
 #include "io/output_dir.hpp"
 
+#include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <fstream>
@@ -31,6 +33,18 @@ class OutputDirTest : public ::testing::Test {
     return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
   }
   static void write(const fs::path& p, const std::string& s) { std::ofstream(p) << s; }
+  static void mark_run(const fs::path& dir) { write(dir / covsim::kRunMarker, "covsim run\nstatus: complete\n"); }
+  // The output folder must be refused, and left exactly as it was.
+  static void expect_refused(const fs::path& dir, bool replace_run, const std::string& why) {
+    try {
+      StagedDir staged(dir, replace_run);
+      ADD_FAILURE() << "expected " << dir << " to be refused";
+    } catch (const covsim::OutputRefused& e) {
+      const std::string msg = e.what();
+      EXPECT_NE(msg.find(dir.string()), std::string::npos) << msg;
+      EXPECT_NE(msg.find(why), std::string::npos) << msg;
+    }
+  }
   std::size_t entries() const {
     return static_cast<std::size_t>(std::distance(fs::directory_iterator(root_), fs::directory_iterator()));
   }
@@ -52,13 +66,14 @@ TEST_F(OutputDirTest, StagesInAHiddenSiblingAndCommitCreatesTheFolder) {
   EXPECT_EQ(entries(), 1u);  // no temporary or old folder left beside it
 }
 
-TEST_F(OutputDirTest, CommitReplacesAnExistingFolderWhole) {
+TEST_F(OutputDirTest, CommitReplacesAnEarlierRunWhole) {
   const fs::path final_dir = root_ / "run";
   fs::create_directories(final_dir / "sub");
   write(final_dir / "stale.txt", "old");
   write(final_dir / "a.txt", "old");
+  mark_run(final_dir);
   {
-    StagedDir staged(final_dir);
+    StagedDir staged(final_dir, true);
     write(staged.path() / "a.txt", "new");
     EXPECT_EQ(read(final_dir / "a.txt"), "old");  // untouched until commit
     staged.commit();
@@ -87,7 +102,8 @@ TEST_F(OutputDirTest, UncommittedStagedDirKeepsThePreviousFolder) {
   const fs::path final_dir = root_ / "run";
   fs::create_directories(final_dir);
   write(final_dir / "a.txt", "old");
-  { StagedDir staged(final_dir); }
+  mark_run(final_dir);
+  { StagedDir staged(final_dir, true); }
   EXPECT_EQ(read(final_dir / "a.txt"), "old");
   EXPECT_EQ(entries(), 1u);
 }
@@ -141,6 +157,105 @@ TEST_F(OutputDirTest, WriteFileAtomicThrowsNamingTheFile) {
     EXPECT_NE(msg.find("Not a directory"), std::string::npos) << msg;
   }
   EXPECT_EQ(read(root_ / "file"), "x");
+}
+
+TEST_F(OutputDirTest, RefusesWhatIsNotACovsimRunAndTouchesNothing) {
+  write(root_ / "thesis.tex", "chapter 1");
+  expect_refused(root_ / "thesis.tex", true, "is a file");
+  EXPECT_EQ(read(root_ / "thesis.tex"), "chapter 1");
+
+  fs::create_directories(root_ / "papers");
+  write(root_ / "papers" / "thesis.tex", "chapter 2");
+  expect_refused(root_ / "papers", true, "not a covsim run");
+  EXPECT_EQ(read(root_ / "papers" / "thesis.tex"), "chapter 2");
+
+  fs::create_symlink(root_ / "papers", root_ / "link");
+  expect_refused(root_ / "link", true, "symbolic link");
+  EXPECT_TRUE(fs::is_symlink(root_ / "link"));
+
+  ASSERT_EQ(::mkfifo((root_ / "pipe").c_str(), 0600), 0);
+  expect_refused(root_ / "pipe", true, "device, pipe or socket");
+  EXPECT_TRUE(fs::is_fifo(root_ / "pipe"));
+  expect_refused("/dev/null", true, "device, pipe or socket");
+  EXPECT_TRUE(fs::is_character_file("/dev/null"));
+
+  // A marker that is not covsim's own (some other file of that name) does not count.
+  fs::create_directories(root_ / "fake");
+  write(root_ / "fake" / covsim::kRunMarker, "not a run");
+  expect_refused(root_ / "fake", true, "not a covsim run");
+  EXPECT_EQ(entries(), 5u);  // no staging folder was made for any of them
+}
+
+TEST_F(OutputDirTest, AnEarlierRunIsReplacedOnlyWhenAllowed) {
+  const fs::path final_dir = root_ / "run";
+  fs::create_directories(final_dir);
+  mark_run(final_dir);
+  write(final_dir / "a.txt", "old");
+  expect_refused(final_dir, false, "--overwrite");
+  EXPECT_EQ(read(final_dir / "a.txt"), "old");
+  EXPECT_TRUE(covsim::output_refusal(final_dir, true).empty());
+}
+
+TEST_F(OutputDirTest, AnEmptyFolderIsUsed) {
+  const fs::path final_dir = root_ / "empty";
+  fs::create_directories(final_dir);
+  StagedDir staged(final_dir);
+  write(staged.path() / "a.txt", "new");
+  staged.commit();
+  EXPECT_EQ(read(final_dir / "a.txt"), "new");
+}
+
+TEST_F(OutputDirTest, CommitWritesTheMarkerWithTheStatus) {
+  StagedDir staged(root_ / "run");
+  staged.commit(covsim::RunStatus::failed);
+  EXPECT_TRUE(covsim::is_run_folder(root_ / "run"));
+  EXPECT_EQ(read(root_ / "run" / covsim::kRunMarker), "covsim run\nstatus: failed\n");
+}
+
+TEST_F(OutputDirTest, SomethingThatAppearsBeforeCommitIsNotRemoved) {
+  const fs::path final_dir = root_ / "run";
+  StagedDir staged(final_dir);
+  fs::create_directories(final_dir);
+  write(final_dir / "notes.txt", "mine");
+  EXPECT_THROW(staged.commit(), covsim::OutputRefused);
+  EXPECT_EQ(read(final_dir / "notes.txt"), "mine");
+}
+
+// A pid that no process has: a child's, after it was reaped.
+pid_t dead_pid() {
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  ::waitpid(child, nullptr, 0);
+  return child;
+}
+
+TEST_F(OutputDirTest, StaleStagingOfDeadRunsIsRemovedOthersAreKept) {
+  std::string host;
+  {
+    StagedDir probe(root_ / "probe");
+    // .probe.partial-<host>-<pid>-<n>
+    const std::string name = probe.path().filename().string();
+    const std::string tail = "-" + std::to_string(::getpid()) + "-";
+    host = name.substr(std::string(".probe.partial-").size(),
+                       name.rfind(tail) - std::string(".probe.partial-").size());
+  }
+  ASSERT_FALSE(host.empty());
+  const std::string dead = std::to_string(dead_pid());
+  const fs::path stale = root_ / (".a.partial-" + host + "-" + dead + "-0");
+  const fs::path live = root_ / (".b.partial-" + host + "-" + std::to_string(::getpid()) + "-7");
+  const fs::path other_host = root_ / (".c.partial-otherhost" + host + "-" + dead + "-0");
+  const fs::path moved_aside = root_ / (".d.old-" + host + "-" + dead);
+  for (const fs::path& d : {stale, live, other_host, moved_aside}) {
+    fs::create_directories(d);
+    write(d / "timeseries.csv", "t\n");
+  }
+  StagedDir staged(root_ / "run");
+  EXPECT_FALSE(fs::exists(stale));
+  EXPECT_TRUE(fs::exists(live));
+  EXPECT_TRUE(fs::exists(other_host));
+  // A previous run moved aside by a commit that died is the only copy: it goes back.
+  EXPECT_FALSE(fs::exists(moved_aside));
+  EXPECT_EQ(read(root_ / "d" / "timeseries.csv"), "t\n");
 }
 
 }  // namespace

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -647,8 +649,11 @@ TEST(ScenePlacement, RespectsClearancesMarginAndHeadingRange) {
 }
 
 TEST(ScenePlacement, ImpossiblePlacementFails) {
-  EXPECT_TRUE(Mentions(error_of(kPlaced, {parse_override("robots.placement.count=60")}),
+  EXPECT_TRUE(Mentions(error_of(kPlaced, {parse_override("robots.placement.count=40")}),
                        {"test.yaml:6:", "robots.placement", "could not place robot", "attempts"}));
+  // More than discs of that size can ever pack: refused at once, without searching.
+  EXPECT_TRUE(Mentions(error_of(kPlaced, {parse_override("robots.placement.count=60")}),
+                       {"test.yaml:6:", "robots.placement", "60 robots", "cannot fit"}));
   EXPECT_TRUE(Mentions(error_of(kPlaced, {parse_override("robots.placement.margin=10")}),
                        {"test.yaml:6:", "robots.placement.margin", "no room"}));
 }
@@ -798,6 +803,112 @@ TEST(SceneFiles, SmallTestScene) {
   EXPECT_EQ(s.domain.width(), 10.0);
   EXPECT_EQ(s.grid_resolution, 0.1);
   EXPECT_EQ(s.duration, 5.0);
+}
+
+}  // namespace
+}  // namespace covsim
+
+// ---- hostile input: absurd values, huge lists, bombs, odd files ---------------------------
+
+namespace covsim {
+namespace {
+
+TEST(SceneHostile, AbsurdFiniteValuesAreRefusedByRange) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"sensing.range=1e300", "sensing.range"},
+      {"coverage.c_star=1e300", "coverage.c_star"},
+      {"coverage.k_u=1e300", "coverage.k_u"},
+      {"coverage.k_omega=1e300", "coverage.k_omega"},
+      {"avoidance.k_i=1e300", "avoidance.k_i"},
+      {"avoidance.r=1e300", "avoidance.r"},
+      {"safety.gamma=1e300", "safety.gamma"},
+      {"supervisor.cruise_speed=1e300", "supervisor.cruise_speed"},
+      {"limits.u_max=1e300", "limits.u_max"},
+      {"robots.poses.0=[2, 3, 1e300]", "robots.poses.0.2"},
+      {"robots.mass=1e300", "robots.mass"},
+      {"domain.max=[1e300, 20]", "domain.max.0"},
+      {"outputs.record_every=1e300", "outputs.record_every"},
+      {"time.dt=1e300", "time.dt"},
+  };
+  for (const auto& [override_text, field] : cases) {
+    const std::string msg = error_of(kGood, {parse_override(override_text)});
+    EXPECT_TRUE(Mentions(msg, {"test.yaml", field, "must be at most"})) << override_text;
+  }
+}
+
+TEST(SceneHostile, AutoKiThatWouldBeAbsurdIsRefused) {
+  const std::string yaml = with_line(with_line(kGood, "avoidance:", "avoidance: {r: 3, k_i: auto}"), "coverage:",
+                                     "coverage: {c_star: 1000, k_u: 100}");
+  EXPECT_TRUE(Mentions(error_of(yaml), {"avoidance.k_i", "bound (27a)", "m/s"}));
+}
+
+TEST(SceneHostile, LongListsAreRefusedWithTheirLength) {
+  std::string times = "[";
+  for (int i = 0; i <= 10000; ++i) times += (i ? ", " : "") + std::to_string(i % 5);
+  times += "]";
+  EXPECT_TRUE(Mentions(error_of(kGood, {{"outputs.heatmap_times", times}}),
+                       {"outputs.heatmap_times", "10001 entries", "10000"}));
+  std::string obstacles = "obstacles:\n";
+  for (int i = 0; i <= 10000; ++i) obstacles += "  - {centre: [5, 5], radius: 0.1}\n";
+  EXPECT_TRUE(Mentions(error_of(kMinimal + obstacles), {"test.yaml:7:", "obstacles", "10001 entries"}));
+}
+
+TEST(SceneHostile, ObstacleWhollyOutsideTheDomainIsRefused) {
+  EXPECT_TRUE(Mentions(error_of(kMinimal + "obstacles: [{centre: [50, 5], radius: 1}]\n"),
+                       {"obstacles.0.centre", "wholly outside the domain"}));
+  // One that reaches into D is fine.
+  EXPECT_EQ(error_of(kMinimal + "obstacles: [{centre: [10.5, 5], radius: 1}]\n"), "");
+}
+
+TEST(SceneHostile, AliasBombInAnOverrideIsRefused) {
+  const std::string bomb =
+      "{a: &a [x, x, x, x, x, x, x, x, x, x], b: &b [*a, *a, *a, *a, *a, *a, *a, *a, *a, *a], "
+      "c: &c [*b, *b, *b, *b, *b, *b, *b, *b, *b, *b], d: &d [*c, *c, *c, *c, *c, *c, *c, *c, *c, *c], "
+      "e: &e [*d, *d, *d, *d, *d, *d, *d, *d, *d, *d], f: [*e, *e, *e, *e, *e, *e, *e, *e, *e, *e]}";
+  EXPECT_TRUE(Mentions(error_of(kGood, {{"outputs", bomb}}), {"override 'outputs'", "more than 100000 YAML nodes"}));
+}
+
+TEST(SceneHostile, ASecondYamlDocumentIsRefused) {
+  EXPECT_TRUE(Mentions(error_of(kMinimal + "---\nseed: 4\n"), {"test.yaml:7:", "2 YAML documents"}));
+}
+
+TEST(SceneHostile, HeatmapSizeIsCheckedAtTheDefaultScaleToo) {
+  const std::string big = with_line(with_line(kMinimal, "domain:", "domain: {min: [0, 0], max: [1000, 1000]}"),
+                                    "grid:", "grid: {resolution: 1}");
+  EXPECT_TRUE(Mentions(error_of(big), {"outputs.pixels_per_metre", "(the default)", "more than 1e8"}));
+}
+
+TEST(SceneHostile, FlatMeshesAreRefusedNamingFileAndField) {
+  EXPECT_TRUE(Mentions(mesh_error("../io/assets/quad.obj"), {"robots.mesh", "quad.obj"}));
+  EXPECT_TRUE(Mentions(mesh_error("../io/assets/tilted_plane.obj"), {"robots.mesh", "tilted_plane.obj", "flat"}));
+}
+
+TEST(SceneHostile, NonRegularAndHugeFilesAreRefusedBeforeReading) {
+  try {
+    load_scene("/dev/zero");
+    FAIL() << "expected an error";
+  } catch (const SceneError& e) {
+    EXPECT_TRUE(Mentions(e.what(), {"/dev/zero", "not a regular file"}));
+  }
+  const std::filesystem::path big = std::filesystem::temp_directory_path() /
+                                    ("covsim_scene_big_" + std::to_string(::getpid()) + ".yaml");
+  {
+    std::ofstream out(big);
+    out << kMinimal << "#" << std::string(17u << 20, 'x') << "\n";
+  }
+  try {
+    load_scene(big.string());
+    ADD_FAILURE() << "expected an error";
+  } catch (const SceneError& e) {
+    EXPECT_TRUE(Mentions(e.what(), {big.string().c_str(), "bytes, more than"}));
+  }
+  std::filesystem::remove(big);
+}
+
+TEST(SceneHostile, ImpossiblyDenseGridNamesTheField) {
+  // A resolution that is not a divisor is named; one that is would be caught by the memory check.
+  EXPECT_TRUE(Mentions(error_of(kMinimal, {parse_override("grid.resolution=1e-300")}),
+                       {"grid.resolution", "cells along the domain width, more than 1e8"}));
 }
 
 }  // namespace
