@@ -123,7 +123,7 @@ int cli_main(const std::vector<std::string>& args, std::ostream& out, std::ostre
     run_scene(scene, opt);
     return 0;
   } catch (const UsageError& e) {
-    err << "covsim: " << e.what() << "\n\n" << kUsage;
+    err << "covsim: " << e.what() << "\ncovsim: see 'covsim run --help'\n";
     return 2;
   } catch (const SceneError& e) {
     err << "covsim: " << e.what() << '\n';

@@ -39,7 +39,10 @@ constexpr std::size_t kMaxObstacles = 10000;
 constexpr std::size_t kMaxHeatmapTimes = 10000;
 constexpr double kMaxHeatmapPixels = 1e8;
 constexpr std::size_t kMaxOverrideNodes = 100000;  // an override value, aliases expanded
-constexpr std::uintmax_t kMaxSceneBytes = 16u << 20;
+constexpr std::uintmax_t kMaxSceneBytes = 4u << 20;
+// yaml-cpp spends about 3 us and 500 bytes a node: bounding the separators (every node
+// needs a comma or a line of its own) keeps a hostile file to a second and 200 MB.
+constexpr std::size_t kMaxSceneSeparators = 200000;
 
 /// Shortest decimal text that reads back to exactly v (locale independent).
 std::string fmt(double v) {
@@ -376,15 +379,16 @@ YAML::Node unmarked(const YAML::Node& n, std::size_t& budget) {
   return out;
 }
 
+/// `origin` prefixes the messages when the override is applied to a file (empty: at parse time).
 YAML::Node parse_override_value(const Override& o, const std::string& origin) {
+  const std::string at = origin.empty() ? "" : origin + ": ";
   std::size_t budget = kMaxOverrideNodes;
   try {
     return unmarked(YAML::Load(o.value), budget);
   } catch (const YAML::Exception& e) {
-    throw SceneError(origin + ": override '" + o.path + "=" + o.value + "': value is not valid YAML: " +
-                     e.msg);
+    throw SceneError(at + "override '" + o.path + "=" + o.value + "': value is not valid YAML: " + e.msg);
   } catch (const TooLarge&) {
-    throw SceneError(origin + ": override '" + o.path + "': the value expands to more than " +
+    throw SceneError(at + "override '" + o.path + "': the value expands to more than " +
                      std::to_string(kMaxOverrideNodes) + " YAML nodes (aliases included)");
   }
 }
@@ -892,13 +896,18 @@ Override parse_override(const std::string& text) {
   std::string v = o.value;
   trim(v);
   if (v.empty()) throw malformed("empty value");
-  parse_override_value(o, "override");  // syntax check now, applied later
+  parse_override_value(o, "");  // syntax check now, applied later
   return o;
 }
 
 Scene load_scene_text(const std::string& yaml, const std::string& origin,
                       const std::vector<Override>& overrides) {
   const Reporter rep(origin);
+  const auto separators = static_cast<std::size_t>(
+      std::count_if(yaml.begin(), yaml.end(), [](char c) { return c == ',' || c == '\n'; }));
+  if (separators > kMaxSceneSeparators)
+    rep.fail_line(-1, "the scene has " + std::to_string(separators) + " list entries and lines, more than " +
+                          std::to_string(kMaxSceneSeparators) + "; a scene file holds settings, not data");
   YAML::Node root;
   try {
     const std::vector<YAML::Node> docs = YAML::LoadAll(yaml);

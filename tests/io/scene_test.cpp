@@ -905,6 +905,13 @@ TEST(SceneHostile, NonRegularAndHugeFilesAreRefusedBeforeReading) {
   std::filesystem::remove(big);
 }
 
+TEST(SceneHostile, AFileOfDataRatherThanSettingsIsRefusedBeforeParsing) {
+  std::string times = "outputs: {heatmap_times: [";
+  for (int i = 0; i <= 200000; ++i) times += "1,";
+  times += "1]}\n";
+  EXPECT_TRUE(Mentions(error_of(kMinimal + times), {"test.yaml", "list entries and lines, more than 200000"}));
+}
+
 TEST(SceneHostile, ImpossiblyDenseGridNamesTheField) {
   // A resolution that is not a divisor is named; one that is would be caught by the memory check.
   EXPECT_TRUE(Mentions(error_of(kMinimal, {parse_override("grid.resolution=1e-300")}),
