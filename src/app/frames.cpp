@@ -31,11 +31,7 @@ RenderOptions render_options(const Scene& s, std::optional<int> device) {
   o.device = device;
   o.robot_mesh = load_mesh(s.robot_mesh);
   o.obstacle_mesh = load_mesh(s.render.obstacle_mesh);
-  o.camera.width = s.render.camera_width;
-  o.camera.height = s.render.camera_height;
-  o.camera.mount_x = s.render.camera_mount_x;
-  o.camera.mount_z = s.render.camera_mount_z;
-  o.camera.pitch = s.render.camera_pitch;
+  o.camera = s.render.camera;
   o.overview_width = s.render.overview_width;
   o.overview_height = s.render.overview_height;
   return o;
@@ -162,10 +158,10 @@ struct FrameRecorder::Impl {
       }
       if (s.render.robots) {
         // The mosaic's size, from a mosaic of blank tiles.
-        const std::vector<std::uint8_t> blank(static_cast<std::size_t>(s.render.camera_width) *
-                                                  static_cast<std::size_t>(s.render.camera_height) * 3,
+        const std::vector<std::uint8_t> blank(static_cast<std::size_t>(s.render.camera.width) *
+                                                  static_cast<std::size_t>(s.render.camera.height) * 3,
                                               0);
-        const std::vector<FrameView> tiles(n, FrameView{s.render.camera_width, s.render.camera_height, &blank});
+        const std::vector<FrameView> tiles(n, FrameView{s.render.camera.width, s.render.camera.height, &blank});
         int w = 0, h = 0;
         mosaic(tiles, w, h, mosaic_bgr);
         robots_video.emplace(d / "video" / "robots.mp4", w, h, fps, s.render.codec);

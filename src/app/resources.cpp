@@ -21,7 +21,7 @@ MemoryEstimate estimate_memory(const Scene& s, bool render) {
   // Cell raster (level and colour), the canvas and its resized copy, and the PNG encoder's.
   m.heatmaps = cells * 4.0 + pixels * 3.0 * 3.0;
   if (render && s.render.enabled) {
-    const double cam = static_cast<double>(s.render.camera_width) * s.render.camera_height;
+    const double cam = static_cast<double>(s.render.camera.width) * s.render.camera.height;
     const double over = static_cast<double>(s.render.overview_width) * s.render.overview_height;
     // Colour (3) and depth (4) read-back per camera, the mosaic, a few frames queued per
     // encoder, and the coverage map uploaded as a texture (4 bytes a cell).

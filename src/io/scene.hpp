@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/avoidance.hpp"
+#include "core/camera.hpp"
 #include "core/coverage_law.hpp"
 #include "core/geometry.hpp"
 #include "core/safety.hpp"
@@ -52,11 +53,7 @@ struct RenderSettings {
   bool depth = false;           ///< 16-bit depth PNGs (mm) under frames/robot_<i>_depth/
   bool tint_ground = false;     ///< robot cameras see their own coverage map on the ground
   std::string codec = "avc1";   ///< first choice of video codec: avc1 (H.264), mp4v or MJPG
-  int camera_width = 320;
-  int camera_height = 240;
-  double camera_mount_x = 0.30;  ///< m ahead of the robot's axis
-  double camera_mount_z = 0.35;  ///< m above the ground
-  double camera_pitch = 0.0;     ///< rad, positive looks down
+  CameraSpec camera;            ///< every robot's forward camera
   int overview_width = 500;
   int overview_height = 500;
   std::string obstacle_mesh;     ///< unit cylinder for rendering, absolute

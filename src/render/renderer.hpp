@@ -12,6 +12,7 @@
 
 #include <Eigen/Core>
 
+#include "core/camera.hpp"
 #include "core/geometry.hpp"
 #include "core/mesh.hpp"
 #include "core/sensing.hpp"
@@ -55,18 +56,6 @@ struct RenderScene {
   std::vector<Eigen::Vector2d> waypoints;
   GroundImage overview_ground;                 ///< the global map; bgr null: plain ground
   std::vector<GroundImage> robot_ground;       ///< per robot, its own map; empty: plain ground
-};
-
-/// A robot's forward camera: a pinhole at the mount (in the robot's body frame: +x forward,
-/// z up), looking along the heading, horizontal field of view 2 alpha (the sensing cone),
-/// far plane R.
-struct CameraSpec {
-  int width = 320;
-  int height = 240;
-  double mount_x = 0.30;  ///< m ahead of the robot's axis
-  double mount_z = 0.35;  ///< m above the ground
-  double pitch = 0.0;     ///< rad, positive looks down
-  double near_plane = 0.05;
 };
 
 struct RenderOptions {

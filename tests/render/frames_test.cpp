@@ -50,8 +50,8 @@ TEST(Frames, PaperSceneWritesFramesAndVideosThatReopen) {
     EXPECT_FALSE(fs::exists(out / "frames" / stream / "000031.png")) << stream;
   }
   const BgrImage cam = read_image_bgr(out / "frames" / "robot_0" / "000010.png");
-  EXPECT_EQ(cam.width, s.render.camera_width);
-  EXPECT_EQ(cam.height, s.render.camera_height);
+  EXPECT_EQ(cam.width, s.render.camera.width);
+  EXPECT_EQ(cam.height, s.render.camera.height);
   const BgrImage over = read_image_bgr(out / "frames" / "overview" / "000030.png");
   EXPECT_EQ(over.width, s.render.overview_width);
   for (const char* v : {"overview.mp4", "robots.mp4"}) {
