@@ -12,7 +12,7 @@
 #include <sstream>
 #include <vector>
 
-#include "render/renderer.hpp"
+#include "render/render_error.hpp"
 
 namespace covsim::render {
 

@@ -6,7 +6,6 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -16,13 +15,9 @@
 #include "core/geometry.hpp"
 #include "core/mesh.hpp"
 #include "core/sensing.hpp"
+#include "render/render_error.hpp"
 
 namespace covsim {
-
-class RenderError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 /// 8-bit BGR pixels, rows top to bottom (OpenCV's layout), tightly packed.
 struct ColourImage {
