@@ -172,25 +172,24 @@ void BM_RobotCameras(benchmark::State& state) {
   frame.obstacles = scene.obstacles;
   frame.sensing = scene.sensing;
   frame.robot_colours.assign(scene.robots.size(), Eigen::Vector3f(0.2f, 0.4f, 0.8f));
-  std::vector<ColourImage> cams(scene.robots.size());
-  std::vector<std::uint8_t> mosaic_bgr;
+  std::vector<BgrImage> cams(scene.robots.size());
+  BgrImage robots_mosaic;
   const std::filesystem::path file =
       std::filesystem::temp_directory_path() / ("covsim_bench_" + std::to_string(::getpid()) + ".mp4");
   std::optional<VideoFile> video;
   std::int64_t frames = 0;
   for (auto _ : state) {
-    std::vector<FrameView> tiles;
+    std::vector<const BgrImage*> tiles;
     for (std::size_t i = 0; i < cams.size(); ++i) {
       frame.robots[i].theta += 0.01;  // a new picture each time
       renderer.robot_camera(frame, i, cams[i], nullptr);
-      tiles.push_back({cams[i].width, cams[i].height, &cams[i].bgr});
+      tiles.push_back(&cams[i]);
     }
     frames += static_cast<std::int64_t>(cams.size());
     if (!encode) continue;
-    int w = 0, h = 0;
-    mosaic(tiles, w, h, mosaic_bgr);
-    if (!video) video.emplace(file, w, h, 10.0, codec);
-    video->write({w, h, &mosaic_bgr});
+    mosaic(tiles, robots_mosaic);
+    if (!video) video.emplace(file, robots_mosaic.width, robots_mosaic.height, 10.0, codec);
+    video->write(robots_mosaic);
   }
   if (video) {
     state.SetLabel(video->codec());

@@ -37,8 +37,6 @@ RenderOptions render_options(const Scene& s, std::optional<int> device) {
   return o;
 }
 
-FrameView view(const ColourImage& c) { return {c.width, c.height, &c.bgr}; }
-
 // Encodes video frames on a second thread, so that H.264 runs beside the simulation instead
 // of after it. Frames are copied in; at most `capacity` wait, then push() blocks. An error
 // of the encoder comes back from the next push() or from finish().
@@ -54,11 +52,11 @@ class EncoderQueue {
   EncoderQueue(const EncoderQueue&) = delete;
   EncoderQueue& operator=(const EncoderQueue&) = delete;
 
-  void push(VideoFile& video, int width, int height, const std::vector<std::uint8_t>& bgr) {
+  void push(VideoFile& video, const BgrImage& frame) {
     std::unique_lock<std::mutex> lock(mutex_);
     space_.wait(lock, [this] { return jobs_.size() < capacity_ || error_; });
     if (error_) std::rethrow_exception(error_);
-    jobs_.push_back({&video, width, height, bgr});
+    jobs_.push_back({&video, frame});
     ready_.notify_one();
   }
 
@@ -80,8 +78,7 @@ class EncoderQueue {
  private:
   struct Job {
     VideoFile* video;
-    int width, height;
-    std::vector<std::uint8_t> bgr;
+    BgrImage frame;
   };
 
   void run() {
@@ -96,7 +93,7 @@ class EncoderQueue {
       }
       space_.notify_one();
       try {
-        job.video->write({job.width, job.height, &job.bgr});
+        job.video->write(job.frame);
       } catch (...) {
         std::lock_guard<std::mutex> lock(mutex_);
         error_ = std::current_exception();
@@ -124,12 +121,12 @@ struct FrameRecorder::Impl {
   double period;
   std::int64_t next = 0;  ///< index of the next frame; its time is next * period
   RenderScene frame;
-  std::vector<std::uint8_t> global_bgr;
-  std::vector<std::vector<std::uint8_t>> own_bgr;
-  ColourImage overview_image;
-  std::vector<ColourImage> cameras;
+  BgrImage global_map;
+  std::vector<BgrImage> own_maps;
+  BgrImage overview_image;
+  std::vector<BgrImage> cameras;
   DepthImage depth;
-  std::vector<std::uint8_t> mosaic_bgr;
+  BgrImage robots_mosaic;
   std::optional<PngSequence> overview_png;
   std::vector<PngSequence> camera_png;
   std::optional<VideoFile> overview_video, robots_video;
@@ -158,13 +155,11 @@ struct FrameRecorder::Impl {
       }
       if (s.render.robots) {
         // The mosaic's size, from a mosaic of blank tiles.
-        const std::vector<std::uint8_t> blank(static_cast<std::size_t>(s.render.camera.width) *
-                                                  static_cast<std::size_t>(s.render.camera.height) * 3,
-                                              0);
-        const std::vector<FrameView> tiles(n, FrameView{s.render.camera.width, s.render.camera.height, &blank});
-        int w = 0, h = 0;
-        mosaic(tiles, w, h, mosaic_bgr);
-        robots_video.emplace(d / "video" / "robots.mp4", w, h, fps, s.render.codec);
+        BgrImage blank{s.render.camera.width, s.render.camera.height, {}};
+        blank.pixels.assign(blank.value_count(), 0);
+        mosaic(std::vector<const BgrImage*>(n, &blank), robots_mosaic);
+        robots_video.emplace(d / "video" / "robots.mp4", robots_mosaic.width, robots_mosaic.height, fps,
+                             s.render.codec);
       }
       if (overview_video) overview_encoder.emplace(8);
       if (robots_video) robots_encoder.emplace(8);
@@ -194,46 +189,43 @@ void FrameRecorder::capture(const Simulation& sim) {
   }
   // The cameras see plain ground, or with tint_ground each robot's own coverage map; the
   // overview shows the global map.
-  m.frame.overview_ground = {};
+  m.frame.overview_ground = nullptr;
   m.frame.robot_ground.clear();
   if (s.render.tint_ground) {
-    m.own_bgr.resize(sim.team().size());
+    m.own_maps.resize(sim.team().size());
     m.frame.robot_ground.resize(sim.team().size());
     for (std::size_t i = 0; i < sim.team().size(); ++i) {
       const CoverageMap& own = sim.team().own_map(i);
-      m.own_bgr[i] = heatmap_bgr(own.grid(), own.values(), own.mask(), own.c_star());
-      m.frame.robot_ground[i] = {own.grid().nx, own.grid().ny, &m.own_bgr[i]};
+      m.own_maps[i] = heatmap_bgr(own.grid(), own.values(), own.mask(), own.c_star());
+      m.frame.robot_ground[i] = &m.own_maps[i];
     }
   }
   if (s.render.robots) {
-    std::vector<FrameView> tiles;
+    std::vector<const BgrImage*> tiles;
     for (std::size_t i = 0; i < m.cameras.size(); ++i) {
       m.renderer.robot_camera(m.frame, i, m.cameras[i], s.render.depth ? &m.depth : nullptr);
-      if (!m.camera_png.empty()) m.camera_png[i].write(view(m.cameras[i]));
+      if (!m.camera_png.empty()) m.camera_png[i].write(m.cameras[i]);
       if (s.render.depth) {
         const std::filesystem::path d = m.dir / "frames" / ("robot_" + std::to_string(i) + "_depth");
         std::filesystem::create_directories(d);
         char name[32];
         std::snprintf(name, sizeof name, "%06lld.png", static_cast<long long>(m.next));
-        write_depth_png(d / name, m.depth.width, m.depth.height, m.depth.metres);
+        write_depth_png(d / name, m.depth);
       }
-      tiles.push_back(view(m.cameras[i]));
+      tiles.push_back(&m.cameras[i]);
     }
     if (m.robots_video) {
-      int w = 0, h = 0;
-      mosaic(tiles, w, h, m.mosaic_bgr);
-      m.robots_encoder->push(*m.robots_video, w, h, m.mosaic_bgr);
+      mosaic(tiles, m.robots_mosaic);
+      m.robots_encoder->push(*m.robots_video, m.robots_mosaic);
     }
   }
   if (s.render.overview) {
     const CoverageMap& g = sim.team().global_map();
-    m.global_bgr = heatmap_bgr(g.grid(), g.values(), g.mask(), g.c_star());
-    m.frame.overview_ground = {g.grid().nx, g.grid().ny, &m.global_bgr};
+    m.global_map = heatmap_bgr(g.grid(), g.values(), g.mask(), g.c_star());
+    m.frame.overview_ground = &m.global_map;
     m.renderer.overview(m.frame, m.overview_image);
-    if (m.overview_png) m.overview_png->write(view(m.overview_image));
-    if (m.overview_video) {
-      m.overview_encoder->push(*m.overview_video, m.overview_image.width, m.overview_image.height, m.overview_image.bgr);
-    }
+    if (m.overview_png) m.overview_png->write(m.overview_image);
+    if (m.overview_video) m.overview_encoder->push(*m.overview_video, m.overview_image);
   }
 }
 

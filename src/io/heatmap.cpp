@@ -134,11 +134,11 @@ void draw_overlay(cv::Mat& map, const MapFrame& f, const HeatmapOverlay& o) {
 
 }  // namespace
 
-std::vector<std::uint8_t> heatmap_bgr(const Grid& g, const std::vector<float>& q,
-                                      const std::vector<std::uint8_t>& mask, double c_star) {
+BgrImage heatmap_bgr(const Grid& g, const std::vector<float>& q, const std::vector<std::uint8_t>& mask,
+                     double c_star) {
   check_sizes(g, q, mask, c_star);
   const cv::Mat bgr = colour_cells(g, q, mask, c_star);
-  return std::vector<std::uint8_t>(bgr.datastart, bgr.dataend);
+  return {g.nx, g.ny, std::vector<std::uint8_t>(bgr.datastart, bgr.dataend)};
 }
 
 void write_heatmap_png(const std::filesystem::path& file, const Grid& g, const std::vector<float>& q,
@@ -238,11 +238,7 @@ BgrImage read_image_bgr(const std::filesystem::path& file) {
   }
   if (img.empty()) throw std::runtime_error("cannot read '" + file.string() + "': " + reason);
   if (!img.isContinuous()) img = img.clone();
-  BgrImage out;
-  out.width = img.cols;
-  out.height = img.rows;
-  out.bgr.assign(img.datastart, img.dataend);
-  return out;
+  return {img.cols, img.rows, std::vector<std::uint8_t>(img.datastart, img.dataend)};
 }
 
 }  // namespace covsim

@@ -11,6 +11,7 @@
 
 #include "core/coverage_map.hpp"
 #include "core/geometry.hpp"
+#include "core/image.hpp"
 #include "core/sensing.hpp"
 
 namespace covsim {
@@ -33,17 +34,10 @@ void write_heatmap_png(const std::filesystem::path& file, const Grid& g, const s
                        const std::vector<std::uint8_t>& mask, double c_star,
                        const HeatmapOverlay& overlay, int pixels_per_metre, const std::string& title);
 
-/// The same colours, one pixel per cell, no decorations: nx * ny * 3 bytes, BGR, rows from the
-/// top (row 0 = cell row ny - 1), cells with mask 0 mid grey. For tests and ground textures.
-std::vector<std::uint8_t> heatmap_bgr(const Grid& g, const std::vector<float>& q,
-                                      const std::vector<std::uint8_t>& mask, double c_star);
-
-/// An 8-bit BGR image, rows from the top, width * height * 3 bytes.
-struct BgrImage {
-  int width = 0;
-  int height = 0;
-  std::vector<std::uint8_t> bgr;
-};
+/// The same colours, one pixel per cell, no decorations: nx x ny, row 0 = cell row ny - 1 (the
+/// top), cells with mask 0 mid grey. For tests and ground textures.
+BgrImage heatmap_bgr(const Grid& g, const std::vector<float>& q, const std::vector<std::uint8_t>& mask,
+                     double c_star);
 
 /// Reads an image file (PNG, JPEG...) as BGR; throws std::runtime_error naming the file when it
 /// cannot. For tests and golden-image comparisons without OpenCV in their includes.

@@ -23,13 +23,11 @@ std::string quoted(const fs::path& p) { return "'" + p.string() + "'"; }
 std::string size_string(int w, int h) { return std::to_string(w) + "x" + std::to_string(h); }
 
 // Empty when `f` is a well-formed frame of `w` x `h` (any size when w == 0), else why not.
-std::string frame_problem(const FrameView& f, int w, int h) {
+std::string frame_problem(const BgrImage& f, int w, int h) {
   if (f.width <= 0 || f.height <= 0) return "frame size " + size_string(f.width, f.height) + " is empty";
-  if (f.bgr == nullptr) return "frame has no pixel buffer";
-  const std::size_t want = static_cast<std::size_t>(f.width) * static_cast<std::size_t>(f.height) * 3;
-  if (f.bgr->size() != want) {
-    return "frame buffer holds " + std::to_string(f.bgr->size()) + " bytes, " +
-           size_string(f.width, f.height) + " BGR needs " + std::to_string(want);
+  if (f.pixels.size() != f.value_count()) {
+    return "frame buffer holds " + std::to_string(f.pixels.size()) + " bytes, " +
+           size_string(f.width, f.height) + " BGR needs " + std::to_string(f.value_count());
   }
   if (w != 0 && (f.width != w || f.height != h)) {
     return "frame size " + size_string(f.width, f.height) + " differs from " + size_string(w, h);
@@ -38,8 +36,8 @@ std::string frame_problem(const FrameView& f, int w, int h) {
 }
 
 // A read-only header over the frame's bytes (OpenCV takes a non-const pointer; nothing writes).
-cv::Mat as_mat(const FrameView& f) {
-  return cv::Mat(f.height, f.width, CV_8UC3, const_cast<std::uint8_t*>(f.bgr->data()));
+cv::Mat as_mat(const BgrImage& f) {
+  return cv::Mat(f.height, f.width, CV_8UC3, const_cast<std::uint8_t*>(f.pixels.data()));
 }
 
 void write_png(const fs::path& file, const cv::Mat& img) {
@@ -77,7 +75,7 @@ fs::path PngSequence::file(std::int64_t index) const {
   return dir_ / name;
 }
 
-void PngSequence::write(const FrameView& frame) {
+void PngSequence::write(const BgrImage& frame) {
   const fs::path f = file(frames_);
   const std::string problem = frame_problem(frame, width_, height_);
   if (!problem.empty()) throw std::runtime_error("cannot write " + quoted(f) + ": " + problem);
@@ -90,20 +88,20 @@ void PngSequence::write(const FrameView& frame) {
 // ---------------------------------------------------------------------------------------------
 // Depth PNG
 
-void write_depth_png(const fs::path& file, int width, int height, const std::vector<float>& metres) {
-  if (width <= 0 || height <= 0) {
-    throw std::invalid_argument("depth image " + quoted(file) + ": size " + size_string(width, height) +
+void write_depth_png(const fs::path& file, const DepthImage& depth) {
+  if (depth.width <= 0 || depth.height <= 0) {
+    throw std::invalid_argument("depth image " + quoted(file) + ": size " + size_string(depth.width, depth.height) +
                                 " is empty");
   }
-  const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
-  if (metres.size() != n) {
-    throw std::invalid_argument("depth image " + quoted(file) + ": " + std::to_string(metres.size()) +
-                                " values for " + size_string(width, height));
+  const std::size_t n = depth.value_count();
+  if (depth.pixels.size() != n) {
+    throw std::invalid_argument("depth image " + quoted(file) + ": " + std::to_string(depth.pixels.size()) +
+                                " values for " + size_string(depth.width, depth.height));
   }
-  cv::Mat mm(height, width, CV_16UC1);
+  cv::Mat mm(depth.height, depth.width, CV_16UC1);
   auto* out = mm.ptr<std::uint16_t>();
   for (std::size_t i = 0; i < n; ++i) {
-    const float m = metres[i];
+    const float m = depth.pixels[i];
     if (!(m > 0.0f) || !std::isfinite(m)) {
       out[i] = 0;
       continue;
@@ -115,7 +113,7 @@ void write_depth_png(const fs::path& file, int width, int height, const std::vec
   write_png(file, mm);
 }
 
-std::vector<std::uint16_t> read_depth_png(const fs::path& file, int& width, int& height) {
+DepthMmImage read_depth_png(const fs::path& file) {
   std::error_code ec;
   if (!fs::is_regular_file(file, ec)) throw std::runtime_error("cannot read " + quoted(file) + ": no such file");
   cv::Mat img;
@@ -130,10 +128,8 @@ std::vector<std::uint16_t> read_depth_png(const fs::path& file, int& width, int&
     throw std::runtime_error("cannot read " + quoted(file) + ": not a 16-bit single-channel image");
   }
   if (!img.isContinuous()) img = img.clone();
-  width = img.cols;
-  height = img.rows;
   const auto* p = img.ptr<std::uint16_t>();
-  return std::vector<std::uint16_t>(p, p + img.total());
+  return {img.cols, img.rows, std::vector<std::uint16_t>(p, p + img.total())};
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -247,7 +243,7 @@ VideoFile::~VideoFile() {
 VideoFile::VideoFile(VideoFile&&) noexcept = default;
 VideoFile& VideoFile::operator=(VideoFile&&) noexcept = default;
 
-void VideoFile::write(const FrameView& frame) {
+void VideoFile::write(const BgrImage& frame) {
   Impl& m = *impl_;
   if (m.closed) throw std::runtime_error("cannot write to video " + quoted(m.path) + ": it is closed");
   const std::string problem = frame_problem(frame, m.width, m.height);
@@ -344,26 +340,29 @@ std::int64_t count_video_frames(const fs::path& file) {
 // ---------------------------------------------------------------------------------------------
 // Mosaic
 
-void mosaic(const std::vector<FrameView>& tiles, int& width, int& height, std::vector<std::uint8_t>& out) {
+void mosaic(const std::vector<const BgrImage*>& tiles, BgrImage& out) {
   if (tiles.empty()) throw std::invalid_argument("mosaic: no tiles");
-  const int tw = tiles[0].width;
-  const int th = tiles[0].height;
   for (std::size_t i = 0; i < tiles.size(); ++i) {
-    const std::string problem = frame_problem(tiles[i], i == 0 ? 0 : tw, th);
+    if (tiles[i] == nullptr) throw std::invalid_argument("mosaic: tile " + std::to_string(i) + " is null");
+  }
+  const int tw = tiles[0]->width;
+  const int th = tiles[0]->height;
+  for (std::size_t i = 0; i < tiles.size(); ++i) {
+    const std::string problem = frame_problem(*tiles[i], i == 0 ? 0 : tw, th);
     if (!problem.empty()) throw std::invalid_argument("mosaic: tile " + std::to_string(i) + ": " + problem);
   }
   const int n = static_cast<int>(tiles.size());
   int cols = 1;
   while (cols * cols < n) ++cols;  // ceil(sqrt(n)), exactly
   const int rows = (n + cols - 1) / cols;
-  width = cols * tw;
-  height = rows * th;
-  out.assign(static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 3, 0);
+  out.width = cols * tw;
+  out.height = rows * th;
+  out.pixels.assign(out.value_count(), 0);
   const std::size_t tile_row = static_cast<std::size_t>(tw) * 3;
-  const std::size_t out_row = static_cast<std::size_t>(width) * 3;
+  const std::size_t out_row = static_cast<std::size_t>(out.width) * 3;
   for (int i = 0; i < n; ++i) {
-    const std::uint8_t* src = tiles[static_cast<std::size_t>(i)].bgr->data();
-    std::uint8_t* dst = out.data() + static_cast<std::size_t>(i / cols) * th * out_row +
+    const std::uint8_t* src = tiles[static_cast<std::size_t>(i)]->pixels.data();
+    std::uint8_t* dst = out.pixels.data() + static_cast<std::size_t>(i / cols) * th * out_row +
                         static_cast<std::size_t>(i % cols) * tile_row;
     for (int y = 0; y < th; ++y) {
       std::copy(src, src + tile_row, dst);

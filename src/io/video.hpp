@@ -8,15 +8,9 @@
 #include <string>
 #include <vector>
 
-namespace covsim {
+#include "core/image.hpp"
 
-/// 8-bit BGR, rows top to bottom, tightly packed: `*bgr` holds width * height * 3 bytes (the
-/// layout of render's ColourImage, so `{img.width, img.height, &img.bgr}` views one).
-struct FrameView {
-  int width = 0;
-  int height = 0;
-  const std::vector<std::uint8_t>* bgr = nullptr;
-};
+namespace covsim {
 
 /// A numbered PNG sequence dir/000000.png, dir/000001.png, ... Each file is written whole
 /// (through a temporary sibling and a rename).
@@ -26,9 +20,9 @@ class PngSequence {
   explicit PngSequence(std::filesystem::path dir);
 
   /// Writes the next frame. Throws std::runtime_error naming the file when the frame is empty,
-  /// its buffer is not width * height * 3 bytes, its size differs from the first frame's, or
-  /// the file cannot be encoded or written; a frame that throws is not counted.
-  void write(const FrameView& frame);
+  /// does not hold width * height * 3 bytes, its size differs from the first frame's, or the
+  /// file cannot be encoded or written; a frame that throws is not counted.
+  void write(const BgrImage& frame);
 
   /// Frames written so far.
   std::int64_t frames() const { return frames_; }
@@ -45,15 +39,13 @@ class PngSequence {
 
 /// Writes `file` as a 16-bit single-channel PNG of depth in millimetres, rounded to nearest:
 /// 0 means nothing (depth <= 0, NaN or infinite), values above 65.535 m clamp to 65535.
-/// `metres` holds width * height values, rows top to bottom. Throws std::invalid_argument on
-/// sizes that do not match, std::runtime_error naming the file when it cannot be written.
-void write_depth_png(const std::filesystem::path& file, int width, int height,
-                     const std::vector<float>& metres);
+/// Throws std::invalid_argument on an empty image or one whose pixels do not match its size,
+/// std::runtime_error naming the file when it cannot be written.
+void write_depth_png(const std::filesystem::path& file, const DepthImage& depth);
 
-/// Reads a 16-bit single-channel PNG (as written by write_depth_png) into millimetres, rows top
-/// to bottom; throws std::runtime_error naming the file when it cannot or when the image is not
-/// 16-bit single-channel.
-std::vector<std::uint16_t> read_depth_png(const std::filesystem::path& file, int& width, int& height);
+/// Reads a 16-bit single-channel PNG (as written by write_depth_png); throws std::runtime_error
+/// naming the file when it cannot or when the image is not 16-bit single-channel.
+DepthMmImage read_depth_png(const std::filesystem::path& file);
 
 /// A video file. The constructor tries, in order, H.264 'avc1' in .mp4, 'mp4v' (MPEG-4 part 2)
 /// in .mp4, then 'MJPG' in .avi: the file's extension is set to the container's (.mp4 or
@@ -78,7 +70,7 @@ class VideoFile {
   /// Appends a frame. Throws std::runtime_error naming the file when the frame's size or buffer
   /// length does not match the video's (OpenCV would drop such a frame silently) or when the
   /// file is closed; a frame that throws is not counted.
-  void write(const FrameView& frame);
+  void write(const BgrImage& frame);
 
   /// Finishes the file, then re-opens it for reading to check that it opens and holds the
   /// frames written. A frame count off by more than one (some containers only estimate it),
@@ -115,10 +107,9 @@ class VideoFile {
 /// estimate). Throws std::runtime_error naming the file when it cannot be opened.
 std::int64_t count_video_frames(const std::filesystem::path& file);
 
-/// Tiles n >= 1 frames of one size into a mosaic of ceil(sqrt(n)) columns and as many rows as
-/// needed, left to right then top to bottom, unused cells black. Sets `width`, `height` and
-/// `out` (width * height * 3 bytes, BGR). Throws std::invalid_argument on no tiles, empty or
-/// mismatched tiles or buffers of the wrong length.
-void mosaic(const std::vector<FrameView>& tiles, int& width, int& height, std::vector<std::uint8_t>& out);
+/// Tiles n >= 1 frames of one size into `out`, a mosaic of ceil(sqrt(n)) columns and as many
+/// rows as needed, left to right then top to bottom, unused cells black. Throws
+/// std::invalid_argument on no tiles, a null, empty or mismatched tile, or pixels of the wrong length.
+void mosaic(const std::vector<const BgrImage*>& tiles, BgrImage& out);
 
 }  // namespace covsim

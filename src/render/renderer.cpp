@@ -504,26 +504,25 @@ struct Renderer::Impl {
     }
   }
 
-  /// Binds the texture of `img` (uploading its pixels) or returns false for plain ground.
-  bool bind_ground(const GroundImage& img, const char* what) {
-    if (img.bgr == nullptr) return false;
-    if (img.nx < 1 || img.ny < 1 || img.nx > max_texture || img.ny > max_texture) {
-      throw RenderError(std::string(what) + ": " + std::to_string(img.nx) + " x " + std::to_string(img.ny) +
+  /// Binds the texture of `img`, uploading its pixels.
+  void bind_ground(const BgrImage& img, const char* what) {
+    if (img.width < 1 || img.height < 1 || img.width > max_texture || img.height > max_texture) {
+      throw RenderError(std::string(what) + ": " + std::to_string(img.width) + " x " + std::to_string(img.height) +
                         " cells, must be in [1, " + std::to_string(max_texture) + "] each way");
     }
-    const std::size_t need = static_cast<std::size_t>(img.nx) * static_cast<std::size_t>(img.ny) * 3;
-    if (img.bgr->size() != need) {
-      throw RenderError(std::string(what) + ": " + std::to_string(img.nx) + " x " + std::to_string(img.ny) +
-                        " cells need " + std::to_string(need) + " bytes, got " + std::to_string(img.bgr->size()));
+    if (img.pixels.size() != img.value_count()) {
+      throw RenderError(std::string(what) + ": " + std::to_string(img.width) + " x " + std::to_string(img.height) +
+                        " cells need " + std::to_string(img.value_count()) + " bytes, got " +
+                        std::to_string(img.pixels.size()));
     }
-    const auto key = std::make_pair(img.nx, img.ny);
+    const auto key = std::make_pair(img.width, img.height);
     auto it = textures.find(key);
     glActiveTexture(GL_TEXTURE0);
     if (it == textures.end()) {
       if (textures.size() >= 8) textures.clear();  // sizes come and go: keep a handful
       it = textures.emplace(key, Texture()).first;
       glBindTexture(GL_TEXTURE_2D, it->second.id());
-      glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, img.nx, img.ny, 0, GL_BGR, GL_UNSIGNED_BYTE, nullptr);
+      glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, img.width, img.height, 0, GL_BGR, GL_UNSIGNED_BYTE, nullptr);
       glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
       glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
       glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
@@ -533,12 +532,13 @@ struct Renderer::Impl {
       glBindTexture(GL_TEXTURE_2D, it->second.id());
     }
     // Row 0 of the image (the top of D) goes to t = 0; the shader samples t = (ymax - y) / H.
-    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, img.nx, img.ny, GL_BGR, GL_UNSIGNED_BYTE, img.bgr->data());
-    return true;
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, img.width, img.height, GL_BGR, GL_UNSIGNED_BYTE, img.pixels.data());
   }
 
-  void draw_ground(const RenderScene& s, const Eigen::Matrix4f& vp, const GroundImage* img, const char* what) {
-    const bool textured = img != nullptr && bind_ground(*img, what);
+  /// The ground plane, showing `img` over D (plain ground when null).
+  void draw_ground(const RenderScene& s, const Eigen::Matrix4f& vp, const BgrImage* img, const char* what) {
+    const bool textured = img != nullptr;
+    if (textured) bind_ground(*img, what);
     const Domain& d = s.domain;
     const double pad = std::hypot(d.width(), d.height()) + 4 * s.sensing.R + 10.0;
     glUseProgram(ground_prog.id());
@@ -616,7 +616,7 @@ struct Renderer::Impl {
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   }
 
-  void read_colour(const Target& t, ColourImage& out) {
+  void read_colour(const Target& t, BgrImage& out) {
     const std::size_t row = static_cast<std::size_t>(t.width) * 3;
     const std::size_t h = static_cast<std::size_t>(t.height);
     pixels.resize(row * h);
@@ -625,10 +625,10 @@ struct Renderer::Impl {
     glReadPixels(0, 0, t.width, t.height, GL_BGR, GL_UNSIGNED_BYTE, pixels.data());
     out.width = t.width;
     out.height = t.height;
-    out.bgr.resize(row * h);
+    out.pixels.resize(row * h);
     for (std::size_t y = 0; y < h; ++y) {
       std::copy_n(pixels.begin() + static_cast<std::ptrdiff_t>((h - 1 - y) * row), row,
-                  out.bgr.begin() + static_cast<std::ptrdiff_t>(y * row));
+                  out.pixels.begin() + static_cast<std::ptrdiff_t>(y * row));
     }
   }
 
@@ -639,11 +639,11 @@ struct Renderer::Impl {
     glReadPixels(0, 0, t.width, t.height, GL_DEPTH_COMPONENT, GL_FLOAT, depths.data());
     out.width = t.width;
     out.height = t.height;
-    out.metres.resize(w * h);
+    out.pixels.resize(w * h);
     const double nf = near * far, span = far - near;
     for (std::size_t y = 0; y < h; ++y) {
       const float* src = depths.data() + (h - 1 - y) * w;
-      float* dst = out.metres.data() + y * w;
+      float* dst = out.pixels.data() + y * w;
       for (std::size_t x = 0; x < w; ++x) {
         const double d = src[x];
         dst[x] = d >= 1.0 ? 0.0f : static_cast<float>(nf / (far - d * span));
@@ -659,7 +659,7 @@ Renderer::~Renderer() = default;
 const std::string& Renderer::device() const { return impl_->egl.device(); }
 const std::string& Renderer::gl_renderer() const { return impl_->egl.gl_renderer(); }
 
-void Renderer::robot_camera(const RenderScene& scene, std::size_t i, ColourImage& colour, DepthImage* depth) {
+void Renderer::robot_camera(const RenderScene& scene, std::size_t i, BgrImage& colour, DepthImage* depth) {
   Impl& m = *impl_;
   if (i >= scene.robots.size()) {
     throw RenderError("robot_camera: robot " + std::to_string(i) + " of " + std::to_string(scene.robots.size()));
@@ -691,13 +691,11 @@ void Renderer::robot_camera(const RenderScene& scene, std::size_t i, ColourImage
   proj(3, 2) = -1.0;
   const Eigen::Matrix4f vp = to_float(proj * view);
 
-  const GroundImage* ground = nullptr;
+  const BgrImage* ground = scene.overview_ground;
   const char* what = "overview_ground";
-  if (i < scene.robot_ground.size() && scene.robot_ground[i].bgr != nullptr) {
-    ground = &scene.robot_ground[i];
+  if (i < scene.robot_ground.size() && scene.robot_ground[i] != nullptr) {
+    ground = scene.robot_ground[i];
     what = "robot_ground";
-  } else if (scene.overview_ground.bgr != nullptr) {
-    ground = &scene.overview_ground;
   }
 
   m.begin(m.camera_target, kSky);
@@ -709,7 +707,7 @@ void Renderer::robot_camera(const RenderScene& scene, std::size_t i, ColourImage
   check_gl("robot_camera");
 }
 
-void Renderer::overview(const RenderScene& scene, ColourImage& colour) {
+void Renderer::overview(const RenderScene& scene, BgrImage& colour) {
   Impl& m = *impl_;
   check_scene(scene, m.opt.camera.near_plane);
   const Domain& d = scene.domain;
@@ -764,7 +762,7 @@ void Renderer::overview(const RenderScene& scene, ColourImage& colour) {
   }
 
   m.begin(tgt, kOutside);
-  m.draw_ground(scene, vp, scene.overview_ground.bgr ? &scene.overview_ground : nullptr, "overview_ground");
+  m.draw_ground(scene, vp, scene.overview_ground, "overview_ground");
   m.draw_objects(scene, vp, scene.robots.size());
   m.draw_lines(vp);
   m.read_colour(tgt, colour);

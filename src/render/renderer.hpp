@@ -3,7 +3,6 @@
 // src/render and nowhere else; this header includes neither.
 #pragma once
 
-#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -13,33 +12,12 @@
 
 #include "core/camera.hpp"
 #include "core/geometry.hpp"
+#include "core/image.hpp"
 #include "core/mesh.hpp"
 #include "core/sensing.hpp"
 #include "render/render_error.hpp"
 
 namespace covsim {
-
-/// 8-bit BGR pixels, rows top to bottom (OpenCV's layout), tightly packed.
-struct ColourImage {
-  int width = 0;
-  int height = 0;
-  std::vector<std::uint8_t> bgr;
-};
-
-/// Distance along the camera's optical axis in metres per pixel, rows top to bottom; 0 where
-/// nothing lies between the near and far planes.
-struct DepthImage {
-  int width = 0;
-  int height = 0;
-  std::vector<float> metres;
-};
-
-/// A coverage map as an image over D: nx x ny BGR cells, row 0 = the top (y = ymax) row.
-struct GroundImage {
-  int nx = 0;
-  int ny = 0;
-  const std::vector<std::uint8_t>* bgr = nullptr;
-};
 
 /// Everything one frame shows, as plain data.
 struct RenderScene {
@@ -49,8 +27,9 @@ struct RenderScene {
   std::vector<Obstacle> obstacles;
   SensingParams sensing;
   std::vector<Eigen::Vector2d> waypoints;
-  GroundImage overview_ground;                 ///< the global map; bgr null: plain ground
-  std::vector<GroundImage> robot_ground;       ///< per robot, its own map; empty: plain ground
+  /// Coverage maps on the ground, one pixel per cell over D, row 0 = the top (y = ymax) row.
+  const BgrImage* overview_ground = nullptr;   ///< the global map; null: plain ground
+  std::vector<const BgrImage*> robot_ground;   ///< per robot, its own map; empty or null: the overview's
 };
 
 struct RenderOptions {
@@ -75,11 +54,12 @@ class Renderer {
   const std::string& device() const;
   const std::string& gl_renderer() const;
 
-  /// What robot i's camera sees. Fills colour (and depth when not null) at the camera's size.
-  void robot_camera(const RenderScene& scene, std::size_t robot, ColourImage& colour, DepthImage* depth);
+  /// What robot i's camera sees. Fills colour (and depth when not null) at the camera's size;
+  /// depth is in metres along the optical axis, 0 where nothing lies between the near and far planes.
+  void robot_camera(const RenderScene& scene, std::size_t robot, BgrImage& colour, DepthImage* depth);
   /// Top-down orthographic view of D: the ground shows scene.overview_ground, with obstacles,
   /// robots, their footprints outlined in white and the waypoints.
-  void overview(const RenderScene& scene, ColourImage& colour);
+  void overview(const RenderScene& scene, BgrImage& colour);
 
  private:
   struct Impl;

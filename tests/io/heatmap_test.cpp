@@ -25,9 +25,9 @@ Grid grid(int nx, int ny, double h = 0.5) {
 struct Bgr {
   int b, g, r;
 };
-Bgr pixel(const std::vector<std::uint8_t>& img, const Grid& g, int row, int col) {
-  const std::size_t i = (static_cast<std::size_t>(row) * g.nx + col) * 3;
-  return {img[i], img[i + 1], img[i + 2]};
+Bgr pixel(const BgrImage& img, int row, int col) {
+  const std::size_t i = (static_cast<std::size_t>(row) * img.width + col) * 3;
+  return {img.pixels[i], img.pixels[i + 1], img.pixels[i + 2]};
 }
 
 fs::path temp_dir(const std::string& name) {
@@ -40,47 +40,51 @@ fs::path temp_dir(const std::string& name) {
 TEST(Heatmap, ZeroIsDarkBlueAndCStarOrMoreIsDarkRed) {
   const Grid g = grid(3, 1);
   const std::vector<float> q = {0.0f, 50.0f, 80.0f};
-  const auto img = heatmap_bgr(g, q, {}, 50.0);
-  ASSERT_EQ(img.size(), 9u);
-  const Bgr zero = pixel(img, g, 0, 0);
+  const BgrImage img = heatmap_bgr(g, q, {}, 50.0);
+  ASSERT_EQ(img.width, 3);
+  ASSERT_EQ(img.height, 1);
+  ASSERT_EQ(img.pixels.size(), 9u);
+  const Bgr zero = pixel(img, 0, 0);
   EXPECT_GT(zero.b, 100);
   EXPECT_LT(zero.g, 30);
   EXPECT_LT(zero.r, 30);
   for (int col : {1, 2}) {
-    const Bgr full = pixel(img, g, 0, col);
+    const Bgr full = pixel(img, 0, col);
     EXPECT_GT(full.r, 100) << col;
     EXPECT_LT(full.g, 30) << col;
     EXPECT_LT(full.b, 30) << col;
   }
   // Saturation: C* and above look the same; negative values look like zero.
-  EXPECT_EQ(pixel(img, g, 0, 1).r, pixel(img, g, 0, 2).r);
-  const auto neg = heatmap_bgr(grid(1, 1), {-5.0f}, {}, 50.0);
-  EXPECT_EQ(neg[0], img[0]);
-  EXPECT_EQ(neg[2], img[2]);
+  EXPECT_EQ(pixel(img, 0, 1).r, pixel(img, 0, 2).r);
+  const BgrImage neg = heatmap_bgr(grid(1, 1), {-5.0f}, {}, 50.0);
+  EXPECT_EQ(neg.pixels[0], img.pixels[0]);
+  EXPECT_EQ(neg.pixels[2], img.pixels[2]);
 }
 
 TEST(Heatmap, HalfOfCStarIsGreenish) {
-  const auto img = heatmap_bgr(grid(1, 1), {25.0f}, {}, 50.0);
-  EXPECT_GT(img[1], 200);  // G dominant in the middle of JET
+  const BgrImage img = heatmap_bgr(grid(1, 1), {25.0f}, {}, 50.0);
+  EXPECT_GT(img.pixels[1], 200);  // G dominant in the middle of JET
 }
 
 TEST(Heatmap, HighYIsAtTheTop) {
   const Grid g = grid(2, 4);
   std::vector<float> q(8, 0.0f);
   q[g.index(1, 3)] = 50.0f;  // top-right cell
-  const auto img = heatmap_bgr(g, q, {}, 50.0);
-  EXPECT_GT(pixel(img, g, 0, 1).r, 100);  // row 0 is the top
-  EXPECT_GT(pixel(img, g, 3, 1).b, 100);
-  EXPECT_GT(pixel(img, g, 0, 0).b, 100);
+  const BgrImage img = heatmap_bgr(g, q, {}, 50.0);
+  ASSERT_EQ(img.width, 2);
+  ASSERT_EQ(img.height, 4);
+  EXPECT_GT(pixel(img, 0, 1).r, 100);  // row 0 is the top
+  EXPECT_GT(pixel(img, 3, 1).b, 100);
+  EXPECT_GT(pixel(img, 0, 0).b, 100);
 }
 
 TEST(Heatmap, MaskedCellsAreGrey) {
   const Grid g = grid(2, 1);
-  const auto img = heatmap_bgr(g, {0.0f, 0.0f}, {1, 0}, 50.0);
-  const Bgr masked = pixel(img, g, 0, 1);
+  const BgrImage img = heatmap_bgr(g, {0.0f, 0.0f}, {1, 0}, 50.0);
+  const Bgr masked = pixel(img, 0, 1);
   EXPECT_EQ(masked.b, masked.g);
   EXPECT_EQ(masked.g, masked.r);
-  EXPECT_NE(pixel(img, g, 0, 0).g, masked.g);
+  EXPECT_NE(pixel(img, 0, 0).g, masked.g);
 }
 
 TEST(Heatmap, RejectsMismatchedSizes) {
@@ -105,7 +109,7 @@ TEST(Heatmap, WritesAPngWithTheMapAndItsDecorations) {
   const fs::path file = dir / "heatmap_final.png";
   write_heatmap_png(file, g, q, mask, 50.0, o, 10, "t = 3 s");
   const BgrImage img = read_image_bgr(file);
-  ASSERT_EQ(img.bgr.size(), static_cast<std::size_t>(img.width) * img.height * 3);
+  ASSERT_EQ(img.pixels.size(), static_cast<std::size_t>(img.width) * img.height * 3);
   EXPECT_GE(img.width, 200);  // the map is 200 x 100 pixels, plus margins
   EXPECT_GE(img.height, 100);
   EXPECT_LT(img.width, 200 + 300);
@@ -114,7 +118,7 @@ TEST(Heatmap, WritesAPngWithTheMapAndItsDecorations) {
   int red_top = 0, red_bottom = 0;
   for (int r = 0; r < img.height; ++r) {
     for (int c = 0; c < img.width / 2; ++c) {  // inside the map, left of the colour bar
-      const std::uint8_t* p = &img.bgr[(static_cast<std::size_t>(r) * img.width + c) * 3];
+      const std::uint8_t* p = &img.pixels[(static_cast<std::size_t>(r) * img.width + c) * 3];
       if (p[2] > 100 && p[1] < 30 && p[0] < 30) ++(r < img.height / 2 ? red_top : red_bottom);
     }
   }

@@ -39,15 +39,15 @@ class DepthPngTest : public VideoIoTest {};
 class VideoFileTest : public VideoIoTest {};
 
 // A w x h frame: a gradient background and a 16 x 16 square whose top left is (x, y).
-std::vector<std::uint8_t> square_frame(int w, int h, int x, int y) {
-  std::vector<std::uint8_t> img(static_cast<std::size_t>(w) * h * 3);
+BgrImage square_frame(int w, int h, int x, int y) {
+  BgrImage img{w, h, std::vector<std::uint8_t>(static_cast<std::size_t>(w) * h * 3)};
   for (int r = 0; r < h; ++r) {
     for (int c = 0; c < w; ++c) {
       const std::size_t i = (static_cast<std::size_t>(r) * w + c) * 3;
       const bool in = c >= x && c < x + 16 && r >= y && r < y + 16;
-      img[i] = static_cast<std::uint8_t>(in ? 255 : c % 256);
-      img[i + 1] = static_cast<std::uint8_t>(in ? 255 : r % 256);
-      img[i + 2] = static_cast<std::uint8_t>(in ? 0 : 64);
+      img.pixels[i] = static_cast<std::uint8_t>(in ? 255 : c % 256);
+      img.pixels[i + 1] = static_cast<std::uint8_t>(in ? 255 : r % 256);
+      img.pixels[i + 2] = static_cast<std::uint8_t>(in ? 0 : 64);
     }
   }
   return img;
@@ -69,10 +69,10 @@ TEST_F(PngSequenceTest, WritesNumberedFilesThatReadBack) {
   const fs::path dir = root_ / "frames" / "robot_0";
   PngSequence seq(dir);
   EXPECT_TRUE(fs::is_directory(dir));
-  std::vector<std::vector<std::uint8_t>> written;
+  std::vector<BgrImage> written;
   for (int k = 0; k < 3; ++k) {
     written.push_back(square_frame(40, 30, 5 * k, 3 * k));
-    seq.write({40, 30, &written.back()});
+    seq.write(written.back());
   }
   EXPECT_EQ(seq.frames(), 3);
   EXPECT_EQ(seq.file(1), dir / "000001.png");
@@ -82,7 +82,7 @@ TEST_F(PngSequenceTest, WritesNumberedFilesThatReadBack) {
     const BgrImage img = read_image_bgr(f);
     EXPECT_EQ(img.width, 40);
     EXPECT_EQ(img.height, 30);
-    EXPECT_EQ(img.bgr, written[static_cast<std::size_t>(k)]) << f;
+    EXPECT_EQ(img.pixels, written[static_cast<std::size_t>(k)].pixels) << f;
   }
   EXPECT_FALSE(fs::exists(dir / "000003.png"));
   // Only the frames: no temporary files left behind.
@@ -91,18 +91,18 @@ TEST_F(PngSequenceTest, WritesNumberedFilesThatReadBack) {
 
 TEST_F(PngSequenceTest, WrongFramesThrowAndAreNotCounted) {
   PngSequence seq(root_ / "f");
-  const auto a = square_frame(40, 30, 0, 0);
-  seq.write({40, 30, &a});
-  const auto b = square_frame(41, 30, 0, 0);
-  const std::string msg = error_of([&] { seq.write({41, 30, &b}); });
+  const BgrImage a = square_frame(40, 30, 0, 0);
+  seq.write(a);
+  const BgrImage b = square_frame(41, 30, 0, 0);
+  const std::string msg = error_of([&] { seq.write(b); });
   EXPECT_TRUE(contains(msg, "000001.png")) << msg;
   EXPECT_TRUE(contains(msg, "41x30")) << msg;
-  EXPECT_THROW(seq.write({40, 30, &b}), std::runtime_error);  // buffer length != 40*30*3
-  EXPECT_THROW(seq.write({40, 30, nullptr}), std::runtime_error);
-  EXPECT_THROW(seq.write({0, 30, &a}), std::runtime_error);
+  EXPECT_THROW(seq.write(BgrImage{40, 30, b.pixels}), std::runtime_error);  // buffer length != 40*30*3
+  EXPECT_THROW(seq.write(BgrImage{40, 30, {}}), std::runtime_error);
+  EXPECT_THROW(seq.write(BgrImage{0, 30, a.pixels}), std::runtime_error);
   EXPECT_EQ(seq.frames(), 1);
   EXPECT_FALSE(fs::exists(root_ / "f" / "000001.png"));
-  seq.write({40, 30, &a});
+  seq.write(a);
   EXPECT_EQ(seq.frames(), 2);
   EXPECT_TRUE(fs::exists(root_ / "f" / "000001.png"));
 }
@@ -122,25 +122,21 @@ TEST_F(DepthPngTest, RoundTripInMillimetres) {
                                      100.0f, -1.0f, nan,    inf,     0.0001f};
   const fs::path f = root_ / "depth" / "000000.png";
   fs::create_directories(f.parent_path());
-  write_depth_png(f, w, h, metres);
-  int rw = 0;
-  int rh = 0;
-  const std::vector<std::uint16_t> mm = read_depth_png(f, rw, rh);
-  EXPECT_EQ(rw, w);
-  EXPECT_EQ(rh, h);
+  write_depth_png(f, DepthImage{w, h, metres});
+  const DepthMmImage mm = read_depth_png(f);
+  EXPECT_EQ(mm.width, w);
+  EXPECT_EQ(mm.height, h);
   const std::vector<std::uint16_t> expected = {0, 1000, 2500, 1, 65535, 65535, 0, 0, 0, 1};
-  EXPECT_EQ(mm, expected);
-  EXPECT_THROW(write_depth_png(f, 3, 3, metres), std::invalid_argument);
+  EXPECT_EQ(mm.pixels, expected);
+  EXPECT_THROW(write_depth_png(f, DepthImage{3, 3, metres}), std::invalid_argument);
+  EXPECT_THROW(write_depth_png(f, DepthImage{0, 10, metres}), std::invalid_argument);
 }
 
 TEST_F(DepthPngTest, ReadRejectsColourImagesAndMissingFiles) {
   PngSequence seq(root_);
-  const auto a = square_frame(8, 8, 0, 0);
-  seq.write({8, 8, &a});
-  int w = 0;
-  int h = 0;
-  EXPECT_THROW(read_depth_png(seq.file(0), w, h), std::runtime_error);
-  const std::string msg = error_of([&] { read_depth_png(root_ / "none.png", w, h); });
+  seq.write(square_frame(8, 8, 0, 0));
+  EXPECT_THROW(read_depth_png(seq.file(0)), std::runtime_error);
+  const std::string msg = error_of([&] { read_depth_png(root_ / "none.png"); });
   EXPECT_TRUE(contains(msg, "none.png")) << msg;
 }
 
@@ -152,8 +148,7 @@ TEST_F(VideoFileTest, MovingSquareWritesAndVerifies) {
   EXPECT_EQ(video.encoded_width(), 160);
   EXPECT_EQ(video.encoded_height(), 120);
   for (int k = 0; k < 20; ++k) {
-    const auto img = square_frame(160, 120, 6 * k, 4 * k);
-    video.write({160, 120, &img});
+    video.write(square_frame(160, 120, 6 * k, 4 * k));
   }
   EXPECT_EQ(video.frames(), 20);
   video.close();
@@ -163,8 +158,7 @@ TEST_F(VideoFileTest, MovingSquareWritesAndVerifies) {
   EXPECT_EQ(video.warning().empty(), codec == "avc1") << video.warning();
   EXPECT_GT(fs::file_size(video.path()), 0u);
   EXPECT_EQ(count_video_frames(video.path()), 20);
-  const auto img = square_frame(160, 120, 0, 0);
-  EXPECT_THROW(video.write({160, 120, &img}), std::runtime_error);  // closed
+  EXPECT_THROW(video.write(square_frame(160, 120, 0, 0)), std::runtime_error);  // closed
   std::cout << "codec " << codec << " via " << video.backend() << ", " << fs::file_size(video.path())
             << " bytes" << (video.warning().empty() ? "" : ", warning: " + video.warning()) << "\n";
 }
@@ -172,8 +166,8 @@ TEST_F(VideoFileTest, MovingSquareWritesAndVerifies) {
 TEST_F(VideoFileTest, FirstChoiceOfCodecIsTriedFirst) {
   VideoFile video(root_ / "mp4v.mp4", 64, 48, 10.0, "mp4v");
   EXPECT_EQ(video.codec(), "mp4v");  // Debian's OpenCV has it; the fallback codec
-  const auto img = square_frame(64, 48, 3, 3);
-  for (int k = 0; k < 5; ++k) video.write({64, 48, &img});
+  const BgrImage img = square_frame(64, 48, 3, 3);
+  for (int k = 0; k < 5; ++k) video.write(img);
   video.close();
   EXPECT_EQ(count_video_frames(video.path()), 5);
   EXPECT_TRUE(contains(error_of([&] { VideoFile bad(root_ / "x.mp4", 64, 48, 10.0, "divx"); }), "unknown codec 'divx'"));
@@ -181,14 +175,13 @@ TEST_F(VideoFileTest, FirstChoiceOfCodecIsTriedFirst) {
 
 TEST_F(VideoFileTest, WrongFrameThrowsNamingFile) {
   VideoFile video(root_ / "v.mp4", 160, 120, 10.0);
-  const auto ok = square_frame(160, 120, 0, 0);
-  video.write({160, 120, &ok});
-  const auto small = square_frame(80, 60, 0, 0);
-  const std::string msg = error_of([&] { video.write({80, 60, &small}); });
+  video.write(square_frame(160, 120, 0, 0));
+  const BgrImage small = square_frame(80, 60, 0, 0);
+  const std::string msg = error_of([&] { video.write(small); });
   EXPECT_TRUE(contains(msg, video.path().string())) << msg;
   EXPECT_TRUE(contains(msg, "80x60")) << msg;
-  EXPECT_THROW(video.write({160, 120, &small}), std::runtime_error);  // short buffer
-  EXPECT_THROW(video.write({160, 120, nullptr}), std::runtime_error);
+  EXPECT_THROW(video.write(BgrImage{160, 120, small.pixels}), std::runtime_error);  // short buffer
+  EXPECT_THROW(video.write(BgrImage{160, 120, {}}), std::runtime_error);
   EXPECT_EQ(video.frames(), 1);
   video.close();
   EXPECT_EQ(count_video_frames(video.path()), 1);
@@ -203,8 +196,7 @@ TEST_F(VideoFileTest, OddSizeIsPaddedForMp4) {
     EXPECT_EQ(video.encoded_height(), 122);
   }
   for (int k = 0; k < 3; ++k) {
-    const auto img = square_frame(161, 121, 10 * k, 0);
-    video.write({161, 121, &img});
+    video.write(square_frame(161, 121, 10 * k, 0));
   }
   video.close();
   EXPECT_EQ(count_video_frames(video.path()), 3);
@@ -228,60 +220,58 @@ TEST_F(VideoFileTest, UnwritablePathThrowsNamingIt) {
 }
 
 TEST(MosaicTest, FiveTilesInThreeColumns) {
-  std::vector<std::vector<std::uint8_t>> bufs;
+  std::vector<BgrImage> images;
   for (int t = 0; t < 5; ++t) {
-    std::vector<std::uint8_t> b(4 * 2 * 3);
+    BgrImage b{4, 2, std::vector<std::uint8_t>(4 * 2 * 3)};
     for (int r = 0; r < 2; ++r) {
       for (int c = 0; c < 4; ++c) {
         const std::size_t i = (static_cast<std::size_t>(r) * 4 + c) * 3;
-        b[i] = static_cast<std::uint8_t>(10 * (t + 1));
-        b[i + 1] = static_cast<std::uint8_t>(r);
-        b[i + 2] = static_cast<std::uint8_t>(c);
+        b.pixels[i] = static_cast<std::uint8_t>(10 * (t + 1));
+        b.pixels[i + 1] = static_cast<std::uint8_t>(r);
+        b.pixels[i + 2] = static_cast<std::uint8_t>(c);
       }
     }
-    bufs.push_back(b);
+    images.push_back(b);
   }
-  std::vector<FrameView> tiles;
-  for (const auto& b : bufs) tiles.push_back({4, 2, &b});
-  int w = 0;
-  int h = 0;
-  std::vector<std::uint8_t> out;
-  mosaic(tiles, w, h, out);
-  ASSERT_EQ(w, 12);
-  ASSERT_EQ(h, 4);
-  ASSERT_EQ(out.size(), 12u * 4u * 3u);
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      const std::size_t i = (static_cast<std::size_t>(y) * w + x) * 3;
+  std::vector<const BgrImage*> tiles;
+  for (const BgrImage& b : images) tiles.push_back(&b);
+  BgrImage out;
+  mosaic(tiles, out);
+  ASSERT_EQ(out.width, 12);
+  ASSERT_EQ(out.height, 4);
+  ASSERT_EQ(out.pixels.size(), 12u * 4u * 3u);
+  for (int y = 0; y < out.height; ++y) {
+    for (int x = 0; x < out.width; ++x) {
+      const std::size_t i = (static_cast<std::size_t>(y) * out.width + x) * 3;
       const int tile = (y / 2) * 3 + x / 4;
       if (tile >= 5) {
-        EXPECT_EQ(out[i] + out[i + 1] + out[i + 2], 0) << x << "," << y;  // black padding
+        EXPECT_EQ(out.pixels[i] + out.pixels[i + 1] + out.pixels[i + 2], 0) << x << "," << y;  // black padding
       } else {
-        EXPECT_EQ(out[i], 10 * (tile + 1)) << x << "," << y;
-        EXPECT_EQ(out[i + 1], y % 2) << x << "," << y;
-        EXPECT_EQ(out[i + 2], x % 4) << x << "," << y;
+        EXPECT_EQ(out.pixels[i], 10 * (tile + 1)) << x << "," << y;
+        EXPECT_EQ(out.pixels[i + 1], y % 2) << x << "," << y;
+        EXPECT_EQ(out.pixels[i + 2], x % 4) << x << "," << y;
       }
     }
   }
   // One tile: itself. Four: 2 x 2.
-  mosaic({tiles[0]}, w, h, out);
-  EXPECT_EQ(w, 4);
-  EXPECT_EQ(h, 2);
-  EXPECT_EQ(out, bufs[0]);
-  mosaic({tiles[0], tiles[1], tiles[2], tiles[3]}, w, h, out);
-  EXPECT_EQ(w, 8);
-  EXPECT_EQ(h, 4);
+  mosaic({tiles[0]}, out);
+  EXPECT_EQ(out.width, 4);
+  EXPECT_EQ(out.height, 2);
+  EXPECT_EQ(out.pixels, images[0].pixels);
+  mosaic({tiles[0], tiles[1], tiles[2], tiles[3]}, out);
+  EXPECT_EQ(out.width, 8);
+  EXPECT_EQ(out.height, 4);
 }
 
 TEST(MosaicTest, RejectsMismatchedTiles) {
-  int w = 0;
-  int h = 0;
-  std::vector<std::uint8_t> out;
-  EXPECT_THROW(mosaic({}, w, h, out), std::invalid_argument);
-  const std::vector<std::uint8_t> a(4 * 2 * 3);
-  const std::vector<std::uint8_t> b(2 * 2 * 3);
-  EXPECT_THROW(mosaic({{4, 2, &a}, {2, 2, &b}}, w, h, out), std::invalid_argument);
-  EXPECT_THROW(mosaic({{4, 2, &a}, {4, 2, &b}}, w, h, out), std::invalid_argument);
+  BgrImage out;
+  EXPECT_THROW(mosaic({}, out), std::invalid_argument);
+  const BgrImage a{4, 2, std::vector<std::uint8_t>(4 * 2 * 3)};
+  const BgrImage b{2, 2, std::vector<std::uint8_t>(2 * 2 * 3)};
+  const BgrImage short_b{4, 2, b.pixels};
+  EXPECT_THROW(mosaic({&a, &b}, out), std::invalid_argument);
+  EXPECT_THROW(mosaic({&a, &short_b}, out), std::invalid_argument);
+  EXPECT_THROW(mosaic({&a, nullptr}, out), std::invalid_argument);
 }
 
 }  // namespace

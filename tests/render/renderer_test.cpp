@@ -73,12 +73,12 @@ RenderOptions options(int cam_w, int cam_h, int ov_w, int ov_h) {
   return o;
 }
 
-std::size_t px(const ColourImage& img, int col, int row) {
+std::size_t px(const BgrImage& img, int col, int row) {
   return (static_cast<std::size_t>(row) * static_cast<std::size_t>(img.width) + static_cast<std::size_t>(col)) * 3;
 }
 
 float depth_at(const DepthImage& d, int col, int row) {
-  return d.metres[static_cast<std::size_t>(row) * static_cast<std::size_t>(d.width) + static_cast<std::size_t>(col)];
+  return d.pixels[static_cast<std::size_t>(row) * static_cast<std::size_t>(d.width) + static_cast<std::size_t>(col)];
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -102,7 +102,7 @@ class CameraGeometry : public ::testing::Test {
     scene_.sensing.alpha = kPi / 6;
   }
 
-  void render_marker(std::optional<Eigen::Vector2d> at, ColourImage& c, DepthImage& d) {
+  void render_marker(std::optional<Eigen::Vector2d> at, BgrImage& c, DepthImage& d) {
     scene_.obstacles.clear();
     if (at) scene_.obstacles.push_back(Obstacle{*at, kMarkerR, kMarkerH});
     renderer_->robot_camera(scene_, 0, c, &d);
@@ -119,13 +119,13 @@ TEST_F(CameraGeometry, MarkerAppearsAtThePinholeColumnAndDepth) {
   for (double phi : {0.0, 0.25, -0.25, 0.45, -0.45}) {
     for (double dist : {2.0, 4.5}) {
       SCOPED_TRACE("phi " + std::to_string(phi) + ", d " + std::to_string(dist));
-      ColourImage c;
+      BgrImage c;
       DepthImage d;
       render_marker(polar(phi, dist), c, d);
       ASSERT_EQ(c.width, kW);
       ASSERT_EQ(c.height, kH);
       ASSERT_EQ(d.width, kW);
-      ASSERT_EQ(d.metres.size(), static_cast<std::size_t>(kW * kH));
+      ASSERT_EQ(d.pixels.size(), static_cast<std::size_t>(kW * kH));
       double sum = 0;
       int n = 0;
       for (int col = 0; col < kW; ++col) {
@@ -160,7 +160,7 @@ TEST_F(CameraGeometry, MarkerAppearsAtThePinholeColumnAndDepth) {
 }
 
 TEST_F(CameraGeometry, MarkerOutsideTheConeOrBeyondRIsNotSeen) {
-  ColourImage empty, c;
+  BgrImage empty, c;
   DepthImage empty_d, d;
   render_marker(std::nullopt, empty, empty_d);
   const double alpha = scene_.sensing.alpha, R = scene_.sensing.R;
@@ -170,14 +170,14 @@ TEST_F(CameraGeometry, MarkerOutsideTheConeOrBeyondRIsNotSeen) {
   for (const Eigen::Vector2d& at : {polar(alpha - b - 0.02, dist), polar(-(alpha - b - 0.02), dist),
                                     polar(0.0, R - 0.05 + kMarkerR - 0.1)}) {
     render_marker(at, c, d);
-    EXPECT_NE(c.bgr, empty.bgr) << "marker at (" << at.x() << ", " << at.y() << ") should be seen";
+    EXPECT_NE(c.pixels, empty.pixels) << "marker at (" << at.x() << ", " << at.y() << ") should be seen";
   }
   // ... and just outside it is not: the image equals the empty scene's byte for byte.
   for (const Eigen::Vector2d& at : {polar(alpha + b + 0.01, dist), polar(-(alpha + b + 0.01), dist),
                                     polar(0.0, R + kMarkerR + 0.05), polar(0.2, R / std::cos(0.2) + kMarkerR + 0.05)}) {
     render_marker(at, c, d);
-    EXPECT_EQ(c.bgr, empty.bgr) << "marker at (" << at.x() << ", " << at.y() << ") should not be seen";
-    EXPECT_EQ(d.metres, empty_d.metres);
+    EXPECT_EQ(c.pixels, empty.pixels) << "marker at (" << at.x() << ", " << at.y() << ") should not be seen";
+    EXPECT_EQ(d.pixels, empty_d.pixels);
   }
   // Nothing above the horizon in the empty scene: sky, depth 0.
   for (int row = 0; row < kH / 2 - 1; ++row) {
@@ -189,7 +189,7 @@ TEST_F(CameraGeometry, OwnBodyDoesNotBlockTheCameraButOthersDo) {
   // With the default mount the camera sits inside the robot's camera box: still a clear view.
   RenderOptions o = options(kW, kH, 64, 64);
   Renderer r(o);
-  ColourImage alone, with_other;
+  BgrImage alone, with_other;
   DepthImage d;
   r.robot_camera(scene_, 0, alone, &d);
   for (int row = 0; row < kH / 2 - 1; ++row) ASSERT_EQ(depth_at(d, kW / 2, row), 0.0f);
@@ -200,15 +200,15 @@ TEST_F(CameraGeometry, OwnBodyDoesNotBlockTheCameraButOthersDo) {
   const int row = kH / 2 + 20;  // below the horizon: the other robot's chassis
   EXPECT_NEAR(depth_at(d, kW / 2, row), 2.3 - 0.4 - 0.3, 0.03);  // its front, seen from the mount
   const std::size_t i = px(with_other, kW / 2, row);
-  EXPECT_GT(with_other.bgr[i + 2], with_other.bgr[i + 1] + 60);  // R well above G
-  EXPECT_GT(with_other.bgr[i + 2], with_other.bgr[i + 0] + 60);  // and above B
+  EXPECT_GT(with_other.pixels[i + 2], with_other.pixels[i + 1] + 60);  // R well above G
+  EXPECT_GT(with_other.pixels[i + 2], with_other.pixels[i + 0] + 60);  // and above B
 }
 
 // ------------------------------------------------------------------------------------------------
 // Golden images
 
 struct GoldenScene {
-  std::vector<std::uint8_t> checker, own;
+  BgrImage checker, own;
   RenderScene scene;
 
   GoldenScene() {
@@ -220,41 +220,41 @@ struct GoldenScene {
     scene.sensing.alpha = kPi / 6;
     scene.waypoints = {{8.5, 6.5}};
     const int nx = 20, ny = 16;  // 0.5 m cells
-    checker.resize(nx * ny * 3);
-    own.resize(nx * ny * 3);
+    checker = {nx, ny, std::vector<std::uint8_t>(nx * ny * 3)};
+    own = {nx, ny, std::vector<std::uint8_t>(nx * ny * 3)};
     for (int r = 0; r < ny; ++r) {
       for (int c = 0; c < nx; ++c) {
         const std::size_t i = (static_cast<std::size_t>(r) * nx + static_cast<std::size_t>(c)) * 3;
         const bool dark = ((r / 2) + (c / 2)) % 2 == 0;  // 1 m squares
         const std::array<std::uint8_t, 3> a = dark ? std::array<std::uint8_t, 3>{120, 60, 30}
                                                    : std::array<std::uint8_t, 3>{200, 220, 230};
-        std::copy(a.begin(), a.end(), checker.begin() + static_cast<std::ptrdiff_t>(i));
+        std::copy(a.begin(), a.end(), checker.pixels.begin() + static_cast<std::ptrdiff_t>(i));
         // The robots' own map: a gradient from green (left) to magenta (right).
-        own[i + 0] = static_cast<std::uint8_t>(40 + 10 * c);
-        own[i + 1] = static_cast<std::uint8_t>(230 - 10 * c);
-        own[i + 2] = static_cast<std::uint8_t>(40 + 10 * c);
+        own.pixels[i + 0] = static_cast<std::uint8_t>(40 + 10 * c);
+        own.pixels[i + 1] = static_cast<std::uint8_t>(230 - 10 * c);
+        own.pixels[i + 2] = static_cast<std::uint8_t>(40 + 10 * c);
       }
     }
-    scene.overview_ground = {nx, ny, &checker};
-    scene.robot_ground = {GroundImage{}, GroundImage{nx, ny, &own}};  // robot 0: none, falls back
+    scene.overview_ground = &checker;
+    scene.robot_ground = {nullptr, &own};  // robot 0: none, falls back
   }
 };
 
 fs::path golden_path(const std::string& name) { return fs::path(COVSIM_TEST_DIR) / "render" / "golden" / name; }
 
-void write_png(const fs::path& file, const ColourImage& img) {
+void write_png(const fs::path& file, const BgrImage& img) {
   const fs::path dir = fs::temp_directory_path() / ("covsim_golden_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   {
     PngSequence seq(dir);
-    seq.write({img.width, img.height, &img.bgr});
+    seq.write(img);
   }
   fs::create_directories(file.parent_path());
   fs::copy_file(dir / "000000.png", file, fs::copy_options::overwrite_existing);
   fs::remove_all(dir);
 }
 
-void expect_golden(const ColourImage& img, const std::string& name) {
+void expect_golden(const BgrImage& img, const std::string& name) {
   const fs::path file = golden_path(name);
   const char* update = std::getenv("COVSIM_UPDATE_GOLDEN");
   if (update != nullptr && std::string(update) == "1") {
@@ -266,15 +266,15 @@ void expect_golden(const ColourImage& img, const std::string& name) {
   ASSERT_NO_THROW(g = read_image_bgr(file)) << "missing golden " << file << " (COVSIM_UPDATE_GOLDEN=1 writes it)";
   ASSERT_EQ(g.width, img.width);
   ASSERT_EQ(g.height, img.height);
-  ASSERT_EQ(g.bgr.size(), img.bgr.size());
+  ASSERT_EQ(g.pixels.size(), img.pixels.size());
   int max_diff = 0;
   double sum = 0;
-  for (std::size_t i = 0; i < g.bgr.size(); ++i) {
-    const int diff = std::abs(static_cast<int>(g.bgr[i]) - static_cast<int>(img.bgr[i]));
+  for (std::size_t i = 0; i < g.pixels.size(); ++i) {
+    const int diff = std::abs(static_cast<int>(g.pixels[i]) - static_cast<int>(img.pixels[i]));
     max_diff = std::max(max_diff, diff);
     sum += diff;
   }
-  const double mean = sum / static_cast<double>(g.bgr.size());
+  const double mean = sum / static_cast<double>(g.pixels.size());
   // Mesa's llvmpipe reproduces the goldens exactly; a GPU rasterises edges a little differently.
   const bool ok = max_diff <= 8 && mean <= 0.5;
   EXPECT_TRUE(ok) << name << ": max per-channel difference " << max_diff << " (limit 8), mean " << mean
@@ -291,7 +291,7 @@ TEST(RendererGolden, RobotCamerasAndOverview) {
   RenderOptions o = options(160, 120, 128, 128);
   o.camera.pitch = 0.15;
   Renderer r(o);
-  ColourImage c0, c1, ov;
+  BgrImage c0, c1, ov;
   r.robot_camera(g.scene, 0, c0, nullptr);
   r.robot_camera(g.scene, 1, c1, nullptr);
   r.overview(g.scene, ov);
@@ -325,7 +325,7 @@ struct OverviewFrame {
 TEST(RendererOverview, GroundShowsTheImageRightWayUp) {
   // 4 x 3 blocks of distinct colours, each block 5 x 5 cells; row 0 of the image is the top.
   const int bx = 4, by = 3, cells = 5, nx = bx * cells, ny = by * cells;
-  std::vector<std::uint8_t> img(nx * ny * 3);
+  BgrImage img{nx, ny, std::vector<std::uint8_t>(nx * ny * 3)};
   auto block_colour = [](int i, int j) {  // block column i (from the left), row j (from the top)
     return std::array<std::uint8_t, 3>{static_cast<std::uint8_t>(30 + 60 * i), static_cast<std::uint8_t>(40 + 90 * j),
                                        static_cast<std::uint8_t>(200 - 20 * i - 50 * j)};
@@ -333,17 +333,17 @@ TEST(RendererOverview, GroundShowsTheImageRightWayUp) {
   for (int r = 0; r < ny; ++r) {
     for (int c = 0; c < nx; ++c) {
       const auto b = block_colour(c / cells, r / cells);
-      std::copy(b.begin(), b.end(), img.begin() + (static_cast<std::ptrdiff_t>(r) * nx + c) * 3);
+      std::copy(b.begin(), b.end(), img.pixels.begin() + (static_cast<std::ptrdiff_t>(r) * nx + c) * 3);
     }
   }
   RenderScene s;
   s.domain = {-2, 1, 10, 10};  // 12 m x 9 m: 3 m blocks
-  s.overview_ground = {nx, ny, &img};
+  s.overview_ground = &img;
   s.robots = {Pose{-1.5, 9.5, -0.5}};  // in the top-left block's corner, away from its centre
   s.robot_colours = {{1, 1, 1}};
   s.sensing.R = 1.0;
   Renderer r(options(32, 32, 240, 180));
-  ColourImage ov;
+  BgrImage ov;
   r.overview(s, ov);
   ASSERT_EQ(ov.width, 240);
   ASSERT_EQ(ov.height, 180);
@@ -356,7 +356,7 @@ TEST(RendererOverview, GroundShowsTheImageRightWayUp) {
         for (int dx = -3; dx <= 3; dx += 3) {
           const std::size_t k = px(ov, f.col(x) + dx, f.row(y) + dy);
           for (int ch = 0; ch < 3; ++ch) {
-            EXPECT_NEAR(ov.bgr[k + ch], want[ch], 1) << "block (" << i << ", " << j << ") channel " << ch;
+            EXPECT_NEAR(ov.pixels[k + ch], want[ch], 1) << "block (" << i << ", " << j << ") channel " << ch;
           }
         }
       }
@@ -364,8 +364,8 @@ TEST(RendererOverview, GroundShowsTheImageRightWayUp) {
   }
   // Outside D: the darker ground, well below the mid grey of plain ground.
   const std::size_t out = px(ov, 1, 1);
-  EXPECT_LT(ov.bgr[out], 80);
-  EXPECT_EQ(ov.bgr[out], ov.bgr[out + 1]);
+  EXPECT_LT(ov.pixels[out], 80);
+  EXPECT_EQ(ov.pixels[out], ov.pixels[out + 1]);
 }
 
 TEST(RendererOverview, RobotsFootprintsAndWaypointsWhereTheyBelong) {
@@ -378,30 +378,30 @@ TEST(RendererOverview, RobotsFootprintsAndWaypointsWhereTheyBelong) {
   s.sensing.R = 6.0;
   s.sensing.alpha = kPi / 6;
   Renderer r(options(32, 32, 240, 180));
-  ColourImage ov;
+  BgrImage ov;
   r.overview(s, ov);
   const OverviewFrame f(s.domain, 240, 180);
   auto at = [&](double x, double y) { return px(ov, f.col(x), f.row(y)); };
   // The robot (green chassis) at (2, 7): the upper left, not the lower left.
   const std::size_t rb = at(1.85, 7.0);
-  EXPECT_GT(ov.bgr[rb + 1], ov.bgr[rb + 2] + 80);
+  EXPECT_GT(ov.pixels[rb + 1], ov.pixels[rb + 2] + 80);
   const std::size_t mirror = at(1.85, 2.0);
-  EXPECT_EQ(ov.bgr[mirror + 1], ov.bgr[mirror + 2]) << "plain grey where the robot's mirror image would be";
+  EXPECT_EQ(ov.pixels[mirror + 1], ov.pixels[mirror + 2]) << "plain grey where the robot's mirror image would be";
   // The footprint's arc crosses the axis at (2 + R, 7), its edges run at +-alpha: white there.
   for (const Eigen::Vector2d& p : {Eigen::Vector2d(8.0, 7.0), Eigen::Vector2d(2 + 3 * std::cos(kPi / 6), 7 + 3 * std::sin(kPi / 6)),
                                    Eigen::Vector2d(2 + 3 * std::cos(kPi / 6), 7 - 3 * std::sin(kPi / 6))}) {
     const std::size_t k = at(p.x(), p.y());
-    for (int ch = 0; ch < 3; ++ch) EXPECT_EQ(ov.bgr[k + ch], 255) << "footprint at (" << p.x() << ", " << p.y() << ")";
+    for (int ch = 0; ch < 3; ++ch) EXPECT_EQ(ov.pixels[k + ch], 255) << "footprint at (" << p.x() << ", " << p.y() << ")";
   }
   // Inside the footprint, off its outline: plain ground.
   const std::size_t inside = at(5.0, 7.0);
-  EXPECT_NEAR(ov.bgr[inside], 128, 1);
+  EXPECT_NEAR(ov.pixels[inside], 128, 1);
   // The obstacle's top (lit grey-brown: red > blue) at (9, 2).
   const std::size_t ob = at(9.0, 2.0);
-  EXPECT_GT(ov.bgr[ob + 2], ov.bgr[ob] + 20);
+  EXPECT_GT(ov.pixels[ob + 2], ov.pixels[ob] + 20);
   // The waypoint at (3, 2): a black cross through its centre.
   const std::size_t wp = at(3.0, 2.0);
-  for (int ch = 0; ch < 3; ++ch) EXPECT_LT(ov.bgr[wp + ch], 10);
+  for (int ch = 0; ch < 3; ++ch) EXPECT_LT(ov.pixels[wp + ch], 10);
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -486,11 +486,11 @@ TEST(RendererFailure, BadResolutionNamesTheSetting) {
 TEST(RendererFailure, BadFrameInputsAreNamed) {
   Renderer r(options(32, 32, 32, 32));
   GoldenScene g;
-  ColourImage c;
+  BgrImage c;
   EXPECT_THROW(r.robot_camera(g.scene, 2, c, nullptr), RenderError);
-  std::vector<std::uint8_t> short_image(10);
+  const BgrImage short_image{20, 16, std::vector<std::uint8_t>(10)};
   RenderScene s = g.scene;
-  s.overview_ground = {20, 16, &short_image};
+  s.overview_ground = &short_image;
   try {
     r.overview(s, c);
     ADD_FAILURE() << "accepted a 10-byte ground image";
@@ -505,7 +505,7 @@ TEST(RendererFailure, BadFrameInputsAreNamed) {
 TEST(RendererDeterminism, SameSceneSameBytes) {
   GoldenScene g;
   RenderOptions o = options(160, 120, 128, 128);
-  ColourImage a, b, c, ov_a, ov_b;
+  BgrImage a, b, c, ov_a, ov_b;
   DepthImage da, db;
   {
     Renderer r(o);
@@ -514,16 +514,16 @@ TEST(RendererDeterminism, SameSceneSameBytes) {
     r.robot_camera(g.scene, 1, c, nullptr);  // something else in between
     r.robot_camera(g.scene, 0, b, &db);
     r.overview(g.scene, ov_b);
-    EXPECT_EQ(a.bgr, b.bgr);
-    EXPECT_EQ(da.metres, db.metres);
-    EXPECT_EQ(ov_a.bgr, ov_b.bgr);
+    EXPECT_EQ(a.pixels, b.pixels);
+    EXPECT_EQ(da.pixels, db.pixels);
+    EXPECT_EQ(ov_a.pixels, ov_b.pixels);
   }
   Renderer fresh(o);  // and from a fresh context, two renderers alive at once
   Renderer other(o);
   fresh.robot_camera(g.scene, 0, b, nullptr);
   other.overview(g.scene, ov_b);
-  EXPECT_EQ(a.bgr, b.bgr);
-  EXPECT_EQ(ov_a.bgr, ov_b.bgr);
+  EXPECT_EQ(a.pixels, b.pixels);
+  EXPECT_EQ(ov_a.pixels, ov_b.pixels);
 }
 
 TEST(RendererInfo, ReportsDeviceAndRenderer) {
@@ -543,10 +543,10 @@ TEST(RendererSpeed, FiveCamerasAndOverview) {
     s.robot_colours.push_back({0.2f * static_cast<float>(i), 0.5f, 0.8f});
   }
   for (int i = 0; i < 6; ++i) s.obstacles.push_back(Obstacle{{8.0 + 7.0 * i, 14.0 + 4.0 * i}, 1.0, 1.5});
-  std::vector<std::uint8_t> ground(100 * 100 * 3, 90);
-  s.overview_ground = {100, 100, &ground};
+  const BgrImage ground{100, 100, std::vector<std::uint8_t>(100 * 100 * 3, 90)};
+  s.overview_ground = &ground;
   Renderer r(options(320, 240, 500, 500));
-  ColourImage c;
+  BgrImage c;
   DepthImage d;
   using clock = std::chrono::steady_clock;
   auto rate = [&](int frames, auto&& frame) {
