@@ -68,7 +68,12 @@ target_link_libraries(covsim_render PUBLIC covsim_core PRIVATE covsim_warnings O
 
 # io: scene files, logs, images, plots. yaml-cpp and OpenCV live here only.
 add_library(covsim_io STATIC
-  src/io/scene.cpp
+  src/io/yaml_fields.cpp
+  src/io/scene_keys.cpp
+  src/io/scene_read.cpp
+  src/io/scene_write.cpp
+  src/io/scene_overrides.cpp
+  src/io/assets.cpp
   src/io/mesh_loader.cpp
   src/io/output_dir.cpp
   src/io/heatmap.cpp
@@ -77,8 +82,12 @@ add_library(covsim_io STATIC
   src/io/video.cpp)
 target_link_libraries(covsim_io PUBLIC covsim_core PRIVATE covsim_warnings yaml-cpp assimp::assimp
   opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
-# Scene files name meshes relative to themselves; the default robot and obstacle meshes live here.
-target_compile_definitions(covsim_io PRIVATE COVSIM_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets")
+# The default meshes are found through the asset search path (src/io/assets.hpp): in the
+# build tree at <build>/assets, copied here on every build.
+add_custom_target(covsim_assets ALL
+  COMMAND ${CMAKE_COMMAND} -E copy_directory ${PROJECT_SOURCE_DIR}/assets ${CMAKE_BINARY_DIR}/assets
+  COMMENT "Copying assets into the build tree")
+add_dependencies(covsim_io covsim_assets)
 target_include_directories(covsim_io SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 # app: the run loop and the command line.
@@ -86,9 +95,20 @@ add_library(covsim_app STATIC
   src/app/simulation.cpp
   src/app/frames.cpp
   src/app/run.cpp
+  src/app/resources.cpp
+  src/app/state_check.cpp
   src/app/cli.cpp)
 target_link_libraries(covsim_app PUBLIC covsim_core covsim_world covsim_io covsim_render PRIVATE covsim_warnings Threads::Threads
   OpenMP::OpenMP_CXX)
+
+# Provenance for --version and summary.json: the version and `git describe` of the source.
+execute_process(COMMAND git describe --always --dirty --tags WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+  OUTPUT_VARIABLE COVSIM_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT COVSIM_GIT_DESCRIBE)
+  set(COVSIM_GIT_DESCRIBE "unknown")
+endif()
+set_source_files_properties(src/app/cli.cpp src/app/run.cpp PROPERTIES COMPILE_DEFINITIONS
+  "COVSIM_VERSION=\"${PROJECT_VERSION}\";COVSIM_GIT_DESCRIBE=\"${COVSIM_GIT_DESCRIBE}\"")
 
 add_executable(covsim src/app/main.cpp)
 target_link_libraries(covsim PRIVATE covsim_app covsim_warnings)

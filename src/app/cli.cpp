@@ -1,5 +1,6 @@
 #include "app/cli.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cstdlib>
 #include <exception>
@@ -10,6 +11,7 @@
 #include "app/run.hpp"
 #include "io/output_dir.hpp"
 #include "io/scene.hpp"
+#include "io/scene_keys.hpp"
 
 namespace covsim {
 
@@ -17,6 +19,9 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: covsim run SCENE [options]\n"
+    "       covsim defaults      print a scene file with every key at its default\n"
+    "       covsim reference     print the scene key reference (docs/scene-reference.md)\n"
+    "       covsim --version\n"
     "\n"
     "Runs a scene file and writes its outputs (scene.yaml, timeseries.csv, global.csv,\n"
     "events.csv, summary.json, heatmaps, plots) into one folder, atomically.\n"
@@ -48,13 +53,34 @@ std::string need_value(const std::vector<std::string>& args, std::size_t& i) {
   return args[++i];
 }
 
-int parse_int(const std::string& opt, const std::string& v, int min = 1) {
+int parse_int(const std::string& opt, const std::string& v, int min, int max) {
   int x = 0;
   const auto [p, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
-  if (ec != std::errc() || p != v.data() + v.size() || x < min) {
-    throw UsageError("option " + opt + ": '" + v + "' is not an integer >= " + std::to_string(min));
+  if (ec != std::errc() || p != v.data() + v.size() || x < min || x > max) {
+    throw UsageError("option " + opt + ": '" + v + "' is not an integer in [" + std::to_string(min) + ", " +
+                     std::to_string(max) + "]");
   }
   return x;
+}
+
+// `--out=DIR` is `--out DIR`; a flag given a value is an error.
+std::vector<std::string> split_equals(const std::vector<std::string>& args) {
+  static const char* const kValued[] = {"--out", "--set", "--duration", "--seed", "--threads", "--device", "--max-memory"};
+  std::vector<std::string> out;
+  for (const std::string& a : args) {
+    const std::size_t eq = a.find('=');
+    if (a.rfind("--", 0) != 0 || eq == std::string::npos) {
+      out.push_back(a);
+      continue;
+    }
+    const std::string name = a.substr(0, eq);
+    if (std::find(std::begin(kValued), std::end(kValued), name) == std::end(kValued)) {
+      throw UsageError("option " + name + " takes no value (got '" + a + "')");
+    }
+    out.push_back(name);
+    out.push_back(a.substr(eq + 1));
+  }
+  return out;
 }
 
 std::uint64_t memory_size(const std::string& what, const std::string& v) {
@@ -65,13 +91,23 @@ std::uint64_t memory_size(const std::string& what, const std::string& v) {
 
 }  // namespace
 
-int cli_main(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
+int cli_main(const std::vector<std::string>& raw_args, std::ostream& out, std::ostream& err) {
   try {
+    const std::vector<std::string> args = split_equals(raw_args);
     if (args.empty() || args[0] == "-h" || args[0] == "--help") {
       (args.empty() ? err : out) << kUsage;
       return args.empty() ? 2 : 0;
     }
-    if (args[0] != "run") throw UsageError("unknown command '" + args[0] + "'");
+    if (args[0] == "--version") {
+      out << "covsim " << COVSIM_VERSION << " (" << COVSIM_GIT_DESCRIBE << ")\n";
+      return 0;
+    }
+    if (args[0] == "defaults" || args[0] == "reference") {
+      if (args.size() > 1) throw UsageError("covsim " + args[0] + " takes no arguments");
+      out << (args[0] == "defaults" ? default_scene_yaml() : scene_reference_markdown());
+      return 0;
+    }
+    if (args[0] != "run") throw UsageError("unknown command '" + args[0] + "' (commands: run, defaults, reference)");
     std::optional<std::string> scene_path;
     std::vector<Override> overrides;
     RunOptions opt;
@@ -102,11 +138,11 @@ int cli_main(const std::vector<std::string>& args, std::ostream& out, std::ostre
       } else if (a == "--seed") {
         overrides.push_back({"seed", need_value(args, i)});
       } else if (a == "--threads") {
-        opt.threads = parse_int(a, need_value(args, i));
+        opt.threads = parse_int(a, need_value(args, i), 1, 256);
       } else if (a == "--no-render") {
         opt.render = false;
       } else if (a == "--device") {
-        opt.device = parse_int(a, need_value(args, i) , 0);
+        opt.device = parse_int(a, need_value(args, i), 0, 1024);
       } else if (a == "--quiet") {
         opt.quiet = true;
       } else if (!a.empty() && a[0] == '-') {

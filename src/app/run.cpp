@@ -165,6 +165,8 @@ JsonObject summary_of(const Simulation& sim, double wall_s, std::optional<double
   if (failure) out.add("failure", *failure); else out.add_null("failure");
   out.add("scene", s.name);
   out.add("scene_hash", scene_hash(s));
+  out.add("covsim_version", std::string(COVSIM_VERSION));
+  out.add("git_describe", std::string(COVSIM_GIT_DESCRIBE));
   out.add("source", s.source_path);
   out.add("seed", static_cast<std::int64_t>(s.seed));
   out.add("world", std::string(s.world == WorldKind::bullet ? "bullet" : "kinematic"));

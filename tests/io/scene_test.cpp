@@ -2,11 +2,19 @@
 // bad input, each checking that the message names the origin, the field and the reason.
 #include "io/scene.hpp"
 
+#include "io/assets.hpp"
+#include "io/scene_keys.hpp"
+
+#include <yaml-cpp/yaml.h>
+
 #include <gtest/gtest.h>
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
+#include <sstream>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -219,7 +227,7 @@ TEST(SceneLoad, DefaultsFillEverythingOptional) {
   EXPECT_FALSE(s.physics.walls);
   EXPECT_EQ(s.robot_mass, 10.0);
   EXPECT_EQ(s.robot_friction, 0.5);
-  EXPECT_EQ(std::filesystem::path(s.robot_mesh), std::filesystem::path(COVSIM_ASSET_DIR) / "robot.obj");
+  EXPECT_EQ(std::filesystem::path(s.robot_mesh), *find_asset("robot.obj"));
   EXPECT_FALSE(s.stop_when_covered);
   EXPECT_EQ(s.covered_threshold, 0.01);
   EXPECT_EQ(s.sensing.R, 6.0);
@@ -828,7 +836,7 @@ TEST(SceneHostile, AbsurdFiniteValuesAreRefusedByRange) {
       {"robots.mass=1e300", "robots.mass"},
       {"domain.max=[1e300, 20]", "domain.max.0"},
       {"outputs.record_every=1e300", "outputs.record_every"},
-      {"time.dt=1e300", "time.dt"},
+      {"time={dt: 2, duration: 1000}", "time.dt"},
   };
   for (const auto& [override_text, field] : cases) {
     const std::string msg = error_of(kGood, {parse_override(override_text)});
@@ -916,6 +924,86 @@ TEST(SceneHostile, ImpossiblyDenseGridNamesTheField) {
   // A resolution that is not a divisor is named; one that is would be caught by the memory check.
   EXPECT_TRUE(Mentions(error_of(kMinimal, {parse_override("grid.resolution=1e-300")}),
                        {"grid.resolution", "cells along the domain width, more than 1e8"}));
+}
+
+}  // namespace
+}  // namespace covsim
+
+// ---- the key table and what is made from it ----------------------------------------------
+
+namespace covsim {
+namespace {
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(SceneKeys, TheReferenceDocumentIsTheTable) {
+  const std::string doc = read_text(std::string(COVSIM_SOURCE_DIR) + "/docs/scene-reference.md");
+  EXPECT_EQ(doc, scene_reference_markdown())
+      << "docs/scene-reference.md is stale: build/release/covsim reference > docs/scene-reference.md";
+  for (const std::string& path : scene_key_paths()) {
+    if (path.size() > 4 && path.compare(path.size() - 4, 4, "_deg") == 0) continue;  // spelled in its key's row
+    EXPECT_NE(doc.find("| `" + path + "` |"), std::string::npos) << path;
+  }
+}
+
+TEST(SceneKeys, EveryKeyOfTheResolvedSceneIsInTheTable) {
+  // Each key the writer emits must be one the reader accepts and the reference lists.
+  const Scene s = load_scene_text(kGood, kOrigin);
+  const YAML::Node root = YAML::Load(scene_to_yaml(s));
+  const std::vector<std::string> paths = scene_key_paths();
+  std::function<void(const YAML::Node&, const std::string&)> walk = [&](const YAML::Node& n, const std::string& at) {
+    if (!n.IsMap()) {
+      EXPECT_NE(std::find(paths.begin(), paths.end(), at), paths.end()) << at;
+      return;
+    }
+    for (auto it = n.begin(); it != n.end(); ++it) {
+      const std::string key = it->first.as<std::string>();
+      walk(it->second, at.empty() ? key : at + "." + key);
+    }
+  };
+  walk(root, "");
+}
+
+TEST(SceneKeys, DefaultsFileLoadsAndHoldsEveryKey) {
+  const std::string yaml = default_scene_yaml();
+  const Scene s = load_scene_text(yaml, "defaults.yaml");
+  const Scene plain;
+  EXPECT_EQ(s.sensing.R, plain.sensing.R);
+  EXPECT_EQ(s.coverage.k_u, plain.coverage.k_u);
+  EXPECT_EQ(s.supervisor.window, plain.supervisor.window);
+  EXPECT_EQ(s.render.camera.width, plain.render.camera.width);
+  EXPECT_EQ(s.avoidance.R_d, s.sensing.R);
+  for (const std::string& path : scene_key_paths()) {
+    const std::string leaf = path.substr(path.rfind('.') + 1);
+    if (path.find('*') != std::string::npos || path.find("placement") != std::string::npos ||
+        leaf.size() > 4 && leaf.compare(leaf.size() - 4, 4, "_deg") == 0 || path == "name" ||
+        path == "avoidance.detection_radius" || path == "avoidance.beta" || path.rfind("limits.", 0) == 0) {
+      continue;  // documented in the file's comments: alternatives and defaults that follow others
+    }
+    EXPECT_NE(yaml.find(leaf + ":"), std::string::npos) << path;
+  }
+}
+
+TEST(SceneKeys, UnknownKeysAreNamedWithWhatIsAllowedFromTheTable) {
+  EXPECT_TRUE(Mentions(error_of(kMinimal + "physics: {substeps: 3}\n"),
+                       {"physics.substeps", "unknown key", "substep_hz, walls, wall_height"}));
+  EXPECT_TRUE(Mentions(error_of(kMinimal + "obstacles: [{centre: [5, 5], radius: 1, colour: red}]\n"),
+                       {"obstacles.0.colour", "unknown key", "centre, radius, height"}));
+}
+
+TEST(SceneKeys, ResolvedSceneNamesShippedMeshesByAssetName) {
+  const Scene s = load_scene_text(kGood, kOrigin);
+  const std::string text = scene_to_yaml(s);
+  EXPECT_NE(text.find("mesh: robot.obj"), std::string::npos) << text;
+  EXPECT_NE(text.find("obstacle_mesh: cylinder.obj"), std::string::npos) << text;
+  // Read back from a folder where no robot.obj lies: the asset path finds it.
+  const Scene b = load_scene_text(text, "/nonexistent/run/scene.yaml");
+  EXPECT_EQ(b.robot_mesh, s.robot_mesh);
 }
 
 }  // namespace

@@ -1,0 +1,241 @@
+// The table of scene keys, and what comes from it alone: allowed names, the reference
+// document and the defaults file.
+#include "io/scene_keys.hpp"
+
+#include <limits>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "io/scene_table.hpp"
+#include "io/yaml_fields.hpp"
+
+namespace covsim {
+namespace scene_table {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+Range open_closed(double lo, double hi) { return {lo, hi, true, false}; }
+Range closed(double lo, double hi) { return {lo, hi, false, false}; }
+Range open(double lo, double hi) { return {lo, hi, true, true}; }
+const Range kNone{};
+
+// get/set pairs for a Scene member of each plain kind.
+#define COVSIM_NUMBER(member)                                    \
+  [](const Scene& s) { Value v; v.number = s.member; return v; }, \
+  [](Scene& s, const Value& v) { s.member = v.number; }
+#define COVSIM_INTEGER(member)                                                       \
+  [](const Scene& s) { Value v; v.integer = s.member; return v; },                    \
+  [](Scene& s, const Value& v) { s.member = static_cast<decltype(s.member)>(v.integer); }
+#define COVSIM_BOOL(member)                                    \
+  [](const Scene& s) { Value v; v.flag = s.member; return v; }, \
+  [](Scene& s, const Value& v) { s.member = v.flag; }
+#define COVSIM_OPTIONAL(member)                                 \
+  [](const Scene& s) { Value v; v.maybe = s.member; return v; }, \
+  [](Scene& s, const Value& v) { s.member = v.maybe; }
+#define COVSIM_ENUM(member, type)                                                     \
+  [](const Scene& s) { Value v; v.choice = static_cast<std::size_t>(s.member); return v; }, \
+  [](Scene& s, const Value& v) { s.member = static_cast<type>(v.choice); }
+#define COVSIM_TEXT(member)                                    \
+  [](const Scene& s) { Value v; v.text = s.member; return v; }, \
+  [](Scene& s, const Value& v) { s.member = v.text; }
+
+std::vector<Key> make_keys() {
+  const Range length = open_closed(0.0, kMaxLength);
+  const Range gain = open_closed(0.0, kMaxGain);
+  const Range speed = open_closed(0.0, kMaxSpeed);
+  const Range time = open_closed(0.0, kMaxTime);
+  const Range pixels = closed(16, 8192);
+  return {
+      // ---- the run ----
+      {"name", Kind::name, kNone, "", "output folder name: letters, digits, '_', '-' and '.'", {}, COVSIM_TEXT(name),
+       "the file's stem"},
+      {"seed", Kind::seed, kNone, "", "random seed (placement, supervisor), 0 to 2^64 - 1", {},
+       [](const Scene& s) { Value v; v.text = std::to_string(s.seed); return v; }, nullptr},
+      {"mode", Kind::choice, kNone, "", "paper: the paper's controller alone; safe: with the safety layer",
+       {"paper", "safe"}, COVSIM_ENUM(mode, ControlMode)},
+      {"world", Kind::choice, kNone, "", "bullet: rigid bodies; kinematic: exact unicycles, no physics",
+       {"bullet", "kinematic"}, [](const Scene& s) { Value v; v.choice = s.world == WorldKind::bullet ? 0 : 1; return v; },
+       [](Scene& s, const Value& v) { s.world = v.choice == 0 ? WorldKind::bullet : WorldKind::kinematic; }},
+      {"stop_when_covered", Kind::boolean, kNone, "", "end the run once E <= covered_threshold", {},
+       COVSIM_BOOL(stop_when_covered)},
+      {"covered_threshold", Kind::number, open(0, 1), "", "E at which D counts as covered", {},
+       COVSIM_NUMBER(covered_threshold)},
+      // ---- the domain, grid and time ----
+      {"domain.min", Kind::point, closed(-kMaxCoordinate, kMaxCoordinate), "m", "lower-left corner of D [x, y]", {},
+       [](const Scene& s) { Value v; v.numbers = {s.domain.xmin, s.domain.ymin}; return v; }, nullptr, nullptr,
+       "[0, 0]", true},
+      {"domain.max", Kind::point, closed(-kMaxCoordinate, kMaxCoordinate), "m", "upper-right corner of D [x, y]", {},
+       [](const Scene& s) { Value v; v.numbers = {s.domain.xmax, s.domain.ymax}; return v; }, nullptr, nullptr,
+       "[25, 25]", true},
+      {"grid.resolution", Kind::number, open_closed(0, kMaxCoordinate), "m",
+       "cell size h; D's sides must be multiples of it", {}, COVSIM_NUMBER(grid_resolution), nullptr, "0.05", true},
+      {"time.dt", Kind::number, open_closed(0, 1), "s", "control step", {}, COVSIM_NUMBER(dt), nullptr, "0.01", true},
+      {"time.duration", Kind::number, time, "s", "simulated time, a whole number of steps", {},
+       COVSIM_NUMBER(duration), nullptr, "100", true},
+      // ---- sensing and control ----
+      {"sensing.range", Kind::number, length, "m", "R, the sensing (and camera) range", {}, COVSIM_NUMBER(sensing.R)},
+      {"sensing.half_angle", Kind::angle, open(0, kPi / 2), "rad", "alpha, half the sensing cone's angle", {},
+       COVSIM_NUMBER(sensing.alpha)},
+      {"coverage.c_star", Kind::number, open_closed(0, 1e4), "", "C*, the coverage level to reach", {},
+       COVSIM_NUMBER(coverage.c_star)},
+      {"coverage.k_u", Kind::number, gain, "", "gain of u in law (11)", {}, COVSIM_NUMBER(coverage.k_u)},
+      {"coverage.k_omega", Kind::number, gain, "", "gain of omega in law (11)", {}, COVSIM_NUMBER(coverage.k_omega)},
+      {"coverage.map", Kind::choice, kNone, "", "map of the law: own (Q_i, the paper) or global (Q)", {"own", "global"},
+       COVSIM_ENUM(law_map, LawMap)},
+      {"avoidance.r", Kind::number, length, "m", "r, the safety radius", {}, COVSIM_NUMBER(avoidance.r)},
+      {"avoidance.detection_radius", Kind::derived_number, length, "m", "R_d, where avoidance starts; > r", {},
+       COVSIM_NUMBER(avoidance.R_d), "sensing.range"},
+      {"avoidance.beta", Kind::derived_angle, open(0, kPi / 2), "rad", "beta of the switching strategy; < alpha", {},
+       COVSIM_NUMBER(avoidance.beta), "sensing.half_angle / 2"},
+      {"avoidance.k_i", Kind::k_i, speed, "m/s", "backing-away speed, or auto: k_i_margin x bound (27a)", {},
+       COVSIM_NUMBER(avoidance.k_i), "auto"},
+      {"avoidance.k_i_margin", Kind::number, open_closed(0, 100), "", "auto k_i = this x bound (27a)", {},
+       COVSIM_NUMBER(k_i_margin)},
+      {"safety.margin", Kind::number, closed(0, kMaxLength), "m", "extra distance the barrier keeps beyond r", {},
+       COVSIM_NUMBER(safety.margin)},
+      {"safety.gamma", Kind::number, gain, "1/s", "how fast the barrier lets a pair close in", {},
+       COVSIM_NUMBER(safety.gamma)},
+      {"supervisor.enabled", Kind::boolean, kNone, "", "false: only watch for the first stall", {},
+       COVSIM_BOOL(supervisor.enabled)},
+      {"supervisor.stall_rate", Kind::number, closed(0, kMaxGain), "1/s", "|dE/dt| below this over window is a stall",
+       {}, COVSIM_NUMBER(supervisor.stall_rate)},
+      {"supervisor.window", Kind::number, time, "s", "time over which a stall is judged", {},
+       COVSIM_NUMBER(supervisor.window)},
+      {"supervisor.obstacle_clearance", Kind::number, length, "m", "least distance of a waypoint from an obstacle",
+       {}, COVSIM_NUMBER(supervisor.obstacle_clearance)},
+      {"supervisor.waypoint_separation", Kind::number, length, "m", "least distance between two robots' waypoints",
+       {}, COVSIM_NUMBER(supervisor.waypoint_separation)},
+      {"supervisor.arrive_tolerance", Kind::number, length, "m", "distance at which a waypoint is reached", {},
+       COVSIM_NUMBER(supervisor.arrive_tolerance)},
+      {"supervisor.cruise_speed", Kind::number, speed, "m/s", "speed of the leg to a waypoint", {},
+       COVSIM_NUMBER(supervisor.cruise_speed)},
+      {"supervisor.heading_gain", Kind::number, gain, "1/s", "heading gain of the leg to a waypoint", {},
+       COVSIM_NUMBER(supervisor.heading_gain)},
+      {"supervisor.turn_rate", Kind::number, speed, "rad/s", "in-place turn after arriving", {},
+       COVSIM_NUMBER(supervisor.turn_rate)},
+      {"supervisor.give_up_progress", Kind::number, length, "m", "progress expected within give_up_time", {},
+       COVSIM_NUMBER(supervisor.give_up_progress)},
+      {"supervisor.give_up_time", Kind::number, time, "s", "a waypoint is abandoned after this without progress", {},
+       COVSIM_NUMBER(supervisor.give_up_time)},
+      {"supervisor.min_region_area", Kind::number, open_closed(0, kMaxCoordinate * kMaxCoordinate), "m^2",
+       "smaller uncovered patches are not worth a trip", {}, COVSIM_NUMBER(supervisor.min_region_area)},
+      {"limits.u_max", Kind::optional_number, speed, "m/s", "clip |u| (absent: no limit)", {},
+       COVSIM_OPTIONAL(limits.u_max), "none"},
+      {"limits.omega_max", Kind::optional_number, speed, "rad/s", "clip |omega| (absent: no limit)", {},
+       COVSIM_OPTIONAL(limits.omega_max), "none"},
+      // ---- robots and obstacles ----
+      {"robots.body_radius", Kind::number, length, "m", "the body's radius about its axis", {},
+       COVSIM_NUMBER(body_radius)},
+      {"robots.rear_rays", Kind::integer, closed(2, 1024), "", "rays of the rear proximity fan", {},
+       COVSIM_INTEGER(rear_rays)},
+      {"robots.mesh", Kind::mesh, kNone, "", "chassis mesh, relative to the scene file or in the asset path", {},
+       COVSIM_TEXT(robot_mesh), "robot.obj"},
+      {"robots.mass", Kind::number, open_closed(0, 1e6), "kg", "mass of a robot (Bullet world)", {},
+       COVSIM_NUMBER(robot_mass)},
+      {"robots.friction", Kind::number, closed(0, 100), "", "friction coefficient (Bullet world)", {},
+       COVSIM_NUMBER(robot_friction)},
+      {"robots.poses", Kind::poses, closed(-4 * kPi, 4 * kPi), "m, m, rad",
+       "initial poses [x, y, theta]; or robots.placement", {}, nullptr, nullptr, nullptr, "[[5, 5, 0]]"},
+      {"robots.placement.count", Kind::placement, closed(1, static_cast<double>(kMaxRobots)), "",
+       "number of robots placed at random from the seed (instead of poses)", {}, nullptr, nullptr, "required"},
+      {"robots.placement.clearance", Kind::placement, closed(0, kMaxLength), "m",
+       "least distance between placed robots and from obstacle surfaces", {}, nullptr, nullptr, "3.5"},
+      {"robots.placement.margin", Kind::placement, closed(0, kMaxLength), "m", "least distance from D's edges", {},
+       nullptr, nullptr, "1"},
+      {"obstacles", Kind::obstacles, kNone, "", "cylinders standing on the ground (each must reach into D)", {},
+       nullptr, nullptr, "none", "[]"},
+      {"obstacles.*.centre", Kind::point, closed(-kMaxCoordinate, kMaxCoordinate), "m", "centre [x, y]", {}, nullptr,
+       nullptr, "required"},
+      {"obstacles.*.radius", Kind::number, length, "m", "radius", {}, nullptr, nullptr, "required"},
+      {"obstacles.*.height", Kind::number, closed(0.05, kMaxLength), "m", "height (Bullet world and frames)", {},
+       nullptr, nullptr, "1"},
+      {"physics.substep_hz", Kind::number, open_closed(0, kInf), "Hz",
+       "fixed physics substeps a second (at most 10000 a step)", {}, COVSIM_NUMBER(physics.substep_hz)},
+      {"physics.walls", Kind::boolean, kNone, "", "static walls on D's boundary", {}, COVSIM_BOOL(physics.walls)},
+      {"physics.wall_height", Kind::number, closed(0.05, kMaxLength), "m", "height of the walls", {},
+       COVSIM_NUMBER(physics.wall_height)},
+      // ---- outputs ----
+      {"outputs.record_every", Kind::number, time, "s", "simulated time between rows of the CSV logs", {},
+       COVSIM_NUMBER(outputs.record_every)},
+      {"outputs.heatmap_times", Kind::times, closed(0, kMaxTime), "s",
+       "times of heatmap_tNNNN.png (the final map is always written)", {}, nullptr, nullptr, "none", "[]"},
+      {"outputs.robot_heatmaps", Kind::boolean, kNone, "", "each robot's own map at the end", {},
+       COVSIM_BOOL(outputs.robot_heatmaps)},
+      {"outputs.plots", Kind::boolean, kNone, "", "gnuplot plots of E, distances and paths", {},
+       COVSIM_BOOL(outputs.plots)},
+      {"outputs.pixels_per_metre", Kind::integer, closed(1, 10000), "", "heatmap scale (at most 1e8 pixels in all)",
+       {}, COVSIM_INTEGER(outputs.heatmap_pixels_per_metre)},
+      {"render.enabled", Kind::boolean, kNone, "", "camera frames and videos", {}, COVSIM_BOOL(render.enabled)},
+      {"render.rate", Kind::number, open_closed(0, 1e4), "frames/s", "frames a simulated second (at most 1 / dt)",
+       {}, COVSIM_NUMBER(render.rate)},
+      {"render.overview", Kind::boolean, kNone, "", "the top-down view with the coverage map", {},
+       COVSIM_BOOL(render.overview)},
+      {"render.robots", Kind::boolean, kNone, "", "every robot's forward camera", {}, COVSIM_BOOL(render.robots)},
+      {"render.png", Kind::boolean, kNone, "", "PNG sequences under frames/", {}, COVSIM_BOOL(render.png)},
+      {"render.video", Kind::boolean, kNone, "", "video/overview.mp4 and video/robots.mp4 (a mosaic)", {},
+       COVSIM_BOOL(render.video)},
+      {"render.depth", Kind::boolean, kNone, "", "16-bit depth PNGs (mm) under frames/robot_<i>_depth/", {},
+       COVSIM_BOOL(render.depth)},
+      {"render.tint_ground", Kind::boolean, kNone, "", "robot cameras see their own coverage map on the ground", {},
+       COVSIM_BOOL(render.tint_ground)},
+      {"render.codec", Kind::choice, kNone, "", "first choice of video codec: avc1 (H.264), mp4v or MJPG",
+       {"avc1", "mp4v", "MJPG"},
+       [](const Scene& s) { Value v; v.choice = s.render.codec == "avc1" ? 0 : s.render.codec == "mp4v" ? 1 : 2; return v; },
+       [](Scene& s, const Value& v) { s.render.codec = v.choice == 0 ? "avc1" : v.choice == 1 ? "mp4v" : "MJPG"; }},
+      {"render.camera.width", Kind::integer, pixels, "px", "robot camera width", {}, COVSIM_INTEGER(render.camera.width)},
+      {"render.camera.height", Kind::integer, pixels, "px", "robot camera height", {},
+       COVSIM_INTEGER(render.camera.height)},
+      {"render.camera.mount_x", Kind::number, closed(-100, 100), "m", "camera ahead of the robot's axis", {},
+       COVSIM_NUMBER(render.camera.mount_x)},
+      {"render.camera.mount_z", Kind::number, open_closed(0, 100), "m", "camera above the ground", {},
+       COVSIM_NUMBER(render.camera.mount_z)},
+      {"render.camera.pitch", Kind::number, open(-kPi / 2, kPi / 2), "rad", "camera pitch, positive looks down", {},
+       COVSIM_NUMBER(render.camera.pitch)},
+      {"render.overview_size.width", Kind::integer, pixels, "px", "overview width", {},
+       COVSIM_INTEGER(render.overview_width)},
+      {"render.overview_size.height", Kind::integer, pixels, "px", "overview height", {},
+       COVSIM_INTEGER(render.overview_height)},
+      {"render.obstacle_mesh", Kind::mesh, kNone, "", "unit cylinder for rendering obstacles", {},
+       COVSIM_TEXT(render.obstacle_mesh), "cylinder.obj"},
+  };
+}
+
+#undef COVSIM_NUMBER
+#undef COVSIM_INTEGER
+#undef COVSIM_BOOL
+#undef COVSIM_OPTIONAL
+#undef COVSIM_ENUM
+#undef COVSIM_TEXT
+
+}  // namespace
+
+const std::vector<Key>& keys() {
+  static const std::vector<Key> table = make_keys();
+  return table;
+}
+
+const Key& key(const std::string& path) {
+  for (const Key& k : keys()) {
+    if (k.path == path) return k;
+  }
+  throw std::logic_error("scene key table has no '" + path + "'");
+}
+
+std::vector<std::string> children(const std::string& prefix) {
+  std::vector<std::string> out;
+  const std::string head = prefix.empty() ? "" : prefix + ".";
+  for (const Key& k : keys()) {
+    if (k.path.compare(0, head.size(), head) != 0 || k.path.size() == head.size()) continue;
+    const std::string rest = k.path.substr(head.size());
+    const std::string name = rest.substr(0, rest.find('.'));
+    if (name == "*") continue;
+    if (std::find(out.begin(), out.end(), name) == out.end()) out.push_back(name);
+    if (name == rest && (k.kind == Kind::angle || k.kind == Kind::derived_angle)) out.push_back(name + "_deg");
+  }
+  return out;
+}
+
+}  // namespace scene_table
+}  // namespace covsim

@@ -1,0 +1,574 @@
+// Scene files: YAML -> overrides -> validation against the key table -> resolved Scene.
+// Plain keys are read by their kind from the table; the code below the generic reader holds
+// what spans keys (derived defaults, cross-checks, placement, lists).
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "io/assets.hpp"
+#include "io/mesh_loader.hpp"
+#include "io/scene.hpp"
+#include "io/scene_overrides.hpp"
+#include "io/scene_table.hpp"
+#include "io/yaml_fields.hpp"
+
+namespace covsim {
+namespace {
+
+using namespace yaml_fields;
+using namespace scene_table;
+namespace fs = std::filesystem;
+
+constexpr int kPlacementAttempts = 100000;  // per robot
+constexpr double kMaxHeatmapPixels = 1e8;
+constexpr std::uintmax_t kMaxSceneBytes = 4u << 20;
+// yaml-cpp spends about 3 us and 500 bytes a node: bounding the separators (every node
+// needs a comma or a line of its own) keeps a hostile file to a second and 200 MB.
+constexpr std::size_t kMaxSceneSeparators = 200000;
+
+// ---- structure --------------------------------------------------------------------------
+
+/// Whether some key lies below `path` (so that its value must be a map).
+bool has_children(const std::string& path) {
+  const std::string head = path + ".";
+  return std::any_of(keys().begin(), keys().end(),
+                     [&](const Key& k) { return k.path.compare(0, head.size(), head) == 0; });
+}
+
+/// Every map is checked against the table: unknown and duplicate keys are errors.
+void validate(const Reporter& rep, const Field& f, const std::string& table_path) {
+  const std::vector<std::string> names = children(table_path);
+  const Map m(rep, f, names);
+  for (const std::string& name : names) {
+    const Field child = m.field(name);
+    const std::string sub = table_path.empty() ? name : table_path + "." + name;
+    if (!child.present() || !has_children(sub)) continue;
+    if (has_children(sub + ".*")) {
+      const YAML::Node& seq = bounded_sequence(rep, child, kMaxObstacles);
+      for (std::size_t i = 0; i < seq.size(); ++i) {
+        validate(rep, {seq[i], join_path(child.path, std::to_string(i)), seq}, sub + ".*");
+      }
+    } else {
+      validate(rep, child, sub);
+    }
+  }
+}
+
+/// The field at a dotted path below `root`; absent fields point at their nearest map.
+Field at(const Field& root, const std::string& path) {
+  YAML::Node cur = root.node;
+  YAML::Node anchor = root.where();
+  std::string walked = root.path;
+  std::stringstream parts(path);
+  for (std::string c; std::getline(parts, c, '.');) {
+    walked = join_path(walked, c);
+    if (!cur.IsDefined() || !cur.IsMap()) {
+      return {YAML::Node(YAML::NodeType::Undefined), join_path(root.path, path), anchor};
+    }
+    anchor.reset(cur);  // rebinding; operator= would overwrite the node it refers to
+    const YAML::Node& parent = cur;
+    const YAML::Node next = parent[c];
+    // A missing key gives an invalid node that may not be rebound: stop here.
+    if (!next.IsDefined()) return {YAML::Node(YAML::NodeType::Undefined), join_path(root.path, path), anchor};
+    cur.reset(next);
+  }
+  return {cur, walked, anchor};
+}
+
+// ---- ranges -----------------------------------------------------------------------------
+
+/// pi/2 reads better than 1.5707963267948966 in a message.
+std::string angle_text(double rad) {
+  if (rad == 0.0) return "0";
+  if (std::abs(rad - kPi / 2) < 1e-12) return "pi/2";
+  if (std::abs(rad + kPi / 2) < 1e-12) return "-pi/2";
+  return fmt(rad);
+}
+
+std::string degrees_text(double rad) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.12g", rad * 180.0 / kPi);
+  return buf;
+}
+
+void check_range(const Reporter& rep, const Field& f, double v, const Key& k) {
+  const Range& r = k.range;
+  const std::string u = *k.unit ? std::string(" ") + k.unit : "";
+  const bool lo_ok = r.open_lo ? v > r.lo : v >= r.lo;
+  const bool hi_ok = r.open_hi ? v < r.hi : v <= r.hi;
+  if (lo_ok && hi_ok) return;
+  if (k.kind == Kind::integer || k.kind == Kind::placement) {
+    rep.fail(f.where(), f.path, "must be an integer in [" + fmt(r.lo) + ", " + fmt(r.hi) + "], got " + fmt(v));
+  }
+  if (r.open_lo && r.open_hi) {
+    rep.fail(f.where(), f.path, "must be in (" + fmt(r.lo) + ", " + fmt(r.hi) + ")" + u + ", got " + fmt(v));
+  }
+  if (!lo_ok) rep.fail(f.where(), f.path, std::string("must be ") + (r.open_lo ? "> " : ">= ") + fmt(r.lo) + u + ", got " + fmt(v));
+  rep.fail(f.where(), f.path, std::string("must be ") + (r.open_hi ? "< " : "at most ") + fmt(r.hi) + u + ", got " + fmt(v));
+}
+
+/// An angle under `path` in radians or `path_deg` in degrees (at most one), checked against
+/// (lo, hi) in the unit it was given in.
+std::optional<double> read_angle(const Reporter& rep, const Field& root, const Key& k, double lo, double hi,
+                                 const std::string& bound_name = "") {
+  const Field rad = at(root, k.path);
+  const Field deg = at(root, k.path + "_deg");
+  if (rad.present() && deg.present()) rep.fail(deg.node, deg.path, "give either " + rad.path + " or " + deg.path + ", not both");
+  if (!rad.present() && !deg.present()) return std::nullopt;
+  const Field& f = rad.present() ? rad : deg;
+  const double given = read_number(rep, f);
+  const bool in_degrees = !rad.present();
+  const double v = in_degrees ? given * kPi / 180.0 : given;
+  if (!(v > lo && v < hi)) {
+    const auto bound = [&](double b) { return in_degrees ? degrees_text(b) : angle_text(b); };
+    const std::string hi_text = bound_name.empty() ? bound(hi) : bound_name + " " + bound(hi);
+    rep.fail(f.node, f.path, "must be in (" + bound(lo) + ", " + hi_text + ") " + (in_degrees ? "degrees" : "radians") +
+                                 ", got " + fmt(given));
+  }
+  return v;
+}
+
+// ---- plain keys -------------------------------------------------------------------------
+
+void read_plain_key(const Reporter& rep, const Field& root, const Key& k, Scene& s) {
+  if (k.kind == Kind::angle) {
+    if (auto a = read_angle(rep, root, k, k.range.lo, k.range.hi)) {
+      Value v;
+      v.number = *a;
+      k.set(s, v);
+    }
+    return;
+  }
+  const Field f = at(root, k.path);
+  if (!f.present()) {
+    if (k.required) rep.fail(f.where(), f.path, "missing required field");
+    return;
+  }
+  Value v;
+  switch (k.kind) {
+    case Kind::number:
+      v.number = read_number(rep, f);
+      check_range(rep, f, v.number, k);
+      break;
+    case Kind::optional_number:
+      v.maybe = read_number(rep, f);
+      check_range(rep, f, *v.maybe, k);
+      break;
+    case Kind::integer:
+      v.integer = read_integer(rep, f);
+      check_range(rep, f, static_cast<double>(v.integer), k);
+      break;
+    case Kind::boolean: v.flag = read_bool(rep, f); break;
+    case Kind::choice: v.choice = read_choice(rep, f, k.choices); break;
+    default: return;
+  }
+  k.set(s, v);
+}
+
+bool is_plain(Kind kind) {
+  return kind == Kind::number || kind == Kind::integer || kind == Kind::boolean || kind == Kind::choice ||
+         kind == Kind::angle || kind == Kind::optional_number;
+}
+
+// ---- keys that span others --------------------------------------------------------------
+
+void read_name_and_seed(const Reporter& rep, const Field& root, const std::string& origin, Scene& s) {
+  const Field name = at(root, "name");
+  if (name.present()) {
+    s.name = read_string(rep, name);
+    const bool safe = !s.name.empty() && s.name != "." && s.name != ".." &&
+                      std::all_of(s.name.begin(), s.name.end(), [](char c) {
+                        return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+                      });
+    check(rep, safe, name, "must be a non-empty folder name of letters, digits, '_', '-' and '.', got '" + s.name + "'");
+  } else {
+    s.name = fs::path(origin).stem().string();
+    if (s.name.empty()) s.name = "scene";
+  }
+  const Field seed = at(root, "seed");
+  if (seed.present()) {
+    require_plain_scalar(rep, seed, "a non-negative integer");
+    const std::string& t = seed.node.Scalar();
+    const auto res = std::from_chars(t.data(), t.data() + t.size(), s.seed);
+    check(rep, !t.empty() && res.ec == std::errc() && res.ptr == t.data() + t.size(), seed,
+          "expected a non-negative integer, got " + describe(seed.node));
+  }
+}
+
+/// A mesh named relative to the scene file's folder, or found in the asset path; loaded now
+/// so that a bad one is named with the field that named it.
+std::string read_mesh(const Reporter& rep, const Field& root, const Key& k, const std::string& origin, bool load,
+                      bool solid) {
+  const Field f = at(root, k.path);
+  const std::string given = f.present() ? read_string(rep, f) : k.default_doc;
+  fs::path mesh = given;
+  if (mesh.is_relative()) {
+    const fs::path beside = fs::path(origin).parent_path() / mesh;
+    std::error_code ec;
+    if (f.present() && fs::exists(beside, ec)) {
+      mesh = beside;
+    } else if (auto found = find_asset(given)) {
+      mesh = *found;
+    } else {
+      mesh = f.present() ? beside : fs::path(given);
+    }
+  }
+  const std::string resolved = fs::absolute(mesh).lexically_normal().string();
+  if (!load) return resolved;
+  try {
+    const TriangleMesh loaded = load_mesh(resolved);
+    if (solid) require_solid(loaded, resolved);
+  } catch (const AssetError& e) {
+    if (f.present()) rep.fail(f.node, f.path, e.what());
+    rep.fail(f.where(), f.path, std::string("the default mesh (") + given + ", searched in COVSIM_ASSET_PATH and beside the executable): " + e.what());
+  }
+  return resolved;
+}
+
+void read_domain_grid_time(const Reporter& rep, const Field& root, Scene& s) {
+  const Field lo_f = at(root, "domain.min");
+  const Field hi_f = at(root, "domain.max");
+  if (!at(root, "domain").present()) rep.fail(root.where(), "domain", "missing required field");
+  if (!lo_f.present()) rep.fail(lo_f.where(), "domain.min", "missing required field");
+  if (!hi_f.present()) rep.fail(hi_f.where(), "domain.max", "missing required field");
+  const auto lo = read_tuple(rep, lo_f, 2, "[x, y]");
+  const auto hi = read_tuple(rep, hi_f, 2, "[x, y]");
+  for (std::size_t i = 0; i < 2; ++i) {
+    check_range(rep, {lo_f.node[i], join_path(lo_f.path, std::to_string(i)), lo_f.node}, lo[i], key("domain.min"));
+    check_range(rep, {hi_f.node[i], join_path(hi_f.path, std::to_string(i)), hi_f.node}, hi[i], key("domain.max"));
+  }
+  check(rep, hi[0] > lo[0] && hi[1] > lo[1], hi_f,
+        "must exceed domain.min in both coordinates, got min [" + fmt(lo[0]) + ", " + fmt(lo[1]) + "] and max [" +
+            fmt(hi[0]) + ", " + fmt(hi[1]) + "]");
+  s.domain = Domain{lo[0], lo[1], hi[0], hi[1]};
+
+  const Field res = at(root, "grid.resolution");
+  if (!at(root, "grid").present()) rep.fail(root.where(), "grid", "missing required field");
+  read_plain_key(rep, root, key("grid.resolution"), s);
+  const double h = s.grid_resolution;
+  check(rep, h <= std::min(s.domain.width(), s.domain.height()), res,
+        "must be at most the domain's shorter side " + fmt(std::min(s.domain.width(), s.domain.height())) + " m, got " + fmt(h));
+  for (const auto& [side, len] : {std::pair<const char*, double>{"width", s.domain.width()},
+                                  std::pair<const char*, double>{"height", s.domain.height()}}) {
+    const double n = std::round(len / h);
+    // Cell indices are ints; the memory check bounds the total long before this.
+    check(rep, n <= 1e8, res, std::string("gives ") + fmt(n) + " cells along the domain " + side + ", more than 1e8");
+    check(rep, n >= 1.0 && std::abs(len - n * h) <= 1e-6 * h, res,
+          std::string("the domain ") + side + " " + fmt(len) + " is not a multiple of " + fmt(h));
+  }
+
+  // dt and duration: positive, then against each other, then their own bounds.
+  if (!at(root, "time").present()) rep.fail(root.where(), "time", "missing required field");
+  const Field dt = at(root, "time.dt");
+  const Field dur = at(root, "time.duration");
+  if (!dt.present()) rep.fail(dt.where(), "time.dt", "missing required field");
+  if (!dur.present()) rep.fail(dur.where(), "time.duration", "missing required field");
+  s.dt = read_number(rep, dt);
+  s.duration = read_number(rep, dur);
+  check(rep, s.dt > 0.0, dt, "must be > 0 s, got " + fmt(s.dt));
+  check(rep, s.duration > 0.0, dur, "must be > 0 s, got " + fmt(s.duration));
+  check(rep, s.dt <= s.duration, dt, "must not exceed time.duration (" + fmt(s.duration) + "), got " + fmt(s.dt));
+  // A run takes duration / dt steps exactly: no overshoot, no silent rounding.
+  const double steps = s.duration / s.dt;
+  check(rep, steps <= 1e9, dur, "is " + fmt(steps) + " steps of time.dt = " + fmt(s.dt) + ", more than 1e9");
+  check(rep, std::abs(steps - std::round(steps)) <= 1e-6 * std::max(1.0, steps), dur,
+        "must be a whole number of time.dt = " + fmt(s.dt) + " steps, got " + fmt(s.duration));
+  check_range(rep, dt, s.dt, key("time.dt"));
+  check_range(rep, dur, s.duration, key("time.duration"));
+}
+
+/// Frame rate and substeps are bounded per control step.
+void check_against_dt(const Reporter& rep, const Field& root, const Scene& s) {
+  check(rep, s.render.rate * s.dt <= 1.0 + 1e-9, at(root, "render.rate"),
+        "must not exceed one frame a step, 1 / time.dt = " + fmt(1.0 / s.dt) + ", got " + fmt(s.render.rate));
+  check(rep, s.physics.substep_hz * s.dt <= 10000.0, at(root, "physics.substep_hz"),
+        "asks for more than 10000 substeps a step (time.dt = " + fmt(s.dt) + "), got " + fmt(s.physics.substep_hz));
+}
+
+void read_avoidance(const Reporter& rep, const Field& root, Scene& s) {
+  AvoidanceParams& a = s.avoidance;
+  a.alpha = s.sensing.alpha;
+  const Field rd = at(root, "avoidance.detection_radius");
+  a.R_d = rd.present() ? read_number(rep, rd) : s.sensing.R;
+  check(rep, a.R_d > a.r, rd,
+        "must exceed avoidance.r (" + fmt(a.r) + "), got " + fmt(a.R_d) + (rd.present() ? "" : " (defaulted to sensing.range)"));
+  check_range(rep, rd, a.R_d, key("avoidance.detection_radius"));
+  a.beta = s.sensing.alpha / 2.0;
+  if (auto b = read_angle(rep, root, key("avoidance.beta"), 0.0, a.alpha, "sensing half-angle")) a.beta = *b;
+
+  const Field ki = at(root, "avoidance.k_i");
+  if (ki.present() && !(ki.node.IsScalar() && ki.node.Scalar() == "auto")) {
+    double v = 0.0;
+    if (!ki.node.IsScalar() || ki.node.Tag() == "!" || !YAML::convert<double>::decode(ki.node, v))
+      rep.fail(ki.node, ki.path, "expected a number or 'auto', got " + describe(ki.node));
+    a.k_i = read_number(rep, ki);
+    check_range(rep, ki, a.k_i, key("avoidance.k_i"));
+  } else {
+    a.k_i = s.k_i_margin * backing_speed_bound(s.coverage.k_u, s.sensing.alpha, s.coverage.c_star, s.sensing.R);
+    check(rep, a.k_i <= kMaxSpeed, ki,
+          "auto (k_i_margin x bound (27a) from coverage.k_u, coverage.c_star, sensing.range and "
+          "sensing.half_angle) gives " + fmt(a.k_i) + " m/s, more than " + fmt(kMaxSpeed) +
+              " m/s; lower those or give k_i as a number");
+  }
+  s.safety.r = a.r;
+}
+
+void read_obstacles(const Reporter& rep, const Field& root, Scene& s) {
+  const Field f = at(root, "obstacles");
+  if (!f.present()) return;
+  const YAML::Node& seq = bounded_sequence(rep, f, kMaxObstacles);
+  for (std::size_t i = 0; i < seq.size(); ++i) {
+    const Field item{seq[i], join_path(f.path, std::to_string(i)), seq};
+    Obstacle o;
+    const Field c = at(item, "centre");
+    if (!c.present()) rep.fail(item.node, c.path, "missing required field");
+    const auto xy = read_tuple(rep, c, 2, "[x, y]");
+    for (std::size_t j = 0; j < 2; ++j) {
+      check_range(rep, {c.node[j], join_path(c.path, std::to_string(j)), c.node}, xy[j], key("obstacles.*.centre"));
+    }
+    o.centre = Eigen::Vector2d(xy[0], xy[1]);
+    const Field r = at(item, "radius");
+    if (!r.present()) rep.fail(item.node, r.path, "missing required field");
+    o.radius = read_number(rep, r);
+    check_range(rep, r, o.radius, key("obstacles.*.radius"));
+    const Field h = at(item, "height");
+    if (h.present()) {
+      o.height = read_number(rep, h);
+      // The rear rays run at half the lowest obstacle or wall: it must reach the robots' hulls.
+      check_range(rep, h, o.height, key("obstacles.*.height"));
+    }
+    // Nearest point of D to the centre: an obstacle that misses D changes nothing but cost.
+    const double nx = std::clamp(o.centre.x(), s.domain.xmin, s.domain.xmax);
+    const double ny = std::clamp(o.centre.y(), s.domain.ymin, s.domain.ymax);
+    check(rep, std::hypot(o.centre.x() - nx, o.centre.y() - ny) < o.radius, c,
+          "obstacle at (" + fmt(o.centre.x()) + ", " + fmt(o.centre.y()) + ") with radius " + fmt(o.radius) +
+              " lies wholly outside the domain");
+    s.obstacles.push_back(o);
+  }
+}
+
+/// Uniform double in [0, 1) from the top 53 bits: portable, unlike uniform_real_distribution.
+double unit(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+
+std::vector<Pose> place_robots(const Reporter& rep, const Field& where, const Placement& pl, std::uint64_t seed,
+                               const Domain& d, double body_radius, const std::vector<Obstacle>& obstacles) {
+  // Never closer than the overlap and inside-D checks allow, whatever the file says.
+  const double margin = std::max(pl.margin, body_radius);
+  const double between = std::max(pl.clearance, 2.0 * body_radius);
+  const double from_surface = std::max(pl.clearance, body_radius);
+  const double w = d.width() - 2.0 * margin;
+  const double h = d.height() - 2.0 * margin;
+  if (w <= 0.0 || h <= 0.0)
+    rep.fail(where.where(), where.path + ".margin", "margin " + fmt(margin) + " leaves no room inside the domain");
+  // Discs of diameter `between` pack no denser than pi / (2 sqrt 3): more would search for ever.
+  const double area = (w + between) * (h + between);
+  const double need = pl.count * kPi * 0.25 * between * between;
+  if (need > 0.9069 * area)
+    rep.fail(where.where(), where.path,
+             std::to_string(pl.count) + " robots at least " + fmt(between) + " m apart cannot fit in the " + fmt(w) +
+                 " x " + fmt(h) + " m left inside the margin; lower count or clearance (" + fmt(pl.clearance) +
+                 ") or margin (" + fmt(pl.margin) + ")");
+  std::mt19937_64 rng(seed);
+  std::vector<Pose> poses;
+  for (int k = 0; k < pl.count; ++k) {
+    bool placed = false;
+    for (int attempt = 0; attempt < kPlacementAttempts && !placed; ++attempt) {
+      Pose p;
+      p.x = d.xmin + margin + unit(rng) * w;
+      p.y = d.ymin + margin + unit(rng) * h;
+      p.theta = kPi - unit(rng) * 2.0 * kPi;  // (-pi, pi]
+      const Eigen::Vector2d c = p.position();
+      const bool ok =
+          std::none_of(poses.begin(), poses.end(), [&](const Pose& q) { return (c - q.position()).norm() < between; }) &&
+          std::none_of(obstacles.begin(), obstacles.end(),
+                       [&](const Obstacle& o) { return (c - o.centre).norm() - o.radius < from_surface; });
+      if (ok) {
+        poses.push_back(p);
+        placed = true;
+      }
+    }
+    if (!placed)
+      rep.fail(where.where(), where.path,
+               "could not place robot " + std::to_string(k) + " of " + std::to_string(pl.count) + " after " +
+                   std::to_string(kPlacementAttempts) + " attempts; lower count or clearance (" + fmt(pl.clearance) +
+                   ") or margin (" + fmt(pl.margin) + ")");
+  }
+  return poses;
+}
+
+/// Poses given, or placed from the seed; each inside D and clear of the others and the obstacles.
+void read_robots(const Reporter& rep, const Field& root, Scene& s) {
+  const Field robots = at(root, "robots");
+  if (!robots.present()) rep.fail(root.where(), "robots", "missing required field");
+  const Field poses = at(root, "robots.poses");
+  const Field placement = at(root, "robots.placement");
+  if (poses.present() && placement.present())
+    rep.fail(placement.node, placement.path, "give either robots.poses or robots.placement, not both");
+  if (!poses.present() && !placement.present())
+    rep.fail(robots.node, "robots", "missing robots.poses or robots.placement (give exactly one)");
+  std::vector<Field> where;  // per robot, for the checks below
+  if (poses.present()) {
+    const YAML::Node& seq = bounded_sequence(rep, poses, kMaxRobots);
+    check(rep, seq.size() > 0, poses, "the robot list is empty; give at least one pose");
+    for (std::size_t i = 0; i < seq.size(); ++i) {
+      const Field pf{seq[i], join_path(poses.path, std::to_string(i)), seq};
+      const auto v = read_tuple(rep, pf, 3, "[x, y, theta]");
+      check_range(rep, {pf.node[2], join_path(pf.path, "2"), pf.node}, v[2], key("robots.poses"));
+      s.robots.push_back(Pose{v[0], v[1], v[2]});
+      where.push_back(pf);
+    }
+  } else {
+    Placement pl;
+    const Field cf = at(root, "robots.placement.count");
+    if (!cf.present()) rep.fail(cf.where(), cf.path, "missing required field");
+    const long long n = read_integer(rep, cf);
+    check(rep, n >= 1 && n <= static_cast<long long>(kMaxRobots), cf,
+          "must be an integer in [1, " + std::to_string(kMaxRobots) + "] (the robot list is empty otherwise), got " +
+              std::to_string(n));
+    pl.count = static_cast<int>(n);
+    for (const auto& [name, value] : {std::pair<const char*, double*>{"clearance", &pl.clearance}, {"margin", &pl.margin}}) {
+      const Field f = at(root, std::string("robots.placement.") + name);
+      if (!f.present()) continue;
+      *value = read_number(rep, f);
+      check_range(rep, f, *value, key(std::string("robots.placement.") + name));
+    }
+    s.robots = place_robots(rep, placement, pl, s.seed, s.domain, s.body_radius, s.obstacles);
+    s.placement = pl;
+    where.assign(s.robots.size(), placement);
+  }
+  const Domain& d = s.domain;
+  const double br = s.body_radius;
+  for (std::size_t i = 0; i < s.robots.size(); ++i) {
+    const Pose& q = s.robots[i];
+    const std::string name = "robot " + std::to_string(i) + " at (" + fmt(q.x) + ", " + fmt(q.y) + ")";
+    check(rep, q.x - d.xmin >= br && d.xmax - q.x >= br && q.y - d.ymin >= br && d.ymax - q.y >= br, where[i],
+          name + " is not at least body_radius " + fmt(br) + " inside the domain");
+    for (std::size_t j = 0; j < i; ++j) {
+      const double dist = (q.position() - s.robots[j].position()).norm();
+      check(rep, dist >= 2.0 * br, where[i],
+            name + " overlaps robot " + std::to_string(j) + ": centre distance " + fmt(dist) + " < 2 * body_radius = " +
+                fmt(2.0 * br));
+    }
+    for (std::size_t j = 0; j < s.obstacles.size(); ++j) {
+      const Obstacle& o = s.obstacles[j];
+      const double dist = (q.position() - o.centre).norm();
+      check(rep, dist >= o.radius + br, where[i],
+            name + " overlaps obstacle " + std::to_string(j) + ": distance from its centre " + fmt(dist) +
+                " < radius + body_radius = " + fmt(o.radius + br));
+    }
+  }
+}
+
+void read_outputs(const Reporter& rep, const Field& root, Scene& s) {
+  const Field times = at(root, "outputs.heatmap_times");
+  if (times.present()) {
+    const YAML::Node& seq = bounded_sequence(rep, times, kMaxHeatmapTimes);
+    for (std::size_t i = 0; i < seq.size(); ++i) {
+      const Field tf{seq[i], join_path(times.path, std::to_string(i)), seq};
+      const double t = read_number(rep, tf);
+      check_range(rep, tf, t, key("outputs.heatmap_times"));
+      s.outputs.heatmap_times.push_back(t);
+    }
+  }
+  // Checked with the default too: a large domain at the default scale is as big.
+  const Field ppm = at(root, "outputs.pixels_per_metre");
+  const double scale = s.outputs.heatmap_pixels_per_metre;
+  const double pixels = s.domain.width() * s.domain.height() * scale * scale;
+  check(rep, pixels <= kMaxHeatmapPixels, ppm,
+        "makes heatmaps of " + fmt(pixels) + " pixels for this " + fmt(s.domain.width()) + " x " +
+            fmt(s.domain.height()) + " m domain at " + fmt(scale) + " pixels a metre" +
+            (ppm.present() ? "" : " (the default)") + ", more than 1e8; lower outputs.pixels_per_metre");
+}
+
+Scene build_scene(const YAML::Node& root_node, const Reporter& rep, const std::string& origin) {
+  if (!root_node.IsDefined() || root_node.IsNull()) rep.fail_line(-1, "the scene is empty; expected a map of settings");
+  if (!root_node.IsMap())
+    rep.fail(root_node, "", "expected a map of settings at the top level, got " + describe(root_node));
+  const Field root{root_node, "", root_node};
+  validate(rep, root, "");
+  Scene s;
+  s.source_path = origin;
+  read_name_and_seed(rep, root, origin, s);
+  for (const Key& k : keys()) {
+    // The grid and the time step are read with the checks that span them, below.
+    const bool spanning = k.path == "grid.resolution" || k.path == "time.dt" || k.path == "time.duration";
+    if (is_plain(k.kind) && !spanning) read_plain_key(rep, root, k, s);
+  }
+  s.render.obstacle_mesh = read_mesh(rep, root, key("render.obstacle_mesh"), origin, s.render.enabled, false);
+  s.robot_mesh = read_mesh(rep, root, key("robots.mesh"), origin, true, true);
+  read_domain_grid_time(rep, root, s);
+  check_against_dt(rep, root, s);
+  read_avoidance(rep, root, s);
+  read_obstacles(rep, root, s);
+  read_robots(rep, root, s);
+  read_outputs(rep, root, s);
+  return s;
+}
+
+}  // namespace
+
+Scene load_scene_text(const std::string& yaml, const std::string& origin, const std::vector<Override>& overrides) {
+  const Reporter rep(origin);
+  const auto separators = static_cast<std::size_t>(
+      std::count_if(yaml.begin(), yaml.end(), [](char c) { return c == ',' || c == '\n'; }));
+  if (separators > kMaxSceneSeparators)
+    rep.fail_line(-1, "the scene has " + std::to_string(separators) + " list entries and lines, more than " +
+                          std::to_string(kMaxSceneSeparators) + "; a scene file holds settings, not data");
+  YAML::Node root;
+  try {
+    const std::vector<YAML::Node> docs = YAML::LoadAll(yaml);
+    if (docs.size() > 1)
+      rep.fail(docs[1], "", "the file holds " + std::to_string(docs.size()) +
+                                " YAML documents; a scene is one document (remove the '---' separators)");
+    if (!docs.empty()) root = docs[0];
+  } catch (const YAML::ParserException& e) {
+    rep.fail_line(e.mark.is_null() ? -1 : e.mark.line, "YAML syntax error: " + e.msg);
+  } catch (const YAML::Exception& e) {
+    rep.fail_line(-1, std::string("cannot read YAML: ") + e.what());
+  }
+  try {
+    if (!overrides.empty() && root.IsDefined() && !root.IsNull() && !root.IsMap())
+      rep.fail(root, "", "expected a map of settings at the top level, got " + describe(root));
+    for (const Override& o : overrides) apply_override(root, o, origin);
+    return build_scene(root, rep, origin);
+  } catch (const YAML::Exception& e) {  // a yaml-cpp surprise, still reported as ours
+    rep.fail_line(e.mark.is_null() ? -1 : e.mark.line, std::string("invalid scene: ") + e.what());
+  }
+}
+
+Scene load_scene(const std::string& path, const std::vector<Override>& overrides) {
+  std::error_code ec;
+  const auto st = fs::status(path, ec);
+  if (st.type() == fs::file_type::not_found)
+    throw SceneError(path + ": cannot open scene file: " + std::strerror(ENOENT));
+  if (st.type() == fs::file_type::directory) throw SceneError(path + ": cannot read scene file: " + std::strerror(EISDIR));
+  if (!ec && st.type() != fs::file_type::regular)
+    throw SceneError(path + ": cannot read scene file: not a regular file (a device, pipe or socket)");
+  if (!ec) {
+    const std::uintmax_t size = fs::file_size(path, ec);
+    if (!ec && size > kMaxSceneBytes)
+      throw SceneError(path + ": cannot read scene file: " + std::to_string(size) + " bytes, more than the " +
+                       std::to_string(kMaxSceneBytes) + " a scene file may have");
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    const int err = errno;
+    throw SceneError(path + ": cannot open scene file: " + std::strerror(err ? err : ENOENT));
+  }
+  std::ostringstream buf;
+  buf << in.rdbuf();
+  if (in.bad()) {
+    const int err = errno;
+    throw SceneError(path + ": cannot read scene file: " + std::strerror(err ? err : EIO));
+  }
+  return load_scene_text(buf.str(), path, overrides);
+}
+
+}  // namespace covsim
