@@ -9,6 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "core/sector.hpp"
 #include "io/output_dir.hpp"
 
 namespace covsim {
@@ -109,12 +110,7 @@ void draw_overlay(cv::Mat& map, const MapFrame& f, const HeatmapOverlay& o) {
     constexpr int kArcSegments = 32;
     for (const Pose& p : o.robots) {
       std::vector<cv::Point> outline;
-      outline.reserve(kArcSegments + 2);
-      outline.push_back(f(p.x, p.y));
-      for (int k = 0; k <= kArcSegments; ++k) {
-        const double a = p.theta - o.sensing.alpha + 2.0 * o.sensing.alpha * k / kArcSegments;
-        outline.push_back(f(p.x + o.sensing.R * std::cos(a), p.y + o.sensing.R * std::sin(a)));
-      }
+      for (const Eigen::Vector2d& v : sector_outline(o.sensing, p, kArcSegments)) outline.push_back(f(v.x(), v.y()));
       cv::polylines(map, outline, true, kWhite, lw, cv::LINE_AA, kShift);
     }
   }

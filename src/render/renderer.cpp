@@ -11,6 +11,7 @@
 
 #include <Eigen/Geometry>
 
+#include "core/sector.hpp"
 #include "render/egl_context.hpp"
 #include "render/gl_objects.hpp"
 
@@ -739,13 +740,9 @@ void Renderer::overview(const RenderScene& scene, BgrImage& colour) {
   const double R = scene.sensing.R, a = scene.sensing.alpha;
   const int arc_segments = std::clamp(static_cast<int>(std::ceil(2 * a * R / (4 * mpp))), 8, 128);
   for (const Pose& p : scene.robots) {
-    const Eigen::Vector2d c(p.x, p.y);
-    auto at = [&](double ang) { return Eigen::Vector2d(c + R * Eigen::Vector2d(std::cos(ang), std::sin(ang))); };
-    m.add_segment(c, at(p.theta - a), hw, 0.02, kFootprint);
-    m.add_segment(c, at(p.theta + a), hw, 0.02, kFootprint);
-    for (int k = 0; k < arc_segments; ++k) {
-      const double a0 = p.theta - a + 2 * a * k / arc_segments, a1 = p.theta - a + 2 * a * (k + 1) / arc_segments;
-      m.add_segment(at(a0), at(a1), hw, 0.02, kFootprint);
+    const std::vector<Eigen::Vector2d> outline = sector_outline(scene.sensing, p, arc_segments);
+    for (std::size_t k = 0; k < outline.size(); ++k) {
+      m.add_segment(outline[k], outline[(k + 1) % outline.size()], hw, 0.02, kFootprint);
     }
   }
   const double wr = std::max(5.0 * mpp, 0.25);
