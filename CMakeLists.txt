@@ -64,6 +64,9 @@ target_link_libraries(covsim_world PUBLIC covsim_core PRIVATE covsim_warnings Pk
 # render: EGL context and the OpenGL scene renderer. EGL/GL live here only.
 add_library(covsim_render STATIC
   src/render/egl_context.cpp
+  src/render/shaders.cpp
+  src/render/builtin_meshes.cpp
+  src/render/camera_math.cpp
   src/render/renderer.cpp)
 target_link_libraries(covsim_render PUBLIC covsim_core PRIVATE covsim_warnings OpenGL::OpenGL OpenGL::EGL)
 

@@ -155,12 +155,13 @@ BENCHMARK(BM_WorldSecond)
     ->UseRealTime();
 
 // Five robot cameras at 320 x 240 in the paper scene's first pose. encode 0: bare render
-// and readback; 1: the full path of a run, render, readback, mosaic and H.264 encoding of
-// video/robots.mp4 on this thread; 2: the same with MPEG-4 part 2 (mp4v). Frames/s counts
-// camera frames.
+// and readback (depth 1: of the depth image too); 1: the full path of a run, render, readback,
+// mosaic and H.264 encoding of video/robots.mp4 on this thread; 2: the same with MPEG-4 part 2
+// (mp4v). Frames/s counts camera frames.
 void BM_RobotCameras(benchmark::State& state) {
   const bool encode = state.range(0) != 0;
   const char* codec = state.range(0) == 2 ? "mp4v" : "avc1";
+  const bool with_depth = state.range(1) != 0;
   const Scene scene = load_scene(paper_scene());
   RenderOptions opt;
   opt.robot_mesh = load_mesh(scene.robot_mesh);
@@ -173,6 +174,7 @@ void BM_RobotCameras(benchmark::State& state) {
   frame.sensing = scene.sensing;
   frame.robot_colours.assign(scene.robots.size(), Eigen::Vector3f(0.2f, 0.4f, 0.8f));
   std::vector<BgrImage> cams(scene.robots.size());
+  DepthImage depth;
   BgrImage robots_mosaic;
   const std::filesystem::path file =
       std::filesystem::temp_directory_path() / ("covsim_bench_" + std::to_string(::getpid()) + ".mp4");
@@ -182,7 +184,7 @@ void BM_RobotCameras(benchmark::State& state) {
     std::vector<const BgrImage*> tiles;
     for (std::size_t i = 0; i < cams.size(); ++i) {
       frame.robots[i].theta += 0.01;  // a new picture each time
-      renderer.robot_camera(frame, i, cams[i], nullptr);
+      renderer.robot_camera(frame, i, cams[i], with_depth ? &depth : nullptr);
       tiles.push_back(&cams[i]);
     }
     frames += static_cast<std::int64_t>(cams.size());
@@ -198,7 +200,45 @@ void BM_RobotCameras(benchmark::State& state) {
   }
   state.counters["camera_frames_per_s"] = benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_RobotCameras)->Arg(0)->Arg(1)->Arg(2)->ArgName("encode")->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RobotCameras)
+    ->Args({0, 0})
+    ->Args({0, 1})
+    ->Args({1, 0})
+    ->Args({2, 0})
+    ->ArgNames({"encode", "depth"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// The paper scene's overview at its 500 x 500 with the global map on the ground, one texel a
+// cell, uploaded every frame as in a run. Frames/s counts overview frames.
+void BM_Overview(benchmark::State& state) {
+  const Scene scene = load_scene(paper_scene());
+  RenderOptions opt;
+  opt.robot_mesh = load_mesh(scene.robot_mesh);
+  opt.obstacle_mesh = load_mesh(scene.render.obstacle_mesh);
+  opt.overview_width = scene.render.overview_width;
+  opt.overview_height = scene.render.overview_height;
+  Renderer renderer(opt);
+  RenderScene frame;
+  frame.domain = scene.domain;
+  frame.robots = scene.robots;
+  frame.obstacles = scene.obstacles;
+  frame.sensing = scene.sensing;
+  frame.robot_colours.assign(scene.robots.size(), Eigen::Vector3f(0.2f, 0.4f, 0.8f));
+  const Grid g = make_grid(scene.domain, scene.grid_resolution);
+  BgrImage ground{g.nx, g.ny, {}};
+  ground.pixels.assign(ground.value_count(), 90);
+  frame.overview_ground = &ground;
+  BgrImage image;
+  std::int64_t frames = 0;
+  for (auto _ : state) {
+    for (Pose& p : frame.robots) p.theta += 0.01;  // a new picture each time
+    renderer.overview(frame, image);
+    ++frames;
+  }
+  state.counters["overview_frames_per_s"] = benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Overview)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The paper scene for 30 s as `covsim run` does it, with the overview and all 5 robot
 // cameras at 10 Hz into video/overview.mp4 and video/robots.mp4 (no plots, no heatmaps);

@@ -12,6 +12,7 @@ add_executable(covsim_unit_tests
   core/strategy_test.cpp
   core/safety_test.cpp
   core/supervisor_test.cpp
+  render/camera_math_test.cpp
   world/kinematic_world_test.cpp
   world/bullet_world_test.cpp
   io/scene_test.cpp

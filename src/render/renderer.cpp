@@ -4,6 +4,7 @@
 #include <GL/glcorearb.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <sstream>
@@ -12,8 +13,11 @@
 #include <Eigen/Geometry>
 
 #include "core/sector.hpp"
+#include "render/builtin_meshes.hpp"
+#include "render/camera_math.hpp"
 #include "render/egl_context.hpp"
 #include "render/gl_objects.hpp"
+#include "render/shaders.hpp"
 
 namespace covsim {
 
@@ -22,6 +26,7 @@ namespace {
 using render::Buffer;
 using render::EglContext;
 using render::Framebuffer;
+using render::GroundLines;
 using render::Program;
 using render::Renderbuffer;
 using render::Shader;
@@ -115,152 +120,7 @@ void check_scene(const RenderScene& s, double near_plane) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Built-in meshes, for options that leave a mesh empty
-
-void add_prism(TriangleMesh& m, int sides, float r, float z0, float z1, const Eigen::Vector3f& colour) {
-  auto add = [&](const Eigen::Vector3f& p, const Eigen::Vector3f& n) {
-    m.vertices.push_back(p);
-    m.normals.push_back(n);
-    m.colours.push_back(colour);
-    return static_cast<std::uint32_t>(m.vertices.size() - 1);
-  };
-  const double step = 2 * kPi / sides;
-  for (int k = 0; k < sides; ++k) {
-    const double a0 = k * step, a1 = (k + 1) * step;
-    const Eigen::Vector3f p0(r * static_cast<float>(std::cos(a0)), r * static_cast<float>(std::sin(a0)), 0.0f);
-    const Eigen::Vector3f p1(r * static_cast<float>(std::cos(a1)), r * static_cast<float>(std::sin(a1)), 0.0f);
-    const Eigen::Vector3f n0(p0.x() / r, p0.y() / r, 0.0f), n1(p1.x() / r, p1.y() / r, 0.0f);
-    const Eigen::Vector3f lo(0, 0, z0), hi(0, 0, z1);
-    const std::uint32_t a = add(p0 + lo, n0), b = add(p1 + lo, n1), c = add(p1 + hi, n1), e = add(p0 + hi, n0);
-    m.indices.insert(m.indices.end(), {a, b, c, a, c, e});
-    const std::uint32_t t0 = add(hi, {0, 0, 1}), t1 = add(p0 + hi, {0, 0, 1}), t2 = add(p1 + hi, {0, 0, 1});
-    m.indices.insert(m.indices.end(), {t0, t1, t2});
-    const std::uint32_t b0 = add(lo, {0, 0, -1}), b1 = add(p1 + lo, {0, 0, -1}), b2 = add(p0 + lo, {0, 0, -1});
-    m.indices.insert(m.indices.end(), {b0, b1, b2});
-  }
-}
-
-void add_box(TriangleMesh& m, const Eigen::Vector3f& lo, const Eigen::Vector3f& hi, const Eigen::Vector3f& colour) {
-  for (int axis = 0; axis < 3; ++axis) {
-    for (int side = 0; side < 2; ++side) {
-      Eigen::Vector3f n = Eigen::Vector3f::Zero();
-      n[axis] = side == 0 ? -1.0f : 1.0f;
-      const int u = (axis + 1) % 3, v = (axis + 2) % 3;
-      const auto base = static_cast<std::uint32_t>(m.vertices.size());
-      for (int k = 0; k < 4; ++k) {
-        Eigen::Vector3f p;
-        p[axis] = side == 0 ? lo[axis] : hi[axis];
-        p[u] = (k == 1 || k == 2) ? hi[u] : lo[u];
-        p[v] = (k >= 2) ? hi[v] : lo[v];
-        m.vertices.push_back(p);
-        m.normals.push_back(n);
-        m.colours.push_back(colour);
-      }
-      m.indices.insert(m.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
-    }
-  }
-}
-
-TriangleMesh default_obstacle_mesh() {
-  TriangleMesh m;
-  add_prism(m, 32, 1.0f, 0.0f, 1.0f, {0.55f, 0.47f, 0.38f});
-  return m;
-}
-
-TriangleMesh default_robot_mesh() {
-  TriangleMesh m;
-  add_prism(m, 24, 0.40f, 0.05f, 0.30f, {0.8f, 0.8f, 0.8f});
-  add_box(m, {0.24f, -0.07f, 0.30f}, {0.36f, 0.07f, 0.40f}, {0.05f, 0.05f, 0.05f});
-  return m;
-}
-
-// ---------------------------------------------------------------------------------------------
-// Shaders
-
-const char* kMeshVs = R"(#version 330 core
-layout(location = 0) in vec3 a_pos;
-layout(location = 1) in vec3 a_normal;
-layout(location = 2) in vec3 a_colour;
-uniform mat4 u_view_proj;
-uniform mat4 u_model;
-uniform mat3 u_normal_matrix;
-out vec3 v_normal;
-out vec3 v_colour;
-void main() {
-  gl_Position = u_view_proj * (u_model * vec4(a_pos, 1.0));
-  v_normal = u_normal_matrix * a_normal;
-  v_colour = a_colour;
-}
-)";
-
-const char* kMeshFs = R"(#version 330 core
-in vec3 v_normal;
-in vec3 v_colour;
-uniform vec3 u_colour;
-uniform vec3 u_light_dir;
-out vec4 o_colour;
-void main() {
-  float len = length(v_normal);
-  vec3 n = len > 0.0 ? v_normal / len : vec3(0.0, 0.0, 1.0);
-  // Half-Lambert: sides turned away from the light stay readable in the robots' cameras.
-  float diffuse = 0.5 + 0.5 * dot(n, u_light_dir);
-  o_colour = vec4(v_colour * u_colour * (0.30 + 0.70 * diffuse), 1.0);
-}
-)";
-
-// A quad over `u_extent` (xmin, ymin, xmax, ymax) at z = 0 from the unit square.
-const char* kGroundVs = R"(#version 330 core
-layout(location = 0) in vec2 a_unit;
-uniform mat4 u_view_proj;
-uniform vec4 u_extent;
-out vec2 v_xy;
-void main() {
-  v_xy = mix(u_extent.xy, u_extent.zw, a_unit);
-  gl_Position = u_view_proj * vec4(v_xy, 0.0, 1.0);
-}
-)";
-
-// Inside D: the coverage image (row 0 = the top, y = ymax) or plain ground; outside: darker.
-const char* kGroundFs = R"(#version 330 core
-in vec2 v_xy;
-uniform vec4 u_domain;
-uniform int u_textured;
-uniform sampler2D u_texture;
-uniform vec3 u_plain;
-uniform vec3 u_outside;
-out vec4 o_colour;
-void main() {
-  bool inside = all(greaterThanEqual(v_xy, u_domain.xy)) && all(lessThanEqual(v_xy, u_domain.zw));
-  vec3 c = u_outside;
-  if (inside) {
-    if (u_textured != 0) {
-      vec2 uv = vec2((v_xy.x - u_domain.x) / (u_domain.z - u_domain.x),
-                     (u_domain.w - v_xy.y) / (u_domain.w - u_domain.y));
-      c = texture(u_texture, uv).rgb;
-    } else {
-      c = u_plain;
-    }
-  }
-  o_colour = vec4(c, 1.0);
-}
-)";
-
-const char* kLineVs = R"(#version 330 core
-layout(location = 0) in vec3 a_pos;
-layout(location = 1) in vec3 a_colour;
-uniform mat4 u_view_proj;
-out vec3 v_colour;
-void main() {
-  gl_Position = u_view_proj * vec4(a_pos, 1.0);
-  v_colour = a_colour;
-}
-)";
-
-const char* kLineFs = R"(#version 330 core
-in vec3 v_colour;
-out vec4 o_colour;
-void main() { o_colour = vec4(v_colour, 1.0); }
-)";
+// GL helpers
 
 void compile(const Shader& s, const char* src, const char* what) {
   glShaderSource(s.id(), 1, &src, nullptr);
@@ -274,10 +134,10 @@ void compile(const Shader& s, const char* src, const char* what) {
   }
 }
 
-void build_program(const Program& p, const char* vs, const char* fs, const char* what) {
+void build_program(const Program& p, const render::ShaderSource& src) {
   Shader v(GL_VERTEX_SHADER), f(GL_FRAGMENT_SHADER);
-  compile(v, vs, what);
-  compile(f, fs, what);
+  compile(v, src.vertex, src.name);
+  compile(f, src.fragment, src.name);
   glAttachShader(p.id(), v.id());
   glAttachShader(p.id(), f.id());
   glLinkProgram(p.id());
@@ -288,7 +148,7 @@ void build_program(const Program& p, const char* vs, const char* fs, const char*
   if (!ok) {
     char log[2048] = {0};
     glGetProgramInfoLog(p.id(), sizeof log, nullptr, log);
-    throw RenderError(std::string("linking the ") + what + " shader: " + log);
+    throw RenderError(std::string("linking the ") + src.name + " shader: " + log);
   }
 }
 
@@ -426,7 +286,7 @@ struct Renderer::Impl {
   VertexArray line_vao;
   Buffer line_vbo;
   std::size_t line_capacity = 0;  ///< bytes allocated in line_vbo
-  std::vector<float> lines;      ///< x y z r g b per vertex, triangles
+  GroundLines lines;
 
   Target camera_target;
   Target overview_target;
@@ -439,17 +299,17 @@ struct Renderer::Impl {
   explicit Impl(const RenderOptions& o)
       : opt(validated(o)),
         egl(o.device),
-        robot(o.robot_mesh.indices.empty() ? default_robot_mesh() : o.robot_mesh),
-        obstacle(o.obstacle_mesh.indices.empty() ? default_obstacle_mesh() : o.obstacle_mesh),
+        robot(o.robot_mesh.indices.empty() ? render::default_robot_mesh() : o.robot_mesh),
+        obstacle(o.obstacle_mesh.indices.empty() ? render::default_obstacle_mesh() : o.obstacle_mesh),
         camera_target(o.camera.width, o.camera.height, "camera"),
         overview_target(o.overview_width, o.overview_height, "overview") {
     // The meshes are on the GPU: drop the copies.
     opt.robot_mesh = {};
     opt.obstacle_mesh = {};
 
-    build_program(mesh_prog, kMeshVs, kMeshFs, "mesh");
-    build_program(ground_prog, kGroundVs, kGroundFs, "ground");
-    build_program(line_prog, kLineVs, kLineFs, "line");
+    build_program(mesh_prog, render::kMeshShader);
+    build_program(ground_prog, render::kGroundShader);
+    build_program(line_prog, render::kLineShader);
     mu = {glGetUniformLocation(mesh_prog.id(), "u_view_proj"), glGetUniformLocation(mesh_prog.id(), "u_model"),
           glGetUniformLocation(mesh_prog.id(), "u_normal_matrix"), glGetUniformLocation(mesh_prog.id(), "u_colour"),
           glGetUniformLocation(mesh_prog.id(), "u_light_dir")};
@@ -468,10 +328,10 @@ struct Renderer::Impl {
     glUniform3f(gu.outside, kOutside.x(), kOutside.y(), kOutside.z());
     glUseProgram(0);
 
-    const float unit[] = {0, 0, 1, 0, 1, 1, 0, 0, 1, 1, 0, 1};
+    const std::array<float, 12> unit = render::unit_square();
     glBindVertexArray(ground_vao.id());
     glBindBuffer(GL_ARRAY_BUFFER, ground_vbo.id());
-    glBufferData(GL_ARRAY_BUFFER, sizeof unit, unit, GL_STATIC_DRAW);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(sizeof(float) * unit.size()), unit.data(), GL_STATIC_DRAW);
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
 
@@ -579,33 +439,21 @@ struct Renderer::Impl {
     }
   }
 
-  /// A segment a-b as a quad of half-width hw at height z, with square caps.
-  void add_segment(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double hw, double z, const Eigen::Vector3f& c) {
-    const Eigen::Vector2d ab = b - a;
-    const double len = ab.norm();
-    if (!(len > 0.0)) return;
-    const Eigen::Vector2d d = ab / len * hw, n(-d.y(), d.x());
-    const Eigen::Vector2d p0 = a - d - n, p1 = b + d - n, p2 = b + d + n, p3 = a - d + n;
-    for (const Eigen::Vector2d* p : {&p0, &p1, &p2, &p0, &p2, &p3}) {
-      lines.insert(lines.end(), {static_cast<float>(p->x()), static_cast<float>(p->y()), static_cast<float>(z), c.x(),
-                                 c.y(), c.z()});
-    }
-  }
-
   void draw_lines(const Eigen::Matrix4f& vp) {
-    if (lines.empty()) return;
-    const std::size_t bytes = lines.size() * sizeof(float);
+    const std::vector<float>& v = lines.vertices;
+    if (v.empty()) return;
+    const std::size_t bytes = v.size() * sizeof(float);
     glBindBuffer(GL_ARRAY_BUFFER, line_vbo.id());
     if (bytes > line_capacity) {
       line_capacity = std::max(bytes, 2 * line_capacity);
       glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(line_capacity), nullptr, GL_DYNAMIC_DRAW);
     }
-    glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(bytes), lines.data());
+    glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(bytes), v.data());
     glBindBuffer(GL_ARRAY_BUFFER, 0);
     glUseProgram(line_prog.id());
     glUniformMatrix4fv(lu_view_proj, 1, GL_FALSE, vp.data());
     glBindVertexArray(line_vao.id());
-    glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(lines.size() / 6));
+    glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(v.size() / 6));
   }
 
   void begin(const Target& t, const Eigen::Vector3f& clear) {
@@ -641,14 +489,10 @@ struct Renderer::Impl {
     out.width = t.width;
     out.height = t.height;
     out.pixels.resize(w * h);
-    const double nf = near * far, span = far - near;
     for (std::size_t y = 0; y < h; ++y) {
       const float* src = depths.data() + (h - 1 - y) * w;
       float* dst = out.pixels.data() + y * w;
-      for (std::size_t x = 0; x < w; ++x) {
-        const double d = src[x];
-        dst[x] = d >= 1.0 ? 0.0f : static_cast<float>(nf / (far - d * span));
-      }
+      for (std::size_t x = 0; x < w; ++x) dst[x] = render::depth_metres(src[x], near, far);
     }
   }
 };
@@ -667,30 +511,9 @@ void Renderer::robot_camera(const RenderScene& scene, std::size_t i, BgrImage& c
   }
   const CameraSpec& cam = m.opt.camera;
   check_scene(scene, cam.near_plane);
-  const Pose& p = scene.robots[i];
   const double near = cam.near_plane, far = scene.sensing.R;
-
-  // Camera frame: forward f (heading, pitched down by `pitch`), left l, up u = f x l.
-  const double ct = std::cos(p.theta), st = std::sin(p.theta), cp = std::cos(cam.pitch), sp = std::sin(cam.pitch);
-  const Eigen::Vector3d f(ct * cp, st * cp, -sp), l(-st, ct, 0.0);
-  const Eigen::Vector3d u = f.cross(l);
-  const Eigen::Vector3d eye(p.x + cam.mount_x * ct, p.y + cam.mount_x * st, cam.mount_z);
-  Eigen::Matrix4d view = Eigen::Matrix4d::Identity();
-  view.block<1, 3>(0, 0) = -l.transpose();  // eye x: right
-  view.block<1, 3>(1, 0) = u.transpose();   // eye y: up
-  view.block<1, 3>(2, 0) = -f.transpose();  // eye z: backwards
-  view.block<3, 1>(0, 3) = -view.topLeftCorner<3, 3>() * eye;
-
-  // Horizontal field of view 2 alpha; the vertical one follows from the aspect.
-  const double t = std::tan(scene.sensing.alpha);
-  const double aspect = static_cast<double>(cam.width) / cam.height;
-  Eigen::Matrix4d proj = Eigen::Matrix4d::Zero();
-  proj(0, 0) = 1.0 / t;
-  proj(1, 1) = aspect / t;
-  proj(2, 2) = -(far + near) / (far - near);
-  proj(2, 3) = -2.0 * far * near / (far - near);
-  proj(3, 2) = -1.0;
-  const Eigen::Matrix4f vp = to_float(proj * view);
+  const Eigen::Matrix4f vp = to_float(render::robot_camera_projection(cam, scene.sensing.alpha, far) *
+                                      render::robot_camera_view(scene.robots[i], cam));
 
   const BgrImage* ground = scene.overview_ground;
   const char* what = "overview_ground";
@@ -711,52 +534,25 @@ void Renderer::robot_camera(const RenderScene& scene, std::size_t i, BgrImage& c
 void Renderer::overview(const RenderScene& scene, BgrImage& colour) {
   Impl& m = *impl_;
   check_scene(scene, m.opt.camera.near_plane);
-  const Domain& d = scene.domain;
   const Target& tgt = m.overview_target;
 
-  // D plus a small margin, widened one way so that pixels stay square.
-  const double margin = 0.04 * std::max(d.width(), d.height());
-  double hx = d.width() / 2 + margin, hy = d.height() / 2 + margin;
-  const double aspect = static_cast<double>(tgt.width) / tgt.height;
-  if (hx / hy < aspect) hx = hy * aspect;
-  else hy = hx / aspect;
-  const double cx = (d.xmin + d.xmax) / 2, cy = (d.ymin + d.ymax) / 2;
+  // Everything drawn lies between the ground's outside (z = -1) and above the tallest thing.
   double ztop = std::max(10.0, static_cast<double>(m.robot.top) + 1.0);
   for (const Obstacle& o : scene.obstacles) ztop = std::max(ztop, o.height + 1.0);
-  const double zlo = -1.0;
-  Eigen::Matrix4d proj = Eigen::Matrix4d::Identity();
-  proj(0, 0) = 1.0 / hx;
-  proj(0, 3) = -cx / hx;
-  proj(1, 1) = 1.0 / hy;
-  proj(1, 3) = -cy / hy;
-  proj(2, 2) = -2.0 / (ztop - zlo);  // higher is nearer
-  proj(2, 3) = 1.0 + 2.0 * zlo / (ztop - zlo);
-  const Eigen::Matrix4f vp = to_float(proj);
+  const render::OverviewWindow win = render::overview_window(scene.domain, tgt.width, tgt.height);
+  const Eigen::Matrix4f vp = to_float(render::overview_projection(win, -1.0, ztop));
 
-  // Footprint outlines (arc and two edges) and waypoints (circle and cross), a few pixels wide.
-  const double mpp = 2.0 * hx / tgt.width;
+  // Footprint outlines and waypoints (circle and cross), a few pixels wide.
+  const double mpp = win.metres_per_pixel;
   const double hw = mpp * std::max(1.0, std::round(std::min(tgt.width, tgt.height) / 250.0));
   m.lines.clear();
   const double R = scene.sensing.R, a = scene.sensing.alpha;
   const int arc_segments = std::clamp(static_cast<int>(std::ceil(2 * a * R / (4 * mpp))), 8, 128);
   for (const Pose& p : scene.robots) {
-    const std::vector<Eigen::Vector2d> outline = sector_outline(scene.sensing, p, arc_segments);
-    for (std::size_t k = 0; k < outline.size(); ++k) {
-      m.add_segment(outline[k], outline[(k + 1) % outline.size()], hw, 0.02, kFootprint);
-    }
+    m.lines.add_closed(sector_outline(scene.sensing, p, arc_segments), hw, 0.02, kFootprint);
   }
   const double wr = std::max(5.0 * mpp, 0.25);
-  for (const Eigen::Vector2d& w : scene.waypoints) {
-    constexpr int kCircle = 16;
-    for (int k = 0; k < kCircle; ++k) {
-      const double a0 = 2 * kPi * k / kCircle, a1 = 2 * kPi * (k + 1) / kCircle;
-      m.add_segment(w + wr * Eigen::Vector2d(std::cos(a0), std::sin(a0)),
-                    w + wr * Eigen::Vector2d(std::cos(a1), std::sin(a1)), hw * 0.75, 0.03, kWaypoint);
-    }
-    const double cr = wr * 0.7;
-    m.add_segment(w + Eigen::Vector2d(-cr, -cr), w + Eigen::Vector2d(cr, cr), hw * 0.75, 0.03, kWaypoint);
-    m.add_segment(w + Eigen::Vector2d(-cr, cr), w + Eigen::Vector2d(cr, -cr), hw * 0.75, 0.03, kWaypoint);
-  }
+  for (const Eigen::Vector2d& w : scene.waypoints) m.lines.add_waypoint(w, wr, hw * 0.75, 0.03, kWaypoint);
 
   m.begin(tgt, kOutside);
   m.draw_ground(scene, vp, scene.overview_ground, "overview_ground");

@@ -9,7 +9,6 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -22,6 +21,7 @@
 #include "io/heatmap.hpp"
 #include "io/mesh_loader.hpp"
 #include "io/video.hpp"
+#include "render/camera_math.hpp"
 #include "render/renderer.hpp"
 
 namespace fs = std::filesystem;
@@ -305,21 +305,12 @@ TEST(RendererGolden, RobotCamerasAndOverview) {
 // ------------------------------------------------------------------------------------------------
 // The overview: ground image, orientation, footprints
 
-// The overview frames D plus 4 % of its larger side on each side, with square pixels.
+// Pixels of ground points in the overview, through the renderer's own window onto D.
 struct OverviewFrame {
-  double x0, y1, mpp;  // left and top edges in metres, metres per pixel
-  OverviewFrame(const Domain& d, int w, int h) {
-    const double m = 0.04 * std::max(d.width(), d.height());
-    double hx = d.width() / 2 + m, hy = d.height() / 2 + m;
-    const double aspect = static_cast<double>(w) / h;
-    if (hx / hy < aspect) hx = hy * aspect;
-    else hy = hx / aspect;
-    x0 = (d.xmin + d.xmax) / 2 - hx;
-    y1 = (d.ymin + d.ymax) / 2 + hy;
-    mpp = 2 * hx / w;
-  }
-  int col(double x) const { return static_cast<int>(std::floor((x - x0) / mpp)); }
-  int row(double y) const { return static_cast<int>(std::floor((y1 - y) / mpp)); }
+  render::OverviewWindow w;
+  OverviewFrame(const Domain& d, int width, int height) : w(render::overview_window(d, width, height)) {}
+  int col(double x) const { return static_cast<int>(std::floor((x - w.left()) / w.metres_per_pixel)); }
+  int row(double y) const { return static_cast<int>(std::floor((w.top() - y) / w.metres_per_pixel)); }
 };
 
 TEST(RendererOverview, GroundShowsTheImageRightWayUp) {
@@ -500,7 +491,7 @@ TEST(RendererFailure, BadFrameInputsAreNamed) {
 }
 
 // ------------------------------------------------------------------------------------------------
-// Determinism, device, speed
+// Determinism, device
 
 TEST(RendererDeterminism, SameSceneSameBytes) {
   GoldenScene g;
@@ -533,39 +524,6 @@ TEST(RendererInfo, ReportsDeviceAndRenderer) {
   std::printf("device: %s\nGL_RENDERER: %s\n", r.device().c_str(), r.gl_renderer().c_str());
   RecordProperty("device", r.device());
   RecordProperty("gl_renderer", r.gl_renderer());
-}
-
-TEST(RendererSpeed, FiveCamerasAndOverview) {
-  RenderScene s;
-  s.domain = {0, 0, 50, 50};
-  for (int i = 0; i < 5; ++i) {
-    s.robots.push_back(Pose{5.0 + 8.0 * i, 10.0 + 5.0 * i, 0.4 * i});
-    s.robot_colours.push_back({0.2f * static_cast<float>(i), 0.5f, 0.8f});
-  }
-  for (int i = 0; i < 6; ++i) s.obstacles.push_back(Obstacle{{8.0 + 7.0 * i, 14.0 + 4.0 * i}, 1.0, 1.5});
-  const BgrImage ground{100, 100, std::vector<std::uint8_t>(100 * 100 * 3, 90)};
-  s.overview_ground = &ground;
-  Renderer r(options(320, 240, 500, 500));
-  BgrImage c;
-  DepthImage d;
-  using clock = std::chrono::steady_clock;
-  auto rate = [&](int frames, auto&& frame) {
-    frame(0);  // warm up
-    const auto t0 = clock::now();
-    for (int k = 0; k < frames; ++k) frame(k);
-    return frames / std::chrono::duration<double>(clock::now() - t0).count();
-  };
-  const double cam = rate(250, [&](int k) { r.robot_camera(s, static_cast<std::size_t>(k % 5), c, nullptr); });
-  const double cam_depth = rate(250, [&](int k) { r.robot_camera(s, static_cast<std::size_t>(k % 5), c, &d); });
-  const double ov = rate(60, [&](int) { r.overview(s, c); });
-  std::printf("%s: 5 cameras 320x240 colour: %.0f camera frames/s (%.0f team frames/s); colour + depth: %.0f "
-              "camera frames/s; overview 500x500: %.0f frames/s\n",
-              r.gl_renderer().c_str(), cam, cam / 5, cam_depth, ov);
-  RecordProperty("camera_fps", std::to_string(cam));
-  RecordProperty("camera_depth_fps", std::to_string(cam_depth));
-  RecordProperty("overview_fps", std::to_string(ov));
-  EXPECT_GT(cam, 1.0);
-  EXPECT_GT(ov, 1.0);
 }
 
 }  // namespace
