@@ -35,7 +35,7 @@ const char* to_string(StrategyCase c) {
 }
 
 // The label of a robot's row: the supervisor's mode, or the avoidance branch when it rules.
-const char* mode_label(const RobotState& r) {
+const char* mode_label(const RobotStep& r) {
   return r.strategy == StrategyCase::coverage ? to_string(r.mode) : to_string(r.strategy);
 }
 
@@ -59,45 +59,45 @@ std::string heatmap_name(double t) {
   return buf;
 }
 
-HeatmapOverlay overlay_of(const Simulation& sim) {
+HeatmapOverlay overlay_of(const Scene& scene, const StepRecord& rec) {
   HeatmapOverlay o;
-  o.robots = sim.poses();
-  o.sensing = sim.scene().sensing;
-  o.obstacles = sim.scene().obstacles;
-  for (std::size_t i = 0; i < sim.robots().size(); ++i) {
-    if (auto w = sim.supervisor().waypoint(i)) o.waypoints.push_back(*w);
+  o.robots = rec.poses;
+  o.sensing = scene.sensing;
+  o.obstacles = scene.obstacles;
+  for (const auto& w : rec.waypoints) {
+    if (w) o.waypoints.push_back(*w);
   }
   return o;
 }
 
-void write_global_heatmap(const Simulation& sim, const std::filesystem::path& file, const std::string& title) {
-  const CoverageMap& m = sim.team().global_map();
-  write_heatmap_png(file, m.grid(), m.values(), m.mask(), m.c_star(), overlay_of(sim),
-                    sim.scene().outputs.heatmap_pixels_per_metre, title);
+void write_global_heatmap(const Scene& scene, const StepRecord& rec, const std::filesystem::path& file,
+                          const std::string& title) {
+  const CoverageMap& m = rec.team->global_map();
+  write_heatmap_png(file, m.grid(), m.values(), m.mask(), m.c_star(), overlay_of(scene, rec),
+                    scene.outputs.heatmap_pixels_per_metre, title);
 }
 
 // Progress on stderr: a bar on a terminal, a plain line every few seconds otherwise.
 class Progress {
  public:
   Progress(bool quiet, double duration) : quiet_(quiet), tty_(isatty(STDERR_FILENO) != 0), duration_(duration) {}
-  void update(const Simulation& sim, bool force = false) {
+  void update(const StepRecord& rec, bool force = false) {
     if (quiet_) return;
     const auto now = Clock::now();
     const double since = std::chrono::duration<double>(now - last_).count();
     if (!force && since < (tty_ ? 0.2 : 5.0)) return;
     last_ = now;
     const double wall = std::chrono::duration<double>(now - start_).count();
-    const double speed = wall > 0.0 ? sim.time() / wall : 0.0;
-    const double frac = duration_ > 0.0 ? std::min(1.0, sim.time() / duration_) : 1.0;
+    const double speed = wall > 0.0 ? rec.t_end / wall : 0.0;
+    const double frac = duration_ > 0.0 ? std::min(1.0, rec.t_end / duration_) : 1.0;
     if (tty_) {
       const int width = 30;
       const int filled = static_cast<int>(frac * width);
       std::fprintf(stderr, "\r[%.*s%*s] t=%7.2f s  E=%6.4f  %6.1fx real time", filled,
-                   "##############################", width - filled, "", sim.time(), sim.global_error(), speed);
+                   "##############################", width - filled, "", rec.t_end, rec.E, speed);
       if (force) std::fputc('\n', stderr);
     } else {
-      std::fprintf(stderr, "t=%.2f s of %.2f  E=%.4f  %.1fx real time\n", sim.time(), duration_, sim.global_error(),
-                   speed);
+      std::fprintf(stderr, "t=%.2f s of %.2f  E=%.4f  %.1fx real time\n", rec.t_end, duration_, rec.E, speed);
     }
     std::fflush(stderr);
   }
@@ -111,25 +111,22 @@ class Progress {
 };
 
 // The state after the step, for the check that it is finite.
-std::optional<std::string> state_fault(const Simulation& sim) {
-  std::vector<RobotCheck> robots(sim.robots().size());
-  for (std::size_t i = 0; i < robots.size(); ++i) {
-    robots[i] = {sim.world().pose(i), sim.robots()[i].cmd, sim.team().own_map(i).error()};
-  }
-  return state_fault(sim.steps(), sim.time(), robots, sim.global_error());
+std::optional<std::string> state_fault(const StepRecord& rec) {
+  std::vector<RobotCheck> robots(rec.robots.size());
+  for (std::size_t i = 0; i < robots.size(); ++i) robots[i] = {rec.poses[i], rec.robots[i].cmd, rec.e[i]};
+  return state_fault(rec.step, rec.t_end, robots, rec.E);
 }
 
-JsonObject summary_of(const Simulation& sim, double wall_s, std::optional<double> time_to_covered, int threads,
+JsonObject summary_of(const Scene& s, const StepRecord& rec, double wall_s, std::optional<double> time_to_covered, int threads,
                       const JsonObject& render, const std::vector<std::string>& warnings, RunStatus status,
                       const std::optional<std::string>& failure) {
-  const Scene& s = sim.scene();
-  const RunCounters& c = sim.counters();
+  const RunCounters& c = *rec.totals;
   auto finite_or_nan = [](double v) { return std::isfinite(v) ? v : std::numeric_limits<double>::quiet_NaN(); };
   JsonObject coverage;
-  coverage.add("final_uncovered_fraction", sim.global_error());
-  if (auto st = sim.supervisor().first_stall_time()) {
+  coverage.add("final_uncovered_fraction", rec.E);
+  if (auto st = rec.supervisor->first_stall_time()) {
     coverage.add("first_stall_time", *st);
-    coverage.add("uncovered_at_first_stall", sim.supervisor().uncovered_at_first_stall());
+    coverage.add("uncovered_at_first_stall", rec.supervisor->uncovered_at_first_stall());
   } else {
     coverage.add_null("first_stall_time");
     coverage.add_null("uncovered_at_first_stall");
@@ -140,7 +137,7 @@ JsonObject summary_of(const Simulation& sim, double wall_s, std::optional<double
     coverage.add_null("time_to_covered");
   }
   coverage.add("covered_threshold", s.covered_threshold);
-  coverage.add("supervisor_activations", static_cast<std::int64_t>(sim.supervisor().activations()));
+  coverage.add("supervisor_activations", static_cast<std::int64_t>(rec.supervisor->activations()));
 
   JsonObject safety;
   safety.add("mode", s.mode == ControlMode::safe ? std::string("safe") : std::string("paper"));
@@ -171,12 +168,12 @@ JsonObject summary_of(const Simulation& sim, double wall_s, std::optional<double
   out.add("seed", static_cast<std::int64_t>(s.seed));
   out.add("world", std::string(s.world == WorldKind::bullet ? "bullet" : "kinematic"));
   out.add("robots", static_cast<std::int64_t>(s.robots.size()));
-  out.add("sim_time", sim.time());
-  out.add("steps", sim.steps());
+  out.add("sim_time", rec.t_end);
+  out.add("steps", rec.step);
   out.add("dt", s.dt);
   out.add("threads", static_cast<std::int64_t>(threads));
   out.add("wall_s", wall_s);
-  out.add("real_time_factor", wall_s > 0.0 ? sim.time() / wall_s : std::numeric_limits<double>::quiet_NaN());
+  out.add("real_time_factor", wall_s > 0.0 ? rec.t_end / wall_s : std::numeric_limits<double>::quiet_NaN());
   out.add("coverage", coverage);
   out.add("safety", safety);
   out.add("limits", limits);
@@ -222,68 +219,87 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
   const std::int64_t record_stride = std::max<std::int64_t>(1, std::llround(scene.outputs.record_every / scene.dt));
   const std::int64_t total_steps = std::llround(scene.duration / scene.dt);
   std::vector<double> heat_times;
+  std::vector<std::string> late;
   for (double t : scene.outputs.heatmap_times) {
     if (t <= scene.duration + 1e-9) {
       heat_times.push_back(t);
     } else {
-      warnings.push_back("outputs.heatmap_times: " + std::to_string(t) + " s is after the end of the run (" +
-                         std::to_string(scene.duration) + " s): no heatmap for it");
-      std::cerr << "covsim: warning: " << warnings.back() << '\n';
+      late.push_back(format_double(t) + " s");
     }
+  }
+  if (!late.empty()) {
+    std::string list;
+    for (const std::string& t : late) list += (list.empty() ? "" : ", ") + t;
+    warnings.push_back("outputs.heatmap_times: " + list + (late.size() == 1 ? " is" : " are") +
+                       " after the end of the run (" + format_double(scene.duration) + " s): no heatmap for " +
+                       (late.size() == 1 ? "it" : "them"));
+    std::cerr << "covsim: warning: " << warnings.back() << '\n';
   }
   std::sort(heat_times.begin(), heat_times.end());
   std::size_t next_heat = 0;
-  auto heatmaps_due = [&]() {
-    while (next_heat < heat_times.size() && sim.time() >= heat_times[next_heat] - 1e-9) {
-      write_global_heatmap(sim, dir / heatmap_name(heat_times[next_heat]),
-                           scene.name + "  t = " + std::to_string(heat_times[next_heat]).substr(0, 6) + " s");
+  auto heatmaps_due = [&](const StepRecord& rec) {
+    while (next_heat < heat_times.size() && rec.t_end >= heat_times[next_heat] - 1e-9) {
+      write_global_heatmap(scene, rec, dir / heatmap_name(heat_times[next_heat]),
+                           scene.name + "  t = " + format_double(heat_times[next_heat]) + " s");
       ++next_heat;
     }
   };
-
-  auto record = [&]() {
-    for (std::size_t i = 0; i < sim.robots().size(); ++i) {
-      const RobotState& r = sim.robots()[i];
-      const Pose p = sim.world().pose(i);
-      timeseries.row(format_robot_row({sim.time(), static_cast<int>(i), p, r.cmd.u, r.cmd.omega, mode_label(r),
-                                       sim.team().own_map(i).error()}));
+  // A timeseries row holds a robot's pose and e_i at t and the command it applied over
+  // [t, t + dt]: so it is written once the step from t has run. The last row, at the end of
+  // the run, has no command.
+  auto robot_rows = [&](const StepRecord& rec) {
+    for (std::size_t i = 0; i < rec.robots.size(); ++i) {
+      const RobotStep& r = rec.robots[i];
+      timeseries.row(format_robot_row({rec.t, static_cast<int>(i), r.pose, r.cmd.u, r.cmd.omega, mode_label(r), r.e}));
     }
-    const StepMetrics& m = sim.metrics();
-    global.row(format_global_row({sim.time(), sim.global_error(), m.min_pair_distance, m.min_obstacle_clearance,
-                                  m.contacts}));
+  };
+  auto final_robot_rows = [&](const StepRecord& rec) {
+    for (std::size_t i = 0; i < rec.poses.size(); ++i) {
+      timeseries.row(format_final_robot_row(rec.t_end, static_cast<int>(i), rec.poses[i], rec.e[i]));
+    }
+  };
+  auto global_row = [&](const StepRecord& rec) {
+    global.row(format_global_row({rec.t_end, rec.E, rec.metrics.min_pair_distance, rec.metrics.min_obstacle_clearance,
+                                  rec.metrics.contacts}));
   };
 
   Progress progress(opt.quiet, scene.duration);
   const auto start = Clock::now();
   std::optional<double> time_to_covered;
   std::optional<std::string> failure;
-  record();
-  heatmaps_due();
+  global_row(sim.record());
+  heatmaps_due(sim.record());
   if (frames) frames->maybe_capture(sim);
   while (sim.steps() < total_steps) {
     sim.step();
-    failure = state_fault(sim);
+    const StepRecord& rec = sim.record();
+    failure = state_fault(rec);
     if (failure) break;
     if (frames) frames->maybe_capture(sim);
-    for (const Contact& c : sim.contacts()) {
-      contacts.row(format_double(sim.time()) + "," + body_name(c.kind_a, c.a) + "," + body_name(c.kind_b, c.b) + "," +
+    for (const Contact& c : *rec.contacts) {
+      contacts.row(format_double(rec.t_end) + "," + body_name(c.kind_a, c.a) + "," + body_name(c.kind_b, c.b) + "," +
                    format_double(c.depth));
     }
-    if (sim.steps() % record_stride == 0) record();
-    heatmaps_due();
-    if (!time_to_covered && sim.global_error() <= scene.covered_threshold) {
-      time_to_covered = sim.time();
+    if ((rec.step - 1) % record_stride == 0) robot_rows(rec);
+    if (rec.step % record_stride == 0) global_row(rec);
+    heatmaps_due(rec);
+    if (!time_to_covered && rec.E <= scene.covered_threshold) {
+      time_to_covered = rec.t_end;
       if (scene.stop_when_covered) break;
     }
-    progress.update(sim);
+    progress.update(rec);
   }
-  if (!failure && sim.steps() % record_stride != 0) record();
+  if (!failure) {
+    final_robot_rows(sim.record());
+    if (sim.steps() % record_stride != 0) global_row(sim.record());
+  }
   const double wall_s = std::chrono::duration<double>(Clock::now() - start).count();
-  progress.update(sim, true);
+  progress.update(sim.record(), true);
   timeseries.close();
   global.close();
   contacts.close();
 
+  const StepRecord& last = sim.record();
   JsonObject render;
   if (frames) {
     frames->close();
@@ -294,15 +310,16 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
   }
 
   CsvLog events(dir / "events.csv", kEventsHeader);
-  for (const SupervisorEvent& e : sim.supervisor().events()) events.row(format_event_row(e));
+  for (const SupervisorEvent& e : last.supervisor->events()) events.row(format_event_row(e));
   events.close();
 
-  write_global_heatmap(sim, dir / "heatmap_final.png", scene.name + "  final, t = " + std::to_string(sim.time()).substr(0, 6) + " s");
+  write_global_heatmap(scene, last, dir / "heatmap_final.png",
+                       scene.name + "  final, t = " + format_double(last.t_end) + " s");
   if (scene.outputs.robot_heatmaps) {
-    for (std::size_t i = 0; i < sim.robots().size(); ++i) {
-      const CoverageMap& m = sim.team().own_map(i);
-      HeatmapOverlay o = overlay_of(sim);
-      o.robots = {sim.world().pose(i)};
+    for (std::size_t i = 0; i < last.poses.size(); ++i) {
+      const CoverageMap& m = last.team->own_map(i);
+      HeatmapOverlay o = overlay_of(scene, last);
+      o.robots = {last.poses[i]};
       o.waypoints.clear();
       write_heatmap_png(dir / ("robot_" + std::to_string(i) + "_final.png"), m.grid(), m.values(), m.mask(),
                         m.c_star(), o, scene.outputs.heatmap_pixels_per_metre,
@@ -325,7 +342,7 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
   }
   const RunStatus status = failure ? RunStatus::failed : RunStatus::complete;
   write_file_atomic(dir / "summary.json",
-                    summary_of(sim, wall_s, time_to_covered, opt.threads, render, warnings, status, failure).dump() +
+                    summary_of(scene, last, wall_s, time_to_covered, opt.threads, render, warnings, status, failure).dump() +
                         "\n");
   staged.commit(status);
   if (failure) {
@@ -333,9 +350,9 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
                              "; the run stopped there, its outputs are in " + out.string() + " (status failed)");
   }
   if (!opt.quiet) {
-    std::cerr << "covsim: " << scene.name << ": t = " << sim.time() << " s, E = " << sim.global_error()
-              << ", min pair distance " << sim.counters().min_pair_distance << ", min obstacle clearance "
-              << sim.counters().min_obstacle_clearance << '\n';
+    std::cerr << "covsim: " << scene.name << ": t = " << format_double(last.t_end) << " s, E = "
+              << format_double(last.E) << ", min pair distance " << format_double(last.totals->min_pair_distance)
+              << ", min obstacle clearance " << format_double(last.totals->min_obstacle_clearance) << '\n';
   }
   std::cout << "covsim: outputs in " << out.string() << '\n';
 }

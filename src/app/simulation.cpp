@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "core/safety.hpp"
+#include "core/sector.hpp"
 #include "io/mesh_loader.hpp"
 #include "world/bullet_world.hpp"
 #include "world/kinematic_world.hpp"
@@ -59,6 +60,12 @@ Simulation::Simulation(const Scene& scene, int threads)
   counters_.min_obstacle_clearance = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < n; ++i) robots_[i].pose = scene.robots[i];
   measure();
+  record_.robots.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    record_.robots[i].pose = scene.robots[i];
+    record_.robots[i].e = team_.own_map(i).error();
+  }
+  finish_record();
 }
 
 Simulation::~Simulation() = default;
@@ -71,17 +78,15 @@ std::vector<Pose> Simulation::poses() const {
 
 void Simulation::sense(std::vector<Pose>& poses) {
   const std::size_t n = world_->robot_count();
-  poses = this->poses();
+  poses = record_.poses;  // where the last step left them
   // The rear proximity fan spans the rear footprint: the forward sector mirrored about the
   // body y axis, half-angle alpha, range R. All robots' rays go in one batch.
   const int m = scene_.rear_rays;
-  const double alpha = scene_.sensing.alpha;
-  constexpr double kPi = 3.14159265358979323846;
+  const std::vector<double> bearings = rear_fan_bearings(scene_.sensing.alpha, m);
   rays_.resize(n * static_cast<std::size_t>(m));
   for (std::size_t i = 0; i < n; ++i) {
     for (int k = 0; k < m; ++k) {
-      const double rel = kPi - alpha + 2.0 * alpha * k / (m - 1);
-      const double a = poses[i].theta + rel;
+      const double a = poses[i].theta + bearings[static_cast<std::size_t>(k)];
       Ray& r = rays_[i * static_cast<std::size_t>(m) + static_cast<std::size_t>(k)];
       r.origin = poses[i].position();
       r.direction = {std::cos(a), std::sin(a)};
@@ -90,14 +95,12 @@ void Simulation::sense(std::vector<Pose>& poses) {
     }
   }
   world_->cast_rays(rays_, hits_);
-  positions_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) positions_[i] = poses[i].position();
-  grid_.build(positions_);
+  // The neighbour grid was built by measure() over these very positions.
   for (std::size_t i = 0; i < n; ++i) {
     rear_[i].resize(static_cast<std::size_t>(m));
     for (int k = 0; k < m; ++k) {
       const std::size_t idx = i * static_cast<std::size_t>(m) + static_cast<std::size_t>(k);
-      rear_[i][static_cast<std::size_t>(k)] = {wrap_angle(kPi - alpha + 2.0 * alpha * k / (m - 1)), hits_[idx].range,
+      rear_[i][static_cast<std::size_t>(k)] = {wrap_angle(bearings[static_cast<std::size_t>(k)]), hits_[idx].range,
                                                hits_[idx].kind, hits_[idx].id};
     }
     // Neighbours from poses, as the paper assumes; obstacles are neighbours that do not move.
@@ -116,6 +119,13 @@ void Simulation::step() {
   const std::size_t n = world_->robot_count();
   std::vector<Pose> poses;
   sense(poses);
+  record_.step = steps_ + 1;
+  record_.t = t_;
+  for (std::size_t i = 0; i < n; ++i) {
+    record_.robots[i].pose = poses[i];
+    record_.robots[i].e = team_.own_map(i).error();
+    record_.robots[i].rear = &rear_[i];
+  }
 
   // Control. The coverage pass evaluates law (11) against Q(t) and, visiting the same cells,
   // integrates Q over [t, t + dt] with the step's start footprint (rectangle rule).
@@ -150,12 +160,38 @@ void Simulation::step() {
     }
     rs.cmd = c;
     world_->set_command(i, c);
+    RobotStep& r = record_.robots[i];
+    r.cmd = c;
+    r.mode = rs.mode;
+    r.strategy = rs.strategy;
+    r.safety_modified = rs.safety_modified;
   }
 
   world_->step(scene_.dt);
   ++steps_;
   t_ = static_cast<double>(steps_) * scene_.dt;
   measure();
+  finish_record();
+}
+
+void Simulation::finish_record() {
+  const std::size_t n = world_->robot_count();
+  record_.t_end = t_;
+  if (steps_ == 0) record_.t = t_;
+  record_.poses.resize(n);
+  record_.e.resize(n);
+  record_.waypoints.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    record_.poses[i] = world_->pose(i);
+    record_.e[i] = team_.own_map(i).error();
+    record_.waypoints[i] = supervisor_.waypoint(i);
+  }
+  record_.E = team_.global_map().uncovered_fraction();
+  record_.metrics = metrics_;
+  record_.contacts = &contacts_;
+  record_.team = &team_;
+  record_.supervisor = &supervisor_;
+  record_.totals = &counters_;
 }
 
 void Simulation::measure() {
@@ -171,7 +207,7 @@ void Simulation::measure() {
   };
   positions_.resize(n);
   for (std::size_t i = 0; i < n; ++i) positions_[i] = world_->pose(i).position();
-  grid_.build(positions_);
+  grid_.build(positions_);  // once a step: sense() of the next step uses it too
   // Pairs nearer than the grid's radius come from the grid; only when there is none is the
   // closest pair farther, and then all pairs are scanned (sparse teams only).
   for (std::size_t i = 0; i < n; ++i) {

@@ -7,6 +7,7 @@
 #include <optional>
 #include <vector>
 
+#include "app/step_record.hpp"
 #include "core/neighbour_grid.hpp"
 #include "core/strategy.hpp"
 #include "core/supervisor.hpp"
@@ -25,24 +26,6 @@ struct RobotState {
   bool safety_modified = false;
 };
 
-/// Distances and contacts after the last step.
-struct StepMetrics {
-  double min_pair_distance = 0.0;       ///< between robot centres, m (inf with one robot)
-  double min_obstacle_clearance = 0.0;  ///< robot centre to obstacle surface, m (inf without obstacles)
-  int contacts = 0;                     ///< touching body pairs now
-};
-
-struct RunCounters {
-  std::int64_t u_limit_binds = 0;      ///< steps x robots where |u| was clipped to u_max
-  std::int64_t omega_limit_binds = 0;  ///< same for omega_max
-  std::int64_t safety_interventions = 0;
-  std::int64_t rear_blocks = 0;        ///< backing away refused by the rear rule
-  std::int64_t avoid_steps = 0;        ///< steps x robots on the avoidance branch of (26)
-  std::int64_t violations = 0;         ///< times a pair distance or clearance fell below r
-  std::int64_t contact_onsets = 0;     ///< times two bodies started touching
-  double min_pair_distance = 0.0;      ///< over the whole run
-  double min_obstacle_clearance = 0.0;
-};
 
 class Simulation {
  public:
@@ -53,6 +36,8 @@ class Simulation {
   ~Simulation();
 
   void step();
+  /// The last step, or the initial state before any (step 0): what recorders read.
+  const StepRecord& record() const { return record_; }
 
   double time() const { return t_; }
   std::int64_t steps() const { return steps_; }
@@ -74,6 +59,7 @@ class Simulation {
  private:
   void sense(std::vector<Pose>& poses);
   void measure();
+  void finish_record();
 
   Scene scene_;
   int threads_;
@@ -95,6 +81,7 @@ class Simulation {
   std::vector<std::uint8_t> touching_;      ///< per body pair, for contact onsets
   double t_ = 0.0;
   std::int64_t steps_ = 0;
+  StepRecord record_;
 };
 
 }  // namespace covsim

@@ -34,6 +34,12 @@ std::string format_robot_row(const RobotRow& r) {
   return s;
 }
 
+std::string format_final_robot_row(double t, int robot, const Pose& pose, double e) {
+  std::string s = format_double(t) + ',' + std::to_string(robot);
+  for (double v : {pose.x, pose.y, pose.theta}) s += ',' + format_double(v);
+  return s + ",,,end," + format_double(e);
+}
+
 std::string format_global_row(const GlobalRow& r) {
   return format_double(r.t) + ',' + format_double(r.E) + ',' + format_double(r.min_pair_distance) +
          ',' + format_double(r.min_obstacle_clearance) + ',' + std::to_string(r.contacts);

@@ -42,6 +42,8 @@ inline constexpr char kEventsHeader[] = "t,kind,agent,x,y,random";
 std::string format_double(double v);
 
 std::string format_robot_row(const RobotRow& r);     ///< kTimeseriesHeader's columns
+/// The row at the end of a run: the last pose and e_i, no command (u, omega empty), mode `end`.
+std::string format_final_robot_row(double t, int robot, const Pose& pose, double e);
 std::string format_global_row(const GlobalRow& r);   ///< kGlobalHeader's columns
 /// kEventsHeader's columns; kind is activated|arrived|resumed|gave_up, random is 0 or 1.
 std::string format_event_row(const SupervisorEvent& e);

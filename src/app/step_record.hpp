@@ -1,0 +1,68 @@
+// What one step did and where it left the world, as one read-only record: every recorder
+// (CSV logs, events, heatmaps, frames, summary, progress) reads this and nothing else.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/command.hpp"
+#include "core/geometry.hpp"
+#include "core/strategy.hpp"
+#include "core/supervisor.hpp"
+#include "core/team.hpp"
+#include "world/world.hpp"
+
+namespace covsim {
+
+/// Distances and contacts at an instant.
+struct StepMetrics {
+  double min_pair_distance = 0.0;       ///< between robot centres, m (inf with one robot)
+  double min_obstacle_clearance = 0.0;  ///< robot centre to obstacle surface, m (inf without obstacles)
+  int contacts = 0;                     ///< touching body pairs now
+};
+
+/// Totals over the run so far.
+struct RunCounters {
+  std::int64_t u_limit_binds = 0;      ///< steps x robots where |u| was clipped to u_max
+  std::int64_t omega_limit_binds = 0;  ///< same for omega_max
+  std::int64_t safety_interventions = 0;
+  std::int64_t rear_blocks = 0;        ///< backing away refused by the rear rule
+  std::int64_t avoid_steps = 0;        ///< steps x robots on the avoidance branch of (26)
+  std::int64_t violations = 0;         ///< times a pair distance or clearance fell below r
+  std::int64_t contact_onsets = 0;     ///< times two bodies started touching
+  double min_pair_distance = 0.0;      ///< over the whole run
+  double min_obstacle_clearance = 0.0;
+};
+
+/// One robot over the step [t, t + dt]: its state at t and what it did over the step.
+struct RobotStep {
+  Pose pose;     ///< at t
+  double e = 0;  ///< coverage error e_i at t
+  Command cmd;   ///< applied over [t, t + dt] (zero in the record of t = 0 before any step)
+  AgentMode mode = AgentMode::coverage;
+  StrategyCase strategy = StrategyCase::coverage;
+  bool safety_modified = false;
+  const std::vector<RearReading>* rear = nullptr;  ///< sensed at t
+};
+
+struct StepRecord {
+  std::int64_t step = 0;  ///< steps taken, this one included (0: the state before the first)
+  double t = 0.0;         ///< the step's start
+  double t_end = 0.0;     ///< the step's end, t + dt (t for step 0)
+  std::vector<RobotStep> robots;
+  // The world at t_end:
+  std::vector<Pose> poses;           ///< every robot's pose
+  std::vector<double> e;             ///< every robot's e_i
+  double E = 1.0;                    ///< the global error
+  StepMetrics metrics;
+  const std::vector<Contact>* contacts = nullptr;  ///< bodies interpenetrating
+  std::vector<std::optional<Eigen::Vector2d>> waypoints;  ///< per robot, the supervisor's
+  const CoverageTeam* team = nullptr;  ///< the maps Q_i and Q
+  const Supervisor* supervisor = nullptr;
+  const RunCounters* totals = nullptr;
+};
+
+}  // namespace covsim
