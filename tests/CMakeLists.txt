@@ -20,6 +20,7 @@ add_executable(covsim_unit_tests
   io/video_test.cpp
   io/output_dir_test.cpp
   io/heatmap_test.cpp
+  io/plots_test.cpp
   io/run_log_test.cpp
   app/resources_test.cpp
   app/state_check_test.cpp)

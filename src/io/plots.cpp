@@ -220,7 +220,7 @@ std::vector<std::string> write_plots(const PlotInputs& in) {
                     gp_quote("detection radius R_d = " + num(in.R_d) + " m"));
     for (std::size_t i = 0; i < items.size(); ++i) gp << (i > 0 ? ", \\\n     " : "") << items[i];
     gp << "\n";
-    if (robots < 2 && !!in.obstacles.empty()) {
+    if (robots < 2 && in.obstacles.empty()) {
       warnings.push_back("one robot and no obstacles: the distance plot shows only r and R_d");
     }
   }

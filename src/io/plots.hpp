@@ -30,7 +30,7 @@ struct PlotInputs {
 /// scale) and the script dir/plots.gp. Returns warnings (missing or empty logs, gnuplot's own
 /// warnings); without gnuplot returns only "gnuplot not found: plots skipped (install
 /// gnuplot-nox)" and writes nothing. Throws std::runtime_error naming the script when gnuplot
-/// fails.
+/// fails or leaves a plot unwritten.
 std::vector<std::string> write_plots(const PlotInputs& in);
 
 }  // namespace covsim
