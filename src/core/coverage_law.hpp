@@ -66,12 +66,6 @@ inline Command coverage_command(const CoverageParams& cp, const FootprintSums& s
   return {cp.k_u * s.a1, cp.k_omega * s.a2};
 }
 
-/// The Lyapunov-like error (8): -(S* int_D h' - int h' S), with S* > N sup S. Theorem 1:
-/// non-decreasing under law (11) for an agent with no neighbours.
-inline double modified_error(const CoverageMap& m, const FootprintSums& s, double s_star) {
-  return -(s_star * m.hprime_integral() - s.hS);
-}
-
 /// Cells of the patch (S > 0) whose value in `m` is below C*: does the footprint touch
 /// uncovered area of m?
 std::int64_t uncovered_in_patch(const CoverageMap& m, const FootprintPatch& p);
