@@ -47,7 +47,8 @@ add_library(covsim_core STATIC
   src/core/supervisor.cpp
   src/core/team.cpp
   src/core/neighbour_grid.cpp)
-target_include_directories(covsim_core PUBLIC src)
+target_include_directories(covsim_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
+  $<INSTALL_INTERFACE:include/covsim>)
 target_link_libraries(covsim_core PUBLIC Eigen3::Eigen PRIVATE covsim_warnings OpenMP::OpenMP_CXX)
 # The per-cell loops (core/lanes.hpp) use GCC vector extensions with AVX2/SSE clones. These
 # flags allow the compiler min/max instructions and no errno; they never reassociate, so the
@@ -116,6 +117,33 @@ set_source_files_properties(src/app/cli.cpp src/app/run.cpp PROPERTIES COMPILE_D
 
 add_executable(covsim src/app/main.cpp)
 target_link_libraries(covsim PRIVATE covsim_app covsim_warnings)
+
+# Install (cmake --install <build> --prefix <prefix>): bin/covsim, the static libraries, their
+# headers under include/covsim/<layer>/ (consumers include "core/xxx.hpp"), the assets in
+# share/covsim/assets (where bin/covsim looks, src/io/assets.cpp) and the CMake package:
+# find_package(covsim) gives covsim::core, ::world, ::render, ::io, ::app (cmake/covsimConfig.cmake.in).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+foreach(layer core world render io app)
+  set_target_properties(covsim_${layer} PROPERTIES EXPORT_NAME ${layer})
+endforeach()
+# Linked PRIVATE into the static libraries, so exported too: only its link options (the
+# sanitizers' runtime under COVSIM_SANITIZE) reach a consumer.
+set_target_properties(covsim_warnings PROPERTIES EXPORT_NAME warnings)
+set(COVSIM_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/covsim)
+set(COVSIM_INSTALL_ASSETDIR share/covsim/assets)
+install(TARGETS covsim EXPORT covsimTargets RUNTIME DESTINATION bin)
+install(TARGETS covsim_core covsim_world covsim_render covsim_io covsim_app covsim_warnings
+  EXPORT covsimTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY src/ DESTINATION include/covsim FILES_MATCHING PATTERN "*.hpp")
+install(DIRECTORY assets/ DESTINATION ${COVSIM_INSTALL_ASSETDIR})
+install(EXPORT covsimTargets NAMESPACE covsim:: DESTINATION ${COVSIM_INSTALL_CMAKEDIR})
+configure_package_config_file(cmake/covsimConfig.cmake.in ${PROJECT_BINARY_DIR}/covsimConfig.cmake
+  INSTALL_DESTINATION ${COVSIM_INSTALL_CMAKEDIR} PATH_VARS COVSIM_INSTALL_ASSETDIR)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/covsimConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/covsimConfig.cmake ${PROJECT_BINARY_DIR}/covsimConfigVersion.cmake
+  DESTINATION ${COVSIM_INSTALL_CMAKEDIR})
 
 if(PROJECT_IS_TOP_LEVEL)
   include(CTest)

@@ -69,3 +69,12 @@ foreach(scene ${shipped_scenes})
     set_tests_properties(smoke.${world}.${stem} PROPERTIES LABELS "scenario;smoke" TIMEOUT 300)
   endforeach()
 endforeach()
+
+# `cmake --install` into a scratch prefix, a program built against it with find_package(covsim),
+# and the installed bin/covsim, without COVSIM_ASSET_PATH: label `install`.
+add_test(NAME install.package
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+    -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install -DSCENE=${CMAKE_CURRENT_SOURCE_DIR}/scenes/small.yaml
+    "-DGENERATOR=${CMAKE_GENERATOR}" "-DCXX_COMPILER=${CMAKE_CXX_COMPILER}" -DBUILD_TYPE=$<CONFIG>
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.cmake)
+set_tests_properties(install.package PROPERTIES LABELS install TIMEOUT 300)

@@ -1,12 +1,37 @@
 #include "io/assets.hpp"
 
+#include <algorithm>
 #include <cstdlib>
+#include <mutex>
 #include <sstream>
 #include <system_error>
 
 namespace fs = std::filesystem;
 
 namespace covsim {
+
+namespace {
+
+struct AddedFolders {
+  std::mutex mutex;
+  std::vector<fs::path> folders;
+};
+
+// A function's static: add_asset_folder runs from other files' static initialisers.
+AddedFolders& added_folders() {
+  static AddedFolders added;
+  return added;
+}
+
+}  // namespace
+
+void add_asset_folder(const fs::path& dir) {
+  AddedFolders& added = added_folders();
+  const std::lock_guard<std::mutex> lock(added.mutex);
+  if (std::find(added.folders.begin(), added.folders.end(), dir) == added.folders.end()) {
+    added.folders.push_back(dir);
+  }
+}
 
 std::vector<fs::path> asset_search_path() {
   std::vector<fs::path> candidates;
@@ -15,6 +40,11 @@ std::vector<fs::path> asset_search_path() {
     for (std::string dir; std::getline(list, dir, ':');) {
       if (!dir.empty()) candidates.emplace_back(dir);
     }
+  }
+  {
+    AddedFolders& added = added_folders();
+    const std::lock_guard<std::mutex> lock(added.mutex);
+    candidates.insert(candidates.end(), added.folders.begin(), added.folders.end());
   }
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
