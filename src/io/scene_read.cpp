@@ -227,7 +227,7 @@ std::string read_mesh(const Reporter& rep, const Field& root, const Key& k, cons
     if (solid) require_solid(loaded, resolved);
   } catch (const AssetError& e) {
     if (f.present()) rep.fail(f.node, f.path, e.what());
-    rep.fail(f.where(), f.path, std::string("the default mesh (") + given + ", searched in COVSIM_ASSET_PATH and beside the executable): " + e.what());
+    rep.fail(f.where(), f.path, std::string("the default mesh (") + given + ", searched in COVSIM_ASSET_PATH, the installed assets and the build tree): " + e.what());
   }
   return resolved;
 }
