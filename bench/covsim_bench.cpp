@@ -24,7 +24,6 @@
 namespace covsim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 std::string paper_scene() { return std::string(COVSIM_SOURCE_DIR) + "/scenes/panagou2015.yaml"; }
 

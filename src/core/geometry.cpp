@@ -5,7 +5,6 @@
 namespace covsim {
 
 double wrap_angle(double a) {
-  constexpr double kPi = 3.14159265358979323846;
   constexpr double kTwoPi = 2.0 * kPi;
   double w = std::fmod(a + kPi, kTwoPi);
   if (w < 0.0) w += kTwoPi;

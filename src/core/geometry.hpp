@@ -5,6 +5,9 @@
 
 namespace covsim {
 
+/// The one pi of the project.
+inline constexpr double kPi = 3.14159265358979323846;
+
 /// Planar pose of a unicycle: position in metres, heading theta in radians about +z from +x.
 struct Pose {
   double x = 0.0;

@@ -22,7 +22,6 @@ std::vector<Eigen::Vector2d> sector_outline(const SensingParams& sp, const Pose&
 
 std::vector<double> rear_fan_bearings(double alpha, int rays) {
   if (rays < 2) throw std::invalid_argument("rear_fan_bearings: " + std::to_string(rays) + " rays, need >= 2");
-  constexpr double kPi = 3.14159265358979323846;
   std::vector<double> out(static_cast<std::size_t>(rays));
   for (int k = 0; k < rays; ++k) out[static_cast<std::size_t>(k)] = kPi - alpha + 2.0 * alpha * k / (rays - 1);
   return out;

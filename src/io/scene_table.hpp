@@ -12,7 +12,6 @@
 
 namespace covsim::scene_table {
 
-inline constexpr double kPi = 3.14159265358979323846;
 // Bounds that keep every quantity physical and the arithmetic finite: beyond them a run
 // would be nonsense (NaN poses from t = 0) long before it was a study.
 inline constexpr double kMaxCoordinate = 1e5;  // m, domain corners, obstacle centres

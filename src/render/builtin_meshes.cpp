@@ -1,12 +1,13 @@
 #include "render/builtin_meshes.hpp"
 
+#include "core/geometry.hpp"
+
 #include <cmath>
 #include <cstdint>
 
 namespace covsim::render {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 void add_prism(TriangleMesh& m, int sides, float r, float z0, float z1, const Eigen::Vector3f& colour) {
   auto add = [&](const Eigen::Vector3f& p, const Eigen::Vector3f& n) {

@@ -35,7 +35,6 @@ using render::VertexArray;
 
 constexpr int kMinSize = 16;
 constexpr int kMaxSize = 8192;
-constexpr double kPi = 3.14159265358979323846;
 
 // Colours (linear RGB in [0, 1]) of what is not the scene's own.
 const Eigen::Vector3f kSky(0.72f, 0.80f, 0.90f);     // camera background beyond the far plane

@@ -11,7 +11,6 @@
 namespace covsim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 const SensingParams kSensing{6.0, kPi / 6.0};
 const CoverageParams kCoverage{0.7, 0.3, 1.0};
 

@@ -10,7 +10,6 @@
 namespace covsim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kTwoPi = 2.0 * kPi;
 
 // A uniform double in [lo, hi) from mt19937's raw output (specified by the standard, unlike

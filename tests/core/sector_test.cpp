@@ -10,7 +10,6 @@
 namespace covsim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 const SensingParams kPaper{6.0, kPi / 6};
 
 TEST(SectorOutline, ApexThenTheArcFromRightEdgeToLeftEdge) {

@@ -8,7 +8,6 @@
 namespace covsim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 const SensingParams kPaper{6.0, kPi / 6.0};
 
 Eigen::Vector2d polar(const Pose& q, double rho, double phi) {

@@ -13,7 +13,6 @@
 namespace covsim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kTurn = 1.0;
 
 AvoidanceParams paper_params() {

@@ -17,7 +17,6 @@
 namespace covsim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kDt = 0.01;
 
 // A 10 x 10 m domain at h = 0.1 with one obstacle; by default cells with x < 4 covered

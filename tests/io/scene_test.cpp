@@ -23,7 +23,6 @@
 namespace covsim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 const char* const kOrigin = "test.yaml";
 
 // A complete, valid scene; tests replace one line to make it bad.

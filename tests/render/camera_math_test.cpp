@@ -11,7 +11,6 @@
 namespace covsim::render {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 // Clip coordinates divided by w.
 Eigen::Vector3d ndc(const Eigen::Matrix4d& m, const Eigen::Vector3d& p) {

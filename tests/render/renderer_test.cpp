@@ -29,7 +29,6 @@ using namespace covsim;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 // With COVSIM_RENDER_TEST_CHILD=no-device this binary only tries to start a renderer and exits
 // 0 when that fails with a RenderError that mentions --no-render (see NoEglVendor below). It

@@ -14,7 +14,6 @@
 namespace covsim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kRadius = 0.4;
 constexpr double kHeight = 0.3;
 
