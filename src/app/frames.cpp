@@ -172,30 +172,30 @@ FrameRecorder::FrameRecorder(const Scene& scene, const std::filesystem::path& di
 
 FrameRecorder::~FrameRecorder() = default;
 
-bool FrameRecorder::maybe_capture(const Simulation& sim) {
-  if (sim.time() + 1e-9 < static_cast<double>(impl_->next) * impl_->period) return false;
-  capture(sim);
+bool FrameRecorder::maybe_capture(const StepRecord& rec) {
+  if (rec.t_end + 1e-9 < static_cast<double>(impl_->next) * impl_->period) return false;
+  capture(rec);
   ++impl_->next;
   return true;
 }
 
-void FrameRecorder::capture(const Simulation& sim) {
+void FrameRecorder::capture(const StepRecord& rec) {
   Impl& m = *impl_;
   const Scene& s = m.scene;
-  m.frame.robots = sim.poses();
+  m.frame.robots = rec.poses;
   m.frame.waypoints.clear();
-  for (std::size_t i = 0; i < m.frame.robots.size(); ++i) {
-    if (auto w = sim.supervisor().waypoint(i)) m.frame.waypoints.push_back(*w);
+  for (const auto& w : rec.waypoints) {
+    if (w) m.frame.waypoints.push_back(*w);
   }
   // The cameras see plain ground, or with tint_ground each robot's own coverage map; the
   // overview shows the global map.
   m.frame.overview_ground = nullptr;
   m.frame.robot_ground.clear();
   if (s.render.tint_ground) {
-    m.own_maps.resize(sim.team().size());
-    m.frame.robot_ground.resize(sim.team().size());
-    for (std::size_t i = 0; i < sim.team().size(); ++i) {
-      const CoverageMap& own = sim.team().own_map(i);
+    m.own_maps.resize(rec.team->size());
+    m.frame.robot_ground.resize(rec.team->size());
+    for (std::size_t i = 0; i < rec.team->size(); ++i) {
+      const CoverageMap& own = rec.team->own_map(i);
       m.own_maps[i] = heatmap_bgr(own.grid(), own.values(), own.mask(), own.c_star());
       m.frame.robot_ground[i] = &m.own_maps[i];
     }
@@ -220,7 +220,7 @@ void FrameRecorder::capture(const Simulation& sim) {
     }
   }
   if (s.render.overview) {
-    const CoverageMap& g = sim.team().global_map();
+    const CoverageMap& g = rec.team->global_map();
     m.global_map = heatmap_bgr(g.grid(), g.values(), g.mask(), g.c_star());
     m.frame.overview_ground = &m.global_map;
     m.renderer.overview(m.frame, m.overview_image);

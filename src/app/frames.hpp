@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "app/simulation.hpp"
+#include "app/step_record.hpp"
 #include "io/run_log.hpp"
 #include "io/scene.hpp"
 
@@ -25,7 +25,7 @@ class FrameRecorder {
 
   /// Renders and writes one frame of every stream when the simulation has reached the next
   /// frame time; returns whether it did.
-  bool maybe_capture(const Simulation& sim);
+  bool maybe_capture(const StepRecord& rec);
   /// Closes the videos and checks that they reopen with the frames written.
   void close();
   /// "<EGL device>, GL_RENDERER <renderer>", for the log at start.
@@ -35,7 +35,7 @@ class FrameRecorder {
   const std::vector<std::string>& warnings() const { return warnings_; }
 
  private:
-  void capture(const Simulation& sim);
+  void capture(const StepRecord& rec);
 
   struct Impl;
   std::unique_ptr<Impl> impl_;

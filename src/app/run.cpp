@@ -269,13 +269,13 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
   std::optional<std::string> failure;
   global_row(sim.record());
   heatmaps_due(sim.record());
-  if (frames) frames->maybe_capture(sim);
+  if (frames) frames->maybe_capture(sim.record());
   while (sim.steps() < total_steps) {
     sim.step();
     const StepRecord& rec = sim.record();
     failure = state_fault(rec);
     if (failure) break;
-    if (frames) frames->maybe_capture(sim);
+    if (frames) frames->maybe_capture(rec);
     for (const Contact& c : *rec.contacts) {
       contacts.row(format_double(rec.t_end) + "," + body_name(c.kind_a, c.a) + "," + body_name(c.kind_b, c.b) + "," +
                    format_double(c.depth));

@@ -153,7 +153,7 @@ struct DeviceApi {
 /// The requested device index, from the argument or COVSIM_EGL_DEVICE; throws on a bad value.
 std::optional<int> requested_device(std::optional<int> arg, std::string& source) {
   if (arg) {
-    source = "RenderOptions::device / --device";
+    source = "--device";
     return arg;
   }
   const char* env = std::getenv("COVSIM_EGL_DEVICE");
