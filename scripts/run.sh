@@ -20,4 +20,4 @@ fi
 cmake --build --preset release --target covsim
 
 build/release/covsim run "$scene" "$@"
-echo "run.sh: the run's outputs are in the folder named above (by default output/<scene name>/)."
+echo "run.sh: the run's outputs are in the folder named above (by default output/<scene name>/<seed>-<scene hash>/)."
