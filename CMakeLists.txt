@@ -37,6 +37,7 @@ find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
 # core: the pure model. Eigen (and OpenMP for the footprint passes) only.
 add_library(covsim_core STATIC
   src/core/geometry.cpp
+  src/core/unicycle.cpp
   src/core/sector.cpp
   src/core/sensing.cpp
   src/core/coverage_map.cpp

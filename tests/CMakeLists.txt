@@ -4,6 +4,7 @@ include(GoogleTest)
 # Fast tests of the model and of the file layer: label `unit`.
 add_executable(covsim_unit_tests
   core/geometry_test.cpp
+  core/unicycle_test.cpp
   core/sector_test.cpp
   core/sensing_test.cpp
   core/coverage_map_test.cpp

@@ -4,6 +4,7 @@
 
 #include <vector>
 
+#include "core/unicycle.hpp"
 #include "world/world.hpp"
 
 namespace covsim {
@@ -28,7 +29,5 @@ class KinematicWorld final : public World {
   std::vector<Obstacle> obstacles_;
 };
 
-/// Exact unicycle solution after time dt for constant (u, omega).
-Pose integrate_unicycle(const Pose& q, const Command& c, double dt);
 
 }  // namespace covsim

@@ -1,0 +1,14 @@
+// The unicycle's motion under a constant command: the exact model both worlds are tested
+// against.
+#pragma once
+
+#include "core/command.hpp"
+#include "core/geometry.hpp"
+
+namespace covsim {
+
+/// The pose after dt seconds of constant (u, omega) from q: an arc of radius u / omega, or a
+/// straight line when omega * dt is below 1e-9; theta wrapped to (-pi, pi].
+Pose integrate_unicycle(const Pose& q, const Command& c, double dt);
+
+}  // namespace covsim
