@@ -980,7 +980,7 @@ TEST(SceneKeys, DefaultsFileLoadsAndHoldsEveryKey) {
   for (const std::string& path : scene_key_paths()) {
     const std::string leaf = path.substr(path.rfind('.') + 1);
     if (path.find('*') != std::string::npos || path.find("placement") != std::string::npos ||
-        leaf.size() > 4 && leaf.compare(leaf.size() - 4, 4, "_deg") == 0 || path == "name" ||
+        (leaf.size() > 4 && leaf.compare(leaf.size() - 4, 4, "_deg") == 0) || path == "name" ||
         path == "avoidance.detection_radius" || path == "avoidance.beta" || path.rfind("limits.", 0) == 0) {
       continue;  // documented in the file's comments: alternatives and defaults that follow others
     }
