@@ -11,14 +11,23 @@ endif()
 
 option(COVSIM_WERROR "Treat warnings as errors" OFF)
 option(COVSIM_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+# libFuzzer needs clang: cmake --preset fuzz, or CXX=clang++ cmake -DCOVSIM_FUZZ=ON (tests/fuzz/).
+option(COVSIM_FUZZ "Build the scene_fuzz libFuzzer target, everything under ASan and UBSan" OFF)
+if(COVSIM_FUZZ AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "COVSIM_FUZZ needs clang (libFuzzer): cmake --preset fuzz, or CXX=clang++")
+endif()
 
 add_library(covsim_warnings INTERFACE)
 target_compile_options(covsim_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
   -Wno-sign-conversion $<$<BOOL:${COVSIM_WERROR}>:-Werror>)
-if(COVSIM_SANITIZE)
+if(COVSIM_SANITIZE OR COVSIM_FUZZ)
   target_compile_options(covsim_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
     -fno-sanitize-recover=undefined)
   target_link_options(covsim_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+if(COVSIM_FUZZ)
+  # Coverage for libFuzzer. -mavx2: clang rejects the SSE clone of core's 8-lane kernels.
+  target_compile_options(covsim_warnings INTERFACE -fsanitize=fuzzer-no-link -mavx2)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -155,4 +164,11 @@ if(PROJECT_IS_TOP_LEVEL)
   add_executable(covsim-bench bench/covsim_bench.cpp)
   target_link_libraries(covsim-bench PRIVATE covsim_app benchmark::benchmark covsim_warnings)
   target_compile_definitions(covsim-bench PRIVATE COVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
+
+if(COVSIM_FUZZ)
+  add_executable(scene_fuzz tests/fuzz/scene_fuzz.cpp)
+  target_link_libraries(scene_fuzz PRIVATE covsim_io covsim_warnings)
+  target_link_options(scene_fuzz PRIVATE -fsanitize=fuzzer)
+  target_compile_definitions(scene_fuzz PRIVATE COVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian packages covsim builds and runs with, only if any is missing (a re-run
-# when all are installed takes well under a second). Used by scripts/run.sh and
-# scripts/test.sh; set COVSIM_SKIP_SETUP=1 to skip it (e.g. on a non-Debian system where you
+# when all are installed takes well under a second); ccache and clang (libFuzzer, its runtime
+# and OpenMP) serve scripts/test.sh and scripts/fuzz.sh. Used by scripts/run.sh, test.sh and
+# fuzz.sh; set COVSIM_SKIP_SETUP=1 to skip it (e.g. on a non-Debian system where you
 # installed the equivalents yourself).
 set -euo pipefail
 
@@ -11,6 +12,7 @@ packages=(
   libeigen3-dev libopencv-dev libyaml-cpp-dev gnuplot-nox
   libbullet-dev libassimp-dev
   libegl-dev libopengl-dev libgl1-mesa-dri libegl-mesa0
+  ccache clang libclang-rt-dev libomp-dev
 )
 
 if [[ "${COVSIM_SKIP_SETUP:-0}" == 1 ]]; then

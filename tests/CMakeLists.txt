@@ -1,9 +1,23 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# Every test's environment (set at the end of this file). Under COVSIM_SANITIZE, dlopened
+# libraries stay loaded (sanitizers/keep_loaded.cpp) so that LeakSanitizer can name Mesa's
+# modules and skip only them (sanitizers/lsan.supp); leaks in our code still fail.
+set(covsim_test_env
+  "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/sanitizers/lsan.supp:print_suppressions=0"
+  "UBSAN_OPTIONS=print_stacktrace=1")
+if(COVSIM_SANITIZE)
+  add_library(covsim_keep_loaded SHARED sanitizers/keep_loaded.cpp)
+  # A preloaded library comes before the ASan runtime; it intercepts nothing ASan needs.
+  list(APPEND covsim_test_env "LD_PRELOAD=$<TARGET_FILE:covsim_keep_loaded>"
+    "ASAN_OPTIONS=verify_asan_link_order=0")
+endif()
+
 # Fast tests of the model and of the file layer: label `unit`.
 add_executable(covsim_unit_tests
   core/geometry_test.cpp
+  core/neighbour_grid_test.cpp
   core/unicycle_test.cpp
   core/sector_test.cpp
   core/sensing_test.cpp
@@ -43,9 +57,7 @@ target_compile_definitions(covsim_render_tests PRIVATE
   COVSIM_ASSET_DIR="${PROJECT_SOURCE_DIR}/assets"
   COVSIM_BINARY="$<TARGET_FILE:covsim>")
 add_dependencies(covsim_render_tests covsim)
-# Mesa leaks a little in eglTerminate; LeakSanitizer would fail the asan preset on it.
-gtest_discover_tests(covsim_render_tests PROPERTIES LABELS render ENVIRONMENT ASAN_OPTIONS=detect_leaks=0
-  DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(covsim_render_tests PROPERTIES LABELS render DISCOVERY_TIMEOUT 60)
 
 # Whole runs in-process and through the covsim binary: label `scenario`.
 add_executable(covsim_scenario_tests
@@ -67,9 +79,19 @@ foreach(scene ${shipped_scenes})
     add_test(NAME smoke.${world}.${stem}
       COMMAND ${CMAKE_COMMAND} -DCOVSIM=$<TARGET_FILE:covsim> -DSCENE=${scene} -DWORLD=${world}
         -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke/${world}/${stem} -P ${CMAKE_CURRENT_SOURCE_DIR}/smoke.cmake)
-    set_tests_properties(smoke.${world}.${stem} PROPERTIES LABELS "scenario;smoke" TIMEOUT 300)
+    set_tests_properties(smoke.${world}.${stem} PROPERTIES LABELS "scenario;smoke" TIMEOUT 300
+      ENVIRONMENT "${covsim_test_env}")
   endforeach()
 endforeach()
+
+# The fuzz target's function without libFuzzer (tests/fuzz/README.md), over the seed corpus
+# and the saved findings: label `unit`, so every build replays them.
+add_executable(covsim_scene_replay fuzz/scene_fuzz.cpp fuzz/replay_main.cpp)
+target_link_libraries(covsim_scene_replay PRIVATE covsim_io covsim_warnings)
+target_compile_definitions(covsim_scene_replay PRIVATE COVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME fuzz.scene.replay COMMAND covsim_scene_replay ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus
+  ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/regressions)
+set_tests_properties(fuzz.scene.replay PROPERTIES LABELS unit ENVIRONMENT "${covsim_test_env}")
 
 # `cmake --install` into a scratch prefix, a program built against it with find_package(covsim),
 # and the installed bin/covsim, without COVSIM_ASSET_PATH: label `install`.
@@ -78,4 +100,15 @@ add_test(NAME install.package
     -DWORK=${CMAKE_CURRENT_BINARY_DIR}/install -DSCENE=${CMAKE_CURRENT_SOURCE_DIR}/scenes/small.yaml
     "-DGENERATOR=${CMAKE_GENERATOR}" "-DCXX_COMPILER=${CMAKE_CXX_COMPILER}" -DBUILD_TYPE=$<CONFIG>
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.cmake)
-set_tests_properties(install.package PROPERTIES LABELS install TIMEOUT 300)
+set_tests_properties(install.package PROPERTIES LABELS install TIMEOUT 300 ENVIRONMENT "${covsim_test_env}")
+
+# gtest_discover_tests keeps only the first entry of a list-valued property, so the discovered
+# tests get the environment from this file, which ctest includes after their lists.
+file(GENERATE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/covsim_test_env.cmake CONTENT
+"foreach(list covsim_unit_tests_TESTS covsim_render_tests_TESTS covsim_scenario_tests_TESTS)
+  if(\${list})
+    set_tests_properties(\${\${list}} PROPERTIES ENVIRONMENT [==[${covsim_test_env}]==])
+  endif()
+endforeach()
+")
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_BINARY_DIR}/covsim_test_env.cmake)

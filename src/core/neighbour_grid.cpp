@@ -6,11 +6,16 @@
 namespace covsim {
 
 namespace {
-std::int64_t pack(std::int64_t cx, std::int64_t cy) { return (cx << 32) ^ (cy & 0xffffffffLL); }
+// Through uint64: shifting a negative cell index left is undefined behaviour.
+std::int64_t pack(std::int64_t cx, std::int64_t cy) {
+  return static_cast<std::int64_t>((static_cast<std::uint64_t>(cx) << 32) ^
+                                   (static_cast<std::uint64_t>(cy) & 0xffffffffULL));
+}
 }  // namespace
 
 std::int64_t NeighbourGrid::key(const Eigen::Vector2d& p) const {
-  return pack(static_cast<std::int64_t>(std::floor(p.x() / cell_)), static_cast<std::int64_t>(std::floor(p.y() / cell_)));
+  return pack(static_cast<std::int64_t>(std::floor(p.x() / cell_)),
+              static_cast<std::int64_t>(std::floor(p.y() / cell_)));
 }
 
 void NeighbourGrid::build(const std::vector<Eigen::Vector2d>& points) {

@@ -1,0 +1,5 @@
+domain: {min: [0, 0], max: [10, 10]}
+grid: {resolution: 0.1}
+time: {dt: 0.3, duration: 0.5}
+robots:
+  poses: [[2, 2, 0]]

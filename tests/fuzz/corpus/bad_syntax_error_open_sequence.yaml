@@ -1,0 +1,2 @@
+domain: {min: [0, 0], max: [1, 1]}
+grid: [
