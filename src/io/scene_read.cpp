@@ -487,6 +487,31 @@ void read_outputs(const Reporter& rep, const Field& root, Scene& s) {
             (ppm.present() ? "" : " (the default)") + ", more than 1e8; lower outputs.pixels_per_metre");
 }
 
+/// The 0-based line where a second document starts, or -1. Counted by the markers rather than
+/// with YAML::LoadAll, which loops for ever on some inputs (a lone ',').
+int second_document_line(const std::string& yaml) {
+  bool content = false;
+  bool ended = false;  // a '...' closed the document
+  std::istringstream in(yaml);
+  int line = 0;
+  for (std::string l; std::getline(in, l); ++line) {
+    const auto marker = [&](const char* m) { return l.rfind(m, 0) == 0 && (l.size() == 3 || l[3] == ' ' || l[3] == '\t' || l[3] == '\r'); };
+    if (marker("---")) {
+      if (content || ended) return line;
+      continue;
+    }
+    if (marker("...")) {
+      ended = content;
+      continue;
+    }
+    const std::size_t first = l.find_first_not_of(" \t\r");
+    if (first == std::string::npos || l[first] == '#') continue;
+    if (ended) return line;
+    content = true;
+  }
+  return -1;
+}
+
 Scene build_scene(const YAML::Node& root_node, const Reporter& rep, const std::string& origin) {
   if (!root_node.IsDefined() || root_node.IsNull()) rep.fail_line(-1, "the scene is empty; expected a map of settings");
   if (!root_node.IsMap())
@@ -521,13 +546,11 @@ Scene load_scene_text(const std::string& yaml, const std::string& origin, const 
   if (separators > kMaxSceneSeparators)
     rep.fail_line(-1, "the scene has " + std::to_string(separators) + " list entries and lines, more than " +
                           std::to_string(kMaxSceneSeparators) + "; a scene file holds settings, not data");
+  if (const int line = second_document_line(yaml); line >= 0)
+    rep.fail_line(line, "a second YAML document starts here; a scene is one document (remove the '---' separator)");
   YAML::Node root;
   try {
-    const std::vector<YAML::Node> docs = YAML::LoadAll(yaml);
-    if (docs.size() > 1)
-      rep.fail(docs[1], "", "the file holds " + std::to_string(docs.size()) +
-                                " YAML documents; a scene is one document (remove the '---' separators)");
-    if (!docs.empty()) root = docs[0];
+    root = YAML::Load(yaml);
   } catch (const YAML::ParserException& e) {
     rep.fail_line(e.mark.is_null() ? -1 : e.mark.line, "YAML syntax error: " + e.msg);
   } catch (const YAML::Exception& e) {

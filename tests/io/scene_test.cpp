@@ -876,7 +876,12 @@ TEST(SceneHostile, AliasBombInAnOverrideIsRefused) {
 }
 
 TEST(SceneHostile, ASecondYamlDocumentIsRefused) {
-  EXPECT_TRUE(Mentions(error_of(kMinimal + "---\nseed: 4\n"), {"test.yaml:7:", "2 YAML documents"}));
+  EXPECT_TRUE(Mentions(error_of(kMinimal + "---\nseed: 4\n"), {"test.yaml:6:", "a second YAML document"}));
+  EXPECT_TRUE(Mentions(error_of(kMinimal + "...\nseed: 4\n"), {"test.yaml:7:", "a second YAML document"}));
+  // A marker before the only document is fine.
+  EXPECT_EQ(error_of("---\n" + kMinimal), "");
+  // A lone ',' once hung yaml-cpp's LoadAll (found by the fuzzer): now an answer.
+  EXPECT_TRUE(Mentions(error_of(","), {"test.yaml"}));
 }
 
 TEST(SceneHostile, HeatmapSizeIsCheckedAtTheDefaultScaleToo) {
