@@ -27,4 +27,5 @@ cmake --build --preset asan --target covsim covsim_unit_tests covsim_scenario_te
   covsim_keep_loaded
 ctest --preset asan -L 'unit|scenario' -j2 --output-on-failure
 
-COVSIM_SKIP_SETUP=1 bash scripts/fuzz.sh "${COVSIM_FUZZ_SECONDS:-60}"
+# A fixed seed keeps the CI run reproducible; by hand, leave it out to explore.
+COVSIM_SKIP_SETUP=1 bash scripts/fuzz.sh "${COVSIM_FUZZ_SECONDS:-60}" -seed="${COVSIM_FUZZ_SEED:-1}"
