@@ -1,7 +1,6 @@
 // covsim-bench: throughput of the footprint pass and real-time factor of whole runs.
 //   build/release/covsim-bench [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
-
 #include <unistd.h>
 
 #include <chrono>
@@ -24,27 +23,32 @@
 namespace covsim {
 namespace {
 
-
 std::string paper_scene() { return std::string(COVSIM_SOURCE_DIR) + "/scenes/panagou2015.yaml"; }
 
 // The paper's 5 robots at grid 0.05. The time step is so small that no cell reaches C*:
 // every visited cell is evaluated (the worst case; real runs skip covered groups).
 struct PaperTeam {
-  CoverageTeam team{make_grid(Domain{0, 0, 25, 25}, 0.05), {Obstacle{{11, 15}, 1, 1}, Obstacle{{15, 5}, 1, 1}}, 5,
-                    SensingParams{6.0, kPi / 6.0}, CoverageParams{0.7, 0.3, 1.0}, LawMap::own};
+  CoverageTeam team{make_grid(Domain{0, 0, 25, 25}, 0.05),
+                    {Obstacle{{11, 15}, 1, 1}, Obstacle{{15, 5}, 1, 1}},
+                    5,
+                    SensingParams{6.0, kPi / 6.0},
+                    CoverageParams{0.7, 0.3, 1.0},
+                    LawMap::own};
   std::vector<Pose> poses{{5, 5, 0.3}, {20, 4, 2.0}, {12, 11, -1.0}, {4, 20, -0.5}, {20, 20, 3.0}};
   std::int64_t evaluated = 0, steps = 0;
 
   void count_and_turn() {
     for (std::size_t i = 0; i < poses.size(); ++i) {
       evaluated += team.sums(i).cells_evaluated;
-      poses[i].theta = wrap_angle(poses[i].theta + 0.003 * static_cast<double>(i + 1));  // no repeats
+      poses[i].theta =
+          wrap_angle(poses[i].theta + 0.003 * static_cast<double>(i + 1));  // no repeats
     }
     ++steps;
   }
   void report(benchmark::State& state) const {
     state.SetItemsProcessed(evaluated);
-    state.counters["cells_per_step"] = static_cast<double>(evaluated) / static_cast<double>(std::max<std::int64_t>(1, steps));
+    state.counters["cells_per_step"] =
+        static_cast<double>(evaluated) / static_cast<double>(std::max<std::int64_t>(1, steps));
   }
 };
 
@@ -60,7 +64,12 @@ void BM_FootprintCells(benchmark::State& state) {
   }
   t.report(state);
 }
-BENCHMARK(BM_FootprintCells)->Arg(1)->Arg(2)->ArgName("threads")->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_FootprintCells)
+    ->Arg(1)
+    ->Arg(2)
+    ->ArgName("threads")
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
 
 // The paper scene with the supervisor, no file output: simulated seconds per wall second, in
 // the Bullet world (kinematic = 0) or the kinematic one (1). span = 0 runs until E <= 1 %
@@ -78,7 +87,8 @@ void BM_PaperRun(benchmark::State& state) {
   for (auto _ : state) {
     Simulation sim(scene, threads);
     const auto t0 = std::chrono::steady_clock::now();
-    while (sim.time() < scene.duration - 1e-9 && (span > 0 || sim.global_error() > scene.covered_threshold)) {
+    while (sim.time() < scene.duration - 1e-9 &&
+           (span > 0 || sim.global_error() > scene.covered_threshold)) {
       sim.step();
     }
     wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -121,8 +131,10 @@ void BM_WorldSecond(benchmark::State& state) {
   if (kinematic) {
     world = std::make_unique<KinematicWorld>(poses, 0.4, obstacles);
   } else {
-    const RobotBody body{load_mesh(std::string(COVSIM_SOURCE_DIR) + "/assets/robot.obj"), 0.4, 10.0, 0.5};
-    world = std::make_unique<BulletWorld>(poses, body, obstacles, BulletConfig{240.0, false, Domain{0, 0, side, side}, 0.5});
+    const RobotBody body{load_mesh(std::string(COVSIM_SOURCE_DIR) + "/assets/robot.obj"), 0.4, 10.0,
+                         0.5};
+    world = std::make_unique<BulletWorld>(
+        poses, body, obstacles, BulletConfig{240.0, false, Domain{0, 0, side, side}, 0.5});
   }
   std::vector<Ray> rays(static_cast<std::size_t>(n) * 16);
   std::vector<RayHit> hits;
@@ -133,7 +145,8 @@ void BM_WorldSecond(benchmark::State& state) {
         world->set_command(static_cast<std::size_t>(i), {0.3, (i % 2 ? 0.2 : -0.2)});
         for (int k = 0; k < 16; ++k) {
           const double a = q.theta + kPi - kPi / 6.0 + (kPi / 3.0) * k / 15.0;
-          rays[static_cast<std::size_t>(i * 16 + k)] = {q.position(), {std::cos(a), std::sin(a)}, 6.0, i};
+          rays[static_cast<std::size_t>(i * 16 + k)] = {
+              q.position(), {std::cos(a), std::sin(a)}, 6.0, i};
         }
       }
       world->cast_rays(rays, hits);
@@ -141,8 +154,10 @@ void BM_WorldSecond(benchmark::State& state) {
     }
     benchmark::DoNotOptimize(hits.data());
   }
-  state.counters["sim_s_per_wall_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
-  state.counters["rays_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()) * 100.0 * n * 16, benchmark::Counter::kIsRate);
+  state.counters["sim_s_per_wall_s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["rays_per_s"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * 100.0 * n * 16, benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_WorldSecond)
     ->Args({5, 0})
@@ -175,8 +190,8 @@ void BM_RobotCameras(benchmark::State& state) {
   std::vector<BgrImage> cams(scene.robots.size());
   DepthImage depth;
   BgrImage robots_mosaic;
-  const std::filesystem::path file =
-      std::filesystem::temp_directory_path() / ("covsim_bench_" + std::to_string(::getpid()) + ".mp4");
+  const std::filesystem::path file = std::filesystem::temp_directory_path() /
+                                     ("covsim_bench_" + std::to_string(::getpid()) + ".mp4");
   std::optional<VideoFile> video;
   std::int64_t frames = 0;
   for (auto _ : state) {
@@ -197,7 +212,8 @@ void BM_RobotCameras(benchmark::State& state) {
     video->close();
     std::filesystem::remove(video->path());
   }
-  state.counters["camera_frames_per_s"] = benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
+  state.counters["camera_frames_per_s"] =
+      benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_RobotCameras)
     ->Args({0, 0})
@@ -235,7 +251,8 @@ void BM_Overview(benchmark::State& state) {
     renderer.overview(frame, image);
     ++frames;
   }
-  state.counters["overview_frames_per_s"] = benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
+  state.counters["overview_frames_per_s"] =
+      benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_Overview)->Unit(benchmark::kMillisecond)->UseRealTime();
 
@@ -243,11 +260,12 @@ BENCHMARK(BM_Overview)->Unit(benchmark::kMillisecond)->UseRealTime();
 // cameras at 10 Hz into video/overview.mp4 and video/robots.mp4 (no plots, no heatmaps);
 // codec 0: H.264 (the default), 1: mp4v.
 void BM_PaperRunRendered(benchmark::State& state) {
-  const Scene scene = load_scene(paper_scene(), {{"time.duration", "30"},
-                                                 {"render.codec", state.range(0) == 1 ? "mp4v" : "avc1"},
-                                                 {"outputs.plots", "false"},
-                                                 {"outputs.robot_heatmaps", "false"},
-                                                 {"outputs.heatmap_times", "[]"}});
+  const Scene scene =
+      load_scene(paper_scene(), {{"time.duration", "30"},
+                                 {"render.codec", state.range(0) == 1 ? "mp4v" : "avc1"},
+                                 {"outputs.plots", "false"},
+                                 {"outputs.robot_heatmaps", "false"},
+                                 {"outputs.heatmap_times", "[]"}});
   const std::filesystem::path out =
       std::filesystem::temp_directory_path() / ("covsim_bench_run_" + std::to_string(::getpid()));
   double wall = 0.0;
@@ -259,7 +277,13 @@ void BM_PaperRunRendered(benchmark::State& state) {
   }
   state.counters["real_time_factor"] = 30.0 * static_cast<double>(state.iterations()) / wall;
 }
-BENCHMARK(BM_PaperRunRendered)->Arg(0)->Arg(1)->ArgName("codec")->Unit(benchmark::kSecond)->UseRealTime()->Iterations(1);
+BENCHMARK(BM_PaperRunRendered)
+    ->Arg(0)
+    ->Arg(1)
+    ->ArgName("codec")
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime()
+    ->Iterations(1);
 
 }  // namespace
 }  // namespace covsim

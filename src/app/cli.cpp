@@ -57,15 +57,16 @@ int parse_int(const std::string& opt, const std::string& v, int min, int max) {
   int x = 0;
   const auto [p, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
   if (ec != std::errc() || p != v.data() + v.size() || x < min || x > max) {
-    throw UsageError("option " + opt + ": '" + v + "' is not an integer in [" + std::to_string(min) + ", " +
-                     std::to_string(max) + "]");
+    throw UsageError("option " + opt + ": '" + v + "' is not an integer in [" +
+                     std::to_string(min) + ", " + std::to_string(max) + "]");
   }
   return x;
 }
 
 // `--out=DIR` is `--out DIR`; a flag given a value is an error.
 std::vector<std::string> split_equals(const std::vector<std::string>& args) {
-  static const char* const kValued[] = {"--out", "--set", "--duration", "--seed", "--threads", "--device", "--max-memory"};
+  static const char* const kValued[] = {"--out",     "--set",    "--duration",  "--seed",
+                                        "--threads", "--device", "--max-memory"};
   std::vector<std::string> out;
   for (const std::string& a : args) {
     const std::size_t eq = a.find('=');
@@ -85,7 +86,8 @@ std::vector<std::string> split_equals(const std::vector<std::string>& args) {
 
 std::uint64_t memory_size(const std::string& what, const std::string& v) {
   const std::optional<std::uint64_t> bytes = parse_size(v);
-  if (!bytes) throw UsageError(what + ": '" + v + "' is not a size (e.g. 4G, 512M or a number of bytes)");
+  if (!bytes)
+    throw UsageError(what + ": '" + v + "' is not a size (e.g. 4G, 512M or a number of bytes)");
   return *bytes;
 }
 
@@ -107,7 +109,8 @@ int cli_main(const std::vector<std::string>& raw_args, std::ostream& out, std::o
       out << (args[0] == "defaults" ? default_scene_yaml() : scene_reference_markdown());
       return 0;
     }
-    if (args[0] != "run") throw UsageError("unknown command '" + args[0] + "' (commands: run, defaults, reference)");
+    if (args[0] != "run")
+      throw UsageError("unknown command '" + args[0] + "' (commands: run, defaults, reference)");
     std::optional<std::string> scene_path;
     std::vector<Override> overrides;
     RunOptions opt;

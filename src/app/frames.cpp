@@ -18,10 +18,10 @@ namespace {
 
 // A colour per robot, distinct for the first ten (the tab10 palette), cycling after.
 Eigen::Vector3f robot_colour(std::size_t i) {
-  static const float kPalette[10][3] = {{0.12f, 0.47f, 0.71f}, {0.84f, 0.15f, 0.16f}, {0.17f, 0.63f, 0.17f},
-                                        {1.00f, 0.50f, 0.05f}, {0.58f, 0.40f, 0.74f}, {0.55f, 0.34f, 0.29f},
-                                        {0.89f, 0.47f, 0.76f}, {0.50f, 0.50f, 0.50f}, {0.74f, 0.74f, 0.13f},
-                                        {0.09f, 0.75f, 0.81f}};
+  static const float kPalette[10][3] = {
+      {0.12f, 0.47f, 0.71f}, {0.84f, 0.15f, 0.16f}, {0.17f, 0.63f, 0.17f}, {1.00f, 0.50f, 0.05f},
+      {0.58f, 0.40f, 0.74f}, {0.55f, 0.34f, 0.29f}, {0.89f, 0.47f, 0.76f}, {0.50f, 0.50f, 0.50f},
+      {0.74f, 0.74f, 0.13f}, {0.09f, 0.75f, 0.81f}};
   const float* c = kPalette[i % 10];
   return {c[0], c[1], c[2]};
 }
@@ -145,21 +145,22 @@ struct FrameRecorder::Impl {
     const double fps = s.render.rate;  // one frame per simulated frame period: real-time playback
     if (s.render.overview && s.render.png) overview_png.emplace(d / "frames" / "overview");
     if (s.render.robots && s.render.png) {
-      for (std::size_t i = 0; i < n; ++i) camera_png.emplace_back(d / "frames" / ("robot_" + std::to_string(i)));
+      for (std::size_t i = 0; i < n; ++i)
+        camera_png.emplace_back(d / "frames" / ("robot_" + std::to_string(i)));
     }
     if (s.render.video) {
       std::filesystem::create_directories(d / "video");
       if (s.render.overview) {
-        overview_video.emplace(d / "video" / "overview.mp4", s.render.overview_width, s.render.overview_height, fps,
-                               s.render.codec);
+        overview_video.emplace(d / "video" / "overview.mp4", s.render.overview_width,
+                               s.render.overview_height, fps, s.render.codec);
       }
       if (s.render.robots) {
         // The mosaic's size, from a mosaic of blank tiles.
         BgrImage blank{s.render.camera.width, s.render.camera.height, {}};
         blank.pixels.assign(blank.value_count(), 0);
         mosaic(std::vector<const BgrImage*>(n, &blank), robots_mosaic);
-        robots_video.emplace(d / "video" / "robots.mp4", robots_mosaic.width, robots_mosaic.height, fps,
-                             s.render.codec);
+        robots_video.emplace(d / "video" / "robots.mp4", robots_mosaic.width, robots_mosaic.height,
+                             fps, s.render.codec);
       }
       if (overview_video) overview_encoder.emplace(8);
       if (robots_video) robots_encoder.emplace(8);
@@ -167,7 +168,8 @@ struct FrameRecorder::Impl {
   }
 };
 
-FrameRecorder::FrameRecorder(const Scene& scene, const std::filesystem::path& dir, std::optional<int> device)
+FrameRecorder::FrameRecorder(const Scene& scene, const std::filesystem::path& dir,
+                             std::optional<int> device)
     : impl_(std::make_unique<Impl>(scene, dir, device)) {}
 
 FrameRecorder::~FrameRecorder() = default;
@@ -206,7 +208,8 @@ void FrameRecorder::capture(const StepRecord& rec) {
       m.renderer.robot_camera(m.frame, i, m.cameras[i], s.render.depth ? &m.depth : nullptr);
       if (!m.camera_png.empty()) m.camera_png[i].write(m.cameras[i]);
       if (s.render.depth) {
-        const std::filesystem::path d = m.dir / "frames" / ("robot_" + std::to_string(i) + "_depth");
+        const std::filesystem::path d =
+            m.dir / "frames" / ("robot_" + std::to_string(i) + "_depth");
         std::filesystem::create_directories(d);
         char name[32];
         std::snprintf(name, sizeof name, "%06lld.png", static_cast<long long>(m.next));
@@ -233,10 +236,12 @@ void FrameRecorder::close() {
   Impl& m = *impl_;
   if (m.overview_encoder) m.overview_encoder->finish();
   if (m.robots_encoder) m.robots_encoder->finish();
-  for (VideoFile* v : {m.overview_video ? &*m.overview_video : nullptr, m.robots_video ? &*m.robots_video : nullptr}) {
+  for (VideoFile* v : {m.overview_video ? &*m.overview_video : nullptr,
+                       m.robots_video ? &*m.robots_video : nullptr}) {
     if (v == nullptr) continue;
     v->close();
-    if (!v->warning().empty()) warnings_.push_back(v->path().filename().string() + ": " + v->warning());
+    if (!v->warning().empty())
+      warnings_.push_back(v->path().filename().string() + ": " + v->warning());
   }
 }
 

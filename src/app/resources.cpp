@@ -25,8 +25,8 @@ MemoryEstimate estimate_memory(const Scene& s, bool render) {
     const double over = static_cast<double>(s.render.overview_width) * s.render.overview_height;
     // Colour (3) and depth (4) read-back per camera, the mosaic, a few frames queued per
     // encoder, and the coverage map uploaded as a texture (4 bytes a cell).
-    m.frames = (s.render.robots ? robots * cam * 7.0 * 4.0 : 0.0) + (s.render.overview ? over * 3.0 * 8.0 : 0.0) +
-               cells * 4.0;
+    m.frames = (s.render.robots ? robots * cam * 7.0 * 4.0 : 0.0) +
+               (s.render.overview ? over * 3.0 * 8.0 : 0.0) + cells * 4.0;
   }
   const double obstacles = static_cast<double>(s.obstacles.size());
   m.pairs = robots * (robots + obstacles) + robots * (1024.0 + 64.0 * s.rear_rays);
@@ -81,19 +81,22 @@ std::string format_bytes(double bytes) {
   return buf;
 }
 
-void check_memory(const Scene& s, bool render, std::uint64_t limit, const std::string& limit_source) {
+void check_memory(const Scene& s, bool render, std::uint64_t limit,
+                  const std::string& limit_source) {
   const MemoryEstimate m = estimate_memory(s, render);
   if (m.total() <= static_cast<double>(limit)) return;
   const double cells = std::round(s.domain.width() / s.grid_resolution) *
                        std::round(s.domain.height() / s.grid_resolution);
   char cells_text[64];
   std::snprintf(cells_text, sizeof cells_text, cells < 1e12 ? "%.0f" : "%.3g", cells);
-  throw SceneError(s.source_path + ": the run would need about " + format_bytes(m.total()) + " (maps " +
-                   format_bytes(m.maps) + " for " + std::to_string(s.robots.size()) + " robots x " + cells_text +
-                   " cells of grid.resolution over domain, heatmaps " + format_bytes(m.heatmaps) +
-                   " from outputs.pixels_per_metre, frames " + format_bytes(m.frames) + " from render.*), more than " +
-                   "the limit of " + format_bytes(static_cast<double>(limit)) + " (" + limit_source +
-                   "); coarsen grid.resolution, shrink the domain, or raise the limit with --max-memory");
+  throw SceneError(
+      s.source_path + ": the run would need about " + format_bytes(m.total()) + " (maps " +
+      format_bytes(m.maps) + " for " + std::to_string(s.robots.size()) + " robots x " + cells_text +
+      " cells of grid.resolution over domain, heatmaps " + format_bytes(m.heatmaps) +
+      " from outputs.pixels_per_metre, frames " + format_bytes(m.frames) +
+      " from render.*), more than " + "the limit of " + format_bytes(static_cast<double>(limit)) +
+      " (" + limit_source +
+      "); coarsen grid.resolution, shrink the domain, or raise the limit with --max-memory");
 }
 
 }  // namespace covsim

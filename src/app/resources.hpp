@@ -32,6 +32,7 @@ std::string format_bytes(double bytes);
 
 /// Throws SceneError naming the scene file, the fields that drive the estimate, the estimate and
 /// the limit when the run would need more than `limit` bytes.
-void check_memory(const Scene& scene, bool render, std::uint64_t limit, const std::string& limit_source);
+void check_memory(const Scene& scene, bool render, std::uint64_t limit,
+                  const std::string& limit_source);
 
 }  // namespace covsim

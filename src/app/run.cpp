@@ -26,10 +26,14 @@ using Clock = std::chrono::steady_clock;
 
 const char* to_string(StrategyCase c) {
   switch (c) {
-    case StrategyCase::coverage: return "coverage";
-    case StrategyCase::avoid: return "avoid";
-    case StrategyCase::avoid_ahead: return "avoid_ahead";
-    case StrategyCase::rear_blocked: return "rear_blocked";
+    case StrategyCase::coverage:
+      return "coverage";
+    case StrategyCase::avoid:
+      return "avoid";
+    case StrategyCase::avoid_ahead:
+      return "avoid_ahead";
+    case StrategyCase::rear_blocked:
+      return "rear_blocked";
   }
   return "unknown";
 }
@@ -41,10 +45,14 @@ const char* mode_label(const RobotStep& r) {
 
 std::string body_name(HitKind kind, int id) {
   switch (kind) {
-    case HitKind::robot: return "robot_" + std::to_string(id);
-    case HitKind::obstacle: return "obstacle_" + std::to_string(id);
-    case HitKind::wall: return "wall_" + std::to_string(id);
-    case HitKind::none: break;
+    case HitKind::robot:
+      return "robot_" + std::to_string(id);
+    case HitKind::obstacle:
+      return "obstacle_" + std::to_string(id);
+    case HitKind::wall:
+      return "wall_" + std::to_string(id);
+    case HitKind::none:
+      break;
   }
   return "none";
 }
@@ -70,8 +78,8 @@ HeatmapOverlay overlay_of(const Scene& scene, const StepRecord& rec) {
   return o;
 }
 
-void write_global_heatmap(const Scene& scene, const StepRecord& rec, const std::filesystem::path& file,
-                          const std::string& title) {
+void write_global_heatmap(const Scene& scene, const StepRecord& rec,
+                          const std::filesystem::path& file, const std::string& title) {
   const CoverageMap& m = rec.team->global_map();
   write_heatmap_png(file, m.grid(), m.values(), m.mask(), m.c_star(), overlay_of(scene, rec),
                     scene.outputs.heatmap_pixels_per_metre, title);
@@ -80,7 +88,8 @@ void write_global_heatmap(const Scene& scene, const StepRecord& rec, const std::
 // Progress on stderr: a bar on a terminal, a plain line every few seconds otherwise.
 class Progress {
  public:
-  Progress(bool quiet, double duration) : quiet_(quiet), tty_(isatty(STDERR_FILENO) != 0), duration_(duration) {}
+  Progress(bool quiet, double duration)
+      : quiet_(quiet), tty_(isatty(STDERR_FILENO) != 0), duration_(duration) {}
   void update(const StepRecord& rec, bool force = false) {
     if (quiet_) return;
     const auto now = Clock::now();
@@ -97,7 +106,8 @@ class Progress {
                    "##############################", width - filled, "", rec.t_end, rec.E, speed);
       if (force) std::fputc('\n', stderr);
     } else {
-      std::fprintf(stderr, "t=%.2f s of %.2f  E=%.4f  %.1fx real time\n", rec.t_end, duration_, rec.E, speed);
+      std::fprintf(stderr, "t=%.2f s of %.2f  E=%.4f  %.1fx real time\n", rec.t_end, duration_,
+                   rec.E, speed);
     }
     std::fflush(stderr);
   }
@@ -113,15 +123,19 @@ class Progress {
 // The state after the step, for the check that it is finite.
 std::optional<std::string> state_fault(const StepRecord& rec) {
   std::vector<RobotCheck> robots(rec.robots.size());
-  for (std::size_t i = 0; i < robots.size(); ++i) robots[i] = {rec.poses[i], rec.robots[i].cmd, rec.e[i]};
+  for (std::size_t i = 0; i < robots.size(); ++i)
+    robots[i] = {rec.poses[i], rec.robots[i].cmd, rec.e[i]};
   return state_fault(rec.step, rec.t_end, robots, rec.E);
 }
 
-JsonObject summary_of(const Scene& s, const StepRecord& rec, double wall_s, std::optional<double> time_to_covered, int threads,
-                      const JsonObject& render, const std::vector<std::string>& warnings, RunStatus status,
+JsonObject summary_of(const Scene& s, const StepRecord& rec, double wall_s,
+                      std::optional<double> time_to_covered, int threads, const JsonObject& render,
+                      const std::vector<std::string>& warnings, RunStatus status,
                       const std::optional<std::string>& failure) {
   const RunCounters& c = *rec.totals;
-  auto finite_or_nan = [](double v) { return std::isfinite(v) ? v : std::numeric_limits<double>::quiet_NaN(); };
+  auto finite_or_nan = [](double v) {
+    return std::isfinite(v) ? v : std::numeric_limits<double>::quiet_NaN();
+  };
   JsonObject coverage;
   coverage.add("final_uncovered_fraction", rec.E);
   if (auto st = rec.supervisor->first_stall_time()) {
@@ -152,14 +166,23 @@ JsonObject summary_of(const Scene& s, const StepRecord& rec, double wall_s, std:
 
   JsonObject limits;
   limits.add("k_i", s.avoidance.k_i);
-  if (s.limits.u_max) limits.add("u_max", *s.limits.u_max); else limits.add_null("u_max");
-  if (s.limits.omega_max) limits.add("omega_max", *s.limits.omega_max); else limits.add_null("omega_max");
+  if (s.limits.u_max)
+    limits.add("u_max", *s.limits.u_max);
+  else
+    limits.add_null("u_max");
+  if (s.limits.omega_max)
+    limits.add("omega_max", *s.limits.omega_max);
+  else
+    limits.add_null("omega_max");
   limits.add("u_binds", c.u_limit_binds);
   limits.add("omega_binds", c.omega_limit_binds);
 
   JsonObject out;
   out.add("status", std::string(to_string(status)));
-  if (failure) out.add("failure", *failure); else out.add_null("failure");
+  if (failure)
+    out.add("failure", *failure);
+  else
+    out.add_null("failure");
   out.add("scene", s.name);
   out.add("scene_hash", scene_hash(s));
   out.add("covsim_version", std::string(COVSIM_VERSION));
@@ -173,7 +196,8 @@ JsonObject summary_of(const Scene& s, const StepRecord& rec, double wall_s, std:
   out.add("dt", s.dt);
   out.add("threads", static_cast<std::int64_t>(threads));
   out.add("wall_s", wall_s);
-  out.add("real_time_factor", wall_s > 0.0 ? rec.t_end / wall_s : std::numeric_limits<double>::quiet_NaN());
+  out.add("real_time_factor",
+          wall_s > 0.0 ? rec.t_end / wall_s : std::numeric_limits<double>::quiet_NaN());
   out.add("coverage", coverage);
   out.add("safety", safety);
   out.add("limits", limits);
@@ -185,7 +209,8 @@ JsonObject summary_of(const Scene& s, const StepRecord& rec, double wall_s, std:
 }  // namespace
 
 std::filesystem::path default_run_folder(const Scene& scene) {
-  return std::filesystem::path("output") / scene.name / (std::to_string(scene.seed) + "-" + scene_hash(scene).substr(0, 8));
+  return std::filesystem::path("output") / scene.name /
+         (std::to_string(scene.seed) + "-" + scene_hash(scene).substr(0, 8));
 }
 
 void run_scene(const Scene& scene, const RunOptions& opt) {
@@ -197,8 +222,8 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
   const std::filesystem::path dir = staged.path();
   std::vector<std::string> warnings;
   if (scene.limits.u_max && *scene.limits.u_max < scene.avoidance.k_i) {
-    warnings.push_back("limits.u_max = " + std::to_string(*scene.limits.u_max) + " is below k_i = " +
-                       std::to_string(scene.avoidance.k_i) +
+    warnings.push_back("limits.u_max = " + std::to_string(*scene.limits.u_max) +
+                       " is below k_i = " + std::to_string(scene.avoidance.k_i) +
                        ": backing away is clipped and the guarantee of bound (27a) does not hold");
   }
   for (const std::string& w : warnings) std::cerr << "covsim: warning: " << w << '\n';
@@ -216,7 +241,8 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
   CsvLog global(dir / "global.csv", kGlobalHeader);
   CsvLog contacts(dir / "contacts.csv", "t,body_a,body_b,depth");
 
-  const std::int64_t record_stride = std::max<std::int64_t>(1, std::llround(scene.outputs.record_every / scene.dt));
+  const std::int64_t record_stride =
+      std::max<std::int64_t>(1, std::llround(scene.outputs.record_every / scene.dt));
   const std::int64_t total_steps = std::llround(scene.duration / scene.dt);
   std::vector<double> heat_times;
   std::vector<std::string> late;
@@ -231,8 +257,8 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
     std::string list;
     for (const std::string& t : late) list += (list.empty() ? "" : ", ") + t;
     warnings.push_back("outputs.heatmap_times: " + list + (late.size() == 1 ? " is" : " are") +
-                       " after the end of the run (" + format_double(scene.duration) + " s): no heatmap for " +
-                       (late.size() == 1 ? "it" : "them"));
+                       " after the end of the run (" + format_double(scene.duration) +
+                       " s): no heatmap for " + (late.size() == 1 ? "it" : "them"));
     std::cerr << "covsim: warning: " << warnings.back() << '\n';
   }
   std::sort(heat_times.begin(), heat_times.end());
@@ -250,17 +276,19 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
   auto robot_rows = [&](const StepRecord& rec) {
     for (std::size_t i = 0; i < rec.robots.size(); ++i) {
       const RobotStep& r = rec.robots[i];
-      timeseries.row(format_robot_row({rec.t, static_cast<int>(i), r.pose, r.cmd.u, r.cmd.omega, mode_label(r), r.e}));
+      timeseries.row(format_robot_row(
+          {rec.t, static_cast<int>(i), r.pose, r.cmd.u, r.cmd.omega, mode_label(r), r.e}));
     }
   };
   auto final_robot_rows = [&](const StepRecord& rec) {
     for (std::size_t i = 0; i < rec.poses.size(); ++i) {
-      timeseries.row(format_final_robot_row(rec.t_end, static_cast<int>(i), rec.poses[i], rec.e[i]));
+      timeseries.row(
+          format_final_robot_row(rec.t_end, static_cast<int>(i), rec.poses[i], rec.e[i]));
     }
   };
   auto global_row = [&](const StepRecord& rec) {
-    global.row(format_global_row({rec.t_end, rec.E, rec.metrics.min_pair_distance, rec.metrics.min_obstacle_clearance,
-                                  rec.metrics.contacts}));
+    global.row(format_global_row({rec.t_end, rec.E, rec.metrics.min_pair_distance,
+                                  rec.metrics.min_obstacle_clearance, rec.metrics.contacts}));
   };
 
   Progress progress(opt.quiet, scene.duration);
@@ -277,8 +305,8 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
     if (failure) break;
     if (frames) frames->maybe_capture(rec);
     for (const Contact& c : *rec.contacts) {
-      contacts.row(format_double(rec.t_end) + "," + body_name(c.kind_a, c.a) + "," + body_name(c.kind_b, c.b) + "," +
-                   format_double(c.depth));
+      contacts.row(format_double(rec.t_end) + "," + body_name(c.kind_a, c.a) + "," +
+                   body_name(c.kind_b, c.b) + "," + format_double(c.depth));
     }
     if ((rec.step - 1) % record_stride == 0) robot_rows(rec);
     if (rec.step % record_stride == 0) global_row(rec);
@@ -321,9 +349,10 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
       HeatmapOverlay o = overlay_of(scene, last);
       o.robots = {last.poses[i]};
       o.waypoints.clear();
-      write_heatmap_png(dir / ("robot_" + std::to_string(i) + "_final.png"), m.grid(), m.values(), m.mask(),
-                        m.c_star(), o, scene.outputs.heatmap_pixels_per_metre,
-                        scene.name + "  robot " + std::to_string(i) + " own map Q_" + std::to_string(i));
+      write_heatmap_png(
+          dir / ("robot_" + std::to_string(i) + "_final.png"), m.grid(), m.values(), m.mask(),
+          m.c_star(), o, scene.outputs.heatmap_pixels_per_metre,
+          scene.name + "  robot " + std::to_string(i) + " own map Q_" + std::to_string(i));
     }
   }
   if (scene.outputs.plots) {
@@ -341,18 +370,21 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
     }
   }
   const RunStatus status = failure ? RunStatus::failed : RunStatus::complete;
-  write_file_atomic(dir / "summary.json",
-                    summary_of(scene, last, wall_s, time_to_covered, opt.threads, render, warnings, status, failure).dump() +
-                        "\n");
+  write_file_atomic(dir / "summary.json", summary_of(scene, last, wall_s, time_to_covered,
+                                                     opt.threads, render, warnings, status, failure)
+                                                  .dump() +
+                                              "\n");
   staged.commit(status);
   if (failure) {
     throw std::runtime_error(scene.source_path + ": the simulation diverged at " + *failure +
-                             "; the run stopped there, its outputs are in " + out.string() + " (status failed)");
+                             "; the run stopped there, its outputs are in " + out.string() +
+                             " (status failed)");
   }
   if (!opt.quiet) {
-    std::cerr << "covsim: " << scene.name << ": t = " << format_double(last.t_end) << " s, E = "
-              << format_double(last.E) << ", min pair distance " << format_double(last.totals->min_pair_distance)
-              << ", min obstacle clearance " << format_double(last.totals->min_obstacle_clearance) << '\n';
+    std::cerr << "covsim: " << scene.name << ": t = " << format_double(last.t_end)
+              << " s, E = " << format_double(last.E) << ", min pair distance "
+              << format_double(last.totals->min_pair_distance) << ", min obstacle clearance "
+              << format_double(last.totals->min_obstacle_clearance) << '\n';
   }
   std::cout << "covsim: outputs in " << out.string() << '\n';
 }

@@ -16,10 +16,12 @@ namespace {
 
 std::unique_ptr<World> make_world(const Scene& s) {
   switch (s.world) {
-    case WorldKind::kinematic: return std::make_unique<KinematicWorld>(s.robots, s.body_radius, s.obstacles);
+    case WorldKind::kinematic:
+      return std::make_unique<KinematicWorld>(s.robots, s.body_radius, s.obstacles);
     case WorldKind::bullet: {
       const RobotBody body{load_mesh(s.robot_mesh), s.body_radius, s.robot_mass, s.robot_friction};
-      const BulletConfig config{s.physics.substep_hz, s.physics.walls, s.domain, s.physics.wall_height};
+      const BulletConfig config{s.physics.substep_hz, s.physics.walls, s.domain,
+                                s.physics.wall_height};
       return std::make_unique<BulletWorld>(s.robots, body, s.obstacles, config);
     }
   }
@@ -46,8 +48,8 @@ Simulation::Simulation(const Scene& scene, int threads)
     : scene_(scene),
       threads_(std::max(1, threads)),
       world_(make_world(scene)),
-      team_(make_grid(scene.domain, scene.grid_resolution), scene.obstacles, scene.robots.size(), scene.sensing,
-            scene.coverage, scene.law_map),
+      team_(make_grid(scene.domain, scene.grid_resolution), scene.obstacles, scene.robots.size(),
+            scene.sensing, scene.coverage, scene.law_map),
       supervisor_(scene.supervisor, scene.robots.size(), scene.seed),
       robots_(scene.robots.size()),
       grid_(neighbour_radius(scene)),
@@ -100,14 +102,15 @@ void Simulation::sense(std::vector<Pose>& poses) {
     rear_[i].resize(static_cast<std::size_t>(m));
     for (int k = 0; k < m; ++k) {
       const std::size_t idx = i * static_cast<std::size_t>(m) + static_cast<std::size_t>(k);
-      rear_[i][static_cast<std::size_t>(k)] = {wrap_angle(bearings[static_cast<std::size_t>(k)]), hits_[idx].range,
-                                               hits_[idx].kind, hits_[idx].id};
+      rear_[i][static_cast<std::size_t>(k)] = {wrap_angle(bearings[static_cast<std::size_t>(k)]),
+                                               hits_[idx].range, hits_[idx].kind, hits_[idx].id};
     }
     // Neighbours from poses, as the paper assumes; obstacles are neighbours that do not move.
     std::vector<Neighbour>& nb = neighbours_[i];
     nb.clear();
     grid_.neighbours(i, near_);
-    for (std::size_t j : near_) nb.push_back({poses[j].position(), world_->velocity(j), 0.0, static_cast<int>(j), false});
+    for (std::size_t j : near_)
+      nb.push_back({poses[j].position(), world_->velocity(j), 0.0, static_cast<int>(j), false});
     for (std::size_t o = 0; o < scene_.obstacles.size(); ++o) {
       nb.push_back({scene_.obstacles[o].centre, Eigen::Vector2d::Zero(), scene_.obstacles[o].radius,
                     static_cast<int>(o), true});
@@ -133,7 +136,8 @@ void Simulation::step() {
   // Only a turning agent asks whether its footprint touches uncovered area.
   std::vector<bool> touches(n, false);
   for (std::size_t i = 0; i < n; ++i) {
-    if (supervisor_.mode(i) == AgentMode::turning) touches[i] = uncovered_in_patch(team_.global_map(), team_.patch(i)) > 0;
+    if (supervisor_.mode(i) == AgentMode::turning)
+      touches[i] = uncovered_in_patch(team_.global_map(), team_.patch(i)) > 0;
   }
   supervisor_.update(t_, team_.global_map(), poses, scene_.obstacles, touches);
 
@@ -141,16 +145,19 @@ void Simulation::step() {
     RobotState& rs = robots_[i];
     rs.pose = poses[i];
     rs.mode = supervisor_.mode(i);
-    const Command nominal = rs.mode == AgentMode::coverage ? coverage_command(scene_.coverage, team_.sums(i))
-                                                           : supervisor_.leg_command(i, poses[i]);
-    const StrategyResult sr = switching_strategy(scene_.avoidance, poses[i], nominal, neighbours_[i], rear_[i],
-                                                 scene_.supervisor.turn_rate);
+    const Command nominal = rs.mode == AgentMode::coverage
+                                ? coverage_command(scene_.coverage, team_.sums(i))
+                                : supervisor_.leg_command(i, poses[i]);
+    const StrategyResult sr = switching_strategy(
+        scene_.avoidance, poses[i], nominal, neighbours_[i], rear_[i], scene_.supervisor.turn_rate);
     rs.strategy = sr.which;
-    if (sr.which == StrategyCase::avoid || sr.which == StrategyCase::avoid_ahead) ++counters_.avoid_steps;
+    if (sr.which == StrategyCase::avoid || sr.which == StrategyCase::avoid_ahead)
+      ++counters_.avoid_steps;
     if (sr.which == StrategyCase::rear_blocked) ++counters_.rear_blocks;
     Command c = sr.cmd;
     if (scene_.limits.u_max) c.u = clamp_abs(c.u, *scene_.limits.u_max, counters_.u_limit_binds);
-    if (scene_.limits.omega_max) c.omega = clamp_abs(c.omega, *scene_.limits.omega_max, counters_.omega_limit_binds);
+    if (scene_.limits.omega_max)
+      c.omega = clamp_abs(c.omega, *scene_.limits.omega_max, counters_.omega_limit_binds);
     rs.safety_modified = false;
     if (scene_.mode == ControlMode::safe) {
       const SafetyResult f = safety_filter(scene_.safety, poses[i], c, neighbours_[i]);
@@ -222,7 +229,8 @@ void Simulation::measure() {
   if (!std::isfinite(metrics_.min_pair_distance)) {
     for (std::size_t i = 0; i < n; ++i) {
       for (std::size_t j = i + 1; j < n; ++j) {
-        metrics_.min_pair_distance = std::min(metrics_.min_pair_distance, (positions_[i] - positions_[j]).norm());
+        metrics_.min_pair_distance =
+            std::min(metrics_.min_pair_distance, (positions_[i] - positions_[j]).norm());
       }
     }
   }
@@ -235,7 +243,8 @@ void Simulation::measure() {
     }
   }
   counters_.min_pair_distance = std::min(counters_.min_pair_distance, metrics_.min_pair_distance);
-  counters_.min_obstacle_clearance = std::min(counters_.min_obstacle_clearance, metrics_.min_obstacle_clearance);
+  counters_.min_obstacle_clearance =
+      std::min(counters_.min_obstacle_clearance, metrics_.min_obstacle_clearance);
 
   contacts_ = world_->contacts();
   metrics_.contacts = static_cast<int>(contacts_.size());
@@ -243,7 +252,9 @@ void Simulation::measure() {
   const std::size_t bodies = n + scene_.obstacles.size() + kWalls;
   auto body = [&](HitKind kind, int id) {
     const auto k = static_cast<std::size_t>(id);
-    return kind == HitKind::robot ? k : kind == HitKind::obstacle ? n + k : n + scene_.obstacles.size() + k;
+    return kind == HitKind::robot      ? k
+           : kind == HitKind::obstacle ? n + k
+                                       : n + scene_.obstacles.size() + k;
   };
   std::vector<std::uint8_t> now(touching_.size(), 0);
   for (const Contact& c : contacts_) {

@@ -19,13 +19,12 @@ namespace covsim {
 
 /// What one robot did in the last step.
 struct RobotState {
-  Pose pose;                 ///< at the start of the step
-  Command cmd;               ///< applied over the step
+  Pose pose;    ///< at the start of the step
+  Command cmd;  ///< applied over the step
   AgentMode mode = AgentMode::coverage;
   StrategyCase strategy = StrategyCase::coverage;
   bool safety_modified = false;
 };
-
 
 class Simulation {
  public:
@@ -77,8 +76,8 @@ class Simulation {
   std::vector<std::vector<RearReading>> rear_;
   std::vector<Ray> rays_;
   std::vector<RayHit> hits_;
-  std::vector<std::uint8_t> below_r_;       ///< per robot pair and robot-obstacle pair
-  std::vector<std::uint8_t> touching_;      ///< per body pair, for contact onsets
+  std::vector<std::uint8_t> below_r_;   ///< per robot pair and robot-obstacle pair
+  std::vector<std::uint8_t> touching_;  ///< per body pair, for contact onsets
   double t_ = 0.0;
   std::int64_t steps_ = 0;
   StepRecord record_;

@@ -7,11 +7,11 @@
 
 namespace covsim {
 
-std::optional<std::string> state_fault(std::int64_t step, double t, const std::vector<RobotCheck>& robots,
-                                       double global_error) {
+std::optional<std::string> state_fault(std::int64_t step, double t,
+                                       const std::vector<RobotCheck>& robots, double global_error) {
   const auto where = [&](const std::string& who, const char* what, double v) {
-    return "step " + std::to_string(step) + " (t = " + format_double(t) + " s): " + who + ": " + what + " is " +
-           format_double(v);
+    return "step " + std::to_string(step) + " (t = " + format_double(t) + " s): " + who + ": " +
+           what + " is " + format_double(v);
   };
   for (std::size_t i = 0; i < robots.size(); ++i) {
     const RobotCheck& r = robots[i];

@@ -20,7 +20,7 @@ struct RobotCheck {
 };
 
 /// The first quantity that is not finite, as `step N (t = T s): robot i: x is nan`, or nullopt.
-std::optional<std::string> state_fault(std::int64_t step, double t, const std::vector<RobotCheck>& robots,
-                                       double global_error);
+std::optional<std::string> state_fault(std::int64_t step, double t,
+                                       const std::vector<RobotCheck>& robots, double global_error);
 
 }  // namespace covsim

@@ -2,11 +2,10 @@
 // (CSV logs, events, heatmaps, frames, summary, progress) reads this and nothing else.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <optional>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "core/command.hpp"
 #include "core/geometry.hpp"
@@ -19,9 +18,10 @@ namespace covsim {
 
 /// Distances and contacts at an instant.
 struct StepMetrics {
-  double min_pair_distance = 0.0;       ///< between robot centres, m (inf with one robot)
-  double min_obstacle_clearance = 0.0;  ///< robot centre to obstacle surface, m (inf without obstacles)
-  int contacts = 0;                     ///< touching body pairs now
+  double min_pair_distance = 0.0;  ///< between robot centres, m (inf with one robot)
+  double min_obstacle_clearance =
+      0.0;           ///< robot centre to obstacle surface, m (inf without obstacles)
+  int contacts = 0;  ///< touching body pairs now
 };
 
 /// Totals over the run so far.
@@ -29,11 +29,11 @@ struct RunCounters {
   std::int64_t u_limit_binds = 0;      ///< steps x robots where |u| was clipped to u_max
   std::int64_t omega_limit_binds = 0;  ///< same for omega_max
   std::int64_t safety_interventions = 0;
-  std::int64_t rear_blocks = 0;        ///< backing away refused by the rear rule
-  std::int64_t avoid_steps = 0;        ///< steps x robots on the avoidance branch of (26)
-  std::int64_t violations = 0;         ///< times a pair distance or clearance fell below r
-  std::int64_t contact_onsets = 0;     ///< times two bodies started touching
-  double min_pair_distance = 0.0;      ///< over the whole run
+  std::int64_t rear_blocks = 0;     ///< backing away refused by the rear rule
+  std::int64_t avoid_steps = 0;     ///< steps x robots on the avoidance branch of (26)
+  std::int64_t violations = 0;      ///< times a pair distance or clearance fell below r
+  std::int64_t contact_onsets = 0;  ///< times two bodies started touching
+  double min_pair_distance = 0.0;   ///< over the whole run
   double min_obstacle_clearance = 0.0;
 };
 
@@ -54,13 +54,13 @@ struct StepRecord {
   double t_end = 0.0;     ///< the step's end, t + dt (t for step 0)
   std::vector<RobotStep> robots;
   // The world at t_end:
-  std::vector<Pose> poses;           ///< every robot's pose
-  std::vector<double> e;             ///< every robot's e_i
-  double E = 1.0;                    ///< the global error
+  std::vector<Pose> poses;  ///< every robot's pose
+  std::vector<double> e;    ///< every robot's e_i
+  double E = 1.0;           ///< the global error
   StepMetrics metrics;
-  const std::vector<Contact>* contacts = nullptr;  ///< bodies interpenetrating
+  const std::vector<Contact>* contacts = nullptr;         ///< bodies interpenetrating
   std::vector<std::optional<Eigen::Vector2d>> waypoints;  ///< per robot, the supervisor's
-  const CoverageTeam* team = nullptr;  ///< the maps Q_i and Q
+  const CoverageTeam* team = nullptr;                     ///< the maps Q_i and Q
   const Supervisor* supervisor = nullptr;
   const RunCounters* totals = nullptr;
 };

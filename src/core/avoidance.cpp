@@ -35,7 +35,9 @@ double avoidance_w(double alpha, double beta, double phi) {
   return m * m;
 }
 
-double avoidance_W(double alpha, double beta, double phi) { return 1.0 - std::exp(-avoidance_w(alpha, beta, phi)); }
+double avoidance_W(double alpha, double beta, double phi) {
+  return 1.0 - std::exp(-avoidance_w(alpha, beta, phi));
+}
 
 double avoidance_dw_dphi(double alpha, double beta, double phi) {
   if (avoidance_w(alpha, beta, phi) <= 0.0) return 0.0;

@@ -1,10 +1,10 @@
 #include "core/coverage_law.hpp"
 
-#include "core/lanes.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+
+#include "core/lanes.hpp"
 
 namespace covsim {
 
@@ -47,7 +47,8 @@ struct Lanes {
 
 // Eight cells starting at dx: law integrands against ql, the own map qo updated in place,
 // S dt into dq. Lanes with in_d false (outside D, or past the row's end) change nothing.
-__attribute__((always_inline)) inline void cells8(const RowConstants& k, vf dx, vi in_d, vf ql, vf& qo, vf& dq, Lanes& acc) {
+__attribute__((always_inline)) inline void cells8(const RowConstants& k, vf dx, vi in_d, vf ql,
+                                                  vf& qo, vf& dq, Lanes& acc) {
   const vf bx = dx * k.c + k.dy * k.s;   // body frame: along the heading
   const vf by = -dx * k.s + k.dy * k.c;  // body frame: to the left
   const vf rho2 = vmax(dx * dx + k.dy * k.dy, splat(1e-30f));
@@ -58,7 +59,7 @@ __attribute__((always_inline)) inline void cells8(const RowConstants& k, vf dx, 
   const vf base = atan_unit(vmin(vmax(bx, splat(0.0f)), aby) / vmax(vmax(bx, aby), splat(1e-30f)));
   const vf mag = vselect(aby > bx, 1.5707963267948966f - base, base);
   const vf phi = lanes::from_bits(lanes::bits(mag) | sign);  // sign of by
-  const vf g = k.alpha2 - phi * phi;  // C2 C3 = alpha^2 - phi^2
+  const vf g = k.alpha2 - phi * phi;                         // C2 C3 = alpha^2 - phi^2
   const vf inside = lanes::ones((c1 > 0.0f) & (g > 0.0f) & in_d);
   // One division for two reciprocals: 1/D and 1/rho^2 from 1/(D rho^2).
   const vf den = vmax(g + 2.0f * k.alpha * c1, splat(1e-30f));
@@ -88,10 +89,9 @@ __attribute__((always_inline)) inline void cells8(const RowConstants& k, vf dx, 
 // lanes have mask 0. A group whose cells of D all have Q_i >= C* is skipped: there h and h'
 // vanish (no law integrand, no change of e_i, e^_i or E), so nothing observable depends on
 // integrating Q_i further. Returns the number of cells evaluated.
-__attribute__((target_clones("avx2", "default"))) int row_kernel(const RowConstants& k, int n,
-                                                                   const float* ql, float* qo, float* qg,
-                                                                   const std::uint8_t* mask, float* dq,
-                                                                   bool law_is_own, Lanes& acc) {
+__attribute__((target_clones("avx2", "default"))) int row_kernel(
+    const RowConstants& k, int n, const float* ql, float* qo, float* qg, const std::uint8_t* mask,
+    float* dq, bool law_is_own, Lanes& acc) {
   const vf step = {0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f};
   int evaluated = 0;
   // Returns whether the group was evaluated; o and d come back for the caller to store.
@@ -168,12 +168,13 @@ void plan_footprint(const SensingParams& sp, const Pose& q, const Grid& g, Footp
     used += ix1 - ix0 + 1;
   }
   // Grow only: the values are all written by the pass, so no need to clear them.
-  if (patch.dq.size() < static_cast<std::size_t>(used)) patch.dq.resize(static_cast<std::size_t>(used));
+  if (patch.dq.size() < static_cast<std::size_t>(used))
+    patch.dq.resize(static_cast<std::size_t>(used));
 }
 
 SliceSums evaluate_rows(const SensingParams& sp, const CoverageParams& cp, const Pose& q, double dt,
-                        CoverageMap& own, const CoverageMap* law_map, CoverageMap* global, FootprintPatch& patch,
-                        std::size_t r0, std::size_t r1) {
+                        CoverageMap& own, const CoverageMap* law_map, CoverageMap* global,
+                        FootprintPatch& patch, std::size_t r0, std::size_t r1) {
   const Grid& g = own.grid();
   float* global_q = global != nullptr ? global->q_.data() : nullptr;
   const bool law_is_own = law_map == nullptr || law_map == &own;
@@ -199,8 +200,9 @@ SliceSums evaluate_rows(const SensingParams& sp, const CoverageParams& cp, const
     k.dx0 = static_cast<float>(g.centre_x(patch.ix0[r]) - q.x);
     k.dy = static_cast<float>(g.centre_y(patch.iy[r]) - q.y);
     const std::size_t base = g.index(patch.ix0[r], patch.iy[r]);
-    out.law.cells_evaluated += row_kernel(k, n, law_q + base, own_q + base, global_q ? global_q + base : nullptr,
-                                          mask + base, patch.dq.data() + patch.offset[r], law_is_own, acc);
+    out.law.cells_evaluated +=
+        row_kernel(k, n, law_q + base, own_q + base, global_q ? global_q + base : nullptr,
+                   mask + base, patch.dq.data() + patch.offset[r], law_is_own, acc);
     out.law.cells_visited += n;
   }
   const double area = g.cell_area();
@@ -225,13 +227,17 @@ void add_slice(CoverageMap& own, const SliceSums& s, FootprintSums& total) {
   total.cells_inside += s.law.cells_inside;
 }
 
-void add_to_global(CoverageMap& global, const SliceSums& s) { global.add_to_sums(0.0, 0.0, s.global_newly_covered); }
+void add_to_global(CoverageMap& global, const SliceSums& s) {
+  global.add_to_sums(0.0, 0.0, s.global_newly_covered);
+}
 
-FootprintSums footprint_pass(const SensingParams& sp, const CoverageParams& cp, const Pose& q, double dt,
-                             CoverageMap& own, const CoverageMap* law_map, FootprintPatch& patch) {
+FootprintSums footprint_pass(const SensingParams& sp, const CoverageParams& cp, const Pose& q,
+                             double dt, CoverageMap& own, const CoverageMap* law_map,
+                             FootprintPatch& patch) {
   plan_footprint(sp, q, own.grid(), patch);
   FootprintSums total;
-  add_slice(own, evaluate_rows(sp, cp, q, dt, own, law_map, nullptr, patch, 0, patch.iy.size()), total);
+  add_slice(own, evaluate_rows(sp, cp, q, dt, own, law_map, nullptr, patch, 0, patch.iy.size()),
+            total);
   return total;
 }
 

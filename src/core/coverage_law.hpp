@@ -19,9 +19,9 @@ struct CoverageParams {
 
 /// Footprint integrals at the start of a step, against the map the law uses.
 struct FootprintSums {
-  double a1 = 0.0;   ///< integral of h'(C* - Q) (dS/dx cos th + dS/dy sin th), paper's a1
-  double a2 = 0.0;   ///< integral of h'(C* - Q) dS/dtheta, paper's a2
-  double hS = 0.0;   ///< integral of h'(C* - Q) S over the footprint
+  double a1 = 0.0;  ///< integral of h'(C* - Q) (dS/dx cos th + dS/dy sin th), paper's a1
+  double a2 = 0.0;  ///< integral of h'(C* - Q) dS/dtheta, paper's a2
+  double hS = 0.0;  ///< integral of h'(C* - Q) S over the footprint
   std::int64_t cells_visited = 0;    ///< cells of the rows that bound the sector
   std::int64_t cells_evaluated = 0;  ///< of those, in groups not skipped as covered
   std::int64_t cells_inside = 0;     ///< of those, strictly inside the sector and in D
@@ -49,10 +49,11 @@ struct SliceSums {
   std::int64_t newly_covered = 0;
   std::int64_t global_newly_covered = 0;  ///< cells of `global` that reached C*
 };
-/// Rows [r0, r1) of a planned patch (CoverageTeam cuts them into fixed row bands): integrands against Q(t) of
-/// `law_map` (own map when null), S dt into the patch and onto the values of `own` and, when
-/// not null, of `global` (a coverage_only map: its count goes in with add_to_global). Slices
-/// of one agent touch disjoint rows and may run concurrently; their sums go in with add_slice.
+/// Rows [r0, r1) of a planned patch (CoverageTeam cuts them into fixed row bands): integrands
+/// against Q(t) of `law_map` (own map when null), S dt into the patch and onto the values of `own`
+/// and, when not null, of `global` (a coverage_only map: its count goes in with add_to_global).
+/// Slices of one agent touch disjoint rows and may run concurrently; their sums go in with
+/// add_slice.
 SliceSums evaluate_rows(const SensingParams& sp, const CoverageParams& cp, const Pose& q, double dt,
                         CoverageMap& own, const CoverageMap* law_map, CoverageMap* global,
                         FootprintPatch& patch, std::size_t r0, std::size_t r1);

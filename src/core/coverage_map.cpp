@@ -1,11 +1,11 @@
 #include "core/coverage_map.hpp"
 
-#include "core/lanes.hpp"
-
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
 #include <string>
+
+#include "core/lanes.hpp"
 
 namespace covsim {
 
@@ -26,8 +26,8 @@ Grid make_grid(const Domain& d, double h) {
   g.ny = static_cast<int>(std::lround(fy));
   if (g.nx <= 0 || g.ny <= 0 || std::abs(fx - g.nx) > 1e-6 || std::abs(fy - g.ny) > 1e-6) {
     throw std::invalid_argument("domain sides " + std::to_string(d.width()) + " x " +
-                                std::to_string(d.height()) + " are not multiples of the grid resolution " +
-                                std::to_string(h));
+                                std::to_string(d.height()) +
+                                " are not multiples of the grid resolution " + std::to_string(h));
   }
   return g;
 }
@@ -35,10 +35,14 @@ Grid make_grid(const Domain& d, double h) {
 std::vector<std::uint8_t> domain_mask(const Grid& g, const std::vector<Obstacle>& obstacles) {
   std::vector<std::uint8_t> m(static_cast<std::size_t>(g.nx) * g.ny, 1);
   for (const Obstacle& o : obstacles) {
-    const int ix0 = std::max(0, static_cast<int>(std::floor((o.centre.x() - o.radius - g.xmin) / g.h)));
-    const int ix1 = std::min(g.nx - 1, static_cast<int>(std::ceil((o.centre.x() + o.radius - g.xmin) / g.h)));
-    const int iy0 = std::max(0, static_cast<int>(std::floor((o.centre.y() - o.radius - g.ymin) / g.h)));
-    const int iy1 = std::min(g.ny - 1, static_cast<int>(std::ceil((o.centre.y() + o.radius - g.ymin) / g.h)));
+    const int ix0 =
+        std::max(0, static_cast<int>(std::floor((o.centre.x() - o.radius - g.xmin) / g.h)));
+    const int ix1 =
+        std::min(g.nx - 1, static_cast<int>(std::ceil((o.centre.x() + o.radius - g.xmin) / g.h)));
+    const int iy0 =
+        std::max(0, static_cast<int>(std::floor((o.centre.y() - o.radius - g.ymin) / g.h)));
+    const int iy1 =
+        std::min(g.ny - 1, static_cast<int>(std::ceil((o.centre.y() + o.radius - g.ymin) / g.h)));
     for (int iy = iy0; iy <= iy1; ++iy) {
       for (int ix = ix0; ix <= ix1; ++ix) {
         const double dx = g.centre_x(ix) - o.centre.x();
@@ -50,10 +54,16 @@ std::vector<std::uint8_t> domain_mask(const Grid& g, const std::vector<Obstacle>
   return m;
 }
 
-CoverageMap::CoverageMap(const Grid& g, std::shared_ptr<const std::vector<std::uint8_t>> mask, double c_star,
-                         Tracking tracking)
-    : grid_(g), mask_(std::move(mask)), c_star_(c_star), tracking_(tracking), c_star_f_(static_cast<float>(c_star)), q_(static_cast<std::size_t>(g.nx) * g.ny, 0.0f) {
-  if (!mask_ || mask_->size() != q_.size()) throw std::invalid_argument("coverage map: mask size mismatch");
+CoverageMap::CoverageMap(const Grid& g, std::shared_ptr<const std::vector<std::uint8_t>> mask,
+                         double c_star, Tracking tracking)
+    : grid_(g),
+      mask_(std::move(mask)),
+      c_star_(c_star),
+      tracking_(tracking),
+      c_star_f_(static_cast<float>(c_star)),
+      q_(static_cast<std::size_t>(g.nx) * g.ny, 0.0f) {
+  if (!mask_ || mask_->size() != q_.size())
+    throw std::invalid_argument("coverage map: mask size mismatch");
   recompute_sums();
 }
 
@@ -80,7 +90,9 @@ namespace {
 // Delta is lanes::CoverageDelta (all sums) or lanes::CoveredCount (the uncovered count only).
 // Inlined into each target clone of deposit_rows, so that it is compiled for that target.
 template <class Delta>
-__attribute__((always_inline)) inline void deposit_row(float* q, const float* dq, const std::uint8_t* mask, int n, float c_star, Delta& acc) {
+__attribute__((always_inline)) inline void deposit_row(float* q, const float* dq,
+                                                       const std::uint8_t* mask, int n,
+                                                       float c_star, Delta& acc) {
   using lanes::vf;
   int i = 0;
   for (; i + lanes::kWidth <= n; i += lanes::kWidth) {
@@ -108,9 +120,10 @@ __attribute__((always_inline)) inline void deposit_row(float* q, const float* dq
 // The rows of p with iy in [iy0, iy1). Not templates: GCC makes target clones of plain
 // functions only, and the lane code must be compiled for each target.
 template <class Delta>
-__attribute__((always_inline)) inline void deposit_band(const Grid& g, float* q, const FootprintPatch& p,
-                                                        const std::uint8_t* mask, float c_star, int iy0, int iy1,
-                                                        Delta& acc) {
+__attribute__((always_inline)) inline void deposit_band(const Grid& g, float* q,
+                                                        const FootprintPatch& p,
+                                                        const std::uint8_t* mask, float c_star,
+                                                        int iy0, int iy1, Delta& acc) {
   for (std::size_t r = 0; r < p.iy.size(); ++r) {
     if (p.iy[r] < iy0 || p.iy[r] >= iy1) continue;
     const std::size_t base = g.index(p.ix0[r], p.iy[r]);
@@ -118,15 +131,19 @@ __attribute__((always_inline)) inline void deposit_band(const Grid& g, float* q,
   }
 }
 
-__attribute__((target_clones("avx2", "default"))) void deposit_rows(const Grid& g, float* q, const FootprintPatch& p,
-                                                                      const std::uint8_t* mask, float c_star, int iy0,
-                                                                      int iy1, lanes::CoverageDelta& acc) {
+__attribute__((target_clones("avx2", "default"))) void deposit_rows(const Grid& g, float* q,
+                                                                    const FootprintPatch& p,
+                                                                    const std::uint8_t* mask,
+                                                                    float c_star, int iy0, int iy1,
+                                                                    lanes::CoverageDelta& acc) {
   deposit_band(g, q, p, mask, c_star, iy0, iy1, acc);
 }
 
-__attribute__((target_clones("avx2", "default"))) void deposit_rows(const Grid& g, float* q, const FootprintPatch& p,
-                                                                      const std::uint8_t* mask, float c_star, int iy0,
-                                                                      int iy1, lanes::CoveredCount& acc) {
+__attribute__((target_clones("avx2", "default"))) void deposit_rows(const Grid& g, float* q,
+                                                                    const FootprintPatch& p,
+                                                                    const std::uint8_t* mask,
+                                                                    float c_star, int iy0, int iy1,
+                                                                    lanes::CoveredCount& acc) {
   deposit_band(g, q, p, mask, c_star, iy0, iy1, acc);
 }
 
@@ -142,7 +159,8 @@ void CoverageMap::deposit(const FootprintPatch& p) {
   }
   lanes::CoverageDelta acc;
   deposit_rows(grid_, q_.data(), p, mask_->data(), c, 0, grid_.ny, acc);
-  add_to_sums(lanes::sum(acc.dh), lanes::sum(acc.dhp), static_cast<std::int64_t>(lanes::sum(acc.covered)));
+  add_to_sums(lanes::sum(acc.dh), lanes::sum(acc.dhp),
+              static_cast<std::int64_t>(lanes::sum(acc.covered)));
 }
 
 void CoverageMap::deposit_all(const std::vector<FootprintPatch>& patches, int threads) {
@@ -156,7 +174,8 @@ void CoverageMap::deposit_all(const std::vector<FootprintPatch>& patches, int th
   for (int b = 0; b < kDepositBands; ++b) {
     lanes::CoveredCount acc;
     const int iy0 = b * grid_.ny / kDepositBands, iy1 = (b + 1) * grid_.ny / kDepositBands;
-    for (const FootprintPatch& p : patches) deposit_rows(grid_, q_.data(), p, mask_->data(), c, iy0, iy1, acc);
+    for (const FootprintPatch& p : patches)
+      deposit_rows(grid_, q_.data(), p, mask_->data(), c, iy0, iy1, acc);
     covered[b] = lanes::sum(acc.covered);
   }
   double total = 0.0;

@@ -2,11 +2,10 @@
 // kept up to date incrementally (only footprint cells change in a step).
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <memory>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "core/geometry.hpp"
 
@@ -32,7 +31,8 @@ struct Grid {
   double centre_x(int ix) const { return xmin + (ix + 0.5) * h; }
   double centre_y(int iy) const { return ymin + (iy + 0.5) * h; }
   std::size_t index(int ix, int iy) const {
-    return static_cast<std::size_t>(iy) * static_cast<std::size_t>(nx) + static_cast<std::size_t>(ix);
+    return static_cast<std::size_t>(iy) * static_cast<std::size_t>(nx) +
+           static_cast<std::size_t>(ix);
   }
 };
 
@@ -91,7 +91,8 @@ class CoverageMap {
   std::int64_t uncovered_cells() const { return uncovered_; }
   std::int64_t domain_cells() const { return domain_cells_; }
   double uncovered_fraction() const {
-    return domain_cells_ > 0 ? static_cast<double>(uncovered_) / static_cast<double>(domain_cells_) : 0.0;
+    return domain_cells_ > 0 ? static_cast<double>(uncovered_) / static_cast<double>(domain_cells_)
+                             : 0.0;
   }
   /// Recomputes every sum from Q; the incremental sums must agree with it.
   void recompute_sums();
@@ -99,8 +100,8 @@ class CoverageMap {
  private:
   // The fused pass integrates an agent's own map in place while it evaluates the law.
   friend SliceSums evaluate_rows(const SensingParams&, const CoverageParams&, const Pose&, double,
-                                 CoverageMap&, const CoverageMap*, CoverageMap*, FootprintPatch&, std::size_t,
-                                 std::size_t);
+                                 CoverageMap&, const CoverageMap*, CoverageMap*, FootprintPatch&,
+                                 std::size_t, std::size_t);
   friend void add_slice(CoverageMap&, const SliceSums&, FootprintSums&);
   friend void add_to_global(CoverageMap&, const SliceSums&);
   void add_to_sums(double dh, double dhprime, std::int64_t newly_covered) {

@@ -18,7 +18,8 @@ struct Image {
   std::vector<T> pixels;
 
   std::size_t value_count() const {
-    return static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * static_cast<std::size_t>(Channels);
+    return static_cast<std::size_t>(width) * static_cast<std::size_t>(height) *
+           static_cast<std::size_t>(Channels);
   }
 };
 

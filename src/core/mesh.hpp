@@ -1,10 +1,9 @@
 // A triangle mesh as plain data (metres, z up), for collision shapes and rendering.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace covsim {
 

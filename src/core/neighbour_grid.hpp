@@ -2,11 +2,10 @@
 // rather than O(N^2).
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <unordered_map>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace covsim {
 

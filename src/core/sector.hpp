@@ -3,9 +3,8 @@
 // the robot).
 #pragma once
 
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 #include "core/geometry.hpp"
 #include "core/sensing.hpp"
@@ -15,7 +14,8 @@ namespace covsim {
 /// The closed outline of the footprint of an agent at q: the apex (q's position), then
 /// arc_segments + 1 points on the arc of radius R from heading - alpha to heading + alpha;
 /// the last point joins back to the apex. Throws std::invalid_argument for arc_segments < 1.
-std::vector<Eigen::Vector2d> sector_outline(const SensingParams& sp, const Pose& q, int arc_segments);
+std::vector<Eigen::Vector2d> sector_outline(const SensingParams& sp, const Pose& q,
+                                            int arc_segments);
 
 /// Bearings (rad, relative to the heading, not wrapped) of `rays` rays spread evenly over the
 /// rear footprint [pi - alpha, pi + alpha], the first and last on its edges. Throws

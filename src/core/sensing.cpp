@@ -38,7 +38,8 @@ double sensing(const SensingParams& sp, const Pose& q, const Eigen::Vector2d& p)
   return 1.0 / (1.0 / c.c1 + 1.0 / c.c2 + 1.0 / c.c3);
 }
 
-SensingValue sensing_with_gradient(const SensingParams& sp, const Pose& q, const Eigen::Vector2d& p) {
+SensingValue sensing_with_gradient(const SensingParams& sp, const Pose& q,
+                                   const Eigen::Vector2d& p) {
   SensingValue v;
   const Constraints c = constraints(sp, q, p);
   if (!inside(c)) return v;
@@ -72,7 +73,8 @@ Bounds sector_bounds(const SensingParams& sp, const Pose& q) {
   constexpr double kHalfPi = 1.57079632679489661923;
   for (int k = 0; k < 4; ++k) {
     const double a = k * kHalfPi;
-    if (std::abs(wrap_angle(a - q.theta)) <= sp.alpha) add(q.x + sp.R * std::cos(a), q.y + sp.R * std::sin(a));
+    if (std::abs(wrap_angle(a - q.theta)) <= sp.alpha)
+      add(q.x + sp.R * std::cos(a), q.y + sp.R * std::sin(a));
   }
   return b;
 }

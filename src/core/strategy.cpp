@@ -25,7 +25,8 @@ StrategyResult switching_strategy(const AvoidanceParams& ap, const Pose& q, cons
   double best = std::numeric_limits<double>::infinity();
   for (std::size_t j = 0; j < neighbours.size(); ++j) {
     if (!in_view(ap, q, neighbours[j])) continue;
-    const double gap = (neighbours[j].position - q.position()).norm() - pair_radii(ap, neighbours[j].radius).r;
+    const double gap =
+        (neighbours[j].position - q.position()).norm() - pair_radii(ap, neighbours[j].radius).r;
     if (gap < best) {
       best = gap;
       out.neighbour = static_cast<int>(j);

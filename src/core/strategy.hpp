@@ -2,10 +2,9 @@
 // command, the neighbours in its forward footprint and its rear readings.
 #pragma once
 
+#include <Eigen/Core>
 #include <optional>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "core/avoidance.hpp"
 #include "core/coverage_law.hpp"
@@ -18,8 +17,8 @@ namespace covsim {
 struct Neighbour {
   Eigen::Vector2d position = Eigen::Vector2d::Zero();
   Eigen::Vector2d velocity = Eigen::Vector2d::Zero();  ///< last known, m/s
-  double radius = 0.0;                                  ///< obstacle radius, 0 for agents
-  int id = -1;                                          ///< robot index or obstacle index
+  double radius = 0.0;                                 ///< obstacle radius, 0 for agents
+  int id = -1;                                         ///< robot index or obstacle index
   bool is_obstacle = false;
 };
 

@@ -11,9 +11,12 @@ constexpr double kTwoPi = 6.28318530717958647692;
 
 const char* to_string(AgentMode m) {
   switch (m) {
-    case AgentMode::coverage: return "coverage";
-    case AgentMode::to_waypoint: return "to_waypoint";
-    case AgentMode::turning: return "turning";
+    case AgentMode::coverage:
+      return "coverage";
+    case AgentMode::to_waypoint:
+      return "to_waypoint";
+    case AgentMode::turning:
+      return "turning";
   }
   return "unknown";
 }
@@ -45,7 +48,8 @@ bool Supervisor::stalled(double t, double E) const {
 }
 
 void Supervisor::update(double t, const CoverageMap& global, const std::vector<Pose>& poses,
-                        const std::vector<Obstacle>& obstacles, const std::vector<bool>& touches_uncovered) {
+                        const std::vector<Obstacle>& obstacles,
+                        const std::vector<bool>& touches_uncovered) {
   const double E = global.uncovered_fraction();
   const double elapsed = t - last_t_;
   last_t_ = t;
@@ -59,7 +63,8 @@ void Supervisor::update(double t, const CoverageMap& global, const std::vector<P
       if (dist < p_.arrive_tolerance) {
         a.mode = AgentMode::turning;
         a.turned = 0.0;
-        events_.push_back({t, SupervisorEvent::Kind::arrived, static_cast<int>(i), a.waypoint, false});
+        events_.push_back(
+            {t, SupervisorEvent::Kind::arrived, static_cast<int>(i), a.waypoint, false});
       } else if (dist <= a.best_distance - p_.give_up_progress) {
         a.best_distance = dist;
         a.best_time = t;
@@ -67,14 +72,16 @@ void Supervisor::update(double t, const CoverageMap& global, const std::vector<P
         abandoned_.push_back(a.waypoint);
         a.mode = AgentMode::coverage;
         someone_resumed = true;
-        events_.push_back({t, SupervisorEvent::Kind::gave_up, static_cast<int>(i), a.waypoint, false});
+        events_.push_back(
+            {t, SupervisorEvent::Kind::gave_up, static_cast<int>(i), a.waypoint, false});
       }
     } else if (a.mode == AgentMode::turning) {
       a.turned += p_.turn_rate * elapsed;
       if (touches_uncovered[i] || a.turned >= kTwoPi) {
         a.mode = AgentMode::coverage;
         someone_resumed = true;
-        events_.push_back({t, SupervisorEvent::Kind::resumed, static_cast<int>(i), a.waypoint, false});
+        events_.push_back(
+            {t, SupervisorEvent::Kind::resumed, static_cast<int>(i), a.waypoint, false});
       }
     }
     any_leg = any_leg || a.mode != AgentMode::coverage;
@@ -152,9 +159,9 @@ bool Supervisor::feasible(const Eigen::Vector2d& p, const std::vector<Obstacle>&
   return true;
 }
 
-std::optional<Eigen::Vector2d> Supervisor::pick_closest(const CoverageMap& global, const Eigen::Vector2d& from,
-                                                        const std::vector<Obstacle>& obstacles,
-                                                        const std::vector<Eigen::Vector2d>& taken) const {
+std::optional<Eigen::Vector2d> Supervisor::pick_closest(
+    const CoverageMap& global, const Eigen::Vector2d& from, const std::vector<Obstacle>& obstacles,
+    const std::vector<Eigen::Vector2d>& taken) const {
   const Grid& g = global.grid();
   std::optional<Eigen::Vector2d> best;
   double best_d2 = std::numeric_limits<double>::infinity();
@@ -171,13 +178,14 @@ std::optional<Eigen::Vector2d> Supervisor::pick_closest(const CoverageMap& globa
   return best;
 }
 
-std::optional<Eigen::Vector2d> Supervisor::pick_random_interior(const CoverageMap& global,
-                                                                const std::vector<Obstacle>& obstacles,
-                                                                const std::vector<Eigen::Vector2d>& taken) {
+std::optional<Eigen::Vector2d> Supervisor::pick_random_interior(
+    const CoverageMap& global, const std::vector<Obstacle>& obstacles,
+    const std::vector<Eigen::Vector2d>& taken) {
   const Grid& g = global.grid();
   const float c = static_cast<float>(global.c_star());
   auto uncovered = [&](int ix, int iy) {
-    if (ix < 0 || iy < 0 || ix >= g.nx || iy >= g.ny) return true;  // D's edge does not bound the region
+    if (ix < 0 || iy < 0 || ix >= g.nx || iy >= g.ny)
+      return true;  // D's edge does not bound the region
     const std::size_t k = g.index(ix, iy);
     return global.mask()[k] && global.values()[k] < c;
   };

@@ -3,13 +3,12 @@
 // uncovered area, then hands it back to the coverage law.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <deque>
 #include <optional>
 #include <random>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "core/coverage_law.hpp"
 #include "core/coverage_map.hpp"
@@ -18,18 +17,18 @@
 namespace covsim {
 
 struct SupervisorParams {
-  bool enabled = true;  ///< false: only watch for the first stall, never send waypoints
-  double stall_rate = 2e-4;           ///< |dE/dt| below this (1/s) over `window` is a stall
-  double window = 10.0;               ///< s
-  double obstacle_clearance = 3.5;    ///< min distance of a waypoint from an obstacle surface, m
-  double waypoint_separation = 3.0;   ///< min distance between two agents' waypoints, m
-  double arrive_tolerance = 0.25;     ///< m
-  double cruise_speed = 1.0;          ///< go-to-goal speed, m/s
-  double heading_gain = 2.0;          ///< go-to-goal heading gain, 1/s
-  double turn_rate = 1.0;             ///< in-place turn, rad/s
-  double give_up_progress = 1.0;      ///< m of progress expected within give_up_time
-  double give_up_time = 15.0;         ///< s
-  double min_region_area = 0.25;      ///< m^2; smaller uncovered patches are not sent to
+  bool enabled = true;              ///< false: only watch for the first stall, never send waypoints
+  double stall_rate = 2e-4;         ///< |dE/dt| below this (1/s) over `window` is a stall
+  double window = 10.0;             ///< s
+  double obstacle_clearance = 3.5;  ///< min distance of a waypoint from an obstacle surface, m
+  double waypoint_separation = 3.0;  ///< min distance between two agents' waypoints, m
+  double arrive_tolerance = 0.25;    ///< m
+  double cruise_speed = 1.0;         ///< go-to-goal speed, m/s
+  double heading_gain = 2.0;         ///< go-to-goal heading gain, 1/s
+  double turn_rate = 1.0;            ///< in-place turn, rad/s
+  double give_up_progress = 1.0;     ///< m of progress expected within give_up_time
+  double give_up_time = 15.0;        ///< s
+  double min_region_area = 0.25;     ///< m^2; smaller uncovered patches are not sent to
 };
 
 enum class AgentMode : std::uint8_t {
@@ -82,7 +81,8 @@ class Supervisor {
   bool stalled(double t, double E) const;
   void activate(double t, const CoverageMap& global, const std::vector<Pose>& poses,
                 const std::vector<Obstacle>& obstacles);
-  std::optional<Eigen::Vector2d> pick_closest(const CoverageMap& global, const Eigen::Vector2d& from,
+  std::optional<Eigen::Vector2d> pick_closest(const CoverageMap& global,
+                                              const Eigen::Vector2d& from,
                                               const std::vector<Obstacle>& obstacles,
                                               const std::vector<Eigen::Vector2d>& taken) const;
   std::optional<Eigen::Vector2d> pick_random_interior(const CoverageMap& global,

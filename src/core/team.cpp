@@ -5,16 +5,21 @@
 namespace covsim {
 
 namespace {
-std::shared_ptr<const std::vector<std::uint8_t>> shared_mask(const Grid& g, const std::vector<Obstacle>& obs) {
+std::shared_ptr<const std::vector<std::uint8_t>> shared_mask(const Grid& g,
+                                                             const std::vector<Obstacle>& obs) {
   return std::make_shared<const std::vector<std::uint8_t>>(domain_mask(g, obs));
 }
 }  // namespace
 
-CoverageTeam::CoverageTeam(const Grid& g, const std::vector<Obstacle>& obstacles, std::size_t agents,
-                           const SensingParams& sp, const CoverageParams& cp, LawMap law_map)
-    : sp_(sp), cp_(cp), law_map_(law_map),
+CoverageTeam::CoverageTeam(const Grid& g, const std::vector<Obstacle>& obstacles,
+                           std::size_t agents, const SensingParams& sp, const CoverageParams& cp,
+                           LawMap law_map)
+    : sp_(sp),
+      cp_(cp),
+      law_map_(law_map),
       global_(g, shared_mask(g, obstacles), cp.c_star, CoverageMap::Tracking::coverage_only),
-      patches_(agents), sums_(agents) {
+      patches_(agents),
+      sums_(agents) {
   own_.reserve(agents);
   for (std::size_t i = 0; i < agents; ++i) own_.emplace_back(g, global_.shared_mask(), cp.c_star);
 }

@@ -33,7 +33,9 @@ class CoverageTeam {
   const SensingParams& sensing() const { return sp_; }
   const CoverageParams& coverage() const { return cp_; }
   /// The map that law (11) of agent i integrates against.
-  const CoverageMap& law_map(std::size_t i) const { return law_map_ == LawMap::own ? own_[i] : global_; }
+  const CoverageMap& law_map(std::size_t i) const {
+    return law_map_ == LawMap::own ? own_[i] : global_;
+  }
 
  private:
   SensingParams sp_;

@@ -76,7 +76,8 @@ std::optional<std::string> asset_name(const fs::path& file) {
   const fs::path f = file.lexically_normal();
   for (const fs::path& dir : asset_search_path()) {
     const fs::path rel = f.lexically_relative(dir);
-    if (!rel.empty() && *rel.begin() != ".." && rel.is_relative() && find_asset(rel.string()) == f) {
+    if (!rel.empty() && *rel.begin() != ".." && rel.is_relative() &&
+        find_asset(rel.string()) == f) {
       return rel.string();
     }
   }

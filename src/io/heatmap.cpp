@@ -3,11 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <stdexcept>
-
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <stdexcept>
 
 #include "core/sector.hpp"
 #include "io/output_dir.hpp"
@@ -43,8 +42,8 @@ void check_sizes(const Grid& g, const std::vector<float>& q, const std::vector<s
 }
 
 // Q / C* in 0..255, then JET; row 0 = the top cell row. Mask-0 cells grey.
-cv::Mat colour_cells(const Grid& g, const std::vector<float>& q, const std::vector<std::uint8_t>& mask,
-                     double c_star) {
+cv::Mat colour_cells(const Grid& g, const std::vector<float>& q,
+                     const std::vector<std::uint8_t>& mask, double c_star) {
   cv::Mat level(g.ny, g.nx, CV_8UC1);
   // Single precision and a plain rounding: this runs for every video frame.
   const auto scale = static_cast<float>(255.0 / c_star);
@@ -110,7 +109,8 @@ void draw_overlay(cv::Mat& map, const MapFrame& f, const HeatmapOverlay& o) {
     constexpr int kArcSegments = 32;
     for (const Pose& p : o.robots) {
       std::vector<cv::Point> outline;
-      for (const Eigen::Vector2d& v : sector_outline(o.sensing, p, kArcSegments)) outline.push_back(f(v.x(), v.y()));
+      for (const Eigen::Vector2d& v : sector_outline(o.sensing, p, kArcSegments))
+        outline.push_back(f(v.x(), v.y()));
       cv::polylines(map, outline, true, kWhite, lw, cv::LINE_AA, kShift);
     }
   }
@@ -121,7 +121,8 @@ void draw_overlay(cv::Mat& map, const MapFrame& f, const HeatmapOverlay& o) {
   const double body = std::max(3.0 / f.ppm, 0.4);  // metres on the image
   for (const Pose& p : o.robots) {
     const cv::Point c = f(p.x, p.y);
-    const cv::Point tip = f(p.x + 3.5 * body * std::cos(p.theta), p.y + 3.5 * body * std::sin(p.theta));
+    const cv::Point tip =
+        f(p.x + 3.5 * body * std::cos(p.theta), p.y + 3.5 * body * std::sin(p.theta));
     cv::line(map, c, tip, kWhite, lw + 1, cv::LINE_AA, kShift);
     cv::circle(map, c, f.len(body), kBlack, cv::FILLED, cv::LINE_AA, kShift);
     cv::circle(map, c, f.len(body), kWhite, 1, cv::LINE_AA, kShift);
@@ -130,16 +131,17 @@ void draw_overlay(cv::Mat& map, const MapFrame& f, const HeatmapOverlay& o) {
 
 }  // namespace
 
-BgrImage heatmap_bgr(const Grid& g, const std::vector<float>& q, const std::vector<std::uint8_t>& mask,
-                     double c_star) {
+BgrImage heatmap_bgr(const Grid& g, const std::vector<float>& q,
+                     const std::vector<std::uint8_t>& mask, double c_star) {
   check_sizes(g, q, mask, c_star);
   const cv::Mat bgr = colour_cells(g, q, mask, c_star);
   return {g.nx, g.ny, std::vector<std::uint8_t>(bgr.datastart, bgr.dataend)};
 }
 
-void write_heatmap_png(const std::filesystem::path& file, const Grid& g, const std::vector<float>& q,
-                       const std::vector<std::uint8_t>& mask, double c_star,
-                       const HeatmapOverlay& overlay, int pixels_per_metre, const std::string& title) {
+void write_heatmap_png(const std::filesystem::path& file, const Grid& g,
+                       const std::vector<float>& q, const std::vector<std::uint8_t>& mask,
+                       double c_star, const HeatmapOverlay& overlay, int pixels_per_metre,
+                       const std::string& title) {
   check_sizes(g, q, mask, c_star);
   if (pixels_per_metre < 1) throw std::invalid_argument("heatmap: pixels_per_metre must be >= 1");
   const double ppm = pixels_per_metre;

@@ -2,12 +2,11 @@
 // Q >= C* (OpenCV's JET colour map on Q / C*). OpenCV stays inside heatmap.cpp.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "core/coverage_map.hpp"
 #include "core/geometry.hpp"
@@ -30,14 +29,15 @@ struct HeatmapOverlay {
 /// drawn grey), y up, at `pixels_per_metre` (>= 1), with axes ticked every 5 m, a colour bar
 /// from 0 to C*, and `title` above. Throws std::runtime_error naming the file when it cannot
 /// be written, std::invalid_argument on sizes that do not match the grid.
-void write_heatmap_png(const std::filesystem::path& file, const Grid& g, const std::vector<float>& q,
-                       const std::vector<std::uint8_t>& mask, double c_star,
-                       const HeatmapOverlay& overlay, int pixels_per_metre, const std::string& title);
+void write_heatmap_png(const std::filesystem::path& file, const Grid& g,
+                       const std::vector<float>& q, const std::vector<std::uint8_t>& mask,
+                       double c_star, const HeatmapOverlay& overlay, int pixels_per_metre,
+                       const std::string& title);
 
 /// The same colours, one pixel per cell, no decorations: nx x ny, row 0 = cell row ny - 1 (the
 /// top), cells with mask 0 mid grey. For tests and ground textures.
-BgrImage heatmap_bgr(const Grid& g, const std::vector<float>& q, const std::vector<std::uint8_t>& mask,
-                     double c_star);
+BgrImage heatmap_bgr(const Grid& g, const std::vector<float>& q,
+                     const std::vector<std::uint8_t>& mask, double c_star);
 
 /// Reads an image file (PNG, JPEG...) as BGR; throws std::runtime_error naming the file when it
 /// cannot. For tests and golden-image comparisons without OpenCV in their includes.

@@ -1,21 +1,20 @@
 // Mesh files to TriangleMesh through assimp: read, check, post-process, merge with colours.
 #include "io/mesh_loader.hpp"
 
+#include <assimp/config.h>
+#include <assimp/material.h>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <assimp/Importer.hpp>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
 #include <limits>
 #include <string>
 #include <system_error>
-
-#include <Eigen/Eigenvalues>
-
-#include <assimp/Importer.hpp>
-#include <assimp/config.h>
-#include <assimp/material.h>
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
 
 namespace covsim {
 namespace {
@@ -138,7 +137,8 @@ TriangleMesh load_mesh(const std::filesystem::path& file) {
 }
 
 void require_solid(const TriangleMesh& mesh, const std::filesystem::path& file) {
-  if (mesh.vertices.size() < 4) fail(file, "the mesh has fewer than 4 vertices: it encloses no volume");
+  if (mesh.vertices.size() < 4)
+    fail(file, "the mesh has fewer than 4 vertices: it encloses no volume");
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (const Eigen::Vector3f& v : mesh.vertices) mean += v.cast<double>();
   mean /= static_cast<double>(mesh.vertices.size());

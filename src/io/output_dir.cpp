@@ -52,7 +52,9 @@ const std::string& host_word() {
 
 std::string staging_tag() { return host_word() + "-" + pid_string(); }
 
-bool process_gone(long pid) { return pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH; }
+bool process_gone(long pid) {
+  return pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
+}
 
 // The pid in a leftover's name written by this host, or -1 when it is not one of ours:
 // `.<name>.partial-<host>-<pid>-<n>` or `.<name>.old-<host>-<pid>`.
@@ -87,9 +89,12 @@ std::string read_small_file(const fs::path& p) {
 
 const char* to_string(RunStatus s) {
   switch (s) {
-    case RunStatus::complete: return "complete";
-    case RunStatus::interrupted: return "interrupted";
-    case RunStatus::failed: return "failed";
+    case RunStatus::complete:
+      return "complete";
+    case RunStatus::interrupted:
+      return "interrupted";
+    case RunStatus::failed:
+      return "failed";
   }
   return "failed";
 }
@@ -109,14 +114,19 @@ std::string output_refusal(const fs::path& dir, bool replace_run) {
   if (st.type() == fs::file_type::not_found) return {};
   if (ec) return quoted(dir) + " cannot be examined: " + ec.message();
   switch (st.type()) {
-    case fs::file_type::directory: break;
-    case fs::file_type::symlink: return quoted(dir) + " is a symbolic link; name the folder itself";
-    case fs::file_type::regular: return quoted(dir) + " is a file, not a folder";
-    default: return quoted(dir) + " is a device, pipe or socket, not a folder";
+    case fs::file_type::directory:
+      break;
+    case fs::file_type::symlink:
+      return quoted(dir) + " is a symbolic link; name the folder itself";
+    case fs::file_type::regular:
+      return quoted(dir) + " is a file, not a folder";
+    default:
+      return quoted(dir) + " is a device, pipe or socket, not a folder";
   }
   if (is_run_folder(dir)) {
     if (replace_run) return {};
-    return quoted(dir) + " holds an earlier covsim run; pass --overwrite to replace it, or name another folder";
+    return quoted(dir) +
+           " holds an earlier covsim run; pass --overwrite to replace it, or name another folder";
   }
   const bool empty = fs::is_empty(dir, ec);
   if (ec) return quoted(dir) + " cannot be read: " + ec.message();
@@ -158,7 +168,8 @@ StagedDir::StagedDir(fs::path final_dir, bool replace_run)
   if (name.empty() || name == "." || name == "..") {
     throw OutputRefused("invalid output folder " + quoted(final_dir) + ": it has no name");
   }
-  if (const std::string why = output_refusal(final_, replace_run); !why.empty()) throw OutputRefused(why);
+  if (const std::string why = output_refusal(final_, replace_run); !why.empty())
+    throw OutputRefused(why);
   const fs::path parent = parent_or_dot(final_);
   std::error_code ec;
   fs::create_directories(parent, ec);
@@ -191,9 +202,11 @@ StagedDir::~StagedDir() {
 
 void StagedDir::commit(RunStatus status) {
   if (committed_) return;
-  write_file_atomic(temp_ / kRunMarker, std::string("covsim run\nstatus: ") + to_string(status) + "\n");
+  write_file_atomic(temp_ / kRunMarker,
+                    std::string("covsim run\nstatus: ") + to_string(status) + "\n");
   // Checked again: the target may have changed since the run started.
-  if (const std::string why = output_refusal(final_, replace_run_); !why.empty()) throw OutputRefused(why);
+  if (const std::string why = output_refusal(final_, replace_run_); !why.empty())
+    throw OutputRefused(why);
   std::error_code ec;
   fs::path old;
   if (fs::exists(fs::symlink_status(final_, ec))) {
@@ -231,7 +244,8 @@ void write_file_atomic(const fs::path& file, const std::string& content) {
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
   if (f == nullptr) fail("cannot open " + quoted(tmp), errno);
   errno = 0;
-  const std::size_t written = content.empty() ? 0 : std::fwrite(content.data(), 1, content.size(), f);
+  const std::size_t written =
+      content.empty() ? 0 : std::fwrite(content.data(), 1, content.size(), f);
   if (written != content.size() || std::fflush(f) != 0 || std::ferror(f) != 0) {
     const int err = errno != 0 ? errno : EIO;
     std::fclose(f);

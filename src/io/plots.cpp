@@ -36,9 +36,12 @@ std::string num(double v) {
 std::string gp_quote(const std::string& s) {
   std::string out = "'";
   for (char c : s) {
-    if (c == '\'') out += "''";
-    else if (c == '\n' || c == '\r') out += ' ';
-    else out += c;
+    if (c == '\'')
+      out += "''";
+    else if (c == '\n' || c == '\r')
+      out += ' ';
+    else
+      out += c;
   }
   return out + "'";
 }
@@ -47,8 +50,10 @@ std::string gp_quote(const std::string& s) {
 std::string sh_quote(const std::string& s) {
   std::string out = "'";
   for (char c : s) {
-    if (c == '\'') out += "'\\''";
-    else out += c;
+    if (c == '\'')
+      out += "'\\''";
+    else
+      out += c;
   }
   return out + "'";
 }
@@ -100,9 +105,7 @@ struct Box {
 
 }  // namespace
 
-bool gnuplot_available() {
-  return std::system("gnuplot --version >/dev/null 2>&1") == 0;
-}
+bool gnuplot_available() { return std::system("gnuplot --version >/dev/null 2>&1") == 0; }
 
 std::vector<std::string> write_plots(const PlotInputs& in) {
   if (!gnuplot_available()) return {kMissingWarning};
@@ -137,7 +140,8 @@ std::vector<std::string> write_plots(const PlotInputs& in) {
   Box extent;  // of the paths and D
   if (!for_each_row(series_csv, [&](const std::vector<std::string>& f) {
         double k, x, y;
-        if (f.size() < 4 || !to_double(f[1], k) || !to_double(f[2], x) || !to_double(f[3], y)) return;
+        if (f.size() < 4 || !to_double(f[1], k) || !to_double(f[2], x) || !to_double(f[3], y))
+          return;
         const int robot = static_cast<int>(k);
         auto it = tracks.find(robot);
         if (it == tracks.end()) it = tracks.emplace(robot, Track{x, y, x, y}).first;
@@ -207,12 +211,14 @@ std::vector<std::string> write_plots(const PlotInputs& in) {
        << "plot ";
     std::vector<std::string> items;
     if (robots >= 2) {
-      items.push_back("'global.csv' skip 1 using 1:3 with lines lw 2 lc rgb '#1f77b4' "
-                      "title 'min inter-agent distance'");
+      items.push_back(
+          "'global.csv' skip 1 using 1:3 with lines lw 2 lc rgb '#1f77b4' "
+          "title 'min inter-agent distance'");
     }
     if (!in.obstacles.empty()) {
-      items.push_back("'global.csv' skip 1 using 1:4 with lines lw 2 lc rgb '#ff7f0e' "
-                      "title 'min agent-obstacle clearance'");
+      items.push_back(
+          "'global.csv' skip 1 using 1:4 with lines lw 2 lc rgb '#ff7f0e' "
+          "title 'min agent-obstacle clearance'");
     }
     items.push_back(num(in.r) + " with lines lw 2 dt 2 lc rgb 'red' title " +
                     gp_quote("avoidance radius r = " + num(in.r) + " m"));
@@ -248,15 +254,18 @@ std::vector<std::string> write_plots(const PlotInputs& in) {
       const Domain& d = *in.domain;
       extent.add(d.xmin, d.ymin);
       extent.add(d.xmax, d.ymax);
-      gp << "set object " << object++ << " rect from " << num(d.xmin) << "," << num(d.ymin) << " to "
-         << num(d.xmax) << "," << num(d.ymax) << " behind fs empty border lc rgb 'black' lw 1.5 dt 2\n";
+      gp << "set object " << object++ << " rect from " << num(d.xmin) << "," << num(d.ymin)
+         << " to " << num(d.xmax) << "," << num(d.ymax)
+         << " behind fs empty border lc rgb 'black' lw 1.5 dt 2\n";
     }
-    const double margin = 0.03 * std::max({extent.xmax - extent.xmin, extent.ymax - extent.ymin, 1.0});
+    const double margin =
+        0.03 * std::max({extent.xmax - extent.xmin, extent.ymax - extent.ymin, 1.0});
     gp << "set xrange [" << num(extent.xmin - margin) << ":" << num(extent.xmax + margin) << "]\n"
        << "set yrange [" << num(extent.ymin - margin) << ":" << num(extent.ymax + margin) << "]\n";
     for (const Obstacle& o : in.obstacles) {
-      gp << "set object " << object++ << " circle at " << num(o.centre.x()) << "," << num(o.centre.y())
-         << " size " << num(o.radius) << " front fc rgb '#b0b0b0' fs solid 0.8 border lc rgb 'black'\n";
+      gp << "set object " << object++ << " circle at " << num(o.centre.x()) << ","
+         << num(o.centre.y()) << " size " << num(o.radius)
+         << " front fc rgb '#b0b0b0' fs solid 0.8 border lc rgb 'black'\n";
     }
     gp << "plot ";
     bool first = true;
@@ -264,14 +273,16 @@ std::vector<std::string> write_plots(const PlotInputs& in) {
       if (tracks.count(k) == 0) continue;
       gp << (first ? "" : ", \\\n     ") << "'timeseries.csv' skip 1 using ($2==" << k
          << " ? $3 : NaN):4 with lines lt " << (k % kColourCount + 1) << " "
-         << (k < kMaxKeyedRobots ? "title 'robot " + std::to_string(k) + "'" : std::string("notitle"));
+         << (k < kMaxKeyedRobots ? "title 'robot " + std::to_string(k) + "'"
+                                 : std::string("notitle"));
       first = false;
     }
     gp << ", \\\n     $ends using 1:2:5 with points pt 7 ps 1.6 lc variable notitle"
        << ", \\\n     $ends using 3:4:5 with points pt 2 ps 2 lw 3 lc variable notitle"
        << ", \\\n     NaN with points pt 7 ps 1.6 lc rgb 'black' title 'start'"
        << ", \\\n     NaN with points pt 2 ps 2 lw 3 lc rgb 'black' title 'end'"
-       << (in.domain ? ", \\\n     NaN with lines lw 1.5 dt 2 lc rgb 'black' title 'domain D'" : "") << "\n"
+       << (in.domain ? ", \\\n     NaN with lines lw 1.5 dt 2 lc rgb 'black' title 'domain D'" : "")
+       << "\n"
        << "unset object\n";
   }
   gp << "\nunset output\n";

@@ -48,10 +48,14 @@ std::string format_global_row(const GlobalRow& r) {
 namespace {
 const char* kind_name(SupervisorEvent::Kind k) {
   switch (k) {
-    case SupervisorEvent::Kind::activated: return "activated";
-    case SupervisorEvent::Kind::arrived: return "arrived";
-    case SupervisorEvent::Kind::resumed: return "resumed";
-    case SupervisorEvent::Kind::gave_up: return "gave_up";
+    case SupervisorEvent::Kind::activated:
+      return "activated";
+    case SupervisorEvent::Kind::arrived:
+      return "arrived";
+    case SupervisorEvent::Kind::resumed:
+      return "resumed";
+    case SupervisorEvent::Kind::gave_up:
+      return "gave_up";
   }
   return "unknown";
 }
@@ -65,7 +69,8 @@ std::string format_event_row(const SupervisorEvent& e) {
 
 // ---------------------------------------------------------------------------------------------
 
-CsvLog::CsvLog(std::filesystem::path file, const std::string& header_line) : file_(std::move(file)) {
+CsvLog::CsvLog(std::filesystem::path file, const std::string& header_line)
+    : file_(std::move(file)) {
   f_ = std::fopen(file_.c_str(), "wb");
   if (f_ == nullptr) fail("cannot open for writing", errno);
   row(header_line);
@@ -121,8 +126,8 @@ void CsvLog::close() {
   f_ = nullptr;
   errno = 0;
   if (std::fclose(f) != 0) {
-    throw std::runtime_error("cannot write '" + file_.string() + "': close failed: " +
-                             std::strerror(errno != 0 ? errno : EIO));
+    throw std::runtime_error("cannot write '" + file_.string() +
+                             "': close failed: " + std::strerror(errno != 0 ? errno : EIO));
   }
 }
 
@@ -156,13 +161,27 @@ std::string json_quote(const std::string& s) {
   for (char ch : s) {
     const auto c = static_cast<unsigned char>(ch);
     switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\b': out += "\\b"; break;
-      case '\f': out += "\\f"; break;
-      case '\n': out += "\\n"; break;
-      case '\r': out += "\\r"; break;
-      case '\t': out += "\\t"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\b':
+        out += "\\b";
+        break;
+      case '\f':
+        out += "\\f";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
       default:
         if (c < 0x20 || c == 0x7f) {
           char buf[8];
@@ -276,8 +295,12 @@ void JsonObject::dump_to(std::string& out, int indent, int level) const {
     out += json_quote(e.key);
     out += colon;
     switch (e.kind) {
-      case Entry::Kind::scalar: out += e.scalar; break;
-      case Entry::Kind::object: e.objects.front().dump_to(out, indent, level + 1); break;
+      case Entry::Kind::scalar:
+        out += e.scalar;
+        break;
+      case Entry::Kind::object:
+        e.objects.front().dump_to(out, indent, level + 1);
+        break;
       case Entry::Kind::array:
         if (e.tokens.empty() && e.objects.empty()) {
           out += "[]";

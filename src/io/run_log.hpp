@@ -16,13 +16,13 @@ namespace covsim {
 
 /// One robot at one record time (timeseries.csv).
 struct RobotRow {
-  double t;            ///< s
-  int robot;           ///< 0 .. N-1
-  Pose pose;           ///< m, m, rad
-  double u;            ///< m/s
-  double omega;        ///< rad/s
-  const char* mode;    ///< to_string(AgentMode)
-  double e;            ///< the robot's own coverage error e_i, m^2
+  double t;          ///< s
+  int robot;         ///< 0 .. N-1
+  Pose pose;         ///< m, m, rad
+  double u;          ///< m/s
+  double omega;      ///< rad/s
+  const char* mode;  ///< to_string(AgentMode)
+  double e;          ///< the robot's own coverage error e_i, m^2
 };
 
 /// The team at one record time (global.csv).
@@ -41,10 +41,10 @@ inline constexpr char kEventsHeader[] = "t,kind,agent,x,y,random";
 /// A double as printf "%.9g" ("nan", "inf", "-inf" for the non-finite): locale-free.
 std::string format_double(double v);
 
-std::string format_robot_row(const RobotRow& r);     ///< kTimeseriesHeader's columns
+std::string format_robot_row(const RobotRow& r);  ///< kTimeseriesHeader's columns
 /// The row at the end of a run: the last pose and e_i, no command (u, omega empty), mode `end`.
 std::string format_final_robot_row(double t, int robot, const Pose& pose, double e);
-std::string format_global_row(const GlobalRow& r);   ///< kGlobalHeader's columns
+std::string format_global_row(const GlobalRow& r);  ///< kGlobalHeader's columns
 /// kEventsHeader's columns; kind is activated|arrived|resumed|gave_up, random is 0 or 1.
 std::string format_event_row(const SupervisorEvent& e);
 
@@ -87,7 +87,8 @@ class JsonObject {
   JsonObject& add(const std::string& key, const std::vector<std::string>& v);
   JsonObject& add(const std::string& key, const std::vector<JsonObject>& v);
   /// Any integer type but bool (int, std::int64_t, std::size_t ...), written exactly.
-  template <typename T, typename = std::enable_if_t<std::is_integral_v<T> && !std::is_same_v<T, bool>>>
+  template <typename T,
+            typename = std::enable_if_t<std::is_integral_v<T> && !std::is_same_v<T, bool>>>
   JsonObject& add(const std::string& key, T v) {
     if constexpr (std::is_signed_v<T>) {
       return add_integer(key, static_cast<std::int64_t>(v));
@@ -108,9 +109,9 @@ class JsonObject {
   struct Entry {
     std::string key;
     enum class Kind { scalar, object, array } kind = Kind::scalar;
-    std::string scalar;                 ///< serialised token (scalar)
-    std::vector<std::string> tokens;    ///< serialised elements (array of scalars)
-    std::vector<JsonObject> objects;    ///< one (object) or the elements (array of objects)
+    std::string scalar;               ///< serialised token (scalar)
+    std::vector<std::string> tokens;  ///< serialised elements (array of scalars)
+    std::vector<JsonObject> objects;  ///< one (object) or the elements (array of objects)
   };
   JsonObject& add_integer(const std::string& key, std::int64_t v);
   JsonObject& add_unsigned(const std::string& key, std::uint64_t v);

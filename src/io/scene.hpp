@@ -45,18 +45,18 @@ struct Physics {
 /// Camera frames and videos (src/render draws them, src/io writes them).
 struct RenderSettings {
   bool enabled = true;
-  double rate = 10.0;           ///< frames per second of simulated time
-  bool overview = true;         ///< the top-down view with the coverage map
-  bool robots = true;           ///< every robot's forward camera
-  bool png = false;             ///< PNG sequences under frames/
-  bool video = true;            ///< video/overview.mp4 and video/robots.mp4 (a mosaic)
-  bool depth = false;           ///< 16-bit depth PNGs (mm) under frames/robot_<i>_depth/
-  bool tint_ground = false;     ///< robot cameras see their own coverage map on the ground
-  std::string codec = "avc1";   ///< first choice of video codec: avc1 (H.264), mp4v or MJPG
-  CameraSpec camera;            ///< every robot's forward camera
+  double rate = 10.0;          ///< frames per second of simulated time
+  bool overview = true;        ///< the top-down view with the coverage map
+  bool robots = true;          ///< every robot's forward camera
+  bool png = false;            ///< PNG sequences under frames/
+  bool video = true;           ///< video/overview.mp4 and video/robots.mp4 (a mosaic)
+  bool depth = false;          ///< 16-bit depth PNGs (mm) under frames/robot_<i>_depth/
+  bool tint_ground = false;    ///< robot cameras see their own coverage map on the ground
+  std::string codec = "avc1";  ///< first choice of video codec: avc1 (H.264), mp4v or MJPG
+  CameraSpec camera;           ///< every robot's forward camera
   int overview_width = 500;
   int overview_height = 500;
-  std::string obstacle_mesh;     ///< unit cylinder for rendering, absolute
+  std::string obstacle_mesh;  ///< unit cylinder for rendering, absolute
 };
 
 struct Limits {
@@ -65,43 +65,43 @@ struct Limits {
 };
 
 struct Outputs {
-  double record_every = 0.1;               ///< s of sim time between CSV rows
-  std::vector<double> heatmap_times;       ///< s; the final map is always written
-  bool robot_heatmaps = true;              ///< each robot's own map at the end
+  double record_every = 0.1;          ///< s of sim time between CSV rows
+  std::vector<double> heatmap_times;  ///< s; the final map is always written
+  bool robot_heatmaps = true;         ///< each robot's own map at the end
   bool plots = true;
   int heatmap_pixels_per_metre = 20;
 };
 
 struct Scene {
-  std::string name;          ///< output folder name; defaults to the file's stem
-  std::string source_path;   ///< the file it came from
+  std::string name;         ///< output folder name; defaults to the file's stem
+  std::string source_path;  ///< the file it came from
   std::uint64_t seed = 1;
   ControlMode mode = ControlMode::paper;
   WorldKind world = WorldKind::bullet;
 
   Domain domain;
-  double grid_resolution = 0.05;  ///< m
-  double dt = 0.01;               ///< s
-  double duration = 100.0;        ///< s
-  bool stop_when_covered = false; ///< end the run once E <= covered_threshold
+  double grid_resolution = 0.05;   ///< m
+  double dt = 0.01;                ///< s
+  double duration = 100.0;         ///< s
+  bool stop_when_covered = false;  ///< end the run once E <= covered_threshold
   double covered_threshold = 0.01;
 
   SensingParams sensing;
   CoverageParams coverage;
   LawMap law_map = LawMap::own;
-  AvoidanceParams avoidance;      ///< k_i resolved (from bound (27a) when the file says auto)
-  double k_i_margin = 1.1;        ///< auto k_i = margin * bound (27a)
+  AvoidanceParams avoidance;  ///< k_i resolved (from bound (27a) when the file says auto)
+  double k_i_margin = 1.1;    ///< auto k_i = margin * bound (27a)
   SafetyParams safety;
   SupervisorParams supervisor;
   Limits limits;
 
-  double body_radius = 0.4;       ///< m
-  std::string robot_mesh;         ///< chassis mesh file, absolute (checked to load at scene load)
-  double robot_mass = 10.0;       ///< kg
+  double body_radius = 0.4;  ///< m
+  std::string robot_mesh;    ///< chassis mesh file, absolute (checked to load at scene load)
+  double robot_mass = 10.0;  ///< kg
   double robot_friction = 0.5;
   int rear_rays = 16;
   Physics physics;
-  std::vector<Pose> robots;       ///< resolved initial poses (placement applied)
+  std::vector<Pose> robots;  ///< resolved initial poses (placement applied)
   std::optional<Placement> placement;
   std::vector<Obstacle> obstacles;
 

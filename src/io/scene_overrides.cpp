@@ -42,7 +42,9 @@ YAML::Node unmarked(const YAML::Node& n, std::size_t& budget) {
   --budget;
   YAML::Node out;
   switch (n.Type()) {
-    case YAML::NodeType::Scalar: out = YAML::Node(n.Scalar()); break;
+    case YAML::NodeType::Scalar:
+      out = YAML::Node(n.Scalar());
+      break;
     case YAML::NodeType::Sequence:
       out = YAML::Node(YAML::NodeType::Sequence);
       for (const YAML::Node& e : n) out.push_back(unmarked(e, budget));
@@ -52,7 +54,9 @@ YAML::Node unmarked(const YAML::Node& n, std::size_t& budget) {
       for (auto it = n.begin(); it != n.end(); ++it)
         out.force_insert(unmarked(it->first, budget), unmarked(it->second, budget));
       break;
-    default: out = YAML::Node(YAML::NodeType::Null); break;
+    default:
+      out = YAML::Node(YAML::NodeType::Null);
+      break;
   }
   out.SetTag(n.Tag());  // keeps quoted scalars ("!") apart from plain ones ("?")
   return out;
@@ -65,7 +69,8 @@ YAML::Node parse_override_value(const Override& o, const std::string& origin) {
   try {
     return unmarked(YAML::Load(o.value), budget);
   } catch (const YAML::Exception& e) {
-    throw SceneError(at + "override '" + o.path + "=" + o.value + "': value is not valid YAML: " + e.msg);
+    throw SceneError(at + "override '" + o.path + "=" + o.value +
+                     "': value is not valid YAML: " + e.msg);
   } catch (const TooLarge&) {
     throw SceneError(at + "override '" + o.path + "': the value expands to more than " +
                      std::to_string(kMaxOverrideNodes) + " YAML nodes (aliases included)");
@@ -93,8 +98,10 @@ void apply_override(YAML::Node& root, const Override& o, const std::string& orig
         throw SceneError(what + ": " + here + ": index out of range (list has " +
                          std::to_string(cur.size()) + " entries)");
       if (last) {
-        if (idx == cur.size()) cur.push_back(value);
-        else cur[idx] = value;
+        if (idx == cur.size())
+          cur.push_back(value);
+        else
+          cur[idx] = value;
         return;
       }
       YAML::Node next = cur[idx];

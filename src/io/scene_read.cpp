@@ -76,7 +76,8 @@ Field at(const Field& root, const std::string& path) {
     const YAML::Node& parent = cur;
     const YAML::Node next = parent[c];
     // A missing key gives an invalid node that may not be rebound: stop here.
-    if (!next.IsDefined()) return {YAML::Node(YAML::NodeType::Undefined), join_path(root.path, path), anchor};
+    if (!next.IsDefined())
+      return {YAML::Node(YAML::NodeType::Undefined), join_path(root.path, path), anchor};
     cur.reset(next);
   }
   return {cur, walked, anchor};
@@ -105,22 +106,30 @@ void check_range(const Reporter& rep, const Field& f, double v, const Key& k) {
   const bool hi_ok = r.open_hi ? v < r.hi : v <= r.hi;
   if (lo_ok && hi_ok) return;
   if (k.kind == Kind::integer || k.kind == Kind::placement) {
-    rep.fail(f.where(), f.path, "must be an integer in [" + fmt(r.lo) + ", " + fmt(r.hi) + "], got " + fmt(v));
+    rep.fail(f.where(), f.path,
+             "must be an integer in [" + fmt(r.lo) + ", " + fmt(r.hi) + "], got " + fmt(v));
   }
   if (r.open_lo && r.open_hi) {
-    rep.fail(f.where(), f.path, "must be in (" + fmt(r.lo) + ", " + fmt(r.hi) + ")" + u + ", got " + fmt(v));
+    rep.fail(f.where(), f.path,
+             "must be in (" + fmt(r.lo) + ", " + fmt(r.hi) + ")" + u + ", got " + fmt(v));
   }
-  if (!lo_ok) rep.fail(f.where(), f.path, std::string("must be ") + (r.open_lo ? "> " : ">= ") + fmt(r.lo) + u + ", got " + fmt(v));
-  rep.fail(f.where(), f.path, std::string("must be ") + (r.open_hi ? "< " : "at most ") + fmt(r.hi) + u + ", got " + fmt(v));
+  if (!lo_ok)
+    rep.fail(
+        f.where(), f.path,
+        std::string("must be ") + (r.open_lo ? "> " : ">= ") + fmt(r.lo) + u + ", got " + fmt(v));
+  rep.fail(f.where(), f.path,
+           std::string("must be ") + (r.open_hi ? "< " : "at most ") + fmt(r.hi) + u + ", got " +
+               fmt(v));
 }
 
 /// An angle under `path` in radians or `path_deg` in degrees (at most one), checked against
 /// (lo, hi) in the unit it was given in.
-std::optional<double> read_angle(const Reporter& rep, const Field& root, const Key& k, double lo, double hi,
-                                 const std::string& bound_name = "") {
+std::optional<double> read_angle(const Reporter& rep, const Field& root, const Key& k, double lo,
+                                 double hi, const std::string& bound_name = "") {
   const Field rad = at(root, k.path);
   const Field deg = at(root, k.path + "_deg");
-  if (rad.present() && deg.present()) rep.fail(deg.node, deg.path, "give either " + rad.path + " or " + deg.path + ", not both");
+  if (rad.present() && deg.present())
+    rep.fail(deg.node, deg.path, "give either " + rad.path + " or " + deg.path + ", not both");
   if (!rad.present() && !deg.present()) return std::nullopt;
   const Field& f = rad.present() ? rad : deg;
   const double given = read_number(rep, f);
@@ -129,8 +138,9 @@ std::optional<double> read_angle(const Reporter& rep, const Field& root, const K
   if (!(v > lo && v < hi)) {
     const auto bound = [&](double b) { return in_degrees ? degrees_text(b) : angle_text(b); };
     const std::string hi_text = bound_name.empty() ? bound(hi) : bound_name + " " + bound(hi);
-    rep.fail(f.node, f.path, "must be in (" + bound(lo) + ", " + hi_text + ") " + (in_degrees ? "degrees" : "radians") +
-                                 ", got " + fmt(given));
+    rep.fail(f.node, f.path,
+             "must be in (" + bound(lo) + ", " + hi_text + ") " +
+                 (in_degrees ? "degrees" : "radians") + ", got " + fmt(given));
   }
   return v;
 }
@@ -165,29 +175,38 @@ void read_plain_key(const Reporter& rep, const Field& root, const Key& k, Scene&
       v.integer = read_integer(rep, f);
       check_range(rep, f, static_cast<double>(v.integer), k);
       break;
-    case Kind::boolean: v.flag = read_bool(rep, f); break;
-    case Kind::choice: v.choice = read_choice(rep, f, k.choices); break;
-    default: return;
+    case Kind::boolean:
+      v.flag = read_bool(rep, f);
+      break;
+    case Kind::choice:
+      v.choice = read_choice(rep, f, k.choices);
+      break;
+    default:
+      return;
   }
   k.set(s, v);
 }
 
 bool is_plain(Kind kind) {
-  return kind == Kind::number || kind == Kind::integer || kind == Kind::boolean || kind == Kind::choice ||
-         kind == Kind::angle || kind == Kind::optional_number;
+  return kind == Kind::number || kind == Kind::integer || kind == Kind::boolean ||
+         kind == Kind::choice || kind == Kind::angle || kind == Kind::optional_number;
 }
 
 // ---- keys that span others --------------------------------------------------------------
 
-void read_name_and_seed(const Reporter& rep, const Field& root, const std::string& origin, Scene& s) {
+void read_name_and_seed(const Reporter& rep, const Field& root, const std::string& origin,
+                        Scene& s) {
   const Field name = at(root, "name");
   if (name.present()) {
     s.name = read_string(rep, name);
-    const bool safe = !s.name.empty() && s.name != "." && s.name != ".." &&
-                      std::all_of(s.name.begin(), s.name.end(), [](char c) {
-                        return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
-                      });
-    check(rep, safe, name, "must be a non-empty folder name of letters, digits, '_', '-' and '.', got '" + s.name + "'");
+    const bool safe =
+        !s.name.empty() && s.name != "." && s.name != ".." &&
+        std::all_of(s.name.begin(), s.name.end(), [](char c) {
+          return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+        });
+    check(rep, safe, name,
+          "must be a non-empty folder name of letters, digits, '_', '-' and '.', got '" + s.name +
+              "'");
   } else {
     s.name = fs::path(origin).stem().string();
     if (s.name.empty()) s.name = "scene";
@@ -204,8 +223,8 @@ void read_name_and_seed(const Reporter& rep, const Field& root, const std::strin
 
 /// A mesh named relative to the scene file's folder, or found in the asset path; loaded now
 /// so that a bad one is named with the field that named it.
-std::string read_mesh(const Reporter& rep, const Field& root, const Key& k, const std::string& origin, bool load,
-                      bool solid) {
+std::string read_mesh(const Reporter& rep, const Field& root, const Key& k,
+                      const std::string& origin, bool load, bool solid) {
   const Field f = at(root, k.path);
   const std::string given = f.present() ? read_string(rep, f) : k.default_doc;
   fs::path mesh = given;
@@ -227,7 +246,10 @@ std::string read_mesh(const Reporter& rep, const Field& root, const Key& k, cons
     if (solid) require_solid(loaded, resolved);
   } catch (const AssetError& e) {
     if (f.present()) rep.fail(f.node, f.path, e.what());
-    rep.fail(f.where(), f.path, std::string("the default mesh (") + given + ", searched in COVSIM_ASSET_PATH, the installed assets and the build tree): " + e.what());
+    rep.fail(f.where(), f.path,
+             std::string("the default mesh (") + given +
+                 ", searched in COVSIM_ASSET_PATH, the installed assets and the build tree): " +
+                 e.what());
   }
   return resolved;
 }
@@ -241,12 +263,14 @@ void read_domain_grid_time(const Reporter& rep, const Field& root, Scene& s) {
   const auto lo = read_tuple(rep, lo_f, 2, "[x, y]");
   const auto hi = read_tuple(rep, hi_f, 2, "[x, y]");
   for (std::size_t i = 0; i < 2; ++i) {
-    check_range(rep, {lo_f.node[i], join_path(lo_f.path, std::to_string(i)), lo_f.node}, lo[i], key("domain.min"));
-    check_range(rep, {hi_f.node[i], join_path(hi_f.path, std::to_string(i)), hi_f.node}, hi[i], key("domain.max"));
+    check_range(rep, {lo_f.node[i], join_path(lo_f.path, std::to_string(i)), lo_f.node}, lo[i],
+                key("domain.min"));
+    check_range(rep, {hi_f.node[i], join_path(hi_f.path, std::to_string(i)), hi_f.node}, hi[i],
+                key("domain.max"));
   }
   check(rep, hi[0] > lo[0] && hi[1] > lo[1], hi_f,
-        "must exceed domain.min in both coordinates, got min [" + fmt(lo[0]) + ", " + fmt(lo[1]) + "] and max [" +
-            fmt(hi[0]) + ", " + fmt(hi[1]) + "]");
+        "must exceed domain.min in both coordinates, got min [" + fmt(lo[0]) + ", " + fmt(lo[1]) +
+            "] and max [" + fmt(hi[0]) + ", " + fmt(hi[1]) + "]");
   s.domain = Domain{lo[0], lo[1], hi[0], hi[1]};
 
   const Field res = at(root, "grid.resolution");
@@ -254,12 +278,14 @@ void read_domain_grid_time(const Reporter& rep, const Field& root, Scene& s) {
   read_plain_key(rep, root, key("grid.resolution"), s);
   const double h = s.grid_resolution;
   check(rep, h <= std::min(s.domain.width(), s.domain.height()), res,
-        "must be at most the domain's shorter side " + fmt(std::min(s.domain.width(), s.domain.height())) + " m, got " + fmt(h));
+        "must be at most the domain's shorter side " +
+            fmt(std::min(s.domain.width(), s.domain.height())) + " m, got " + fmt(h));
   for (const auto& [side, len] : {std::pair<const char*, double>{"width", s.domain.width()},
                                   std::pair<const char*, double>{"height", s.domain.height()}}) {
     const double n = std::round(len / h);
     // Cell indices are ints; the memory check bounds the total long before this.
-    check(rep, n <= 1e8, res, std::string("gives ") + fmt(n) + " cells along the domain " + side + ", more than 1e8");
+    check(rep, n <= 1e8, res,
+          std::string("gives ") + fmt(n) + " cells along the domain " + side + ", more than 1e8");
     check(rep, n >= 1.0 && std::abs(len - n * h) <= 1e-6 * h, res,
           std::string("the domain ") + side + " " + fmt(len) + " is not a multiple of " + fmt(h));
   }
@@ -274,10 +300,12 @@ void read_domain_grid_time(const Reporter& rep, const Field& root, Scene& s) {
   s.duration = read_number(rep, dur);
   check(rep, s.dt > 0.0, dt, "must be > 0 s, got " + fmt(s.dt));
   check(rep, s.duration > 0.0, dur, "must be > 0 s, got " + fmt(s.duration));
-  check(rep, s.dt <= s.duration, dt, "must not exceed time.duration (" + fmt(s.duration) + "), got " + fmt(s.dt));
+  check(rep, s.dt <= s.duration, dt,
+        "must not exceed time.duration (" + fmt(s.duration) + "), got " + fmt(s.dt));
   // A run takes duration / dt steps exactly: no overshoot, no silent rounding.
   const double steps = s.duration / s.dt;
-  check(rep, steps <= 1e9, dur, "is " + fmt(steps) + " steps of time.dt = " + fmt(s.dt) + ", more than 1e9");
+  check(rep, steps <= 1e9, dur,
+        "is " + fmt(steps) + " steps of time.dt = " + fmt(s.dt) + ", more than 1e9");
   check(rep, std::abs(steps - std::round(steps)) <= 1e-6 * std::max(1.0, steps), dur,
         "must be a whole number of time.dt = " + fmt(s.dt) + " steps, got " + fmt(s.duration));
   check_range(rep, dt, s.dt, key("time.dt"));
@@ -287,9 +315,11 @@ void read_domain_grid_time(const Reporter& rep, const Field& root, Scene& s) {
 /// Frame rate and substeps are bounded per control step.
 void check_against_dt(const Reporter& rep, const Field& root, const Scene& s) {
   check(rep, s.render.rate * s.dt <= 1.0 + 1e-9, at(root, "render.rate"),
-        "must not exceed one frame a step, 1 / time.dt = " + fmt(1.0 / s.dt) + ", got " + fmt(s.render.rate));
+        "must not exceed one frame a step, 1 / time.dt = " + fmt(1.0 / s.dt) + ", got " +
+            fmt(s.render.rate));
   check(rep, s.physics.substep_hz * s.dt <= 10000.0, at(root, "physics.substep_hz"),
-        "asks for more than 10000 substeps a step (time.dt = " + fmt(s.dt) + "), got " + fmt(s.physics.substep_hz));
+        "asks for more than 10000 substeps a step (time.dt = " + fmt(s.dt) + "), got " +
+            fmt(s.physics.substep_hz));
 }
 
 void read_avoidance(const Reporter& rep, const Field& root, Scene& s) {
@@ -298,10 +328,12 @@ void read_avoidance(const Reporter& rep, const Field& root, Scene& s) {
   const Field rd = at(root, "avoidance.detection_radius");
   a.R_d = rd.present() ? read_number(rep, rd) : s.sensing.R;
   check(rep, a.R_d > a.r, rd,
-        "must exceed avoidance.r (" + fmt(a.r) + "), got " + fmt(a.R_d) + (rd.present() ? "" : " (defaulted to sensing.range)"));
+        "must exceed avoidance.r (" + fmt(a.r) + "), got " + fmt(a.R_d) +
+            (rd.present() ? "" : " (defaulted to sensing.range)"));
   check_range(rep, rd, a.R_d, key("avoidance.detection_radius"));
   a.beta = s.sensing.alpha / 2.0;
-  if (auto b = read_angle(rep, root, key("avoidance.beta"), 0.0, a.alpha, "sensing half-angle")) a.beta = *b;
+  if (auto b = read_angle(rep, root, key("avoidance.beta"), 0.0, a.alpha, "sensing half-angle"))
+    a.beta = *b;
 
   const Field ki = at(root, "avoidance.k_i");
   if (ki.present() && !(ki.node.IsScalar() && ki.node.Scalar() == "auto")) {
@@ -311,10 +343,12 @@ void read_avoidance(const Reporter& rep, const Field& root, Scene& s) {
     a.k_i = read_number(rep, ki);
     check_range(rep, ki, a.k_i, key("avoidance.k_i"));
   } else {
-    a.k_i = s.k_i_margin * backing_speed_bound(s.coverage.k_u, s.sensing.alpha, s.coverage.c_star, s.sensing.R);
+    a.k_i = s.k_i_margin *
+            backing_speed_bound(s.coverage.k_u, s.sensing.alpha, s.coverage.c_star, s.sensing.R);
     check(rep, a.k_i <= kMaxSpeed, ki,
           "auto (k_i_margin x bound (27a) from coverage.k_u, coverage.c_star, sensing.range and "
-          "sensing.half_angle) gives " + fmt(a.k_i) + " m/s, more than " + fmt(kMaxSpeed) +
+          "sensing.half_angle) gives " +
+              fmt(a.k_i) + " m/s, more than " + fmt(kMaxSpeed) +
               " m/s; lower those or give k_i as a number");
   }
   s.safety.r = a.r;
@@ -331,7 +365,8 @@ void read_obstacles(const Reporter& rep, const Field& root, Scene& s) {
     if (!c.present()) rep.fail(item.node, c.path, "missing required field");
     const auto xy = read_tuple(rep, c, 2, "[x, y]");
     for (std::size_t j = 0; j < 2; ++j) {
-      check_range(rep, {c.node[j], join_path(c.path, std::to_string(j)), c.node}, xy[j], key("obstacles.*.centre"));
+      check_range(rep, {c.node[j], join_path(c.path, std::to_string(j)), c.node}, xy[j],
+                  key("obstacles.*.centre"));
     }
     o.centre = Eigen::Vector2d(xy[0], xy[1]);
     const Field r = at(item, "radius");
@@ -348,8 +383,8 @@ void read_obstacles(const Reporter& rep, const Field& root, Scene& s) {
     const double nx = std::clamp(o.centre.x(), s.domain.xmin, s.domain.xmax);
     const double ny = std::clamp(o.centre.y(), s.domain.ymin, s.domain.ymax);
     check(rep, std::hypot(o.centre.x() - nx, o.centre.y() - ny) < o.radius, c,
-          "obstacle at (" + fmt(o.centre.x()) + ", " + fmt(o.centre.y()) + ") with radius " + fmt(o.radius) +
-              " lies wholly outside the domain");
+          "obstacle at (" + fmt(o.centre.x()) + ", " + fmt(o.centre.y()) + ") with radius " +
+              fmt(o.radius) + " lies wholly outside the domain");
     s.obstacles.push_back(o);
   }
 }
@@ -357,8 +392,9 @@ void read_obstacles(const Reporter& rep, const Field& root, Scene& s) {
 /// Uniform double in [0, 1) from the top 53 bits: portable, unlike uniform_real_distribution.
 double unit(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
-std::vector<Pose> place_robots(const Reporter& rep, const Field& where, const Placement& pl, std::uint64_t seed,
-                               const Domain& d, double body_radius, const std::vector<Obstacle>& obstacles) {
+std::vector<Pose> place_robots(const Reporter& rep, const Field& where, const Placement& pl,
+                               std::uint64_t seed, const Domain& d, double body_radius,
+                               const std::vector<Obstacle>& obstacles) {
   // Never closer than the overlap and inside-D checks allow, whatever the file says.
   const double margin = std::max(pl.margin, body_radius);
   const double between = std::max(pl.clearance, 2.0 * body_radius);
@@ -366,14 +402,16 @@ std::vector<Pose> place_robots(const Reporter& rep, const Field& where, const Pl
   const double w = d.width() - 2.0 * margin;
   const double h = d.height() - 2.0 * margin;
   if (w <= 0.0 || h <= 0.0)
-    rep.fail(where.where(), where.path + ".margin", "margin " + fmt(margin) + " leaves no room inside the domain");
+    rep.fail(where.where(), where.path + ".margin",
+             "margin " + fmt(margin) + " leaves no room inside the domain");
   // Discs of diameter `between` pack no denser than pi / (2 sqrt 3): more would search for ever.
   const double area = (w + between) * (h + between);
   const double need = pl.count * kPi * 0.25 * between * between;
   if (need > 0.9069 * area)
     rep.fail(where.where(), where.path,
-             std::to_string(pl.count) + " robots at least " + fmt(between) + " m apart cannot fit in the " + fmt(w) +
-                 " x " + fmt(h) + " m left inside the margin; lower count or clearance (" + fmt(pl.clearance) +
+             std::to_string(pl.count) + " robots at least " + fmt(between) +
+                 " m apart cannot fit in the " + fmt(w) + " x " + fmt(h) +
+                 " m left inside the margin; lower count or clearance (" + fmt(pl.clearance) +
                  ") or margin (" + fmt(pl.margin) + ")");
   std::mt19937_64 rng(seed);
   std::vector<Pose> poses;
@@ -386,9 +424,11 @@ std::vector<Pose> place_robots(const Reporter& rep, const Field& where, const Pl
       p.theta = kPi - unit(rng) * 2.0 * kPi;  // (-pi, pi]
       const Eigen::Vector2d c = p.position();
       const bool ok =
-          std::none_of(poses.begin(), poses.end(), [&](const Pose& q) { return (c - q.position()).norm() < between; }) &&
-          std::none_of(obstacles.begin(), obstacles.end(),
-                       [&](const Obstacle& o) { return (c - o.centre).norm() - o.radius < from_surface; });
+          std::none_of(poses.begin(), poses.end(),
+                       [&](const Pose& q) { return (c - q.position()).norm() < between; }) &&
+          std::none_of(obstacles.begin(), obstacles.end(), [&](const Obstacle& o) {
+            return (c - o.centre).norm() - o.radius < from_surface;
+          });
       if (ok) {
         poses.push_back(p);
         placed = true;
@@ -396,9 +436,10 @@ std::vector<Pose> place_robots(const Reporter& rep, const Field& where, const Pl
     }
     if (!placed)
       rep.fail(where.where(), where.path,
-               "could not place robot " + std::to_string(k) + " of " + std::to_string(pl.count) + " after " +
-                   std::to_string(kPlacementAttempts) + " attempts; lower count or clearance (" + fmt(pl.clearance) +
-                   ") or margin (" + fmt(pl.margin) + ")");
+               "could not place robot " + std::to_string(k) + " of " + std::to_string(pl.count) +
+                   " after " + std::to_string(kPlacementAttempts) +
+                   " attempts; lower count or clearance (" + fmt(pl.clearance) + ") or margin (" +
+                   fmt(pl.margin) + ")");
   }
   return poses;
 }
@@ -410,7 +451,8 @@ void read_robots(const Reporter& rep, const Field& root, Scene& s) {
   const Field poses = at(root, "robots.poses");
   const Field placement = at(root, "robots.placement");
   if (poses.present() && placement.present())
-    rep.fail(placement.node, placement.path, "give either robots.poses or robots.placement, not both");
+    rep.fail(placement.node, placement.path,
+             "give either robots.poses or robots.placement, not both");
   if (!poses.present() && !placement.present())
     rep.fail(robots.node, "robots", "missing robots.poses or robots.placement (give exactly one)");
   std::vector<Field> where;  // per robot, for the checks below
@@ -430,10 +472,11 @@ void read_robots(const Reporter& rep, const Field& root, Scene& s) {
     if (!cf.present()) rep.fail(cf.where(), cf.path, "missing required field");
     const long long n = read_integer(rep, cf);
     check(rep, n >= 1 && n <= static_cast<long long>(kMaxRobots), cf,
-          "must be an integer in [1, " + std::to_string(kMaxRobots) + "] (the robot list is empty otherwise), got " +
-              std::to_string(n));
+          "must be an integer in [1, " + std::to_string(kMaxRobots) +
+              "] (the robot list is empty otherwise), got " + std::to_string(n));
     pl.count = static_cast<int>(n);
-    for (const auto& [name, value] : {std::pair<const char*, double*>{"clearance", &pl.clearance}, {"margin", &pl.margin}}) {
+    for (const auto& [name, value] :
+         {std::pair<const char*, double*>{"clearance", &pl.clearance}, {"margin", &pl.margin}}) {
       const Field f = at(root, std::string("robots.placement.") + name);
       if (!f.present()) continue;
       *value = read_number(rep, f);
@@ -447,21 +490,22 @@ void read_robots(const Reporter& rep, const Field& root, Scene& s) {
   const double br = s.body_radius;
   for (std::size_t i = 0; i < s.robots.size(); ++i) {
     const Pose& q = s.robots[i];
-    const std::string name = "robot " + std::to_string(i) + " at (" + fmt(q.x) + ", " + fmt(q.y) + ")";
-    check(rep, q.x - d.xmin >= br && d.xmax - q.x >= br && q.y - d.ymin >= br && d.ymax - q.y >= br, where[i],
-          name + " is not at least body_radius " + fmt(br) + " inside the domain");
+    const std::string name =
+        "robot " + std::to_string(i) + " at (" + fmt(q.x) + ", " + fmt(q.y) + ")";
+    check(rep, q.x - d.xmin >= br && d.xmax - q.x >= br && q.y - d.ymin >= br && d.ymax - q.y >= br,
+          where[i], name + " is not at least body_radius " + fmt(br) + " inside the domain");
     for (std::size_t j = 0; j < i; ++j) {
       const double dist = (q.position() - s.robots[j].position()).norm();
       check(rep, dist >= 2.0 * br, where[i],
-            name + " overlaps robot " + std::to_string(j) + ": centre distance " + fmt(dist) + " < 2 * body_radius = " +
-                fmt(2.0 * br));
+            name + " overlaps robot " + std::to_string(j) + ": centre distance " + fmt(dist) +
+                " < 2 * body_radius = " + fmt(2.0 * br));
     }
     for (std::size_t j = 0; j < s.obstacles.size(); ++j) {
       const Obstacle& o = s.obstacles[j];
       const double dist = (q.position() - o.centre).norm();
       check(rep, dist >= o.radius + br, where[i],
-            name + " overlaps obstacle " + std::to_string(j) + ": distance from its centre " + fmt(dist) +
-                " < radius + body_radius = " + fmt(o.radius + br));
+            name + " overlaps obstacle " + std::to_string(j) + ": distance from its centre " +
+                fmt(dist) + " < radius + body_radius = " + fmt(o.radius + br));
     }
   }
 }
@@ -484,7 +528,8 @@ void read_outputs(const Reporter& rep, const Field& root, Scene& s) {
   check(rep, pixels <= kMaxHeatmapPixels, ppm,
         "makes heatmaps of " + fmt(pixels) + " pixels for this " + fmt(s.domain.width()) + " x " +
             fmt(s.domain.height()) + " m domain at " + fmt(scale) + " pixels a metre" +
-            (ppm.present() ? "" : " (the default)") + ", more than 1e8; lower outputs.pixels_per_metre");
+            (ppm.present() ? "" : " (the default)") +
+            ", more than 1e8; lower outputs.pixels_per_metre");
 }
 
 /// The 0-based line where a second document starts, or -1. Counted by the markers rather than
@@ -495,7 +540,9 @@ int second_document_line(const std::string& yaml) {
   std::istringstream in(yaml);
   int line = 0;
   for (std::string l; std::getline(in, l); ++line) {
-    const auto marker = [&](const char* m) { return l.rfind(m, 0) == 0 && (l.size() == 3 || l[3] == ' ' || l[3] == '\t' || l[3] == '\r'); };
+    const auto marker = [&](const char* m) {
+      return l.rfind(m, 0) == 0 && (l.size() == 3 || l[3] == ' ' || l[3] == '\t' || l[3] == '\r');
+    };
     if (marker("---")) {
       if (content || ended) return line;
       continue;
@@ -513,9 +560,11 @@ int second_document_line(const std::string& yaml) {
 }
 
 Scene build_scene(const YAML::Node& root_node, const Reporter& rep, const std::string& origin) {
-  if (!root_node.IsDefined() || root_node.IsNull()) rep.fail_line(-1, "the scene is empty; expected a map of settings");
+  if (!root_node.IsDefined() || root_node.IsNull())
+    rep.fail_line(-1, "the scene is empty; expected a map of settings");
   if (!root_node.IsMap())
-    rep.fail(root_node, "", "expected a map of settings at the top level, got " + describe(root_node));
+    rep.fail(root_node, "",
+             "expected a map of settings at the top level, got " + describe(root_node));
   const Field root{root_node, "", root_node};
   validate(rep, root, "");
   Scene s;
@@ -523,10 +572,12 @@ Scene build_scene(const YAML::Node& root_node, const Reporter& rep, const std::s
   read_name_and_seed(rep, root, origin, s);
   for (const Key& k : keys()) {
     // The grid and the time step are read with the checks that span them, below.
-    const bool spanning = k.path == "grid.resolution" || k.path == "time.dt" || k.path == "time.duration";
+    const bool spanning =
+        k.path == "grid.resolution" || k.path == "time.dt" || k.path == "time.duration";
     if (is_plain(k.kind) && !spanning) read_plain_key(rep, root, k, s);
   }
-  s.render.obstacle_mesh = read_mesh(rep, root, key("render.obstacle_mesh"), origin, s.render.enabled, false);
+  s.render.obstacle_mesh =
+      read_mesh(rep, root, key("render.obstacle_mesh"), origin, s.render.enabled, false);
   s.robot_mesh = read_mesh(rep, root, key("robots.mesh"), origin, true, true);
   read_domain_grid_time(rep, root, s);
   check_against_dt(rep, root, s);
@@ -539,15 +590,19 @@ Scene build_scene(const YAML::Node& root_node, const Reporter& rep, const std::s
 
 }  // namespace
 
-Scene load_scene_text(const std::string& yaml, const std::string& origin, const std::vector<Override>& overrides) {
+Scene load_scene_text(const std::string& yaml, const std::string& origin,
+                      const std::vector<Override>& overrides) {
   const Reporter rep(origin);
   const auto separators = static_cast<std::size_t>(
       std::count_if(yaml.begin(), yaml.end(), [](char c) { return c == ',' || c == '\n'; }));
   if (separators > kMaxSceneSeparators)
-    rep.fail_line(-1, "the scene has " + std::to_string(separators) + " list entries and lines, more than " +
-                          std::to_string(kMaxSceneSeparators) + "; a scene file holds settings, not data");
+    rep.fail_line(
+        -1, "the scene has " + std::to_string(separators) + " list entries and lines, more than " +
+                std::to_string(kMaxSceneSeparators) + "; a scene file holds settings, not data");
   if (const int line = second_document_line(yaml); line >= 0)
-    rep.fail_line(line, "a second YAML document starts here; a scene is one document (remove the '---' separator)");
+    rep.fail_line(
+        line,
+        "a second YAML document starts here; a scene is one document (remove the '---' separator)");
   YAML::Node root;
   try {
     root = YAML::Load(yaml);
@@ -571,14 +626,17 @@ Scene load_scene(const std::string& path, const std::vector<Override>& overrides
   const auto st = fs::status(path, ec);
   if (st.type() == fs::file_type::not_found)
     throw SceneError(path + ": cannot open scene file: " + std::strerror(ENOENT));
-  if (st.type() == fs::file_type::directory) throw SceneError(path + ": cannot read scene file: " + std::strerror(EISDIR));
+  if (st.type() == fs::file_type::directory)
+    throw SceneError(path + ": cannot read scene file: " + std::strerror(EISDIR));
   if (!ec && st.type() != fs::file_type::regular)
-    throw SceneError(path + ": cannot read scene file: not a regular file (a device, pipe or socket)");
+    throw SceneError(path +
+                     ": cannot read scene file: not a regular file (a device, pipe or socket)");
   if (!ec) {
     const std::uintmax_t size = fs::file_size(path, ec);
     if (!ec && size > kMaxSceneBytes)
-      throw SceneError(path + ": cannot read scene file: " + std::to_string(size) + " bytes, more than the " +
-                       std::to_string(kMaxSceneBytes) + " a scene file may have");
+      throw SceneError(path + ": cannot read scene file: " + std::to_string(size) +
+                       " bytes, more than the " + std::to_string(kMaxSceneBytes) +
+                       " a scene file may have");
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) {

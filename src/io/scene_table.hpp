@@ -31,17 +31,17 @@ enum class Kind {
   angle,            ///< radians under the key, or degrees under `<key>_deg`
   optional_number,  ///< a number, or absent for none
   // Read by explicit code beside the table (defaults or checks that span keys):
-  name,             ///< the output folder's name
-  seed,             ///< a 64-bit unsigned integer
-  point,            ///< [x, y]
-  mesh,             ///< a mesh file, relative to the scene file or in the asset path
-  derived_number,   ///< a number whose default comes from another key
-  derived_angle,    ///< an angle whose default comes from another key
-  k_i,              ///< a number or `auto`
-  poses,            ///< a list of [x, y, theta]
-  placement,        ///< a field of robots.placement (resolved into poses, never written)
-  obstacles,        ///< a list of maps obstacles.*
-  times,            ///< a list of times
+  name,            ///< the output folder's name
+  seed,            ///< a 64-bit unsigned integer
+  point,           ///< [x, y]
+  mesh,            ///< a mesh file, relative to the scene file or in the asset path
+  derived_number,  ///< a number whose default comes from another key
+  derived_angle,   ///< an angle whose default comes from another key
+  k_i,             ///< a number or `auto`
+  poses,           ///< a list of [x, y, theta]
+  placement,       ///< a field of robots.placement (resolved into poses, never written)
+  obstacles,       ///< a list of maps obstacles.*
+  times,           ///< a list of times
 };
 
 /// An interval; open ends exclude the bound.

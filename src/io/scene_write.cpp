@@ -30,20 +30,28 @@ YAML::Node value_node(const Key& k, const Value& v) {
     case Kind::angle:
     case Kind::derived_number:
     case Kind::derived_angle:
-    case Kind::k_i: return scalar(fmt(v.number));
-    case Kind::integer: return scalar(std::to_string(v.integer));
-    case Kind::boolean: return scalar(v.flag ? "true" : "false");
-    case Kind::choice: return scalar(k.choices.at(v.choice));
-    case Kind::optional_number: return v.maybe ? scalar(fmt(*v.maybe)) : YAML::Node(YAML::NodeType::Undefined);
+    case Kind::k_i:
+      return scalar(fmt(v.number));
+    case Kind::integer:
+      return scalar(std::to_string(v.integer));
+    case Kind::boolean:
+      return scalar(v.flag ? "true" : "false");
+    case Kind::choice:
+      return scalar(k.choices.at(v.choice));
+    case Kind::optional_number:
+      return v.maybe ? scalar(fmt(*v.maybe)) : YAML::Node(YAML::NodeType::Undefined);
     case Kind::name:
-    case Kind::seed: return scalar(v.text);
+    case Kind::seed:
+      return scalar(v.text);
     case Kind::mesh: {
       // Named from the asset path where it lies there, so that the file runs on any machine.
       const std::optional<std::string> name = asset_name(v.text);
       return scalar(name ? *name : v.text);
     }
-    case Kind::point: return flow_numbers(v.numbers);
-    default: return YAML::Node(YAML::NodeType::Undefined);
+    case Kind::point:
+      return flow_numbers(v.numbers);
+    default:
+      return YAML::Node(YAML::NodeType::Undefined);
   }
 }
 
@@ -105,26 +113,40 @@ std::string emit(const YAML::Node& root) {
 std::string kind_text(const Key& k) {
   switch (k.kind) {
     case Kind::number:
-    case Kind::derived_number: return "number";
+    case Kind::derived_number:
+      return "number";
     case Kind::integer:
-    case Kind::seed: return "integer";
-    case Kind::boolean: return "true or false";
+    case Kind::seed:
+      return "integer";
+    case Kind::boolean:
+      return "true or false";
     case Kind::choice: {
       std::string out;
-      for (std::size_t i = 0; i < k.choices.size(); ++i) out += (i ? " \\| " : "") + std::string(k.choices[i]);
+      for (std::size_t i = 0; i < k.choices.size(); ++i)
+        out += (i ? " \\| " : "") + std::string(k.choices[i]);
       return out;
     }
     case Kind::angle:
-    case Kind::derived_angle: return "angle (rad; `_deg`: degrees)";
-    case Kind::optional_number: return "number or absent";
-    case Kind::name: return "name";
-    case Kind::point: return "[x, y]";
-    case Kind::mesh: return "mesh file";
-    case Kind::k_i: return "number or `auto`";
-    case Kind::poses: return "list of [x, y, theta]";
-    case Kind::placement: return k.path == "robots.placement.count" ? "integer" : "number";
-    case Kind::obstacles: return "list of maps";
-    case Kind::times: return "list of numbers";
+    case Kind::derived_angle:
+      return "angle (rad; `_deg`: degrees)";
+    case Kind::optional_number:
+      return "number or absent";
+    case Kind::name:
+      return "name";
+    case Kind::point:
+      return "[x, y]";
+    case Kind::mesh:
+      return "mesh file";
+    case Kind::k_i:
+      return "number or `auto`";
+    case Kind::poses:
+      return "list of [x, y, theta]";
+    case Kind::placement:
+      return k.path == "robots.placement.count" ? "integer" : "number";
+    case Kind::obstacles:
+      return "list of maps";
+    case Kind::times:
+      return "list of numbers";
   }
   return "";
 }
@@ -158,10 +180,12 @@ std::string default_text(const Key& k) {
 }  // namespace
 
 std::string scene_to_yaml(const Scene& s) {
-  std::string head = "# covsim resolved scene (from " + s.source_path + "): every default filled, poses explicit, k_i numeric\n";
+  std::string head = "# covsim resolved scene (from " + s.source_path +
+                     "): every default filled, poses explicit, k_i numeric\n";
   if (s.placement) {
-    head += "# robots placed from seed " + std::to_string(s.seed) + ": count " + std::to_string(s.placement->count) +
-            ", clearance " + fmt(s.placement->clearance) + ", margin " + fmt(s.placement->margin) + "\n";
+    head += "# robots placed from seed " + std::to_string(s.seed) + ": count " +
+            std::to_string(s.placement->count) + ", clearance " + fmt(s.placement->clearance) +
+            ", margin " + fmt(s.placement->margin) + "\n";
   }
   return head + emit(scene_node(s));
 }
@@ -190,16 +214,25 @@ std::vector<std::string> scene_key_paths() {
 std::string scene_reference_markdown() {
   std::ostringstream md;
   md << "# Scene file reference\n\n"
-     << "Generated from the key table in `src/io/scene_keys.cpp` (`covsim reference` prints it; a test\n"
-     << "fails when this file and the table disagree). A scene is one YAML document; unknown keys are\n"
-     << "errors. `covsim defaults` prints a valid scene with every key at its default. Ranges: `(` and\n"
+     << "Generated from the key table in `src/io/scene_keys.cpp` (`covsim reference` prints it; a "
+        "test\n"
+     << "fails when this file and the table disagree). A scene is one YAML document; unknown keys "
+        "are\n"
+     << "errors. `covsim defaults` prints a valid scene with every key at its default. Ranges: `(` "
+        "and\n"
      << "`)` exclude the bound, `[` and `]` include it. `*` stands for a list index.\n\n"
-     << "Checks that span keys: `domain.max` exceeds `domain.min`; the domain's sides are multiples of\n"
-     << "`grid.resolution` (at most 1e8 cells a side); `time.dt` <= `time.duration`, a whole number of\n"
-     << "steps (at most 1e9); `render.rate` at most one frame a step; at most 10000 physics substeps a\n"
-     << "step; `avoidance.detection_radius` > `avoidance.r`; `avoidance.beta` < `sensing.half_angle`;\n"
-     << "`k_i: auto` at most 1e4 m/s; robots at least `robots.body_radius` inside D and apart, clear of\n"
-     << "obstacles; heatmaps at most 1e8 pixels; at most 10000 robots, obstacles and heatmap times; a\n"
+     << "Checks that span keys: `domain.max` exceeds `domain.min`; the domain's sides are "
+        "multiples of\n"
+     << "`grid.resolution` (at most 1e8 cells a side); `time.dt` <= `time.duration`, a whole "
+        "number of\n"
+     << "steps (at most 1e9); `render.rate` at most one frame a step; at most 10000 physics "
+        "substeps a\n"
+     << "step; `avoidance.detection_radius` > `avoidance.r`; `avoidance.beta` < "
+        "`sensing.half_angle`;\n"
+     << "`k_i: auto` at most 1e4 m/s; robots at least `robots.body_radius` inside D and apart, "
+        "clear of\n"
+     << "obstacles; heatmaps at most 1e8 pixels; at most 10000 robots, obstacles and heatmap "
+        "times; a\n"
      << "run's estimated memory within `--max-memory`.\n\n";
   std::string section = "-";
   for (const Key& k : keys()) {
@@ -208,10 +241,11 @@ std::string scene_reference_markdown() {
     if (sec != section) {
       section = sec;
       md << "\n## " << (sec.empty() ? "Top level" : "`" + sec + "`") << "\n\n"
-         << "| key | type | default | range | unit | meaning |\n| --- | --- | --- | --- | --- | --- |\n";
+         << "| key | type | default | range | unit | meaning |\n| --- | --- | --- | --- | --- | "
+            "--- |\n";
     }
-    md << "| `" << k.path << "` | " << kind_text(k) << " | " << default_text(k) << " | " << range_text(k) << " | "
-       << k.unit << " | " << k.doc << " |\n";
+    md << "| `" << k.path << "` | " << kind_text(k) << " | " << default_text(k) << " | "
+       << range_text(k) << " | " << k.unit << " | " << k.doc << " |\n";
   }
   return md.str();
 }
@@ -220,7 +254,8 @@ std::string default_scene_yaml() {
   YAML::Node root(YAML::NodeType::Map);
   const Scene defaults;
   for (const Key& k : keys()) {
-    if (k.path.find('*') != std::string::npos || k.kind == Kind::placement || k.kind == Kind::name) continue;
+    if (k.path.find('*') != std::string::npos || k.kind == Kind::placement || k.kind == Kind::name)
+      continue;
     YAML::Node v(YAML::NodeType::Undefined);
     if (k.example) {
       v = YAML::Load(k.example);
@@ -236,8 +271,10 @@ std::string default_scene_yaml() {
     }
     if (v.IsDefined()) put(root, k.path, v);
   }
-  return "# covsim defaults: every scene key at its default (docs/scene-reference.md explains each).\n"
-         "# robots.poses may be replaced by robots.placement: {count: N, clearance: 3.5, margin: 1}.\n"
+  return "# covsim defaults: every scene key at its default (docs/scene-reference.md explains "
+         "each).\n"
+         "# robots.poses may be replaced by robots.placement: {count: N, clearance: 3.5, margin: "
+         "1}.\n"
          "# avoidance.detection_radius defaults to sensing.range, avoidance.beta to half of\n"
          "# sensing.half_angle; limits.u_max and limits.omega_max are absent (no limit).\n" +
          emit(root);

@@ -3,13 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <stdexcept>
-#include <system_error>
-#include <utility>
-
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
+#include <stdexcept>
+#include <system_error>
+#include <utility>
 
 #include "io/output_dir.hpp"
 
@@ -24,7 +23,8 @@ std::string size_string(int w, int h) { return std::to_string(w) + "x" + std::to
 
 // Empty when `f` is a well-formed frame of `w` x `h` (any size when w == 0), else why not.
 std::string frame_problem(const BgrImage& f, int w, int h) {
-  if (f.width <= 0 || f.height <= 0) return "frame size " + size_string(f.width, f.height) + " is empty";
+  if (f.width <= 0 || f.height <= 0)
+    return "frame size " + size_string(f.width, f.height) + " is empty";
   if (f.pixels.size() != f.value_count()) {
     return "frame buffer holds " + std::to_string(f.pixels.size()) + " bytes, " +
            size_string(f.width, f.height) + " BGR needs " + std::to_string(f.value_count());
@@ -90,13 +90,14 @@ void PngSequence::write(const BgrImage& frame) {
 
 void write_depth_png(const fs::path& file, const DepthImage& depth) {
   if (depth.width <= 0 || depth.height <= 0) {
-    throw std::invalid_argument("depth image " + quoted(file) + ": size " + size_string(depth.width, depth.height) +
-                                " is empty");
+    throw std::invalid_argument("depth image " + quoted(file) + ": size " +
+                                size_string(depth.width, depth.height) + " is empty");
   }
   const std::size_t n = depth.value_count();
   if (depth.pixels.size() != n) {
-    throw std::invalid_argument("depth image " + quoted(file) + ": " + std::to_string(depth.pixels.size()) +
-                                " values for " + size_string(depth.width, depth.height));
+    throw std::invalid_argument("depth image " + quoted(file) + ": " +
+                                std::to_string(depth.pixels.size()) + " values for " +
+                                size_string(depth.width, depth.height));
   }
   cv::Mat mm(depth.height, depth.width, CV_16UC1);
   auto* out = mm.ptr<std::uint16_t>();
@@ -115,7 +116,8 @@ void write_depth_png(const fs::path& file, const DepthImage& depth) {
 
 DepthMmImage read_depth_png(const fs::path& file) {
   std::error_code ec;
-  if (!fs::is_regular_file(file, ec)) throw std::runtime_error("cannot read " + quoted(file) + ": no such file");
+  if (!fs::is_regular_file(file, ec))
+    throw std::runtime_error("cannot read " + quoted(file) + ": no such file");
   cv::Mat img;
   std::string reason = "not a readable image";
   try {
@@ -153,7 +155,8 @@ struct VideoFile::Impl {
   void warn(const std::string& w) { warning += (warning.empty() ? "" : "; ") + w; }
 };
 
-VideoFile::VideoFile(fs::path file, int width, int height, double fps, const std::string& first_choice)
+VideoFile::VideoFile(fs::path file, int width, int height, double fps,
+                     const std::string& first_choice)
     : impl_(std::make_unique<Impl>()) {
   if (width <= 0 || height <= 0) {
     throw std::invalid_argument("video " + quoted(file) + ": size " + size_string(width, height) +
@@ -186,10 +189,11 @@ VideoFile::VideoFile(fs::path file, int width, int height, double fps, const std
   std::vector<Choice> choices{{"avc1", ".mp4", true, cv::CAP_FFMPEG},
                               {"mp4v", ".mp4", true, cv::CAP_FFMPEG},
                               {"MJPG", ".avi", false, cv::CAP_ANY}};
-  const auto first =
-      std::find_if(choices.begin(), choices.end(), [&](const Choice& c) { return first_choice == c.fourcc; });
+  const auto first = std::find_if(choices.begin(), choices.end(),
+                                  [&](const Choice& c) { return first_choice == c.fourcc; });
   if (first == choices.end()) {
-    throw std::invalid_argument("video " + quoted(file) + ": unknown codec '" + first_choice + "' (avc1, mp4v, MJPG)");
+    throw std::invalid_argument("video " + quoted(file) + ": unknown codec '" + first_choice +
+                                "' (avc1, mp4v, MJPG)");
   }
   std::rotate(choices.begin(), first, first + 1);  // the first choice, then the others in order
   std::string tried;
@@ -200,7 +204,8 @@ VideoFile::VideoFile(fs::path file, int width, int height, double fps, const std
     const int eh = c.even ? height + (height & 1) : height;
     std::error_code ec;
     const bool existed = fs::exists(fs::symlink_status(p, ec));
-    std::string reason = c.api == cv::CAP_FFMPEG ? "FFmpeg did not open it" : "no backend opened it";
+    std::string reason =
+        c.api == cv::CAP_FFMPEG ? "FFmpeg did not open it" : "no backend opened it";
     bool ok = false;
     try {
       ok = m.writer.open(p.string(), c.api, fourcc_of(c.fourcc), fps, cv::Size(ew, eh), true) &&
@@ -227,7 +232,8 @@ VideoFile::VideoFile(fs::path file, int width, int height, double fps, const std
     if (fs::is_regular_file(fs::symlink_status(p, ec)) && (!existed || fs::file_size(p, ec) == 0)) {
       fs::remove(p, ec);
     }
-    tried += std::string(tried.empty() ? "" : "; ") + c.fourcc + " in " + c.ext + " failed (" + reason + ")";
+    tried += std::string(tried.empty() ? "" : "; ") + c.fourcc + " in " + c.ext + " failed (" +
+             reason + ")";
   }
   throw std::runtime_error("cannot open video " + quoted(file) + ": " + tried);
 }
@@ -245,7 +251,8 @@ VideoFile& VideoFile::operator=(VideoFile&&) noexcept = default;
 
 void VideoFile::write(const BgrImage& frame) {
   Impl& m = *impl_;
-  if (m.closed) throw std::runtime_error("cannot write to video " + quoted(m.path) + ": it is closed");
+  if (m.closed)
+    throw std::runtime_error("cannot write to video " + quoted(m.path) + ": it is closed");
   const std::string problem = frame_problem(frame, m.width, m.height);
   if (!problem.empty()) {
     throw std::runtime_error("cannot write frame " + std::to_string(m.frames) + " to video " +
@@ -292,8 +299,8 @@ void VideoFile::close() {
   const double count = cap.get(cv::CAP_PROP_FRAME_COUNT);
   const auto n = static_cast<std::int64_t>(std::llround(count));
   if (!(count > 0.0) || std::llabs(n - m.frames) > 1) {
-    m.warn(m.path.string() + " reports " + std::to_string(n) + " frames, " + std::to_string(m.frames) +
-           " were written");
+    m.warn(m.path.string() + " reports " + std::to_string(n) + " frames, " +
+           std::to_string(m.frames) + " were written");
   }
   const int rw = static_cast<int>(std::lround(cap.get(cv::CAP_PROP_FRAME_WIDTH)));
   const int rh = static_cast<int>(std::lround(cap.get(cv::CAP_PROP_FRAME_HEIGHT)));
@@ -317,7 +324,8 @@ bool VideoFile::closed() const { return impl_->closed; }
 
 std::int64_t count_video_frames(const fs::path& file) {
   std::error_code ec;
-  if (!fs::is_regular_file(file, ec)) throw std::runtime_error("cannot open video " + quoted(file) + ": no such file");
+  if (!fs::is_regular_file(file, ec))
+    throw std::runtime_error("cannot open video " + quoted(file) + ": no such file");
   cv::VideoCapture cap;
   std::string reason = "no backend opened it";
   try {
@@ -325,7 +333,8 @@ std::int64_t count_video_frames(const fs::path& file) {
   } catch (const cv::Exception& e) {
     reason = e.what();
   }
-  if (!cap.isOpened()) throw std::runtime_error("cannot open video " + quoted(file) + ": " + reason);
+  if (!cap.isOpened())
+    throw std::runtime_error("cannot open video " + quoted(file) + ": " + reason);
   std::int64_t n = 0;
   cv::Mat frame;
   try {
@@ -343,13 +352,15 @@ std::int64_t count_video_frames(const fs::path& file) {
 void mosaic(const std::vector<const BgrImage*>& tiles, BgrImage& out) {
   if (tiles.empty()) throw std::invalid_argument("mosaic: no tiles");
   for (std::size_t i = 0; i < tiles.size(); ++i) {
-    if (tiles[i] == nullptr) throw std::invalid_argument("mosaic: tile " + std::to_string(i) + " is null");
+    if (tiles[i] == nullptr)
+      throw std::invalid_argument("mosaic: tile " + std::to_string(i) + " is null");
   }
   const int tw = tiles[0]->width;
   const int th = tiles[0]->height;
   for (std::size_t i = 0; i < tiles.size(); ++i) {
     const std::string problem = frame_problem(*tiles[i], i == 0 ? 0 : tw, th);
-    if (!problem.empty()) throw std::invalid_argument("mosaic: tile " + std::to_string(i) + ": " + problem);
+    if (!problem.empty())
+      throw std::invalid_argument("mosaic: tile " + std::to_string(i) + ": " + problem);
   }
   const int n = static_cast<int>(tiles.size());
   int cols = 1;

@@ -58,7 +58,8 @@ class VideoFile {
   /// std::invalid_argument on a non-positive size or fps, std::runtime_error naming the file
   /// and each codec tried when none opens. `first_choice` ("avc1" = H.264, "mp4v" or "MJPG")
   /// is tried first, then the others in that order; std::invalid_argument for another name.
-  VideoFile(std::filesystem::path file, int width, int height, double fps, const std::string& first_choice = "avc1");
+  VideoFile(std::filesystem::path file, int width, int height, double fps,
+            const std::string& first_choice = "avc1");
   /// Releases the file when close() was not called (without the check close() does; never
   /// throws).
   ~VideoFile();
@@ -109,7 +110,8 @@ std::int64_t count_video_frames(const std::filesystem::path& file);
 
 /// Tiles n >= 1 frames of one size into `out`, a mosaic of ceil(sqrt(n)) columns and as many
 /// rows as needed, left to right then top to bottom, unused cells black. Throws
-/// std::invalid_argument on no tiles, a null, empty or mismatched tile, or pixels of the wrong length.
+/// std::invalid_argument on no tiles, a null, empty or mismatched tile, or pixels of the wrong
+/// length.
 void mosaic(const std::vector<const BgrImage*>& tiles, BgrImage& out);
 
 }  // namespace covsim

@@ -19,16 +19,18 @@ std::string join_path(const std::string& parent, const std::string& key) {
 std::string describe(const YAML::Node& n) {
   if (!n.IsDefined()) return "nothing";
   switch (n.Type()) {
-    case YAML::NodeType::Null: return "no value";
-    case YAML::NodeType::Sequence: return "a list";
-    case YAML::NodeType::Map: return "a map";
+    case YAML::NodeType::Null:
+      return "no value";
+    case YAML::NodeType::Sequence:
+      return "a list";
+    case YAML::NodeType::Map:
+      return "a map";
     case YAML::NodeType::Scalar:
       return (n.Tag() == "!" ? "the quoted string '" : "'") + n.Scalar() + "'";
-    default: return "nothing";
+    default:
+      return "nothing";
   }
 }
-
-
 
 // ---- scalar readers ---------------------------------------------------------------------
 
@@ -90,12 +92,12 @@ void check(const Reporter& rep, bool ok, const Field& f, const std::string& reas
 
 // ---- maps -------------------------------------------------------------------------------
 
-
 /// `v` in (lo, hi] when `open_low`, else in [lo, hi]; `unit` follows the bound in messages.
 void within(const Reporter& rep, const Field& f, double v, double lo, double hi, bool open_low,
             const std::string& unit) {
   const std::string u = unit.empty() ? "" : " " + unit;
-  check(rep, open_low ? v > lo : v >= lo, f, std::string("must be ") + (open_low ? "> " : ">= ") + fmt(lo) + u + ", got " + fmt(v));
+  check(rep, open_low ? v > lo : v >= lo, f,
+        std::string("must be ") + (open_low ? "> " : ">= ") + fmt(lo) + u + ", got " + fmt(v));
   check(rep, v <= hi, f, "must be at most " + fmt(hi) + u + ", got " + fmt(v));
 }
 void within(const Reporter& rep, const Map& m, const std::string& k, double v, double lo, double hi,
@@ -106,8 +108,9 @@ void within(const Reporter& rep, const Map& m, const std::string& k, double v, d
 const YAML::Node& bounded_sequence(const Reporter& rep, const Field& f, std::size_t max) {
   if (!f.node.IsSequence()) rep.fail(f.node, f.path, "expected a list, got " + describe(f.node));
   if (f.node.size() > max)
-    rep.fail(f.node, f.path, "has " + std::to_string(f.node.size()) + " entries, more than the " +
-                                 std::to_string(max) + " allowed");
+    rep.fail(f.node, f.path,
+             "has " + std::to_string(f.node.size()) + " entries, more than the " +
+                 std::to_string(max) + " allowed");
   return f.node;
 }
 
@@ -115,14 +118,13 @@ const YAML::Node& bounded_sequence(const Reporter& rep, const Field& f, std::siz
 std::vector<double> read_tuple(const Reporter& rep, const Field& f, std::size_t n,
                                const char* shape) {
   if (!f.node.IsSequence() || f.node.size() != n)
-    rep.fail(f.node, f.path, std::string("expected ") + shape + ", got " + describe(f.node) +
-                                 (f.node.IsSequence() ? " of " + std::to_string(f.node.size()) : ""));
+    rep.fail(f.node, f.path,
+             std::string("expected ") + shape + ", got " + describe(f.node) +
+                 (f.node.IsSequence() ? " of " + std::to_string(f.node.size()) : ""));
   std::vector<double> out;
   for (std::size_t i = 0; i < n; ++i)
     out.push_back(read_number(rep, {f.node[i], join_path(f.path, std::to_string(i)), f.node}));
   return out;
 }
-
-
 
 }  // namespace covsim::yaml_fields

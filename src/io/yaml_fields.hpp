@@ -96,8 +96,7 @@ class Map {
   Map(const Reporter& rep, const Field& f, std::vector<std::string> allowed)
       : rep_(rep), path_(f.path), anchor_(f.where()) {
     if (!f.present()) return;
-    if (!f.node.IsMap())
-      rep.fail(f.node, f.path, "expected a map, got " + describe(f.node));
+    if (!f.node.IsMap()) rep.fail(f.node, f.path, "expected a map, got " + describe(f.node));
     for (auto it = f.node.begin(); it != f.node.end(); ++it) {
       const YAML::Node key = it->first;
       if (!key.IsScalar()) rep.fail(key, f.path, "map keys must be plain names");

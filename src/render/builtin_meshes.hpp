@@ -3,10 +3,9 @@
 // (footprint outlines, waypoint markers) as flat-coloured triangles.
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "core/mesh.hpp"
 
@@ -17,7 +16,8 @@ TriangleMesh default_robot_mesh();
 /// A unit cylinder (radius 1, height 1, base at z = 0) of 32 sides, brown.
 TriangleMesh default_obstacle_mesh();
 
-/// Two triangles over [0, 1]^2, (u, v) per vertex: the ground shader stretches them over its extent.
+/// Two triangles over [0, 1]^2, (u, v) per vertex: the ground shader stretches them over its
+/// extent.
 std::array<float, 12> unit_square();
 
 /// Lines on the ground as triangles, x y z r g b per vertex.
@@ -26,11 +26,14 @@ struct GroundLines {
 
   void clear() { vertices.clear(); }
   /// A segment a-b as a quad of half-width hw (m) at height z (m), with square caps.
-  void add_segment(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double hw, double z, const Eigen::Vector3f& c);
+  void add_segment(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double hw, double z,
+                   const Eigen::Vector3f& c);
   /// A closed polyline: every point to the next, the last back to the first.
-  void add_closed(const std::vector<Eigen::Vector2d>& points, double hw, double z, const Eigen::Vector3f& c);
+  void add_closed(const std::vector<Eigen::Vector2d>& points, double hw, double z,
+                  const Eigen::Vector3f& c);
   /// A waypoint: a circle of radius r (m, 16 segments) with a cross through it.
-  void add_waypoint(const Eigen::Vector2d& w, double r, double hw, double z, const Eigen::Vector3f& c);
+  void add_waypoint(const Eigen::Vector2d& w, double r, double hw, double z,
+                    const Eigen::Vector3f& c);
 };
 
 }  // namespace covsim::render

@@ -1,15 +1,15 @@
 #include "render/camera_math.hpp"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-
-#include <Eigen/Geometry>
 
 namespace covsim::render {
 
 Eigen::Matrix4d robot_camera_view(const Pose& p, const CameraSpec& cam) {
   // Camera frame: forward f (heading, pitched down by `pitch`), left l, up u = f x l.
-  const double ct = std::cos(p.theta), st = std::sin(p.theta), cp = std::cos(cam.pitch), sp = std::sin(cam.pitch);
+  const double ct = std::cos(p.theta), st = std::sin(p.theta), cp = std::cos(cam.pitch),
+               sp = std::sin(cam.pitch);
   const Eigen::Vector3d f(ct * cp, st * cp, -sp), l(-st, ct, 0.0);
   const Eigen::Vector3d u = f.cross(l);
   const Eigen::Vector3d eye(p.x + cam.mount_x * ct, p.y + cam.mount_x * st, cam.mount_z);
@@ -40,8 +40,10 @@ OverviewWindow overview_window(const Domain& d, int width, int height) {
   w.hx = d.width() / 2 + margin;
   w.hy = d.height() / 2 + margin;
   const double aspect = static_cast<double>(width) / height;
-  if (w.hx / w.hy < aspect) w.hx = w.hy * aspect;
-  else w.hy = w.hx / aspect;
+  if (w.hx / w.hy < aspect)
+    w.hx = w.hy * aspect;
+  else
+    w.hy = w.hx / aspect;
   w.cx = (d.xmin + d.xmax) / 2;
   w.cy = (d.ymin + d.ymax) / 2;
   w.metres_per_pixel = 2.0 * w.hx / width;

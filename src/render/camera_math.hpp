@@ -27,8 +27,8 @@ inline float depth_metres(double d, double near, double far) {
 /// The overview's window onto the ground: D plus 4 % of its larger side on each side, widened
 /// one way so that pixels are square.
 struct OverviewWindow {
-  double cx = 0.0, cy = 0.0;   ///< centre, m
-  double hx = 0.0, hy = 0.0;   ///< half-width and half-height, m
+  double cx = 0.0, cy = 0.0;  ///< centre, m
+  double hx = 0.0, hy = 0.0;  ///< half-width and half-height, m
   double metres_per_pixel = 0.0;
 
   double left() const { return cx - hx; }

@@ -22,22 +22,38 @@ constexpr const char* kNoRender = "run with --no-render to simulate without fram
 
 std::string egl_error_name(EGLint e) {
   switch (e) {
-    case EGL_SUCCESS: return "EGL_SUCCESS";
-    case EGL_NOT_INITIALIZED: return "EGL_NOT_INITIALIZED";
-    case EGL_BAD_ACCESS: return "EGL_BAD_ACCESS";
-    case EGL_BAD_ALLOC: return "EGL_BAD_ALLOC";
-    case EGL_BAD_ATTRIBUTE: return "EGL_BAD_ATTRIBUTE";
-    case EGL_BAD_CONFIG: return "EGL_BAD_CONFIG";
-    case EGL_BAD_CONTEXT: return "EGL_BAD_CONTEXT";
-    case EGL_BAD_CURRENT_SURFACE: return "EGL_BAD_CURRENT_SURFACE";
-    case EGL_BAD_DISPLAY: return "EGL_BAD_DISPLAY";
-    case EGL_BAD_MATCH: return "EGL_BAD_MATCH";
-    case EGL_BAD_NATIVE_PIXMAP: return "EGL_BAD_NATIVE_PIXMAP";
-    case EGL_BAD_NATIVE_WINDOW: return "EGL_BAD_NATIVE_WINDOW";
-    case EGL_BAD_PARAMETER: return "EGL_BAD_PARAMETER";
-    case EGL_BAD_SURFACE: return "EGL_BAD_SURFACE";
-    case EGL_CONTEXT_LOST: return "EGL_CONTEXT_LOST";
-    case EGL_BAD_DEVICE_EXT: return "EGL_BAD_DEVICE_EXT";
+    case EGL_SUCCESS:
+      return "EGL_SUCCESS";
+    case EGL_NOT_INITIALIZED:
+      return "EGL_NOT_INITIALIZED";
+    case EGL_BAD_ACCESS:
+      return "EGL_BAD_ACCESS";
+    case EGL_BAD_ALLOC:
+      return "EGL_BAD_ALLOC";
+    case EGL_BAD_ATTRIBUTE:
+      return "EGL_BAD_ATTRIBUTE";
+    case EGL_BAD_CONFIG:
+      return "EGL_BAD_CONFIG";
+    case EGL_BAD_CONTEXT:
+      return "EGL_BAD_CONTEXT";
+    case EGL_BAD_CURRENT_SURFACE:
+      return "EGL_BAD_CURRENT_SURFACE";
+    case EGL_BAD_DISPLAY:
+      return "EGL_BAD_DISPLAY";
+    case EGL_BAD_MATCH:
+      return "EGL_BAD_MATCH";
+    case EGL_BAD_NATIVE_PIXMAP:
+      return "EGL_BAD_NATIVE_PIXMAP";
+    case EGL_BAD_NATIVE_WINDOW:
+      return "EGL_BAD_NATIVE_WINDOW";
+    case EGL_BAD_PARAMETER:
+      return "EGL_BAD_PARAMETER";
+    case EGL_BAD_SURFACE:
+      return "EGL_BAD_SURFACE";
+    case EGL_CONTEXT_LOST:
+      return "EGL_CONTEXT_LOST";
+    case EGL_BAD_DEVICE_EXT:
+      return "EGL_BAD_DEVICE_EXT";
     default: {
       std::ostringstream s;
       s << "EGL error 0x" << std::hex << e;
@@ -86,7 +102,7 @@ void release_display(EGLDisplay d) {
 }
 
 struct Candidate {
-  std::string name;              ///< for the device string and the error list
+  std::string name;               ///< for the device string and the error list
   EGLDeviceEXT device = nullptr;  ///< null: the surfaceless platform
 };
 
@@ -99,16 +115,19 @@ struct DeviceApi {
   DeviceApi() {
     client_ext = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
     // GLVND hands out a stub for any name: trust a pointer only when the extension is listed.
-    if (has_token(client_ext, "EGL_EXT_device_enumeration") || has_token(client_ext, "EGL_EXT_device_base")) {
-      query_devices = reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
+    if (has_token(client_ext, "EGL_EXT_device_enumeration") ||
+        has_token(client_ext, "EGL_EXT_device_base")) {
+      query_devices =
+          reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
     }
-    if (has_token(client_ext, "EGL_EXT_device_query") || has_token(client_ext, "EGL_EXT_device_base")) {
-      query_device_string =
-          reinterpret_cast<PFNEGLQUERYDEVICESTRINGEXTPROC>(eglGetProcAddress("eglQueryDeviceStringEXT"));
+    if (has_token(client_ext, "EGL_EXT_device_query") ||
+        has_token(client_ext, "EGL_EXT_device_base")) {
+      query_device_string = reinterpret_cast<PFNEGLQUERYDEVICESTRINGEXTPROC>(
+          eglGetProcAddress("eglQueryDeviceStringEXT"));
     }
     if (has_token(client_ext, "EGL_EXT_platform_base")) {
-      get_platform_display =
-          reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
+      get_platform_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
+          eglGetProcAddress("eglGetPlatformDisplayEXT"));
     }
   }
 
@@ -141,11 +160,13 @@ struct DeviceApi {
     const std::string ext = device_string(d, EGL_EXTENSIONS);
     std::string what = is_software(d) ? "software" : "GPU";
     std::string detail;
-    if (has_token(ext.c_str(), "EGL_EXT_device_query_name")) detail = device_string(d, EGL_RENDERER_EXT);
+    if (has_token(ext.c_str(), "EGL_EXT_device_query_name"))
+      detail = device_string(d, EGL_RENDERER_EXT);
     if (detail.empty() && has_token(ext.c_str(), "EGL_EXT_device_drm_render_node")) {
       detail = device_string(d, EGL_DRM_RENDER_NODE_FILE_EXT);
     }
-    if (detail.empty() && has_token(ext.c_str(), "EGL_EXT_device_drm")) detail = device_string(d, EGL_DRM_DEVICE_FILE_EXT);
+    if (detail.empty() && has_token(ext.c_str(), "EGL_EXT_device_drm"))
+      detail = device_string(d, EGL_DRM_DEVICE_FILE_EXT);
     return detail.empty() ? what : what + ": " + detail;
   }
 };
@@ -163,9 +184,11 @@ std::optional<int> requested_device(std::optional<int> arg, std::string& source)
   char* end = nullptr;
   const long v = std::strtol(env, &end, 10);
   if (errno != 0 || end == env || *end != '\0' || v < 0 || v > 1000000) {
-    throw RenderError(std::string("COVSIM_EGL_DEVICE = '") + env +
-                      "': not an EGL device index (a non-negative integer); unset it to pick a device "
-                      "automatically, or " + kNoRender);
+    throw RenderError(
+        std::string("COVSIM_EGL_DEVICE = '") + env +
+        "': not an EGL device index (a non-negative integer); unset it to pick a device "
+        "automatically, or " +
+        kNoRender);
   }
   return static_cast<int>(v);
 }
@@ -179,23 +202,27 @@ EglContext::EglContext(std::optional<int> device_arg) {
   const std::vector<EGLDeviceEXT> devices = api.devices();
   const std::size_t n_dev = devices.size();
   auto device_name = [&](std::size_t i) {
-    return "EGL device " + std::to_string(i) + " of " + std::to_string(n_dev) + " (" + api.describe(devices[i]) + ")";
+    return "EGL device " + std::to_string(i) + " of " + std::to_string(n_dev) + " (" +
+           api.describe(devices[i]) + ")";
   };
 
   std::vector<Candidate> candidates;
   if (wanted) {
     const int w = *wanted;
     if (!api.can_enumerate()) {
-      throw RenderError("EGL device " + std::to_string(w) + " requested (" + source +
-                        ") but this EGL cannot enumerate devices (no EGL_EXT_device_enumeration); " + kNoRender);
+      throw RenderError(
+          "EGL device " + std::to_string(w) + " requested (" + source +
+          ") but this EGL cannot enumerate devices (no EGL_EXT_device_enumeration); " + kNoRender);
     }
     if (w < 0 || static_cast<std::size_t>(w) >= n_dev) {
       std::string range = n_dev == 0 ? std::string("there are none")
                                      : "valid indices are 0 to " + std::to_string(n_dev - 1);
       throw RenderError("EGL device " + std::to_string(w) + " requested (" + source + ") but " +
-                        std::to_string(n_dev) + " EGL device(s) exist (" + range + "); " + kNoRender);
+                        std::to_string(n_dev) + " EGL device(s) exist (" + range + "); " +
+                        kNoRender);
     }
-    candidates.push_back({device_name(static_cast<std::size_t>(w)), devices[static_cast<std::size_t>(w)]});
+    candidates.push_back(
+        {device_name(static_cast<std::size_t>(w)), devices[static_cast<std::size_t>(w)]});
   } else {
     for (std::size_t i = 0; i < n_dev; ++i) {
       if (!api.is_software(devices[i])) candidates.push_back({device_name(i), devices[i]});
@@ -207,8 +234,10 @@ EglContext::EglContext(std::optional<int> device_arg) {
   }
 
   std::vector<std::string> attempts;
-  if (!api.can_enumerate() && !wanted) attempts.push_back("device enumeration: EGL_EXT_device_enumeration not offered");
-  else if (n_dev == 0 && !wanted) attempts.push_back("device enumeration: no EGL devices");
+  if (!api.can_enumerate() && !wanted)
+    attempts.push_back("device enumeration: EGL_EXT_device_enumeration not offered");
+  else if (n_dev == 0 && !wanted)
+    attempts.push_back("device enumeration: no EGL devices");
 
   for (const Candidate& c : candidates) {
     auto fail = [&](const std::string& what) { attempts.push_back(c.name + ": " + what); };
@@ -220,7 +249,8 @@ EglContext::EglContext(std::optional<int> device_arg) {
       }
       dpy = api.get_platform_display(EGL_PLATFORM_DEVICE_EXT, c.device, nullptr);
     } else {
-      if (!api.get_platform_display || !has_token(api.client_ext, "EGL_MESA_platform_surfaceless")) {
+      if (!api.get_platform_display ||
+          !has_token(api.client_ext, "EGL_MESA_platform_surfaceless")) {
         fail("EGL_MESA_platform_surfaceless not offered");
         continue;
       }
@@ -249,9 +279,18 @@ EglContext::EglContext(std::optional<int> device_arg) {
       release_display(dpy);
     };
 
-    const EGLint config_attribs[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT,
-                                     EGL_RED_SIZE,     8,               EGL_GREEN_SIZE,      8,
-                                     EGL_BLUE_SIZE,    8,               EGL_DEPTH_SIZE,      24,
+    const EGLint config_attribs[] = {EGL_SURFACE_TYPE,
+                                     EGL_PBUFFER_BIT,
+                                     EGL_RENDERABLE_TYPE,
+                                     EGL_OPENGL_BIT,
+                                     EGL_RED_SIZE,
+                                     8,
+                                     EGL_GREEN_SIZE,
+                                     8,
+                                     EGL_BLUE_SIZE,
+                                     8,
+                                     EGL_DEPTH_SIZE,
+                                     24,
                                      EGL_NONE};
     EGLConfig config = nullptr;
     EGLint n_config = 0;
@@ -263,8 +302,12 @@ EglContext::EglContext(std::optional<int> device_arg) {
       give_up("eglBindAPI(EGL_OPENGL_API) failed (" + last_error() + ")");
       continue;
     }
-    const EGLint context_attribs[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 3,
-                                      EGL_CONTEXT_OPENGL_PROFILE_MASK, EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
+    const EGLint context_attribs[] = {EGL_CONTEXT_MAJOR_VERSION,
+                                      3,
+                                      EGL_CONTEXT_MINOR_VERSION,
+                                      3,
+                                      EGL_CONTEXT_OPENGL_PROFILE_MASK,
+                                      EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
                                       EGL_NONE};
     ctx = eglCreateContext(dpy, config, EGL_NO_CONTEXT, context_attribs);
     if (ctx == EGL_NO_CONTEXT) {
@@ -275,7 +318,8 @@ EglContext::EglContext(std::optional<int> device_arg) {
       const EGLint pbuffer_attribs[] = {EGL_WIDTH, 16, EGL_HEIGHT, 16, EGL_NONE};
       surface = eglCreatePbufferSurface(dpy, config, pbuffer_attribs);
       if (surface == EGL_NO_SURFACE) {
-        give_up("no EGL_KHR_surfaceless_context and eglCreatePbufferSurface failed (" + last_error() + ")");
+        give_up("no EGL_KHR_surfaceless_context and eglCreatePbufferSurface failed (" +
+                last_error() + ")");
         continue;
       }
     }
@@ -297,7 +341,8 @@ EglContext::EglContext(std::optional<int> device_arg) {
     device_ = c.name;
     // Mesa's devices answer no name: "software" alone reads better with the renderer's name.
     const std::string soft = "(software)";
-    if (device_.size() >= soft.size() && device_.compare(device_.size() - soft.size(), soft.size(), soft) == 0) {
+    if (device_.size() >= soft.size() &&
+        device_.compare(device_.size() - soft.size(), soft.size(), soft) == 0) {
       device_.replace(device_.size() - soft.size(), soft.size(),
                       "(software: " + gl_renderer_.substr(0, gl_renderer_.find(' ')) + ")");
     }
@@ -325,7 +370,8 @@ EglContext::~EglContext() {
 void EglContext::make_current() const {
   if (eglGetCurrentContext() == static_cast<EGLContext>(context_)) return;
   auto surface = surface_ != nullptr ? static_cast<EGLSurface>(surface_) : EGL_NO_SURFACE;
-  if (!eglMakeCurrent(static_cast<EGLDisplay>(display_), surface, surface, static_cast<EGLContext>(context_))) {
+  if (!eglMakeCurrent(static_cast<EGLDisplay>(display_), surface, surface,
+                      static_cast<EGLContext>(context_))) {
     throw RenderError("eglMakeCurrent failed for " + device_ + " (" + last_error() + ")");
   }
 }

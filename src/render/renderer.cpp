@@ -3,14 +3,13 @@
 #define GL_GLEXT_PROTOTYPES
 #include <GL/glcorearb.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <map>
 #include <sstream>
 #include <utility>
-
-#include <Eigen/Geometry>
 
 #include "core/sector.hpp"
 #include "render/builtin_meshes.hpp"
@@ -37,7 +36,7 @@ constexpr int kMinSize = 16;
 constexpr int kMaxSize = 8192;
 
 // Colours (linear RGB in [0, 1]) of what is not the scene's own.
-const Eigen::Vector3f kSky(0.72f, 0.80f, 0.90f);     // camera background beyond the far plane
+const Eigen::Vector3f kSky(0.72f, 0.80f, 0.90f);       // camera background beyond the far plane
 const Eigen::Vector3f kPlainGround(0.5f, 0.5f, 0.5f);  // D without a coverage image
 const Eigen::Vector3f kOutside(0.22f, 0.22f, 0.22f);   // the ground plane outside D
 const Eigen::Vector3f kFootprint(1.0f, 1.0f, 1.0f);
@@ -48,8 +47,8 @@ const Eigen::Vector3f kWaypoint(0.0f, 0.0f, 0.0f);
 
 void check_size(const std::string& name, int v) {
   if (v < kMinSize || v > kMaxSize) {
-    throw RenderError(name + " = " + std::to_string(v) + ": must be in [" + std::to_string(kMinSize) + ", " +
-                      std::to_string(kMaxSize) + "]");
+    throw RenderError(name + " = " + std::to_string(v) + ": must be in [" +
+                      std::to_string(kMinSize) + ", " + std::to_string(kMaxSize) + "]");
   }
 }
 
@@ -62,20 +61,21 @@ std::string num(double v) {
 void check_mesh(const std::string& name, const TriangleMesh& m) {
   const std::size_t nv = m.vertices.size();
   if (m.indices.size() % 3 != 0) {
-    throw RenderError(name + ": " + std::to_string(m.indices.size()) + " indices, not a multiple of 3");
+    throw RenderError(name + ": " + std::to_string(m.indices.size()) +
+                      " indices, not a multiple of 3");
   }
   if (!m.normals.empty() && m.normals.size() != nv) {
-    throw RenderError(name + ": " + std::to_string(m.normals.size()) + " normals for " + std::to_string(nv) +
-                      " vertices");
+    throw RenderError(name + ": " + std::to_string(m.normals.size()) + " normals for " +
+                      std::to_string(nv) + " vertices");
   }
   if (!m.colours.empty() && m.colours.size() != nv) {
-    throw RenderError(name + ": " + std::to_string(m.colours.size()) + " colours for " + std::to_string(nv) +
-                      " vertices");
+    throw RenderError(name + ": " + std::to_string(m.colours.size()) + " colours for " +
+                      std::to_string(nv) + " vertices");
   }
   for (std::uint32_t i : m.indices) {
     if (i >= nv) {
-      throw RenderError(name + ": index " + std::to_string(i) + " out of range (" + std::to_string(nv) +
-                        " vertices)");
+      throw RenderError(name + ": index " + std::to_string(i) + " out of range (" +
+                        std::to_string(nv) + " vertices)");
     }
   }
 }
@@ -90,7 +90,8 @@ const RenderOptions& validated(const RenderOptions& o) {
     throw RenderError("camera.near_plane = " + num(c.near_plane) + ": must be > 0");
   }
   if (!std::isfinite(c.mount_x) || !std::isfinite(c.mount_z)) {
-    throw RenderError("camera mount (" + num(c.mount_x) + ", " + num(c.mount_z) + "): must be finite");
+    throw RenderError("camera mount (" + num(c.mount_x) + ", " + num(c.mount_z) +
+                      "): must be finite");
   }
   if (!(std::abs(c.pitch) < kPi / 2)) {
     throw RenderError("camera.pitch = " + num(c.pitch) + ": must be in (-pi/2, pi/2)");
@@ -105,16 +106,19 @@ const RenderOptions& validated(const RenderOptions& o) {
 
 void check_scene(const RenderScene& s, double near_plane) {
   const Domain& d = s.domain;
-  if (!(d.xmax > d.xmin) || !(d.ymax > d.ymin) || !std::isfinite(d.width()) || !std::isfinite(d.height())) {
-    throw RenderError("domain [" + num(d.xmin) + ", " + num(d.xmax) + "] x [" + num(d.ymin) + ", " + num(d.ymax) +
-                      "]: empty");
+  if (!(d.xmax > d.xmin) || !(d.ymax > d.ymin) || !std::isfinite(d.width()) ||
+      !std::isfinite(d.height())) {
+    throw RenderError("domain [" + num(d.xmin) + ", " + num(d.xmax) + "] x [" + num(d.ymin) + ", " +
+                      num(d.ymax) + "]: empty");
   }
   if (!(s.sensing.alpha > 0.0 && s.sensing.alpha < kPi / 2)) {
-    throw RenderError("sensing.alpha = " + num(s.sensing.alpha) + ": the camera needs a half-angle in (0, pi/2)");
+    throw RenderError("sensing.alpha = " + num(s.sensing.alpha) +
+                      ": the camera needs a half-angle in (0, pi/2)");
   }
   if (!(s.sensing.R > near_plane) || !std::isfinite(s.sensing.R)) {
-    throw RenderError("sensing.R = " + num(s.sensing.R) + ": the camera's far plane must lie beyond camera.near_plane = " +
-                      num(near_plane));
+    throw RenderError(
+        "sensing.R = " + num(s.sensing.R) +
+        ": the camera's far plane must lie beyond camera.near_plane = " + num(near_plane));
   }
 }
 
@@ -179,7 +183,8 @@ struct GpuMesh {
       normals.assign(nv, Eigen::Vector3f::Zero());
       for (std::size_t t = 0; t + 2 < m.indices.size(); t += 3) {
         const std::uint32_t a = m.indices[t], b = m.indices[t + 1], c = m.indices[t + 2];
-        const Eigen::Vector3f n = (m.vertices[b] - m.vertices[a]).cross(m.vertices[c] - m.vertices[a]);
+        const Eigen::Vector3f n =
+            (m.vertices[b] - m.vertices[a]).cross(m.vertices[c] - m.vertices[a]);
         normals[a] += n;
         normals[b] += n;
         normals[c] += n;
@@ -198,15 +203,18 @@ struct GpuMesh {
     count = static_cast<GLsizei>(m.indices.size());
     glBindVertexArray(vao.id());
     glBindBuffer(GL_ARRAY_BUFFER, vbo.id());
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.data(), GL_STATIC_DRAW);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.data(),
+                 GL_STATIC_DRAW);
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ebo.id());
-    glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(m.indices.size() * sizeof(std::uint32_t)),
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER,
+                 static_cast<GLsizeiptr>(m.indices.size() * sizeof(std::uint32_t)),
                  m.indices.data(), GL_STATIC_DRAW);
     const auto stride = static_cast<GLsizei>(9 * sizeof(float));
     for (GLuint k = 0; k < 3; ++k) {
       glEnableVertexAttribArray(k);
-      glVertexAttribPointer(k, 3, GL_FLOAT, GL_FALSE, stride,
-                            reinterpret_cast<const void*>(static_cast<std::uintptr_t>(k * 3 * sizeof(float))));
+      glVertexAttribPointer(
+          k, 3, GL_FLOAT, GL_FALSE, stride,
+          reinterpret_cast<const void*>(static_cast<std::uintptr_t>(k * 3 * sizeof(float))));
     }
     glBindVertexArray(0);
   }
@@ -233,7 +241,8 @@ struct Target {
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     if (status != GL_FRAMEBUFFER_COMPLETE) {
       std::ostringstream s;
-      s << what << " framebuffer " << w << " x " << h << " incomplete (status 0x" << std::hex << status << ")";
+      s << what << " framebuffer " << w << " x " << h << " incomplete (status 0x" << std::hex
+        << status << ")";
       throw RenderError(s.str());
     }
   }
@@ -299,7 +308,8 @@ struct Renderer::Impl {
       : opt(validated(o)),
         egl(o.device),
         robot(o.robot_mesh.indices.empty() ? render::default_robot_mesh() : o.robot_mesh),
-        obstacle(o.obstacle_mesh.indices.empty() ? render::default_obstacle_mesh() : o.obstacle_mesh),
+        obstacle(o.obstacle_mesh.indices.empty() ? render::default_obstacle_mesh()
+                                                 : o.obstacle_mesh),
         camera_target(o.camera.width, o.camera.height, "camera"),
         overview_target(o.overview_width, o.overview_height, "overview") {
     // The meshes are on the GPU: drop the copies.
@@ -309,12 +319,17 @@ struct Renderer::Impl {
     build_program(mesh_prog, render::kMeshShader);
     build_program(ground_prog, render::kGroundShader);
     build_program(line_prog, render::kLineShader);
-    mu = {glGetUniformLocation(mesh_prog.id(), "u_view_proj"), glGetUniformLocation(mesh_prog.id(), "u_model"),
-          glGetUniformLocation(mesh_prog.id(), "u_normal_matrix"), glGetUniformLocation(mesh_prog.id(), "u_colour"),
+    mu = {glGetUniformLocation(mesh_prog.id(), "u_view_proj"),
+          glGetUniformLocation(mesh_prog.id(), "u_model"),
+          glGetUniformLocation(mesh_prog.id(), "u_normal_matrix"),
+          glGetUniformLocation(mesh_prog.id(), "u_colour"),
           glGetUniformLocation(mesh_prog.id(), "u_light_dir")};
-    gu = {glGetUniformLocation(ground_prog.id(), "u_view_proj"), glGetUniformLocation(ground_prog.id(), "u_extent"),
-          glGetUniformLocation(ground_prog.id(), "u_domain"),    glGetUniformLocation(ground_prog.id(), "u_textured"),
-          glGetUniformLocation(ground_prog.id(), "u_texture"),   glGetUniformLocation(ground_prog.id(), "u_plain"),
+    gu = {glGetUniformLocation(ground_prog.id(), "u_view_proj"),
+          glGetUniformLocation(ground_prog.id(), "u_extent"),
+          glGetUniformLocation(ground_prog.id(), "u_domain"),
+          glGetUniformLocation(ground_prog.id(), "u_textured"),
+          glGetUniformLocation(ground_prog.id(), "u_texture"),
+          glGetUniformLocation(ground_prog.id(), "u_plain"),
           glGetUniformLocation(ground_prog.id(), "u_outside")};
     lu_view_proj = glGetUniformLocation(line_prog.id(), "u_view_proj");
 
@@ -330,7 +345,8 @@ struct Renderer::Impl {
     const std::array<float, 12> unit = render::unit_square();
     glBindVertexArray(ground_vao.id());
     glBindBuffer(GL_ARRAY_BUFFER, ground_vbo.id());
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(sizeof(float) * unit.size()), unit.data(), GL_STATIC_DRAW);
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(sizeof(float) * unit.size()), unit.data(),
+                 GL_STATIC_DRAW);
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
 
@@ -342,7 +358,8 @@ struct Renderer::Impl {
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, nullptr);
     glEnableVertexAttribArray(1);
-    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<const void*>(3 * sizeof(float)));
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride,
+                          reinterpret_cast<const void*>(3 * sizeof(float)));
     glBindVertexArray(0);
     glBindBuffer(GL_ARRAY_BUFFER, 0);
 
@@ -367,12 +384,14 @@ struct Renderer::Impl {
   /// Binds the texture of `img`, uploading its pixels.
   void bind_ground(const BgrImage& img, const char* what) {
     if (img.width < 1 || img.height < 1 || img.width > max_texture || img.height > max_texture) {
-      throw RenderError(std::string(what) + ": " + std::to_string(img.width) + " x " + std::to_string(img.height) +
-                        " cells, must be in [1, " + std::to_string(max_texture) + "] each way");
+      throw RenderError(std::string(what) + ": " + std::to_string(img.width) + " x " +
+                        std::to_string(img.height) + " cells, must be in [1, " +
+                        std::to_string(max_texture) + "] each way");
     }
     if (img.pixels.size() != img.value_count()) {
-      throw RenderError(std::string(what) + ": " + std::to_string(img.width) + " x " + std::to_string(img.height) +
-                        " cells need " + std::to_string(img.value_count()) + " bytes, got " +
+      throw RenderError(std::string(what) + ": " + std::to_string(img.width) + " x " +
+                        std::to_string(img.height) + " cells need " +
+                        std::to_string(img.value_count()) + " bytes, got " +
                         std::to_string(img.pixels.size()));
     }
     const auto key = std::make_pair(img.width, img.height);
@@ -382,7 +401,8 @@ struct Renderer::Impl {
       if (textures.size() >= 8) textures.clear();  // sizes come and go: keep a handful
       it = textures.emplace(key, Texture()).first;
       glBindTexture(GL_TEXTURE_2D, it->second.id());
-      glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, img.width, img.height, 0, GL_BGR, GL_UNSIGNED_BYTE, nullptr);
+      glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, img.width, img.height, 0, GL_BGR, GL_UNSIGNED_BYTE,
+                   nullptr);
       glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
       glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
       glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
@@ -392,11 +412,13 @@ struct Renderer::Impl {
       glBindTexture(GL_TEXTURE_2D, it->second.id());
     }
     // Row 0 of the image (the top of D) goes to t = 0; the shader samples t = (ymax - y) / H.
-    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, img.width, img.height, GL_BGR, GL_UNSIGNED_BYTE, img.pixels.data());
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, img.width, img.height, GL_BGR, GL_UNSIGNED_BYTE,
+                    img.pixels.data());
   }
 
   /// The ground plane, showing `img` over D (plain ground when null).
-  void draw_ground(const RenderScene& s, const Eigen::Matrix4f& vp, const BgrImage* img, const char* what) {
+  void draw_ground(const RenderScene& s, const Eigen::Matrix4f& vp, const BgrImage* img,
+                   const char* what) {
     const bool textured = img != nullptr;
     if (textured) bind_ground(*img, what);
     const Domain& d = s.domain;
@@ -405,8 +427,8 @@ struct Renderer::Impl {
     glUniformMatrix4fv(gu.view_proj, 1, GL_FALSE, vp.data());
     glUniform4f(gu.extent, static_cast<float>(d.xmin - pad), static_cast<float>(d.ymin - pad),
                 static_cast<float>(d.xmax + pad), static_cast<float>(d.ymax + pad));
-    glUniform4f(gu.domain, static_cast<float>(d.xmin), static_cast<float>(d.ymin), static_cast<float>(d.xmax),
-                static_cast<float>(d.ymax));
+    glUniform4f(gu.domain, static_cast<float>(d.xmin), static_cast<float>(d.ymin),
+                static_cast<float>(d.xmax), static_cast<float>(d.ymax));
     glUniform1i(gu.textured, textured ? 1 : 0);
     glBindVertexArray(ground_vao.id());
     glDrawArrays(GL_TRIANGLES, 0, 6);
@@ -427,7 +449,8 @@ struct Renderer::Impl {
     glUseProgram(mesh_prog.id());
     glUniformMatrix4fv(mu.view_proj, 1, GL_FALSE, vp.data());
     for (const Obstacle& o : s.obstacles) {
-      draw_mesh(obstacle, model_matrix(o.centre.x(), o.centre.y(), 0.0, o.radius, o.radius, o.height),
+      draw_mesh(obstacle,
+                model_matrix(o.centre.x(), o.centre.y(), 0.0, o.radius, o.radius, o.height),
                 Eigen::Vector3f(1, 1, 1));
     }
     for (std::size_t i = 0; i < s.robots.size(); ++i) {
@@ -445,7 +468,8 @@ struct Renderer::Impl {
     glBindBuffer(GL_ARRAY_BUFFER, line_vbo.id());
     if (bytes > line_capacity) {
       line_capacity = std::max(bytes, 2 * line_capacity);
-      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(line_capacity), nullptr, GL_DYNAMIC_DRAW);
+      glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(line_capacity), nullptr,
+                   GL_DYNAMIC_DRAW);
     }
     glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(bytes), v.data());
     glBindBuffer(GL_ARRAY_BUFFER, 0);
@@ -503,16 +527,19 @@ Renderer::~Renderer() = default;
 const std::string& Renderer::device() const { return impl_->egl.device(); }
 const std::string& Renderer::gl_renderer() const { return impl_->egl.gl_renderer(); }
 
-void Renderer::robot_camera(const RenderScene& scene, std::size_t i, BgrImage& colour, DepthImage* depth) {
+void Renderer::robot_camera(const RenderScene& scene, std::size_t i, BgrImage& colour,
+                            DepthImage* depth) {
   Impl& m = *impl_;
   if (i >= scene.robots.size()) {
-    throw RenderError("robot_camera: robot " + std::to_string(i) + " of " + std::to_string(scene.robots.size()));
+    throw RenderError("robot_camera: robot " + std::to_string(i) + " of " +
+                      std::to_string(scene.robots.size()));
   }
   const CameraSpec& cam = m.opt.camera;
   check_scene(scene, cam.near_plane);
   const double near = cam.near_plane, far = scene.sensing.R;
-  const Eigen::Matrix4f vp = to_float(render::robot_camera_projection(cam, scene.sensing.alpha, far) *
-                                      render::robot_camera_view(scene.robots[i], cam));
+  const Eigen::Matrix4f vp =
+      to_float(render::robot_camera_projection(cam, scene.sensing.alpha, far) *
+               render::robot_camera_view(scene.robots[i], cam));
 
   const BgrImage* ground = scene.overview_ground;
   const char* what = "overview_ground";
@@ -551,7 +578,8 @@ void Renderer::overview(const RenderScene& scene, BgrImage& colour) {
     m.lines.add_closed(sector_outline(scene.sensing, p, arc_segments), hw, 0.02, kFootprint);
   }
   const double wr = std::max(5.0 * mpp, 0.25);
-  for (const Eigen::Vector2d& w : scene.waypoints) m.lines.add_waypoint(w, wr, hw * 0.75, 0.03, kWaypoint);
+  for (const Eigen::Vector2d& w : scene.waypoints)
+    m.lines.add_waypoint(w, wr, hw * 0.75, 0.03, kWaypoint);
 
   m.begin(tgt, kOutside);
   m.draw_ground(scene, vp, scene.overview_ground, "overview_ground");

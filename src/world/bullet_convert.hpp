@@ -15,29 +15,34 @@
 // metres; covsim keeps double everywhere else and converts only here.
 #pragma once
 
-#include <cmath>
-
-#include <Eigen/Core>
 #include <LinearMath/btScalar.h>
 #include <LinearMath/btTransform.h>
 #include <LinearMath/btVector3.h>
 
+#include <Eigen/Core>
+#include <cmath>
+
 #include "core/geometry.hpp"
 
-static_assert(sizeof(btScalar) == sizeof(float),
-              "covsim links Debian's single-precision libbullet (btScalar = float): build without "
-              "BT_USE_DOUBLE_PRECISION, or, to use the double build (bullet-float64), define it for every "
-              "Bullet translation unit, link that library and change this assertion: the define must match "
-              "the library, or Bullet's classes have a different layout than the code that links them");
+static_assert(
+    sizeof(btScalar) == sizeof(float),
+    "covsim links Debian's single-precision libbullet (btScalar = float): build without "
+    "BT_USE_DOUBLE_PRECISION, or, to use the double build (bullet-float64), define it for every "
+    "Bullet translation unit, link that library and change this assertion: the define must match "
+    "the library, or Bullet's classes have a different layout than the code that links them");
 
 namespace covsim::bt {
 
 inline btScalar scalar(double v) { return static_cast<btScalar>(v); }
 
-inline btVector3 to_bt(const Eigen::Vector3d& v) { return {scalar(v.x()), scalar(v.y()), scalar(v.z())}; }
+inline btVector3 to_bt(const Eigen::Vector3d& v) {
+  return {scalar(v.x()), scalar(v.y()), scalar(v.z())};
+}
 inline btVector3 to_bt(const Eigen::Vector3f& v) { return {v.x(), v.y(), v.z()}; }
 /// A planar vector lifted to height z.
-inline btVector3 to_bt(const Eigen::Vector2d& v, double z) { return {scalar(v.x()), scalar(v.y()), scalar(z)}; }
+inline btVector3 to_bt(const Eigen::Vector2d& v, double z) {
+  return {scalar(v.x()), scalar(v.y()), scalar(z)};
+}
 
 inline Eigen::Vector3d to_eigen3(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
 /// The xy part.
@@ -60,7 +65,8 @@ inline double yaw(const btMatrix3x3& r) {
 
 /// Transform -> planar pose (the z part is dropped).
 inline Pose to_pose(const btTransform& t) {
-  return {static_cast<double>(t.getOrigin().x()), static_cast<double>(t.getOrigin().y()), yaw(t.getBasis())};
+  return {static_cast<double>(t.getOrigin().x()), static_cast<double>(t.getOrigin().y()),
+          yaw(t.getBasis())};
 }
 
 }  // namespace covsim::bt

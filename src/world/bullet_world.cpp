@@ -25,6 +25,11 @@
 //   ~1e-6 m per substep at 10-50 m from the origin; everything outside Bullet is double.
 #include "world/bullet_world.hpp"
 
+#include <LinearMath/btConvexHullComputer.h>
+#include <btBulletCollisionCommon.h>
+#include <btBulletDynamicsCommon.h>
+
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -35,21 +40,16 @@
 #include <tuple>
 #include <utility>
 
-#include <Eigen/Geometry>
-#include <btBulletCollisionCommon.h>
-#include <btBulletDynamicsCommon.h>
-#include <LinearMath/btConvexHullComputer.h>
-
 #include "world/bullet_convert.hpp"
 
 namespace covsim {
 
 namespace {
 
-constexpr double kLift = 0.001;           ///< m, robots' body origin above the ground plane
-constexpr double kHullMargin = 0.01;      ///< m, Bullet collision margin of the robot hull
-constexpr double kLinearSlop = 0.002;     ///< m, resting penetration the contact solver allows
-constexpr double kWallThickness = 0.2;    ///< m
+constexpr double kLift = 0.001;         ///< m, robots' body origin above the ground plane
+constexpr double kHullMargin = 0.01;    ///< m, Bullet collision margin of the robot hull
+constexpr double kLinearSlop = 0.002;   ///< m, resting penetration the contact solver allows
+constexpr double kWallThickness = 0.2;  ///< m
 
 // Which of our bodies a btCollisionObject is: user index = HitKind, user index 2 = id.
 void tag(btCollisionObject& o, HitKind kind, int id) {
@@ -64,7 +64,8 @@ struct Candidates final : btBroadphaseRayCallback {
     // The cached ray data btDbvtBroadphase::rayTest expects (as btCollisionWorld sets it);
     // dir is a unit vector.
     for (int a = 0; a < 3; ++a) {
-      m_rayDirectionInverse[a] = dir[a] == btScalar(0) ? btScalar(BT_LARGE_FLOAT) : btScalar(1) / dir[a];
+      m_rayDirectionInverse[a] =
+          dir[a] == btScalar(0) ? btScalar(BT_LARGE_FLOAT) : btScalar(1) / dir[a];
       m_signs[a] = m_rayDirectionInverse[a] < 0 ? 1u : 0u;
     }
     m_lambda_max = length;
@@ -80,8 +81,8 @@ struct Candidates final : btBroadphaseRayCallback {
 
 // Exact ray intersections in the sensor plane, in double: the distance along a unit ray at
 // which it enters a shape, 0 from inside, none if it misses within max_range.
-std::optional<double> ray_circle(const Eigen::Vector2d& o, const Eigen::Vector2d& d, double max_range,
-                                 const Eigen::Vector2d& c, double r) {
+std::optional<double> ray_circle(const Eigen::Vector2d& o, const Eigen::Vector2d& d,
+                                 double max_range, const Eigen::Vector2d& c, double r) {
   const Eigen::Vector2d oc = o - c;
   const double cc = oc.squaredNorm() - r * r;
   if (cc <= 0.0) return 0.0;
@@ -99,8 +100,8 @@ struct HalfSpace {
   Eigen::Vector3d n;
   double h;
 };
-std::optional<double> ray_convex(const Eigen::Vector3d& o, const Eigen::Vector3d& d, double max_range,
-                                 const std::vector<HalfSpace>& planes) {
+std::optional<double> ray_convex(const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                                 double max_range, const std::vector<HalfSpace>& planes) {
   double enter = 0.0;
   double leave = max_range;
   for (const HalfSpace& p : planes) {
@@ -164,7 +165,8 @@ struct BulletWorld::Impl {
     for (auto it = robots.rbegin(); it != robots.rend(); ++it) world->removeRigidBody(it->get());
   }
 
-  void add_static(std::unique_ptr<btCollisionShape> shape, const Eigen::Vector3d& centre, HitKind kind, int id) {
+  void add_static(std::unique_ptr<btCollisionShape> shape, const Eigen::Vector3d& centre,
+                  HitKind kind, int id) {
     btTransform t;
     t.setIdentity();
     t.setOrigin(bt::to_bt(centre));
@@ -205,7 +207,8 @@ struct BulletWorld::Impl {
         const Eigen::Vector3d d3(ray.direction.x(), ray.direction.y(), 0.0);
         return ray_convex(o3, d3, ray.max_range, walls[static_cast<std::size_t>(id)]);
       }
-      case HitKind::none: break;
+      case HitKind::none:
+        break;
     }
     return std::nullopt;
   }
@@ -222,8 +225,10 @@ struct Hull {
 // The chassis hull: scaled so that the largest planar radius is `radius`, standing on z = 0,
 // its points pulled in by the collision margin Bullet adds back on every side.
 Hull make_hull(const RobotBody& body) {
-  if (body.chassis.vertices.empty()) throw std::invalid_argument("BulletWorld: the robot chassis mesh has no vertices");
-  if (!(body.radius > 0.0)) throw std::invalid_argument("BulletWorld: the robot radius must be positive");
+  if (body.chassis.vertices.empty())
+    throw std::invalid_argument("BulletWorld: the robot chassis mesh has no vertices");
+  if (!(body.radius > 0.0))
+    throw std::invalid_argument("BulletWorld: the robot radius must be positive");
   double rmax = 0.0;
   double zmin = std::numeric_limits<double>::infinity();
   double zmax = -std::numeric_limits<double>::infinity();
@@ -234,7 +239,8 @@ Hull make_hull(const RobotBody& body) {
     zmax = std::max(zmax, p.z());
   }
   if (!(rmax > 0.0) || !(zmax > zmin)) {
-    throw std::invalid_argument("BulletWorld: the robot chassis mesh is flat (no planar extent or no height)");
+    throw std::invalid_argument(
+        "BulletWorld: the robot chassis mesh is flat (no planar extent or no height)");
   }
   const double s = body.radius / rmax;
   Hull out;
@@ -250,8 +256,8 @@ Hull make_hull(const RobotBody& body) {
     coords.push_back(margin + vertical * (static_cast<double>(v.z()) - zmin));
   }
   btConvexHullComputer hull;
-  hull.compute(coords.data(), static_cast<int>(3 * sizeof(double)), static_cast<int>(body.chassis.vertices.size()),
-               0, 0);
+  hull.compute(coords.data(), static_cast<int>(3 * sizeof(double)),
+               static_cast<int>(body.chassis.vertices.size()), 0, 0);
   if (hull.vertices.size() < 4 || hull.faces.size() < 4) {
     throw std::invalid_argument("BulletWorld: the robot chassis mesh has no volume");
   }
@@ -293,19 +299,21 @@ Hull make_hull(const RobotBody& body) {
 
 }  // namespace
 
-BulletWorld::BulletWorld(const std::vector<Pose>& poses, const RobotBody& body, const std::vector<Obstacle>& obstacles,
-                         const BulletConfig& config)
+BulletWorld::BulletWorld(const std::vector<Pose>& poses, const RobotBody& body,
+                         const std::vector<Obstacle>& obstacles, const BulletConfig& config)
     : impl_(std::make_unique<Impl>()) {
-  if (!(config.substep_hz > 0.0)) throw std::invalid_argument("BulletWorld: substep_hz must be positive");
-  if (!(body.mass > 0.0)) throw std::invalid_argument("BulletWorld: the robot mass must be positive");
+  if (!(config.substep_hz > 0.0))
+    throw std::invalid_argument("BulletWorld: substep_hz must be positive");
+  if (!(body.mass > 0.0))
+    throw std::invalid_argument("BulletWorld: the robot mass must be positive");
   Impl& m = *impl_;
   m.substep_hz = config.substep_hz;
   m.collision_config = std::make_unique<btDefaultCollisionConfiguration>();
   m.dispatcher = std::make_unique<btCollisionDispatcher>(m.collision_config.get());
   m.broadphase = std::make_unique<btDbvtBroadphase>();
   m.solver = std::make_unique<btSequentialImpulseConstraintSolver>();
-  m.world = std::make_unique<btDiscreteDynamicsWorld>(m.dispatcher.get(), m.broadphase.get(), m.solver.get(),
-                                                      m.collision_config.get());
+  m.world = std::make_unique<btDiscreteDynamicsWorld>(m.dispatcher.get(), m.broadphase.get(),
+                                                      m.solver.get(), m.collision_config.get());
   m.world->setGravity(btVector3(0, 0, 0));
   m.world->getSolverInfo().m_linearSlop = bt::scalar(kLinearSlop);
 
@@ -323,7 +331,8 @@ BulletWorld::BulletWorld(const std::vector<Pose>& poses, const RobotBody& body, 
   m.shapes.push_back(std::move(hull.shape));
   for (std::size_t i = 0; i < poses.size(); ++i) {
     auto state = std::make_unique<btDefaultMotionState>(bt::to_bt(poses[i], kLift));
-    btRigidBody::btRigidBodyConstructionInfo info(bt::scalar(body.mass), state.get(), robot_shape, inertia);
+    btRigidBody::btRigidBodyConstructionInfo info(bt::scalar(body.mass), state.get(), robot_shape,
+                                                  inertia);
     info.m_friction = bt::scalar(body.friction);
     info.m_restitution = 0.0f;
     auto rb = std::make_unique<btRigidBody>(info);
@@ -343,12 +352,13 @@ BulletWorld::BulletWorld(const std::vector<Pose>& poses, const RobotBody& body, 
   for (std::size_t j = 0; j < obstacles.size(); ++j) {
     const Obstacle& o = obstacles[j];
     if (!(o.radius > 0.0) || !(o.height > 0.0)) {
-      throw std::invalid_argument("BulletWorld: obstacle " + std::to_string(j) + " needs a positive radius and height");
+      throw std::invalid_argument("BulletWorld: obstacle " + std::to_string(j) +
+                                  " needs a positive radius and height");
     }
     auto shape = std::make_unique<btCylinderShapeZ>(
         btVector3(bt::scalar(o.radius), bt::scalar(o.radius), bt::scalar(0.5 * o.height)));
-    m.add_static(std::move(shape), Eigen::Vector3d(o.centre.x(), o.centre.y(), 0.5 * o.height), HitKind::obstacle,
-                 static_cast<int>(j));
+    m.add_static(std::move(shape), Eigen::Vector3d(o.centre.x(), o.centre.y(), 0.5 * o.height),
+                 HitKind::obstacle, static_cast<int>(j));
   }
 
   // Walls: four boxes just outside D, overlapping at the corners. Ids: 0 x-min, 1 x-max,
@@ -356,7 +366,8 @@ BulletWorld::BulletWorld(const std::vector<Pose>& poses, const RobotBody& body, 
   if (config.walls) {
     const Domain& d = config.domain;
     if (!(d.width() > 0.0) || !(d.height() > 0.0) || !(config.wall_height > 0.0)) {
-      throw std::invalid_argument("BulletWorld: walls need a domain and a wall height that are not empty");
+      throw std::invalid_argument(
+          "BulletWorld: walls need a domain and a wall height that are not empty");
     }
     const double t = kWallThickness;
     const double hz = 0.5 * config.wall_height;
@@ -374,7 +385,8 @@ BulletWorld::BulletWorld(const std::vector<Pose>& poses, const RobotBody& body, 
         {Eigen::Vector3d(cx, d.ymax + 0.5 * t, hz), y_half},
     };
     for (int w = 0; w < 4; ++w) {
-      m.add_static(std::make_unique<btBoxShape>(bt::to_bt(boxes[w].half)), boxes[w].centre, HitKind::wall, w);
+      m.add_static(std::make_unique<btBoxShape>(bt::to_bt(boxes[w].half)), boxes[w].centre,
+                   HitKind::wall, w);
       m.walls.push_back(box_planes(boxes[w].centre, boxes[w].half));
     }
   }
@@ -385,7 +397,9 @@ BulletWorld::~BulletWorld() = default;
 
 std::size_t BulletWorld::robot_count() const { return impl_->robots.size(); }
 
-Pose BulletWorld::pose(std::size_t robot) const { return bt::to_pose(impl_->robots[robot]->getWorldTransform()); }
+Pose BulletWorld::pose(std::size_t robot) const {
+  return bt::to_pose(impl_->robots[robot]->getWorldTransform());
+}
 
 Eigen::Vector2d BulletWorld::velocity(std::size_t robot) const { return impl_->velocity[robot]; }
 
@@ -399,7 +413,8 @@ void BulletWorld::step(double dt) {
   const btScalar h = bt::scalar(dt / static_cast<double>(n));
   const std::size_t count = m.robots.size();
   std::vector<Eigen::Vector2d> start(count);
-  for (std::size_t i = 0; i < count; ++i) start[i] = bt::to_eigen2(m.robots[i]->getWorldTransform().getOrigin());
+  for (std::size_t i = 0; i < count; ++i)
+    start[i] = bt::to_eigen2(m.robots[i]->getWorldTransform().getOrigin());
   for (long k = 0; k < n; ++k) {
     for (std::size_t i = 0; i < count; ++i) {
       btRigidBody& rb = *m.robots[i];
@@ -407,8 +422,10 @@ void BulletWorld::step(double dt) {
       // The heading half way through the substep: the direction of the exact arc's chord, so
       // that free motion matches the exact unicycle to float rounding (from the substep's
       // starting yaw it would lag by omega h / 2, a drift of ~u h / 2 in position).
-      const double yaw = bt::yaw(rb.getWorldTransform().getBasis()) + 0.5 * c.omega * static_cast<double>(h);
-      rb.setLinearVelocity(btVector3(bt::scalar(c.u * std::cos(yaw)), bt::scalar(c.u * std::sin(yaw)), 0));
+      const double yaw =
+          bt::yaw(rb.getWorldTransform().getBasis()) + 0.5 * c.omega * static_cast<double>(h);
+      rb.setLinearVelocity(
+          btVector3(bt::scalar(c.u * std::cos(yaw)), bt::scalar(c.u * std::sin(yaw)), 0));
       rb.setAngularVelocity(btVector3(0, 0, bt::scalar(c.omega)));
     }
     m.world->stepSimulation(h, 0);  // maxSubSteps = 0: exactly one step of h
@@ -435,7 +452,8 @@ void BulletWorld::cast_rays(const std::vector<Ray>& rays, std::vector<RayHit>& h
     Ray ray = rays[k];
     ray.direction.normalize();  // ranges in metres whatever the direction's length
     const btVector3 from = bt::to_bt(ray.origin, m.sensor_z);
-    const btVector3 to = bt::to_bt(Eigen::Vector2d(ray.origin + ray.direction * ray.max_range), m.sensor_z);
+    const btVector3 to =
+        bt::to_bt(Eigen::Vector2d(ray.origin + ray.direction * ray.max_range), m.sensor_z);
     const btCollisionObject* skip = nullptr;
     if (ray.ignore_robot >= 0 && static_cast<std::size_t>(ray.ignore_robot) < m.robots.size()) {
       skip = m.robots[static_cast<std::size_t>(ray.ignore_robot)].get();
@@ -448,8 +466,9 @@ void BulletWorld::cast_rays(const std::vector<Ray>& rays, std::vector<RayHit>& h
       const HitKind kind = kind_of(*o);
       const int id = o->getUserIndex2();
       // Nearest first; equal ranges go to the lower (kind, id), whatever order the tree gave.
-      if (s && (!hit.range || *s < *hit.range ||
-                (*s == *hit.range && std::make_pair(kind, id) < std::make_pair(hit.kind, hit.id)))) {
+      if (s &&
+          (!hit.range || *s < *hit.range ||
+           (*s == *hit.range && std::make_pair(kind, id) < std::make_pair(hit.kind, hit.id)))) {
         hit.range = s;
         hit.kind = kind;
         hit.id = id;
@@ -478,22 +497,24 @@ std::vector<Contact> BulletWorld::contacts() const {
       const btManifoldPoint& cp = pm.getContactPoint(p);
       const btVector3 pa = ta(cp.m_localPointA);
       const btVector3 pb = tb(cp.m_localPointB);
-      min_distance = std::min(min_distance, static_cast<double>((pa - pb).dot(cp.m_normalWorldOnB)));
+      min_distance =
+          std::min(min_distance, static_cast<double>((pa - pb).dot(cp.m_normalWorldOnB)));
     }
     if (!(min_distance < 0.0)) continue;
     std::pair<HitKind, int> a{kind_of(*oa), oa->getUserIndex2()};
     std::pair<HitKind, int> b{kind_of(*ob), ob->getUserIndex2()};
     if (a.first != HitKind::robot && b.first != HitKind::robot) continue;  // static pairs
     if (b < a) std::swap(a, b);  // HitKind::robot sorts first; two robots by id
-    auto key = std::make_tuple(static_cast<int>(a.first), a.second, static_cast<int>(b.first), b.second);
+    auto key =
+        std::make_tuple(static_cast<int>(a.first), a.second, static_cast<int>(b.first), b.second);
     auto [it, inserted] = found.emplace(key, -min_distance);
     if (!inserted) it->second = std::max(it->second, -min_distance);
   }
   std::vector<Contact> out;
   out.reserve(found.size());
   for (const auto& [key, depth] : found) {
-    out.push_back({static_cast<HitKind>(std::get<0>(key)), std::get<1>(key), static_cast<HitKind>(std::get<2>(key)),
-                   std::get<3>(key), depth});
+    out.push_back({static_cast<HitKind>(std::get<0>(key)), std::get<1>(key),
+                   static_cast<HitKind>(std::get<2>(key)), std::get<3>(key), depth});
   }
   return out;
 }

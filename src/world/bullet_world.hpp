@@ -15,8 +15,8 @@ namespace covsim {
 /// is `radius`; its collision shape is the convex hull of the scaled vertices.
 struct RobotBody {
   TriangleMesh chassis;
-  double radius = 0.4;    ///< m
-  double mass = 10.0;     ///< kg
+  double radius = 0.4;  ///< m
+  double mass = 10.0;   ///< kg
   double friction = 0.5;
 };
 
@@ -24,13 +24,13 @@ struct BulletConfig {
   double substep_hz = 240.0;  ///< at least this many fixed substeps per second: ceil(dt hz) a step
   bool walls = false;         ///< static walls on the boundary of D
   Domain domain;
-  double wall_height = 0.5;   ///< m
+  double wall_height = 0.5;  ///< m
 };
 
 class BulletWorld final : public World {
  public:
-  BulletWorld(const std::vector<Pose>& poses, const RobotBody& body, const std::vector<Obstacle>& obstacles,
-              const BulletConfig& config);
+  BulletWorld(const std::vector<Pose>& poses, const RobotBody& body,
+              const std::vector<Obstacle>& obstacles, const BulletConfig& config);
   ~BulletWorld() override;
   BulletWorld(const BulletWorld&) = delete;
   BulletWorld& operator=(const BulletWorld&) = delete;

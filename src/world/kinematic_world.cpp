@@ -4,7 +4,8 @@
 
 namespace covsim {
 
-KinematicWorld::KinematicWorld(std::vector<Pose> poses, double body_radius, std::vector<Obstacle> obstacles)
+KinematicWorld::KinematicWorld(std::vector<Pose> poses, double body_radius,
+                               std::vector<Obstacle> obstacles)
     : poses_(std::move(poses)),
       velocity_(poses_.size(), Eigen::Vector2d::Zero()),
       commands_(poses_.size()),
@@ -49,10 +50,12 @@ void KinematicWorld::cast_rays(const std::vector<Ray>& rays, std::vector<RayHit>
     };
     for (std::size_t j = 0; j < poses_.size(); ++j) {
       if (static_cast<int>(j) == ray.ignore_robot) continue;
-      consider(ray_circle(ray, poses_[j].position(), body_radius_), HitKind::robot, static_cast<int>(j));
+      consider(ray_circle(ray, poses_[j].position(), body_radius_), HitKind::robot,
+               static_cast<int>(j));
     }
     for (std::size_t j = 0; j < obstacles_.size(); ++j) {
-      consider(ray_circle(ray, obstacles_[j].centre, obstacles_[j].radius), HitKind::obstacle, static_cast<int>(j));
+      consider(ray_circle(ray, obstacles_[j].centre, obstacles_[j].radius), HitKind::obstacle,
+               static_cast<int>(j));
     }
   }
 }
@@ -63,14 +66,16 @@ std::vector<Contact> KinematicWorld::contacts() const {
     for (std::size_t j = i + 1; j < poses_.size(); ++j) {
       const double d = (poses_[i].position() - poses_[j].position()).norm();
       if (d < 2.0 * body_radius_) {
-        out.push_back({HitKind::robot, static_cast<int>(i), HitKind::robot, static_cast<int>(j), 2.0 * body_radius_ - d});
+        out.push_back({HitKind::robot, static_cast<int>(i), HitKind::robot, static_cast<int>(j),
+                       2.0 * body_radius_ - d});
       }
     }
     for (std::size_t j = 0; j < obstacles_.size(); ++j) {
       const double d = (poses_[i].position() - obstacles_[j].centre).norm();
       const double reach = obstacles_[j].radius + body_radius_;
       if (d < reach) {
-        out.push_back({HitKind::robot, static_cast<int>(i), HitKind::obstacle, static_cast<int>(j), reach - d});
+        out.push_back({HitKind::robot, static_cast<int>(i), HitKind::obstacle, static_cast<int>(j),
+                       reach - d});
       }
     }
   }

@@ -29,5 +29,4 @@ class KinematicWorld final : public World {
   std::vector<Obstacle> obstacles_;
 };
 
-
 }  // namespace covsim

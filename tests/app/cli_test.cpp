@@ -24,7 +24,8 @@ Result run(const std::vector<std::string>& args) {
 }
 
 fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("covsim_cli_test_" + name + "_" + std::to_string(::getpid()));
+  const fs::path d =
+      fs::temp_directory_path() / ("covsim_cli_test_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
   return d;
 }
@@ -46,7 +47,8 @@ TEST(Cli, HelpAndUsageErrors) {
 
 TEST(Cli, BadSceneExitsTwoAndWritesNothing) {
   const fs::path out = temp_dir("bad_scene");
-  const Result r = run({"run", kSmall, "--out", out.string(), "--set", "sensing.range=-1", "--quiet"});
+  const Result r =
+      run({"run", kSmall, "--out", out.string(), "--set", "sensing.range=-1", "--quiet"});
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("sensing.range"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
@@ -76,15 +78,17 @@ TEST(Cli, BinaryWritesACompleteRunFolder) {
   const std::string cmd = std::string(COVSIM_BINARY) + " run " + kSmall + " --out " + out.string() +
                           " --duration 2 --seed 3 --quiet --set outputs.plots=false > /dev/null";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
-  for (const char* f : {"scene.yaml", "timeseries.csv", "global.csv", "events.csv", "summary.json",
-                        "heatmap_final.png", "heatmap_t0001.png", "robot_0_final.png", "robot_1_final.png"}) {
+  for (const char* f :
+       {"scene.yaml", "timeseries.csv", "global.csv", "events.csv", "summary.json",
+        "heatmap_final.png", "heatmap_t0001.png", "robot_0_final.png", "robot_1_final.png"}) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
   }
   std::ifstream in(out / "summary.json");
   std::stringstream s;
   s << in.rdbuf();
-  for (const char* key : {"\"scene\"", "\"seed\": 3", "\"sim_time\": 2", "\"real_time_factor\"",
-                          "\"final_uncovered_fraction\"", "\"time_to_covered\"", "\"violations\""}) {
+  for (const char* key :
+       {"\"scene\"", "\"seed\": 3", "\"sim_time\": 2", "\"real_time_factor\"",
+        "\"final_uncovered_fraction\"", "\"time_to_covered\"", "\"violations\""}) {
     EXPECT_NE(s.str().find(key), std::string::npos) << key << " in\n" << s.str();
   }
   EXPECT_NE(s.str().find("\"status\": \"complete\""), std::string::npos) << s.str();
@@ -112,8 +116,8 @@ std::string snapshot(const fs::path& dir) {
   return out;
 }
 
-const std::vector<std::string> kQuick = {"--duration", "0.2", "--quiet", "--set", "outputs.plots=false",
-                                         "--no-render"};
+const std::vector<std::string> kQuick = {"--duration",          "0.2",        "--quiet", "--set",
+                                         "outputs.plots=false", "--no-render"};
 
 std::vector<std::string> run_args(const fs::path& out) {
   std::vector<std::string> a = {"run", kSmall, "--out", out.string()};
@@ -128,7 +132,8 @@ TEST(Cli, OutRefusesWhatIsNotACovsimRunAndTouchesNothing) {
   std::ofstream(base / "notes.txt") << "keep me";
   fs::create_symlink(base / "thesis", base / "link");
   const std::string before = snapshot(base);
-  for (const fs::path& target : {base / "thesis", base / "notes.txt", base / "link", fs::path("/dev/null")}) {
+  for (const fs::path& target :
+       {base / "thesis", base / "notes.txt", base / "link", fs::path("/dev/null")}) {
     for (bool overwrite : {false, true}) {
       std::vector<std::string> a = run_args(target);
       if (overwrite) a.push_back("--overwrite");
@@ -171,8 +176,9 @@ TEST(Cli, AnEarlierRunIsReplacedOnlyWithOverwrite) {
 TEST(Cli, DefaultFolderIsNamedBySceneSeedAndHash) {
   const fs::path base = temp_dir("default");
   fs::create_directories(base);
-  const std::string cmd = "cd " + base.string() + " && " + COVSIM_BINARY + " run " + kSmall +
-                          " --duration 0.2 --quiet --no-render --set outputs.plots=false --seed 7 > stdout.txt";
+  const std::string cmd =
+      "cd " + base.string() + " && " + COVSIM_BINARY + " run " + kSmall +
+      " --duration 0.2 --quiet --no-render --set outputs.plots=false --seed 7 > stdout.txt";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   ASSERT_EQ(std::system(cmd.c_str()), 0);  // the same run again replaces its own folder
   std::vector<fs::path> runs;
@@ -181,12 +187,16 @@ TEST(Cli, DefaultFolderIsNamedBySceneSeedAndHash) {
   const std::string name = runs[0].filename().string();
   EXPECT_EQ(name.rfind("7-", 0), 0u) << name;
   EXPECT_EQ(name.size(), 2u + 8u) << name;
-  EXPECT_NE(read_file(base / "stdout.txt").find(runs[0].lexically_relative(base).string()), std::string::npos);
+  EXPECT_NE(read_file(base / "stdout.txt").find(runs[0].lexically_relative(base).string()),
+            std::string::npos);
   // Another seed is another folder.
-  const std::string other = "cd " + base.string() + " && " + COVSIM_BINARY + " run " + kSmall +
-                            " --duration 0.2 --quiet --no-render --set outputs.plots=false --seed 8 > /dev/null";
+  const std::string other =
+      "cd " + base.string() + " && " + COVSIM_BINARY + " run " + kSmall +
+      " --duration 0.2 --quiet --no-render --set outputs.plots=false --seed 8 > /dev/null";
   ASSERT_EQ(std::system(other.c_str()), 0);
-  EXPECT_EQ(std::distance(fs::directory_iterator(base / "output" / "small"), fs::directory_iterator()), 2);
+  EXPECT_EQ(
+      std::distance(fs::directory_iterator(base / "output" / "small"), fs::directory_iterator()),
+      2);
   fs::remove_all(base);
 }
 
@@ -196,7 +206,8 @@ TEST(Cli, ScenesThatWouldNotFitInMemoryAreRefusedAtOnce) {
   a.insert(a.end(), {"--set", "grid.resolution=0.0001"});
   const Result r = run(a);
   EXPECT_EQ(r.code, 2);
-  for (const char* part : {"small.yaml", "would need about", "GB", "grid.resolution", "the limit of", "--max-memory"}) {
+  for (const char* part : {"small.yaml", "would need about", "GB", "grid.resolution",
+                           "the limit of", "--max-memory"}) {
     EXPECT_NE(r.err.find(part), std::string::npos) << part << " in " << r.err;
   }
   std::vector<std::string> tight = run_args(out);

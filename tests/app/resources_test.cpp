@@ -44,7 +44,8 @@ TEST(Resources, CheckNamesTheFieldsTheEstimateAndTheLimit) {
     FAIL() << "expected a SceneError";
   } catch (const SceneError& e) {
     const std::string msg = e.what();
-    for (const char* part : {"small.yaml", "would need about", "grid.resolution", "1.0 kB (--max-memory)"}) {
+    for (const char* part :
+         {"small.yaml", "would need about", "grid.resolution", "1.0 kB (--max-memory)"}) {
       EXPECT_NE(msg.find(part), std::string::npos) << part << " in " << msg;
     }
   }

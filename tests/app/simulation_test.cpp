@@ -14,8 +14,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string scene_file(const std::string& name) { return std::string(COVSIM_SOURCE_DIR) + "/scenes/" + name; }
-std::string test_scene(const std::string& name) { return std::string(COVSIM_TEST_DIR) + "/scenes/" + name; }
+std::string scene_file(const std::string& name) {
+  return std::string(COVSIM_SOURCE_DIR) + "/scenes/" + name;
+}
+std::string test_scene(const std::string& name) {
+  return std::string(COVSIM_TEST_DIR) + "/scenes/" + name;
+}
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -25,7 +29,8 @@ std::string slurp(const fs::path& p) {
 }
 
 fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("covsim_sim_test_" + name + "_" + std::to_string(::getpid()));
+  const fs::path d =
+      fs::temp_directory_path() / ("covsim_sim_test_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
   return d;
 }
@@ -105,8 +110,8 @@ TEST_P(SafeModeScene, NoDistanceBelowR) {
   }
 }
 INSTANTIATE_TEST_SUITE_P(Shipped, SafeModeScene,
-                         ::testing::Values("panagou2015.yaml", "panagou2015_local.yaml", "head_on.yaml",
-                                           "crowded.yaml", "obstacle_course.yaml"),
+                         ::testing::Values("panagou2015.yaml", "panagou2015_local.yaml",
+                                           "head_on.yaml", "crowded.yaml", "obstacle_course.yaml"),
                          [](const ::testing::TestParamInfo<std::string>& p) {
                            return p.param.substr(0, p.param.find('.'));
                          });
@@ -153,7 +158,8 @@ TEST(RearRule, RobotDoesNotBackIntoWhatItsRearRaysSee) {
   EXPECT_EQ(sim.counters().rear_blocks, blocked_steps);
   // The rear fan names what it saw.
   bool saw_cylinder = false;
-  for (const RearReading& r : sim.rear(0)) saw_cylinder = saw_cylinder || (r.kind == HitKind::obstacle && r.id == 0 && r.range);
+  for (const RearReading& r : sim.rear(0))
+    saw_cylinder = saw_cylinder || (r.kind == HitKind::obstacle && r.id == 0 && r.range);
   EXPECT_TRUE(saw_cylinder);
   EXPECT_EQ(sim.counters().contact_onsets, 0);
 }
@@ -193,7 +199,8 @@ TEST(Contacts, WallContactsAreCounted) {
   while (sim.time() < s.duration - 1e-9) {
     sim.step();
     bool wall = false;
-    for (const Contact& c : sim.contacts()) wall = wall || c.kind_b == HitKind::wall || c.kind_a == HitKind::wall;
+    for (const Contact& c : sim.contacts())
+      wall = wall || c.kind_b == HitKind::wall || c.kind_a == HitKind::wall;
     steps_touching += wall;
     if (wall && !was) ++onsets;
     was = wall;

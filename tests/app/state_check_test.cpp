@@ -8,7 +8,8 @@ namespace covsim {
 namespace {
 
 std::vector<RobotCheck> two_robots() {
-  return {{Pose{1.0, 2.0, 0.5}, Command{0.3, -0.1}, 12.5}, {Pose{4.0, 5.0, -1.0}, Command{0.0, 0.2}, 3.0}};
+  return {{Pose{1.0, 2.0, 0.5}, Command{0.3, -0.1}, 12.5},
+          {Pose{4.0, 5.0, -1.0}, Command{0.0, 0.2}, 3.0}};
 }
 
 TEST(StateCheck, FiniteStateHasNoFault) { EXPECT_FALSE(state_fault(10, 0.1, two_robots(), 0.5)); }
@@ -20,12 +21,13 @@ TEST(StateCheck, NamesTheStepTheRobotAndTheQuantity) {
     void (*spoil)(RobotCheck&, double);
     const char* what;
   };
-  const Case cases[] = {{[](RobotCheck& r, double v) { r.pose.x = v; }, "robot 1: x is"},
-                        {[](RobotCheck& r, double v) { r.pose.y = v; }, "robot 1: y is"},
-                        {[](RobotCheck& r, double v) { r.pose.theta = v; }, "robot 1: theta is"},
-                        {[](RobotCheck& r, double v) { r.cmd.u = v; }, "robot 1: command u is"},
-                        {[](RobotCheck& r, double v) { r.cmd.omega = v; }, "robot 1: command omega is"},
-                        {[](RobotCheck& r, double v) { r.e = v; }, "robot 1: coverage error e_i is"}};
+  const Case cases[] = {
+      {[](RobotCheck& r, double v) { r.pose.x = v; }, "robot 1: x is"},
+      {[](RobotCheck& r, double v) { r.pose.y = v; }, "robot 1: y is"},
+      {[](RobotCheck& r, double v) { r.pose.theta = v; }, "robot 1: theta is"},
+      {[](RobotCheck& r, double v) { r.cmd.u = v; }, "robot 1: command u is"},
+      {[](RobotCheck& r, double v) { r.cmd.omega = v; }, "robot 1: command omega is"},
+      {[](RobotCheck& r, double v) { r.e = v; }, "robot 1: coverage error e_i is"}};
   for (const Case& c : cases) {
     for (double bad : {nan, inf, -inf}) {
       std::vector<RobotCheck> robots = two_robots();

@@ -2,14 +2,13 @@
 // bearing and the gain bound (27a).
 #include "core/avoidance.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <random>
 
-#include <gtest/gtest.h>
-
 namespace covsim {
 namespace {
-
 
 double uniform(std::mt19937& rng, double lo, double hi) {
   return lo + (hi - lo) * (static_cast<double>(rng()) / 4294967296.0);
@@ -72,7 +71,9 @@ TEST(AvoidanceOmega, MatchesFiniteDifferencesOfV) {
     for (int c = 0; c < 2; ++c) {
       Eigen::Vector2d dp = Eigen::Vector2d::Zero();
       dp[c] = h;
-      const double fd = (avoidance_v(kPr, (pi + dp - pj).norm()) - avoidance_v(kPr, (pi - dp - pj).norm())) / (2 * h);
+      const double fd =
+          (avoidance_v(kPr, (pi + dp - pj).norm()) - avoidance_v(kPr, (pi - dp - pj).norm())) /
+          (2 * h);
       const double an = Om * p_ij[c];
       EXPECT_NEAR(an, fd, 1e-5 * (1.0 + std::abs(fd))) << "d " << d << " component " << c;
       ++checked;
@@ -146,7 +147,8 @@ TEST(AvoidanceW, DerivativeMatchesFiniteDifferencesInsideTheBand) {
     EXPECT_LT(an * phi, 0.0) << phi;
   }
   // Outside the band the derivative is zero, like w.
-  for (double phi : {0.0, 0.1, -0.2, top + 0.01, 0.5, 1.0, 3.0, -2.0}) EXPECT_EQ(avoidance_dw_dphi(a, b, phi), 0.0) << phi;
+  for (double phi : {0.0, 0.1, -0.2, top + 0.01, 0.5, 1.0, 3.0, -2.0})
+    EXPECT_EQ(avoidance_dw_dphi(a, b, phi), 0.0) << phi;
 }
 
 TEST(AvoidanceSigma, ZeroLinearOne) {
@@ -189,9 +191,9 @@ TEST(AvoidanceA, InUnitIntervalAndBlendsVAndP) {
 
 TEST(Bearing, OfAPointInTheBodyFrame) {
   const Pose q{1.0, 2.0, kPi / 2.0};
-  EXPECT_NEAR(bearing(q, {1.0, 5.0}), 0.0, 1e-12);         // straight ahead
-  EXPECT_NEAR(bearing(q, {0.0, 2.0}), kPi / 2.0, 1e-12);   // to the left
-  EXPECT_NEAR(bearing(q, {3.0, 2.0}), -kPi / 2.0, 1e-12);  // to the right
+  EXPECT_NEAR(bearing(q, {1.0, 5.0}), 0.0, 1e-12);            // straight ahead
+  EXPECT_NEAR(bearing(q, {0.0, 2.0}), kPi / 2.0, 1e-12);      // to the left
+  EXPECT_NEAR(bearing(q, {3.0, 2.0}), -kPi / 2.0, 1e-12);     // to the right
   EXPECT_NEAR(std::abs(bearing(q, {1.0, 0.0})), kPi, 1e-12);  // behind
   EXPECT_NEAR(bearing(q, {0.0, 3.0}), kPi / 4.0, 1e-12);
   // Wrapped: heading near pi, point just to the right of behind-left.

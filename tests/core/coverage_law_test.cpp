@@ -14,7 +14,8 @@ namespace {
 const SensingParams kSensing{6.0, kPi / 6.0};
 const CoverageParams kCoverage{0.7, 0.3, 1.0};
 
-std::shared_ptr<const std::vector<std::uint8_t>> mask_for(const Grid& g, const std::vector<Obstacle>& o) {
+std::shared_ptr<const std::vector<std::uint8_t>> mask_for(const Grid& g,
+                                                          const std::vector<Obstacle>& o) {
   return std::make_shared<const std::vector<std::uint8_t>>(domain_mask(g, o));
 }
 
@@ -68,7 +69,8 @@ TEST(FootprintPass, MatchesABruteForceQuadrature) {
     const FootprintSums ref = reference_sums(m, q);
     const FootprintSums fast = footprint_pass(kSensing, kCoverage, q, 0.01, m, nullptr, patch);
     const double scale_u = std::abs(ref.a1) + 1e-3 * (std::abs(ref.hS) + 1e-9);
-    EXPECT_NEAR(fast.a1, ref.a1, 2e-4 * scale_u + 1e-9) << "pose " << q.x << "," << q.y << "," << q.theta;
+    EXPECT_NEAR(fast.a1, ref.a1, 2e-4 * scale_u + 1e-9)
+        << "pose " << q.x << "," << q.y << "," << q.theta;
     EXPECT_NEAR(fast.a2, ref.a2, 2e-4 * std::abs(ref.a2) + 1e-6 * std::abs(ref.hS) + 1e-9);
     EXPECT_NEAR(fast.hS, ref.hS, 1e-4 * std::abs(ref.hS) + 1e-9);
     EXPECT_GE(fast.cells_visited, fast.cells_evaluated);
@@ -84,7 +86,8 @@ TEST(FootprintPass, MatchesABruteForceQuadrature) {
         // Single precision: C1 = R^2 - rho^2 loses ~1e-5 m^2 to cancellation near the arc.
         // A covered cell may sit in a skipped group of eight and get nothing.
         const double got = patch.dq[patch.offset[r] + c];
-        const bool covered = textured.values()[g.index(ix, patch.iy[r])] >= static_cast<float>(kCoverage.c_star);
+        const bool covered =
+            textured.values()[g.index(ix, patch.iy[r])] >= static_cast<float>(kCoverage.c_star);
         if (!(covered && got == 0.0)) {
           EXPECT_NEAR(got, in_d ? s * 0.01 : 0.0, 1e-5 * 0.01);
         }
@@ -137,7 +140,8 @@ TEST(FootprintPass, LawVanishesWhenTheFootprintIsCovered) {
   }
   m.deposit(all);
   FootprintPatch patch;
-  const FootprintSums s = footprint_pass(kSensing, kCoverage, Pose{3.0, 4.0, 0.4}, 0.01, m, nullptr, patch);
+  const FootprintSums s =
+      footprint_pass(kSensing, kCoverage, Pose{3.0, 4.0, 0.4}, 0.01, m, nullptr, patch);
   EXPECT_GT(s.cells_visited, 1000);
   EXPECT_EQ(s.cells_evaluated, 0);  // every group is covered: skipped
   EXPECT_EQ(s.a1, 0.0);
@@ -150,7 +154,8 @@ TEST(FootprintPass, LawVanishesWhenTheFootprintIsCovered) {
 
 TEST(FootprintPass, ResultDoesNotDependOnThreadCount) {
   const Grid g = make_grid(Domain{0, 0, 25, 25}, 0.05);
-  const std::vector<Pose> poses{{5, 5, 0.3}, {20, 5, 2.0}, {12, 12, -1.0}, {4, 20, -0.5}, {20, 20, 3.0}};
+  const std::vector<Pose> poses{
+      {5, 5, 0.3}, {20, 5, 2.0}, {12, 12, -1.0}, {4, 20, -0.5}, {20, 20, 3.0}};
   CoverageTeam one(g, {}, poses.size(), kSensing, kCoverage, LawMap::own);
   CoverageTeam two(g, {}, poses.size(), kSensing, kCoverage, LawMap::own);
   std::vector<Pose> p1 = poses, p2 = poses;
@@ -174,7 +179,8 @@ TEST(CoverageLaw, ModifiedErrorNeverDecreases) {
   std::mt19937_64 rng(9);
   std::uniform_real_distribution<double> up(3.0, 22.0), ut(-kPi, kPi);
   for (int trial = 0; trial < 4; ++trial) {
-    CoverageTeam team(g, {Obstacle{{11, 15}, 1, 1}, Obstacle{{15, 5}, 1, 1}}, 1, kSensing, kCoverage, LawMap::own);
+    CoverageTeam team(g, {Obstacle{{11, 15}, 1, 1}, Obstacle{{15, 5}, 1, 1}}, 1, kSensing,
+                      kCoverage, LawMap::own);
     std::vector<Pose> q{{up(rng), up(rng), ut(rng)}};
     double prev = -std::numeric_limits<double>::infinity();
     double first = 0.0;

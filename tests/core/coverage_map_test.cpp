@@ -8,7 +8,8 @@
 namespace covsim {
 namespace {
 
-std::shared_ptr<const std::vector<std::uint8_t>> mask_for(const Grid& g, const std::vector<Obstacle>& o) {
+std::shared_ptr<const std::vector<std::uint8_t>> mask_for(const Grid& g,
+                                                          const std::vector<Obstacle>& o) {
   return std::make_shared<const std::vector<std::uint8_t>>(domain_mask(g, o));
 }
 
@@ -41,7 +42,10 @@ TEST(CoverageMap, IncrementalSumsMatchARescan) {
   CoverageMap m(g, mask_for(g, {Obstacle{{2.0, 1.5}, 0.5, 1.0}}), 0.7);
   EXPECT_EQ(m.uncovered_cells(), m.domain_cells());
   // C* as single precision sees it (0.7f), so that the kernel and the map agree on 'covered'.
-  EXPECT_NEAR(m.error(), std::pow(static_cast<double>(0.7f), 3) * static_cast<double>(m.domain_cells()) * g.cell_area(), 1e-12);
+  EXPECT_NEAR(m.error(),
+              std::pow(static_cast<double>(0.7f), 3) * static_cast<double>(m.domain_cells()) *
+                  g.cell_area(),
+              1e-12);
   std::mt19937_64 rng(1);
   std::uniform_int_distribution<int> ix(0, g.nx - 10), iy(0, g.ny - 1);
   std::uniform_real_distribution<float> inc(0.0f, 0.05f);

@@ -1,11 +1,11 @@
 // wrap_angle: the one angle convention every layer relies on, (-pi, pi].
 #include "core/geometry.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdint>
 #include <random>
-
-#include <gtest/gtest.h>
 
 namespace covsim {
 namespace {

@@ -2,20 +2,19 @@
 // switching strategy guards only neighbours inside the forward cone.
 #include "core/safety.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <random>
 #include <vector>
 
-#include <gtest/gtest.h>
-
 #include "core/strategy.hpp"
 #include "world/kinematic_world.hpp"
 
 namespace covsim {
 namespace {
-
 
 double uniform(std::mt19937& rng, double lo, double hi) {
   return lo + (hi - lo) * (static_cast<double>(rng()) / 4294967296.0);
@@ -130,7 +129,8 @@ std::vector<Encounter> side_on_encounters(int count, double alpha) {
     const Pose a{c.x() - la * std::cos(ta), c.y() - la * std::sin(ta), ta};
     const Pose b{c.x() - lb * std::cos(tb), c.y() - lb * std::sin(tb), wrap_angle(tb)};
     if ((a.position() - b.position()).norm() < 6.0) continue;
-    if (std::abs(bearing(a, b.position())) <= alpha || std::abs(bearing(b, a.position())) <= alpha) continue;
+    if (std::abs(bearing(a, b.position())) <= alpha || std::abs(bearing(b, a.position())) <= alpha)
+      continue;
     out.push_back({a, b});
   }
   return out;
@@ -201,13 +201,14 @@ TEST(SafetyClosedLoop, AgentDrivingAtAnObstacleKeepsItsDistance) {
     bool modified = false;
     for (int k = 0; k < 2000; ++k) {
       // Aim at the obstacle's centre each step.
-      const double err = wrap_angle(std::atan2(obs.position.y() - q.y, obs.position.x() - q.x) - q.theta);
+      const double err =
+          wrap_angle(std::atan2(obs.position.y() - q.y, obs.position.x() - q.x) - q.theta);
       const SafetyResult r = safety_filter(kSp, q, {1.0, 2.0 * err}, {obs});
       modified = modified || r.modified;
       q = integrate_unicycle(q, r.cmd, 0.01);
       dmin = std::min(dmin, (q.position() - obs.position).norm() - obs.radius);
     }
-    EXPECT_GT(dmin, kSp.r) << "y0 " << y0;          // distance to the obstacle's surface
+    EXPECT_GT(dmin, kSp.r) << "y0 " << y0;  // distance to the obstacle's surface
     EXPECT_LT(dmin, kSp.r + kSp.margin + 0.05) << "y0 " << y0;  // and it did get close
     EXPECT_TRUE(modified);
   }

@@ -2,10 +2,10 @@
 // (cast by the rear proximity sensor) against the sector that S and the coverage pass use.
 #include "core/sector.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <stdexcept>
-
-#include <gtest/gtest.h>
 
 namespace covsim {
 namespace {
@@ -50,7 +50,8 @@ TEST(RearFan, SpansTheRearFootprintEvenly) {
     EXPECT_DOUBLE_EQ(b.front(), kPi - kPaper.alpha) << n;
     EXPECT_NEAR(b.back(), kPi + kPaper.alpha, 1e-15) << n;
     for (std::size_t k = 0; k < b.size(); ++k) {
-      EXPECT_NEAR(b[k] + b[b.size() - 1 - k], 2.0 * kPi, 1e-14) << n << " ray " << k;  // symmetric about pi
+      EXPECT_NEAR(b[k] + b[b.size() - 1 - k], 2.0 * kPi, 1e-14)
+          << n << " ray " << k;  // symmetric about pi
       if (k > 0) {
         EXPECT_NEAR(b[k] - b[k - 1], 2.0 * kPaper.alpha / (n - 1), 1e-14) << n << " ray " << k;
       }
@@ -64,7 +65,8 @@ TEST(RearFan, RaysLieInTheSectorMirroredBehindTheRobot) {
   const std::vector<double> b = rear_fan_bearings(kPaper.alpha, 16);
   for (std::size_t k = 1; k + 1 < b.size(); ++k) {  // the end rays lie on the edges
     const double a = q.theta + b[k];
-    const Eigen::Vector2d p = q.position() + 0.5 * kPaper.R * Eigen::Vector2d(std::cos(a), std::sin(a));
+    const Eigen::Vector2d p =
+        q.position() + 0.5 * kPaper.R * Eigen::Vector2d(std::cos(a), std::sin(a));
     EXPECT_TRUE(in_sector(kPaper, behind, p)) << k;
     EXPECT_FALSE(in_sector(kPaper, q, p)) << k;
   }

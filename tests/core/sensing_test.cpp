@@ -26,21 +26,25 @@ Interior random_interior(std::mt19937_64& rng, const SensingParams& sp, double m
 
 TEST(Sensing, ZeroOutsideOnBoundaryAndAtApex) {
   const Pose q{1.0, 2.0, 0.7};
-  EXPECT_EQ(sensing(kPaper, q, q.position()), 0.0);                    // apex
-  EXPECT_EQ(sensing(kPaper, q, polar(q, kPaper.R, 0.0)), 0.0);         // on the arc
+  EXPECT_EQ(sensing(kPaper, q, q.position()), 0.0);             // apex
+  EXPECT_EQ(sensing(kPaper, q, polar(q, kPaper.R, 0.0)), 0.0);  // on the arc
   // On an edge: zero up to the rounding of the point's coordinates.
   EXPECT_LT(sensing(kPaper, q, polar(q, 3.0, kPaper.alpha)), 1e-12);
   EXPECT_LT(sensing(kPaper, q, polar(q, 3.0, -kPaper.alpha)), 1e-12);
-  EXPECT_EQ(sensing(kPaper, Pose{}, Eigen::Vector2d(3.0 * std::cos(kPaper.alpha), 3.0 * std::sin(kPaper.alpha) + 1e-9)), 0.0);
-  EXPECT_EQ(sensing(kPaper, q, polar(q, 6.5, 0.0)), 0.0);              // beyond R
-  EXPECT_EQ(sensing(kPaper, q, polar(q, 3.0, 0.6)), 0.0);              // beside the cone
-  EXPECT_EQ(sensing(kPaper, q, polar(q, 3.0, kPi)), 0.0);              // behind
+  EXPECT_EQ(
+      sensing(kPaper, Pose{},
+              Eigen::Vector2d(3.0 * std::cos(kPaper.alpha), 3.0 * std::sin(kPaper.alpha) + 1e-9)),
+      0.0);
+  EXPECT_EQ(sensing(kPaper, q, polar(q, 6.5, 0.0)), 0.0);  // beyond R
+  EXPECT_EQ(sensing(kPaper, q, polar(q, 3.0, 0.6)), 0.0);  // beside the cone
+  EXPECT_EQ(sensing(kPaper, q, polar(q, 3.0, kPi)), 0.0);  // behind
   // Just behind the robot, where an unwrapped bearing would read |phi| < alpha.
   // Heading pi - 0.1 and a point at world angle -pi + 0.05: the raw difference is
   // -2 pi + 0.15, so only a wrapped bearing sees it 0.15 rad off the axis, inside the cone.
   const Pose back{0.0, 0.0, kPi - 0.1};
   const Eigen::Vector2d across_cut(2.0 * std::cos(-kPi + 0.05), 2.0 * std::sin(-kPi + 0.05));
-  EXPECT_NEAR(sensing(kPaper, back, across_cut), sensing(kPaper, Pose{}, polar(Pose{}, 2.0, 0.15)), 1e-12);
+  EXPECT_NEAR(sensing(kPaper, back, across_cut), sensing(kPaper, Pose{}, polar(Pose{}, 2.0, 0.15)),
+              1e-12);
   EXPECT_GT(sensing(kPaper, back, across_cut), 0.0);
 }
 
@@ -65,7 +69,8 @@ TEST(Sensing, SymmetricInBearing) {
   for (int k = 0; k < 500; ++k) {
     const Pose q{0.3, -0.2, 1.1};
     const Interior p = random_interior(rng, kPaper, 1e-3);
-    EXPECT_NEAR(sensing(kPaper, q, polar(q, p.rho, p.phi)), sensing(kPaper, q, polar(q, p.rho, -p.phi)), 1e-14);
+    EXPECT_NEAR(sensing(kPaper, q, polar(q, p.rho, p.phi)),
+                sensing(kPaper, q, polar(q, p.rho, -p.phi)), 1e-14);
   }
 }
 
@@ -73,7 +78,8 @@ TEST(Sensing, GradientMatchesCentralDifferences) {
   std::mt19937_64 rng(11);
   const double eps = 1e-6;
   for (int k = 0; k < 2000; ++k) {
-    const Pose q{std::uniform_real_distribution<double>(-5, 5)(rng), std::uniform_real_distribution<double>(-5, 5)(rng),
+    const Pose q{std::uniform_real_distribution<double>(-5, 5)(rng),
+                 std::uniform_real_distribution<double>(-5, 5)(rng),
                  std::uniform_real_distribution<double>(-kPi, kPi)(rng)};
     // Stay away from the arc, where |dS/dq| grows as 1/C1 changes over a hair-thin shell.
     const Interior ip = random_interior(rng, kPaper, 0.02);
@@ -85,8 +91,8 @@ TEST(Sensing, GradientMatchesCentralDifferences) {
       (c == 0 ? a.x : c == 1 ? a.y : a.theta) += eps;
       (c == 0 ? b.x : c == 1 ? b.y : b.theta) -= eps;
       const double fd = (sensing(kPaper, a, p) - sensing(kPaper, b, p)) / (2 * eps);
-      EXPECT_NEAR(v.dS_dq[c], fd, 1e-6 * (1.0 + std::abs(fd))) << "component " << c << " at rho " << ip.rho
-                                                               << " phi " << ip.phi;
+      EXPECT_NEAR(v.dS_dq[c], fd, 1e-6 * (1.0 + std::abs(fd)))
+          << "component " << c << " at rho " << ip.rho << " phi " << ip.phi;
     }
   }
 }

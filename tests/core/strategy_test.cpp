@@ -2,11 +2,11 @@
 // in closed loop with the exact unicycle integrator and the kinematic world.
 #include "core/strategy.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <limits>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "world/kinematic_world.hpp"
 
@@ -53,10 +53,10 @@ TEST(Strategy, NothingInViewKeepsTheNominalCommand) {
   const AvoidanceParams ap = paper_params();
   const Pose q{1.0, 2.0, 0.3};
   const std::vector<Neighbour> nbs = {
-      robot_at(at_bearing(q, 7.0, 0.0)),             // ahead but beyond R_d
-      robot_at(at_bearing(q, 4.0, 0.6)),             // near but outside the cone (alpha = 0.52)
-      robot_at(at_bearing(q, 4.0, kPi)),             // behind
-      obstacle_at(at_bearing(q, 7.5, 0.1), 1.0),     // obstacle beyond R_d + r_o = 7
+      robot_at(at_bearing(q, 7.0, 0.0)),          // ahead but beyond R_d
+      robot_at(at_bearing(q, 4.0, 0.6)),          // near but outside the cone (alpha = 0.52)
+      robot_at(at_bearing(q, 4.0, kPi)),          // behind
+      obstacle_at(at_bearing(q, 7.5, 0.1), 1.0),  // obstacle beyond R_d + r_o = 7
   };
   for (const Neighbour& n : nbs) EXPECT_FALSE(in_view(ap, q, n));
   const StrategyResult r = switching_strategy(ap, q, kNominal, nbs, {}, kTurn);
@@ -184,9 +184,11 @@ TEST(Strategy, RearRuleStopsAndTurnsSoThatTheBearingGrows) {
   for (double phi : {0.0, 0.1, -0.1, 0.35, -0.4}) {
     const Neighbour n = robot_at(at_bearing(q, 4.5, phi));
     // A reading beyond R_d does not block.
-    const StrategyResult free = switching_strategy(ap, q, kNominal, {n}, rear_fan(ap.alpha, 16, 6.5), kTurn);
+    const StrategyResult free =
+        switching_strategy(ap, q, kNominal, {n}, rear_fan(ap.alpha, 16, 6.5), kTurn);
     EXPECT_EQ(free.cmd.u, -ap.k_i) << phi;
-    const StrategyResult r = switching_strategy(ap, q, kNominal, {n}, rear_fan(ap.alpha, 16, 3.0), kTurn);
+    const StrategyResult r =
+        switching_strategy(ap, q, kNominal, {n}, rear_fan(ap.alpha, 16, 3.0), kTurn);
     EXPECT_EQ(r.which, StrategyCase::rear_blocked) << phi;
     EXPECT_EQ(r.neighbour, 0);
     EXPECT_EQ(r.cmd.u, 0.0);
@@ -198,8 +200,8 @@ TEST(Strategy, RearRuleStopsAndTurnsSoThatTheBearingGrows) {
     EXPECT_GT(std::abs(bearing(q1, n.position)), std::abs(phi) + 0.009) << phi;
   }
   // Not in view: the rear fan does not matter.
-  const StrategyResult c =
-      switching_strategy(ap, q, kNominal, {robot_at(at_bearing(q, 4.5, 1.0))}, rear_fan(ap.alpha, 16, 1.0), kTurn);
+  const StrategyResult c = switching_strategy(ap, q, kNominal, {robot_at(at_bearing(q, 4.5, 1.0))},
+                                              rear_fan(ap.alpha, 16, 1.0), kTurn);
   EXPECT_EQ(c.which, StrategyCase::coverage);
   EXPECT_EQ(c.cmd.u, kNominal.u);
 }
@@ -210,14 +212,17 @@ struct PairRun {
   int avoid_steps = 0;  // steps in which either agent was not on its nominal command
 };
 
-PairRun run_pair(const AvoidanceParams& ap, Pose a, Pose b, const Command& nominal, double dt, double T) {
+PairRun run_pair(const AvoidanceParams& ap, Pose a, Pose b, const Command& nominal, double dt,
+                 double T) {
   PairRun out;
   Eigen::Vector2d va = Eigen::Vector2d::Zero(), vb = Eigen::Vector2d::Zero();
   out.dmin = (a.position() - b.position()).norm();
   const int steps = static_cast<int>(std::lround(T / dt));
   for (int k = 0; k < steps; ++k) {
-    const StrategyResult ra = switching_strategy(ap, a, nominal, {robot_at(b.position(), vb, 1)}, {}, kTurn);
-    const StrategyResult rb = switching_strategy(ap, b, nominal, {robot_at(a.position(), va, 0)}, {}, kTurn);
+    const StrategyResult ra =
+        switching_strategy(ap, a, nominal, {robot_at(b.position(), vb, 1)}, {}, kTurn);
+    const StrategyResult rb =
+        switching_strategy(ap, b, nominal, {robot_at(a.position(), va, 0)}, {}, kTurn);
     if (ra.which != StrategyCase::coverage || rb.which != StrategyCase::coverage) ++out.avoid_steps;
     const Pose a1 = integrate_unicycle(a, ra.cmd, dt);
     const Pose b1 = integrate_unicycle(b, rb.cmd, dt);
@@ -297,7 +302,8 @@ RearRun run_rear(bool use_fan) {
     w.cast_rays(rays, hits);
     if (use_fan) {
       for (int k = 0; k < m; ++k)
-        rear.push_back({wrap_angle(kPi - ap.alpha + 2.0 * ap.alpha * k / (m - 1)), hits[static_cast<std::size_t>(k)].range});
+        rear.push_back({wrap_angle(kPi - ap.alpha + 2.0 * ap.alpha * k / (m - 1)),
+                        hits[static_cast<std::size_t>(k)].range});
     }
     const std::vector<Neighbour> nbs = {robot_at(w.pose(1).position(), w.velocity(1), 1),
                                         obstacle_at(behind.centre, behind.radius, 0)};

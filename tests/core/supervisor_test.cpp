@@ -2,6 +2,8 @@
 // the in-place turn, giving up, and the deterministic random fallback.
 #include "core/supervisor.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -9,8 +11,6 @@
 #include <set>
 #include <utility>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "world/kinematic_world.hpp"
 
@@ -24,7 +24,8 @@ constexpr double kDt = 0.01;
 struct Rig {
   Grid g = make_grid(Domain{0.0, 0.0, 10.0, 10.0}, 0.1);
   std::vector<Obstacle> obstacles = {{Eigen::Vector2d(4.5, 5.0), 0.5, 1.0}};
-  CoverageMap map{g, std::make_shared<const std::vector<std::uint8_t>>(domain_mask(g, obstacles)), 0.7};
+  CoverageMap map{g, std::make_shared<const std::vector<std::uint8_t>>(domain_mask(g, obstacles)),
+                  0.7};
 
   explicit Rig(const std::vector<std::pair<int, int>>& covered = {{0, 40}}) {
     for (const auto& [ix0, ix1] : covered) cover_columns(ix0, ix1);
@@ -65,8 +66,8 @@ SupervisorParams params(double window = 2.0) {
 // Calls update every kDt from step k0 until pred() holds or t reaches t_end; returns the time
 // of the last update.
 template <class Pred>
-double run_until(Supervisor& s, const Rig& rig, const std::vector<Pose>& poses, const std::vector<bool>& touches,
-                 int& k, double t_end, Pred pred) {
+double run_until(Supervisor& s, const Rig& rig, const std::vector<Pose>& poses,
+                 const std::vector<bool>& touches, int& k, double t_end, Pred pred) {
   double t = k * kDt;
   for (; t <= t_end + 1e-9; ++k, t = k * kDt) {
     s.update(t, rig.map, poses, rig.obstacles, touches);
@@ -159,7 +160,8 @@ TEST(SupervisorStall, SpecksAloneAreNoActivation) {
   ASSERT_GT(speck.map.uncovered_fraction(), 0.0);
   Supervisor s(params(1.0), kPoses.size(), 1);
   const std::vector<bool> touches(kPoses.size(), false);
-  for (int k = 0; k * kDt <= 5.0; ++k) s.update(k * kDt, speck.map, kPoses, speck.obstacles, touches);
+  for (int k = 0; k * kDt <= 5.0; ++k)
+    s.update(k * kDt, speck.map, kPoses, speck.obstacles, touches);
   EXPECT_EQ(s.activations(), 0);
   EXPECT_TRUE(s.events().empty());
   for (std::size_t i = 0; i < kPoses.size(); ++i) EXPECT_EQ(s.mode(i), AgentMode::coverage);
@@ -198,7 +200,8 @@ std::vector<Eigen::Vector2d> brute_force_waypoints(const Rig& rig, const Supervi
         if (!rig.map.mask()[rig.g.index(ix, iy)] || rig.map.at(ix, iy) >= 0.7f) continue;
         const Eigen::Vector2d c(rig.g.centre_x(ix), rig.g.centre_y(iy));
         bool ok = true;
-        for (const Obstacle& o : rig.obstacles) ok = ok && (c - o.centre).norm() - o.radius >= p.obstacle_clearance;
+        for (const Obstacle& o : rig.obstacles)
+          ok = ok && (c - o.centre).norm() - o.radius >= p.obstacle_clearance;
         for (const Eigen::Vector2d& w : taken) ok = ok && (c - w).norm() >= p.waypoint_separation;
         const double d = (c - q.position()).norm();
         if (ok && d < best) {
@@ -225,17 +228,20 @@ TEST(SupervisorWaypoints, ClosestFeasibleUncoveredCellCentres) {
   for (std::size_t i = 0; i < kPoses.size(); ++i) {
     ASSERT_TRUE(s.waypoint(i).has_value()) << i;
     wps.push_back(*s.waypoint(i));
-    EXPECT_NEAR((wps[i] - ref[i]).norm(), 0.0, 1e-9) << "agent " << i << ": " << wps[i].transpose() << " vs "
-                                                     << ref[i].transpose();
+    EXPECT_NEAR((wps[i] - ref[i]).norm(), 0.0, 1e-9)
+        << "agent " << i << ": " << wps[i].transpose() << " vs " << ref[i].transpose();
     EXPECT_TRUE(rig.uncovered(wps[i])) << i;
-    for (const Obstacle& o : rig.obstacles) EXPECT_GE((wps[i] - o.centre).norm() - o.radius, p.obstacle_clearance);
-    for (std::size_t j = 0; j < i; ++j) EXPECT_GE((wps[i] - wps[j]).norm(), p.waypoint_separation) << i << " " << j;
+    for (const Obstacle& o : rig.obstacles)
+      EXPECT_GE((wps[i] - o.centre).norm() - o.radius, p.obstacle_clearance);
+    for (std::size_t j = 0; j < i; ++j)
+      EXPECT_GE((wps[i] - wps[j]).norm(), p.waypoint_separation) << i << " " << j;
   }
   // The constraints bind in this scene: agent 0's unconstrained closest uncovered cell (just
   // right of x = 4, beside the obstacle) is too near the obstacle, and agent 2's closest
   // uncovered cell on its own is too near agent 1's waypoint.
   const Eigen::Vector2d naive(4.05, 5.05);
-  EXPECT_LT((naive - rig.obstacles[0].centre).norm() - rig.obstacles[0].radius, p.obstacle_clearance);
+  EXPECT_LT((naive - rig.obstacles[0].centre).norm() - rig.obstacles[0].radius,
+            p.obstacle_clearance);
   EXPECT_GT((wps[0] - kPoses[0].position()).norm(), (naive - kPoses[0].position()).norm() + 0.5);
   const Eigen::Vector2d alone = brute_force_waypoints(rig, p, {kPoses[2]})[0];
   EXPECT_LT((alone - wps[1]).norm(), p.waypoint_separation);
@@ -261,7 +267,7 @@ TEST(SupervisorWaypoints, IgnoresUncoveredSpecksBelowMinRegionArea) {
   rig.cover_rect(0, 12, 48, 52);
   rig.cover_rect(16, 40, 48, 52);  // hole A: ix 12..15, iy 48..51
   rig.cover_rect(0, 25, 20, 26);
-  rig.cover_rect(31, 40, 20, 26);  // hole B: ix 25..30, iy 20..25
+  rig.cover_rect(31, 40, 20, 26);            // hole B: ix 25..30, iy 20..25
   ASSERT_TRUE(rig.uncovered({1.25, 4.95}));  // in A
   ASSERT_TRUE(rig.uncovered({2.55, 2.55}));  // in B
   ASSERT_FALSE(rig.uncovered({2.0, 4.0}));
@@ -273,7 +279,8 @@ TEST(SupervisorWaypoints, IgnoresUncoveredSpecksBelowMinRegionArea) {
   run_until(s, rig, poses, {false}, k, 5.0, [&] { return s.activations() > 0; });
   ASSERT_TRUE(s.waypoint(0).has_value());
   // B's cell nearest to the agent, not A's.
-  EXPECT_NEAR((*s.waypoint(0) - Eigen::Vector2d(2.55, 2.55)).norm(), 0.0, 1e-9) << s.waypoint(0)->transpose();
+  EXPECT_NEAR((*s.waypoint(0) - Eigen::Vector2d(2.55, 2.55)).norm(), 0.0, 1e-9)
+      << s.waypoint(0)->transpose();
 }
 
 TEST(SupervisorLeg, CommandDrivesTowardTheWaypoint) {
@@ -350,9 +357,11 @@ TEST(SupervisorLeg, TurningStopsAfterAFullTurn) {
   int k = 0;
   run_until(s, rig, poses, {false}, k, 5.0, [&] { return s.activations() > 0; });
   poses[0] = Pose{s.waypoint(0)->x(), s.waypoint(0)->y(), 0.0};
-  const double t_arr = run_until(s, rig, poses, {false}, k, 10.0, [&] { return s.mode(0) == AgentMode::turning; });
+  const double t_arr =
+      run_until(s, rig, poses, {false}, k, 10.0, [&] { return s.mode(0) == AgentMode::turning; });
   ASSERT_EQ(s.mode(0), AgentMode::turning);
-  const double t_res = run_until(s, rig, poses, {false}, k, 20.0, [&] { return s.mode(0) == AgentMode::coverage; });
+  const double t_res =
+      run_until(s, rig, poses, {false}, k, 20.0, [&] { return s.mode(0) == AgentMode::coverage; });
   ASSERT_EQ(s.mode(0), AgentMode::coverage);
   EXPECT_NEAR(t_res - t_arr, 2.0 * kPi, 2.0 * kDt);  // turn_rate 1 rad/s
   EXPECT_EQ(s.events().back().kind, SupervisorEvent::Kind::resumed);
@@ -364,10 +373,11 @@ TEST(SupervisorLeg, GivesUpWithoutProgressAndAvoidsThatWaypointNextTime) {
   Supervisor s(p, 1, 1);
   const std::vector<Pose> poses = {{1.0, 5.0, 0.0}};  // never moves
   int k = 0;
-  const double t_act = run_until(s, rig, poses, {false}, k, 5.0, [&] { return s.activations() > 0; });
+  const double t_act =
+      run_until(s, rig, poses, {false}, k, 5.0, [&] { return s.activations() > 0; });
   const Eigen::Vector2d first = *s.waypoint(0);
-  const double t_gave =
-      run_until(s, rig, poses, {false}, k, 30.0, [&] { return s.mode(0) != AgentMode::to_waypoint; });
+  const double t_gave = run_until(s, rig, poses, {false}, k, 30.0,
+                                  [&] { return s.mode(0) != AgentMode::to_waypoint; });
   EXPECT_EQ(s.mode(0), AgentMode::coverage);
   EXPECT_GT(t_gave - t_act, p.give_up_time);
   EXPECT_LE(t_gave - t_act, p.give_up_time + 2.0 * kDt);
@@ -375,7 +385,8 @@ TEST(SupervisorLeg, GivesUpWithoutProgressAndAvoidsThatWaypointNextTime) {
   EXPECT_EQ(s.events().back().kind, SupervisorEvent::Kind::gave_up);
   EXPECT_NEAR((s.events().back().waypoint - first).norm(), 0.0, 1e-12);
   // The stall test starts afresh: the next activation is a window later, elsewhere.
-  const double t_next = run_until(s, rig, poses, {false}, k, 40.0, [&] { return s.activations() > 1; });
+  const double t_next =
+      run_until(s, rig, poses, {false}, k, 40.0, [&] { return s.activations() > 1; });
   ASSERT_EQ(s.activations(), 2);
   EXPECT_NEAR(t_next - t_gave, p.window, 2.0 * kDt);
   ASSERT_TRUE(s.waypoint(0).has_value());
@@ -388,7 +399,8 @@ TEST(SupervisorLeg, ProgressResetsTheGiveUpClock) {
   Supervisor s(p, 1, 1);
   std::vector<Pose> poses = {{1.0, 1.0, 0.0}};
   int k = 0;
-  const double t_act = run_until(s, rig, poses, {false}, k, 5.0, [&] { return s.activations() > 0; });
+  const double t_act =
+      run_until(s, rig, poses, {false}, k, 5.0, [&] { return s.activations() > 0; });
   const Eigen::Vector2d w = *s.waypoint(0);
   const double d0 = (w - poses[0].position()).norm();
   ASSERT_GT(d0, 2.5);
@@ -401,7 +413,8 @@ TEST(SupervisorLeg, ProgressResetsTheGiveUpClock) {
     s.update(k * kDt, rig.map, poses, rig.obstacles, {false});
   }
   ASSERT_EQ(s.mode(0), AgentMode::to_waypoint);  // past 15 s would have given up without progress
-  const double t_gave = run_until(s, rig, poses, {false}, k, t_act + 40.0, [&] { return s.mode(0) != AgentMode::to_waypoint; });
+  const double t_gave = run_until(s, rig, poses, {false}, k, t_act + 40.0,
+                                  [&] { return s.mode(0) != AgentMode::to_waypoint; });
   // The 1 m of progress was made at about t_act + 14 * (1.0 / 1.2).
   EXPECT_NEAR(t_gave, t_act + 14.0 / 1.2 + p.give_up_time, 0.1);
   EXPECT_EQ(s.events().back().kind, SupervisorEvent::Kind::gave_up);
@@ -449,7 +462,8 @@ TEST(SupervisorRandom, FallbackIsDeterministicForASeedAndInTheInterior) {
     // Uncovered, feasible, and interior: the cells 0.5 m away in the 8 principal directions
     // are uncovered too (or off the grid).
     EXPECT_TRUE(rig.uncovered(w));
-    for (const Obstacle& o : rig.obstacles) EXPECT_GE((w - o.centre).norm() - o.radius, p.obstacle_clearance);
+    for (const Obstacle& o : rig.obstacles)
+      EXPECT_GE((w - o.centre).norm() - o.radius, p.obstacle_clearance);
     for (int dy = -1; dy <= 1; ++dy) {
       for (int dx = -1; dx <= 1; ++dx) {
         const Eigen::Vector2d q = w + 0.5 * Eigen::Vector2d(dx, dy);

@@ -1,10 +1,10 @@
 // The exact unicycle step against fine forward Euler, known arcs and lines, and omega -> 0.
 #include "core/unicycle.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <random>
-
-#include <gtest/gtest.h>
 
 namespace covsim {
 namespace {

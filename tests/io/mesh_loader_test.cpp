@@ -1,14 +1,14 @@
 // load_mesh: the shipped robot and obstacle meshes, and clear errors for bad files.
 #include "io/mesh_loader.hpp"
 
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
-
-#include <Eigen/Geometry>
-#include <gtest/gtest.h>
 
 namespace covsim {
 namespace {

@@ -1,5 +1,6 @@
 #include "io/output_dir.hpp"
 
+#include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -7,8 +8,6 @@
 #include <fstream>
 #include <iterator>
 #include <string>
-
-#include <gtest/gtest.h>
 
 namespace fs = std::filesystem;
 using covsim::StagedDir;
@@ -33,7 +32,9 @@ class OutputDirTest : public ::testing::Test {
     return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
   }
   static void write(const fs::path& p, const std::string& s) { std::ofstream(p) << s; }
-  static void mark_run(const fs::path& dir) { write(dir / covsim::kRunMarker, "covsim run\nstatus: complete\n"); }
+  static void mark_run(const fs::path& dir) {
+    write(dir / covsim::kRunMarker, "covsim run\nstatus: complete\n");
+  }
   // The output folder must be refused, and left exactly as it was.
   static void expect_refused(const fs::path& dir, bool replace_run, const std::string& why) {
     try {
@@ -46,7 +47,8 @@ class OutputDirTest : public ::testing::Test {
     }
   }
   std::size_t entries() const {
-    return static_cast<std::size_t>(std::distance(fs::directory_iterator(root_), fs::directory_iterator()));
+    return static_cast<std::size_t>(
+        std::distance(fs::directory_iterator(root_), fs::directory_iterator()));
   }
 
   fs::path root_;

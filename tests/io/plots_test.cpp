@@ -3,6 +3,7 @@
 // every `set output` file; the real gnuplot's PNGs where it is installed; and no gnuplot.
 #include "io/plots.hpp"
 
+#include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -12,8 +13,6 @@
 #include <fstream>
 #include <sstream>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "io/heatmap.hpp"
 #include "io/run_log.hpp"
@@ -32,7 +31,9 @@ std::string read(const fs::path& p) {
 
 void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
 
-bool has(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+bool has(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
 
 std::size_t count(const std::string& s, const std::string& part) {
   std::size_t n = 0;
@@ -62,8 +63,8 @@ class PlotsWriter : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    root_ = fs::temp_directory_path() / ("covsim_plots_writer_" + std::string(info->name()) + "_" +
-                                         std::to_string(::getpid()));
+    root_ = fs::temp_directory_path() /
+            ("covsim_plots_writer_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
     fs::remove_all(root_);
     fs::create_directories(root_ / "run");
     fs::create_directories(root_ / "bin");
@@ -77,7 +78,8 @@ class PlotsWriter : public ::testing::Test {
   }
   void TearDown() override {
     ::setenv("PATH", saved_path_.c_str(), 1);
-    for (const char* v : {"COVSIM_FAKE_GNUPLOT_SAY", "COVSIM_FAKE_GNUPLOT_EXIT", "COVSIM_FAKE_GNUPLOT_LAZY"}) {
+    for (const char* v :
+         {"COVSIM_FAKE_GNUPLOT_SAY", "COVSIM_FAKE_GNUPLOT_EXIT", "COVSIM_FAKE_GNUPLOT_LAZY"}) {
       ::unsetenv(v);
     }
     std::error_code ec;
@@ -122,8 +124,10 @@ class PlotsWriter : public ::testing::Test {
 };
 
 TEST(PlotsColumns, AreTheLogsColumns) {
-  // The script reads columns by number: E, the distances and a robot's x, y where the logs put them.
-  EXPECT_EQ(std::string(kGlobalHeader).rfind("t,E,min_pair_distance,min_obstacle_clearance,", 0), 0u);
+  // The script reads columns by number: E, the distances and a robot's x, y where the logs put
+  // them.
+  EXPECT_EQ(std::string(kGlobalHeader).rfind("t,E,min_pair_distance,min_obstacle_clearance,", 0),
+            0u);
   EXPECT_EQ(std::string(kTimeseriesHeader).rfind("t,robot,x,y,", 0), 0u);
   EXPECT_EQ(std::string(kEventsHeader).rfind("t,kind,", 0), 0u);
 }
@@ -149,18 +153,25 @@ TEST_F(PlotsWriter, ScriptHasEverySeriesFromTheLogs) {
   EXPECT_TRUE(has(gp, "title 'supervisor activation'")) << gp;
   // Fig. 11A: both distances and the two radii.
   EXPECT_TRUE(has(gp, "set output 'plot_distances.png'")) << gp;
-  EXPECT_TRUE(has(gp, "'global.csv' skip 1 using 1:3 with lines lw 2 lc rgb '#1f77b4' title 'min inter-agent distance'"))
+  EXPECT_TRUE(has(gp,
+                  "'global.csv' skip 1 using 1:3 with lines lw 2 lc rgb '#1f77b4' title 'min "
+                  "inter-agent distance'"))
       << gp;
-  EXPECT_TRUE(has(gp, "'global.csv' skip 1 using 1:4 with lines lw 2 lc rgb '#ff7f0e' title 'min agent-obstacle clearance'"))
+  EXPECT_TRUE(has(gp,
+                  "'global.csv' skip 1 using 1:4 with lines lw 2 lc rgb '#ff7f0e' title 'min "
+                  "agent-obstacle clearance'"))
       << gp;
-  EXPECT_TRUE(has(gp, "1.5 with lines lw 2 dt 2 lc rgb 'red' title 'avoidance radius r = 1.5 m'")) << gp;
-  EXPECT_TRUE(has(gp, "4 with lines lw 2 dt 2 lc rgb '#00a000' title 'detection radius R_d = 4 m'")) << gp;
+  EXPECT_TRUE(has(gp, "1.5 with lines lw 2 dt 2 lc rgb 'red' title 'avoidance radius r = 1.5 m'"))
+      << gp;
+  EXPECT_TRUE(has(gp, "4 with lines lw 2 dt 2 lc rgb '#00a000' title 'detection radius R_d = 4 m'"))
+      << gp;
   // Fig. 11B: a path per robot in its colour, its first and last points, D and the obstacle.
   EXPECT_TRUE(has(gp, "set output 'plot_paths.png'")) << gp;
   for (int k = 0; k < 3; ++k) {
     const std::string n = std::to_string(k);
-    EXPECT_TRUE(has(gp, "'timeseries.csv' skip 1 using ($2==" + n + " ? $3 : NaN):4 with lines lt " +
-                            std::to_string(k + 1) + " title 'robot " + n + "'"))
+    EXPECT_TRUE(has(gp, "'timeseries.csv' skip 1 using ($2==" + n +
+                            " ? $3 : NaN):4 with lines lt " + std::to_string(k + 1) +
+                            " title 'robot " + n + "'"))
         << gp;
   }
   EXPECT_TRUE(has(gp, "$ends << EOD\n0,0,5,-2.5,1\n1,2,6,-0.5,2\n2,4,7,1.5,3\nEOD\n")) << gp;
@@ -203,8 +214,10 @@ TEST_F(PlotsWriter, MissingLogsAreWarningsAndSkipTheirPlots) {
   fs::remove(in_.dir / "events.csv");
   const auto warnings = write_plots(in_);
   ASSERT_EQ(warnings.size(), 2u);
-  EXPECT_EQ(warnings[0], "cannot read " + (in_.dir / "global.csv").string() + ": error and distance plots skipped");
-  EXPECT_EQ(warnings[1], "cannot read " + (in_.dir / "events.csv").string() + ": no supervisor activations drawn");
+  EXPECT_EQ(warnings[0], "cannot read " + (in_.dir / "global.csv").string() +
+                             ": error and distance plots skipped");
+  EXPECT_EQ(warnings[1], "cannot read " + (in_.dir / "events.csv").string() +
+                             ": no supervisor activations drawn");
   const std::string gp = script();
   EXPECT_FALSE(has(gp, "plot_error.png")) << gp;
   EXPECT_FALSE(has(gp, "plot_distances.png")) << gp;
@@ -220,9 +233,12 @@ TEST_F(PlotsWriter, LogsWithoutRowsWriteNothing) {
   write(in_.dir / "events.csv", std::string(kEventsHeader) + "\n");
   const auto warnings = write_plots(in_);
   ASSERT_EQ(warnings.size(), 2u);
-  EXPECT_EQ(warnings[0], (in_.dir / "global.csv").string() + " has no rows: error and distance plots skipped");
-  EXPECT_EQ(warnings[1], (in_.dir / "timeseries.csv").string() + " has no rows: paths plot skipped");
-  EXPECT_EQ(std::distance(fs::directory_iterator(in_.dir), fs::directory_iterator()), 3) << "only the logs";
+  EXPECT_EQ(warnings[0],
+            (in_.dir / "global.csv").string() + " has no rows: error and distance plots skipped");
+  EXPECT_EQ(warnings[1],
+            (in_.dir / "timeseries.csv").string() + " has no rows: paths plot skipped");
+  EXPECT_EQ(std::distance(fs::directory_iterator(in_.dir), fs::directory_iterator()), 3)
+      << "only the logs";
 }
 
 TEST_F(PlotsWriter, SceneNameIsQuotedForGnuplot) {
@@ -268,7 +284,8 @@ TEST_F(PlotsWriter, APlotGnuplotDidNotWriteIsAnError) {
     write_plots(in_);
     FAIL() << "expected an exception";
   } catch (const std::runtime_error& e) {
-    EXPECT_TRUE(has(e.what(), "did not write '" + (in_.dir / "plot_error.png").string() + "'")) << e.what();
+    EXPECT_TRUE(has(e.what(), "did not write '" + (in_.dir / "plot_error.png").string() + "'"))
+        << e.what();
   }
 }
 
@@ -279,7 +296,8 @@ TEST_F(PlotsWriter, WithoutGnuplotReturnsTheWarningAndWritesNothing) {
   const auto warnings = write_plots(in_);
   ASSERT_EQ(warnings.size(), 1u);
   EXPECT_EQ(warnings[0], "gnuplot not found: plots skipped (install gnuplot-nox)");
-  EXPECT_EQ(std::distance(fs::directory_iterator(in_.dir), fs::directory_iterator()), 3) << "only the logs";
+  EXPECT_EQ(std::distance(fs::directory_iterator(in_.dir), fs::directory_iterator()), 3)
+      << "only the logs";
 }
 
 TEST_F(PlotsWriter, RealGnuplotWritesThePngs) {

@@ -1,16 +1,14 @@
 #include "io/run_log.hpp"
 
-#include <cstdlib>
-
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <iterator>
 #include <limits>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "io/plots.hpp"
 
@@ -78,10 +76,11 @@ TEST(RunLog, CsvLogWritesHeaderAndRowsDeterministically) {
   write(dir / "a.csv");
   write(dir / "b.csv");
   const std::string a = read(dir / "a.csv");
-  EXPECT_EQ(a, "t,E,min_pair_distance,min_obstacle_clearance,contacts\n"
-               "0,1,2,3,0\n"
-               "0.1,0.5,2,3,1\n"
-               "0.2,0.333333333,2,3,2\n");
+  EXPECT_EQ(a,
+            "t,E,min_pair_distance,min_obstacle_clearance,contacts\n"
+            "0,1,2,3,0\n"
+            "0.1,0.5,2,3,1\n"
+            "0.2,0.333333333,2,3,2\n");
   EXPECT_EQ(a, read(dir / "b.csv"));
   fs::remove_all(dir);
 }
@@ -111,7 +110,8 @@ TEST(RunLog, CsvLogReportsAFullDisk) {
 }
 
 TEST(RunLog, RowAfterCloseThrows) {
-  const fs::path f = fs::temp_directory_path() / ("covsim_closed_" + std::to_string(::getpid()) + ".csv");
+  const fs::path f =
+      fs::temp_directory_path() / ("covsim_closed_" + std::to_string(::getpid()) + ".csv");
   CsvLog log(f, "a");
   log.close();
   EXPECT_THROW(log.row("1"), std::runtime_error);
@@ -229,7 +229,8 @@ class PlotsTest : public ::testing::Test {
     for (int s = 0; s <= 100; ++s) {
       const double t = 0.1 * s;
       for (int k = 0; k < 3; ++k) {
-        ts.row(format_robot_row({t, k, Pose{k + 0.1 * t, std::sin(t), 0.0}, 1.0, 0.0, "coverage", 1.0}));
+        ts.row(format_robot_row(
+            {t, k, Pose{k + 0.1 * t, std::sin(t), 0.0}, 1.0, 0.0, "coverage", 1.0}));
       }
       gl.row(format_global_row({t, 1.0 - 0.05 * t, 2.0 + std::cos(t), 1.5, 0}));
     }

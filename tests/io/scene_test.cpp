@@ -2,23 +2,21 @@
 // bad input, each checking that the message names the origin, the field and the reason.
 #include "io/scene.hpp"
 
-#include "io/assets.hpp"
-#include "io/scene_keys.hpp"
-
-#include <yaml-cpp/yaml.h>
-
 #include <gtest/gtest.h>
-
 #include <unistd.h>
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
-#include <sstream>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <sstream>
 #include <string>
 #include <vector>
+
+#include "io/assets.hpp"
+#include "io/scene_keys.hpp"
 
 namespace covsim {
 namespace {
@@ -91,7 +89,8 @@ std::string error_of(const std::string& yaml, const std::vector<Override>& ov = 
   return "";
 }
 
-::testing::AssertionResult Mentions(const std::string& msg, std::initializer_list<const char*> parts) {
+::testing::AssertionResult Mentions(const std::string& msg,
+                                    std::initializer_list<const char*> parts) {
   if (msg.empty()) return ::testing::AssertionFailure() << "no error was raised";
   for (const char* p : parts)
     if (msg.find(p) == std::string::npos)
@@ -240,7 +239,8 @@ TEST(SceneLoad, DefaultsFillEverythingOptional) {
   EXPECT_EQ(s.avoidance.beta, s.sensing.alpha / 2);
   EXPECT_EQ(s.k_i_margin, 1.1);
   EXPECT_DOUBLE_EQ(s.avoidance.k_i, 1.1 * backing_speed_bound(0.3, kPi / 6, 0.7, 6.0));
-  EXPECT_DOUBLE_EQ(s.avoidance.k_i, 1.1 * 3 * 0.3 * (kPi / 6) * (0.7 * 6) * (0.7 * 6) / std::cos(kPi / 6));
+  EXPECT_DOUBLE_EQ(s.avoidance.k_i,
+                   1.1 * 3 * 0.3 * (kPi / 6) * (0.7 * 6) * (0.7 * 6) / std::cos(kPi / 6));
   EXPECT_EQ(s.safety.r, 3.0);
   EXPECT_EQ(s.safety.margin, 0.05);
   EXPECT_EQ(s.safety.gamma, 2.0);
@@ -260,17 +260,19 @@ TEST(SceneLoad, DefaultsFillEverythingOptional) {
 }
 
 TEST(SceneLoad, AnglesInDegrees) {
-  const Scene s = load_scene_text(kMinimal + "sensing: {half_angle_deg: 40}\navoidance: {beta_deg: 10}\n",
-                                  kOrigin);
+  const Scene s = load_scene_text(
+      kMinimal + "sensing: {half_angle_deg: 40}\navoidance: {beta_deg: 10}\n", kOrigin);
   EXPECT_DOUBLE_EQ(s.sensing.alpha, 40 * kPi / 180);
   EXPECT_DOUBLE_EQ(s.avoidance.beta, 10 * kPi / 180);
   EXPECT_DOUBLE_EQ(s.avoidance.alpha, 40 * kPi / 180);
 }
 
 TEST(SceneLoad, AutoKiFollowsTheGains) {
-  const Scene s = load_scene_text(
-      kMinimal + "sensing: {range: 5}\ncoverage: {k_u: 0.5, c_star: 1}\navoidance: {k_i: auto, k_i_margin: 2, detection_radius: 5}\n",
-      kOrigin);
+  const Scene s =
+      load_scene_text(kMinimal +
+                          "sensing: {range: 5}\ncoverage: {k_u: 0.5, c_star: 1}\navoidance: {k_i: "
+                          "auto, k_i_margin: 2, detection_radius: 5}\n",
+                      kOrigin);
   EXPECT_DOUBLE_EQ(s.avoidance.k_i, 2 * backing_speed_bound(0.5, kPi / 6, 1.0, 5.0));
 }
 
@@ -282,12 +284,14 @@ TEST(SceneError, UnknownTopLevelKey) {
 }
 
 TEST(SceneError, UnknownNestedKey) {
-  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "sensing:", "sensing: {range: 6, half_angel: 0.5}")),
-                       {"test.yaml:10:", "sensing.half_angel", "unknown key", "half_angle_deg"}));
+  EXPECT_TRUE(
+      Mentions(error_of(with_line(kGood, "sensing:", "sensing: {range: 6, half_angel: 0.5}")),
+               {"test.yaml:10:", "sensing.half_angel", "unknown key", "half_angle_deg"}));
 }
 
 TEST(SceneError, UnknownKeyInListEntry) {
-  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "- {centre: [15, 5]", "- {centre: [15, 5], radius: 1, colour: red}")),
+  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "- {centre: [15, 5]",
+                                          "- {centre: [15, 5], radius: 1, colour: red}")),
                        {"test.yaml:24:", "obstacles.1.colour", "unknown key"}));
 }
 
@@ -297,7 +301,8 @@ TEST(SceneError, DuplicateKey) {
 }
 
 TEST(SceneError, MissingRequiredSection) {
-  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "time:", "")), {"test.yaml", "time", "missing required field"}));
+  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "time:", "")),
+                       {"test.yaml", "time", "missing required field"}));
 }
 
 TEST(SceneError, MissingRequiredField) {
@@ -306,18 +311,21 @@ TEST(SceneError, MissingRequiredField) {
 }
 
 TEST(SceneError, MissingPosesAndPlacement) {
-  EXPECT_TRUE(Mentions(error_of(kMinimal.substr(0, kMinimal.find("robots:")) + "robots: {body_radius: 0.4}\n"),
-                       {"test.yaml:4:", "robots", "missing robots.poses or robots.placement"}));
+  EXPECT_TRUE(Mentions(
+      error_of(kMinimal.substr(0, kMinimal.find("robots:")) + "robots: {body_radius: 0.4}\n"),
+      {"test.yaml:4:", "robots", "missing robots.poses or robots.placement"}));
 }
 
 TEST(SceneError, StringWhereNumber) {
-  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "sensing:", "sensing: {range: six, half_angle: 0.5}")),
-                       {"test.yaml:10:", "sensing.range", "expected a number", "six"}));
+  EXPECT_TRUE(
+      Mentions(error_of(with_line(kGood, "sensing:", "sensing: {range: six, half_angle: 0.5}")),
+               {"test.yaml:10:", "sensing.range", "expected a number", "six"}));
 }
 
 TEST(SceneError, QuotedNumberIsAString) {
-  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "sensing:", "sensing: {range: \"6\", half_angle: 0.5}")),
-                       {"test.yaml:10:", "sensing.range", "expected a number", "quoted string"}));
+  EXPECT_TRUE(
+      Mentions(error_of(with_line(kGood, "sensing:", "sensing: {range: \"6\", half_angle: 0.5}")),
+               {"test.yaml:10:", "sensing.range", "expected a number", "quoted string"}));
 }
 
 TEST(SceneError, MapWhereNumber) {
@@ -356,13 +364,15 @@ TEST(SceneError, Infinity) {
 }
 
 TEST(SceneError, NonPositiveRange) {
-  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "sensing:", "sensing: {range: 0, half_angle: 0.5}")),
-                       {"test.yaml:10:", "sensing.range", "must be > 0"}));
+  EXPECT_TRUE(
+      Mentions(error_of(with_line(kGood, "sensing:", "sensing: {range: 0, half_angle: 0.5}")),
+               {"test.yaml:10:", "sensing.range", "must be > 0"}));
 }
 
 TEST(SceneError, HalfAngleTooWide) {
-  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "sensing:", "sensing: {range: 6, half_angle: 1.6}")),
-                       {"test.yaml:10:", "sensing.half_angle", "(0, pi/2)"}));
+  EXPECT_TRUE(
+      Mentions(error_of(with_line(kGood, "sensing:", "sensing: {range: 6, half_angle: 1.6}")),
+               {"test.yaml:10:", "sensing.half_angle", "(0, pi/2)"}));
 }
 
 TEST(SceneError, HalfAngleNotPositive) {
@@ -371,18 +381,21 @@ TEST(SceneError, HalfAngleNotPositive) {
 }
 
 TEST(SceneError, HalfAngleDegreesTooWide) {
-  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "sensing:", "sensing: {range: 6, half_angle_deg: 90}")),
-                       {"test.yaml:10:", "sensing.half_angle_deg", "(0, 90) degrees"}));
+  EXPECT_TRUE(
+      Mentions(error_of(with_line(kGood, "sensing:", "sensing: {range: 6, half_angle_deg: 90}")),
+               {"test.yaml:10:", "sensing.half_angle_deg", "(0, 90) degrees"}));
 }
 
 TEST(SceneError, HalfAngleGivenTwice) {
-  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "sensing:", "sensing: {half_angle: 0.5, half_angle_deg: 30}")),
-                       {"test.yaml:10:", "sensing.half_angle_deg", "not both"}));
+  EXPECT_TRUE(Mentions(
+      error_of(with_line(kGood, "sensing:", "sensing: {half_angle: 0.5, half_angle_deg: 30}")),
+      {"test.yaml:10:", "sensing.half_angle_deg", "not both"}));
 }
 
 TEST(SceneError, BetaNotBelowAlpha) {
-  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "avoidance:", "avoidance: {r: 3, beta: 0.5}")),
-                       {"test.yaml:12:", "avoidance.beta", "must be in (0, sensing half-angle 0.5)"}));
+  EXPECT_TRUE(
+      Mentions(error_of(with_line(kGood, "avoidance:", "avoidance: {r: 3, beta: 0.5}")),
+               {"test.yaml:12:", "avoidance.beta", "must be in (0, sensing half-angle 0.5)"}));
 }
 
 TEST(SceneError, BetaNotPositive) {
@@ -391,8 +404,9 @@ TEST(SceneError, BetaNotPositive) {
 }
 
 TEST(SceneError, DetectionRadiusNotAboveSafetyRadius) {
-  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "avoidance:", "avoidance: {r: 3, detection_radius: 3}")),
-                       {"test.yaml:12:", "avoidance.detection_radius", "must exceed avoidance.r"}));
+  EXPECT_TRUE(
+      Mentions(error_of(with_line(kGood, "avoidance:", "avoidance: {r: 3, detection_radius: 3}")),
+               {"test.yaml:12:", "avoidance.detection_radius", "must exceed avoidance.r"}));
 }
 
 TEST(SceneError, DefaultedDetectionRadiusNotAboveSafetyRadius) {
@@ -402,18 +416,21 @@ TEST(SceneError, DefaultedDetectionRadiusNotAboveSafetyRadius) {
 
 TEST(SceneError, UnknownCodecAndBadResolution) {
   EXPECT_TRUE(Mentions(error_of(kMinimal + "render: {codec: divx}\n"), {"render.codec", "avc1"}));
-  EXPECT_TRUE(Mentions(error_of(kMinimal + "render: {camera: {width: 0}}\n"), {"render.camera.width", "[16, 8192]"}));
+  EXPECT_TRUE(Mentions(error_of(kMinimal + "render: {camera: {width: 0}}\n"),
+                       {"render.camera.width", "[16, 8192]"}));
 }
 
 TEST(SceneError, DurationNotAWholeNumberOfSteps) {
   EXPECT_TRUE(Mentions(error_of(with_line(kMinimal, "time:", "time: {dt: 0.3, duration: 0.5}")),
                        {"time.duration", "whole number of time.dt"}));
-  EXPECT_TRUE(Mentions(error_of(with_line(kMinimal, "time:", "time: {dt: 1e-300, duration: 1e300}")),
-                       {"time.duration", "more than 1e9"}));
+  EXPECT_TRUE(
+      Mentions(error_of(with_line(kMinimal, "time:", "time: {dt: 1e-300, duration: 1e300}")),
+               {"time.duration", "more than 1e9"}));
 }
 
 TEST(SceneError, FrameRateAboveOneFrameAStep) {
-  EXPECT_TRUE(Mentions(error_of(kMinimal + "render: {rate: 1000}\n"), {"render.rate", "one frame a step"}));
+  EXPECT_TRUE(
+      Mentions(error_of(kMinimal + "render: {rate: 1000}\n"), {"render.rate", "one frame a step"}));
 }
 
 TEST(SceneError, HeatmapsTooLarge) {
@@ -422,9 +439,11 @@ TEST(SceneError, HeatmapsTooLarge) {
 }
 
 TEST(SceneError, ObstacleTooLowForTheRearRays) {
-  EXPECT_TRUE(Mentions(error_of(kMinimal + "obstacles: [{centre: [8, 8], radius: 1, height: 0.001}]\n"),
-                       {"obstacles.0.height", ">= 0.05"}));
-  EXPECT_TRUE(Mentions(error_of(kMinimal + "physics: {substep_hz: 1e9}\n"), {"physics.substep_hz", "10000 substeps"}));
+  EXPECT_TRUE(
+      Mentions(error_of(kMinimal + "obstacles: [{centre: [8, 8], radius: 1, height: 0.001}]\n"),
+               {"obstacles.0.height", ">= 0.05"}));
+  EXPECT_TRUE(Mentions(error_of(kMinimal + "physics: {substep_hz: 1e9}\n"),
+                       {"physics.substep_hz", "10000 substeps"}));
 }
 
 TEST(SceneLoad, MeshPathsAreAbsolute) {
@@ -434,7 +453,8 @@ TEST(SceneLoad, MeshPathsAreAbsolute) {
 }
 
 TEST(SceneError, UnknownWorld) {
-  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "world:", "world: ode")), {"test.yaml:4:", "world", "bullet"}));
+  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "world:", "world: ode")),
+                       {"test.yaml:4:", "world", "bullet"}));
 }
 
 // Mesh paths are relative to the scene file; these name the test meshes from tests/scenes/.
@@ -451,15 +471,18 @@ std::string mesh_error(const std::string& mesh) {
 }
 
 TEST(SceneError, MissingMesh) {
-  EXPECT_TRUE(Mentions(mesh_error("../io/assets/nothing_here.obj"), {"mesh.yaml:", "robots.mesh", "nothing_here.obj", "no such file"}));
+  EXPECT_TRUE(Mentions(mesh_error("../io/assets/nothing_here.obj"),
+                       {"mesh.yaml:", "robots.mesh", "nothing_here.obj", "no such file"}));
 }
 
 TEST(SceneError, CorruptMesh) {
-  EXPECT_TRUE(Mentions(mesh_error("../io/assets/corrupt.obj"), {"robots.mesh", "corrupt.obj", "assimp cannot read it"}));
+  EXPECT_TRUE(Mentions(mesh_error("../io/assets/corrupt.obj"),
+                       {"robots.mesh", "corrupt.obj", "assimp cannot read it"}));
 }
 
 TEST(SceneError, MeshWithoutTriangles) {
-  EXPECT_TRUE(Mentions(mesh_error("../io/assets/empty.obj"), {"robots.mesh", "empty.obj", "no triangles"}));
+  EXPECT_TRUE(
+      Mentions(mesh_error("../io/assets/empty.obj"), {"robots.mesh", "empty.obj", "no triangles"}));
 }
 
 TEST(SceneError, NonPositiveMass) {
@@ -468,7 +491,8 @@ TEST(SceneError, NonPositiveMass) {
 }
 
 TEST(SceneError, NonPositiveSubstepRate) {
-  EXPECT_TRUE(Mentions(error_of(kMinimal + "physics: {substep_hz: -1}\n"), {"physics.substep_hz", "must be > 0"}));
+  EXPECT_TRUE(Mentions(error_of(kMinimal + "physics: {substep_hz: -1}\n"),
+                       {"physics.substep_hz", "must be > 0"}));
 }
 
 TEST(SceneError, NonPositiveCStar) {
@@ -499,8 +523,9 @@ TEST(SceneError, DomainMaxNotAboveMin) {
 }
 
 TEST(SceneError, DomainCornerNotAPair) {
-  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "domain:", "domain: {min: [0, 0, 0], max: [25, 20]}")),
-                       {"test.yaml:5:", "domain.min", "expected [x, y]"}));
+  EXPECT_TRUE(
+      Mentions(error_of(with_line(kGood, "domain:", "domain: {min: [0, 0, 0], max: [25, 20]}")),
+               {"test.yaml:5:", "domain.min", "expected [x, y]"}));
 }
 
 TEST(SceneError, GridNotAMultiple) {
@@ -539,25 +564,29 @@ TEST(SceneError, RobotsOverlap) {
 }
 
 TEST(SceneError, RobotOverlapsObstacle) {
-  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "- [10, 10, -1]", "- [11, 13.8, -1]")),
-                       {"test.yaml:21:", "robots.poses.1", "overlaps obstacle 0", "radius + body_radius"}));
+  EXPECT_TRUE(
+      Mentions(error_of(with_line(kGood, "- [10, 10, -1]", "- [11, 13.8, -1]")),
+               {"test.yaml:21:", "robots.poses.1", "overlaps obstacle 0", "radius + body_radius"}));
 }
 
 TEST(SceneError, RobotOutsideDomain) {
-  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "- [2, 3, 0.5]", "- [0.2, 3, 0.5]")),
-                       {"test.yaml:20:", "robots.poses.0", "not at least body_radius 0.3 inside the domain"}));
+  EXPECT_TRUE(Mentions(
+      error_of(with_line(kGood, "- [2, 3, 0.5]", "- [0.2, 3, 0.5]")),
+      {"test.yaml:20:", "robots.poses.0", "not at least body_radius 0.3 inside the domain"}));
 }
 
 TEST(SceneError, NonPositiveObstacleRadius) {
-  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "- {centre: [15, 5]", "- {centre: [15, 5], radius: 0}")),
-                       {"test.yaml:24:", "obstacles.1.radius", "must be > 0"}));
+  EXPECT_TRUE(
+      Mentions(error_of(with_line(kGood, "- {centre: [15, 5]", "- {centre: [15, 5], radius: 0}")),
+               {"test.yaml:24:", "obstacles.1.radius", "must be > 0"}));
 }
 
 TEST(SceneError, SyntaxError) {
   EXPECT_TRUE(Mentions(error_of(with_line(kGood, "grid:", "grid: {resolution: 0.05")),
                        {"test.yaml:", "YAML syntax error"}));
   // An unclosed flow map is reported where the parser gives up; a bad indent on its line.
-  EXPECT_TRUE(Mentions(error_of("domain: {min: [0, 0], max: [1, 1]}\n  grid: 3\n"), {"test.yaml:2:", "YAML syntax error"}));
+  EXPECT_TRUE(Mentions(error_of("domain: {min: [0, 0], max: [1, 1]}\n  grid: 3\n"),
+                       {"test.yaml:2:", "YAML syntax error"}));
 }
 
 TEST(SceneError, EmptyDocument) {
@@ -637,7 +666,8 @@ TEST(ScenePlacement, OtherSeedOtherPoses) {
 
 TEST(ScenePlacement, RespectsClearancesMarginAndHeadingRange) {
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
-    const Scene s = load_scene_text(kPlaced, kOrigin, {parse_override("seed=" + std::to_string(seed))});
+    const Scene s =
+        load_scene_text(kPlaced, kOrigin, {parse_override("seed=" + std::to_string(seed))});
     ASSERT_EQ(s.robots.size(), 8u);
     for (std::size_t i = 0; i < s.robots.size(); ++i) {
       const Pose& q = s.robots[i];
@@ -676,8 +706,8 @@ TEST(SceneOverride, ParsesPathAndValue) {
 }
 
 TEST(SceneOverride, MalformedTextFails) {
-  for (const char* bad : {"sensing.range", "=5", "sensing..range=5", ".range=5", "range.=5", "range=",
-                          "sensing.range=[1, 2", "sen sing=1"}) {
+  for (const char* bad : {"sensing.range", "=5", "sensing..range=5", ".range=5", "range.=5",
+                          "range=", "sensing.range=[1, 2", "sen sing=1"}) {
     try {
       parse_override(bad);
       ADD_FAILURE() << "accepted '" << bad << "'";
@@ -688,10 +718,10 @@ TEST(SceneOverride, MalformedTextFails) {
 }
 
 TEST(SceneOverride, SetsExistingAndNewKeys) {
-  const Scene s = load_scene_text(kGood, kOrigin,
-                                  {parse_override("sensing.range=5"), parse_override("limits.u_max=0.5"),
-                                   parse_override("outputs.heatmap_times=[2, 4, 8]"),
-                                   parse_override("mode=paper")});
+  const Scene s = load_scene_text(
+      kGood, kOrigin,
+      {parse_override("sensing.range=5"), parse_override("limits.u_max=0.5"),
+       parse_override("outputs.heatmap_times=[2, 4, 8]"), parse_override("mode=paper")});
   EXPECT_EQ(s.sensing.R, 5.0);
   EXPECT_EQ(s.limits.u_max, 0.5);
   EXPECT_EQ(s.outputs.heatmap_times, (std::vector<double>{2, 4, 8}));
@@ -706,12 +736,14 @@ TEST(SceneOverride, CreatesMissingSections) {
 }
 
 TEST(SceneOverride, IndexesSequences) {
-  const Scene s = load_scene_text(kGood, kOrigin,
-                                  {parse_override("obstacles.0.radius=2"), parse_override("robots.poses.1.2=0.25")});
+  const Scene s = load_scene_text(
+      kGood, kOrigin,
+      {parse_override("obstacles.0.radius=2"), parse_override("robots.poses.1.2=0.25")});
   EXPECT_EQ(s.obstacles[0].radius, 2.0);
   EXPECT_EQ(s.obstacles[1].radius, 1.5);
   EXPECT_EQ(s.robots[1].theta, 0.25);
-  const Scene t = load_scene_text(kGood, kOrigin, {parse_override("obstacles.2={centre: [20, 15], radius: 1}")});
+  const Scene t = load_scene_text(kGood, kOrigin,
+                                  {parse_override("obstacles.2={centre: [20, 15], radius: 1}")});
   ASSERT_EQ(t.obstacles.size(), 3u);
   EXPECT_EQ(t.obstacles[2].centre, Eigen::Vector2d(20, 15));
 }
@@ -726,8 +758,10 @@ TEST(SceneOverride, IndexOutOfRangeFails) {
 TEST(SceneOverride, UnknownPathFails) {
   EXPECT_TRUE(Mentions(error_of(kGood, {parse_override("sensing.rnage=5")}),
                        {"test.yaml", "sensing.rnage", "unknown key"}));
-  EXPECT_TRUE(Mentions(error_of(kGood, {parse_override("colour=red")}), {"test.yaml", "colour", "unknown key"}));
-  EXPECT_TRUE(Mentions(error_of(kGood, {parse_override("seed.low=2")}), {"test.yaml", "seed", "single value"}));
+  EXPECT_TRUE(Mentions(error_of(kGood, {parse_override("colour=red")}),
+                       {"test.yaml", "colour", "unknown key"}));
+  EXPECT_TRUE(Mentions(error_of(kGood, {parse_override("seed.low=2")}),
+                       {"test.yaml", "seed", "single value"}));
 }
 
 TEST(SceneOverride, ValueIsValidated) {
@@ -798,7 +832,8 @@ TEST(SceneFiles, PaperScene) {
   const Scene local = load_scene(COVSIM_SOURCE_DIR "/scenes/panagou2015_local.yaml");
   EXPECT_FALSE(local.supervisor.enabled);
   EXPECT_EQ(local.duration, 250.0);
-  for (std::size_t i = 0; i < s.robots.size(); ++i) EXPECT_EQ(s.robots[i].x, local.robots[i].x);  // same start
+  for (std::size_t i = 0; i < s.robots.size(); ++i)
+    EXPECT_EQ(s.robots[i].x, local.robots[i].x);  // same start
   const Scene crowded = load_scene(COVSIM_SOURCE_DIR "/scenes/crowded.yaml");
   EXPECT_EQ(crowded.robots.size(), 12u);
   EXPECT_EQ(crowded.mode, ControlMode::safe);
@@ -844,8 +879,8 @@ TEST(SceneHostile, AbsurdFiniteValuesAreRefusedByRange) {
 }
 
 TEST(SceneHostile, AutoKiThatWouldBeAbsurdIsRefused) {
-  const std::string yaml = with_line(with_line(kGood, "avoidance:", "avoidance: {r: 3, k_i: auto}"), "coverage:",
-                                     "coverage: {c_star: 1000, k_u: 100}");
+  const std::string yaml = with_line(with_line(kGood, "avoidance:", "avoidance: {r: 3, k_i: auto}"),
+                                     "coverage:", "coverage: {c_star: 1000, k_u: 100}");
   EXPECT_TRUE(Mentions(error_of(yaml), {"avoidance.k_i", "bound (27a)", "m/s"}));
 }
 
@@ -857,7 +892,8 @@ TEST(SceneHostile, LongListsAreRefusedWithTheirLength) {
                        {"outputs.heatmap_times", "10001 entries", "10000"}));
   std::string obstacles = "obstacles:\n";
   for (int i = 0; i <= 10000; ++i) obstacles += "  - {centre: [5, 5], radius: 0.1}\n";
-  EXPECT_TRUE(Mentions(error_of(kMinimal + obstacles), {"test.yaml:7:", "obstacles", "10001 entries"}));
+  EXPECT_TRUE(
+      Mentions(error_of(kMinimal + obstacles), {"test.yaml:7:", "obstacles", "10001 entries"}));
 }
 
 TEST(SceneHostile, ObstacleWhollyOutsideTheDomainIsRefused) {
@@ -870,14 +906,19 @@ TEST(SceneHostile, ObstacleWhollyOutsideTheDomainIsRefused) {
 TEST(SceneHostile, AliasBombInAnOverrideIsRefused) {
   const std::string bomb =
       "{a: &a [x, x, x, x, x, x, x, x, x, x], b: &b [*a, *a, *a, *a, *a, *a, *a, *a, *a, *a], "
-      "c: &c [*b, *b, *b, *b, *b, *b, *b, *b, *b, *b], d: &d [*c, *c, *c, *c, *c, *c, *c, *c, *c, *c], "
-      "e: &e [*d, *d, *d, *d, *d, *d, *d, *d, *d, *d], f: [*e, *e, *e, *e, *e, *e, *e, *e, *e, *e]}";
-  EXPECT_TRUE(Mentions(error_of(kGood, {{"outputs", bomb}}), {"override 'outputs'", "more than 100000 YAML nodes"}));
+      "c: &c [*b, *b, *b, *b, *b, *b, *b, *b, *b, *b], d: &d [*c, *c, *c, *c, *c, *c, *c, *c, *c, "
+      "*c], "
+      "e: &e [*d, *d, *d, *d, *d, *d, *d, *d, *d, *d], f: [*e, *e, *e, *e, *e, *e, *e, *e, *e, "
+      "*e]}";
+  EXPECT_TRUE(Mentions(error_of(kGood, {{"outputs", bomb}}),
+                       {"override 'outputs'", "more than 100000 YAML nodes"}));
 }
 
 TEST(SceneHostile, ASecondYamlDocumentIsRefused) {
-  EXPECT_TRUE(Mentions(error_of(kMinimal + "---\nseed: 4\n"), {"test.yaml:6:", "a second YAML document"}));
-  EXPECT_TRUE(Mentions(error_of(kMinimal + "...\nseed: 4\n"), {"test.yaml:7:", "a second YAML document"}));
+  EXPECT_TRUE(
+      Mentions(error_of(kMinimal + "---\nseed: 4\n"), {"test.yaml:6:", "a second YAML document"}));
+  EXPECT_TRUE(
+      Mentions(error_of(kMinimal + "...\nseed: 4\n"), {"test.yaml:7:", "a second YAML document"}));
   // A marker before the only document is fine.
   EXPECT_EQ(error_of("---\n" + kMinimal), "");
   // A lone ',' once hung yaml-cpp's LoadAll (found by the fuzzer): now an answer.
@@ -885,14 +926,17 @@ TEST(SceneHostile, ASecondYamlDocumentIsRefused) {
 }
 
 TEST(SceneHostile, HeatmapSizeIsCheckedAtTheDefaultScaleToo) {
-  const std::string big = with_line(with_line(kMinimal, "domain:", "domain: {min: [0, 0], max: [1000, 1000]}"),
-                                    "grid:", "grid: {resolution: 1}");
-  EXPECT_TRUE(Mentions(error_of(big), {"outputs.pixels_per_metre", "(the default)", "more than 1e8"}));
+  const std::string big =
+      with_line(with_line(kMinimal, "domain:", "domain: {min: [0, 0], max: [1000, 1000]}"),
+                "grid:", "grid: {resolution: 1}");
+  EXPECT_TRUE(
+      Mentions(error_of(big), {"outputs.pixels_per_metre", "(the default)", "more than 1e8"}));
 }
 
 TEST(SceneHostile, FlatMeshesAreRefusedNamingFileAndField) {
   EXPECT_TRUE(Mentions(mesh_error("../io/assets/quad.obj"), {"robots.mesh", "quad.obj"}));
-  EXPECT_TRUE(Mentions(mesh_error("../io/assets/tilted_plane.obj"), {"robots.mesh", "tilted_plane.obj", "flat"}));
+  EXPECT_TRUE(Mentions(mesh_error("../io/assets/tilted_plane.obj"),
+                       {"robots.mesh", "tilted_plane.obj", "flat"}));
 }
 
 TEST(SceneHostile, NonRegularAndHugeFilesAreRefusedBeforeReading) {
@@ -921,7 +965,8 @@ TEST(SceneHostile, AFileOfDataRatherThanSettingsIsRefusedBeforeParsing) {
   std::string times = "outputs: {heatmap_times: [";
   for (int i = 0; i <= 200000; ++i) times += "1,";
   times += "1]}\n";
-  EXPECT_TRUE(Mentions(error_of(kMinimal + times), {"test.yaml", "list entries and lines, more than 200000"}));
+  EXPECT_TRUE(Mentions(error_of(kMinimal + times),
+                       {"test.yaml", "list entries and lines, more than 200000"}));
 }
 
 TEST(SceneHostile, ImpossiblyDenseGridNamesTheField) {
@@ -948,9 +993,11 @@ std::string read_text(const std::string& path) {
 TEST(SceneKeys, TheReferenceDocumentIsTheTable) {
   const std::string doc = read_text(std::string(COVSIM_SOURCE_DIR) + "/docs/scene-reference.md");
   EXPECT_EQ(doc, scene_reference_markdown())
-      << "docs/scene-reference.md is stale: build/release/covsim reference > docs/scene-reference.md";
+      << "docs/scene-reference.md is stale: build/release/covsim reference > "
+         "docs/scene-reference.md";
   for (const std::string& path : scene_key_paths()) {
-    if (path.size() > 4 && path.compare(path.size() - 4, 4, "_deg") == 0) continue;  // spelled in its key's row
+    if (path.size() > 4 && path.compare(path.size() - 4, 4, "_deg") == 0)
+      continue;  // spelled in its key's row
     EXPECT_NE(doc.find("| `" + path + "` |"), std::string::npos) << path;
   }
 }
@@ -960,7 +1007,8 @@ TEST(SceneKeys, EveryKeyOfTheResolvedSceneIsInTheTable) {
   const Scene s = load_scene_text(kGood, kOrigin);
   const YAML::Node root = YAML::Load(scene_to_yaml(s));
   const std::vector<std::string> paths = scene_key_paths();
-  std::function<void(const YAML::Node&, const std::string&)> walk = [&](const YAML::Node& n, const std::string& at) {
+  std::function<void(const YAML::Node&, const std::string&)> walk = [&](const YAML::Node& n,
+                                                                        const std::string& at) {
     if (!n.IsMap()) {
       EXPECT_NE(std::find(paths.begin(), paths.end(), at), paths.end()) << at;
       return;
@@ -986,7 +1034,8 @@ TEST(SceneKeys, DefaultsFileLoadsAndHoldsEveryKey) {
     const std::string leaf = path.substr(path.rfind('.') + 1);
     if (path.find('*') != std::string::npos || path.find("placement") != std::string::npos ||
         (leaf.size() > 4 && leaf.compare(leaf.size() - 4, 4, "_deg") == 0) || path == "name" ||
-        path == "avoidance.detection_radius" || path == "avoidance.beta" || path.rfind("limits.", 0) == 0) {
+        path == "avoidance.detection_radius" || path == "avoidance.beta" ||
+        path.rfind("limits.", 0) == 0) {
       continue;  // documented in the file's comments: alternatives and defaults that follow others
     }
     EXPECT_NE(yaml.find(leaf + ":"), std::string::npos) << path;
@@ -996,8 +1045,9 @@ TEST(SceneKeys, DefaultsFileLoadsAndHoldsEveryKey) {
 TEST(SceneKeys, UnknownKeysAreNamedWithWhatIsAllowedFromTheTable) {
   EXPECT_TRUE(Mentions(error_of(kMinimal + "physics: {substeps: 3}\n"),
                        {"physics.substeps", "unknown key", "substep_hz, walls, wall_height"}));
-  EXPECT_TRUE(Mentions(error_of(kMinimal + "obstacles: [{centre: [5, 5], radius: 1, colour: red}]\n"),
-                       {"obstacles.0.colour", "unknown key", "centre, radius, height"}));
+  EXPECT_TRUE(
+      Mentions(error_of(kMinimal + "obstacles: [{centre: [5, 5], radius: 1, colour: red}]\n"),
+               {"obstacles.0.colour", "unknown key", "centre, radius, height"}));
 }
 
 TEST(SceneKeys, ResolvedSceneNamesShippedMeshesByAssetName) {

@@ -1,5 +1,6 @@
 #include "io/video.hpp"
 
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <fstream>
@@ -8,8 +9,6 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "io/heatmap.hpp"
 
@@ -22,8 +21,8 @@ class VideoIoTest : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    root_ = fs::temp_directory_path() / ("covsim_video_" + std::string(info->test_suite_name()) + "_" +
-                                         info->name() + "_" + std::to_string(::getpid()));
+    root_ = fs::temp_directory_path() / ("covsim_video_" + std::string(info->test_suite_name()) +
+                                         "_" + info->name() + "_" + std::to_string(::getpid()));
     fs::remove_all(root_);
     fs::create_directories(root_);
   }
@@ -53,7 +52,9 @@ BgrImage square_frame(int w, int h, int x, int y) {
   return img;
 }
 
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
 
 template <class F>
 std::string error_of(F&& f) {
@@ -97,7 +98,8 @@ TEST_F(PngSequenceTest, WrongFramesThrowAndAreNotCounted) {
   const std::string msg = error_of([&] { seq.write(b); });
   EXPECT_TRUE(contains(msg, "000001.png")) << msg;
   EXPECT_TRUE(contains(msg, "41x30")) << msg;
-  EXPECT_THROW(seq.write(BgrImage{40, 30, b.pixels}), std::runtime_error);  // buffer length != 40*30*3
+  EXPECT_THROW(seq.write(BgrImage{40, 30, b.pixels}),
+               std::runtime_error);  // buffer length != 40*30*3
   EXPECT_THROW(seq.write(BgrImage{40, 30, {}}), std::runtime_error);
   EXPECT_THROW(seq.write(BgrImage{0, 30, a.pixels}), std::runtime_error);
   EXPECT_EQ(seq.frames(), 1);
@@ -118,8 +120,8 @@ TEST_F(DepthPngTest, RoundTripInMillimetres) {
   const int h = 2;
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const float inf = std::numeric_limits<float>::infinity();
-  const std::vector<float> metres = {0.0f, 1.0f,   2.5004f, 0.0006f, 65.535f,  //
-                                     100.0f, -1.0f, nan,    inf,     0.0001f};
+  const std::vector<float> metres = {0.0f,   1.0f,  2.5004f, 0.0006f, 65.535f,  //
+                                     100.0f, -1.0f, nan,     inf,     0.0001f};
   const fs::path f = root_ / "depth" / "000000.png";
   fs::create_directories(f.parent_path());
   write_depth_png(f, DepthImage{w, h, metres});
@@ -159,8 +161,9 @@ TEST_F(VideoFileTest, MovingSquareWritesAndVerifies) {
   EXPECT_GT(fs::file_size(video.path()), 0u);
   EXPECT_EQ(count_video_frames(video.path()), 20);
   EXPECT_THROW(video.write(square_frame(160, 120, 0, 0)), std::runtime_error);  // closed
-  std::cout << "codec " << codec << " via " << video.backend() << ", " << fs::file_size(video.path())
-            << " bytes" << (video.warning().empty() ? "" : ", warning: " + video.warning()) << "\n";
+  std::cout << "codec " << codec << " via " << video.backend() << ", "
+            << fs::file_size(video.path()) << " bytes"
+            << (video.warning().empty() ? "" : ", warning: " + video.warning()) << "\n";
 }
 
 TEST_F(VideoFileTest, FirstChoiceOfCodecIsTriedFirst) {
@@ -170,7 +173,8 @@ TEST_F(VideoFileTest, FirstChoiceOfCodecIsTriedFirst) {
   for (int k = 0; k < 5; ++k) video.write(img);
   video.close();
   EXPECT_EQ(count_video_frames(video.path()), 5);
-  EXPECT_TRUE(contains(error_of([&] { VideoFile bad(root_ / "x.mp4", 64, 48, 10.0, "divx"); }), "unknown codec 'divx'"));
+  EXPECT_TRUE(contains(error_of([&] { VideoFile bad(root_ / "x.mp4", 64, 48, 10.0, "divx"); }),
+                       "unknown codec 'divx'"));
 }
 
 TEST_F(VideoFileTest, WrongFrameThrowsNamingFile) {
@@ -245,7 +249,8 @@ TEST(MosaicTest, FiveTilesInThreeColumns) {
       const std::size_t i = (static_cast<std::size_t>(y) * out.width + x) * 3;
       const int tile = (y / 2) * 3 + x / 4;
       if (tile >= 5) {
-        EXPECT_EQ(out.pixels[i] + out.pixels[i + 1] + out.pixels[i + 2], 0) << x << "," << y;  // black padding
+        EXPECT_EQ(out.pixels[i] + out.pixels[i + 1] + out.pixels[i + 2], 0)
+            << x << "," << y;  // black padding
       } else {
         EXPECT_EQ(out.pixels[i], 10 * (tile + 1)) << x << "," << y;
         EXPECT_EQ(out.pixels[i + 1], y % 2) << x << "," << y;

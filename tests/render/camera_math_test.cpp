@@ -2,15 +2,14 @@
 // the overview's window onto D, and depth read back into metres.
 #include "render/camera_math.hpp"
 
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
 #include <cmath>
 #include <utility>
 
-#include <Eigen/Geometry>
-#include <gtest/gtest.h>
-
 namespace covsim::render {
 namespace {
-
 
 // Clip coordinates divided by w.
 Eigen::Vector3d ndc(const Eigen::Matrix4d& m, const Eigen::Vector3d& p) {
@@ -40,7 +39,7 @@ TEST(RobotCameraView, EyeAtTheMountLookingAlongTheHeading) {
   const Eigen::Vector4d ahead = v * (mount + 3.0 * heading).homogeneous();
   EXPECT_NEAR(ahead.z(), -3.0, 1e-12);  // -z is forward
   EXPECT_NEAR(ahead.x(), 0.0, 1e-12);
-  EXPECT_LT((v * (mount + left).homogeneous()).x(), -0.99);  // x is right
+  EXPECT_LT((v * (mount + left).homogeneous()).x(), -0.99);                     // x is right
   EXPECT_GT((v * (mount + Eigen::Vector3d::UnitZ()).homogeneous()).y(), 0.99);  // y is up
 }
 

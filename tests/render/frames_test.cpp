@@ -21,7 +21,8 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("covsim_frames_test_" + name + "_" + std::to_string(::getpid()));
+  const fs::path d =
+      fs::temp_directory_path() / ("covsim_frames_test_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
   return d;
 }
@@ -80,9 +81,10 @@ TEST(Frames, NoRenderWritesNoFrames) {
 TEST(Frames, NoEglDeviceFailsCleanly) {
   const fs::path out = temp_dir("noegl");
   const fs::path log = out.string() + ".log";
-  const std::string cmd = "__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent.json __EGL_VENDOR_LIBRARY_DIRS=/nonexistent " +
-                          std::string(COVSIM_BINARY) + " run " + kPaper + " --duration 1 --quiet --out " +
-                          out.string() + " > " + log.string() + " 2>&1";
+  const std::string cmd =
+      "__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent.json __EGL_VENDOR_LIBRARY_DIRS=/nonexistent " +
+      std::string(COVSIM_BINARY) + " run " + kPaper + " --duration 1 --quiet --out " +
+      out.string() + " > " + log.string() + " 2>&1";
   const int status = std::system(cmd.c_str());
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 1);

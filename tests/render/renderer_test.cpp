@@ -3,8 +3,10 @@
 // Mesa's llvmpipe the output is byte-stable, a GPU needs the goldens' tolerance.
 //
 // COVSIM_UPDATE_GOLDEN=1 rewrites tests/render/golden/*.png from this machine's output.
-#include <gtest/gtest.h>
+#include "render/renderer.hpp"
 
+#include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -16,19 +18,16 @@
 #include <filesystem>
 #include <optional>
 #include <string>
-#include <sys/wait.h>
 
 #include "io/heatmap.hpp"
 #include "io/mesh_loader.hpp"
 #include "io/video.hpp"
 #include "render/camera_math.hpp"
-#include "render/renderer.hpp"
 
 namespace fs = std::filesystem;
 using namespace covsim;
 
 namespace {
-
 
 // With COVSIM_RENDER_TEST_CHILD=no-device this binary only tries to start a renderer and exits
 // 0 when that fails with a RenderError that mentions --no-render (see NoEglVendor below). It
@@ -38,7 +37,8 @@ const int kChildMode = [] {
   if (mode == nullptr || std::string(mode) != "no-device") return 0;
   try {
     Renderer r{RenderOptions{}};
-    std::printf("unexpectedly made a renderer on %s (%s)\n", r.device().c_str(), r.gl_renderer().c_str());
+    std::printf("unexpectedly made a renderer on %s (%s)\n", r.device().c_str(),
+                r.gl_renderer().c_str());
     std::fflush(stdout);
     std::_Exit(2);
   } catch (const RenderError& e) {
@@ -73,11 +73,14 @@ RenderOptions options(int cam_w, int cam_h, int ov_w, int ov_h) {
 }
 
 std::size_t px(const BgrImage& img, int col, int row) {
-  return (static_cast<std::size_t>(row) * static_cast<std::size_t>(img.width) + static_cast<std::size_t>(col)) * 3;
+  return (static_cast<std::size_t>(row) * static_cast<std::size_t>(img.width) +
+          static_cast<std::size_t>(col)) *
+         3;
 }
 
 float depth_at(const DepthImage& d, int col, int row) {
-  return d.pixels[static_cast<std::size_t>(row) * static_cast<std::size_t>(d.width) + static_cast<std::size_t>(col)];
+  return d.pixels[static_cast<std::size_t>(row) * static_cast<std::size_t>(d.width) +
+                  static_cast<std::size_t>(col)];
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -106,7 +109,9 @@ class CameraGeometry : public ::testing::Test {
     if (at) scene_.obstacles.push_back(Obstacle{*at, kMarkerR, kMarkerH});
     renderer_->robot_camera(scene_, 0, c, &d);
   }
-  static Eigen::Vector2d polar(double phi, double dist) { return {dist * std::cos(phi), dist * std::sin(phi)}; }
+  static Eigen::Vector2d polar(double phi, double dist) {
+    return {dist * std::cos(phi), dist * std::sin(phi)};
+  }
 
   std::optional<Renderer> renderer_;
   RenderScene scene_;
@@ -169,13 +174,16 @@ TEST_F(CameraGeometry, MarkerOutsideTheConeOrBeyondRIsNotSeen) {
   for (const Eigen::Vector2d& at : {polar(alpha - b - 0.02, dist), polar(-(alpha - b - 0.02), dist),
                                     polar(0.0, R - 0.05 + kMarkerR - 0.1)}) {
     render_marker(at, c, d);
-    EXPECT_NE(c.pixels, empty.pixels) << "marker at (" << at.x() << ", " << at.y() << ") should be seen";
+    EXPECT_NE(c.pixels, empty.pixels)
+        << "marker at (" << at.x() << ", " << at.y() << ") should be seen";
   }
   // ... and just outside it is not: the image equals the empty scene's byte for byte.
-  for (const Eigen::Vector2d& at : {polar(alpha + b + 0.01, dist), polar(-(alpha + b + 0.01), dist),
-                                    polar(0.0, R + kMarkerR + 0.05), polar(0.2, R / std::cos(0.2) + kMarkerR + 0.05)}) {
+  for (const Eigen::Vector2d& at :
+       {polar(alpha + b + 0.01, dist), polar(-(alpha + b + 0.01), dist),
+        polar(0.0, R + kMarkerR + 0.05), polar(0.2, R / std::cos(0.2) + kMarkerR + 0.05)}) {
     render_marker(at, c, d);
-    EXPECT_EQ(c.pixels, empty.pixels) << "marker at (" << at.x() << ", " << at.y() << ") should not be seen";
+    EXPECT_EQ(c.pixels, empty.pixels)
+        << "marker at (" << at.x() << ", " << at.y() << ") should not be seen";
     EXPECT_EQ(d.pixels, empty_d.pixels);
   }
   // Nothing above the horizon in the empty scene: sky, depth 0.
@@ -239,7 +247,9 @@ struct GoldenScene {
   }
 };
 
-fs::path golden_path(const std::string& name) { return fs::path(COVSIM_TEST_DIR) / "render" / "golden" / name; }
+fs::path golden_path(const std::string& name) {
+  return fs::path(COVSIM_TEST_DIR) / "render" / "golden" / name;
+}
 
 void write_png(const fs::path& file, const BgrImage& img) {
   const fs::path dir = fs::temp_directory_path() / ("covsim_golden_" + std::to_string(::getpid()));
@@ -262,7 +272,8 @@ void expect_golden(const BgrImage& img, const std::string& name) {
     return;
   }
   BgrImage g;
-  ASSERT_NO_THROW(g = read_image_bgr(file)) << "missing golden " << file << " (COVSIM_UPDATE_GOLDEN=1 writes it)";
+  ASSERT_NO_THROW(g = read_image_bgr(file))
+      << "missing golden " << file << " (COVSIM_UPDATE_GOLDEN=1 writes it)";
   ASSERT_EQ(g.width, img.width);
   ASSERT_EQ(g.height, img.height);
   ASSERT_EQ(g.pixels.size(), img.pixels.size());
@@ -276,8 +287,8 @@ void expect_golden(const BgrImage& img, const std::string& name) {
   const double mean = sum / static_cast<double>(g.pixels.size());
   // Mesa's llvmpipe reproduces the goldens exactly; a GPU rasterises edges a little differently.
   const bool ok = max_diff <= 8 && mean <= 0.5;
-  EXPECT_TRUE(ok) << name << ": max per-channel difference " << max_diff << " (limit 8), mean " << mean
-                  << " (limit 0.5)";
+  EXPECT_TRUE(ok) << name << ": max per-channel difference " << max_diff << " (limit 8), mean "
+                  << mean << " (limit 0.5)";
   if (!ok) {
     const fs::path actual = fs::temp_directory_path() / ("covsim_actual_" + name);
     write_png(actual, img);
@@ -307,9 +318,14 @@ TEST(RendererGolden, RobotCamerasAndOverview) {
 // Pixels of ground points in the overview, through the renderer's own window onto D.
 struct OverviewFrame {
   render::OverviewWindow w;
-  OverviewFrame(const Domain& d, int width, int height) : w(render::overview_window(d, width, height)) {}
-  int col(double x) const { return static_cast<int>(std::floor((x - w.left()) / w.metres_per_pixel)); }
-  int row(double y) const { return static_cast<int>(std::floor((w.top() - y) / w.metres_per_pixel)); }
+  OverviewFrame(const Domain& d, int width, int height)
+      : w(render::overview_window(d, width, height)) {}
+  int col(double x) const {
+    return static_cast<int>(std::floor((x - w.left()) / w.metres_per_pixel));
+  }
+  int row(double y) const {
+    return static_cast<int>(std::floor((w.top() - y) / w.metres_per_pixel));
+  }
 };
 
 TEST(RendererOverview, GroundShowsTheImageRightWayUp) {
@@ -317,13 +333,15 @@ TEST(RendererOverview, GroundShowsTheImageRightWayUp) {
   const int bx = 4, by = 3, cells = 5, nx = bx * cells, ny = by * cells;
   BgrImage img{nx, ny, std::vector<std::uint8_t>(nx * ny * 3)};
   auto block_colour = [](int i, int j) {  // block column i (from the left), row j (from the top)
-    return std::array<std::uint8_t, 3>{static_cast<std::uint8_t>(30 + 60 * i), static_cast<std::uint8_t>(40 + 90 * j),
+    return std::array<std::uint8_t, 3>{static_cast<std::uint8_t>(30 + 60 * i),
+                                       static_cast<std::uint8_t>(40 + 90 * j),
                                        static_cast<std::uint8_t>(200 - 20 * i - 50 * j)};
   };
   for (int r = 0; r < ny; ++r) {
     for (int c = 0; c < nx; ++c) {
       const auto b = block_colour(c / cells, r / cells);
-      std::copy(b.begin(), b.end(), img.pixels.begin() + (static_cast<std::ptrdiff_t>(r) * nx + c) * 3);
+      std::copy(b.begin(), b.end(),
+                img.pixels.begin() + (static_cast<std::ptrdiff_t>(r) * nx + c) * 3);
     }
   }
   RenderScene s;
@@ -346,7 +364,8 @@ TEST(RendererOverview, GroundShowsTheImageRightWayUp) {
         for (int dx = -3; dx <= 3; dx += 3) {
           const std::size_t k = px(ov, f.col(x) + dx, f.row(y) + dy);
           for (int ch = 0; ch < 3; ++ch) {
-            EXPECT_NEAR(ov.pixels[k + ch], want[ch], 1) << "block (" << i << ", " << j << ") channel " << ch;
+            EXPECT_NEAR(ov.pixels[k + ch], want[ch], 1)
+                << "block (" << i << ", " << j << ") channel " << ch;
           }
         }
       }
@@ -376,12 +395,16 @@ TEST(RendererOverview, RobotsFootprintsAndWaypointsWhereTheyBelong) {
   const std::size_t rb = at(1.85, 7.0);
   EXPECT_GT(ov.pixels[rb + 1], ov.pixels[rb + 2] + 80);
   const std::size_t mirror = at(1.85, 2.0);
-  EXPECT_EQ(ov.pixels[mirror + 1], ov.pixels[mirror + 2]) << "plain grey where the robot's mirror image would be";
+  EXPECT_EQ(ov.pixels[mirror + 1], ov.pixels[mirror + 2])
+      << "plain grey where the robot's mirror image would be";
   // The footprint's arc crosses the axis at (2 + R, 7), its edges run at +-alpha: white there.
-  for (const Eigen::Vector2d& p : {Eigen::Vector2d(8.0, 7.0), Eigen::Vector2d(2 + 3 * std::cos(kPi / 6), 7 + 3 * std::sin(kPi / 6)),
-                                   Eigen::Vector2d(2 + 3 * std::cos(kPi / 6), 7 - 3 * std::sin(kPi / 6))}) {
+  for (const Eigen::Vector2d& p :
+       {Eigen::Vector2d(8.0, 7.0),
+        Eigen::Vector2d(2 + 3 * std::cos(kPi / 6), 7 + 3 * std::sin(kPi / 6)),
+        Eigen::Vector2d(2 + 3 * std::cos(kPi / 6), 7 - 3 * std::sin(kPi / 6))}) {
     const std::size_t k = at(p.x(), p.y());
-    for (int ch = 0; ch < 3; ++ch) EXPECT_EQ(ov.pixels[k + ch], 255) << "footprint at (" << p.x() << ", " << p.y() << ")";
+    for (int ch = 0; ch < 3; ++ch)
+      EXPECT_EQ(ov.pixels[k + ch], 255) << "footprint at (" << p.x() << ", " << p.y() << ")";
   }
   // Inside the footprint, off its outline: plain ground.
   const std::size_t inside = at(5.0, 7.0);
@@ -409,9 +432,10 @@ TEST(RendererFailure, NoEglVendorSaysRunWithNoRender) {
   // GLVND reads its vendor list once per process: hide it from a fresh child of this binary.
   const std::string exe = self_exe();
   ASSERT_FALSE(exe.empty());
-  const std::string cmd = "env -u COVSIM_EGL_DEVICE __EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent.json "
-                          "__EGL_VENDOR_LIBRARY_DIRS=/nonexistent COVSIM_RENDER_TEST_CHILD=no-device '" +
-                          exe + "' 2>&1";
+  const std::string cmd =
+      "env -u COVSIM_EGL_DEVICE __EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent.json "
+      "__EGL_VENDOR_LIBRARY_DIRS=/nonexistent COVSIM_RENDER_TEST_CHILD=no-device '" +
+      exe + "' 2>&1";
   FILE* p = ::popen(cmd.c_str(), "r");
   ASSERT_NE(p, nullptr);
   std::string out;
@@ -421,7 +445,8 @@ TEST(RendererFailure, NoEglVendorSaysRunWithNoRender) {
   ASSERT_TRUE(WIFEXITED(status)) << out;
   EXPECT_EQ(WEXITSTATUS(status), 0) << out;
   EXPECT_NE(out.find("--no-render"), std::string::npos) << out;
-  EXPECT_NE(out.find("surfaceless"), std::string::npos) << "the message lists what was tried:\n" << out;
+  EXPECT_NE(out.find("surfaceless"), std::string::npos) << "the message lists what was tried:\n"
+                                                        << out;
 }
 
 TEST(RendererFailure, BadDeviceIndexIsNamed) {
@@ -451,8 +476,10 @@ TEST(RendererFailure, BadDeviceFromTheEnvironmentIsNamed) {
       EXPECT_NE(m.find(value), std::string::npos) << m;
     }
   }
-  if (saved) ::setenv("COVSIM_EGL_DEVICE", saved->c_str(), 1);
-  else ::unsetenv("COVSIM_EGL_DEVICE");
+  if (saved)
+    ::setenv("COVSIM_EGL_DEVICE", saved->c_str(), 1);
+  else
+    ::unsetenv("COVSIM_EGL_DEVICE");
 }
 
 TEST(RendererFailure, BadResolutionNamesTheSetting) {

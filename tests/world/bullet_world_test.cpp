@@ -2,12 +2,12 @@
 // walls, rear ray casts against analytic ray-circle distances, contacts, determinism.
 #include "world/bullet_world.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdint>
 #include <optional>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "world/kinematic_world.hpp"
 
@@ -31,9 +31,11 @@ TriangleMesh prism_chassis() {
   const auto v = [](int k, int top) { return static_cast<std::uint32_t>(2 * (k % kSides) + top); };
   for (int k = 0; k < kSides; ++k) {
     // Side quad as two triangles; the caps as fans around vertex 0.
-    m.indices.insert(m.indices.end(), {v(k, 0), v(k + 1, 0), v(k + 1, 1), v(k, 0), v(k + 1, 1), v(k, 1)});
+    m.indices.insert(m.indices.end(),
+                     {v(k, 0), v(k + 1, 0), v(k + 1, 1), v(k, 0), v(k + 1, 1), v(k, 1)});
     if (k >= 1 && k + 1 < kSides) {
-      m.indices.insert(m.indices.end(), {v(0, 0), v(k + 1, 0), v(k, 0), v(0, 1), v(k, 1), v(k + 1, 1)});
+      m.indices.insert(m.indices.end(),
+                       {v(0, 0), v(k + 1, 0), v(k, 0), v(0, 1), v(k, 1), v(k + 1, 1)});
     }
   }
   return m;
@@ -46,8 +48,8 @@ BulletConfig free_config() { return BulletConfig{}; }
 double heading_error(double a, double b) { return std::abs(wrap_angle(a - b)); }
 
 // Distance along a unit ray to a circle, if it is hit within max_range.
-std::optional<double> ray_circle(const Eigen::Vector2d& o, const Eigen::Vector2d& d, double max_range,
-                                 const Eigen::Vector2d& c, double r) {
+std::optional<double> ray_circle(const Eigen::Vector2d& o, const Eigen::Vector2d& d,
+                                 double max_range, const Eigen::Vector2d& c, double r) {
   const Eigen::Vector2d oc = o - c;
   const double b = oc.dot(d);
   const double disc = b * b - (oc.squaredNorm() - r * r);
@@ -215,7 +217,11 @@ TEST(BulletWorld, RaysSkipTheIgnoredRobotAndNameTheRobotTheyHit) {
   const Eigen::Vector2d o = Eigen::Vector2d::Zero();
   const Eigen::Vector2d x = Eigen::Vector2d::UnitX();
   std::vector<RayHit> hits;
-  w.cast_rays({{o, x, 10.0, 0}, {o, x, 10.0, 1}, {o, -x, 10.0, 0}, {o, x, 2.0, 0}, {{1.0, 0.0}, x, 10.0, 1},
+  w.cast_rays({{o, x, 10.0, 0},
+               {o, x, 10.0, 1},
+               {o, -x, 10.0, 0},
+               {o, x, 2.0, 0},
+               {{1.0, 0.0}, x, 10.0, 1},
                {{1.0, 0.0}, x, 10.0, -1}},
               hits);
   ASSERT_EQ(hits.size(), 6u);
@@ -248,7 +254,8 @@ TEST(BulletWorld, RaysSkipTheIgnoredRobotAndNameTheRobotTheyHit) {
 // A ray meets a robot on its hull: at a vertex 0.4 m out, on a face at the prism's apothem
 // (the collision margin puts the face 0.2 mm further out).
 TEST(BulletWorld, RaysMeetTheRobotsHullAtVerticesAndFaces) {
-  BulletWorld w({{0.0, 0.0, 0.0}, {3.0, 0.0, 0.0}, {0.0, 3.0, kPi / 16}}, prism_body(), {}, free_config());
+  BulletWorld w({{0.0, 0.0, 0.0}, {3.0, 0.0, 0.0}, {0.0, 3.0, kPi / 16}}, prism_body(), {},
+                free_config());
   std::vector<RayHit> hits;
   w.cast_rays({{{0.0, 0.0}, {1.0, 0.0}, 5.0, 0}, {{0.0, 0.0}, {0.0, 1.0}, 5.0, 0}}, hits);
   ASSERT_TRUE(hits[0].range && hits[1].range);
@@ -265,20 +272,23 @@ TEST(BulletWorld, WallsKeepRobotsInsideTheDomain) {
   config.walls = true;
   config.domain = Domain{0.0, 0.0, 10.0, 8.0};
   // One robot at each wall: +x, -y, and a diagonal into the (0, 8) corner.
-  BulletWorld w({{5.0, 4.0, 0.0}, {2.0, 3.0, -kPi / 2}, {2.0, 6.0, 3.0 * kPi / 4}}, prism_body(), {}, config);
+  BulletWorld w({{5.0, 4.0, 0.0}, {2.0, 3.0, -kPi / 2}, {2.0, 6.0, 3.0 * kPi / 4}}, prism_body(),
+                {}, config);
   for (std::size_t i = 0; i < 3; ++i) w.set_command(i, {1.5, 0.0});
   const Domain inner{config.domain.xmin + kRadius - 0.05, config.domain.ymin + kRadius - 0.05,
                      config.domain.xmax - kRadius + 0.05, config.domain.ymax - kRadius + 0.05};
   for (int k = 0; k < 600; ++k) {
     w.step(0.01);
-    for (std::size_t i = 0; i < 3; ++i) ASSERT_TRUE(inner.contains(w.pose(i).position())) << "robot " << i << " step " << k;
+    for (std::size_t i = 0; i < 3; ++i)
+      ASSERT_TRUE(inner.contains(w.pose(i).position())) << "robot " << i << " step " << k;
   }
   EXPECT_NEAR(w.pose(0).x, 10.0 - kRadius, 0.01);
   EXPECT_NEAR(w.pose(1).y, kRadius, 0.01);
   const std::vector<Contact> cs = w.contacts();
   EXPECT_TRUE(has_contact(cs, HitKind::robot, 0, HitKind::wall, 1));
   EXPECT_TRUE(has_contact(cs, HitKind::robot, 1, HitKind::wall, 2));
-  EXPECT_TRUE(has_contact(cs, HitKind::robot, 2, HitKind::wall, 0) || has_contact(cs, HitKind::robot, 2, HitKind::wall, 3));
+  EXPECT_TRUE(has_contact(cs, HitKind::robot, 2, HitKind::wall, 0) ||
+              has_contact(cs, HitKind::robot, 2, HitKind::wall, 3));
 
   // A ray at the boundary names the wall.
   std::vector<RayHit> hits;
@@ -291,8 +301,8 @@ TEST(BulletWorld, WallsKeepRobotsInsideTheDomain) {
 
 // Robots pushing into each other: contacts are robot-robot, the lower id first, in order.
 TEST(BulletWorld, RobotContactsAreOrderedPairs) {
-  BulletWorld w({{0.0, 0.0, 0.0}, {2.0, 0.0, kPi}, {10.0, 0.0, kPi}, {8.0, 0.0, 0.0}}, prism_body(), {},
-                free_config());
+  BulletWorld w({{0.0, 0.0, 0.0}, {2.0, 0.0, kPi}, {10.0, 0.0, kPi}, {8.0, 0.0, 0.0}}, prism_body(),
+                {}, free_config());
   for (std::size_t i = 0; i < 4; ++i) w.set_command(i, {1.0, 0.0});
   for (int k = 0; k < 200; ++k) w.step(0.01);
   const std::vector<Contact> cs = w.contacts();
@@ -307,7 +317,8 @@ TEST(BulletWorld, RobotContactsAreOrderedPairs) {
 // Same calls, same bits: two worlds with pushing robots, obstacles and walls, one of them
 // observed (contacts, rays) and one not.
 TEST(BulletWorld, IdenticalWorldsGiveBitIdenticalPoses) {
-  const std::vector<Pose> start{{0.0, 0.0, 0.0}, {2.0, 0.1, kPi}, {1.0, 2.0, -1.0}, {4.0, 3.0, 2.5}, {-2.0, 1.0, 0.2}};
+  const std::vector<Pose> start{
+      {0.0, 0.0, 0.0}, {2.0, 0.1, kPi}, {1.0, 2.0, -1.0}, {4.0, 3.0, 2.5}, {-2.0, 1.0, 0.2}};
   const std::vector<Obstacle> obstacles{{{1.0, 4.0}, 0.6, 1.0}, {{3.0, -1.5}, 0.4, 1.0}};
   BulletConfig config;
   config.walls = true;
@@ -318,7 +329,8 @@ TEST(BulletWorld, IdenticalWorldsGiveBitIdenticalPoses) {
   for (int k = 0; k < 1000; ++k) {
     const double t = k * 0.01;
     for (std::size_t i = 0; i < start.size(); ++i) {
-      const Command c{0.8 + 0.2 * std::sin(t + static_cast<double>(i)), 0.6 * std::cos(0.5 * t * static_cast<double>(i + 1))};
+      const Command c{0.8 + 0.2 * std::sin(t + static_cast<double>(i)),
+                      0.6 * std::cos(0.5 * t * static_cast<double>(i + 1))};
       a.set_command(i, c);
       b.set_command(i, c);
     }

@@ -1,11 +1,11 @@
 // The kinematic world: exact unicycle steps, velocities, ray casts against discs, contacts.
 #include "world/kinematic_world.hpp"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <limits>
 #include <random>
-
-#include <gtest/gtest.h>
 
 namespace covsim {
 namespace {
@@ -13,7 +13,6 @@ namespace {
 double uniform(std::mt19937& rng, double lo, double hi) {
   return lo + (hi - lo) * (static_cast<double>(rng()) / 4294967296.0);
 }
-
 
 TEST(KinematicWorld, StepMovesRobotsAndVelocityIsDisplacementOverDt) {
   KinematicWorld w({{0, 0, 0}, {5, 5, kPi / 2.0}, {-3, 2, 1.0}}, 0.3, {});
@@ -55,22 +54,23 @@ Ray make_ray(Eigen::Vector2d o, double angle, double range, int ignore) {
 
 // Robots at (0,0), (5,0), (0,5) of radius 0.5; obstacle at (-4,0) of radius 1.
 KinematicWorld ray_world() {
-  return KinematicWorld({{0, 0, 0}, {5, 0, 0}, {0, 5, 0}}, 0.5, {{Eigen::Vector2d(-4, 0), 1.0, 1.0}});
+  return KinematicWorld({{0, 0, 0}, {5, 0, 0}, {0, 5, 0}}, 0.5,
+                        {{Eigen::Vector2d(-4, 0), 1.0, 1.0}});
 }
 
 TEST(KinematicWorldRays, AnalyticRanges) {
   const KinematicWorld w = ray_world();
   std::vector<Ray> rays = {
-      make_ray({0, 0}, 0.0, 6.0, 0),          // robot 1 head-on: 4.5
-      make_ray({0, 0.3}, 0.0, 6.0, 0),        // robot 1 off-centre: 5 - sqrt(0.25 - 0.09) = 4.6
-      make_ray({0, 0}, kPi, 6.0, 0),          // obstacle: 3
-      make_ray({0, 0}, kPi / 2.0, 6.0, 0),    // robot 2: 4.5
-      make_ray({0, 0}, kPi / 2.0, 4.0, 0),    // robot 2 beyond range
-      make_ray({0, 0}, -kPi / 2.0, 6.0, 0),   // nothing
-      make_ray({-10, 0}, 0.0, 20.0, -1),      // obstacle first (5), not robot 0 behind it
-      make_ray({0, 0}, 0.0, 6.0, -1),         // not ignoring itself: starts inside robot 0
-      make_ray({-4.2, 0.1}, 0.0, 6.0, -1),    // starts inside the obstacle
-      make_ray({0, 0}, kPi / 4.0, 6.0, 0),    // between robots 1 and 2: nothing
+      make_ray({0, 0}, 0.0, 6.0, 0),         // robot 1 head-on: 4.5
+      make_ray({0, 0.3}, 0.0, 6.0, 0),       // robot 1 off-centre: 5 - sqrt(0.25 - 0.09) = 4.6
+      make_ray({0, 0}, kPi, 6.0, 0),         // obstacle: 3
+      make_ray({0, 0}, kPi / 2.0, 6.0, 0),   // robot 2: 4.5
+      make_ray({0, 0}, kPi / 2.0, 4.0, 0),   // robot 2 beyond range
+      make_ray({0, 0}, -kPi / 2.0, 6.0, 0),  // nothing
+      make_ray({-10, 0}, 0.0, 20.0, -1),     // obstacle first (5), not robot 0 behind it
+      make_ray({0, 0}, 0.0, 6.0, -1),        // not ignoring itself: starts inside robot 0
+      make_ray({-4.2, 0.1}, 0.0, 6.0, -1),   // starts inside the obstacle
+      make_ray({0, 0}, kPi / 4.0, 6.0, 0),   // between robots 1 and 2: nothing
   };
   std::vector<RayHit> hits;
   w.cast_rays(rays, hits);
@@ -112,7 +112,8 @@ TEST(KinematicWorldRays, IgnoreRobotSeesThroughItself) {
 }
 
 // Independent reference: march along the ray until a point lies inside a circle.
-std::optional<double> march(const Ray& r, const std::vector<std::pair<Eigen::Vector2d, double>>& circles,
+std::optional<double> march(const Ray& r,
+                            const std::vector<std::pair<Eigen::Vector2d, double>>& circles,
                             double step) {
   for (double s = 0.0; s <= r.max_range; s += step) {
     const Eigen::Vector2d p = r.origin + s * r.direction;
@@ -124,7 +125,8 @@ std::optional<double> march(const Ray& r, const std::vector<std::pair<Eigen::Vec
 
 TEST(KinematicWorldRays, RandomRaysAgainstMarching) {
   const std::vector<Pose> poses = {{0, 0, 0}, {3, 1, 0}, {-2, 3, 0}, {1, -4, 0}};
-  const std::vector<Obstacle> obs = {{Eigen::Vector2d(-3, -2), 1.0, 1.0}, {Eigen::Vector2d(4, -2), 0.7, 1.0}};
+  const std::vector<Obstacle> obs = {{Eigen::Vector2d(-3, -2), 1.0, 1.0},
+                                     {Eigen::Vector2d(4, -2), 0.7, 1.0}};
   const double body = 0.4;
   const KinematicWorld w(poses, body, obs);
   std::mt19937 rng(5);
@@ -149,7 +151,8 @@ TEST(KinematicWorldRays, RandomRaysAgainstMarching) {
   for (std::size_t k = 0; k < rays.size(); ++k) {
     std::vector<std::pair<Eigen::Vector2d, double>> circles;
     for (std::size_t j = 0; j < poses.size(); ++j)
-      if (static_cast<int>(j) != rays[k].ignore_robot) circles.emplace_back(poses[j].position(), body);
+      if (static_cast<int>(j) != rays[k].ignore_robot)
+        circles.emplace_back(poses[j].position(), body);
     for (const Obstacle& o : obs) circles.emplace_back(o.centre, o.radius);
     const std::optional<double> ref = march(rays[k], circles, 1e-3);
     if (!ref) {

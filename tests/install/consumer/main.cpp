@@ -18,7 +18,8 @@ int main(int argc, char** argv) {
     covsim::Scene scene = covsim::load_scene(argv[1], {{"time.duration", "0.1"}});
     std::printf("robots: %zu\n", scene.robots.size());
     std::printf("robot mesh: %s\n", scene.robot_mesh.c_str());
-    for (const auto& dir : covsim::asset_search_path()) std::printf("asset folder: %s\n", dir.c_str());
+    for (const auto& dir : covsim::asset_search_path())
+      std::printf("asset folder: %s\n", dir.c_str());
 
     covsim::Simulation sim(scene, 1);
     for (int i = 0; i < 5; ++i) sim.step();
