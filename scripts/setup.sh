@@ -12,7 +12,7 @@ packages=(
   libeigen3-dev libopencv-dev libyaml-cpp-dev gnuplot-nox
   libbullet-dev libassimp-dev
   libegl-dev libopengl-dev libgl1-mesa-dri libegl-mesa0
-  ccache clang libclang-rt-dev libomp-dev
+  ccache clang libclang-rt-dev libomp-dev clang-format
 )
 
 if [[ "${COVSIM_SKIP_SETUP:-0}" == 1 ]]; then

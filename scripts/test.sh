@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# What CI runs (.ci/run):
+# What CI runs (.ci/run): first that every C++ file is clang-formatted (scripts/format.sh), then
 #   1. the `ci` preset (warnings as errors, build/ci) and every test;
 #   2. the `asan` preset (ASan + UBSan, build/asan) and its unit and scenario tests, the smoke
 #      runs of every shipped scene included (render and install tests only in the ci preset);
@@ -11,6 +11,7 @@ set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
 bash scripts/setup.sh
+bash scripts/format.sh --check
 
 if command -v ccache >/dev/null 2>&1; then
   # NOHASHDIR: -g builds (asan, fuzz) would otherwise hash the build folder's absolute path.
