@@ -47,6 +47,7 @@ find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
 add_library(covsim_core STATIC
   src/core/geometry.cpp
   src/core/unicycle.cpp
+  src/core/robot_profile.cpp
   src/core/sector.cpp
   src/core/sensing.cpp
   src/core/coverage_map.cpp

@@ -19,6 +19,7 @@ add_executable(covsim_unit_tests
   core/geometry_test.cpp
   core/neighbour_grid_test.cpp
   core/unicycle_test.cpp
+  core/robot_profile_test.cpp
   core/sector_test.cpp
   core/sensing_test.cpp
   core/coverage_map_test.cpp

@@ -17,9 +17,9 @@ namespace {
 std::unique_ptr<World> make_world(const Scene& s) {
   switch (s.world) {
     case WorldKind::kinematic:
-      return std::make_unique<KinematicWorld>(s.robots, s.body_radius, s.obstacles);
+      return std::make_unique<KinematicWorld>(s.robots, s.profile.body_radius, s.obstacles);
     case WorldKind::bullet: {
-      const RobotBody body{load_mesh(s.robot_mesh), s.body_radius, s.robot_mass, s.robot_friction};
+      const RobotBody body{load_mesh(s.robot_mesh), s.profile.body_radius, s.profile.mass, s.robot_friction};
       const BulletConfig config{s.physics.substep_hz, s.physics.walls, s.domain,
                                 s.physics.wall_height};
       return std::make_unique<BulletWorld>(s.robots, body, s.obstacles, config);
@@ -71,12 +71,6 @@ Simulation::Simulation(const Scene& scene, int threads)
 }
 
 Simulation::~Simulation() = default;
-
-std::vector<Pose> Simulation::poses() const {
-  std::vector<Pose> p(world_->robot_count());
-  for (std::size_t i = 0; i < p.size(); ++i) p[i] = world_->pose(i);
-  return p;
-}
 
 void Simulation::sense(std::vector<Pose>& poses) {
   const std::size_t n = world_->robot_count();

@@ -45,11 +45,9 @@ class Simulation {
   const CoverageTeam& team() const { return team_; }
   const Supervisor& supervisor() const { return supervisor_; }
   const std::vector<RobotState>& robots() const { return robots_; }
-  const StepMetrics& metrics() const { return metrics_; }
   const RunCounters& counters() const { return counters_; }
   /// Global error E: fraction of D with Q < C*.
   double global_error() const { return team_.global_map().uncovered_fraction(); }
-  std::vector<Pose> poses() const;
   /// Robot i's rear proximity readings of the last step.
   const std::vector<RearReading>& rear(std::size_t robot) const { return rear_[robot]; }
   /// Bodies interpenetrating after the last step.

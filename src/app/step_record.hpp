@@ -42,9 +42,13 @@ struct RobotStep {
   Pose pose;     ///< at t
   double e = 0;  ///< coverage error e_i at t
   Command cmd;   ///< applied over [t, t + dt] (zero in the record of t = 0 before any step)
+  Command wanted;  ///< what the controller asked (strategy's output), before limits and safety
   AgentMode mode = AgentMode::coverage;
   StrategyCase strategy = StrategyCase::coverage;
-  bool safety_modified = false;
+  bool safety_modified = false;  ///< the safety layer changed the command
+  bool drive_limited = false;    ///< the profile's wheel speed or acceleration limit bound
+  bool deadlock = false;         ///< the safety layer's deadlock rule steered the robot
+  double excursion = 0.0;        ///< at t: how far the body reaches beyond D, m (0 inside)
   const std::vector<RearReading>* rear = nullptr;  ///< sensed at t
 };
 

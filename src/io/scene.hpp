@@ -12,6 +12,7 @@
 #include "core/camera.hpp"
 #include "core/coverage_law.hpp"
 #include "core/geometry.hpp"
+#include "core/robot_profile.hpp"
 #include "core/safety.hpp"
 #include "core/sensing.hpp"
 #include "core/supervisor.hpp"
@@ -95,9 +96,10 @@ struct Scene {
   SupervisorParams supervisor;
   Limits limits;
 
-  double body_radius = 0.4;  ///< m
-  std::string robot_mesh;    ///< chassis mesh file, absolute (checked to load at scene load)
-  double robot_mass = 10.0;  ///< kg
+  /// The platform (robots.profile) with the scene's overrides of its fields applied; its
+  /// body_radius and mass are the robots'.
+  RobotProfile profile;
+  std::string robot_mesh;  ///< chassis mesh file, absolute (checked to load at scene load)
   double robot_friction = 0.5;
   int rear_rays = 16;
   Physics physics;

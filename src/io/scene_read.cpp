@@ -482,12 +482,12 @@ void read_robots(const Reporter& rep, const Field& root, Scene& s) {
       *value = read_number(rep, f);
       check_range(rep, f, *value, key(std::string("robots.placement.") + name));
     }
-    s.robots = place_robots(rep, placement, pl, s.seed, s.domain, s.body_radius, s.obstacles);
+    s.robots = place_robots(rep, placement, pl, s.seed, s.domain, s.profile.body_radius, s.obstacles);
     s.placement = pl;
     where.assign(s.robots.size(), placement);
   }
   const Domain& d = s.domain;
-  const double br = s.body_radius;
+  const double br = s.profile.body_radius;
   for (std::size_t i = 0; i < s.robots.size(); ++i) {
     const Pose& q = s.robots[i];
     const std::string name =

@@ -92,18 +92,6 @@ void check(const Reporter& rep, bool ok, const Field& f, const std::string& reas
 
 // ---- maps -------------------------------------------------------------------------------
 
-/// `v` in (lo, hi] when `open_low`, else in [lo, hi]; `unit` follows the bound in messages.
-void within(const Reporter& rep, const Field& f, double v, double lo, double hi, bool open_low,
-            const std::string& unit) {
-  const std::string u = unit.empty() ? "" : " " + unit;
-  check(rep, open_low ? v > lo : v >= lo, f,
-        std::string("must be ") + (open_low ? "> " : ">= ") + fmt(lo) + u + ", got " + fmt(v));
-  check(rep, v <= hi, f, "must be at most " + fmt(hi) + u + ", got " + fmt(v));
-}
-void within(const Reporter& rep, const Map& m, const std::string& k, double v, double lo, double hi,
-            bool open_low, const std::string& unit) {
-  within(rep, m.field(k), v, lo, hi, open_low, unit);
-}
 /// A list of at most `max` entries.
 const YAML::Node& bounded_sequence(const Reporter& rep, const Field& f, std::size_t max) {
   if (!f.node.IsSequence()) rep.fail(f.node, f.path, "expected a list, got " + describe(f.node));

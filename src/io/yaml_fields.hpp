@@ -5,7 +5,6 @@
 #include <yaml-cpp/yaml.h>
 
 #include <map>
-#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -79,10 +78,6 @@ std::size_t read_choice(const Reporter& rep, const Field& f,
 
 void check(const Reporter& rep, bool ok, const Field& f, const std::string& reason);
 
-/// `v` in (lo, hi] when `open_low`, else in [lo, hi]; `unit` follows the bound in messages.
-void within(const Reporter& rep, const Field& f, double v, double lo, double hi, bool open_low,
-            const std::string& unit);
-
 /// A list of at most `max` entries.
 const YAML::Node& bounded_sequence(const Reporter& rep, const Field& f, std::size_t max);
 
@@ -90,11 +85,12 @@ const YAML::Node& bounded_sequence(const Reporter& rep, const Field& f, std::siz
 std::vector<double> read_tuple(const Reporter& rep, const Field& f, std::size_t n,
                                const char* shape);
 
-/// A YAML map with a fixed set of allowed keys. An absent optional section reads as empty.
+/// A YAML map checked against a fixed set of allowed keys (unknown and duplicate keys are
+/// errors). An absent optional section reads as empty.
 class Map {
  public:
   Map(const Reporter& rep, const Field& f, std::vector<std::string> allowed)
-      : rep_(rep), path_(f.path), anchor_(f.where()) {
+      : path_(f.path), anchor_(f.where()) {
     if (!f.present()) return;
     if (!f.node.IsMap()) rep.fail(f.node, f.path, "expected a map, got " + describe(f.node));
     for (auto it = f.node.begin(); it != f.node.end(); ++it) {
@@ -113,49 +109,16 @@ class Map {
     }
   }
 
-  bool has(const std::string& k) const { return entries_.count(k) != 0; }
   Field field(const std::string& k) const {
     auto it = entries_.find(k);
     return {it == entries_.end() ? YAML::Node(YAML::NodeType::Undefined) : it->second,
             join_path(path_, k), anchor_};
   }
-  Field required(const std::string& k) const {
-    Field f = field(k);
-    if (!f.present()) rep_.fail(anchor_, f.path, "missing required field");
-    return f;
-  }
-  Map sub(const std::string& k, std::vector<std::string> allowed) const {
-    return Map(rep_, field(k), std::move(allowed));
-  }
-  Map required_sub(const std::string& k, std::vector<std::string> allowed) const {
-    return Map(rep_, required(k), std::move(allowed));
-  }
-
-  double number(const std::string& k, double def) const {
-    const Field f = field(k);
-    return f.present() ? read_number(rep_, f) : def;
-  }
-  std::optional<double> opt_number(const std::string& k) const {
-    const Field f = field(k);
-    if (!f.present()) return std::nullopt;
-    return read_number(rep_, f);
-  }
-  double required_number(const std::string& k) const { return read_number(rep_, required(k)); }
-  bool boolean(const std::string& k, bool def) const {
-    const Field f = field(k);
-    return f.present() ? read_bool(rep_, f) : def;
-  }
-  const std::string& path() const { return path_; }
-  const YAML::Node& anchor() const { return anchor_; }
 
  private:
-  const Reporter& rep_;
   std::string path_;
   YAML::Node anchor_;
   std::map<std::string, YAML::Node> entries_;
 };
-
-void within(const Reporter& rep, const Map& m, const std::string& k, double v, double lo, double hi,
-            bool open_low, const std::string& unit);
 
 }  // namespace covsim::yaml_fields

@@ -141,7 +141,7 @@ void expect_equal(const Scene& a, const Scene& b) {
   EXPECT_EQ(p.give_up_time, q.give_up_time);
   EXPECT_EQ(a.limits.u_max, b.limits.u_max);
   EXPECT_EQ(a.limits.omega_max, b.limits.omega_max);
-  EXPECT_EQ(a.body_radius, b.body_radius);
+  EXPECT_EQ(a.profile.body_radius, b.profile.body_radius);
   EXPECT_EQ(a.rear_rays, b.rear_rays);
   ASSERT_EQ(a.robots.size(), b.robots.size());
   for (std::size_t i = 0; i < a.robots.size(); ++i) {
@@ -197,7 +197,7 @@ TEST(SceneLoad, GoodSceneHasItsValues) {
   EXPECT_EQ(s.supervisor.turn_rate, SupervisorParams{}.turn_rate);
   EXPECT_EQ(s.limits.u_max, 2.0);
   EXPECT_EQ(s.limits.omega_max, 5.0);
-  EXPECT_EQ(s.body_radius, 0.3);
+  EXPECT_EQ(s.profile.body_radius, 0.3);
   EXPECT_EQ(s.rear_rays, 8);
   ASSERT_EQ(s.robots.size(), 2u);
   EXPECT_EQ(s.robots[1].x, 10.0);
@@ -223,7 +223,7 @@ TEST(SceneLoad, DefaultsFillEverythingOptional) {
   EXPECT_EQ(s.world, WorldKind::bullet);
   EXPECT_EQ(s.physics.substep_hz, 240.0);
   EXPECT_FALSE(s.physics.walls);
-  EXPECT_EQ(s.robot_mass, 10.0);
+  EXPECT_EQ(s.profile.mass, 10.0);
   EXPECT_EQ(s.robot_friction, 0.5);
   EXPECT_EQ(std::filesystem::path(s.robot_mesh), *find_asset("robot.obj"));
   EXPECT_FALSE(s.stop_when_covered);
@@ -249,7 +249,7 @@ TEST(SceneLoad, DefaultsFillEverythingOptional) {
   EXPECT_EQ(s.supervisor.give_up_time, 15.0);
   EXPECT_FALSE(s.limits.u_max.has_value());
   EXPECT_FALSE(s.limits.omega_max.has_value());
-  EXPECT_EQ(s.body_radius, 0.4);
+  EXPECT_EQ(s.profile.body_radius, 0.4);
   EXPECT_EQ(s.rear_rays, 16);
   EXPECT_TRUE(s.obstacles.empty());
   EXPECT_EQ(s.outputs.record_every, 0.1);
