@@ -113,6 +113,7 @@ add_library(covsim_app STATIC
   src/app/run.cpp
   src/app/resources.cpp
   src/app/state_check.cpp
+  src/app/stretches.cpp
   src/app/cli.cpp)
 target_link_libraries(covsim_app PUBLIC covsim_core covsim_world covsim_io covsim_render PRIVATE covsim_warnings Threads::Threads
   OpenMP::OpenMP_CXX)

@@ -14,7 +14,7 @@ stop_when_covered: true
 covered_threshold: 0.01
 sensing: {range: 6, half_angle: 0.5235987755982988}    # alpha = pi/6
 coverage: {c_star: 0.7, k_u: 0.3, k_omega: 1.0, map: own}
-avoidance: {r: 3, detection_radius: 6, beta: 0.2617993877991494, k_i: auto, k_i_margin: 1.1}
+avoidance: {r: 3, detection_radius: 6, beta: 0.2617993877991494, k_i: paper, k_i_margin: 1.1}
 safety: {margin: 0.05, gamma: 2.0}
 supervisor: {enabled: true, window: 10, obstacle_clearance: 3.5, waypoint_separation: 3.0}
 robots:

@@ -19,7 +19,7 @@ avoidance:
   r: 3
   detection_radius: 6
   beta: 0.2617993877991494                             # alpha / 2
-  k_i: auto                                            # 1.1 x bound (27a)
+  k_i: paper                                           # 1.1 x bound (27a)
   k_i_margin: 1.1
 supervisor:
   enabled: true

@@ -20,7 +20,7 @@ if(NOT rc STREQUAL "0")
   message(FATAL_ERROR "smoke: covsim run ${SCENE} failed (exit ${rc})\nstdout:\n${out}\nstderr:\n${err}")
 endif()
 
-set(expected scene.yaml timeseries.csv global.csv summary.json events.csv contacts.csv
+set(expected scene.yaml timeseries.csv global.csv summary.json events.csv contacts.csv modes.csv
     video/overview.mp4 video/robots.mp4
     heatmap_final.png heatmap_t0001.png robot_0_final.png)
 find_program(GNUPLOT gnuplot)

@@ -13,6 +13,7 @@
 #include "app/frames.hpp"
 #include "app/simulation.hpp"
 #include "app/state_check.hpp"
+#include "app/stretches.hpp"
 #include "io/heatmap.hpp"
 #include "io/output_dir.hpp"
 #include "io/plots.hpp"
@@ -240,6 +241,9 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
   CsvLog timeseries(dir / "timeseries.csv", kTimeseriesHeader);
   CsvLog global(dir / "global.csv", kGlobalHeader);
   CsvLog contacts(dir / "contacts.csv", "t,body_a,body_b,depth");
+  // Every step's stretches in non-coverage states, so nothing hides between timeseries rows.
+  CsvLog modes(dir / "modes.csv", kModesHeader);
+  StretchRecorder stretches([&modes](const Stretch& st) { modes.row(format_stretch_row(st)); });
 
   const std::int64_t record_stride =
       std::max<std::int64_t>(1, std::llround(scene.outputs.record_every / scene.dt));
@@ -303,6 +307,7 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
     const StepRecord& rec = sim.record();
     failure = state_fault(rec);
     if (failure) break;
+    stretches.feed(rec);
     if (frames) frames->maybe_capture(rec);
     for (const Contact& c : *rec.contacts) {
       contacts.row(format_double(rec.t_end) + "," + body_name(c.kind_a, c.a) + "," +
@@ -326,6 +331,8 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
   timeseries.close();
   global.close();
   contacts.close();
+  stretches.close();  // the stretches still open end with the run
+  modes.close();
 
   const StepRecord& last = sim.record();
   JsonObject render;
@@ -370,10 +377,10 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
     }
   }
   const RunStatus status = failure ? RunStatus::failed : RunStatus::complete;
-  write_file_atomic(dir / "summary.json", summary_of(scene, last, wall_s, time_to_covered,
-                                                     opt.threads, render, warnings, status, failure)
-                                                  .dump() +
-                                              "\n");
+  JsonObject summary = summary_of(scene, last, wall_s, time_to_covered, opt.threads, render,
+                                  warnings, status, failure);
+  summary.add("longest_stretch", stretches.longest_json());
+  write_file_atomic(dir / "summary.json", summary.dump() + "\n");
   staged.commit(status);
   if (failure) {
     throw std::runtime_error(scene.source_path + ": the simulation diverged at " + *failure +

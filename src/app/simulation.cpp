@@ -6,6 +6,7 @@
 
 #include "core/safety.hpp"
 #include "core/sector.hpp"
+#include "core/unicycle.hpp"
 #include "io/mesh_loader.hpp"
 #include "world/bullet_world.hpp"
 #include "world/kinematic_world.hpp"
@@ -19,7 +20,14 @@ std::unique_ptr<World> make_world(const Scene& s) {
     case WorldKind::kinematic:
       return std::make_unique<KinematicWorld>(s.robots, s.profile.body_radius, s.obstacles);
     case WorldKind::bullet: {
-      const RobotBody body{load_mesh(s.robot_mesh), s.profile.body_radius, s.profile.mass, s.robot_friction};
+      RobotBody body{load_mesh(s.robot_mesh), s.profile.body_radius, s.profile.mass,
+                     s.robot_friction, std::nullopt};
+      if (!s.profile.ideal) {
+        RobotDrive drive;
+        drive.max_linear_acceleration = s.profile.max_linear_acceleration;
+        drive.max_angular_acceleration = s.profile.max_angular_acceleration;
+        body.drive = drive;
+      }
       const BulletConfig config{s.physics.substep_hz, s.physics.walls, s.domain,
                                 s.physics.wall_height};
       return std::make_unique<BulletWorld>(s.robots, body, s.obstacles, config);
@@ -54,7 +62,9 @@ Simulation::Simulation(const Scene& scene, int threads)
       robots_(scene.robots.size()),
       grid_(neighbour_radius(scene)),
       neighbours_(scene.robots.size()),
-      rear_(scene.robots.size()) {
+      rear_(scene.robots.size()),
+      turn_commit_(scene.robots.size(), 0),
+      deadlock_(scene.robots.size()) {
   const std::size_t n = scene.robots.size();
   below_r_.assign(n * (n + scene.obstacles.size()), 0);
   touching_.assign(n * (n + scene.obstacles.size() + kWalls), 0);
@@ -104,10 +114,11 @@ void Simulation::sense(std::vector<Pose>& poses) {
     nb.clear();
     grid_.neighbours(i, near_);
     for (std::size_t j : near_)
-      nb.push_back({poses[j].position(), world_->velocity(j), 0.0, static_cast<int>(j), false});
+      nb.push_back({poses[j].position(), world_->velocity(j), 0.0, poses[j].theta,
+                    static_cast<int>(j), false});
     for (std::size_t o = 0; o < scene_.obstacles.size(); ++o) {
       nb.push_back({scene_.obstacles[o].centre, Eigen::Vector2d::Zero(), scene_.obstacles[o].radius,
-                    static_cast<int>(o), true});
+                    0.0, static_cast<int>(o), true});
     }
   }
 }
@@ -135,44 +146,92 @@ void Simulation::step() {
   }
   supervisor_.update(t_, team_.global_map(), poses, scene_.obstacles, touches);
 
-  for (std::size_t i = 0; i < n; ++i) {
-    RobotState& rs = robots_[i];
-    rs.pose = poses[i];
-    rs.mode = supervisor_.mode(i);
-    const Command nominal = rs.mode == AgentMode::coverage
-                                ? coverage_command(scene_.coverage, team_.sums(i))
-                                : supervisor_.leg_command(i, poses[i]);
-    const StrategyResult sr = switching_strategy(
-        scene_.avoidance, poses[i], nominal, neighbours_[i], rear_[i], scene_.supervisor.turn_rate);
-    rs.strategy = sr.which;
-    if (sr.which == StrategyCase::avoid || sr.which == StrategyCase::avoid_ahead)
-      ++counters_.avoid_steps;
-    if (sr.which == StrategyCase::rear_blocked) ++counters_.rear_blocks;
-    Command c = sr.cmd;
-    if (scene_.limits.u_max) c.u = clamp_abs(c.u, *scene_.limits.u_max, counters_.u_limit_binds);
-    if (scene_.limits.omega_max)
-      c.omega = clamp_abs(c.omega, *scene_.limits.omega_max, counters_.omega_limit_binds);
-    rs.safety_modified = false;
-    if (scene_.mode == ControlMode::safe) {
-      const SafetyResult f = safety_filter(scene_.safety, poses[i], c, neighbours_[i]);
-      c = f.cmd;
-      rs.safety_modified = f.modified;
-      if (f.modified) ++counters_.safety_interventions;
-    }
-    rs.cmd = c;
-    world_->set_command(i, c);
-    RobotStep& r = record_.robots[i];
-    r.cmd = c;
-    r.mode = rs.mode;
-    r.strategy = rs.strategy;
-    r.safety_modified = rs.safety_modified;
-  }
+  for (std::size_t i = 0; i < n; ++i) control(i, poses[i]);
 
   world_->step(scene_.dt);
   ++steps_;
   t_ = static_cast<double>(steps_) * scene_.dt;
   measure();
   finish_record();
+}
+
+double Simulation::excursion(const Pose& q) const {
+  const Domain& d = scene_.domain;
+  return std::max({0.0, d.xmin - q.x, q.x - d.xmax, d.ymin - q.y, q.y - d.ymax});
+}
+
+void Simulation::control(std::size_t i, const Pose& q) {
+  RobotState& rs = robots_[i];
+  const Command previous = rs.cmd;
+  rs.pose = q;
+  rs.mode = supervisor_.mode(i);
+  Command nominal = rs.mode == AgentMode::coverage
+                        ? coverage_command(scene_.coverage, team_.sums(i))
+                        : supervisor_.leg_command(i, q);
+  // A robot whose footprint has left D entirely sees nothing the law can act on (u = omega
+  // = 0 for good): it drives back to the nearest point well inside D.
+  rs.returning = team_.patch(i).iy.empty() && excursion(q) > 0.0;
+  if (rs.returning) {
+    const Domain& d = scene_.domain;
+    const double in = std::min({0.5 * scene_.sensing.R, 0.25 * d.width(), 0.25 * d.height()});
+    const Eigen::Vector2d home(std::clamp(q.x, d.xmin + in, d.xmax - in),
+                               std::clamp(q.y, d.ymin + in, d.ymax - in));
+    nominal = go_to(q, home, scene_.supervisor.cruise_speed, scene_.supervisor.heading_gain);
+    ++counters_.returns;
+  }
+  const StrategyResult sr =
+      switching_strategy(scene_.avoidance, q, nominal, neighbours_[i], rear_[i],
+                         scene_.supervisor.turn_rate, turn_commit_[i]);
+  turn_commit_[i] = sr.which == StrategyCase::rear_blocked ? sr.turn : 0;
+  rs.strategy = sr.which;
+  if (sr.which == StrategyCase::avoid || sr.which == StrategyCase::avoid_ahead)
+    ++counters_.avoid_steps;
+  if (sr.which == StrategyCase::rear_blocked) ++counters_.rear_blocks;
+  Command c = sr.cmd;
+  rs.wanted = c;
+  rs.safety_modified = false;
+  rs.deadlock = false;
+  if (scene_.mode == ControlMode::safe) {
+    const SafetyParams& sp = scene_.safety;
+    rs.deadlock = escaping(deadlock_[i], t_);
+    SafetyInput in;
+    in.q = q;
+    in.nominal = c;
+    in.previous = previous;
+    in.dt = scene_.dt;
+    in.body_radius = scene_.profile.body_radius;
+    in.arena = scene_.domain;
+    in.u_max = scene_.limits.u_max;
+    in.omega_max = scene_.limits.omega_max;
+    in.escape = rs.deadlock;
+    const SafetyResult f = safety_filter(sp, scene_.profile, in, neighbours_[i]);
+    c = f.cmd;
+    rs.safety_modified = f.modified;
+    if (f.modified) ++counters_.safety_interventions;
+    if (!f.feasible) ++counters_.safety_infeasible;
+    if (update_deadlock(sp, deadlock_[i], f, rs.wanted, t_, scene_.dt)) ++counters_.deadlocks;
+  } else {
+    if (scene_.limits.u_max) c.u = clamp_abs(c.u, *scene_.limits.u_max, counters_.u_limit_binds);
+    if (scene_.limits.omega_max)
+      c.omega = clamp_abs(c.omega, *scene_.limits.omega_max, counters_.omega_limit_binds);
+  }
+  // The profile's drive last: in safe mode the filter already kept its limits, so this binds
+  // only by rounding; in paper mode it is what the robot can do with the paper's command.
+  const DriveCommand drive = drive_command(scene_.profile, previous, c, scene_.dt);
+  rs.drive_limited = drive.speed_bound || drive.accel_bound;
+  if (drive.speed_bound) ++counters_.speed_binds;
+  if (drive.accel_bound) ++counters_.accel_binds;
+  rs.cmd = drive.cmd;
+  world_->set_command(i, rs.cmd);
+  RobotStep& r = record_.robots[i];
+  r.cmd = rs.cmd;
+  r.wanted = rs.wanted;
+  r.mode = rs.mode;
+  r.strategy = rs.strategy;
+  r.safety_modified = rs.safety_modified;
+  r.drive_limited = rs.drive_limited;
+  r.deadlock = rs.deadlock;
+  r.excursion = excursion(q);
 }
 
 void Simulation::finish_record() {
@@ -236,6 +295,12 @@ void Simulation::measure() {
       track_below(i * stride + n + o, c);
     }
   }
+  // Time outside D: the steps that end with the centre outside count in full.
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x = excursion(world_->pose(i));
+    counters_.max_excursion = std::max(counters_.max_excursion, x);
+    if (x > 0.0 && steps_ > 0) counters_.time_outside += scene_.dt;
+  }
   counters_.min_pair_distance = std::min(counters_.min_pair_distance, metrics_.min_pair_distance);
   counters_.min_obstacle_clearance =
       std::min(counters_.min_obstacle_clearance, metrics_.min_obstacle_clearance);
@@ -258,7 +323,13 @@ void Simulation::measure() {
     const std::size_t other = a_is_robot ? body(c.kind_b, c.b) : body(c.kind_a, c.a);
     if (robot >= n || other >= bodies) continue;
     const std::size_t slot = robot * bodies + other;
-    if (!touching_[slot]) ++counters_.contact_onsets;
+    if (!touching_[slot]) {
+      ++counters_.contact_onsets;
+      const HitKind other_kind = a_is_robot ? c.kind_b : c.kind_a;
+      if (other_kind == HitKind::robot) ++counters_.robot_contacts;
+      if (other_kind == HitKind::obstacle) ++counters_.obstacle_contacts;
+      if (other_kind == HitKind::wall) ++counters_.wall_contacts;
+    }
     now[slot] = 1;
   }
   touching_.swap(now);

@@ -9,6 +9,7 @@
 
 #include "app/step_record.hpp"
 #include "core/neighbour_grid.hpp"
+#include "core/safety.hpp"
 #include "core/strategy.hpp"
 #include "core/supervisor.hpp"
 #include "core/team.hpp"
@@ -19,11 +20,15 @@ namespace covsim {
 
 /// What one robot did in the last step.
 struct RobotState {
-  Pose pose;    ///< at the start of the step
-  Command cmd;  ///< applied over the step
+  Pose pose;       ///< at the start of the step
+  Command cmd;     ///< applied over the step
+  Command wanted;  ///< the controller's command, before the safety layer and the drive
   AgentMode mode = AgentMode::coverage;
   StrategyCase strategy = StrategyCase::coverage;
   bool safety_modified = false;
+  bool drive_limited = false;
+  bool deadlock = false;   ///< the deadlock rule steers it
+  bool returning = false;  ///< its footprint left D: it drives back
 };
 
 class Simulation {
@@ -55,6 +60,10 @@ class Simulation {
 
  private:
   void sense(std::vector<Pose>& poses);
+  /// Robot i's command for the step from pose q: law or leg, strategy, safety, drive.
+  void control(std::size_t i, const Pose& q);
+  /// How far q's centre is outside D, m (0 inside).
+  double excursion(const Pose& q) const;
   void measure();
   void finish_record();
 
@@ -76,6 +85,8 @@ class Simulation {
   std::vector<RayHit> hits_;
   std::vector<std::uint8_t> below_r_;   ///< per robot pair and robot-obstacle pair
   std::vector<std::uint8_t> touching_;  ///< per body pair, for contact onsets
+  std::vector<int> turn_commit_;        ///< the rear rule's turn, kept while blocked
+  std::vector<DeadlockState> deadlock_;
   double t_ = 0.0;
   std::int64_t steps_ = 0;
   StepRecord record_;

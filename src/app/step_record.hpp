@@ -29,26 +29,36 @@ struct RunCounters {
   std::int64_t u_limit_binds = 0;      ///< steps x robots where |u| was clipped to u_max
   std::int64_t omega_limit_binds = 0;  ///< same for omega_max
   std::int64_t safety_interventions = 0;
-  std::int64_t rear_blocks = 0;     ///< backing away refused by the rear rule
-  std::int64_t avoid_steps = 0;     ///< steps x robots on the avoidance branch of (26)
-  std::int64_t violations = 0;      ///< times a pair distance or clearance fell below r
-  std::int64_t contact_onsets = 0;  ///< times two bodies started touching
-  double min_pair_distance = 0.0;   ///< over the whole run
+  std::int64_t rear_blocks = 0;        ///< backing away refused by the rear rule
+  std::int64_t avoid_steps = 0;        ///< steps x robots on the avoidance branch of (26)
+  std::int64_t violations = 0;         ///< times a pair distance or clearance fell below r
+  std::int64_t contact_onsets = 0;     ///< times two bodies started touching
+  std::int64_t robot_contacts = 0;     ///< of those, robot against robot
+  std::int64_t obstacle_contacts = 0;  ///< robot against obstacle
+  std::int64_t wall_contacts = 0;      ///< robot against the arena's walls
+  std::int64_t speed_binds = 0;        ///< steps x robots where a wheel's top speed bound
+  std::int64_t accel_binds = 0;        ///< steps x robots where an acceleration limit bound
+  std::int64_t safety_infeasible = 0;  ///< steps x robots where no command met every barrier
+  std::int64_t deadlocks = 0;          ///< times the safety layer's deadlock rule started
+  std::int64_t returns = 0;            ///< steps x robots sent back into D (footprint outside)
+  double time_outside = 0.0;           ///< robot-seconds with the centre outside D
+  double max_excursion = 0.0;          ///< farthest any centre was outside D, m
+  double min_pair_distance = 0.0;      ///< over the whole run
   double min_obstacle_clearance = 0.0;
 };
 
 /// One robot over the step [t, t + dt]: its state at t and what it did over the step.
 struct RobotStep {
-  Pose pose;     ///< at t
-  double e = 0;  ///< coverage error e_i at t
-  Command cmd;   ///< applied over [t, t + dt] (zero in the record of t = 0 before any step)
+  Pose pose;       ///< at t
+  double e = 0;    ///< coverage error e_i at t
+  Command cmd;     ///< applied over [t, t + dt] (zero in the record of t = 0 before any step)
   Command wanted;  ///< what the controller asked (strategy's output), before limits and safety
   AgentMode mode = AgentMode::coverage;
   StrategyCase strategy = StrategyCase::coverage;
   bool safety_modified = false;  ///< the safety layer changed the command
   bool drive_limited = false;    ///< the profile's wheel speed or acceleration limit bound
   bool deadlock = false;         ///< the safety layer's deadlock rule steered the robot
-  double excursion = 0.0;        ///< at t: how far the body reaches beyond D, m (0 inside)
+  double excursion = 0.0;        ///< at t: how far the centre is outside D, m (0 inside)
   const std::vector<RearReading>* rear = nullptr;  ///< sensed at t
 };
 

@@ -68,4 +68,27 @@ double backing_speed_bound(double k_u, double alpha, double c_star, double R) {
   return 3.0 * k_u * alpha * cr * cr / std::cos(alpha);
 }
 
+double mean_heading_gradient(const SensingParams& sp, int radial, int angular) {
+  // At pose (0, 0, 0) the heading is +x, so dS/ds = dS/dx. Cell (i, j) has area rho drho dphi.
+  const Pose origin{0.0, 0.0, 0.0};
+  const double drho = sp.R / radial;
+  const double dphi = 2.0 * sp.alpha / angular;
+  double integral = 0.0;
+  for (int i = 0; i < radial; ++i) {
+    const double rho = (i + 0.5) * drho;
+    double ring = 0.0;
+    for (int j = 0; j < angular; ++j) {
+      const double phi = -sp.alpha + (j + 0.5) * dphi;
+      const Eigen::Vector2d p(rho * std::cos(phi), rho * std::sin(phi));
+      ring += std::abs(sensing_with_gradient(sp, origin, p).dS_dq.x());
+    }
+    integral += ring * rho * drho * dphi;
+  }
+  return integral / (sp.alpha * sp.R * sp.R);
+}
+
+double tight_backing_speed_bound(const SensingParams& sp, double k_u, double c_star) {
+  return backing_speed_bound(k_u, sp.alpha, c_star, sp.R) * mean_heading_gradient(sp);
+}
+
 }  // namespace covsim

@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 
 #include "core/geometry.hpp"
+#include "core/sensing.hpp"
 
 namespace covsim {
 
@@ -16,6 +17,13 @@ struct AvoidanceParams {
   double alpha = 0.5235987755982988;
   double beta = 0.2617993877991494;
   double k_i = 10.0;  ///< backing-away speed |u_av|, m/s; must satisfy bound (27a)
+  /// true: the paper's rule, an obstacle is a neighbour that does not move, so any obstacle
+  /// in the cone nearer than R_d (to its surface) makes the robot back away. false: an
+  /// obstacle is judged by the distance to its surface along the motion: the speed towards
+  /// it, u cos(phi), may not exceed obstacle_gain (gap - r), so a robot can point its cone at
+  /// an obstacle and cover the ground beside it, and never comes nearer than r.
+  bool obstacles_as_neighbours = false;
+  double obstacle_gain = 1.0;  ///< 1/s
 };
 
 /// r and R_d for one pair; a static obstacle's radius is added to both.
@@ -51,5 +59,15 @@ double bearing(const Pose& qi, const Eigen::Vector2d& pj);
 
 /// Lower bound (27a) on k_i: 3 k_u alpha (C* R)^2 / cos(alpha).
 double backing_speed_bound(double k_u, double alpha, double c_star, double R);
+
+/// I / A: the mean over the footprint (area A = alpha R^2) of |dS/ds|, s the displacement
+/// along the heading. The integral I is a midpoint quadrature on a polar grid of `radial` x
+/// `angular` cells (the midpoint rule in radius skips the integrable singularity at the apex).
+double mean_heading_gradient(const SensingParams& sp, int radial = 2000, int angular = 400);
+
+/// The tight bound on k_i (spec section 6): bound (27a) with |dS/ds| <= 1 replaced by its mean
+/// over the footprint, 3 k_u alpha (C* R)^2 / cos(alpha) x I / A (about 3.2 k_u for C* = 0.7,
+/// R = 6, alpha = pi/6, against 32 k_u for (27a)).
+double tight_backing_speed_bound(const SensingParams& sp, double k_u, double c_star);
 
 }  // namespace covsim

@@ -14,13 +14,13 @@ namespace covsim {
 struct RobotProfile {
   std::string name = "jackal";
   bool ideal = false;
-  double wheel_radius = 0.098;            ///< m
-  double track_width = 0.37559;           ///< m, between the wheels' contact lines
-  double max_wheel_speed = 20.4;          ///< rad/s, either wheel
-  double max_linear_acceleration = 20.0;  ///< m/s^2
+  double wheel_radius = 0.098;             ///< m
+  double track_width = 0.37559;            ///< m, between the wheels' contact lines
+  double max_wheel_speed = 20.4;           ///< rad/s, either wheel
+  double max_linear_acceleration = 20.0;   ///< m/s^2
   double max_angular_acceleration = 25.0;  ///< rad/s^2
-  double mass = 17.0;                     ///< kg
-  double body_radius = 0.34;              ///< m, the disc about the axis that holds the chassis
+  double mass = 17.0;                      ///< kg
+  double body_radius = 0.34;               ///< m, the disc about the axis that holds the chassis
 };
 
 /// The shipped profiles, by name: ideal, turtlebot3_burger, jackal, husky (assets/README.md
@@ -36,9 +36,9 @@ double max_turn_rate(const RobotProfile& p);
 
 /// What the drive made of a wanted command over one step.
 struct DriveCommand {
-  Command cmd;                ///< what the robot does over the step
-  bool speed_bound = false;   ///< a wheel speed saturated (the curvature u / omega kept)
-  bool accel_bound = false;   ///< the change from the last step's command was cut
+  Command cmd;               ///< what the robot does over the step
+  bool speed_bound = false;  ///< a wheel speed saturated (the curvature u / omega kept)
+  bool accel_bound = false;  ///< the change from the last step's command was cut
 };
 
 /// Unicycle -> wheel speeds, scaled down together so that no wheel exceeds its top speed

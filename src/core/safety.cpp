@@ -6,32 +6,160 @@
 
 namespace covsim {
 
-SafetyResult safety_filter(const SafetyParams& sp, const Pose& q, const Command& nominal,
-                           const std::vector<Neighbour>& neighbours) {
-  const Eigen::Vector2d e(std::cos(q.theta), std::sin(q.theta));
-  double lo = -std::numeric_limits<double>::infinity();
-  double hi = std::numeric_limits<double>::infinity();
-  for (const Neighbour& n : neighbours) {
-    const Eigen::Vector2d p_ij = q.position() - n.position;
-    const double rs = sp.r + n.radius + sp.margin;
-    const double h = p_ij.squaredNorm() - rs * rs;
-    // A pair of agents shares the barrier; an obstacle leaves all of it to the agent.
-    const double share = n.is_obstacle ? 1.0 : 0.5;
-    const double a = 2.0 * p_ij.dot(e);  // dh/dt per unit of u
-    const double b = -sp.gamma * share * h;
-    if (a > 0.0) {
-      lo = std::max(lo, b / a);
-    } else if (a < 0.0) {
-      hi = std::min(hi, b / a);
+namespace {
+
+// g . y >= b in y = (u, l omega), the point velocity's components along and across the
+// heading: the QP's metric is then the plain Euclidean one.
+struct HalfPlane {
+  double gu, gs, b;
+  enum class Kind { limit, robot, obstacle, arena } kind = Kind::limit;
+};
+
+bool meets(const HalfPlane& c, double u, double s) {
+  const double scale = std::abs(c.gu) + std::abs(c.gs) + std::abs(c.b) + 1.0;
+  return c.gu * u + c.gs * s >= c.b - 1e-12 * scale;
+}
+
+bool meets_all(const std::vector<HalfPlane>& cs, double u, double s) {
+  for (const HalfPlane& c : cs) {
+    if (!meets(c, u, s)) return false;
+  }
+  return true;
+}
+
+// The point of {G y >= b} nearest to t: the optimum of a convex QP lies at t, on one edge
+// (the projection of t) or at a vertex, so the feasible candidate nearest to t is it.
+std::optional<std::pair<double, double>> nearest_feasible(const std::vector<HalfPlane>& cs,
+                                                          double tu, double ts) {
+  std::optional<std::pair<double, double>> best;
+  double best_d = std::numeric_limits<double>::infinity();
+  auto consider = [&](double u, double s) {
+    if (!std::isfinite(u) || !std::isfinite(s) || !meets_all(cs, u, s)) return;
+    const double d = (u - tu) * (u - tu) + (s - ts) * (s - ts);
+    if (d < best_d) {
+      best_d = d;
+      best = std::make_pair(u, s);
+    }
+  };
+  consider(tu, ts);
+  if (best) return best;
+  for (const HalfPlane& c : cs) {
+    const double nn = c.gu * c.gu + c.gs * c.gs;
+    if (!(nn > 0.0)) continue;
+    const double k = (c.b - c.gu * tu - c.gs * ts) / nn;
+    consider(tu + k * c.gu, ts + k * c.gs);
+  }
+  for (std::size_t a = 0; a < cs.size(); ++a) {
+    for (std::size_t b = a + 1; b < cs.size(); ++b) {
+      const double det = cs[a].gu * cs[b].gs - cs[a].gs * cs[b].gu;
+      if (std::abs(det) < 1e-14) continue;
+      const double u = (cs[a].b * cs[b].gs - cs[a].gs * cs[b].b) / det;
+      const double s = (cs[a].gu * cs[b].b - cs[a].b * cs[b].gu) / det;
+      consider(u, s);
     }
   }
-  SafetyResult out{nominal, false};
-  // Inside the barrier from both sides (only after a violation): hold still.
-  const double u = lo > hi ? 0.0 : std::clamp(nominal.u, lo, hi);
-  if (u != nominal.u) {
-    out.cmd.u = u;
-    out.modified = true;
+  return best;
+}
+
+void add_box(std::vector<HalfPlane>& cs, double gu, double gs, double lo, double hi) {
+  cs.push_back({gu, gs, lo});
+  cs.push_back({-gu, -gs, -hi});
+}
+
+}  // namespace
+
+Command turned_right(const Command& nominal, double lookahead, double angle) {
+  const double s = lookahead * nominal.omega;
+  const double c = std::cos(angle), n = std::sin(angle);
+  return {c * nominal.u + n * s, (-n * nominal.u + c * s) / lookahead};
+}
+
+bool update_deadlock(const SafetyParams& sp, DeadlockState& d, const SafetyResult& r,
+                     const Command& wanted, double t, double dt) {
+  const double l = sp.lookahead;
+  const bool held = r.binding && std::hypot(r.cmd.u, l * r.cmd.omega) < sp.deadlock_speed &&
+                    std::hypot(wanted.u, l * wanted.omega) > 2.0 * sp.deadlock_speed;
+  d.held_for = held && !escaping(d, t) ? d.held_for + dt : 0.0;
+  if (d.held_for < sp.deadlock_time) return false;
+  d.escape_until = t + dt + sp.escape_time;
+  d.held_for = 0.0;
+  return true;
+}
+
+SafetyResult safety_filter(const SafetyParams& sp, const RobotProfile& profile,
+                           const SafetyInput& in, const std::vector<Neighbour>& neighbours) {
+  const double l = sp.lookahead;
+  const Eigen::Vector2d e(std::cos(in.q.theta), std::sin(in.q.theta));
+  const Eigen::Vector2d n(-e.y(), e.x());
+  const Eigen::Vector2d p = in.q.position() + l * e;
+
+  // The limits: the scene's, the wheels' (|u +- omega L / 2| <= v_wheel) and the change the
+  // motors can make in one step.
+  std::vector<HalfPlane> limits;
+  if (in.u_max) add_box(limits, 1, 0, -*in.u_max, *in.u_max);
+  if (in.omega_max) add_box(limits, 0, 1, -l * *in.omega_max, l * *in.omega_max);
+  if (!profile.ideal) {
+    const double v = max_speed(profile);
+    const double k = 0.5 * profile.track_width / l;
+    add_box(limits, 1, k, -v, v);
+    add_box(limits, 1, -k, -v, v);
+    const double du = profile.max_linear_acceleration * in.dt;
+    const double dw = profile.max_angular_acceleration * in.dt;
+    add_box(limits, 1, 0, in.previous.u - du, in.previous.u + du);
+    add_box(limits, 0, 1, l * (in.previous.omega - dw), l * (in.previous.omega + dw));
   }
+
+  std::vector<HalfPlane> cs = limits;
+  for (const Neighbour& nb : neighbours) {
+    Eigen::Vector2d other = nb.position;
+    double rs = sp.r + sp.margin + nb.radius + l;
+    if (!nb.is_obstacle) {
+      other += l * Eigen::Vector2d(std::cos(nb.heading), std::sin(nb.heading));
+      rs += l;
+    }
+    const Eigen::Vector2d delta = p - other;
+    const double h = delta.squaredNorm() - rs * rs;
+    const double share = nb.is_obstacle ? 1.0 : 0.5;
+    cs.push_back({2.0 * delta.dot(e), 2.0 * delta.dot(n), -sp.gamma * share * h,
+                  nb.is_obstacle ? HalfPlane::Kind::obstacle : HalfPlane::Kind::robot});
+  }
+  if (in.arena) {
+    const Domain& d = *in.arena;
+    const double keep = in.body_radius + l;
+    // h = distance of p inside the edge minus `keep`; dh/dt = +-p'_x or +-p'_y.
+    const double hs[4] = {p.x() - d.xmin - keep, d.xmax - p.x() - keep, p.y() - d.ymin - keep,
+                          d.ymax - p.y() - keep};
+    const double sx[4] = {1, -1, 0, 0};
+    const double sy[4] = {0, 0, 1, -1};
+    for (int k = 0; k < 4; ++k) {
+      cs.push_back({sx[k] * e.x() + sy[k] * e.y(), sx[k] * n.x() + sy[k] * n.y(), -sp.gamma * hs[k],
+                    HalfPlane::Kind::arena});
+    }
+  }
+
+  const Command wish = in.escape ? turned_right(in.nominal, l, sp.escape_angle) : in.nominal;
+  SafetyResult out;
+  std::optional<std::pair<double, double>> y = nearest_feasible(cs, wish.u, l * wish.omega);
+  if (!y) {
+    // No command meets every barrier within the limits: brake as hard as they allow, and say
+    // which barriers that command breaks.
+    out.feasible = false;
+    y = nearest_feasible(limits, 0.0, 0.0);
+    if (!y) y = std::make_pair(in.previous.u, l * in.previous.omega);
+    for (std::size_t k = limits.size(); k < cs.size(); ++k) {
+      if (meets(cs[k], y->first, y->second)) continue;
+      out.infeasible_robot |= cs[k].kind == HalfPlane::Kind::robot;
+      out.infeasible_obstacle |= cs[k].kind == HalfPlane::Kind::obstacle;
+      out.infeasible_arena |= cs[k].kind == HalfPlane::Kind::arena;
+    }
+  }
+  out.cmd = {y->first, y->second / l};
+  for (std::size_t k = limits.size(); k < cs.size() && out.feasible; ++k) {
+    const HalfPlane& c = cs[k];
+    const double scale = std::abs(c.gu) + std::abs(c.gs) + std::abs(c.b) + 1.0;
+    if (c.gu * y->first + c.gs * y->second <= c.b + 1e-9 * scale) out.binding = true;
+  }
+  out.modified = out.cmd.u != in.nominal.u || out.cmd.omega != in.nominal.omega;
   return out;
 }
 

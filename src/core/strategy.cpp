@@ -1,5 +1,6 @@
 #include "core/strategy.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -18,12 +19,34 @@ bool rear_blocked(const std::vector<RearReading>& rear, double stop_distance) {
   return false;
 }
 
-StrategyResult switching_strategy(const AvoidanceParams& ap, const Pose& q, const Command& nominal,
-                                  const std::vector<Neighbour>& neighbours,
-                                  const std::vector<RearReading>& rear, double turn_rate) {
+double obstacle_speed_bound(const AvoidanceParams& ap, const Pose& q, double u,
+                            const std::vector<Neighbour>& neighbours, bool& bound) {
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  for (const Neighbour& n : neighbours) {
+    if (!n.is_obstacle) continue;
+    const double gap = (n.position - q.position()).norm() - n.radius;
+    if (gap >= ap.R_d) continue;
+    const double c = std::cos(bearing(q, n.position));  // speed towards it per unit of u
+    const double cap = ap.obstacle_gain * (gap - ap.r);
+    if (c > 1e-12) hi = std::min(hi, cap / c);
+    if (c < -1e-12) lo = std::max(lo, cap / c);
+  }
+  const double out = lo > hi ? 0.0 : std::clamp(u, lo, hi);
+  bound = out != u;
+  return out;
+}
+
+namespace {
+
+// (26)-(27) and the rear rule, before the obstacles' surface rule.
+StrategyResult decide(const AvoidanceParams& ap, const Pose& q, const Command& nominal,
+                      const std::vector<Neighbour>& neighbours,
+                      const std::vector<RearReading>& rear, double turn_rate, int committed_turn) {
   StrategyResult out{nominal, StrategyCase::coverage, -1};
   double best = std::numeric_limits<double>::infinity();
   for (std::size_t j = 0; j < neighbours.size(); ++j) {
+    if (neighbours[j].is_obstacle && !ap.obstacles_as_neighbours) continue;
     if (!in_view(ap, q, neighbours[j])) continue;
     const double gap =
         (neighbours[j].position - q.position()).norm() - pair_radii(ap, neighbours[j].radius).r;
@@ -42,9 +65,10 @@ StrategyResult switching_strategy(const AvoidanceParams& ap, const Pose& q, cons
   const double u_av = -ap.k_i;
   if (rear_blocked(rear, ap.R_d)) {
     // Backing away would drive into what the rear fan sees: hold position and turn so that
-    // |phi| grows and the neighbour leaves the cone.
+    // |phi| grows and the neighbour leaves the cone, the same way as last step if blocked.
     out.which = StrategyCase::rear_blocked;
-    out.cmd = {0.0, phi >= 0.0 ? -turn_rate : turn_rate};
+    out.turn = committed_turn != 0 ? committed_turn : (phi >= 0.0 ? -1 : 1);
+    out.cmd = {0.0, out.turn * turn_rate};
     return out;
   }
   const Eigen::Vector2d e(std::cos(q.theta), std::sin(q.theta));
@@ -60,6 +84,18 @@ StrategyResult switching_strategy(const AvoidanceParams& ap, const Pose& q, cons
     out.which = StrategyCase::avoid_ahead;
     out.cmd = {u_av, nominal.omega};
   }
+  return out;
+}
+
+}  // namespace
+
+StrategyResult switching_strategy(const AvoidanceParams& ap, const Pose& q, const Command& nominal,
+                                  const std::vector<Neighbour>& neighbours,
+                                  const std::vector<RearReading>& rear, double turn_rate,
+                                  int committed_turn) {
+  StrategyResult out = decide(ap, q, nominal, neighbours, rear, turn_rate, committed_turn);
+  if (!ap.obstacles_as_neighbours)
+    out.cmd.u = obstacle_speed_bound(ap, q, out.cmd.u, neighbours, out.obstacle_bound);
   return out;
 }
 

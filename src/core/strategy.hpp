@@ -18,7 +18,8 @@ struct Neighbour {
   Eigen::Vector2d position = Eigen::Vector2d::Zero();
   Eigen::Vector2d velocity = Eigen::Vector2d::Zero();  ///< last known, m/s
   double radius = 0.0;                                 ///< obstacle radius, 0 for agents
-  int id = -1;                                         ///< robot index or obstacle index
+  double heading = 0.0;  ///< an agent's last known heading, rad (the safety layer's look-ahead)
+  int id = -1;           ///< robot index or obstacle index
   bool is_obstacle = false;
 };
 
@@ -41,21 +42,35 @@ enum class StrategyCase {
 struct StrategyResult {
   Command cmd;
   StrategyCase which = StrategyCase::coverage;
-  int neighbour = -1;  ///< index into the neighbour list of the one that decided, or -1
+  int neighbour = -1;           ///< index into the neighbour list of the one that decided, or -1
+  int turn = 0;                 ///< rear_blocked: the direction turned, +1 left, -1 right
+  bool obstacle_bound = false;  ///< an obstacle's surface rule cut u
 };
 
 /// The rear rule: an agent never backs into an object its rear fan sees nearer than the
 /// rear stop distance (R_d, the detection radius). It stops (u = 0) and turns in place
 /// away from the forward neighbour at `turn_rate` rad/s, so that the neighbour leaves its
-/// cone and the coverage law resumes.
+/// cone and the coverage law resumes. Once it has chosen a direction it keeps it
+/// (`committed_turn`) while it stays blocked: with neighbours at both edges of its cone the
+/// nearer one changes as it turns, and choosing afresh each step would turn it back and forth
+/// for ever; turning one way sweeps every neighbour out of the cone within 2 alpha + the
+/// neighbours' spread.
 bool rear_blocked(const std::vector<RearReading>& rear, double stop_distance);
 
 /// Applies (26)-(27) for an agent at pose q. Of several neighbours in view, the one nearest
 /// to its safety radius decides. (27b) uses the agent's commanded velocity u_av (cos th,
-/// sin th) and the neighbour's last known velocity.
+/// sin th) and the neighbour's last known velocity. `committed_turn` is the direction of the
+/// last step's rear_blocked turn (0 if it was not blocked).
 StrategyResult switching_strategy(const AvoidanceParams& ap, const Pose& q, const Command& nominal,
                                   const std::vector<Neighbour>& neighbours,
-                                  const std::vector<RearReading>& rear, double turn_rate);
+                                  const std::vector<RearReading>& rear, double turn_rate,
+                                  int committed_turn = 0);
+
+/// The obstacles' surface rule (AvoidanceParams::obstacles_as_neighbours false): u cut so
+/// that u cos(phi_o) <= obstacle_gain (gap_o - r) for every obstacle o within R_d of its
+/// surface; u = 0 if the cuts contradict.
+double obstacle_speed_bound(const AvoidanceParams& ap, const Pose& q, double u,
+                            const std::vector<Neighbour>& neighbours, bool& bound);
 
 /// Neighbours in the forward footprint: d < R_d (pair radii) and |phi| < alpha.
 bool in_view(const AvoidanceParams& ap, const Pose& q, const Neighbour& n);

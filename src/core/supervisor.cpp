@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include "core/unicycle.hpp"
+
 namespace covsim {
 
 namespace {
@@ -33,11 +35,7 @@ Command Supervisor::leg_command(std::size_t i, const Pose& q) const {
   const Agent& a = agents_[i];
   if (a.mode == AgentMode::turning) return {0.0, p_.turn_rate};
   if (a.mode != AgentMode::to_waypoint) return {};
-  const Eigen::Vector2d to = a.waypoint - q.position();
-  const double dist = to.norm();
-  const double err = wrap_angle(std::atan2(to.y(), to.x()) - q.theta);
-  // Slow down on arrival and when pointing away; turn on the spot if the goal is behind.
-  return {std::min(p_.cruise_speed, dist) * std::max(0.0, std::cos(err)), p_.heading_gain * err};
+  return go_to(q, a.waypoint, p_.cruise_speed, p_.heading_gain);
 }
 
 bool Supervisor::stalled(double t, double E) const {

@@ -1,5 +1,6 @@
 #include "core/unicycle.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace covsim {
@@ -19,6 +20,12 @@ Pose integrate_unicycle(const Pose& q, const Command& c, double dt) {
   }
   out.theta = wrap_angle(q.theta + dth);
   return out;
+}
+
+Command go_to(const Pose& q, const Eigen::Vector2d& target, double speed, double heading_gain) {
+  const Eigen::Vector2d to = target - q.position();
+  const double err = wrap_angle(std::atan2(to.y(), to.x()) - q.theta);
+  return {std::min(speed, to.norm()) * std::max(0.0, std::cos(err)), heading_gain * err};
 }
 
 }  // namespace covsim

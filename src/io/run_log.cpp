@@ -1,10 +1,12 @@
 #include "io/run_log.hpp"
 
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <stdexcept>
+#include <system_error>
 #include <utility>
 
 namespace covsim {
@@ -12,9 +14,13 @@ namespace covsim {
 std::string format_double(double v) {
   if (std::isnan(v)) return "nan";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  // std::to_chars without a precision gives the shortest text that reads back (strtod,
+  // from_chars) to the same double, in fixed or scientific form, whichever is shorter; it
+  // never consults the locale. 1.0 gives "1", 0.1 gives "0.1", -0.0 gives "-0".
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.9g", v);
-  return buf;
+  const std::to_chars_result r = std::to_chars(buf, buf + sizeof buf, v);
+  if (r.ec != std::errc{}) throw std::logic_error("format_double: buffer too small");
+  return std::string(buf, r.ptr);
 }
 
 std::string format_robot_row(const RobotRow& r) {

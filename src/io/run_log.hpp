@@ -1,5 +1,5 @@
-// The run's logs: CSV rows with fixed number formatting (the same run gives the same bytes)
-// and a small ordered JSON writer for summary.json.
+// The run's logs: CSV rows with fixed, lossless number formatting (the same run gives the
+// same bytes) and a small ordered JSON writer for summary.json.
 #pragma once
 
 #include <cstdint>
@@ -38,7 +38,10 @@ inline constexpr char kTimeseriesHeader[] = "t,robot,x,y,theta,u,omega,mode,e";
 inline constexpr char kGlobalHeader[] = "t,E,min_pair_distance,min_obstacle_clearance,contacts";
 inline constexpr char kEventsHeader[] = "t,kind,agent,x,y,random";
 
-/// A double as printf "%.9g" ("nan", "inf", "-inf" for the non-finite): locale-free.
+/// A double as the shortest text that reads back (strtod, std::from_chars) to the same
+/// double: std::to_chars without precision, fixed or scientific ("1", "0.1", "1e-300",
+/// "-0"), so logged numbers round-trip exactly. "nan", "inf", "-inf" for the non-finite.
+/// Locale-free.
 std::string format_double(double v);
 
 std::string format_robot_row(const RobotRow& r);  ///< kTimeseriesHeader's columns

@@ -27,9 +27,15 @@ class SceneError : public std::runtime_error {
 
 enum class ControlMode { paper, safe };
 enum class WorldKind { kinematic, bullet };
+/// How avoidance.k_i was given: `paper` (k_i_margin x bound (27a)), `tight` (k_i_margin x the
+/// tight bound, tight_backing_speed_bound), or a number.
+enum class KiRule { paper, tight, number };
 
-/// Random placement of `count` robots inside D, at least `clearance` from each other and
-/// from obstacle surfaces and `margin` from D's edges, uniform headings; seeded by the scene.
+/// Random placement of `count` robots inside D, at least `margin` from D's edges and
+/// `clearance` from obstacle surfaces, uniform headings; seeded by the scene. Robots are placed
+/// at least max(clearance, avoidance.detection_radius) apart, so that none starts inside
+/// another's avoidance zone; where D cannot hold that, at least `clearance` apart, with a
+/// warning.
 struct Placement {
   int count = 0;
   double clearance = 3.5;
@@ -39,7 +45,7 @@ struct Placement {
 /// Settings of the Bullet world.
 struct Physics {
   double substep_hz = 240.0;  ///< fixed physics substeps per second
-  bool walls = false;         ///< static walls on D's boundary (the paper has none)
+  bool walls = true;          ///< static walls on D's boundary (the paper has none)
   double wall_height = 0.5;   ///< m
 };
 
@@ -90,15 +96,16 @@ struct Scene {
   SensingParams sensing;
   CoverageParams coverage;
   LawMap law_map = LawMap::own;
-  AvoidanceParams avoidance;  ///< k_i resolved (from bound (27a) when the file says auto)
-  double k_i_margin = 1.1;    ///< auto k_i = margin * bound (27a)
+  AvoidanceParams avoidance;        ///< k_i resolved (from its rule when the file names one)
+  KiRule k_i_rule = KiRule::paper;  ///< what avoidance.k_i said; paper and tight are written back
+  double k_i_margin = 1.1;          ///< k_i = margin * bound for the paper and tight rules
   SafetyParams safety;
   SupervisorParams supervisor;
   Limits limits;
 
-  /// The platform (robots.profile) with the scene's overrides of its fields applied; its
-  /// body_radius and mass are the robots'.
-  RobotProfile profile;
+  /// The platform (robots.profile, default jackal) with the scene's overrides of its fields
+  /// applied; its body_radius and mass are the robots'.
+  RobotProfile profile = *find_profile("jackal");
   std::string robot_mesh;  ///< chassis mesh file, absolute (checked to load at scene load)
   double robot_friction = 0.5;
   int rear_rays = 16;
@@ -109,6 +116,11 @@ struct Scene {
 
   Outputs outputs;
   RenderSettings render;
+
+  /// What loading found worth telling but not refusing (a placement that had to fall back to
+  /// robots.placement.clearance, ...): one sentence each, for the log and summary.json. Not
+  /// part of the settings: scene_to_yaml and scene_hash ignore it.
+  std::vector<std::string> warnings;
 };
 
 /// A `key.path=value` override applied to the YAML tree before validation.
@@ -118,7 +130,7 @@ struct Override {
 };
 Override parse_override(const std::string& text);
 
-/// Loads, applies overrides, validates and resolves (placement, auto k_i) a scene file.
+/// Loads, applies overrides, validates and resolves (placement, the k_i rule) a scene file.
 Scene load_scene(const std::string& path, const std::vector<Override>& overrides = {});
 /// Same from YAML text; `origin` names the source in messages.
 Scene load_scene_text(const std::string& yaml, const std::string& origin,

@@ -65,6 +65,24 @@ const Range kNone{};
   },                        \
       [](Scene& s, const Value& v) { s.member = v.text; }
 
+// A drive field of the profile: written for wheeled profiles only (the ideal profile refuses
+// them), read as an override of the profile's value.
+#define COVSIM_DRIVE(field)                          \
+  [](const Scene& s) {                               \
+    Value v;                                         \
+    if (!s.profile.ideal) v.maybe = s.profile.field; \
+    return v;                                        \
+  },                                                 \
+      [](Scene& s, const Value& v) {                 \
+        if (v.maybe) s.profile.field = *v.maybe;     \
+      }
+
+std::vector<const char*> profile_names() {
+  std::vector<const char*> out;
+  for (const RobotProfile& p : builtin_profiles()) out.push_back(p.name.c_str());
+  return out;
+}
+
 std::vector<Key> make_keys() {
   const Range length = open_closed(0.0, kMaxLength);
   const Range gain = open_closed(0.0, kMaxGain);
@@ -259,17 +277,46 @@ std::vector<Key> make_keys() {
        Kind::k_i,
        speed,
        "m/s",
-       "backing-away speed, or auto: k_i_margin x bound (27a)",
+       "backing-away speed: paper (k_i_margin x bound (27a)), tight (k_i_margin x the tight "
+       "bound, about a tenth of (27a)) or a number",
        {},
-       COVSIM_NUMBER(avoidance.k_i),
-       "auto"},
+       [](const Scene& s) {
+         Value v;
+         v.number = s.avoidance.k_i;
+         if (s.k_i_rule == KiRule::paper) v.text = "paper";
+         if (s.k_i_rule == KiRule::tight) v.text = "tight";
+         return v;
+       },
+       nullptr,
+       "paper"},
       {"avoidance.k_i_margin",
        Kind::number,
        open_closed(0, 100),
        "",
-       "auto k_i = this x bound (27a)",
+       "k_i = this x the bound of the paper or tight rule",
        {},
        COVSIM_NUMBER(k_i_margin)},
+      {"avoidance.obstacles",
+       Kind::choice,
+       kNone,
+       "",
+       "surface: an obstacle limits the speed towards its surface, u cos(phi) <= "
+       "obstacle_gain (gap - r), so cones may point at it; paper: an obstacle in the cone "
+       "nearer than R_d is a neighbour to back away from",
+       {"surface", "paper"},
+       [](const Scene& s) {
+         Value v;
+         v.choice = s.avoidance.obstacles_as_neighbours ? 1 : 0;
+         return v;
+       },
+       [](Scene& s, const Value& v) { s.avoidance.obstacles_as_neighbours = v.choice == 1; }},
+      {"avoidance.obstacle_gain",
+       Kind::number,
+       gain,
+       "1/s",
+       "surface rule: how fast the allowed approach speed falls with the gap to r",
+       {},
+       COVSIM_NUMBER(avoidance.obstacle_gain)},
       {"safety.margin",
        Kind::number,
        closed(0, kMaxLength),
@@ -284,6 +331,41 @@ std::vector<Key> make_keys() {
        "how fast the barrier lets a pair close in",
        {},
        COVSIM_NUMBER(safety.gamma)},
+      {"safety.lookahead",
+       Kind::number,
+       open_closed(0, 10),
+       "m",
+       "l: the barrier acts on a point this far ahead of the axle, so it steers as well as brakes",
+       {},
+       COVSIM_NUMBER(safety.lookahead)},
+      {"safety.deadlock_speed",
+       Kind::number,
+       speed,
+       "m/s",
+       "a robot held by a barrier below this look-ahead speed while it wants to move is stuck",
+       {},
+       COVSIM_NUMBER(safety.deadlock_speed)},
+      {"safety.deadlock_time",
+       Kind::number,
+       time,
+       "s",
+       "stuck this long: the deadlock rule turns its wish to the right",
+       {},
+       COVSIM_NUMBER(safety.deadlock_time)},
+      {"safety.escape_time",
+       Kind::number,
+       time,
+       "s",
+       "how long the deadlock rule keeps the wish turned",
+       {},
+       COVSIM_NUMBER(safety.escape_time)},
+      {"safety.escape_angle",
+       Kind::angle,
+       open(0, kPi),
+       "rad",
+       "how far the deadlock rule turns the wish to the right",
+       {},
+       COVSIM_NUMBER(safety.escape_angle)},
       {"supervisor.enabled",
        Kind::boolean,
        kNone,
@@ -385,13 +467,29 @@ std::vector<Key> make_keys() {
        COVSIM_OPTIONAL(limits.omega_max),
        "none"},
       // ---- robots and obstacles ----
+      // robots.profile comes before the keys that override its fields: plain keys are read
+      // in this order.
+      {"robots.profile", Kind::choice, kNone, "",
+       "the platform (assets/README.md): ideal is the paper's instant unicycle; the others are "
+       "differential drives whose wheel speeds and accelerations limit (u, omega). Its fields "
+       "are the defaults of the robots.* keys below",
+       profile_names(),
+       [](const Scene& s) {
+         Value v;
+         const auto& all = builtin_profiles();
+         for (std::size_t i = 0; i < all.size(); ++i)
+           if (all[i].name == s.profile.name) v.choice = i;
+         return v;
+       },
+       [](Scene& s, const Value& v) { s.profile = builtin_profiles().at(v.choice); }},
       {"robots.body_radius",
        Kind::number,
        length,
        "m",
-       "the body's radius about its axis",
+       "the body's radius about its axis; at least track_width / 2",
        {},
-       COVSIM_NUMBER(profile.body_radius)},
+       COVSIM_NUMBER(profile.body_radius),
+       "the profile's"},
       {"robots.rear_rays",
        Kind::integer,
        closed(2, 1024),
@@ -413,7 +511,49 @@ std::vector<Key> make_keys() {
        "kg",
        "mass of a robot (Bullet world)",
        {},
-       COVSIM_NUMBER(profile.mass)},
+       COVSIM_NUMBER(profile.mass),
+       "the profile's"},
+      {"robots.wheel_radius",
+       Kind::optional_number,
+       open_closed(0, 10),
+       "m",
+       "drive wheel radius (not for the ideal profile)",
+       {},
+       COVSIM_DRIVE(wheel_radius),
+       "the profile's"},
+      {"robots.track_width",
+       Kind::optional_number,
+       open_closed(0, 100),
+       "m",
+       "distance between the drive wheels' contact lines (not for the ideal profile)",
+       {},
+       COVSIM_DRIVE(track_width),
+       "the profile's"},
+      {"robots.max_wheel_speed",
+       Kind::optional_number,
+       open_closed(0, 1e4),
+       "rad/s",
+       "top speed of either wheel; wheel_radius x this is the top speed, at most 1e4 m/s (not "
+       "for the ideal profile)",
+       {},
+       COVSIM_DRIVE(max_wheel_speed),
+       "the profile's"},
+      {"robots.max_linear_acceleration",
+       Kind::optional_number,
+       open_closed(0, 1e3),
+       "m/s^2",
+       "largest change of u a second (not for the ideal profile)",
+       {},
+       COVSIM_DRIVE(max_linear_acceleration),
+       "the profile's"},
+      {"robots.max_angular_acceleration",
+       Kind::optional_number,
+       open_closed(0, 1e4),
+       "rad/s^2",
+       "largest change of omega a second (not for the ideal profile)",
+       {},
+       COVSIM_DRIVE(max_angular_acceleration),
+       "the profile's"},
       {"robots.friction",
        Kind::number,
        closed(0, 100),
@@ -498,7 +638,7 @@ std::vector<Key> make_keys() {
        Kind::boolean,
        kNone,
        "",
-       "static walls on D's boundary",
+       "static walls on D's boundary: a real arena (Bullet world; the paper has none)",
        {},
        COVSIM_BOOL(physics.walls)},
       {"physics.wall_height",
@@ -683,6 +823,7 @@ std::vector<Key> make_keys() {
 #undef COVSIM_OPTIONAL
 #undef COVSIM_ENUM
 #undef COVSIM_TEXT
+#undef COVSIM_DRIVE
 
 }  // namespace
 

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <random>
 #include <sstream>
 
@@ -336,22 +337,66 @@ void read_avoidance(const Reporter& rep, const Field& root, Scene& s) {
     a.beta = *b;
 
   const Field ki = at(root, "avoidance.k_i");
-  if (ki.present() && !(ki.node.IsScalar() && ki.node.Scalar() == "auto")) {
+  const std::string word =
+      ki.present() && ki.node.IsScalar() && ki.node.Tag() != "!" ? ki.node.Scalar() : std::string();
+  if (word == "auto") rep.fail(ki.node, ki.path, "'auto' is now called 'paper'");
+  if (ki.present() && word != "paper" && word != "tight") {
     double v = 0.0;
     if (!ki.node.IsScalar() || ki.node.Tag() == "!" || !YAML::convert<double>::decode(ki.node, v))
-      rep.fail(ki.node, ki.path, "expected a number or 'auto', got " + describe(ki.node));
+      rep.fail(ki.node, ki.path, "expected a number, 'paper' or 'tight', got " + describe(ki.node));
     a.k_i = read_number(rep, ki);
     check_range(rep, ki, a.k_i, key("avoidance.k_i"));
+    s.k_i_rule = KiRule::number;
   } else {
-    a.k_i = s.k_i_margin *
-            backing_speed_bound(s.coverage.k_u, s.sensing.alpha, s.coverage.c_star, s.sensing.R);
+    s.k_i_rule = word == "tight" ? KiRule::tight : KiRule::paper;
+    const double bound =
+        s.k_i_rule == KiRule::tight
+            ? tight_backing_speed_bound(s.sensing, s.coverage.k_u, s.coverage.c_star)
+            : backing_speed_bound(s.coverage.k_u, s.sensing.alpha, s.coverage.c_star, s.sensing.R);
+    a.k_i = s.k_i_margin * bound;
+    const char* what = s.k_i_rule == KiRule::tight ? "tight (k_i_margin x the tight bound"
+                                                   : "paper (k_i_margin x bound (27a)";
     check(rep, a.k_i <= kMaxSpeed, ki,
-          "auto (k_i_margin x bound (27a) from coverage.k_u, coverage.c_star, sensing.range and "
-          "sensing.half_angle) gives " +
+          std::string(what) +
+              " from coverage.k_u, coverage.c_star, sensing.range and sensing.half_angle) gives " +
               fmt(a.k_i) + " m/s, more than " + fmt(kMaxSpeed) +
               " m/s; lower those or give k_i as a number");
   }
   s.safety.r = a.r;
+}
+
+/// The profile's fields after the scene's overrides: none of the drive's on the ideal
+/// profile, a body that holds the wheels, a finite top speed.
+void check_profile(const Reporter& rep, const Field& root, const Scene& s) {
+  const RobotProfile& p = s.profile;
+  static const char* const kDrive[] = {"robots.wheel_radius", "robots.track_width",
+                                       "robots.max_wheel_speed", "robots.max_linear_acceleration",
+                                       "robots.max_angular_acceleration"};
+  if (p.ideal) {
+    for (const char* path : kDrive) {
+      const Field f = at(root, path);
+      if (f.present())
+        rep.fail(f.node, f.path,
+                 "the ideal profile has no wheels (it is the paper's instant unicycle); choose a "
+                 "wheeled profile or remove the key");
+    }
+    return;
+  }
+  const Field body = at(root, "robots.body_radius");
+  const Field track = at(root, "robots.track_width");
+  const Field named = at(root, "robots.profile");
+  if (p.body_radius < 0.5 * p.track_width) {
+    const Field& f = body.present() ? body : track.present() ? track : named;
+    rep.fail(f.where(), f.path,
+             std::string(body.present() ? "" : "robots.body_radius ") + fmt(p.body_radius) +
+                 " m does not fit the drive: the wheels are " + fmt(0.5 * p.track_width) +
+                 " m from the axis (track_width / 2)");
+  }
+  const Field wheel = at(root, "robots.max_wheel_speed");
+  const Field radius = at(root, "robots.wheel_radius");
+  check(rep, max_speed(p) <= kMaxSpeed, wheel.present() ? wheel : radius,
+        "gives a top speed (wheel_radius x max_wheel_speed) of " + fmt(max_speed(p)) +
+            " m/s, more than " + fmt(kMaxSpeed) + " m/s");
 }
 
 void read_obstacles(const Reporter& rep, const Field& root, Scene& s) {
@@ -392,9 +437,57 @@ void read_obstacles(const Reporter& rep, const Field& root, Scene& s) {
 /// Uniform double in [0, 1) from the top 53 bits: portable, unlike uniform_real_distribution.
 double unit(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
+/// Robots at least `between` apart, or the index of the first robot that found no room.
+struct Attempt {
+  std::vector<Pose> poses;
+  int failed = -1;
+};
+
+Attempt try_placement(int count, double between, double from_surface, double margin,
+                      std::uint64_t seed, const Domain& d, const std::vector<Obstacle>& obstacles) {
+  const double w = d.width() - 2.0 * margin;
+  const double h = d.height() - 2.0 * margin;
+  std::mt19937_64 rng(seed);
+  Attempt out;
+  for (int k = 0; k < count; ++k) {
+    bool placed = false;
+    for (int attempt = 0; attempt < kPlacementAttempts && !placed; ++attempt) {
+      Pose p;
+      p.x = d.xmin + margin + unit(rng) * w;
+      p.y = d.ymin + margin + unit(rng) * h;
+      p.theta = kPi - unit(rng) * 2.0 * kPi;  // (-pi, pi]
+      const Eigen::Vector2d c = p.position();
+      const bool ok =
+          std::none_of(out.poses.begin(), out.poses.end(),
+                       [&](const Pose& q) { return (c - q.position()).norm() < between; }) &&
+          std::none_of(obstacles.begin(), obstacles.end(), [&](const Obstacle& o) {
+            return (c - o.centre).norm() - o.radius < from_surface;
+          });
+      if (ok) {
+        out.poses.push_back(p);
+        placed = true;
+      }
+    }
+    if (!placed) {
+      out.failed = k;
+      return out;
+    }
+  }
+  return out;
+}
+
+/// Discs of diameter `between` pack no denser than pi / (2 sqrt 3): more would search for ever.
+bool could_pack(int count, double between, double w, double h) {
+  const double area = (w + between) * (h + between);
+  return count * kPi * 0.25 * between * between <= 0.9069 * area;
+}
+
+/// Robots placed from the seed, at least max(clearance, detection radius) apart where D holds
+/// them; else at least the clearance apart, with a warning in `warnings`.
 std::vector<Pose> place_robots(const Reporter& rep, const Field& where, const Placement& pl,
                                std::uint64_t seed, const Domain& d, double body_radius,
-                               const std::vector<Obstacle>& obstacles) {
+                               double detection_radius, const std::vector<Obstacle>& obstacles,
+                               std::vector<std::string>& warnings) {
   // Never closer than the overlap and inside-D checks allow, whatever the file says.
   const double margin = std::max(pl.margin, body_radius);
   const double between = std::max(pl.clearance, 2.0 * body_radius);
@@ -404,44 +497,40 @@ std::vector<Pose> place_robots(const Reporter& rep, const Field& where, const Pl
   if (w <= 0.0 || h <= 0.0)
     rep.fail(where.where(), where.path + ".margin",
              "margin " + fmt(margin) + " leaves no room inside the domain");
-  // Discs of diameter `between` pack no denser than pi / (2 sqrt 3): more would search for ever.
-  const double area = (w + between) * (h + between);
-  const double need = pl.count * kPi * 0.25 * between * between;
-  if (need > 0.9069 * area)
+  if (!could_pack(pl.count, between, w, h))
     rep.fail(where.where(), where.path,
              std::to_string(pl.count) + " robots at least " + fmt(between) +
                  " m apart cannot fit in the " + fmt(w) + " x " + fmt(h) +
                  " m left inside the margin; lower count or clearance (" + fmt(pl.clearance) +
                  ") or margin (" + fmt(pl.margin) + ")");
-  std::mt19937_64 rng(seed);
-  std::vector<Pose> poses;
-  for (int k = 0; k < pl.count; ++k) {
-    bool placed = false;
-    for (int attempt = 0; attempt < kPlacementAttempts && !placed; ++attempt) {
-      Pose p;
-      p.x = d.xmin + margin + unit(rng) * w;
-      p.y = d.ymin + margin + unit(rng) * h;
-      p.theta = kPi - unit(rng) * 2.0 * kPi;  // (-pi, pi]
-      const Eigen::Vector2d c = p.position();
-      const bool ok =
-          std::none_of(poses.begin(), poses.end(),
-                       [&](const Pose& q) { return (c - q.position()).norm() < between; }) &&
-          std::none_of(obstacles.begin(), obstacles.end(), [&](const Obstacle& o) {
-            return (c - o.centre).norm() - o.radius < from_surface;
-          });
-      if (ok) {
-        poses.push_back(p);
-        placed = true;
-      }
-    }
-    if (!placed)
-      rep.fail(where.where(), where.path,
-               "could not place robot " + std::to_string(k) + " of " + std::to_string(pl.count) +
-                   " after " + std::to_string(kPlacementAttempts) +
-                   " attempts; lower count or clearance (" + fmt(pl.clearance) + ") or margin (" +
-                   fmt(pl.margin) + ")");
+  // Uncongested first: no robot starts inside another's avoidance zone.
+  const double wanted = std::max(between, detection_radius);
+  if (wanted > between && could_pack(pl.count, wanted, w, h)) {
+    Attempt apart = try_placement(pl.count, wanted, from_surface, margin, seed, d, obstacles);
+    if (apart.failed < 0) return apart.poses;
   }
-  return poses;
+  Attempt close = try_placement(pl.count, between, from_surface, margin, seed, d, obstacles);
+  if (close.failed >= 0)
+    rep.fail(where.where(), where.path,
+             "could not place robot " + std::to_string(close.failed) + " of " +
+                 std::to_string(pl.count) + " after " + std::to_string(kPlacementAttempts) +
+                 " attempts; lower count or clearance (" + fmt(pl.clearance) + ") or margin (" +
+                 fmt(pl.margin) + ")");
+  if (wanted > between && pl.count > 1) {
+    double closest = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < close.poses.size(); ++i)
+      for (std::size_t j = 0; j < i; ++j)
+        closest = std::min(closest, (close.poses[i].position() - close.poses[j].position()).norm());
+    std::ostringstream os;
+    os.precision(3);
+    os << where.path << ": " << pl.count << " robots do not fit " << fmt(wanted)
+       << " m (avoidance.detection_radius) apart in the " << fmt(w) << " x " << fmt(h)
+       << " m inside the margin; placed at least " << fmt(between)
+       << " m apart (robots.placement.clearance), the closest two " << closest
+       << " m apart, so some start inside each other's avoidance zone";
+    warnings.push_back(os.str());
+  }
+  return close.poses;
 }
 
 /// Poses given, or placed from the seed; each inside D and clear of the others and the obstacles.
@@ -482,7 +571,8 @@ void read_robots(const Reporter& rep, const Field& root, Scene& s) {
       *value = read_number(rep, f);
       check_range(rep, f, *value, key(std::string("robots.placement.") + name));
     }
-    s.robots = place_robots(rep, placement, pl, s.seed, s.domain, s.profile.body_radius, s.obstacles);
+    s.robots = place_robots(rep, placement, pl, s.seed, s.domain, s.profile.body_radius,
+                            s.avoidance.R_d, s.obstacles, s.warnings);
     s.placement = pl;
     where.assign(s.robots.size(), placement);
   }
@@ -581,6 +671,7 @@ Scene build_scene(const YAML::Node& root_node, const Reporter& rep, const std::s
   s.robot_mesh = read_mesh(rep, root, key("robots.mesh"), origin, true, true);
   read_domain_grid_time(rep, root, s);
   check_against_dt(rep, root, s);
+  check_profile(rep, root, s);
   read_avoidance(rep, root, s);
   read_obstacles(rep, root, s);
   read_robots(rep, root, s);

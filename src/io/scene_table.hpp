@@ -37,7 +37,7 @@ enum class Kind {
   mesh,            ///< a mesh file, relative to the scene file or in the asset path
   derived_number,  ///< a number whose default comes from another key
   derived_angle,   ///< an angle whose default comes from another key
-  k_i,             ///< a number or `auto`
+  k_i,             ///< a number, `paper` or `tight` (Value::text names the rule)
   poses,           ///< a list of [x, y, theta]
   placement,       ///< a field of robots.placement (resolved into poses, never written)
   obstacles,       ///< a list of maps obstacles.*

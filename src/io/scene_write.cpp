@@ -30,8 +30,9 @@ YAML::Node value_node(const Key& k, const Value& v) {
     case Kind::angle:
     case Kind::derived_number:
     case Kind::derived_angle:
-    case Kind::k_i:
       return scalar(fmt(v.number));
+    case Kind::k_i:  // the rule's name, so that the file reloads to the same rule
+      return scalar(v.text.empty() ? fmt(v.number) : v.text);
     case Kind::integer:
       return scalar(std::to_string(v.integer));
     case Kind::boolean:
@@ -129,8 +130,9 @@ std::string kind_text(const Key& k) {
     case Kind::angle:
     case Kind::derived_angle:
       return "angle (rad; `_deg`: degrees)";
-    case Kind::optional_number:
-      return "number or absent";
+    case Kind::optional_number:  // a profile's field is never absent: the profile has it
+      return k.default_doc && std::string(k.default_doc) == "the profile's" ? "number"
+                                                                            : "number or absent";
     case Kind::name:
       return "name";
     case Kind::point:
@@ -138,7 +140,7 @@ std::string kind_text(const Key& k) {
     case Kind::mesh:
       return "mesh file";
     case Kind::k_i:
-      return "number or `auto`";
+      return "number, `paper` or `tight`";
     case Kind::poses:
       return "list of [x, y, theta]";
     case Kind::placement:
@@ -181,7 +183,11 @@ std::string default_text(const Key& k) {
 
 std::string scene_to_yaml(const Scene& s) {
   std::string head = "# covsim resolved scene (from " + s.source_path +
-                     "): every default filled, poses explicit, k_i numeric\n";
+                     "): every default filled, poses explicit\n";
+  if (s.k_i_rule != KiRule::number) {
+    head += std::string("# avoidance.k_i: ") + (s.k_i_rule == KiRule::paper ? "paper" : "tight") +
+            " gives " + fmt(s.avoidance.k_i) + " m/s\n";
+  }
   if (s.placement) {
     head += "# robots placed from seed " + std::to_string(s.seed) + ": count " +
             std::to_string(s.placement->count) + ", clearance " + fmt(s.placement->clearance) +
@@ -229,11 +235,20 @@ std::string scene_reference_markdown() {
         "substeps a\n"
      << "step; `avoidance.detection_radius` > `avoidance.r`; `avoidance.beta` < "
         "`sensing.half_angle`;\n"
-     << "`k_i: auto` at most 1e4 m/s; robots at least `robots.body_radius` inside D and apart, "
-        "clear of\n"
-     << "obstacles; heatmaps at most 1e8 pixels; at most 10000 robots, obstacles and heatmap "
-        "times; a\n"
-     << "run's estimated memory within `--max-memory`.\n\n";
+     << "`k_i: paper` and `k_i: tight` at most 1e4 m/s; robots at least `robots.body_radius` "
+        "inside D and\n"
+     << "apart, clear of obstacles; placed robots at least `avoidance.detection_radius` apart "
+        "where D\n"
+     << "holds them, else at least `robots.placement.clearance` (with a warning); the `ideal` "
+        "profile\n"
+     << "takes no drive keys (`wheel_radius`, `track_width`, `max_wheel_speed`, "
+        "`max_linear_acceleration`,\n"
+     << "`max_angular_acceleration`); `robots.body_radius` >= `robots.track_width` / 2; a top "
+        "speed\n"
+     << "`wheel_radius` x `max_wheel_speed` at most 1e4 m/s; heatmaps at most 1e8 pixels; at "
+        "most 10000\n"
+     << "robots, obstacles and heatmap times; a "
+        "run's estimated memory within `--max-memory`.\n\n";
   std::string section = "-";
   for (const Key& k : keys()) {
     const std::string top = k.path.substr(0, k.path.find('.'));
@@ -261,7 +276,7 @@ std::string default_scene_yaml() {
       v = YAML::Load(k.example);
       if (v.IsSequence()) v.SetStyle(YAML::EmitterStyle::Flow);
     } else if (k.kind == Kind::k_i) {
-      v = scalar("auto");
+      v = scalar("paper");
     } else if (k.kind == Kind::derived_number || k.kind == Kind::derived_angle) {
       continue;  // their defaults follow other keys
     } else if (k.kind == Kind::mesh) {

@@ -5,11 +5,17 @@
 //   kept upright by an angular factor (0, 0, 1). Nothing can tilt or fall, so no ground
 //   friction or suspension is modelled: the unicycle command is the robot's motion, and the
 //   bodies' only physical interaction is through contacts with each other, obstacles, walls.
-// - The unicycle is imposed, not driven: before every fixed substep (stepSimulation(h, 0),
-//   exactly one step of h) each robot's linear velocity is set to (u cos yaw, u sin yaw, 0)
-//   and its angular velocity to (0, 0, omega), yaw being the current yaw plus omega h / 2 (the
+// - An ideal robot's unicycle is imposed: before every fixed substep (stepSimulation(h, 0),
+//   exactly one step of h) its linear velocity is set to (u cos yaw, u sin yaw, 0) and its
+//   angular velocity to (0, 0, omega), yaw being the current yaw plus omega h / 2 (the
 //   mid-substep heading); the contact solver then removes whatever would push into another
 //   body. Velocity is the step's displacement over dt.
+// - A driven robot (RobotDrive) gets, before every substep, the force along its heading, the
+//   force across it and the yaw torque that would bring its velocity to the command within the
+//   substep, each clipped: along the heading to the motors' peak force, across it to the
+//   wheels' traction (no gravity is simulated, so traction is mu m g with g = 9.81 m/s^2),
+//   the torque to the motors' peak. Free of contacts the chassis follows its command within a
+//   substep or two; in contact it pushes and is pushed back through the same bounded forces.
 // - Robot shape: the convex hull of the chassis mesh, scaled so that its largest distance from
 //   the z axis is body.radius and translated so that it stands on its own z = 0. Bullet
 //   inflates convex hulls by a collision margin; the hull's points are pulled in by that
@@ -50,6 +56,7 @@ constexpr double kLift = 0.001;         ///< m, robots' body origin above the gr
 constexpr double kHullMargin = 0.01;    ///< m, Bullet collision margin of the robot hull
 constexpr double kLinearSlop = 0.002;   ///< m, resting penetration the contact solver allows
 constexpr double kWallThickness = 0.2;  ///< m
+constexpr double kGravity = 9.81;       ///< m/s^2, for the wheels' traction only
 
 // Which of our bodies a btCollisionObject is: user index = HitKind, user index 2 = id.
 void tag(btCollisionObject& o, HitKind kind, int id) {
@@ -156,6 +163,8 @@ struct BulletWorld::Impl {
 
   std::vector<Command> commands;
   std::vector<Eigen::Vector2d> velocity;
+  std::optional<RobotDrive> drive;
+  double mass = 1.0;
   double substep_hz = 240.0;
   double sensor_z = 0.15;
 
@@ -179,6 +188,26 @@ struct BulletWorld::Impl {
     shapes.push_back(std::move(shape));
     statics.push_back(std::move(body));
     world->addRigidBody(statics.back().get());
+  }
+
+  // The driven chassis' forces for one substep of h seconds (see the notes at the top).
+  void push(btRigidBody& rb, const Command& c, double h) const {
+    const RobotDrive& d = *drive;
+    const double yaw = bt::yaw(rb.getWorldTransform().getBasis());
+    const Eigen::Vector2d along(std::cos(yaw), std::sin(yaw));
+    const Eigen::Vector2d across(-along.y(), along.x());
+    const Eigen::Vector2d v = bt::to_eigen2(rb.getLinearVelocity());
+    const double w = static_cast<double>(rb.getAngularVelocity().z());
+    const double inertia = 1.0 / static_cast<double>(rb.getInvInertiaTensorWorld()[2][2]);
+    const double peak_force = d.peak * mass * d.max_linear_acceleration;
+    const double traction = d.traction * mass * kGravity;
+    const double peak_torque = d.peak * inertia * d.max_angular_acceleration;
+    const double f_along = std::clamp(mass * (c.u - v.dot(along)) / h, -peak_force, peak_force);
+    const double f_across = std::clamp(-mass * v.dot(across) / h, -traction, traction);
+    const double torque = std::clamp(inertia * (c.omega - w) / h, -peak_torque, peak_torque);
+    const Eigen::Vector2d f = f_along * along + f_across * across;
+    rb.applyCentralForce(btVector3(bt::scalar(f.x()), bt::scalar(f.y()), 0));
+    rb.applyTorque(btVector3(0, 0, bt::scalar(torque)));
   }
 
   // Where a ray (in the sensor plane) first meets one body.
@@ -345,6 +374,8 @@ BulletWorld::BulletWorld(const std::vector<Pose>& poses, const RobotBody& body,
     m.world->addRigidBody(m.robots.back().get());
   }
   m.commands.assign(poses.size(), Command{});
+  m.drive = body.drive;
+  m.mass = body.mass;
   m.velocity.assign(poses.size(), Eigen::Vector2d::Zero());
 
   // Obstacles: static z-up cylinders standing on the ground.
@@ -419,6 +450,10 @@ void BulletWorld::step(double dt) {
     for (std::size_t i = 0; i < count; ++i) {
       btRigidBody& rb = *m.robots[i];
       const Command& c = m.commands[i];
+      if (m.drive) {
+        m.push(rb, c, static_cast<double>(h));
+        continue;
+      }
       // The heading half way through the substep: the direction of the exact arc's chord, so
       // that free motion matches the exact unicycle to float rounding (from the substep's
       // starting yaw it would lag by omega h / 2, a drift of ~u h / 2 in position).

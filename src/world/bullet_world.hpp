@@ -4,12 +4,24 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "core/mesh.hpp"
 #include "world/world.hpp"
 
 namespace covsim {
+
+/// A driven chassis: the command is reached through bounded forces and torques, so mass and
+/// inertia matter and a pushed robot resists. The motors' peak force is `peak` times what the
+/// acceleration limit needs (m a_max), their peak torque `peak` times I alpha_max; the wheels
+/// hold the chassis against sliding sideways up to the traction force mu m g.
+struct RobotDrive {
+  double max_linear_acceleration = 1.0;   ///< m/s^2
+  double max_angular_acceleration = 1.0;  ///< rad/s^2
+  double peak = 2.0;
+  double traction = 0.8;  ///< mu, tyre on floor
+};
 
 /// A robot's body. The chassis mesh is scaled so that its largest distance from the z axis
 /// is `radius`; its collision shape is the convex hull of the scaled vertices.
@@ -18,6 +30,7 @@ struct RobotBody {
   double radius = 0.4;  ///< m
   double mass = 10.0;   ///< kg
   double friction = 0.5;
+  std::optional<RobotDrive> drive;  ///< none: the unicycle command is imposed (ideal robot)
 };
 
 struct BulletConfig {
@@ -39,8 +52,9 @@ class BulletWorld final : public World {
   Pose pose(std::size_t robot) const override;
   Eigen::Vector2d velocity(std::size_t robot) const override;
   void set_command(std::size_t robot, const Command& c) override;
-  /// Applies every robot's (u, omega) as a unicycle (velocity along the heading, yaw rate
-  /// about z, no lateral slip) at each fixed substep of the step.
+  /// At each fixed substep: an ideal robot's (u, omega) is imposed as a unicycle (velocity
+  /// along the heading, yaw rate about z, no lateral slip); a driven robot's motors push
+  /// towards it with bounded force and torque (see RobotDrive).
   void step(double dt) override;
   void cast_rays(const std::vector<Ray>& rays, std::vector<RayHit>& hits) const override;
   std::vector<Contact> contacts() const override;

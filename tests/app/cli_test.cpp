@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -79,7 +80,7 @@ TEST(Cli, BinaryWritesACompleteRunFolder) {
                           " --duration 2 --seed 3 --quiet --set outputs.plots=false > /dev/null";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   for (const char* f :
-       {"scene.yaml", "timeseries.csv", "global.csv", "events.csv", "summary.json",
+       {"scene.yaml", "timeseries.csv", "global.csv", "events.csv", "modes.csv", "summary.json",
         "heatmap_final.png", "heatmap_t0001.png", "robot_0_final.png", "robot_1_final.png"}) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
   }
@@ -92,6 +93,24 @@ TEST(Cli, BinaryWritesACompleteRunFolder) {
     EXPECT_NE(s.str().find(key), std::string::npos) << key << " in\n" << s.str();
   }
   EXPECT_NE(s.str().find("\"status\": \"complete\""), std::string::npos) << s.str();
+  // Every non-coverage state has its longest stretch (an object, or null if it never happened).
+  const std::size_t longest = s.str().find("\"longest_stretch\": {");
+  ASSERT_NE(longest, std::string::npos) << s.str();
+  for (const char* state : {"avoid", "avoid_ahead", "rear_blocked", "to_waypoint", "turning",
+                            "safety", "drive_limit", "deadlock", "outside"}) {
+    EXPECT_NE(s.str().find("\"" + std::string(state) + "\": ", longest), std::string::npos)
+        << state << " in\n"
+        << s.str();
+  }
+  std::ifstream modes(out / "modes.csv");
+  std::string header;
+  std::getline(modes, header);
+  EXPECT_EQ(header,
+            "robot,state,start,end,duration,steps,u_min,u_max,omega_min,omega_max,wanted_u_min,"
+            "wanted_u_max,excursion_max");
+  for (std::string line; std::getline(modes, line);) {
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 12) << line;
+  }
   // No staging folder is left beside it (in this test's own folder).
   for (const auto& e : fs::directory_iterator(base)) {
     EXPECT_EQ(e.path().filename().string().find(".partial"), std::string::npos) << e.path();

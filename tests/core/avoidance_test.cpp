@@ -216,5 +216,27 @@ TEST(BackingSpeedBound, PaperNumbers) {
   EXPECT_GT(kAp.k_i, b);
 }
 
+TEST(AvoidanceTightBound, MeanGradientConvergesAndMatchesTheSpec) {
+  const SensingParams sp{6.0, kPi / 6.0};
+  const double coarse = mean_heading_gradient(sp);           // the default 2000 x 400 grid
+  const double fine = mean_heading_gradient(sp, 4000, 800);  // 4 times the cells
+  EXPECT_NEAR(coarse, fine, 0.005 * fine);
+  // Spec section 6: the integral of |dS/ds| over the footprint (area 18.85) is "about 1.9".
+  // Converged it is 2.00 (a Cartesian midpoint grid gives 1.85 at h = 0.1, 1.98 at 0.05 and
+  // 2.00 at 0.01; this polar grid 1.990), so the spec's figures are some 5 % low.
+  const double area = sp.alpha * sp.R * sp.R;
+  EXPECT_NEAR(area, 18.85, 0.01);
+  EXPECT_NEAR(coarse * area, 2.0, 0.02);
+  EXPECT_NEAR(coarse * area, 1.9, 0.12);
+  // ... so the tight bound is about 3.4 k_u (the spec: "about 3.2 k_u"), against 32 k_u.
+  const double tight = tight_backing_speed_bound(sp, 0.3, 0.7);
+  EXPECT_NEAR(tight / 0.3, 3.38, 0.02);
+  EXPECT_NEAR(tight / 0.3, 3.2, 0.07 * 3.2);
+  EXPECT_NEAR(tight, backing_speed_bound(0.3, sp.alpha, 0.7, sp.R) * coarse, 1e-12);
+  // It scales with k_u and C*^2 as (27a) does.
+  EXPECT_NEAR(tight_backing_speed_bound(sp, 0.6, 0.7), 2.0 * tight, 1e-12);
+  EXPECT_NEAR(tight_backing_speed_bound(sp, 0.3, 1.4), 4.0 * tight, 1e-9);
+}
+
 }  // namespace
 }  // namespace covsim

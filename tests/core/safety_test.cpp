@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "core/strategy.hpp"
+#include "core/unicycle.hpp"
 #include "world/kinematic_world.hpp"
 
 namespace covsim {
@@ -36,79 +38,152 @@ Neighbour obstacle_at(Eigen::Vector2d p, double radius) {
   return n;
 }
 
-const SafetyParams kSp{3.0, 0.05, 2.0};
+const SafetyParams kSp{};  // r 3, margin 0.05, gamma 2, look-ahead 0.25
+const RobotProfile& ideal() { return *find_profile("ideal"); }
+const RobotProfile& jackal() { return *find_profile("jackal"); }
+
+SafetyInput input(const Pose& q, const Command& nominal) {
+  SafetyInput in;
+  in.q = q;
+  in.nominal = nominal;
+  in.previous = nominal;
+  return in;
+}
+
+SafetyResult filter(const Pose& q, const Command& c, const std::vector<Neighbour>& nb,
+                    const RobotProfile& p = ideal()) {
+  return safety_filter(kSp, p, input(q, c), nb);
+}
+
+// dh/dt of the pair barrier of robot q (command c) against a still robot n, and h.
+std::pair<double, double> pair_rate(const Pose& q, const Command& c, const Neighbour& n) {
+  const double l = kSp.lookahead;
+  const Eigen::Vector2d e(std::cos(q.theta), std::sin(q.theta)), nn(-e.y(), e.x());
+  const Eigen::Vector2d p = q.position() + l * e;
+  const Eigen::Vector2d pj =
+      n.position + l * Eigen::Vector2d(std::cos(n.heading), std::sin(n.heading));
+  const double rs = kSp.r + kSp.margin + 2 * l;
+  const Eigen::Vector2d d = p - pj;
+  return {2 * d.dot(c.u * e + l * c.omega * nn), d.squaredNorm() - rs * rs};
+}
 
 TEST(Safety, NoNeighboursLeavesTheCommandUnchanged) {
   const Command c{1.7, -0.4};
-  const SafetyResult r = safety_filter(kSp, {1, 2, 0.3}, c, {});
+  const SafetyResult r = filter({1, 2, 0.3}, c, {});
   EXPECT_FALSE(r.modified);
+  EXPECT_FALSE(r.binding);
   EXPECT_EQ(r.cmd.u, c.u);
   EXPECT_EQ(r.cmd.omega, c.omega);
 }
 
 TEST(Safety, MovingAwayFromACloseNeighbourIsNotModified) {
   const Pose q{0.0, 0.0, 0.0};
-  // Neighbour 3.2 behind: driving forward at any speed opens the gap.
   for (double u : {0.1, 1.0, 10.0}) {
-    const SafetyResult r = safety_filter(kSp, q, {u, 0.3}, {robot_at({-3.2, 0.0})});
+    const SafetyResult r = filter(q, {u, 0.0}, {robot_at({-4.0, 0.0})});
     EXPECT_FALSE(r.modified) << u;
-    EXPECT_EQ(r.cmd.u, u);
-    EXPECT_EQ(r.cmd.omega, 0.3);
   }
-  // Neighbour ahead: backing away is not modified either.
-  const SafetyResult b = safety_filter(kSp, q, {-10.0, 0.0}, {robot_at({3.2, 0.0})});
+  const SafetyResult b = filter(q, {-10.0, 0.0}, {robot_at({4.0, 0.0})});
   EXPECT_FALSE(b.modified);
-  EXPECT_EQ(b.cmd.u, -10.0);
-  // Driving at a far neighbour slowly enough is not modified.
-  const SafetyResult f = safety_filter(kSp, q, {0.5, 0.0}, {robot_at({10.0, 0.0})});
+  const SafetyResult f = filter(q, {0.5, 0.0}, {robot_at({12.0, 0.0})});
   EXPECT_FALSE(f.modified);
 }
 
-TEST(Safety, DrivingAtANeighbourAtTheBarrierIsStopped) {
-  const double rs = kSp.r + kSp.margin;
+TEST(Safety, TheBarrierHoldsAndTheFilterSteersRatherThanOnlyBrakes) {
   const Pose q{0.0, 0.0, 0.0};
-  const SafetyResult r = safety_filter(kSp, q, {1.0, 0.5}, {robot_at({rs, 0.0})});
-  EXPECT_TRUE(r.modified);
-  EXPECT_NEAR(r.cmd.u, 0.0, 1e-9);
-  EXPECT_EQ(r.cmd.omega, 0.5);  // omega is kept
-  // An obstacle's radius widens the barrier.
-  const SafetyResult o = safety_filter(kSp, q, {1.0, 0.0}, {obstacle_at({rs + 1.0, 0.0}, 1.0)});
-  EXPECT_TRUE(o.modified);
-  EXPECT_NEAR(o.cmd.u, 0.0, 1e-9);
-  // Near the barrier: the bound is gamma share h / (2 |p_ij . e|).
-  const double d = 4.0;
-  const SafetyResult n = safety_filter(kSp, q, {5.0, 0.0}, {robot_at({d, 0.0})});
-  EXPECT_TRUE(n.modified);
-  EXPECT_NEAR(n.cmd.u, kSp.gamma * 0.5 * (d * d - rs * rs) / (2.0 * d), 1e-12);
-  const SafetyResult no = safety_filter(kSp, q, {5.0, 0.0}, {obstacle_at({d + 1.0, 0.0}, 1.0)});
-  const double rso = rs + 1.0;
-  EXPECT_NEAR(no.cmd.u, kSp.gamma * 1.0 * ((d + 1) * (d + 1) - rso * rso) / (2.0 * (d + 1)), 1e-12);
+  // Dead ahead, 4 m: the approach is cut to the barrier's rate, exactly.
+  const Neighbour ahead = robot_at({4.0, 0.0});
+  const SafetyResult r = filter(q, {2.0, 0.0}, {ahead});
+  ASSERT_TRUE(r.modified);
+  EXPECT_TRUE(r.binding);
+  const auto [rate, h] = pair_rate(q, r.cmd, ahead);
+  EXPECT_NEAR(rate, -kSp.gamma * 0.5 * h, 1e-9);
+  // A neighbour ahead and to the left: the filter turns right as well as slowing down.
+  const Neighbour left = robot_at({3.9, 1.0});
+  const SafetyResult s = filter(q, {2.0, 0.0}, {left});
+  ASSERT_TRUE(s.modified);
+  EXPECT_LT(s.cmd.omega, 0.0);
+  EXPECT_GT(s.cmd.u, 0.0);
 }
 
-TEST(Safety, NeverIncreasesSpeedOrFlipsItsSignOutsideTheBarrier) {
+TEST(Safety, ResultMeetsEveryBarrierAndLimitAndIsTheNearestSuchCommand) {
   std::mt19937 rng(17);
-  int modified = 0;
-  for (int n = 0; n < 5000; ++n) {
+  int modified = 0, feasible = 0;
+  for (int n = 0; n < 400; ++n) {
     const Pose q{uniform(rng, -5, 5), uniform(rng, -5, 5), uniform(rng, -kPi, kPi)};
     std::vector<Neighbour> nbs;
     const int count = 1 + static_cast<int>(rng() % 3);
     for (int k = 0; k < count; ++k) {
-      const bool obs = rng() % 3 == 0;
-      const double rad = obs ? uniform(rng, 0.5, 1.5) : 0.0;
-      const double dist = kSp.r + kSp.margin + rad + uniform(rng, 0.0, 4.0);
+      const double dist = kSp.r + kSp.margin + 2 * kSp.lookahead + uniform(rng, 0.0, 3.0);
       const double a = uniform(rng, -kPi, kPi);
-      const Eigen::Vector2d p = q.position() + dist * Eigen::Vector2d(std::cos(a), std::sin(a));
-      nbs.push_back(obs ? obstacle_at(p, rad) : robot_at(p));
+      Neighbour nb = robot_at(q.position() + dist * Eigen::Vector2d(std::cos(a), std::sin(a)));
+      nb.heading = uniform(rng, -kPi, kPi);
+      nbs.push_back(nb);
     }
-    const Command c{uniform(rng, -3, 3), uniform(rng, -1, 1)};
-    const SafetyResult r = safety_filter(kSp, q, c, nbs);
-    ASSERT_LE(std::abs(r.cmd.u), std::abs(c.u)) << n;
-    ASSERT_GE(r.cmd.u * c.u, 0.0) << n;
-    ASSERT_EQ(r.cmd.omega, c.omega);
-    ASSERT_EQ(r.modified, r.cmd.u != c.u);
+    SafetyInput in = input(q, {uniform(rng, -2, 2), uniform(rng, -2, 2)});
+    in.previous = {uniform(rng, -1, 1), uniform(rng, -1, 1)};
+    const RobotProfile& p = jackal();
+    const SafetyResult r = safety_filter(kSp, p, in, nbs);
+    // Driving at a neighbour on its barrier faster than the motors can brake in one step
+    // has no answer; those cases are the infeasible test's.
+    if (!r.feasible) continue;
+    ++feasible;
+    auto ok = [&](const Command& c) {
+      for (const Neighbour& nb : nbs) {
+        const auto [rate, h] = pair_rate(q, c, nb);
+        if (rate < -kSp.gamma * 0.5 * h - 1e-9) return false;
+      }
+      const DriveCommand d = drive_command(p, in.previous, c, in.dt);
+      return std::abs(d.cmd.u - c.u) < 1e-9 && std::abs(d.cmd.omega - c.omega) < 1e-9;
+    };
+    ASSERT_TRUE(ok(r.cmd)) << n << " u " << r.cmd.u << " w " << r.cmd.omega << " prev "
+                           << in.previous.u << " " << in.previous.omega << " nominal "
+                           << in.nominal.u << " " << in.nominal.omega;
+    // No command on a fine grid around it that is allowed is nearer to the wish.
+    const double l = kSp.lookahead;
+    auto cost = [&](const Command& c) {
+      return std::pow(c.u - in.nominal.u, 2) + std::pow(l * (c.omega - in.nominal.omega), 2);
+    };
+    const double best = cost(r.cmd);
+    for (int a = -20; a <= 20; ++a) {
+      for (int b = -20; b <= 20; ++b) {
+        const Command c{in.previous.u + a * 0.01, in.previous.omega + b * 0.0125};
+        if (ok(c)) ASSERT_GE(cost(c), best - 1e-9) << n;
+      }
+    }
     if (r.modified) ++modified;
   }
+  EXPECT_GT(feasible, 300);
   EXPECT_GT(modified, 100);
+}
+
+TEST(Safety, TheArenaKeepsTheBodyInsideD) {
+  SafetyInput in = input({1.0, 5.0, kPi}, {1.0, 0.0});
+  in.arena = Domain{0, 0, 10, 10};
+  in.body_radius = 0.4;
+  Pose q = in.q;
+  double closest = 1e9;
+  for (int k = 0; k < 1000; ++k) {
+    in.q = q;
+    const SafetyResult r = safety_filter(kSp, ideal(), in, {});
+    q = integrate_unicycle(q, r.cmd, 0.01);
+    closest = std::min(closest, q.x - 0.4);
+  }
+  EXPECT_GE(closest, 0.0);
+  // The look-ahead point is l ahead: facing the edge, the body stops 2 l short of it.
+  EXPECT_LT(closest, 2 * kSp.lookahead + 0.05);
+}
+
+TEST(Safety, InfeasibleBarriersBrakeWithinTheLimitsAndSaySo) {
+  // Squeezed between two robots 3 m apart (inside both barriers) at full speed forward.
+  SafetyInput in = input({0, 0, 0}, {2.0, 0.0});
+  in.previous = {2.0, 0.0};
+  const SafetyResult r =
+      safety_filter(kSp, jackal(), in, {robot_at({1.5, 0.0}), robot_at({-1.5, 0.0})});
+  EXPECT_FALSE(r.feasible);
+  EXPECT_TRUE(r.infeasible_robot);
+  EXPECT_FALSE(r.infeasible_obstacle);
+  // Braking as hard as the motors allow: 20 m/s^2 x 0.01 s.
+  EXPECT_NEAR(r.cmd.u, 2.0 - 0.2, 1e-9);
 }
 
 // A side-on encounter: two agents heading for a common point, each outside the other's
@@ -149,9 +224,11 @@ double run_encounter(const Encounter& e, Control ctl) {
     Command c[2];
     for (int i = 0; i < 2; ++i) {
       const int j = 1 - i;
-      const std::vector<Neighbour> nb = {robot_at(q[j].position(), v[j], j)};
+      Neighbour other = robot_at(q[j].position(), v[j], j);
+      other.heading = q[j].theta;
+      const std::vector<Neighbour> nb = {other};
       const Command nominal{1.0, 0.0};
-      c[i] = ctl == Control::filter ? safety_filter(kSp, q[i], nominal, nb).cmd
+      c[i] = ctl == Control::filter ? safety_filter(kSp, ideal(), input(q[i], nominal), nb).cmd
                                     : switching_strategy(ap, q[i], nominal, nb, {}, 1.0).cmd;
     }
     for (int i = 0; i < 2; ++i) {
@@ -173,7 +250,7 @@ TEST(SafetyClosedLoop, SideOnEncountersNeverGetCloserThanR) {
     closest = std::min(closest, d);
   }
   // Some pairs were held right at the barrier r + margin: the filter, not luck, kept them apart.
-  EXPECT_LT(closest, kSp.r + kSp.margin + 0.05);
+  EXPECT_LT(closest, kSp.r + kSp.margin + 2 * kSp.lookahead + 0.05);
 }
 
 TEST(SafetyClosedLoop, ThePapersStrategyAloneIsBlindToSideOnEncounters) {
@@ -203,15 +280,124 @@ TEST(SafetyClosedLoop, AgentDrivingAtAnObstacleKeepsItsDistance) {
       // Aim at the obstacle's centre each step.
       const double err =
           wrap_angle(std::atan2(obs.position.y() - q.y, obs.position.x() - q.x) - q.theta);
-      const SafetyResult r = safety_filter(kSp, q, {1.0, 2.0 * err}, {obs});
+      const SafetyResult r = filter(q, {1.0, 2.0 * err}, {obs});
       modified = modified || r.modified;
       q = integrate_unicycle(q, r.cmd, 0.01);
       dmin = std::min(dmin, (q.position() - obs.position).norm() - obs.radius);
     }
     EXPECT_GT(dmin, kSp.r) << "y0 " << y0;  // distance to the obstacle's surface
-    EXPECT_LT(dmin, kSp.r + kSp.margin + 0.05) << "y0 " << y0;  // and it did get close
+    // It got close: facing the obstacle, the look-ahead point keeps the body 2 l farther.
+    EXPECT_LT(dmin, kSp.r + kSp.margin + 2 * kSp.lookahead + 0.1) << "y0 " << y0;
     EXPECT_TRUE(modified);
   }
+}
+
+// Robots driving to goals at `speed` through the whole safe-mode chain of the simulation:
+// filter (with the deadlock rule), then the profile's drive, then the exact unicycle.
+struct Traffic {
+  std::vector<Pose> q;
+  std::vector<Eigen::Vector2d> goal;
+  double speed = 0.35;
+  double min_distance = std::numeric_limits<double>::infinity();
+  std::vector<double> arrived;  ///< time of arrival, or -1
+  int deadlocks = 0;
+  double longest_still = 0.0;  ///< longest time a robot not yet arrived stood (< 1 cm/s)
+
+  void run(double seconds, const RobotProfile& p) {
+    const double dt = 0.01;
+    const std::size_t n = q.size();
+    std::vector<Command> cmd(n);
+    std::vector<DeadlockState> dl(n);
+    std::vector<double> still(n, 0.0);
+    arrived.assign(n, -1.0);
+    for (int k = 0; k * dt < seconds; ++k) {
+      const double t = k * dt;
+      std::vector<Command> next(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        std::vector<Neighbour> nb;
+        for (std::size_t j = 0; j < n; ++j) {
+          if (j == i || (q[j].position() - q[i].position()).norm() > 8.0) continue;
+          Neighbour o = robot_at(q[j].position(), Eigen::Vector2d::Zero(), static_cast<int>(j));
+          o.heading = q[j].theta;
+          nb.push_back(o);
+        }
+        const bool done = (goal[i] - q[i].position()).norm() < 0.2;
+        if (done && arrived[i] < 0) arrived[i] = t;
+        SafetyInput in = input(q[i], done ? Command{} : go_to(q[i], goal[i], speed, 2.0));
+        in.previous = cmd[i];
+        in.escape = escaping(dl[i], t);
+        const SafetyResult r = safety_filter(kSp, p, in, nb);
+        if (update_deadlock(kSp, dl[i], r, in.nominal, t, dt)) ++deadlocks;
+        next[i] = drive_command(p, cmd[i], r.cmd, dt).cmd;
+      }
+      for (std::size_t i = 0; i < n; ++i) {
+        cmd[i] = next[i];
+        const Pose before = q[i];
+        q[i] = integrate_unicycle(q[i], cmd[i], dt);
+        const bool moving = (q[i].position() - before.position()).norm() > 0.01 * dt;
+        still[i] = moving || arrived[i] >= 0 ? 0.0 : still[i] + dt;
+        longest_still = std::max(longest_still, still[i]);
+      }
+      for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t j = i + 1; j < n; ++j)
+          min_distance = std::min(min_distance, (q[i].position() - q[j].position()).norm());
+    }
+  }
+};
+
+TEST(SafetyClosedLoop, SideOnCrossingPassesWhateverTheHeadStart) {
+  // One robot from the west, one from the south, both at 0.35 m/s towards the crossing; a
+  // filter that only brakes holds both still for ever (a^2 - b^2 of their distances to the
+  // crossing stays constant while both brake).
+  for (double behind : {0.0, 0.5, 1.0, 2.0}) {
+    Traffic tr;
+    tr.q = {{-8.0, 0.0, 0.0}, {0.0, -8.0 - behind, kPi / 2}};
+    tr.goal = {{12.0, 0.0}, {0.0, 12.0}};
+    tr.run(150.0, jackal());
+    EXPECT_GE(tr.arrived[0], 0.0) << "head start " << behind;
+    EXPECT_GE(tr.arrived[1], 0.0) << "head start " << behind;
+    EXPECT_GE(tr.min_distance, kSp.r + kSp.margin - 1e-3) << "head start " << behind;
+  }
+}
+
+TEST(SafetyClosedLoop, HeadOnDeadlockIsDetectedAndResolved) {
+  // Exactly head-on: the barrier holds both still (the wish is along the barrier's normal),
+  // the deadlock rule turns both to the right and they pass.
+  Traffic tr;
+  tr.q = {{-6.0, 0.0, 0.0}, {6.0, 0.0, kPi}};
+  tr.goal = {{8.0, 0.0}, {-8.0, 0.0}};
+  tr.run(120.0, jackal());
+  EXPECT_GE(tr.deadlocks, 1);
+  EXPECT_GE(tr.arrived[0], 0.0);
+  EXPECT_GE(tr.arrived[1], 0.0);
+  EXPECT_GE(tr.min_distance, kSp.r + kSp.margin - 1e-3);
+}
+
+TEST(SafetyClosedLoop, TwentyRobotsToRandomGoalsKeepMovingAndMostArrive) {
+  std::mt19937 rng(99);
+  Traffic tr;
+  // Starts and goals at random in 30 x 30 m, each set at least 4 m apart: three times the
+  // paper scene's density, every path crossing others.
+  auto scatter = [&](std::vector<Eigen::Vector2d>& pts) {
+    while (pts.size() < 20) {
+      const Eigen::Vector2d p(uniform(rng, 0, 30), uniform(rng, 0, 30));
+      bool clear = true;
+      for (const Eigen::Vector2d& o : pts) clear = clear && (o - p).norm() >= 4.0;
+      if (clear) pts.push_back(p);
+    }
+  };
+  std::vector<Eigen::Vector2d> starts, goals;
+  scatter(starts);
+  scatter(goals);
+  for (const Eigen::Vector2d& p : starts) tr.q.push_back({p.x(), p.y(), uniform(rng, -kPi, kPi)});
+  tr.goal = goals;
+  tr.speed = 0.5;
+  tr.run(200.0, jackal());
+  int arrived = 0;
+  for (double a : tr.arrived) arrived += a >= 0.0 ? 1 : 0;
+  EXPECT_GE(arrived, 15);
+  EXPECT_LT(tr.longest_still, 30.0);
+  EXPECT_GE(tr.min_distance, kSp.r + kSp.margin - 1e-3);
 }
 
 }  // namespace

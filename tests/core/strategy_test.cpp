@@ -22,6 +22,7 @@ AvoidanceParams paper_params() {
   ap.alpha = kPi / 6.0;
   ap.beta = kPi / 12.0;
   ap.k_i = 10.0;
+  ap.obstacles_as_neighbours = true;  // the paper's rule; the surface rule has its own tests
   return ap;
 }
 
@@ -332,6 +333,81 @@ TEST(StrategyClosedLoop, RearFootprintRuleInTheKinematicWorld) {
   const RearRun blind = run_rear(false);
   EXPECT_FALSE(blind.distance_never_decreased);
   EXPECT_EQ(blind.blocked, 0);
+}
+
+// The wedge that held a robot in rear_blocked for 75 s: neighbours at both edges of its
+// cone and one behind. Choosing the turn afresh each step flips it, since the turn makes the
+// other edge's neighbour the nearer; the committed turn sweeps both out of the cone.
+TEST(StrategyClosedLoop, AWedgedRobotLeavesWithinSeconds) {
+  AvoidanceParams ap = paper_params();
+  ap.alpha = 0.5235987755982988;
+  const Pose start{0.0, 0.0, 0.0};
+  const Neighbour left = robot_at(at_bearing(start, 4.0, 0.515));
+  Neighbour right = robot_at(at_bearing(start, 4.2, -0.497));
+  right.id = 1;
+  const std::vector<RearReading> behind = rear_fan(ap.alpha, 16, 3.5);
+  Pose q = start;
+  int turn = 0, sign_changes = 0;
+  double last_omega = 0.0, left_at = -1.0;
+  for (int k = 0; k < 500 && left_at < 0.0; ++k) {
+    const StrategyResult r =
+        switching_strategy(ap, q, kNominal, {left, right}, behind, kTurn, turn);
+    turn = r.which == StrategyCase::rear_blocked ? r.turn : 0;
+    if (r.which == StrategyCase::coverage) left_at = k * 0.01;
+    if (r.which == StrategyCase::rear_blocked) {
+      if (r.cmd.omega * last_omega < 0.0) ++sign_changes;
+      last_omega = r.cmd.omega;
+    }
+    q = integrate_unicycle(q, r.cmd, 0.01);
+  }
+  ASSERT_GE(left_at, 0.0);
+  EXPECT_LT(left_at, 2.0);  // about (0.52 + 0.5236) rad at 1 rad/s
+  EXPECT_EQ(sign_changes, 0);
+  // Without the commitment the same wedge holds it: the direction flips and it stays.
+  q = start;
+  bool stayed = true;
+  for (int k = 0; k < 500; ++k) {
+    const StrategyResult r = switching_strategy(ap, q, kNominal, {left, right}, behind, kTurn, 0);
+    stayed = stayed && r.which == StrategyCase::rear_blocked;
+    q = integrate_unicycle(q, r.cmd, 0.01);
+  }
+  EXPECT_TRUE(stayed);
+}
+
+// The obstacles' surface rule: a robot may point its cone at an obstacle (it does not back
+// away), comes no nearer than r to its surface, and slows only for the part of its speed
+// that is towards the obstacle.
+TEST(StrategyClosedLoop, SurfaceRuleApproachesToRAndKeepsTheConeOnTheObstacle) {
+  AvoidanceParams ap = paper_params();
+  ap.obstacles_as_neighbours = false;
+  const Neighbour obs = obstacle_at({12.0, 0.0}, 1.0);
+  for (double y0 : {0.0, 0.5, -1.0}) {
+    Pose q{0.0, y0, 0.0};
+    double dmin = std::numeric_limits<double>::infinity();
+    bool backed = false, bound = false;
+    for (int k = 0; k < 3000; ++k) {
+      const StrategyResult r = switching_strategy(ap, q, {0.5, 0.0}, {obs}, {}, kTurn);
+      EXPECT_EQ(r.which, StrategyCase::coverage);
+      backed = backed || r.cmd.u < 0.0;
+      bound = bound || r.obstacle_bound;
+      q = integrate_unicycle(q, r.cmd, 0.01);
+      dmin = std::min(dmin, (q.position() - obs.position).norm() - obs.radius);
+    }
+    EXPECT_GT(dmin, ap.r) << "y0 " << y0;
+    EXPECT_LT(dmin, ap.r + 0.05) << "y0 " << y0;  // it came right up to r
+    EXPECT_FALSE(backed) << "y0 " << y0;
+    EXPECT_TRUE(bound) << "y0 " << y0;
+  }
+  // Driving past it sideways is not slowed; driving away is not either.
+  bool bound = false;
+  const Pose side{9.0, -4.5, 0.0};
+  EXPECT_EQ(obstacle_speed_bound(ap, side, 0.5, {obs}, bound), 0.5);
+  EXPECT_FALSE(bound);
+  const Pose away{8.0, 0.0, kPi};  // at r from the surface
+  EXPECT_EQ(obstacle_speed_bound(ap, away, 0.5, {obs}, bound), 0.5);
+  // Backing towards it at r is cut as driving forwards is.
+  EXPECT_EQ(obstacle_speed_bound(ap, away, -0.5, {obs}, bound), 0.0);
+  EXPECT_TRUE(bound);
 }
 
 }  // namespace

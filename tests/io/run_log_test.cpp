@@ -3,12 +3,17 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <random>
 #include <string>
+#include <system_error>
 
 #include "io/plots.hpp"
 
@@ -17,31 +22,83 @@ using namespace covsim;
 
 namespace {
 
+double from_bits(std::uint64_t b) {
+  double v = 0.0;
+  std::memcpy(&v, &b, sizeof v);
+  return v;
+}
+
+std::uint64_t bits_of(double v) {
+  std::uint64_t b = 0;
+  std::memcpy(&b, &v, sizeof b);
+  return b;
+}
+
 std::string read(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-TEST(RunLog, FormatsDoublesWithNineSignificantDigits) {
+TEST(RunLog, FormatsDoublesAsTheShortestRoundTrip) {
   EXPECT_EQ(format_double(0.1), "0.1");
-  EXPECT_EQ(format_double(1.0 / 3.0), "0.333333333");
-  EXPECT_EQ(format_double(12345678901.0), "1.23456789e+10");
+  EXPECT_EQ(format_double(1.0 / 3.0), "0.3333333333333333");
+  EXPECT_EQ(format_double(12345678901.0), "12345678901");
+  EXPECT_EQ(format_double(1e22), "1e+22");
+  EXPECT_EQ(format_double(1e-300), "1e-300");
   EXPECT_EQ(format_double(-2.5), "-2.5");
   EXPECT_EQ(format_double(0.0), "0");
+  EXPECT_EQ(format_double(-0.0), "-0");
+  EXPECT_EQ(format_double(1.0), "1");
+  EXPECT_EQ(format_double(180.0), "180");
   EXPECT_EQ(format_double(std::numeric_limits<double>::infinity()), "inf");
   EXPECT_EQ(format_double(-std::numeric_limits<double>::infinity()), "-inf");
   EXPECT_EQ(format_double(std::nan("")), "nan");
 }
 
+// Every double reads back to itself, bit for bit: random bit patterns (which cover
+// subnormals, huge values and both signs), the edges of the range and negative zero.
+TEST(RunLog, FormattedDoublesRoundTrip) {
+  auto round_trips = [](double v) {
+    const std::string s = format_double(v);
+    double back = 0.0;
+    const auto r = std::from_chars(s.data(), s.data() + s.size(), back);
+    EXPECT_EQ(r.ec, std::errc{}) << s;
+    EXPECT_EQ(r.ptr, s.data() + s.size()) << s;
+    EXPECT_EQ(bits_of(back), bits_of(v)) << s;
+    EXPECT_EQ(std::strtod(s.c_str(), nullptr), v) << s;  // what a reader of the CSV does
+    EXPECT_EQ(s.find(','), std::string::npos) << s;      // never a locale's decimal comma
+  };
+  using L = std::numeric_limits<double>;
+  for (double v : {0.0, -0.0, L::min(), -L::min(), L::denorm_min(), -L::denorm_min(), L::max(),
+                   L::lowest(), L::epsilon(), 1.0 + L::epsilon(), 0.1 + 0.2, 1e23, 5e-324,
+                   2.2250738585072009e-308, 9007199254740993.0, 1.0 / 3.0, 2.0 / 3.0}) {
+    round_trips(v);
+  }
+  std::mt19937_64 rng(20240607);
+  for (int k = 0; k < 200000; ++k) {
+    const double v = from_bits(rng());
+    if (!std::isfinite(v)) continue;
+    round_trips(v);
+  }
+  // Subnormals in particular, and values of the size a run logs.
+  std::uniform_int_distribution<std::uint64_t> mantissa(1, (std::uint64_t{1} << 52) - 1);
+  std::uniform_real_distribution<double> moderate(-1e4, 1e4);
+  for (int k = 0; k < 20000; ++k) {
+    round_trips(from_bits(mantissa(rng)));
+    round_trips(-from_bits(mantissa(rng)));
+    round_trips(moderate(rng));
+  }
+}
+
 TEST(RunLog, RobotRow) {
   const RobotRow r{12.5, 3, Pose{1.25, -2.0, 3.14159265358979}, 0.75, -0.1, "to_waypoint", 42.0};
-  EXPECT_EQ(format_robot_row(r), "12.5,3,1.25,-2,3.14159265,0.75,-0.1,to_waypoint,42");
+  EXPECT_EQ(format_robot_row(r), "12.5,3,1.25,-2,3.14159265358979,0.75,-0.1,to_waypoint,42");
   EXPECT_EQ(std::string(kTimeseriesHeader), "t,robot,x,y,theta,u,omega,mode,e");
 }
 
 TEST(RunLog, GlobalRow) {
   const GlobalRow r{0.1, 0.987654321012, 3.5, std::numeric_limits<double>::infinity(), 2};
-  EXPECT_EQ(format_global_row(r), "0.1,0.987654321,3.5,inf,2");
+  EXPECT_EQ(format_global_row(r), "0.1,0.987654321012,3.5,inf,2");
   EXPECT_EQ(std::string(kGlobalHeader), "t,E,min_pair_distance,min_obstacle_clearance,contacts");
 }
 
@@ -80,7 +137,7 @@ TEST(RunLog, CsvLogWritesHeaderAndRowsDeterministically) {
             "t,E,min_pair_distance,min_obstacle_clearance,contacts\n"
             "0,1,2,3,0\n"
             "0.1,0.5,2,3,1\n"
-            "0.2,0.333333333,2,3,2\n");
+            "0.2,0.3333333333333333,2,3,2\n");
   EXPECT_EQ(a, read(dir / "b.csv"));
   fs::remove_all(dir);
 }

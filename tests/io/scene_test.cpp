@@ -123,6 +123,7 @@ void expect_equal(const Scene& a, const Scene& b) {
   EXPECT_EQ(a.avoidance.alpha, b.avoidance.alpha);
   EXPECT_EQ(a.avoidance.beta, b.avoidance.beta);
   EXPECT_EQ(a.avoidance.k_i, b.avoidance.k_i);
+  EXPECT_EQ(a.k_i_rule, b.k_i_rule);
   EXPECT_EQ(a.k_i_margin, b.k_i_margin);
   EXPECT_EQ(a.safety.r, b.safety.r);
   EXPECT_EQ(a.safety.margin, b.safety.margin);
@@ -141,6 +142,14 @@ void expect_equal(const Scene& a, const Scene& b) {
   EXPECT_EQ(p.give_up_time, q.give_up_time);
   EXPECT_EQ(a.limits.u_max, b.limits.u_max);
   EXPECT_EQ(a.limits.omega_max, b.limits.omega_max);
+  EXPECT_EQ(a.profile.name, b.profile.name);
+  EXPECT_EQ(a.profile.ideal, b.profile.ideal);
+  EXPECT_EQ(a.profile.wheel_radius, b.profile.wheel_radius);
+  EXPECT_EQ(a.profile.track_width, b.profile.track_width);
+  EXPECT_EQ(a.profile.max_wheel_speed, b.profile.max_wheel_speed);
+  EXPECT_EQ(a.profile.max_linear_acceleration, b.profile.max_linear_acceleration);
+  EXPECT_EQ(a.profile.max_angular_acceleration, b.profile.max_angular_acceleration);
+  EXPECT_EQ(a.profile.mass, b.profile.mass);
   EXPECT_EQ(a.profile.body_radius, b.profile.body_radius);
   EXPECT_EQ(a.rear_rays, b.rear_rays);
   ASSERT_EQ(a.robots.size(), b.robots.size());
@@ -222,8 +231,16 @@ TEST(SceneLoad, DefaultsFillEverythingOptional) {
   EXPECT_EQ(s.mode, ControlMode::paper);
   EXPECT_EQ(s.world, WorldKind::bullet);
   EXPECT_EQ(s.physics.substep_hz, 240.0);
-  EXPECT_FALSE(s.physics.walls);
-  EXPECT_EQ(s.profile.mass, 10.0);
+  EXPECT_TRUE(s.physics.walls);
+  const RobotProfile& jackal = *find_profile("jackal");
+  EXPECT_EQ(s.profile.name, "jackal");  // the default platform
+  EXPECT_FALSE(s.profile.ideal);
+  EXPECT_EQ(s.profile.mass, jackal.mass);
+  EXPECT_EQ(s.profile.wheel_radius, jackal.wheel_radius);
+  EXPECT_EQ(s.profile.track_width, jackal.track_width);
+  EXPECT_EQ(s.profile.max_wheel_speed, jackal.max_wheel_speed);
+  EXPECT_EQ(s.profile.max_linear_acceleration, jackal.max_linear_acceleration);
+  EXPECT_EQ(s.profile.max_angular_acceleration, jackal.max_angular_acceleration);
   EXPECT_EQ(s.robot_friction, 0.5);
   EXPECT_EQ(std::filesystem::path(s.robot_mesh), *find_asset("robot.obj"));
   EXPECT_FALSE(s.stop_when_covered);
@@ -238,6 +255,7 @@ TEST(SceneLoad, DefaultsFillEverythingOptional) {
   EXPECT_EQ(s.avoidance.R_d, 6.0);  // = sensing range
   EXPECT_EQ(s.avoidance.beta, s.sensing.alpha / 2);
   EXPECT_EQ(s.k_i_margin, 1.1);
+  EXPECT_EQ(s.k_i_rule, KiRule::paper);
   EXPECT_DOUBLE_EQ(s.avoidance.k_i, 1.1 * backing_speed_bound(0.3, kPi / 6, 0.7, 6.0));
   EXPECT_DOUBLE_EQ(s.avoidance.k_i,
                    1.1 * 3 * 0.3 * (kPi / 6) * (0.7 * 6) * (0.7 * 6) / std::cos(kPi / 6));
@@ -249,8 +267,9 @@ TEST(SceneLoad, DefaultsFillEverythingOptional) {
   EXPECT_EQ(s.supervisor.give_up_time, 15.0);
   EXPECT_FALSE(s.limits.u_max.has_value());
   EXPECT_FALSE(s.limits.omega_max.has_value());
-  EXPECT_EQ(s.profile.body_radius, 0.4);
+  EXPECT_EQ(s.profile.body_radius, jackal.body_radius);
   EXPECT_EQ(s.rear_rays, 16);
+  EXPECT_TRUE(s.warnings.empty());
   EXPECT_TRUE(s.obstacles.empty());
   EXPECT_EQ(s.outputs.record_every, 0.1);
   EXPECT_TRUE(s.outputs.heatmap_times.empty());
@@ -267,13 +286,57 @@ TEST(SceneLoad, AnglesInDegrees) {
   EXPECT_DOUBLE_EQ(s.avoidance.alpha, 40 * kPi / 180);
 }
 
-TEST(SceneLoad, AutoKiFollowsTheGains) {
+TEST(SceneLoad, PaperKiFollowsTheGains) {
   const Scene s =
       load_scene_text(kMinimal +
                           "sensing: {range: 5}\ncoverage: {k_u: 0.5, c_star: 1}\navoidance: {k_i: "
-                          "auto, k_i_margin: 2, detection_radius: 5}\n",
+                          "paper, k_i_margin: 2, detection_radius: 5}\n",
                       kOrigin);
+  EXPECT_EQ(s.k_i_rule, KiRule::paper);
   EXPECT_DOUBLE_EQ(s.avoidance.k_i, 2 * backing_speed_bound(0.5, kPi / 6, 1.0, 5.0));
+}
+
+TEST(SceneLoad, TightKiFollowsTheGains) {
+  const Scene s = load_scene_text(kMinimal + "avoidance: {k_i: tight}\n", kOrigin);
+  EXPECT_EQ(s.k_i_rule, KiRule::tight);
+  EXPECT_DOUBLE_EQ(s.avoidance.k_i, 1.1 * tight_backing_speed_bound(s.sensing, 0.3, 0.7));
+  // About a tenth of the paper's: 1.1 x 3.38 k_u against 1.1 x 32 k_u.
+  EXPECT_NEAR(s.avoidance.k_i, 1.1 * 3.38 * 0.3, 0.01);
+  const Scene n = load_scene_text(kMinimal + "avoidance: {k_i: 4.5}\n", kOrigin);
+  EXPECT_EQ(n.k_i_rule, KiRule::number);
+  EXPECT_EQ(n.avoidance.k_i, 4.5);
+}
+
+TEST(SceneLoad, ProfileByNameWithOverrides) {
+  const Scene h =
+      load_scene_text(with_line(kMinimal, "robots:", "robots:\n  profile: husky"), kOrigin);
+  const RobotProfile& husky = *find_profile("husky");
+  EXPECT_EQ(h.profile.name, "husky");
+  EXPECT_EQ(h.profile.track_width, husky.track_width);
+  EXPECT_EQ(h.profile.body_radius, husky.body_radius);
+  EXPECT_EQ(h.profile.mass, husky.mass);
+  const Scene t = load_scene_text(
+      kMinimal, kOrigin,
+      {parse_override("robots.profile=turtlebot3_burger"),
+       parse_override("robots.wheel_radius=0.04"), parse_override("robots.track_width=0.2"),
+       parse_override("robots.max_wheel_speed=5"),
+       parse_override("robots.max_linear_acceleration=1.5"),
+       parse_override("robots.max_angular_acceleration=2.5"),
+       parse_override("robots.body_radius=0.15"), parse_override("robots.mass=1.5")});
+  EXPECT_EQ(t.profile.name, "turtlebot3_burger");
+  EXPECT_EQ(t.profile.wheel_radius, 0.04);
+  EXPECT_EQ(t.profile.track_width, 0.2);
+  EXPECT_EQ(t.profile.max_wheel_speed, 5.0);
+  EXPECT_EQ(t.profile.max_linear_acceleration, 1.5);
+  EXPECT_EQ(t.profile.max_angular_acceleration, 2.5);
+  EXPECT_EQ(t.profile.body_radius, 0.15);
+  EXPECT_EQ(t.profile.mass, 1.5);
+  const Scene i = load_scene_text(
+      kMinimal, kOrigin,
+      {parse_override("robots.profile=ideal"), parse_override("robots.body_radius=0.5")});
+  EXPECT_TRUE(i.profile.ideal);
+  EXPECT_EQ(i.profile.body_radius, 0.5);
+  EXPECT_EQ(i.profile.mass, find_profile("ideal")->mass);
 }
 
 // ---- bad input: one test per case -------------------------------------------------------
@@ -504,7 +567,81 @@ TEST(SceneError, NonPositiveKi) {
   EXPECT_TRUE(Mentions(error_of(with_line(kGood, "avoidance:", "avoidance: {k_i: 0}")),
                        {"test.yaml:12:", "avoidance.k_i", "must be > 0"}));
   EXPECT_TRUE(Mentions(error_of(with_line(kGood, "avoidance:", "avoidance: {k_i: fast}")),
-                       {"test.yaml:12:", "avoidance.k_i", "a number or 'auto'"}));
+                       {"test.yaml:12:", "avoidance.k_i", "a number, 'paper' or 'tight'", "fast"}));
+}
+
+TEST(SceneError, AutoKiWasRenamed) {
+  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "avoidance:", "avoidance: {k_i: auto}")),
+                       {"test.yaml:12:", "avoidance.k_i", "'auto' is now called 'paper'"}));
+}
+
+// kGood's robots section with one more line after body_radius.
+std::string with_robot_key(const std::string& line) {
+  return with_line(kGood, "body_radius:", "body_radius: 0.3\n  " + line);
+}
+
+TEST(SceneError, UnknownProfile) {
+  EXPECT_TRUE(Mentions(error_of(with_robot_key("profile: roomba")),
+                       {"test.yaml:18:", "robots.profile", "ideal", "turtlebot3_burger", "jackal",
+                        "husky", "roomba"}));
+}
+
+TEST(SceneError, DriveFieldsOutOfRange) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"wheel_radius: 0", "must be > 0"},
+      {"wheel_radius: -0.1", "must be > 0"},
+      {"wheel_radius: .nan", "finite"},
+      {"wheel_radius: 50", "must be at most 10 m"},
+      {"track_width: 0", "must be > 0"},
+      {"track_width: .inf", "finite"},
+      {"track_width: 1e300", "must be at most"},
+      {"max_wheel_speed: 0", "must be > 0"},
+      {"max_wheel_speed: -20", "must be > 0"},
+      {"max_wheel_speed: 1e9", "must be at most"},
+      {"max_linear_acceleration: 0", "must be > 0"},
+      {"max_linear_acceleration: 1e6", "must be at most"},
+      {"max_angular_acceleration: -1", "must be > 0"},
+      {"max_angular_acceleration: .nan", "finite"},
+      {"max_angular_acceleration: 1e300", "must be at most"},
+  };
+  for (const auto& [line, reason] : cases) {
+    const std::string field =
+        std::string("robots.") + std::string(line).substr(0, std::string(line).find(':'));
+    EXPECT_TRUE(Mentions(error_of(with_robot_key(line)), {"test.yaml:18:", field.c_str(), reason}))
+        << line;
+  }
+  // Each in range, together too fast: wheel_radius x max_wheel_speed.
+  EXPECT_TRUE(Mentions(error_of(with_robot_key("wheel_radius: 5\n  max_wheel_speed: 5000")),
+                       {"test.yaml:19:", "robots.max_wheel_speed", "top speed", "m/s"}));
+}
+
+TEST(SceneError, DriveFieldOnTheIdealProfile) {
+  for (const char* key : {"wheel_radius: 0.1", "track_width: 0.3", "max_wheel_speed: 10",
+                          "max_linear_acceleration: 2", "max_angular_acceleration: 3"}) {
+    const std::string field =
+        std::string("robots.") + std::string(key).substr(0, std::string(key).find(':'));
+    EXPECT_TRUE(Mentions(error_of(with_robot_key(std::string("profile: ideal\n  ") + key)),
+                         {"test.yaml:19:", field.c_str(), "the ideal profile has no wheels",
+                          "instant unicycle", "remove the key"}))
+        << key;
+  }
+  // Body and mass are the ideal robot's too.
+  EXPECT_EQ(error_of(with_robot_key("profile: ideal\n  mass: 3")), "");
+}
+
+TEST(SceneError, BodyThatDoesNotHoldTheWheels) {
+  EXPECT_TRUE(Mentions(error_of(with_line(kGood, "body_radius:", "body_radius: 0.05")),
+                       {"test.yaml:17:", "robots.body_radius", "0.05 m does not fit the drive",
+                        "the wheels are 0.187795 m from the axis (track_width / 2)"}));
+  // Pointed at the key that broke it: the track, when the body is the profile's.
+  EXPECT_TRUE(Mentions(error_of(with_line(kMinimal, "robots:", "robots:\n  track_width: 0.8")),
+                       {"test.yaml:5:", "robots.track_width", "robots.body_radius 0.333 m",
+                        "does not fit the drive", "0.4 m from the axis"}));
+  EXPECT_TRUE(Mentions(error_of(with_robot_key("track_width: 0.8")),
+                       {"test.yaml:17:", "robots.body_radius", "0.3 m does not fit the drive",
+                        "0.4 m from the axis"}));
+  // Exactly at the wheels is enough.
+  EXPECT_EQ(error_of(with_robot_key("track_width: 0.6")), "");
 }
 
 TEST(SceneError, NonPositiveDt) {
@@ -677,12 +814,63 @@ TEST(ScenePlacement, RespectsClearancesMarginAndHeadingRange) {
       EXPECT_LE(q.y, 18.5);
       EXPECT_GT(q.theta, -kPi);
       EXPECT_LE(q.theta, kPi);
+      // The clearance always; the detection radius (sensing.range, 6) unless it warned.
+      const double apart = s.warnings.empty() ? 6.0 : 3.2;
       for (std::size_t j = 0; j < i; ++j)
-        EXPECT_GE((q.position() - s.robots[j].position()).norm(), 3.2);
+        EXPECT_GE((q.position() - s.robots[j].position()).norm(), apart);
       for (const Obstacle& o : s.obstacles)
         EXPECT_GE((q.position() - o.centre).norm() - o.radius, 3.2);
     }
   }
+}
+
+TEST(ScenePlacement, UncongestedWithoutWarnings) {
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    const Scene s = load_scene_text(kPlaced, kOrigin,
+                                    {parse_override("seed=" + std::to_string(seed)),
+                                     parse_override("robots.placement.count=4")});
+    EXPECT_TRUE(s.warnings.empty()) << seed;
+    for (std::size_t i = 0; i < s.robots.size(); ++i)
+      for (std::size_t j = 0; j < i; ++j)
+        EXPECT_GE((s.robots[i].position() - s.robots[j].position()).norm(), 6.0);
+  }
+  // A clearance above the detection radius rules.
+  const Scene c = load_scene_text(
+      kPlaced, kOrigin,
+      {parse_override("avoidance.detection_radius=4"), parse_override("robots.placement.count=4"),
+       parse_override("robots.placement.clearance=5.5")});
+  EXPECT_TRUE(c.warnings.empty());
+  for (std::size_t i = 0; i < c.robots.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      EXPECT_GE((c.robots[i].position() - c.robots[j].position()).norm(), 5.5);
+}
+
+TEST(ScenePlacement, CrowdedFallsBackToTheClearanceWithAWarning) {
+  const std::vector<Override> ov = {parse_override("robots.placement.count=12")};
+  const Scene a = load_scene_text(kPlaced, kOrigin, ov);
+  const Scene b = load_scene_text(kPlaced, kOrigin, ov);
+  ASSERT_EQ(a.robots.size(), 12u);
+  ASSERT_EQ(a.warnings.size(), 1u);
+  EXPECT_TRUE(
+      Mentions(a.warnings[0], {"robots.placement", "12 robots", "6 m", "avoidance.detection_radius",
+                               "at least 3.2 m apart", "closest two"}));
+  EXPECT_EQ(a.warnings, b.warnings);
+  double closest = 1e9;
+  for (std::size_t i = 0; i < a.robots.size(); ++i) {
+    EXPECT_EQ(a.robots[i].x, b.robots[i].x);  // deterministic
+    EXPECT_EQ(a.robots[i].y, b.robots[i].y);
+    EXPECT_EQ(a.robots[i].theta, b.robots[i].theta);
+    for (std::size_t j = 0; j < i; ++j) {
+      const double d = (a.robots[i].position() - a.robots[j].position()).norm();
+      EXPECT_GE(d, 3.2);
+      closest = std::min(closest, d);
+    }
+  }
+  EXPECT_LT(closest, 6.0);
+  // The resolved file holds the poses: it reloads to the same robots, without the warning.
+  const Scene r = load_scene_text(scene_to_yaml(a), kOrigin);
+  expect_equal(a, r);
+  EXPECT_TRUE(r.warnings.empty());
 }
 
 TEST(ScenePlacement, ImpossiblePlacementFails) {
@@ -789,6 +977,33 @@ TEST(SceneRoundTrip, PlacedSceneWithDefaults) {
   EXPECT_FALSE(b.placement.has_value());  // the resolved file holds explicit poses
 }
 
+TEST(SceneRoundTrip, ProfilesAndKiRules) {
+  const std::vector<std::vector<Override>> cases = {
+      {parse_override("robots.profile=ideal"), parse_override("avoidance.k_i=tight")},
+      {parse_override("robots.profile=husky"), parse_override("robots.track_width=0.6"),
+       parse_override("avoidance.k_i=paper")},
+      {parse_override("robots.profile=turtlebot3_burger"),
+       parse_override("robots.max_wheel_speed=7.5")},
+  };
+  for (const auto& ov : cases) {
+    const Scene a = load_scene_text(kGood, kOrigin, ov);
+    const std::string text = scene_to_yaml(a);
+    SCOPED_TRACE(text);
+    const Scene b = load_scene_text(text, kOrigin);
+    expect_equal(a, b);
+    EXPECT_EQ(scene_to_yaml(b), text);
+  }
+  // The rule's name is written, and every field of the profile with it.
+  const std::string text = scene_to_yaml(load_scene_text(kMinimal, kOrigin));
+  EXPECT_NE(text.find("k_i: paper"), std::string::npos) << text;
+  EXPECT_NE(text.find("profile: jackal"), std::string::npos) << text;
+  EXPECT_NE(text.find("track_width: 0.37559"), std::string::npos) << text;
+  EXPECT_NE(text.find("max_angular_acceleration: 25"), std::string::npos) << text;
+  const std::string ideal =
+      scene_to_yaml(load_scene_text(kMinimal, kOrigin, {parse_override("robots.profile=ideal")}));
+  EXPECT_EQ(ideal.find("wheel_radius"), std::string::npos) << ideal;
+}
+
 TEST(SceneRoundTrip, ShippedScenes) {
   for (const auto& e : std::filesystem::directory_iterator(COVSIM_SOURCE_DIR "/scenes")) {
     if (e.path().extension() != ".yaml") continue;
@@ -868,6 +1083,11 @@ TEST(SceneHostile, AbsurdFiniteValuesAreRefusedByRange) {
       {"limits.u_max=1e300", "limits.u_max"},
       {"robots.poses.0=[2, 3, 1e300]", "robots.poses.0.2"},
       {"robots.mass=1e300", "robots.mass"},
+      {"robots.wheel_radius=1e300", "robots.wheel_radius"},
+      {"robots.track_width=1e300", "robots.track_width"},
+      {"robots.max_wheel_speed=1e300", "robots.max_wheel_speed"},
+      {"robots.max_linear_acceleration=1e300", "robots.max_linear_acceleration"},
+      {"robots.max_angular_acceleration=1e300", "robots.max_angular_acceleration"},
       {"domain.max=[1e300, 20]", "domain.max.0"},
       {"outputs.record_every=1e300", "outputs.record_every"},
       {"time={dt: 2, duration: 1000}", "time.dt"},
@@ -878,10 +1098,15 @@ TEST(SceneHostile, AbsurdFiniteValuesAreRefusedByRange) {
   }
 }
 
-TEST(SceneHostile, AutoKiThatWouldBeAbsurdIsRefused) {
-  const std::string yaml = with_line(with_line(kGood, "avoidance:", "avoidance: {r: 3, k_i: auto}"),
-                                     "coverage:", "coverage: {c_star: 1000, k_u: 100}");
+TEST(SceneHostile, RuleKiThatWouldBeAbsurdIsRefused) {
+  const std::string yaml =
+      with_line(with_line(kGood, "avoidance:", "avoidance: {r: 3, k_i: paper}"),
+                "coverage:", "coverage: {c_star: 1000, k_u: 100}");
   EXPECT_TRUE(Mentions(error_of(yaml), {"avoidance.k_i", "bound (27a)", "m/s"}));
+  const std::string tight =
+      with_line(with_line(kGood, "avoidance:", "avoidance: {r: 3, k_i: tight}"),
+                "coverage:", "coverage: {c_star: 1000, k_u: 100}");
+  EXPECT_TRUE(Mentions(error_of(tight), {"avoidance.k_i", "tight bound", "m/s"}));
 }
 
 TEST(SceneHostile, LongListsAreRefusedWithTheirLength) {

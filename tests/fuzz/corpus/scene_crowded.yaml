@@ -11,7 +11,7 @@ time: {dt: 0.01, duration: 120}
 stop_when_covered: false
 sensing: {range: 6, half_angle: 0.5235987755982988}    # alpha = pi/6
 coverage: {c_star: 0.7, k_u: 0.3, k_omega: 1.0, map: own}
-avoidance: {r: 3, detection_radius: 6, beta: 0.2617993877991494, k_i: auto, k_i_margin: 1.1}
+avoidance: {r: 3, detection_radius: 6, beta: 0.2617993877991494, k_i: paper, k_i_margin: 1.1}
 safety: {margin: 0.05, gamma: 2.0}
 supervisor: {enabled: true}
 robots:

@@ -5,4 +5,4 @@ robots:
   poses: [[2, 2, 0]]
 sensing: {range: 5}
 coverage: {k_u: 0.5, c_star: 1}
-avoidance: {k_i: auto, k_i_margin: 2, detection_radius: 5}
+avoidance: {k_i: paper, k_i_margin: 2, detection_radius: 5}
