@@ -11,7 +11,7 @@ domain: {min: [0, 0], max: [30, 30]}
 grid: {resolution: 0.05}
 time: {dt: 0.01, duration: 600}
 stop_when_covered: true
-covered_threshold: 0.01
+covered_threshold: 0.001
 sensing: {range: 6, half_angle: 0.5235987755982988}    # alpha = pi/6
 coverage: {c_star: 0.7, k_u: 0.3, k_omega: 1.0, map: own}
 avoidance: {r: 3, detection_radius: 6, beta: 0.2617993877991494, k_i: paper, k_i_margin: 1.1}

@@ -14,6 +14,7 @@
 #include "app/simulation.hpp"
 #include "app/state_check.hpp"
 #include "app/stretches.hpp"
+#include "core/robot_profile.hpp"
 #include "io/heatmap.hpp"
 #include "io/output_dir.hpp"
 #include "io/plots.hpp"
@@ -121,6 +122,16 @@ class Progress {
   Clock::time_point last_ = Clock::now();
 };
 
+// When E first fell to 1 %, 0.1 % and 0.
+struct CoverageTimes {
+  std::optional<double> one_percent, tenth_percent, zero;
+  void update(const StepRecord& rec) {
+    if (!one_percent && rec.E <= 0.01) one_percent = rec.t_end;
+    if (!tenth_percent && rec.E <= 0.001) tenth_percent = rec.t_end;
+    if (!zero && rec.E <= 0.0) zero = rec.t_end;
+  }
+};
+
 // The state after the step, for the check that it is finite.
 std::optional<std::string> state_fault(const StepRecord& rec) {
   std::vector<RobotCheck> robots(rec.robots.size());
@@ -130,7 +141,8 @@ std::optional<std::string> state_fault(const StepRecord& rec) {
 }
 
 JsonObject summary_of(const Scene& s, const StepRecord& rec, double wall_s,
-                      std::optional<double> time_to_covered, int threads, const JsonObject& render,
+                      std::optional<double> time_to_covered, const CoverageTimes& times,
+                      int threads, const JsonObject& render,
                       const std::vector<std::string>& warnings, RunStatus status,
                       const std::optional<std::string>& failure) {
   const RunCounters& c = *rec.totals;
@@ -152,6 +164,15 @@ JsonObject summary_of(const Scene& s, const StepRecord& rec, double wall_s,
     coverage.add_null("time_to_covered");
   }
   coverage.add("covered_threshold", s.covered_threshold);
+  JsonObject reached;
+  for (const auto& [name, t] : std::vector<std::pair<std::string, std::optional<double>>>{
+           {"1%", times.one_percent}, {"0.1%", times.tenth_percent}, {"0", times.zero}}) {
+    if (t)
+      reached.add(name, *t);
+    else
+      reached.add_null(name);
+  }
+  coverage.add("time_to_E", reached);
   coverage.add("supervisor_activations", static_cast<std::int64_t>(rec.supervisor->activations()));
 
   JsonObject safety;
@@ -160,13 +181,37 @@ JsonObject summary_of(const Scene& s, const StepRecord& rec, double wall_s,
   safety.add("min_pair_distance", finite_or_nan(c.min_pair_distance));
   safety.add("min_obstacle_clearance", finite_or_nan(c.min_obstacle_clearance));
   safety.add("contacts", c.contact_onsets);
+  safety.add("robot_contacts", c.robot_contacts);
+  safety.add("obstacle_contacts", c.obstacle_contacts);
+  safety.add("wall_contacts", c.wall_contacts);
   safety.add("violations", c.violations);
   safety.add("safety_interventions", c.safety_interventions);
   safety.add("avoidance_steps", c.avoid_steps);
   safety.add("rear_blocks", c.rear_blocks);
+  safety.add("infeasible_steps", c.safety_infeasible);
+  safety.add("deadlocks_resolved", c.deadlocks);
+
+  JsonObject arena;
+  arena.add("walls", s.world == WorldKind::bullet && s.physics.walls);
+  arena.add("time_outside", c.time_outside);
+  arena.add("max_excursion", c.max_excursion);
+  arena.add("return_steps", c.returns);
 
   JsonObject limits;
+  limits.add("profile", s.profile.name);
   limits.add("k_i", s.avoidance.k_i);
+  limits.add("k_i_rule", std::string(s.k_i_rule == KiRule::paper   ? "paper"
+                                     : s.k_i_rule == KiRule::tight ? "tight"
+                                                                   : "number"));
+  const double reach =
+      s.profile.ideal ? std::numeric_limits<double>::infinity() : max_speed(s.profile);
+  limits.add("k_i_reachable", reach >= s.avoidance.k_i);
+  if (s.profile.ideal)
+    limits.add_null("max_speed");
+  else
+    limits.add("max_speed", reach);
+  limits.add("speed_binds", c.speed_binds);
+  limits.add("acceleration_binds", c.accel_binds);
   if (s.limits.u_max)
     limits.add("u_max", *s.limits.u_max);
   else
@@ -202,6 +247,7 @@ JsonObject summary_of(const Scene& s, const StepRecord& rec, double wall_s,
   out.add("coverage", coverage);
   out.add("safety", safety);
   out.add("limits", limits);
+  out.add("arena", arena);
   out.add("render", render);
   out.add("warnings", warnings);
   return out;
@@ -221,7 +267,14 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
   const std::filesystem::path out = explicit_out ? *opt.out_dir : default_run_folder(scene);
   StagedDir staged(out, opt.overwrite || !explicit_out);
   const std::filesystem::path dir = staged.path();
-  std::vector<std::string> warnings;
+  std::vector<std::string> warnings = scene.warnings;
+  if (!scene.profile.ideal && max_speed(scene.profile) < scene.avoidance.k_i) {
+    warnings.push_back("robots.profile " + scene.profile.name + " backs away at most " +
+                       format_double(max_speed(scene.profile)) +
+                       " m/s, below k_i = " + format_double(scene.avoidance.k_i) +
+                       " m/s: the guarantee of bound (27a) does not hold (steps where the "
+                       "drive's limits bind are counted in summary.json, limits)");
+  }
   if (scene.limits.u_max && *scene.limits.u_max < scene.avoidance.k_i) {
     warnings.push_back("limits.u_max = " + std::to_string(*scene.limits.u_max) +
                        " is below k_i = " + std::to_string(scene.avoidance.k_i) +
@@ -298,6 +351,7 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
   Progress progress(opt.quiet, scene.duration);
   const auto start = Clock::now();
   std::optional<double> time_to_covered;
+  CoverageTimes times;
   std::optional<std::string> failure;
   global_row(sim.record());
   heatmaps_due(sim.record());
@@ -316,6 +370,7 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
     if ((rec.step - 1) % record_stride == 0) robot_rows(rec);
     if (rec.step % record_stride == 0) global_row(rec);
     heatmaps_due(rec);
+    times.update(rec);
     if (!time_to_covered && rec.E <= scene.covered_threshold) {
       time_to_covered = rec.t_end;
       if (scene.stop_when_covered) break;
@@ -377,7 +432,7 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
     }
   }
   const RunStatus status = failure ? RunStatus::failed : RunStatus::complete;
-  JsonObject summary = summary_of(scene, last, wall_s, time_to_covered, opt.threads, render,
+  JsonObject summary = summary_of(scene, last, wall_s, time_to_covered, times, opt.threads, render,
                                   warnings, status, failure);
   summary.add("longest_stretch", stretches.longest_json());
   write_file_atomic(dir / "summary.json", summary.dump() + "\n");

@@ -20,7 +20,7 @@ struct RobotProfile {
   double max_linear_acceleration = 20.0;   ///< m/s^2
   double max_angular_acceleration = 25.0;  ///< rad/s^2
   double mass = 17.0;                      ///< kg
-  double body_radius = 0.34;               ///< m, the disc about the axis that holds the chassis
+  double body_radius = 0.333;              ///< m, the disc about the axis that holds the chassis
 };
 
 /// The shipped profiles, by name: ideal, turtlebot3_burger, jackal, husky (assets/README.md

@@ -1,5 +1,6 @@
 #include "core/supervisor.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -33,7 +34,14 @@ std::optional<Eigen::Vector2d> Supervisor::waypoint(std::size_t i) const {
 
 Command Supervisor::leg_command(std::size_t i, const Pose& q) const {
   const Agent& a = agents_[i];
-  if (a.mode == AgentMode::turning) return {0.0, p_.turn_rate};
+  if (a.mode == AgentMode::turning) {
+    // Towards the uncovered point first, the short way; once it is ahead, a full turn.
+    const Eigen::Vector2d to = a.target - q.position();
+    const double err = wrap_angle(std::atan2(to.y(), to.x()) - q.theta);
+    if (p_.standoff > 0.0 && a.turned < std::abs(a.turn_needed) && std::abs(err) > 0.05)
+      return {0.0, std::copysign(p_.turn_rate, err)};
+    return {0.0, p_.turn_rate};
+  }
   if (a.mode != AgentMode::to_waypoint) return {};
   return go_to(q, a.waypoint, p_.cruise_speed, p_.heading_gain);
 }
@@ -61,6 +69,8 @@ void Supervisor::update(double t, const CoverageMap& global, const std::vector<P
       if (dist < p_.arrive_tolerance) {
         a.mode = AgentMode::turning;
         a.turned = 0.0;
+        const Eigen::Vector2d to = a.target - poses[i].position();
+        a.turn_needed = wrap_angle(std::atan2(to.y(), to.x()) - poses[i].theta);
         events_.push_back(
             {t, SupervisorEvent::Kind::arrived, static_cast<int>(i), a.waypoint, false});
       } else if (dist <= a.best_distance - p_.give_up_progress) {
@@ -75,7 +85,7 @@ void Supervisor::update(double t, const CoverageMap& global, const std::vector<P
       }
     } else if (a.mode == AgentMode::turning) {
       a.turned += p_.turn_rate * elapsed;
-      if (touches_uncovered[i] || a.turned >= kTwoPi) {
+      if (touches_uncovered[i] || a.turned >= kTwoPi + std::abs(a.turn_needed)) {
         a.mode = AgentMode::coverage;
         someone_resumed = true;
         events_.push_back(
@@ -157,27 +167,56 @@ bool Supervisor::feasible(const Eigen::Vector2d& p, const std::vector<Obstacle>&
   return true;
 }
 
-std::optional<Eigen::Vector2d> Supervisor::pick_closest(
+std::optional<Eigen::Vector2d> Supervisor::waypoint_for(
+    const Grid& g, const Eigen::Vector2d& p, const Eigen::Vector2d& from,
+    const std::vector<Obstacle>& obstacles, const std::vector<Eigen::Vector2d>& taken) const {
+  const double m = p_.edge_clearance;
+  auto inside = [&](const Eigen::Vector2d& w) {
+    return w.x() >= g.xmin + m && w.x() <= g.xmin + g.nx * g.h - m && w.y() >= g.ymin + m &&
+           w.y() <= g.ymin + g.ny * g.h - m;
+  };
+  if (!(p_.standoff > 0.0)) {
+    if (inside(p) && feasible(p, obstacles, taken)) return p;
+    return std::nullopt;
+  }
+  // Around p at the standoff, starting on the side `from` is on, alternating left and right.
+  const Eigen::Vector2d back = from - p;
+  const double a0 = back.squaredNorm() > 0.0 ? std::atan2(back.y(), back.x()) : 0.0;
+  constexpr int kDirections = 24;
+  for (int k = 0; k < kDirections; ++k) {
+    const int step = (k + 1) / 2 * (k % 2 == 0 ? 1 : -1);
+    const double a = a0 + kTwoPi * step / kDirections;
+    const Eigen::Vector2d w = p + p_.standoff * Eigen::Vector2d(std::cos(a), std::sin(a));
+    if (inside(w) && feasible(w, obstacles, taken)) return w;
+  }
+  return std::nullopt;
+}
+
+std::optional<Supervisor::Pick> Supervisor::pick_closest(
     const CoverageMap& global, const Eigen::Vector2d& from, const std::vector<Obstacle>& obstacles,
     const std::vector<Eigen::Vector2d>& taken) const {
   const Grid& g = global.grid();
-  std::optional<Eigen::Vector2d> best;
-  double best_d2 = std::numeric_limits<double>::infinity();
+  // Candidate cells nearest first (ties by index: deterministic); the first with a waypoint.
+  std::vector<std::pair<double, std::size_t>> order;
   for (int iy = 0; iy < g.ny; ++iy) {
     for (int ix = 0; ix < g.nx; ++ix) {
       if (!candidate_[g.index(ix, iy)]) continue;
       const Eigen::Vector2d p(g.centre_x(ix), g.centre_y(iy));
-      const double d2 = (p - from).squaredNorm();
-      if (d2 >= best_d2 || !feasible(p, obstacles, taken)) continue;
-      best_d2 = d2;
-      best = p;
+      order.emplace_back((p - from).squaredNorm(), g.index(ix, iy));
     }
   }
-  return best;
+  std::sort(order.begin(), order.end());
+  for (const auto& [d2, k] : order) {
+    const int ix = static_cast<int>(k % static_cast<std::size_t>(g.nx));
+    const int iy = static_cast<int>(k / static_cast<std::size_t>(g.nx));
+    const Eigen::Vector2d p(g.centre_x(ix), g.centre_y(iy));
+    if (auto w = waypoint_for(g, p, from, obstacles, taken)) return Pick{*w, p};
+  }
+  return std::nullopt;
 }
 
-std::optional<Eigen::Vector2d> Supervisor::pick_random_interior(
-    const CoverageMap& global, const std::vector<Obstacle>& obstacles,
+std::optional<Supervisor::Pick> Supervisor::pick_random_interior(
+    const CoverageMap& global, const Eigen::Vector2d& from, const std::vector<Obstacle>& obstacles,
     const std::vector<Eigen::Vector2d>& taken) {
   const Grid& g = global.grid();
   const float c = static_cast<float>(global.c_star());
@@ -194,7 +233,6 @@ std::optional<Eigen::Vector2d> Supervisor::pick_random_interior(
     for (int ix = 0; ix < g.nx; ++ix) {
       if (!candidate_[g.index(ix, iy)]) continue;
       const Eigen::Vector2d p(g.centre_x(ix), g.centre_y(iy));
-      if (!feasible(p, obstacles, taken)) continue;
       any.push_back(p);
       bool inner = true;
       for (int dy = -1; dy <= 1 && inner; ++dy)
@@ -205,7 +243,13 @@ std::optional<Eigen::Vector2d> Supervisor::pick_random_interior(
   const std::vector<Eigen::Vector2d>& pool = interior.empty() ? any : interior;
   if (pool.empty()) return std::nullopt;
   // Modulo, not a std distribution: the pick must be the same with every standard library.
-  return pool[static_cast<std::size_t>(rng_() % pool.size())];
+  // From the drawn cell on, the first that has a waypoint.
+  const std::size_t start = static_cast<std::size_t>(rng_() % pool.size());
+  for (std::size_t k = 0; k < pool.size(); ++k) {
+    const Eigen::Vector2d& p = pool[(start + k) % pool.size()];
+    if (auto w = waypoint_for(g, p, from, obstacles, taken)) return Pick{*w, p};
+  }
+  return std::nullopt;
 }
 
 void Supervisor::activate(double t, const CoverageMap& global, const std::vector<Pose>& poses,
@@ -215,23 +259,27 @@ void Supervisor::activate(double t, const CoverageMap& global, const std::vector
   std::vector<SupervisorEvent> sent;
   for (std::size_t i = 0; i < agents_.size(); ++i) {
     Agent& a = agents_[i];
-    std::optional<Eigen::Vector2d> wp = pick_closest(global, poses[i].position(), obstacles, taken);
+    const Eigen::Vector2d from = poses[i].position();
+    std::optional<Pick> pick = pick_closest(global, from, obstacles, taken);
     // The closest point is no news when it is where this agent was already sent.
     bool random_pick = false;
-    if (!wp || (a.last_waypoint && (*wp - *a.last_waypoint).norm() < p_.give_up_progress)) {
-      if (auto r = pick_random_interior(global, obstacles, taken)) {
-        wp = r;
+    if (!pick ||
+        (a.last_waypoint && (pick->waypoint - *a.last_waypoint).norm() < p_.give_up_progress)) {
+      if (auto r = pick_random_interior(global, from, obstacles, taken)) {
+        pick = r;
         random_pick = true;
       }
     }
-    if (!wp) continue;
+    if (!pick) continue;
     a.mode = AgentMode::to_waypoint;
-    a.waypoint = *wp;
-    a.last_waypoint = *wp;
-    a.best_distance = (*wp - poses[i].position()).norm();
+    a.waypoint = pick->waypoint;
+    a.target = pick->target;
+    a.last_waypoint = pick->waypoint;
+    a.best_distance = (pick->waypoint - from).norm();
     a.best_time = t;
-    taken.push_back(*wp);
-    sent.push_back({t, SupervisorEvent::Kind::activated, static_cast<int>(i), *wp, random_pick});
+    taken.push_back(pick->waypoint);
+    sent.push_back(
+        {t, SupervisorEvent::Kind::activated, static_cast<int>(i), pick->waypoint, random_pick});
   }
   history_.clear();
   if (sent.empty()) {

@@ -28,7 +28,13 @@ struct SupervisorParams {
   double turn_rate = 1.0;            ///< in-place turn, rad/s
   double give_up_progress = 1.0;     ///< m of progress expected within give_up_time
   double give_up_time = 15.0;        ///< s
-  double min_region_area = 0.25;     ///< m^2; smaller uncovered patches are not sent to
+  double min_region_area = 0.05;     ///< m^2; smaller uncovered patches are not sent to
+  /// 0: an agent is sent to the uncovered point itself (the paper). > 0: to a point this far
+  /// short of it, from where it turns to face it: the point is then inside its cone (at
+  /// R / 2 for the default), and a point next to an obstacle, too close to it for a
+  /// waypoint, can still be seen from one.
+  double standoff = 3.0;        ///< m
+  double edge_clearance = 1.0;  ///< m: waypoints at least this far inside D
 };
 
 enum class AgentMode : std::uint8_t {
@@ -72,22 +78,33 @@ class Supervisor {
   struct Agent {
     AgentMode mode = AgentMode::coverage;
     Eigen::Vector2d waypoint = Eigen::Vector2d::Zero();
+    Eigen::Vector2d target = Eigen::Vector2d::Zero();  ///< the uncovered point it is sent to see
     std::optional<Eigen::Vector2d> last_waypoint;
     double best_distance = 0.0;
     double best_time = 0.0;
     double turned = 0.0;
+    double turn_needed = 0.0;  ///< on arrival: the bearing of the target, rad
   };
 
   bool stalled(double t, double E) const;
   void activate(double t, const CoverageMap& global, const std::vector<Pose>& poses,
                 const std::vector<Obstacle>& obstacles);
-  std::optional<Eigen::Vector2d> pick_closest(const CoverageMap& global,
+  /// A waypoint and the uncovered point it serves.
+  struct Pick {
+    Eigen::Vector2d waypoint, target;
+  };
+  std::optional<Pick> pick_closest(const CoverageMap& global, const Eigen::Vector2d& from,
+                                   const std::vector<Obstacle>& obstacles,
+                                   const std::vector<Eigen::Vector2d>& taken) const;
+  std::optional<Pick> pick_random_interior(const CoverageMap& global, const Eigen::Vector2d& from,
+                                           const std::vector<Obstacle>& obstacles,
+                                           const std::vector<Eigen::Vector2d>& taken);
+  /// The waypoint from which to see uncovered point p, approached from `from`: p itself
+  /// (standoff 0) or the feasible point at the standoff from p nearest the line to `from`.
+  std::optional<Eigen::Vector2d> waypoint_for(const Grid& g, const Eigen::Vector2d& p,
                                               const Eigen::Vector2d& from,
                                               const std::vector<Obstacle>& obstacles,
                                               const std::vector<Eigen::Vector2d>& taken) const;
-  std::optional<Eigen::Vector2d> pick_random_interior(const CoverageMap& global,
-                                                      const std::vector<Obstacle>& obstacles,
-                                                      const std::vector<Eigen::Vector2d>& taken);
   bool feasible(const Eigen::Vector2d& p, const std::vector<Obstacle>& obstacles,
                 const std::vector<Eigen::Vector2d>& taken) const;
   /// Marks the uncovered cells that belong to a 4-connected uncovered region of at least

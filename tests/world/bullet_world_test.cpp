@@ -9,6 +9,7 @@
 #include <optional>
 #include <vector>
 
+#include "core/robot_profile.hpp"
 #include "world/kinematic_world.hpp"
 
 namespace covsim {
@@ -356,6 +357,77 @@ TEST(BulletWorld, RejectsBadBodies) {
   RobotBody massless = prism_body();
   massless.mass = 0.0;
   EXPECT_THROW(BulletWorld({{0.0, 0.0, 0.0}}, massless, {}, free_config()), std::invalid_argument);
+}
+
+// A driven chassis (the jackal profile: 17 kg, 20 m/s^2, 25 rad/s^2).
+RobotBody driven_body() {
+  const RobotProfile& p = *find_profile("jackal");
+  RobotBody b{prism_chassis(), p.body_radius, p.mass, 0.5, std::nullopt};
+  RobotDrive d;
+  d.max_linear_acceleration = p.max_linear_acceleration;
+  d.max_angular_acceleration = p.max_angular_acceleration;
+  b.drive = d;
+  return b;
+}
+
+// Free of contacts, the driven chassis and the kinematic world agree when both are given
+// the profile's limited command: the motors' peak force reaches each step's command within
+// a substep or two. Measured: 1.8 cm apart after 20 s of commands that ask for more than the
+// robot can do (the limits bind all along; each acceleration step lags by a third of a
+// substep). Tolerance 3 cm: a drive that ignored its peak force or a command reached a step
+// late (1 m per 20 s here) fails it.
+TEST(BulletWorld, DrivenChassisFollowsTheLimitedCommandLikeTheKinematicWorld) {
+  const RobotProfile& p = *find_profile("jackal");
+  const std::vector<Pose> start{{0.0, 0.0, 0.3}, {0.0, 30.0, -2.0}};
+  BulletWorld bullet(start, driven_body(), {}, free_config());
+  KinematicWorld exact(start, p.body_radius, {});
+  const double dt = 0.01;
+  Command applied[2];
+  double max_pos = 0.0;
+  int binds = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const double t = k * dt;
+    const Command wanted[2] = {{3.0 * std::sin(0.7 * t), 4.0 * std::cos(0.5 * t)},
+                               {k % 300 < 150 ? 2.5 : -2.5, 0.3}};
+    for (std::size_t i = 0; i < 2; ++i) {
+      const DriveCommand d = drive_command(p, applied[i], wanted[i], dt);
+      binds += d.speed_bound || d.accel_bound ? 1 : 0;
+      applied[i] = d.cmd;
+      bullet.set_command(i, d.cmd);
+      exact.set_command(i, d.cmd);
+    }
+    bullet.step(dt);
+    exact.step(dt);
+    for (std::size_t i = 0; i < 2; ++i)
+      max_pos = std::max(max_pos, (bullet.pose(i).position() - exact.pose(i).position()).norm());
+  }
+  EXPECT_GT(binds, 500);
+  EXPECT_LT(max_pos, 0.03);
+  RecordProperty("max_position_error_m", std::to_string(max_pos));
+}
+
+// A driven robot commanded to stand still resists a push through its motors: head on, the
+// pusher's peak force meets the same peak force, so after the impact (which shares the
+// pusher's momentum) the pair drifts at a constant speed instead of accelerating to the
+// pusher's command. Pushed from the side it slides, held back by its tyres' traction.
+TEST(BulletWorld, ADrivenRobotResistsAPush) {
+  const double gap0 = 0.75;
+  BulletWorld head_on({{0.0, 0.0, 0.0}, {gap0, 0.0, kPi}}, driven_body(), {}, free_config());
+  BulletWorld side({{0.0, 0.0, 0.0}, {gap0, 0.0, kPi / 2}}, driven_body(), {}, free_config());
+  for (int k = 0; k < 300; ++k) {
+    for (BulletWorld* w : {&head_on, &side}) {
+      w->set_command(0, {1.0, 0.0});
+      w->set_command(1, {0.0, 0.0});
+      w->step(0.01);
+    }
+  }
+  // Free, robot 0 would have travelled 3 m in these 3 s.
+  EXPECT_LT(head_on.pose(0).x, 2.0);
+  EXPECT_LT(head_on.velocity(0).x(), 0.6);  // half the command: the impact's share, no more
+  EXPECT_FALSE(head_on.contacts().empty());
+  const double slid = side.pose(1).x - gap0;
+  EXPECT_GT(slid, 0.1);
+  EXPECT_LT(side.pose(0).x, 3.0);
 }
 
 }  // namespace
