@@ -6,7 +6,7 @@ name: obstacle_course
 seed: 3
 mode: safe
 world: bullet
-physics: {substep_hz: 240, walls: false, wall_height: 0.5}
+physics: {substep_hz: 240, walls: true, wall_height: 0.5}
 domain: {min: [0, 0], max: [30, 30]}
 grid: {resolution: 0.05}
 time: {dt: 0.01, duration: 600}

@@ -174,6 +174,7 @@ JsonObject summary_of(const Scene& s, const StepRecord& rec, double wall_s,
   }
   coverage.add("time_to_E", reached);
   coverage.add("supervisor_activations", static_cast<std::int64_t>(rec.supervisor->activations()));
+  coverage.add("robots_sent_alone", static_cast<std::int64_t>(rec.supervisor->sends_alone()));
 
   JsonObject safety;
   safety.add("mode", s.mode == ControlMode::safe ? std::string("safe") : std::string("paper"));

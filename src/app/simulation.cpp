@@ -36,6 +36,11 @@ std::unique_ptr<World> make_world(const Scene& s) {
   return nullptr;
 }
 
+// How long a rear_blocked turn may be refused by the safety layer before it is reversed, s.
+constexpr double kTurnBlockedTime = 0.5;
+// How long the rear rule's turn is remembered after the robot leaves rear_blocked, s.
+constexpr double kTurnMemory = 2.0;
+
 // The Bullet world's walls on D's boundary, when the scene has them.
 constexpr std::size_t kWalls = 4;
 
@@ -64,6 +69,8 @@ Simulation::Simulation(const Scene& scene, int threads)
       neighbours_(scene.robots.size()),
       rear_(scene.robots.size()),
       turn_commit_(scene.robots.size(), 0),
+      turn_refused_for_(scene.robots.size(), 0.0),
+      turn_kept_until_(scene.robots.size(), -1.0),
       deadlock_(scene.robots.size()) {
   const std::size_t n = scene.robots.size();
   below_r_.assign(n * (n + scene.obstacles.size()), 0);
@@ -101,6 +108,16 @@ void Simulation::sense(std::vector<Pose>& poses) {
     }
   }
   world_->cast_rays(rays_, hits_);
+  // In safe mode D's edge is a wall whether or not the world has one: the barrier keeps the
+  // body inside D, so the rear rule must see the edge too, or a robot told to back away
+  // would be held at the edge for good.
+  if (scene_.mode == ControlMode::safe) {
+    for (std::size_t k = 0; k < rays_.size(); ++k) {
+      const std::optional<double> edge = distance_to_edge(rays_[k]);
+      if (edge && (!hits_[k].range || *edge < *hits_[k].range))
+        hits_[k] = {edge, HitKind::wall, -1};
+    }
+  }
   // The neighbour grid was built by measure() over these very positions.
   for (std::size_t i = 0; i < n; ++i) {
     rear_[i].resize(static_cast<std::size_t>(m));
@@ -138,12 +155,11 @@ void Simulation::step() {
   // Control. The coverage pass evaluates law (11) against Q(t) and, visiting the same cells,
   // integrates Q over [t, t + dt] with the step's start footprint (rectangle rule).
   team_.step(poses, scene_.dt, threads_);
-  // Only a turning agent asks whether its footprint touches uncovered area.
+  // Whether each footprint touches uncovered area: a turning agent resumes on it, an agent
+  // whose footprint has long touched none is idle.
   std::vector<bool> touches(n, false);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (supervisor_.mode(i) == AgentMode::turning)
-      touches[i] = uncovered_in_patch(team_.global_map(), team_.patch(i)) > 0;
-  }
+  for (std::size_t i = 0; i < n; ++i)
+    touches[i] = uncovered_in_patch(team_.global_map(), team_.patch(i)) > 0;
   supervisor_.update(t_, team_.global_map(), poses, scene_.obstacles, touches);
 
   for (std::size_t i = 0; i < n; ++i) control(i, poses[i]);
@@ -153,6 +169,20 @@ void Simulation::step() {
   t_ = static_cast<double>(steps_) * scene_.dt;
   measure();
   finish_record();
+}
+
+std::optional<double> Simulation::distance_to_edge(const Ray& ray) const {
+  const Domain& d = scene_.domain;
+  const Eigen::Vector2d& o = ray.origin;
+  if (o.x() < d.xmin || o.x() > d.xmax || o.y() < d.ymin || o.y() > d.ymax) return 0.0;
+  double s = ray.max_range;
+  const Eigen::Vector2d& v = ray.direction;
+  if (v.x() > 0.0) s = std::min(s, (d.xmax - o.x()) / v.x());
+  if (v.x() < 0.0) s = std::min(s, (d.xmin - o.x()) / v.x());
+  if (v.y() > 0.0) s = std::min(s, (d.ymax - o.y()) / v.y());
+  if (v.y() < 0.0) s = std::min(s, (d.ymin - o.y()) / v.y());
+  if (s >= ray.max_range) return std::nullopt;
+  return s;
 }
 
 double Simulation::excursion(const Pose& q) const {
@@ -167,7 +197,7 @@ void Simulation::control(std::size_t i, const Pose& q) {
   rs.mode = supervisor_.mode(i);
   Command nominal = rs.mode == AgentMode::coverage
                         ? coverage_command(scene_.coverage, team_.sums(i))
-                        : supervisor_.leg_command(i, q);
+                        : supervisor_.leg_command(i, q, scene_.obstacles);
   // A robot whose footprint has left D entirely sees nothing the law can act on (u = omega
   // = 0 for good): it drives back to the nearest point well inside D.
   rs.returning = team_.patch(i).iy.empty() && excursion(q) > 0.0;
@@ -179,10 +209,26 @@ void Simulation::control(std::size_t i, const Pose& q) {
     nominal = go_to(q, home, scene_.supervisor.cruise_speed, scene_.supervisor.heading_gain);
     ++counters_.returns;
   }
-  const StrategyResult sr =
-      switching_strategy(scene_.avoidance, q, nominal, neighbours_[i], rear_[i],
-                         scene_.supervisor.turn_rate, turn_commit_[i]);
-  turn_commit_[i] = sr.which == StrategyCase::rear_blocked ? sr.turn : 0;
+  // In safe mode a supervisor leg is guarded by the barrier alone: the paper's backing away
+  // from every neighbour within R_d turns a leg towards one into a stand-off at the cone's
+  // edge. Coverage keeps the paper's strategy in both modes.
+  const bool leg = rs.mode != AgentMode::coverage || rs.returning;
+  StrategyResult sr;
+  if (leg && scene_.mode == ControlMode::safe) {
+    sr.cmd = nominal;
+  } else {
+    sr = switching_strategy(scene_.avoidance, q, nominal, neighbours_[i], rear_[i],
+                            scene_.supervisor.turn_rate, turn_commit_[i]);
+  }
+  // The rear rule's turn is kept for kTurnMemory after the robot leaves rear_blocked: it
+  // leaves with the neighbour at the cone's edge, and a fresh choice on re-entry would turn
+  // it back and forth across that edge.
+  if (sr.which == StrategyCase::rear_blocked) {
+    turn_commit_[i] = sr.turn;
+    turn_kept_until_[i] = t_ + kTurnMemory;
+  } else if (t_ >= turn_kept_until_[i]) {
+    turn_commit_[i] = 0;
+  }
   rs.strategy = sr.which;
   if (sr.which == StrategyCase::avoid || sr.which == StrategyCase::avoid_ahead)
     ++counters_.avoid_steps;
@@ -222,6 +268,15 @@ void Simulation::control(std::size_t i, const Pose& q) {
   if (drive.speed_bound) ++counters_.speed_binds;
   if (drive.accel_bound) ++counters_.accel_binds;
   rs.cmd = drive.cmd;
+  // A committed rear turn that the safety layer forbids (a barrier beside the look-ahead
+  // point) is given up after kTurnBlockedTime: the other way round is tried.
+  const bool turn_refused = sr.which == StrategyCase::rear_blocked &&
+                            std::abs(rs.cmd.omega) < 0.2 * scene_.supervisor.turn_rate;
+  turn_refused_for_[i] = turn_refused ? turn_refused_for_[i] + scene_.dt : 0.0;
+  if (turn_refused_for_[i] >= kTurnBlockedTime) {
+    turn_commit_[i] = -turn_commit_[i];
+    turn_refused_for_[i] = 0.0;
+  }
   world_->set_command(i, rs.cmd);
   RobotStep& r = record_.robots[i];
   r.cmd = rs.cmd;

@@ -62,6 +62,8 @@ class Simulation {
   void sense(std::vector<Pose>& poses);
   /// Robot i's command for the step from pose q: law or leg, strategy, safety, drive.
   void control(std::size_t i, const Pose& q);
+  /// Where a ray leaves D (0 from outside), if within its range.
+  std::optional<double> distance_to_edge(const Ray& ray) const;
   /// How far q's centre is outside D, m (0 inside).
   double excursion(const Pose& q) const;
   void measure();
@@ -83,9 +85,11 @@ class Simulation {
   std::vector<std::vector<RearReading>> rear_;
   std::vector<Ray> rays_;
   std::vector<RayHit> hits_;
-  std::vector<std::uint8_t> below_r_;   ///< per robot pair and robot-obstacle pair
-  std::vector<std::uint8_t> touching_;  ///< per body pair, for contact onsets
-  std::vector<int> turn_commit_;        ///< the rear rule's turn, kept while blocked
+  std::vector<std::uint8_t> below_r_;     ///< per robot pair and robot-obstacle pair
+  std::vector<std::uint8_t> touching_;    ///< per body pair, for contact onsets
+  std::vector<int> turn_commit_;          ///< the rear rule's turn, kept while blocked
+  std::vector<double> turn_refused_for_;  ///< s the safety layer has refused that turn
+  std::vector<double> turn_kept_until_;   ///< the turn is remembered until then
   std::vector<DeadlockState> deadlock_;
   double t_ = 0.0;
   std::int64_t steps_ = 0;

@@ -141,23 +141,47 @@ SafetyResult safety_filter(const SafetyParams& sp, const RobotProfile& profile,
   SafetyResult out;
   std::optional<std::pair<double, double>> y = nearest_feasible(cs, wish.u, l * wish.omega);
   if (!y) {
-    // No command meets every barrier within the limits: brake as hard as they allow, and say
-    // which barriers that command breaks.
+    // No command meets every barrier within the limits (a pair already inside its barrier,
+    // squeezed from both sides, or closing faster than the motors can brake). Degrade: relax
+    // every barrier by the least common slack that makes them feasible together (bisection),
+    // which is the command that restores separation as fast as the limits allow; say which
+    // kinds could not be met.
     out.feasible = false;
-    y = nearest_feasible(limits, 0.0, 0.0);
-    if (!y) y = std::make_pair(in.previous.u, l * in.previous.omega);
+    const std::optional<std::pair<double, double>> rest = nearest_feasible(limits, 0.0, 0.0);
+    const std::pair<double, double> y0 = rest ? *rest : std::make_pair(in.previous.u, 0.0);
+    double hi = 0.0;
     for (std::size_t k = limits.size(); k < cs.size(); ++k) {
-      if (meets(cs[k], y->first, y->second)) continue;
-      out.infeasible_robot |= cs[k].kind == HalfPlane::Kind::robot;
-      out.infeasible_obstacle |= cs[k].kind == HalfPlane::Kind::obstacle;
-      out.infeasible_arena |= cs[k].kind == HalfPlane::Kind::arena;
+      hi = std::max(hi, cs[k].b - (cs[k].gu * y0.first + cs[k].gs * y0.second));
+      const bool broken = !meets(cs[k], y0.first, y0.second);
+      out.infeasible_robot |= broken && cs[k].kind == HalfPlane::Kind::robot;
+      out.infeasible_obstacle |= broken && cs[k].kind == HalfPlane::Kind::obstacle;
+      out.infeasible_arena |= broken && cs[k].kind == HalfPlane::Kind::arena;
     }
+    std::vector<HalfPlane> relaxed = cs;
+    auto relax = [&](double slack) {
+      for (std::size_t k = limits.size(); k < cs.size(); ++k) relaxed[k].b = cs[k].b - slack;
+      return nearest_feasible(relaxed, wish.u, l * wish.omega);
+    };
+    y = relax(hi);
+    double lo = 0.0;
+    for (int it = 0; it < 40 && rest; ++it) {
+      const double mid = 0.5 * (lo + hi);
+      if (auto ym = relax(mid)) {
+        hi = mid;
+        y = ym;
+      } else {
+        lo = mid;
+      }
+    }
+    if (!y) y = y0;
   }
   out.cmd = {y->first, y->second / l};
-  for (std::size_t k = limits.size(); k < cs.size() && out.feasible; ++k) {
+  for (std::size_t k = limits.size(); k < cs.size(); ++k) {
     const HalfPlane& c = cs[k];
     const double scale = std::abs(c.gu) + std::abs(c.gs) + std::abs(c.b) + 1.0;
-    if (c.gu * y->first + c.gs * y->second <= c.b + 1e-9 * scale) out.binding = true;
+    const bool active = !out.feasible || c.gu * y->first + c.gs * y->second <= c.b + 1e-9 * scale;
+    out.binding |= active;
+    out.binding_robot |= active && c.kind == HalfPlane::Kind::robot;
   }
   out.modified = out.cmd.u != in.nominal.u || out.cmd.omega != in.nominal.omega;
   return out;

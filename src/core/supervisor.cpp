@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "core/unicycle.hpp"
 
@@ -32,7 +33,37 @@ std::optional<Eigen::Vector2d> Supervisor::waypoint(std::size_t i) const {
   return agents_[i].waypoint;
 }
 
-Command Supervisor::leg_command(std::size_t i, const Pose& q) const {
+Eigen::Vector2d via_point(const Eigen::Vector2d& from, const Eigen::Vector2d& to,
+                          const std::vector<Obstacle>& obstacles, double clearance) {
+  const Eigen::Vector2d seg = to - from;
+  const double len2 = seg.squaredNorm();
+  if (!(len2 > 0.0)) return to;
+  double first = std::numeric_limits<double>::infinity();
+  std::optional<Eigen::Vector2d> via;
+  for (const Obstacle& o : obstacles) {
+    const double reach = o.radius + clearance;
+    // Only obstacles whose centre projects onto the segment ahead of the agent: one beside
+    // or behind it is not in the way (aiming round it would turn the agent back and forth).
+    const double s = (o.centre - from).dot(seg) / len2;
+    if (!(s > 0.0) || s >= 1.0 || s > first) continue;
+    const Eigen::Vector2d closest = from + s * seg;
+    const Eigen::Vector2d off = closest - o.centre;
+    if (off.norm() >= reach) continue;
+    if ((to - o.centre).norm() < reach) continue;  // the goal itself is near it: go
+    Eigen::Vector2d side = off;
+    if (!(side.squaredNorm() > 1e-12)) side = Eigen::Vector2d(-seg.y(), seg.x());  // left
+    first = s;
+    const Eigen::Vector2d point = o.centre + reach * side.normalized();
+    // Aim a little past the tangent point along the detour, so the agent keeps moving round.
+    const Eigen::Vector2d tangent(-side.y(), side.x());
+    const double sign = tangent.dot(seg) >= 0.0 ? 1.0 : -1.0;
+    via = point + 0.5 * reach * sign * tangent.normalized();
+  }
+  return via ? *via : to;
+}
+
+Command Supervisor::leg_command(std::size_t i, const Pose& q,
+                                const std::vector<Obstacle>& obstacles) const {
   const Agent& a = agents_[i];
   if (a.mode == AgentMode::turning) {
     // Towards the uncovered point first, the short way; once it is ahead, a full turn.
@@ -43,7 +74,8 @@ Command Supervisor::leg_command(std::size_t i, const Pose& q) const {
     return {0.0, p_.turn_rate};
   }
   if (a.mode != AgentMode::to_waypoint) return {};
-  return go_to(q, a.waypoint, p_.cruise_speed, p_.heading_gain);
+  const Eigen::Vector2d aim = via_point(q.position(), a.waypoint, obstacles, p_.obstacle_clearance);
+  return go_to(q, aim, p_.cruise_speed, p_.heading_gain);
 }
 
 bool Supervisor::stalled(double t, double E) const {
@@ -93,6 +125,23 @@ void Supervisor::update(double t, const CoverageMap& global, const std::vector<P
       }
     }
     any_leg = any_leg || a.mode != AgentMode::coverage;
+    if (a.mode != AgentMode::coverage || touches_uncovered[i]) a.idle_from = t;
+  }
+  // A robot whose footprint has met no uncovered cell for a window is stalled on its own,
+  // while the rest of the team may still be covering (E then keeps falling and the team's
+  // test never fires): it is sent alone.
+  if (p_.enabled && p_.send_idle_robots) {
+    std::vector<std::size_t> idle;
+    for (std::size_t i = 0; i < agents_.size(); ++i) {
+      if (agents_[i].mode == AgentMode::coverage && t - agents_[i].idle_from >= p_.window &&
+          E > 0.0)
+        idle.push_back(i);
+    }
+    if (!idle.empty()) {
+      activate(t, global, poses, obstacles, idle);
+      for (std::size_t i : idle) agents_[i].idle_from = t;
+      for (const Agent& a : agents_) any_leg = any_leg || a.mode != AgentMode::coverage;
+    }
   }
   if (someone_resumed && !any_leg) {
     // The stall test starts afresh once the whole team is back on the coverage law.
@@ -111,7 +160,9 @@ void Supervisor::update(double t, const CoverageMap& global, const std::vector<P
     uncovered_at_first_stall_ = E;
   }
   if (p_.enabled) {
-    activate(t, global, poses, obstacles);
+    std::vector<std::size_t> all(agents_.size());
+    for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+    activate(t, global, poses, obstacles, all);
   } else {
     history_.clear();  // watching only: report the first stall, do not fire every step
     idle_since_ = std::numeric_limits<double>::infinity();
@@ -253,11 +304,17 @@ std::optional<Supervisor::Pick> Supervisor::pick_random_interior(
 }
 
 void Supervisor::activate(double t, const CoverageMap& global, const std::vector<Pose>& poses,
-                          const std::vector<Obstacle>& obstacles) {
+                          const std::vector<Obstacle>& obstacles,
+                          const std::vector<std::size_t>& who) {
   mark_regions(global);
+  // Waypoints of agents already on a leg are taken.
   std::vector<Eigen::Vector2d> taken;
+  for (const Agent& a : agents_) {
+    if (a.mode != AgentMode::coverage) taken.push_back(a.waypoint);
+  }
+  const bool team = who.size() == agents_.size();
   std::vector<SupervisorEvent> sent;
-  for (std::size_t i = 0; i < agents_.size(); ++i) {
+  for (std::size_t i : who) {
     Agent& a = agents_[i];
     const Eigen::Vector2d from = poses[i].position();
     std::optional<Pick> pick = pick_closest(global, from, obstacles, taken);
@@ -281,15 +338,19 @@ void Supervisor::activate(double t, const CoverageMap& global, const std::vector
     sent.push_back(
         {t, SupervisorEvent::Kind::activated, static_cast<int>(i), pick->waypoint, random_pick});
   }
-  history_.clear();
+  if (team) history_.clear();
   if (sent.empty()) {
     // Nothing left worth a trip (only specks below min_region_area, or nothing feasible):
     // not an activation; the stall test starts afresh.
-    idle_since_ = t;
+    if (team) idle_since_ = t;
     return;
   }
-  ++activations_;
-  events_.push_back({t, SupervisorEvent::Kind::activated, -1, Eigen::Vector2d::Zero(), false});
+  if (team) {
+    ++activations_;
+    events_.push_back({t, SupervisorEvent::Kind::activated, -1, Eigen::Vector2d::Zero(), false});
+  } else {
+    sends_alone_ += static_cast<int>(sent.size());
+  }
   events_.insert(events_.end(), sent.begin(), sent.end());
 }
 

@@ -35,6 +35,10 @@ struct SupervisorParams {
   /// waypoint, can still be seen from one.
   double standoff = 3.0;        ///< m
   double edge_clearance = 1.0;  ///< m: waypoints at least this far inside D
+  /// Also send a robot alone once its footprint has met no uncovered cell for `window`
+  /// seconds (the paper's supervisor acts on E alone, which keeps falling while any robot
+  /// still covers, so idle robots wait for the last one).
+  bool send_idle_robots = true;
 };
 
 enum class AgentMode : std::uint8_t {
@@ -53,22 +57,33 @@ struct SupervisorEvent {
   bool random_pick = false;  ///< the closest-point search found nothing new
 };
 
+/// Where a leg from `from` to `to` aims now: `to`, or, when the segment passes within
+/// radius + clearance of an obstacle's centre, the point at that distance from the first such
+/// obstacle on the side the segment passes (a tangent detour re-planned every step, so the
+/// agent rounds the obstacle and then heads straight on).
+Eigen::Vector2d via_point(const Eigen::Vector2d& from, const Eigen::Vector2d& to,
+                          const std::vector<Obstacle>& obstacles, double clearance);
+
 class Supervisor {
  public:
   Supervisor(const SupervisorParams& p, std::size_t agents, std::uint64_t seed);
 
   /// Once per step after coverage integration. `touches_uncovered[i]`: agent i's footprint
-  /// overlaps cells with global Q < C*.
+  /// overlaps cells with global Q < C* (for every agent: the idle test needs it).
   void update(double t, const CoverageMap& global, const std::vector<Pose>& poses,
               const std::vector<Obstacle>& obstacles, const std::vector<bool>& touches_uncovered);
 
   AgentMode mode(std::size_t i) const { return agents_[i].mode; }
   std::optional<Eigen::Vector2d> waypoint(std::size_t i) const;
-  /// Nominal command of an agent that is not in coverage mode.
-  Command leg_command(std::size_t i, const Pose& q) const;
+  /// Nominal command of an agent that is not in coverage mode. A leg aims at via_point's
+  /// detour around the obstacles in its way.
+  Command leg_command(std::size_t i, const Pose& q,
+                      const std::vector<Obstacle>& obstacles = {}) const;
 
   const std::vector<SupervisorEvent>& events() const { return events_; }
   int activations() const { return activations_; }
+  /// Robots sent alone because their footprint had been idle for a window.
+  int sends_alone() const { return sends_alone_; }
   /// The first time the stall test fired (also when the supervisor is disabled, which then
   /// only watches), and E at that time.
   std::optional<double> first_stall_time() const { return first_stall_time_; }
@@ -84,11 +99,13 @@ class Supervisor {
     double best_time = 0.0;
     double turned = 0.0;
     double turn_needed = 0.0;  ///< on arrival: the bearing of the target, rad
+    double idle_from = 0.0;    ///< since when its footprint has met no uncovered cell
   };
 
   bool stalled(double t, double E) const;
+  /// Sends the agents `who` (all of them: a team activation) to waypoints.
   void activate(double t, const CoverageMap& global, const std::vector<Pose>& poses,
-                const std::vector<Obstacle>& obstacles);
+                const std::vector<Obstacle>& obstacles, const std::vector<std::size_t>& who);
   /// A waypoint and the uncovered point it serves.
   struct Pick {
     Eigen::Vector2d waypoint, target;
@@ -121,6 +138,7 @@ class Supervisor {
   std::vector<std::uint8_t> candidate_;  ///< per cell, from mark_regions
   std::vector<SupervisorEvent> events_;
   int activations_ = 0;
+  int sends_alone_ = 0;
   std::optional<double> first_stall_time_;
   double uncovered_at_first_stall_ = 0.0;
 };

@@ -91,7 +91,8 @@ TEST(PaperScenario, SupervisorDrivesTheErrorToOnePercent) {
   Simulation sim(s, 1);
   while (sim.time() < s.duration - 1e-9 && sim.global_error() > 0.01) sim.step();
   EXPECT_LE(sim.global_error(), 0.01) << "at t = " << sim.time();
-  EXPECT_GE(sim.supervisor().activations(), 1);
+  // The team's stall test or the idle test sent someone somewhere.
+  EXPECT_GE(sim.supervisor().activations() + sim.supervisor().sends_alone(), 1);
 }
 
 // In safe mode no distance falls below r, in any shipped scene.
@@ -122,6 +123,7 @@ INSTANTIATE_TEST_SUITE_P(Shipped, SafeModeScene,
 const std::string kBackedIn = R"(name: backed_in
 world: bullet
 mode: paper
+physics: {walls: false}
 domain: {min: [0, 0], max: [20, 10]}
 grid: {resolution: 0.1}
 time: {dt: 0.01, duration: 5}
@@ -145,9 +147,17 @@ TEST(RearRule, RobotDoesNotBackIntoWhatItsRearRaysSee) {
   }
   EXPECT_NEAR(nearest, 0.8, 0.05);
   int blocked_steps = sim.robots()[0].strategy == StrategyCase::rear_blocked ? 1 : 0;
+  // The rear fan names what it saw.
+  bool saw_cylinder = false;
+  auto look = [&] {
+    for (const RearReading& r : sim.rear(0))
+      saw_cylinder = saw_cylinder || (r.kind == HitKind::obstacle && r.id == 0 && r.range);
+  };
+  look();
   while (sim.time() < s.duration - 1e-9) {
     const double before = distance();
     sim.step();
+    look();
     if (sim.robots()[0].strategy != StrategyCase::rear_blocked) continue;
     ++blocked_steps;
     // Told to back away, it holds: no reverse command and no step towards the cylinder.
@@ -156,10 +166,6 @@ TEST(RearRule, RobotDoesNotBackIntoWhatItsRearRaysSee) {
   }
   EXPECT_GT(blocked_steps, 0);
   EXPECT_EQ(sim.counters().rear_blocks, blocked_steps);
-  // The rear fan names what it saw.
-  bool saw_cylinder = false;
-  for (const RearReading& r : sim.rear(0))
-    saw_cylinder = saw_cylinder || (r.kind == HitKind::obstacle && r.id == 0 && r.range);
   EXPECT_TRUE(saw_cylinder);
   EXPECT_EQ(sim.counters().contact_onsets, 0);
 }

@@ -173,7 +173,7 @@ TEST(Safety, TheArenaKeepsTheBodyInsideD) {
   EXPECT_LT(closest, 2 * kSp.lookahead + 0.05);
 }
 
-TEST(Safety, InfeasibleBarriersBrakeWithinTheLimitsAndSaySo) {
+TEST(Safety, InfeasibleBarriersDegradeWithinTheLimitsAndSaySo) {
   // Squeezed between two robots 3 m apart (inside both barriers) at full speed forward.
   SafetyInput in = input({0, 0, 0}, {2.0, 0.0});
   in.previous = {2.0, 0.0};

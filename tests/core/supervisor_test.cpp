@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/unicycle.hpp"
 #include "world/kinematic_world.hpp"
 
 namespace covsim {
@@ -55,9 +56,15 @@ struct Rig {
   }
 };
 
+// The paper's supervisor: waypoints at the uncovered points, the team's stall test alone,
+// the regions of the first wave. The project's additions have their own tests below.
 SupervisorParams params(double window = 2.0) {
   SupervisorParams p;
   p.window = window;
+  p.standoff = 0.0;
+  p.edge_clearance = 0.0;
+  p.send_idle_robots = false;
+  p.min_region_area = 0.25;
   p.obstacle_clearance = 2.0;
   p.waypoint_separation = 3.0;
   return p;
@@ -271,8 +278,8 @@ TEST(SupervisorWaypoints, IgnoresUncoveredSpecksBelowMinRegionArea) {
   ASSERT_TRUE(rig.uncovered({1.25, 4.95}));  // in A
   ASSERT_TRUE(rig.uncovered({2.55, 2.55}));  // in B
   ASSERT_FALSE(rig.uncovered({2.0, 4.0}));
-  ASSERT_GT(SupervisorParams{}.min_region_area, 0.16);
-  ASSERT_LT(SupervisorParams{}.min_region_area, 0.36);
+  ASSERT_GT(params().min_region_area, 0.16);
+  ASSERT_LT(params().min_region_area, 0.36);
   const std::vector<Pose> poses = {{1.0, 5.0, 0.0}};
   Supervisor s(params(2.0), 1, 1);
   int k = 0;
@@ -475,6 +482,82 @@ TEST(SupervisorRandom, FallbackIsDeterministicForASeedAndInTheInterior) {
     }
   }
   EXPECT_GE(picks.size(), 2u);
+}
+
+// ---- the project's additions to the paper's supervisor ----
+
+TEST(ViaPoint, AimsRoundAnObstacleInTheWayAndStraightOtherwise) {
+  const std::vector<Obstacle> obs = {{Eigen::Vector2d(5.0, 0.3), 1.0, 1.0}};
+  // Straight through the obstacle: aim beside it, on the side the segment passes (below:
+  // the centre is above the line), clear of it by the clearance.
+  const Eigen::Vector2d via = via_point({0, 0}, {10, 0}, obs, 2.0);
+  EXPECT_LT(via.y(), 0.0);
+  EXPECT_GE((via - obs[0].centre).norm(), 1.0 + 2.0 - 1e-9);
+  EXPECT_GT(via.x(), 5.0);  // a little past the tangent point: it keeps rounding
+  // Clear of it, or behind the agent, or beside it: straight to the goal.
+  EXPECT_EQ(via_point({0, 5}, {10, 5}, obs, 2.0), Eigen::Vector2d(10, 5));
+  EXPECT_EQ(via_point({7, 0}, {12, 0}, obs, 2.0), Eigen::Vector2d(12, 0));
+  EXPECT_EQ(via_point({0, 0}, {4, 0}, obs, 2.0), Eigen::Vector2d(4, 0));  // goal near it
+  // Following the via point from the start rounds the obstacle, well clear of its surface,
+  // and arrives (keeping the safety distance is the barrier's and the surface rule's job;
+  // the detour keeps a leg from running into an obstacle and stopping there).
+  Pose q{0.0, 0.0, 0.0};
+  double closest = 1e9;
+  for (int k = 0; k < 4000 && (q.position() - Eigen::Vector2d(10, 0)).norm() > 0.2; ++k) {
+    const Eigen::Vector2d aim = via_point(q.position(), {10, 0}, obs, 2.0);
+    q = integrate_unicycle(q, go_to(q, aim, 1.0, 2.0), kDt);
+    closest = std::min(closest, (q.position() - obs[0].centre).norm() - 1.0);
+  }
+  EXPECT_LT((q.position() - Eigen::Vector2d(10, 0)).norm(), 0.25);
+  EXPECT_GT(closest, 0.5);
+}
+
+TEST(SupervisorStandoff, WaypointStopsShortOfTheUncoveredPointAndTheTurnFacesIt) {
+  const Rig rig;  // x < 4 covered; the agent at x = 1 in the covered part
+  const std::vector<Pose> poses = {{1.0, 5.0, kPi}};  // facing away from the hole
+  SupervisorParams p = params(2.0);
+  p.standoff = 2.0;
+  p.edge_clearance = 0.5;
+  Supervisor s(p, 1, 1);
+  int k = 0;
+  run_until(s, rig, poses, {false}, k, 5.0, [&] { return s.activations() > 0; });
+  ASSERT_TRUE(s.waypoint(0).has_value());
+  const Eigen::Vector2d w = *s.waypoint(0);
+  // The nearest uncovered point is 2 m from the waypoint, which is inside D by the edge
+  // clearance and on covered ground.
+  double nearest = 1e9;
+  for (int iy = 0; iy < rig.g.ny; ++iy) {
+    for (int ix = 0; ix < rig.g.nx; ++ix) {
+      const Eigen::Vector2d c(rig.g.centre_x(ix), rig.g.centre_y(iy));
+      if (rig.uncovered(c)) nearest = std::min(nearest, (c - w).norm());
+    }
+  }
+  EXPECT_GT(nearest, 1.8) << w.transpose();
+  EXPECT_LT(nearest, 2.0 + 1e-9) << w.transpose();
+  EXPECT_GE(w.x(), 0.5);
+  EXPECT_FALSE(rig.uncovered(w));
+  // Arrived, it turns towards the point (the short way: from heading pi, to the left or
+  // right as the bearing says) rather than always left.
+  std::vector<Pose> at = {{w.x(), w.y(), kPi}};
+  run_until(s, rig, at, {false}, k, 10.0, [&] { return s.mode(0) == AgentMode::turning; });
+  ASSERT_EQ(s.mode(0), AgentMode::turning);
+  const Command c = s.leg_command(0, at[0]);
+  EXPECT_EQ(c.u, 0.0);
+  EXPECT_NE(c.omega, 0.0);
+}
+
+TEST(SupervisorIdle, ARobotWhoseFootprintMeetsNothingIsSentAlone) {
+  const Rig rig;
+  // Two agents: one keeps touching uncovered cells (E keeps... the test feeds it), one idle.
+  const std::vector<Pose> poses = {{1.0, 5.0, 0.0}, {1.0, 2.0, 0.0}};
+  SupervisorParams p = params(2.0);
+  p.send_idle_robots = true;
+  Supervisor s(p, 2, 1);
+  for (int k = 0; k < 300; ++k) s.update(k * kDt, rig.map, poses, rig.obstacles, {true, false});
+  EXPECT_EQ(s.mode(0), AgentMode::coverage);
+  EXPECT_EQ(s.mode(1), AgentMode::to_waypoint);
+  EXPECT_EQ(s.activations(), 0);  // not a team activation
+  EXPECT_EQ(s.sends_alone(), 1);
 }
 
 }  // namespace

@@ -11,7 +11,8 @@ time: {dt: 0.01, duration: 30}
 sensing: {range: 3, half_angle_deg: 30}
 coverage: {c_star: 0.7, k_u: 0.3, k_omega: 1.0}
 avoidance: {r: 1.5, detection_radius: 3}
-supervisor: {enabled: true, window: 0.5, stall_rate: 10, min_region_area: 0.01, give_up_time: 3}
+supervisor: {enabled: true, window: 0.5, stall_rate: 10, min_region_area: 0.01, give_up_time: 3,
+             standoff: 0, edge_clearance: 0}
 robots:
   body_radius: 0.4
   poses:
