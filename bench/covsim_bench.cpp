@@ -75,12 +75,15 @@ BENCHMARK(BM_FootprintCells)
 // the Bullet world (kinematic = 0) or the kinematic one (1). span = 0 runs until E <= 1 %
 // (as `covsim run` does); span = 200 runs exactly the first 200 s, where E is still above
 // 1 % in both worlds, so that the two worlds simulate the same span: their ratio is the cost
-// of the physics.
+// of the physics. ideal = 1 runs the paper's instant unicycle (robots.profile: ideal) instead
+// of the default driven profile: with span 200 the three rows give the cost of driven
+// dynamics against the kinematic world and against imposed velocities.
 void BM_PaperRun(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(0));
   const bool kinematic = state.range(1) != 0;
   const std::int64_t span = state.range(2);
   std::vector<Override> overrides{{"world", kinematic ? "kinematic" : "bullet"}};
+  if (state.range(3) != 0) overrides.push_back({"robots.profile", "ideal"});
   if (span > 0) overrides.push_back({"time.duration", std::to_string(span)});
   const Scene scene = load_scene(paper_scene(), overrides);
   double sim_s = 0.0, wall_s = 0.0;
@@ -99,13 +102,14 @@ void BM_PaperRun(benchmark::State& state) {
   state.counters["sim_s"] = sim_s / static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_PaperRun)
-    ->Args({1, 1, 0})
-    ->Args({1, 0, 0})
-    ->Args({2, 1, 0})
-    ->Args({2, 0, 0})
-    ->Args({1, 1, 200})
-    ->Args({1, 0, 200})
-    ->ArgNames({"threads", "kinematic", "span"})
+    ->Args({1, 1, 0, 0})
+    ->Args({1, 0, 0, 0})
+    ->Args({2, 1, 0, 0})
+    ->Args({2, 0, 0, 0})
+    ->Args({1, 1, 200, 0})
+    ->Args({1, 0, 200, 0})
+    ->Args({1, 0, 200, 1})
+    ->ArgNames({"threads", "kinematic", "span", "ideal"})
     ->Unit(benchmark::kSecond)
     ->UseRealTime()
     ->Iterations(1);

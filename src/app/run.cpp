@@ -211,6 +211,7 @@ JsonObject summary_of(const Scene& s, const StepRecord& rec, double wall_s,
     limits.add_null("max_speed");
   else
     limits.add("max_speed", reach);
+  limits.add("max_abs_u", c.max_abs_u);
   limits.add("speed_binds", c.speed_binds);
   limits.add("acceleration_binds", c.accel_binds);
   if (s.limits.u_max)

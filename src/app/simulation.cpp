@@ -268,6 +268,7 @@ void Simulation::control(std::size_t i, const Pose& q) {
   if (drive.speed_bound) ++counters_.speed_binds;
   if (drive.accel_bound) ++counters_.accel_binds;
   rs.cmd = drive.cmd;
+  counters_.max_abs_u = std::max(counters_.max_abs_u, std::abs(rs.cmd.u));
   // A committed rear turn that the safety layer forbids (a barrier beside the look-ahead
   // point) is given up after kTurnBlockedTime: the other way round is tried.
   const bool turn_refused = sr.which == StrategyCase::rear_blocked &&
