@@ -1,6 +1,7 @@
 # Crowded: twelve robots in a 20 x 20 domain, placed from the seed at least 3.2 m apart
-# (just above r = 3), with the safety layer (mode: safe, a control barrier filter on u) and
-# the supervisor. Stresses the pairwise avoidance where many neighbours are near at once.
+# (just above r = 3; they cannot all be R_d = 6 m apart, and the run warns so), with the
+# safety layer (mode: safe, a control barrier filter on u and omega) and the supervisor.
+# Stresses the pairwise avoidance where many neighbours are near at once.
 name: crowded
 seed: 1
 mode: safe

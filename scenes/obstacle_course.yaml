@@ -1,7 +1,8 @@
 # Obstacle course: six robots cover a 30 x 30 domain among eight cylinders of mixed radii,
-# with the supervisor and the safety layer. The paper's parameters otherwise (R = 6, r = 3,
-# alpha = pi/6, C* = 0.7); obstacles count as neighbours that do not move, their radius
-# added to r and R_d.
+# with the supervisor and the safety layer, in a walled arena. The paper's parameters
+# otherwise (R = 6, r = 3, alpha = pi/6, C* = 0.7); obstacles limit the speed towards their
+# surface (avoidance.obstacles: surface). Covering it to 0.1 % takes 440-1130 s (README), so
+# the run may last 1200 s and stops once E <= 0.1 %.
 name: obstacle_course
 seed: 3
 mode: safe
@@ -9,7 +10,7 @@ world: bullet
 physics: {substep_hz: 240, walls: true, wall_height: 0.5}
 domain: {min: [0, 0], max: [30, 30]}
 grid: {resolution: 0.05}
-time: {dt: 0.01, duration: 600}
+time: {dt: 0.01, duration: 1200}
 stop_when_covered: true
 covered_threshold: 0.001
 sensing: {range: 6, half_angle: 0.5235987755982988}    # alpha = pi/6

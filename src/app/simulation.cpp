@@ -68,6 +68,7 @@ Simulation::Simulation(const Scene& scene, int threads)
       grid_(neighbour_radius(scene)),
       neighbours_(scene.robots.size()),
       rear_(scene.robots.size()),
+      patch_uncovered_(scene.robots.size(), std::numeric_limits<std::int64_t>::max()),
       turn_commit_(scene.robots.size(), 0),
       turn_refused_for_(scene.robots.size(), 0.0),
       turn_kept_until_(scene.robots.size(), -1.0),
@@ -157,10 +158,14 @@ void Simulation::step() {
   team_.step(poses, scene_.dt, threads_);
   // Whether each footprint touches uncovered area: a turning agent resumes on it, an agent
   // whose footprint has long touched none is idle.
-  std::vector<bool> touches(n, false);
-  for (std::size_t i = 0; i < n; ++i)
-    touches[i] = uncovered_in_patch(team_.global_map(), team_.patch(i)) > 0;
-  supervisor_.update(t_, team_.global_map(), poses, scene_.obstacles, touches);
+  std::vector<bool> touches(n, false), progressing(n, false);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::int64_t count = uncovered_in_patch(team_.global_map(), team_.patch(i));
+    touches[i] = count > 0;
+    progressing[i] = count < patch_uncovered_[i];
+    patch_uncovered_[i] = count;
+  }
+  supervisor_.update(t_, team_.global_map(), poses, scene_.obstacles, touches, progressing);
 
   for (std::size_t i = 0; i < n; ++i) control(i, poses[i]);
 
@@ -250,6 +255,7 @@ void Simulation::control(std::size_t i, const Pose& q) {
     in.u_max = scene_.limits.u_max;
     in.omega_max = scene_.limits.omega_max;
     in.escape = rs.deadlock;
+    in.escape_angle = escape_angle(sp, deadlock_[i]);
     const SafetyResult f = safety_filter(sp, scene_.profile, in, neighbours_[i]);
     c = f.cmd;
     rs.safety_modified = f.modified;

@@ -85,11 +85,12 @@ class Simulation {
   std::vector<std::vector<RearReading>> rear_;
   std::vector<Ray> rays_;
   std::vector<RayHit> hits_;
-  std::vector<std::uint8_t> below_r_;     ///< per robot pair and robot-obstacle pair
-  std::vector<std::uint8_t> touching_;    ///< per body pair, for contact onsets
-  std::vector<int> turn_commit_;          ///< the rear rule's turn, kept while blocked
-  std::vector<double> turn_refused_for_;  ///< s the safety layer has refused that turn
-  std::vector<double> turn_kept_until_;   ///< the turn is remembered until then
+  std::vector<std::uint8_t> below_r_;          ///< per robot pair and robot-obstacle pair
+  std::vector<std::uint8_t> touching_;         ///< per body pair, for contact onsets
+  std::vector<std::int64_t> patch_uncovered_;  ///< uncovered cells in each footprint, last step
+  std::vector<int> turn_commit_;               ///< the rear rule's turn, kept while blocked
+  std::vector<double> turn_refused_for_;       ///< s the safety layer has refused that turn
+  std::vector<double> turn_kept_until_;        ///< the turn is remembered until then
   std::vector<DeadlockState> deadlock_;
   double t_ = 0.0;
   std::int64_t steps_ = 0;

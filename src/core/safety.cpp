@@ -81,9 +81,16 @@ bool update_deadlock(const SafetyParams& sp, DeadlockState& d, const SafetyResul
                     std::hypot(wanted.u, l * wanted.omega) > 2.0 * sp.deadlock_speed;
   d.held_for = held && !escaping(d, t) ? d.held_for + dt : 0.0;
   if (d.held_for < sp.deadlock_time) return false;
+  // Held again within a moment of the last escape's end: that escape did not free it.
+  d.streak =
+      d.escape_until >= 0.0 && t - d.escape_until < sp.deadlock_time + 0.5 ? d.streak + 1 : 0;
   d.escape_until = t + dt + sp.escape_time;
   d.held_for = 0.0;
   return true;
+}
+
+double escape_angle(const SafetyParams& sp, const DeadlockState& d) {
+  return sp.escape_angle * static_cast<double>(1 + d.streak % 3);
 }
 
 SafetyResult safety_filter(const SafetyParams& sp, const RobotProfile& profile,
@@ -125,8 +132,9 @@ SafetyResult safety_filter(const SafetyParams& sp, const RobotProfile& profile,
   }
   if (in.arena) {
     const Domain& d = *in.arena;
-    const double keep = in.body_radius + l;
-    // h = distance of p inside the edge minus `keep`; dh/dt = +-p'_x or +-p'_y.
+    const double keep = in.body_radius + l + sp.margin;
+    // h = distance of p inside the edge minus `keep` (the margin keeps the body off a wall on
+    // D's edge); dh/dt = +-p'_x or +-p'_y.
     const double hs[4] = {p.x() - d.xmin - keep, d.xmax - p.x() - keep, p.y() - d.ymin - keep,
                           d.ymax - p.y() - keep};
     const double sx[4] = {1, -1, 0, 0};
@@ -137,7 +145,7 @@ SafetyResult safety_filter(const SafetyParams& sp, const RobotProfile& profile,
     }
   }
 
-  const Command wish = in.escape ? turned_right(in.nominal, l, sp.escape_angle) : in.nominal;
+  const Command wish = in.escape ? turned_right(in.nominal, l, in.escape_angle) : in.nominal;
   SafetyResult out;
   std::optional<std::pair<double, double>> y = nearest_feasible(cs, wish.u, l * wish.omega);
   if (!y) {

@@ -30,7 +30,8 @@ struct SafetyParams {
   /// Deadlock rule: a robot that wants to move but is held below `deadlock_speed` by a
   /// binding barrier for `deadlock_time` seconds turns its wish to the right by
   /// `escape_angle` for `escape_time` seconds (every robot keeps right, so a symmetric jam
-  /// unwinds the same way whoever is in it).
+  /// unwinds the same way whoever is in it); if it is held again at once, by twice that, then
+  /// three times (a robot wedged between two obstacles' barriers backs out).
   double deadlock_speed = 0.05;              ///< m/s
   double deadlock_time = 2.0;                ///< s
   double escape_time = 3.0;                  ///< s
@@ -47,7 +48,8 @@ struct SafetyInput {
   std::optional<Domain> arena;  ///< the body stays inside it
   std::optional<double> u_max;  ///< the scene's extra limits
   std::optional<double> omega_max;
-  bool escape = false;  ///< the deadlock rule is on: the wish is turned right
+  bool escape = false;        ///< the deadlock rule is on: the wish is turned right
+  double escape_angle = 0.0;  ///< by this much (escape_angle(sp, state))
 };
 
 struct SafetyResult {
@@ -72,7 +74,11 @@ SafetyResult safety_filter(const SafetyParams& sp, const RobotProfile& profile,
 struct DeadlockState {
   double held_for = 0.0;       ///< s held near standstill by a barrier while wanting to move
   double escape_until = -1.0;  ///< the rule steers in steps that start before this time
+  int streak = 0;              ///< escapes in a row that left the robot held again at once
 };
+/// The angle the wish is turned by now: escape_angle, twice it, three times it (the robot
+/// backs out) for successive escapes that did not free it, then round again.
+double escape_angle(const SafetyParams& sp, const DeadlockState& d);
 inline bool escaping(const DeadlockState& d, double t) { return t < d.escape_until; }
 /// After the filter of the step from t: counts the time held and starts the rule once it
 /// reaches deadlock_time (returns true then). `wanted` is the command before the filter.

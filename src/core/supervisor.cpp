@@ -87,7 +87,8 @@ bool Supervisor::stalled(double t, double E) const {
 
 void Supervisor::update(double t, const CoverageMap& global, const std::vector<Pose>& poses,
                         const std::vector<Obstacle>& obstacles,
-                        const std::vector<bool>& touches_uncovered) {
+                        const std::vector<bool>& touches_uncovered,
+                        const std::vector<bool>& progressing) {
   const double E = global.uncovered_fraction();
   const double elapsed = t - last_t_;
   last_t_ = t;
@@ -98,7 +99,11 @@ void Supervisor::update(double t, const CoverageMap& global, const std::vector<P
     Agent& a = agents_[i];
     if (a.mode == AgentMode::to_waypoint) {
       const double dist = (a.waypoint - poses[i].position()).norm();
-      if (dist < p_.arrive_tolerance) {
+      // With a stand-off the waypoint only guides: anywhere at the stand-off from the target
+      // sees it as well, and another robot may hold the waypoint itself.
+      const bool near_target = p_.standoff > 0.0 && (a.target - poses[i].position()).norm() <=
+                                                        p_.standoff + p_.arrive_tolerance;
+      if (dist < p_.arrive_tolerance || near_target) {
         a.mode = AgentMode::turning;
         a.turned = 0.0;
         const Eigen::Vector2d to = a.target - poses[i].position();
@@ -125,7 +130,8 @@ void Supervisor::update(double t, const CoverageMap& global, const std::vector<P
       }
     }
     any_leg = any_leg || a.mode != AgentMode::coverage;
-    if (a.mode != AgentMode::coverage || touches_uncovered[i]) a.idle_from = t;
+    const bool busy = progressing.empty() ? touches_uncovered[i] : progressing[i];
+    if (a.mode != AgentMode::coverage || busy) a.idle_from = t;
   }
   // A robot whose footprint has met no uncovered cell for a window is stalled on its own,
   // while the rest of the team may still be covering (E then keeps falling and the team's
@@ -307,12 +313,18 @@ void Supervisor::activate(double t, const CoverageMap& global, const std::vector
                           const std::vector<Obstacle>& obstacles,
                           const std::vector<std::size_t>& who) {
   mark_regions(global);
-  // Waypoints of agents already on a leg are taken.
-  std::vector<Eigen::Vector2d> taken;
-  for (const Agent& a : agents_) {
-    if (a.mode != AgentMode::coverage) taken.push_back(a.waypoint);
-  }
+  // Waypoints of agents already on a leg are taken; with stand-offs, so are the places of
+  // the agents that stay (a waypoint inside another robot's barrier cannot be reached).
   const bool team = who.size() == agents_.size();
+  std::vector<Eigen::Vector2d> taken;
+  for (std::size_t j = 0; j < agents_.size(); ++j) {
+    if (agents_[j].mode != AgentMode::coverage) {
+      taken.push_back(agents_[j].waypoint);
+    } else if (p_.standoff > 0.0 && std::find(who.begin(), who.end(), j) == who.end()) {
+      taken.push_back(poses[j].position());
+    }
+  }
+  const std::size_t abandoned_before = abandoned_.size();
   std::vector<SupervisorEvent> sent;
   for (std::size_t i : who) {
     Agent& a = agents_[i];
@@ -339,6 +351,13 @@ void Supervisor::activate(double t, const CoverageMap& global, const std::vector
         {t, SupervisorEvent::Kind::activated, static_cast<int>(i), pick->waypoint, random_pick});
   }
   if (team) history_.clear();
+  if (sent.empty() && abandoned_before > 0 && p_.standoff > 0.0) {
+    // Every point left was given up once: the trips failed for reasons that pass (other
+    // robots in the way), so forget them and try again rather than stall for good.
+    abandoned_.clear();
+    activate(t, global, poses, obstacles, who);
+    return;
+  }
   if (sent.empty()) {
     // Nothing left worth a trip (only specks below min_region_area, or nothing feasible):
     // not an activation; the stall test starts afresh.

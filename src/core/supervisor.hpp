@@ -32,7 +32,9 @@ struct SupervisorParams {
   /// 0: an agent is sent to the uncovered point itself (the paper). > 0: to a point this far
   /// short of it, from where it turns to face it: the point is then inside its cone (at
   /// R / 2 for the default), and a point next to an obstacle, too close to it for a
-  /// waypoint, can still be seen from one.
+  /// waypoint, can still be seen from one. It arrives anywhere within the stand-off of the
+  /// point; waypoints keep waypoint_separation from the robots that stay; when every point
+  /// left was given up once, the given-up list is forgotten rather than the team stalling.
   double standoff = 3.0;        ///< m
   double edge_clearance = 1.0;  ///< m: waypoints at least this far inside D
   /// Also send a robot alone once its footprint has met no uncovered cell for `window`
@@ -70,8 +72,14 @@ class Supervisor {
 
   /// Once per step after coverage integration. `touches_uncovered[i]`: agent i's footprint
   /// overlaps cells with global Q < C* (for every agent: the idle test needs it).
+  /// `progressing[i]`: agent i's footprint brought a cell to C* or left one this step (its
+  /// count of uncovered cells fell); empty: the same as touches_uncovered. An agent in
+  /// coverage mode that has not progressed for a window is idle (send_idle_robots): one
+  /// that waits at a barrier while cells at the rim of its footprint, where S is nearly
+  /// zero, creep towards C* is idle too.
   void update(double t, const CoverageMap& global, const std::vector<Pose>& poses,
-              const std::vector<Obstacle>& obstacles, const std::vector<bool>& touches_uncovered);
+              const std::vector<Obstacle>& obstacles, const std::vector<bool>& touches_uncovered,
+              const std::vector<bool>& progressing = {});
 
   AgentMode mode(std::size_t i) const { return agents_[i].mode; }
   std::optional<Eigen::Vector2d> waypoint(std::size_t i) const;

@@ -169,8 +169,9 @@ TEST(Safety, TheArenaKeepsTheBodyInsideD) {
     closest = std::min(closest, q.x - 0.4);
   }
   EXPECT_GE(closest, 0.0);
-  // The look-ahead point is l ahead: facing the edge, the body stops 2 l short of it.
-  EXPECT_LT(closest, 2 * kSp.lookahead + 0.05);
+  // The look-ahead point is l ahead: facing the edge, the body stops 2 l + margin short of it.
+  EXPECT_GE(closest, kSp.margin - 1e-3);
+  EXPECT_LT(closest, 2 * kSp.lookahead + kSp.margin + 0.05);
 }
 
 TEST(Safety, InfeasibleBarriersDegradeWithinTheLimitsAndSaySo) {
@@ -301,7 +302,8 @@ struct Traffic {
   double min_distance = std::numeric_limits<double>::infinity();
   std::vector<double> arrived;  ///< time of arrival, or -1
   int deadlocks = 0;
-  double longest_still = 0.0;  ///< longest time a robot not yet arrived stood (< 1 cm/s)
+  double longest_still = 0.0;   ///< longest time a robot not yet arrived stood (< 1 cm/s)
+  bool paper_strategy = false;  ///< the paper's switching strategy alone instead of the filter
 
   void run(double seconds, const RobotProfile& p) {
     const double dt = 0.01;
@@ -325,7 +327,15 @@ struct Traffic {
         if (done && arrived[i] < 0) arrived[i] = t;
         SafetyInput in = input(q[i], done ? Command{} : go_to(q[i], goal[i], speed, 2.0));
         in.previous = cmd[i];
+        if (paper_strategy) {
+          AvoidanceParams ap;
+          ap.k_i = 10.558488859080224;  // the paper scene's k_i
+          const Command c = switching_strategy(ap, q[i], in.nominal, nb, {}, 1.0).cmd;
+          next[i] = drive_command(p, cmd[i], c, dt).cmd;
+          continue;
+        }
         in.escape = escaping(dl[i], t);
+        in.escape_angle = escape_angle(kSp, dl[i]);
         const SafetyResult r = safety_filter(kSp, p, in, nb);
         if (update_deadlock(kSp, dl[i], r, in.nominal, t, dt)) ++deadlocks;
         next[i] = drive_command(p, cmd[i], r.cmd, dt).cmd;
@@ -373,11 +383,11 @@ TEST(SafetyClosedLoop, HeadOnDeadlockIsDetectedAndResolved) {
   EXPECT_GE(tr.min_distance, kSp.r + kSp.margin - 1e-3);
 }
 
-TEST(SafetyClosedLoop, TwentyRobotsToRandomGoalsKeepMovingAndMostArrive) {
+// 20 robots, starts and goals at random in 30 x 30 m, each set at least 4 m apart: three
+// times the paper scene's density, every path crossing others.
+Traffic twenty_robots() {
   std::mt19937 rng(99);
   Traffic tr;
-  // Starts and goals at random in 30 x 30 m, each set at least 4 m apart: three times the
-  // paper scene's density, every path crossing others.
   auto scatter = [&](std::vector<Eigen::Vector2d>& pts) {
     while (pts.size() < 20) {
       const Eigen::Vector2d p(uniform(rng, 0, 30), uniform(rng, 0, 30));
@@ -392,12 +402,48 @@ TEST(SafetyClosedLoop, TwentyRobotsToRandomGoalsKeepMovingAndMostArrive) {
   for (const Eigen::Vector2d& p : starts) tr.q.push_back({p.x(), p.y(), uniform(rng, -kPi, kPi)});
   tr.goal = goals;
   tr.speed = 0.5;
+  return tr;
+}
+
+TEST(SafetyClosedLoop, TwentyRobotsToRandomGoalsKeepMovingAndMostArrive) {
+  Traffic tr = twenty_robots();
   tr.run(200.0, jackal());
   int arrived = 0;
   for (double a : tr.arrived) arrived += a >= 0.0 ? 1 : 0;
   EXPECT_GE(arrived, 15);
   EXPECT_LT(tr.longest_still, 30.0);
   EXPECT_GE(tr.min_distance, kSp.r + kSp.margin - 1e-3);
+}
+
+// The README's encounter table: the side-on crossings and the 20 robots, the safety layer
+// against the paper's switching strategy alone (both through the jackal's drive). The
+// numbers are recorded as test properties; the assertions are the safety layer's.
+TEST(SafetyClosedLoop, EncounterTable) {
+  for (int paper = 0; paper < 2; ++paper) {
+    for (double behind : {0.0, 0.5, 1.0, 2.0}) {
+      Traffic tr;
+      tr.paper_strategy = paper != 0;
+      tr.q = {{-8.0, 0.0, 0.0}, {0.0, -8.0 - behind, kPi / 2}};
+      tr.goal = {{12.0, 0.0}, {0.0, 12.0}};
+      tr.run(150.0, jackal());
+      const double through = std::max(tr.arrived[0], tr.arrived[1]);
+      const bool both = tr.arrived[0] >= 0.0 && tr.arrived[1] >= 0.0;
+      const std::string key = std::string(paper ? "paper" : "safe") + "_side_on_" +
+                              std::to_string(static_cast<int>(behind * 10));
+      RecordProperty(key + "_both_arrived_s", both ? std::to_string(through) : "never");
+      RecordProperty(key + "_min_distance_m", std::to_string(tr.min_distance));
+      if (!paper) EXPECT_TRUE(both && tr.min_distance >= kSp.r + kSp.margin - 1e-3);
+    }
+    Traffic tr = twenty_robots();
+    tr.paper_strategy = paper != 0;
+    tr.run(200.0, jackal());
+    int arrived = 0;
+    for (double a : tr.arrived) arrived += a >= 0.0 ? 1 : 0;
+    const std::string key = std::string(paper ? "paper" : "safe") + "_twenty";
+    RecordProperty(key + "_arrived", arrived);
+    RecordProperty(key + "_min_distance_m", std::to_string(tr.min_distance));
+    RecordProperty(key + "_longest_still_s", std::to_string(tr.longest_still));
+  }
 }
 
 }  // namespace
