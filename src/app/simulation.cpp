@@ -228,6 +228,14 @@ void Simulation::control(std::size_t i, const Pose& q) {
   // The rear rule's turn is kept for kTurnMemory after the robot leaves rear_blocked: it
   // leaves with the neighbour at the cone's edge, and a fresh choice on re-entry would turn
   // it back and forth across that edge.
+  // In safe mode the barrier guards every direction: a robot that may not back away keeps
+  // its controller's command under the barrier instead of turning in place, which in a crowd
+  // could be refused both ways for good (counted in rear_blocks, logged as coverage).
+  if (scene_.mode == ControlMode::safe && sr.which == StrategyCase::rear_blocked) {
+    ++counters_.rear_blocks;
+    sr.cmd = nominal;
+    sr.which = StrategyCase::coverage;
+  }
   if (sr.which == StrategyCase::rear_blocked) {
     turn_commit_[i] = sr.turn;
     turn_kept_until_[i] = t_ + kTurnMemory;
