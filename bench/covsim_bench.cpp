@@ -136,7 +136,7 @@ void BM_WorldSecond(benchmark::State& state) {
     world = std::make_unique<KinematicWorld>(poses, 0.4, obstacles);
   } else {
     const RobotBody body{load_mesh(std::string(COVSIM_SOURCE_DIR) + "/assets/robot.obj"), 0.4, 10.0,
-                         0.5};
+                         0.5, std::nullopt};
     world = std::make_unique<BulletWorld>(
         poses, body, obstacles, BulletConfig{240.0, false, Domain{0, 0, side, side}, 0.5});
   }

@@ -147,7 +147,9 @@ TEST(Safety, ResultMeetsEveryBarrierAndLimitAndIsTheNearestSuchCommand) {
     for (int a = -20; a <= 20; ++a) {
       for (int b = -20; b <= 20; ++b) {
         const Command c{in.previous.u + a * 0.01, in.previous.omega + b * 0.0125};
-        if (ok(c)) ASSERT_GE(cost(c), best - 1e-9) << n;
+        if (ok(c)) {
+          ASSERT_GE(cost(c), best - 1e-9) << n;
+        }
       }
     }
     if (r.modified) ++modified;
@@ -432,7 +434,9 @@ TEST(SafetyClosedLoop, EncounterTable) {
                               std::to_string(static_cast<int>(behind * 10));
       RecordProperty(key + "_both_arrived_s", both ? std::to_string(through) : "never");
       RecordProperty(key + "_min_distance_m", std::to_string(tr.min_distance));
-      if (!paper) EXPECT_TRUE(both && tr.min_distance >= kSp.r + kSp.margin - 1e-3);
+      if (!paper) {
+        EXPECT_TRUE(both && tr.min_distance >= kSp.r + kSp.margin - 1e-3);
+      }
     }
     Traffic tr = twenty_robots();
     tr.paper_strategy = paper != 0;

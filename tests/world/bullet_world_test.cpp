@@ -42,7 +42,7 @@ TriangleMesh prism_chassis() {
   return m;
 }
 
-RobotBody prism_body() { return RobotBody{prism_chassis(), kRadius, 10.0, 0.5}; }
+RobotBody prism_body() { return RobotBody{prism_chassis(), kRadius, 10.0, 0.5, std::nullopt}; }
 
 BulletConfig free_config() { return BulletConfig{}; }
 
