@@ -101,8 +101,9 @@ void Supervisor::update(double t, const CoverageMap& global, const std::vector<P
       const double dist = (a.waypoint - poses[i].position()).norm();
       // With a stand-off the waypoint only guides: anywhere at the stand-off from the target
       // sees it as well, and another robot may hold the waypoint itself.
-      const bool near_target = p_.standoff > 0.0 && (a.target - poses[i].position()).norm() <=
-                                                        p_.standoff + p_.arrive_tolerance;
+      const bool near_target =
+          p_.standoff > 0.0 && (a.target - poses[i].position()).norm() <=
+                                   (a.waypoint - a.target).norm() + p_.arrive_tolerance;
       if (dist < p_.arrive_tolerance || near_target) {
         a.mode = AgentMode::turning;
         a.turned = 0.0;
@@ -239,12 +240,17 @@ std::optional<Eigen::Vector2d> Supervisor::waypoint_for(
   // Around p at the standoff, starting on the side `from` is on, alternating left and right.
   const Eigen::Vector2d back = from - p;
   const double a0 = back.squaredNorm() > 0.0 ? std::atan2(back.y(), back.x()) : 0.0;
+  // At the stand-off first, then half as far again (still inside an R of twice the
+  // stand-off): a point hugging an obstacle has no waypoint at the stand-off that keeps
+  // obstacle_clearance from the obstacle, but one farther out does.
   constexpr int kDirections = 24;
-  for (int k = 0; k < kDirections; ++k) {
-    const int step = (k + 1) / 2 * (k % 2 == 0 ? 1 : -1);
-    const double a = a0 + kTwoPi * step / kDirections;
-    const Eigen::Vector2d w = p + p_.standoff * Eigen::Vector2d(std::cos(a), std::sin(a));
-    if (inside(w) && feasible(w, obstacles, taken)) return w;
+  for (const double reach : {p_.standoff, 1.5 * p_.standoff}) {
+    for (int k = 0; k < kDirections; ++k) {
+      const int step = (k + 1) / 2 * (k % 2 == 0 ? 1 : -1);
+      const double a = a0 + kTwoPi * step / kDirections;
+      const Eigen::Vector2d w = p + reach * Eigen::Vector2d(std::cos(a), std::sin(a));
+      if (inside(w) && feasible(w, obstacles, taken)) return w;
+    }
   }
   return std::nullopt;
 }
