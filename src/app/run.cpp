@@ -190,6 +190,11 @@ JsonObject summary_of(const Scene& s, const StepRecord& rec, double wall_s,
   safety.add("avoidance_steps", c.avoid_steps);
   safety.add("rear_blocks", c.rear_blocks);
   safety.add("infeasible_steps", c.safety_infeasible);
+  JsonObject unmet;
+  unmet.add("robot", c.infeasible_robot);
+  unmet.add("obstacle", c.infeasible_obstacle);
+  unmet.add("arena", c.infeasible_arena);
+  safety.add("infeasible_unmet", unmet);
   safety.add("deadlocks_resolved", c.deadlocks);
 
   JsonObject arena;

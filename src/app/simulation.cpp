@@ -268,7 +268,12 @@ void Simulation::control(std::size_t i, const Pose& q) {
     c = f.cmd;
     rs.safety_modified = f.modified;
     if (f.modified) ++counters_.safety_interventions;
-    if (!f.feasible) ++counters_.safety_infeasible;
+    if (!f.feasible) {
+      ++counters_.safety_infeasible;
+      counters_.infeasible_robot += f.infeasible_robot ? 1 : 0;
+      counters_.infeasible_obstacle += f.infeasible_obstacle ? 1 : 0;
+      counters_.infeasible_arena += f.infeasible_arena ? 1 : 0;
+    }
     if (update_deadlock(sp, deadlock_[i], f, rs.wanted, t_, scene_.dt)) ++counters_.deadlocks;
   } else {
     if (scene_.limits.u_max) c.u = clamp_abs(c.u, *scene_.limits.u_max, counters_.u_limit_binds);

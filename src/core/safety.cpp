@@ -189,7 +189,6 @@ SafetyResult safety_filter(const SafetyParams& sp, const RobotProfile& profile,
     const double scale = std::abs(c.gu) + std::abs(c.gs) + std::abs(c.b) + 1.0;
     const bool active = !out.feasible || c.gu * y->first + c.gs * y->second <= c.b + 1e-9 * scale;
     out.binding |= active;
-    out.binding_robot |= active && c.kind == HalfPlane::Kind::robot;
   }
   out.modified = out.cmd.u != in.nominal.u || out.cmd.omega != in.nominal.omega;
   return out;

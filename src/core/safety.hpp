@@ -54,10 +54,9 @@ struct SafetyInput {
 
 struct SafetyResult {
   Command cmd;
-  bool modified = false;       ///< the layer changed the command
-  bool binding = false;        ///< a barrier is active at the command
-  bool binding_robot = false;  ///< one of them is another robot's
-  bool feasible = true;        ///< false: no command met every barrier within the limits
+  bool modified = false;  ///< the layer changed the command
+  bool binding = false;   ///< a barrier is active at the command
+  bool feasible = true;   ///< false: no command met every barrier within the limits
   /// When infeasible, which kinds of barrier could not be met together (robot pairs,
   /// obstacles, the arena); the command then relaxes all barriers by the least common slack
   /// that the limits can meet: it restores separation as fast as the robot can.
