@@ -117,31 +117,38 @@ SafetyResult safety_filter(const SafetyParams& sp, const RobotProfile& profile,
   }
 
   std::vector<HalfPlane> cs = limits;
+  // Robot pairs act through the look-ahead points, so that two robots steer round each
+  // other. Obstacles and the arena act on the axle: they do not move, a leg's detour steers
+  // round them, and a barrier on the look-ahead point would forbid turning in place beside
+  // them (the point swings towards the obstacle), pinning a robot that must turn away.
+  const Eigen::Vector2d x = in.q.position();
   for (const Neighbour& nb : neighbours) {
-    Eigen::Vector2d other = nb.position;
-    double rs = sp.r + sp.margin + nb.radius + l;
-    if (!nb.is_obstacle) {
-      other += l * Eigen::Vector2d(std::cos(nb.heading), std::sin(nb.heading));
-      rs += l;
+    if (nb.is_obstacle) {
+      const double rs = sp.r + sp.margin + nb.radius;
+      const Eigen::Vector2d delta = x - nb.position;
+      const double h = delta.squaredNorm() - rs * rs;
+      cs.push_back({2.0 * delta.dot(e), 0.0, -sp.gamma * h, HalfPlane::Kind::obstacle});
+      continue;
     }
+    const Eigen::Vector2d other =
+        nb.position + l * Eigen::Vector2d(std::cos(nb.heading), std::sin(nb.heading));
+    const double rs = sp.r + sp.margin + 2.0 * l;
     const Eigen::Vector2d delta = p - other;
     const double h = delta.squaredNorm() - rs * rs;
-    const double share = nb.is_obstacle ? 1.0 : 0.5;
-    cs.push_back({2.0 * delta.dot(e), 2.0 * delta.dot(n), -sp.gamma * share * h,
-                  nb.is_obstacle ? HalfPlane::Kind::obstacle : HalfPlane::Kind::robot});
+    cs.push_back(
+        {2.0 * delta.dot(e), 2.0 * delta.dot(n), -sp.gamma * 0.5 * h, HalfPlane::Kind::robot});
   }
   if (in.arena) {
     const Domain& d = *in.arena;
-    const double keep = in.body_radius + l + sp.margin;
-    // h = distance of p inside the edge minus `keep` (the margin keeps the body off a wall on
-    // D's edge); dh/dt = +-p'_x or +-p'_y.
-    const double hs[4] = {p.x() - d.xmin - keep, d.xmax - p.x() - keep, p.y() - d.ymin - keep,
-                          d.ymax - p.y() - keep};
+    const double keep = in.body_radius + sp.margin;
+    // h = distance of the axle inside the edge minus `keep` (the margin keeps the body off a
+    // wall on D's edge); dh/dt = +-u cos(th) or +-u sin(th).
+    const double hs[4] = {x.x() - d.xmin - keep, d.xmax - x.x() - keep, x.y() - d.ymin - keep,
+                          d.ymax - x.y() - keep};
     const double sx[4] = {1, -1, 0, 0};
     const double sy[4] = {0, 0, 1, -1};
     for (int k = 0; k < 4; ++k) {
-      cs.push_back({sx[k] * e.x() + sy[k] * e.y(), sx[k] * n.x() + sy[k] * n.y(), -sp.gamma * hs[k],
-                    HalfPlane::Kind::arena});
+      cs.push_back({sx[k] * e.x() + sy[k] * e.y(), 0.0, -sp.gamma * hs[k], HalfPlane::Kind::arena});
     }
   }
 

@@ -17,11 +17,13 @@
 
 namespace covsim {
 
-/// h = |p_i - p_j|^2 - (r + margin + 2 l)^2 for a pair of robots (so that the centres stay
-/// r + margin apart whatever the headings), |p - c|^2 - (r_o + r + margin + l)^2 for an
-/// obstacle, and the look-ahead point's distance to D's edge minus (body radius + l) for the
-/// arena; each robot keeps dh/dt >= -gamma h for its own share (half for robot pairs, all
-/// for obstacles and the arena).
+/// h = |p_i - p_j|^2 - (r + margin + 2 l)^2 for a pair of robots, on their look-ahead points
+/// (so that the centres stay r + margin apart whatever the headings, and the pair can steer
+/// round each other); |x - c|^2 - (r_o + r + margin)^2 for an obstacle and the axle's
+/// distance to D's edge minus (body radius + margin) for the arena, on the axle (static
+/// things do not need steering from the barrier, and a look-ahead barrier beside them would
+/// forbid turning in place). Each robot keeps dh/dt >= -gamma h for its own share (half for
+/// robot pairs, all for obstacles and the arena).
 struct SafetyParams {
   double r = 3.0;           ///< the guaranteed separation, metres
   double margin = 0.05;     ///< extra metres that absorb the time discretisation
