@@ -26,20 +26,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-const char* to_string(StrategyCase c) {
-  switch (c) {
-    case StrategyCase::coverage:
-      return "coverage";
-    case StrategyCase::avoid:
-      return "avoid";
-    case StrategyCase::avoid_ahead:
-      return "avoid_ahead";
-    case StrategyCase::rear_blocked:
-      return "rear_blocked";
-  }
-  return "unknown";
-}
-
 // The label of a robot's row: the supervisor's mode, or the avoidance branch when it rules.
 const char* mode_label(const RobotStep& r) {
   return r.strategy == StrategyCase::coverage ? to_string(r.mode) : to_string(r.strategy);

@@ -48,11 +48,11 @@ const std::array<StretchState, kStretchStates>& all_stretch_states() { return kS
 const char* to_string(StretchState s) {
   switch (s) {
     case StretchState::avoid:
-      return "avoid";
+      return to_string(StrategyCase::avoid);
     case StretchState::avoid_ahead:
-      return "avoid_ahead";
+      return to_string(StrategyCase::avoid_ahead);
     case StretchState::rear_blocked:
-      return "rear_blocked";
+      return to_string(StrategyCase::rear_blocked);
     case StretchState::to_waypoint:
       return to_string(AgentMode::to_waypoint);
     case StretchState::turning:

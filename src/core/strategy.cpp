@@ -6,6 +6,20 @@
 
 namespace covsim {
 
+const char* to_string(StrategyCase c) {
+  switch (c) {
+    case StrategyCase::coverage:
+      return "coverage";
+    case StrategyCase::avoid:
+      return "avoid";
+    case StrategyCase::avoid_ahead:
+      return "avoid_ahead";
+    case StrategyCase::rear_blocked:
+      return "rear_blocked";
+  }
+  return "unknown";
+}
+
 bool in_view(const AvoidanceParams& ap, const Pose& q, const Neighbour& n) {
   const PairRadii pr = pair_radii(ap, n.radius);
   const double d = (n.position - q.position()).norm();

@@ -39,6 +39,9 @@ enum class StrategyCase {
   rear_blocked,  ///< must back away but the rear footprint is occupied: stop and turn away
 };
 
+/// The case's name in logs: coverage, avoid, avoid_ahead, rear_blocked.
+const char* to_string(StrategyCase c);
+
 struct StrategyResult {
   Command cmd;
   StrategyCase which = StrategyCase::coverage;
