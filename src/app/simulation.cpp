@@ -36,8 +36,6 @@ std::unique_ptr<World> make_world(const Scene& s) {
   return nullptr;
 }
 
-// How long a rear_blocked turn may be refused by the safety layer before it is reversed, s.
-constexpr double kTurnBlockedTime = 0.5;
 // How long the rear rule's turn is remembered after the robot leaves rear_blocked, s.
 constexpr double kTurnMemory = 2.0;
 
@@ -70,7 +68,6 @@ Simulation::Simulation(const Scene& scene, int threads)
       rear_(scene.robots.size()),
       patch_uncovered_(scene.robots.size(), std::numeric_limits<std::int64_t>::max()),
       turn_commit_(scene.robots.size(), 0),
-      turn_refused_for_(scene.robots.size(), 0.0),
       turn_kept_until_(scene.robots.size(), -1.0),
       deadlock_(scene.robots.size()) {
   const std::size_t n = scene.robots.size();
@@ -225,9 +222,6 @@ void Simulation::control(std::size_t i, const Pose& q) {
     sr = switching_strategy(scene_.avoidance, q, nominal, neighbours_[i], rear_[i],
                             scene_.supervisor.turn_rate, turn_commit_[i]);
   }
-  // The rear rule's turn is kept for kTurnMemory after the robot leaves rear_blocked: it
-  // leaves with the neighbour at the cone's edge, and a fresh choice on re-entry would turn
-  // it back and forth across that edge.
   // In safe mode the barrier guards every direction: a robot that may not back away keeps
   // its controller's command under the barrier instead of turning in place, which in a crowd
   // could be refused both ways for good (counted in rear_blocks, logged as coverage).
@@ -236,6 +230,9 @@ void Simulation::control(std::size_t i, const Pose& q) {
     sr.cmd = nominal;
     sr.which = StrategyCase::coverage;
   }
+  // The rear rule's turn is kept for kTurnMemory after the robot leaves rear_blocked: it
+  // leaves with the neighbour at the cone's edge, and a fresh choice on re-entry would turn
+  // it back and forth across that edge.
   if (sr.which == StrategyCase::rear_blocked) {
     turn_commit_[i] = sr.turn;
     turn_kept_until_[i] = t_ + kTurnMemory;
@@ -288,15 +285,6 @@ void Simulation::control(std::size_t i, const Pose& q) {
   if (drive.accel_bound) ++counters_.accel_binds;
   rs.cmd = drive.cmd;
   counters_.max_abs_u = std::max(counters_.max_abs_u, std::abs(rs.cmd.u));
-  // A committed rear turn that the safety layer forbids (a barrier beside the look-ahead
-  // point) is given up after kTurnBlockedTime: the other way round is tried.
-  const bool turn_refused = sr.which == StrategyCase::rear_blocked &&
-                            std::abs(rs.cmd.omega) < 0.2 * scene_.supervisor.turn_rate;
-  turn_refused_for_[i] = turn_refused ? turn_refused_for_[i] + scene_.dt : 0.0;
-  if (turn_refused_for_[i] >= kTurnBlockedTime) {
-    turn_commit_[i] = -turn_commit_[i];
-    turn_refused_for_[i] = 0.0;
-  }
   world_->set_command(i, rs.cmd);
   RobotStep& r = record_.robots[i];
   r.cmd = rs.cmd;

@@ -89,7 +89,6 @@ class Simulation {
   std::vector<std::uint8_t> touching_;         ///< per body pair, for contact onsets
   std::vector<std::int64_t> patch_uncovered_;  ///< uncovered cells in each footprint, last step
   std::vector<int> turn_commit_;               ///< the rear rule's turn, kept while blocked
-  std::vector<double> turn_refused_for_;       ///< s the safety layer has refused that turn
   std::vector<double> turn_kept_until_;        ///< the turn is remembered until then
   std::vector<DeadlockState> deadlock_;
   double t_ = 0.0;
