@@ -13,6 +13,7 @@ packages=(
   libbullet-dev libassimp-dev
   libegl-dev libopengl-dev libgl1-mesa-dri libegl-mesa0
   ccache clang libclang-rt-dev libomp-dev clang-format
+  parallel slurm-wlm munge python3
 )
 
 if [[ "${COVSIM_SKIP_SETUP:-0}" == 1 ]]; then
