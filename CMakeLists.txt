@@ -92,6 +92,7 @@ add_library(covsim_io STATIC
   src/io/assets.cpp
   src/io/mesh_loader.cpp
   src/io/output_dir.cpp
+  src/io/sweep_file.cpp
   src/io/heatmap.cpp
   src/io/plots.cpp
   src/io/run_log.cpp
@@ -114,6 +115,10 @@ add_library(covsim_app STATIC
   src/app/resources.cpp
   src/app/state_check.cpp
   src/app/stretches.cpp
+  src/app/interrupt.cpp
+  src/app/cli_args.cpp
+  src/app/sweep.cpp
+  src/app/clean.cpp
   src/app/cli.cpp)
 target_link_libraries(covsim_app PUBLIC covsim_core covsim_world covsim_io covsim_render PRIVATE covsim_warnings Threads::Threads
   OpenMP::OpenMP_CXX)

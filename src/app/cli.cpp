@@ -1,14 +1,17 @@
 #include "app/cli.hpp"
 
 #include <algorithm>
-#include <charconv>
 #include <cstdlib>
 #include <exception>
 #include <optional>
 #include <ostream>
 
+#include "app/clean.hpp"
+#include "app/cli_args.hpp"
+#include "app/interrupt.hpp"
 #include "app/resources.hpp"
 #include "app/run.hpp"
+#include "app/sweep.hpp"
 #include "io/output_dir.hpp"
 #include "io/scene.hpp"
 #include "io/scene_keys.hpp"
@@ -17,11 +20,16 @@ namespace covsim {
 
 namespace {
 
+constexpr const char* kCommands =
+    "usage: covsim run SCENE [options]     run a scene (covsim run --help)\n"
+    "       covsim sweep SWEEP [options]   many runs: locally, GNU parallel or Slurm\n"
+    "       covsim clean [DIR...]          remove what killed runs left behind\n"
+    "       covsim defaults                print a scene file with every key at its default\n"
+    "       covsim reference               print the scene key reference\n"
+    "       covsim --version\n";
+
 constexpr const char* kUsage =
     "usage: covsim run SCENE [options]\n"
-    "       covsim defaults      print a scene file with every key at its default\n"
-    "       covsim reference     print the scene key reference (docs/scene-reference.md)\n"
-    "       covsim --version\n"
     "\n"
     "Runs a scene file and writes its outputs (scene.yaml, timeseries.csv, global.csv,\n"
     "events.csv, summary.json, heatmaps, plots) into one folder, atomically.\n"
@@ -30,6 +38,8 @@ constexpr const char* kUsage =
     "  --out DIR              output folder (default output/<scene name>/<seed>-<scene hash>);\n"
     "                         it must be new, empty, or an earlier covsim run with --overwrite\n"
     "  --overwrite            replace the earlier covsim run in --out DIR\n"
+    "  --skip-complete        if --out DIR holds a complete run of this very scene, do\n"
+    "                         nothing; replace an interrupted or failed one\n"
     "  --set key.path=value   override a scene field, e.g. --set coverage.k_u=0.2\n"
     "                         or --set obstacles.0.radius=2 (repeatable)\n"
     "  --duration T           simulated seconds (same as --set time.duration=T)\n"
@@ -42,47 +52,11 @@ constexpr const char* kUsage =
     "  --quiet                no progress output\n"
     "  -h, --help             this text\n"
     "\n"
-    "exit status: 0 done, 1 run failed (e.g. output not writable), 2 bad input\n";
-
-struct UsageError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-std::string need_value(const std::vector<std::string>& args, std::size_t& i) {
-  if (i + 1 >= args.size()) throw UsageError("option " + args[i] + " needs a value");
-  return args[++i];
-}
-
-int parse_int(const std::string& opt, const std::string& v, int min, int max) {
-  int x = 0;
-  const auto [p, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
-  if (ec != std::errc() || p != v.data() + v.size() || x < min || x > max) {
-    throw UsageError("option " + opt + ": '" + v + "' is not an integer in [" +
-                     std::to_string(min) + ", " + std::to_string(max) + "]");
-  }
-  return x;
-}
-
-// `--out=DIR` is `--out DIR`; a flag given a value is an error.
-std::vector<std::string> split_equals(const std::vector<std::string>& args) {
-  static const char* const kValued[] = {"--out",     "--set",    "--duration",  "--seed",
-                                        "--threads", "--device", "--max-memory"};
-  std::vector<std::string> out;
-  for (const std::string& a : args) {
-    const std::size_t eq = a.find('=');
-    if (a.rfind("--", 0) != 0 || eq == std::string::npos) {
-      out.push_back(a);
-      continue;
-    }
-    const std::string name = a.substr(0, eq);
-    if (std::find(std::begin(kValued), std::end(kValued), name) == std::end(kValued)) {
-      throw UsageError("option " + name + " takes no value (got '" + a + "')");
-    }
-    out.push_back(name);
-    out.push_back(a.substr(eq + 1));
-  }
-  return out;
-}
+    "SIGINT (Ctrl-C) or SIGTERM stops the run after the current step and writes its outputs\n"
+    "marked interrupted; a second signal stops at once (covsim clean removes the leftover).\n"
+    "\n"
+    "exit status: 0 done, 1 run failed (e.g. output not writable), 2 bad input,\n"
+    "             130 / 143 interrupted by SIGINT / SIGTERM\n";
 
 std::uint64_t memory_size(const std::string& what, const std::string& v) {
   const std::optional<std::uint64_t> bytes = parse_size(v);
@@ -95,11 +69,16 @@ std::uint64_t memory_size(const std::string& what, const std::string& v) {
 
 int cli_main(const std::vector<std::string>& raw_args, std::ostream& out, std::ostream& err) {
   try {
-    const std::vector<std::string> args = split_equals(raw_args);
-    if (args.empty() || args[0] == "-h" || args[0] == "--help") {
-      (args.empty() ? err : out) << kUsage;
-      return args.empty() ? 2 : 0;
+    if (raw_args.empty() || raw_args[0] == "-h" || raw_args[0] == "--help") {
+      (raw_args.empty() ? err : out) << kCommands;
+      return raw_args.empty() ? 2 : 0;
     }
+    const std::vector<std::string> rest(raw_args.begin() + 1, raw_args.end());
+    if (raw_args[0] == "sweep") return sweep_command(rest, out, err);
+    if (raw_args[0] == "clean") return clean_command(rest, out, err);
+    const std::vector<std::string> args = split_equals(
+        raw_args,
+        {"--out", "--set", "--duration", "--seed", "--threads", "--device", "--max-memory"});
     if (args[0] == "--version") {
       out << "covsim " << COVSIM_VERSION << " (" << COVSIM_GIT_DESCRIBE << ")\n";
       return 0;
@@ -110,7 +89,8 @@ int cli_main(const std::vector<std::string>& raw_args, std::ostream& out, std::o
       return 0;
     }
     if (args[0] != "run")
-      throw UsageError("unknown command '" + args[0] + "' (commands: run, defaults, reference)");
+      throw UsageError("unknown command '" + args[0] +
+                       "' (commands: run, sweep, clean, defaults, reference)");
     std::optional<std::string> scene_path;
     std::vector<Override> overrides;
     RunOptions opt;
@@ -131,6 +111,8 @@ int cli_main(const std::vector<std::string>& raw_args, std::ostream& out, std::o
         opt.out_dir = dir;
       } else if (a == "--overwrite") {
         opt.overwrite = true;
+      } else if (a == "--skip-complete") {
+        opt.skip_complete = true;
       } else if (a == "--max-memory") {
         memory_limit = memory_size("option --max-memory", need_value(args, i));
         limit_source = "--max-memory";
@@ -157,12 +139,21 @@ int cli_main(const std::vector<std::string>& raw_args, std::ostream& out, std::o
       }
     }
     if (!scene_path) throw UsageError("no scene file given");
+    // Caught from before the scene loads, so that a signal during set-up also ends in a
+    // folder marked interrupted rather than in nothing.
+    InterruptGuard guard;
     const Scene scene = load_scene(*scene_path, overrides);
     check_memory(scene, opt.render, memory_limit, limit_source);
-    run_scene(scene, opt);
-    return 0;
+    opt.command_line.push_back("covsim");
+    opt.command_line.insert(opt.command_line.end(), raw_args.begin(), raw_args.end());
+    opt.overrides = overrides;
+    const RunOutcome done = run_scene(scene, opt);
+    return done.status == RunStatus::interrupted ? 128 + done.signal : 0;
   } catch (const UsageError& e) {
-    err << "covsim: " << e.what() << "\ncovsim: see 'covsim run --help'\n";
+    const std::string cmd = raw_args.empty() ? "run" : raw_args[0];
+    const bool known = cmd == "sweep" || cmd == "clean";
+    err << "covsim: " << e.what() << "\ncovsim: see 'covsim " << (known ? cmd : "run")
+        << " --help'\n";
     return 2;
   } catch (const SceneError& e) {
     err << "covsim: " << e.what() << '\n';

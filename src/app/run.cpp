@@ -6,11 +6,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <iostream>
 #include <limits>
 #include <optional>
 
 #include "app/frames.hpp"
+#include "app/interrupt.hpp"
 #include "app/simulation.hpp"
 #include "app/state_check.hpp"
 #include "app/stretches.hpp"
@@ -25,6 +27,34 @@ namespace covsim {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// The layout of summary.json; `covsim report` merges only summaries of its own version.
+constexpr std::int64_t kSummarySchemaVersion = 2;
+
+std::string utc_now() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+std::string host_name() {
+  char buf[256] = {};
+  if (gethostname(buf, sizeof buf - 1) != 0) return "unknown";
+  return buf;
+}
+
+// Provenance of a run, for summary.json.
+struct RunIdentity {
+  std::vector<std::string> command_line;
+  std::vector<Override> overrides;
+  std::string host;
+  std::string started_at;
+  std::string ended_at;
+  int stop_signal = 0;
+};
 
 // The label of a robot's row: the supervisor's mode, or the avoidance branch when it rules.
 const char* mode_label(const RobotStep& r) {
@@ -130,7 +160,7 @@ JsonObject summary_of(const Scene& s, const StepRecord& rec, double wall_s,
                       std::optional<double> time_to_covered, const CoverageTimes& times,
                       int threads, const JsonObject& render,
                       const std::vector<std::string>& warnings, RunStatus status,
-                      const std::optional<std::string>& failure) {
+                      const std::optional<std::string>& failure, const RunIdentity& id) {
   const RunCounters& c = *rec.totals;
   auto finite_or_nan = [](double v) {
     return std::isfinite(v) ? v : std::numeric_limits<double>::quiet_NaN();
@@ -216,17 +246,30 @@ JsonObject summary_of(const Scene& s, const StepRecord& rec, double wall_s,
   limits.add("u_binds", c.u_limit_binds);
   limits.add("omega_binds", c.omega_limit_binds);
 
+  JsonObject overrides;
+  for (const Override& o : id.overrides) overrides.add(o.path, o.value);
+
   JsonObject out;
+  out.add("schema_version", kSummarySchemaVersion);
   out.add("status", std::string(to_string(status)));
   if (failure)
     out.add("failure", *failure);
   else
     out.add_null("failure");
+  if (id.stop_signal != 0)
+    out.add("interrupted_by", std::string(signal_name(id.stop_signal)));
+  else
+    out.add_null("interrupted_by");
   out.add("scene", s.name);
   out.add("scene_hash", scene_hash(s));
   out.add("covsim_version", std::string(COVSIM_VERSION));
   out.add("git_describe", std::string(COVSIM_GIT_DESCRIBE));
   out.add("source", s.source_path);
+  out.add("command_line", id.command_line);
+  out.add("overrides", overrides);
+  out.add("host", id.host);
+  out.add("started_at", id.started_at);
+  out.add("ended_at", id.ended_at);
   out.add("seed", static_cast<std::int64_t>(s.seed));
   out.add("world", std::string(s.world == WorldKind::bullet ? "bullet" : "kinematic"));
   out.add("robots", static_cast<std::int64_t>(s.robots.size()));
@@ -253,12 +296,26 @@ std::filesystem::path default_run_folder(const Scene& scene) {
          (std::to_string(scene.seed) + "-" + scene_hash(scene).substr(0, 8));
 }
 
-void run_scene(const Scene& scene, const RunOptions& opt) {
+RunOutcome run_scene(const Scene& scene, const RunOptions& opt) {
+  RunIdentity id{opt.command_line, opt.overrides, host_name(), utc_now(), {}, 0};
   // The default folder is named by the resolved scene and seed, so what it holds is this
   // very run (deterministic): replacing it loses nothing. An explicit folder is the user's.
   const bool explicit_out = opt.out_dir.has_value();
   const std::filesystem::path out = explicit_out ? *opt.out_dir : default_run_folder(scene);
-  StagedDir staged(out, opt.overwrite || !explicit_out);
+  const std::string hash = scene_hash(scene);
+  const std::optional<RunMarker> earlier = read_run_marker(out);
+  if (opt.skip_complete && earlier && earlier->status == RunStatus::complete &&
+      earlier->scene_hash == hash) {
+    if (!opt.quiet) std::cerr << "covsim: " << out.string() << " already holds this run: skipped\n";
+    return {RunStatus::complete, 0, true, out};
+  }
+  const bool replace = opt.overwrite || !explicit_out ||
+                       (opt.skip_complete && earlier && earlier->status != RunStatus::complete);
+  if (earlier && replace && !opt.quiet) {
+    std::cerr << "covsim: replacing the earlier run (" << to_string(earlier->status) << ") in "
+              << out.string() << '\n';
+  }
+  StagedDir staged(out, replace);
   const std::filesystem::path dir = staged.path();
   std::vector<std::string> warnings = scene.warnings;
   if (!scene.profile.ideal && max_speed(scene.profile) < scene.avoidance.k_i) {
@@ -349,7 +406,12 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
   global_row(sim.record());
   heatmaps_due(sim.record());
   if (frames) frames->maybe_capture(sim.record());
+  bool told_stop = false;
   while (sim.steps() < total_steps) {
+    if (const int sig = interrupt_signal(); sig != 0) {
+      id.stop_signal = sig;
+      break;
+    }
     sim.step();
     const StepRecord& rec = sim.record();
     failure = state_fault(rec);
@@ -369,6 +431,11 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
       if (scene.stop_when_covered) break;
     }
     progress.update(rec);
+    if (interrupt_signal() != 0 && !told_stop && !opt.quiet) {
+      told_stop = true;
+      std::cerr << "\ncovsim: " << signal_name(interrupt_signal())
+                << ": stopping after this step and writing the outputs (again to stop at once)\n";
+    }
   }
   if (!failure) {
     final_robot_rows(sim.record());
@@ -424,12 +491,15 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
       warnings.push_back(w);
     }
   }
-  const RunStatus status = failure ? RunStatus::failed : RunStatus::complete;
+  const RunStatus status = failure               ? RunStatus::failed
+                           : id.stop_signal != 0 ? RunStatus::interrupted
+                                                 : RunStatus::complete;
+  id.ended_at = utc_now();
   JsonObject summary = summary_of(scene, last, wall_s, time_to_covered, times, opt.threads, render,
-                                  warnings, status, failure);
+                                  warnings, status, failure, id);
   summary.add("longest_stretch", stretches.longest_json());
   write_file_atomic(dir / "summary.json", summary.dump() + "\n");
-  staged.commit(status);
+  staged.commit(status, hash);
   if (failure) {
     throw std::runtime_error(scene.source_path + ": the simulation diverged at " + *failure +
                              "; the run stopped there, its outputs are in " + out.string() +
@@ -441,7 +511,13 @@ void run_scene(const Scene& scene, const RunOptions& opt) {
               << format_double(last.totals->min_pair_distance) << ", min obstacle clearance "
               << format_double(last.totals->min_obstacle_clearance) << '\n';
   }
+  if (status == RunStatus::interrupted) {
+    std::cerr << "covsim: interrupted by " << signal_name(id.stop_signal)
+              << " at t = " << format_double(last.t_end) << " s; the outputs so far are in "
+              << out.string() << " (status interrupted)\n";
+  }
   std::cout << "covsim: outputs in " << out.string() << '\n';
+  return {status, id.stop_signal, false, out};
 }
 
 }  // namespace covsim

@@ -5,7 +5,9 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
+#include "io/output_dir.hpp"
 #include "io/scene.hpp"
 
 namespace covsim {
@@ -19,6 +21,21 @@ struct RunOptions {
   bool render = true;         ///< false: --no-render, no frames whatever the scene says
   std::optional<int> device;  ///< EGL device index (--device)
   bool overwrite = false;     ///< --overwrite: an explicit out_dir may hold an earlier run
+  /// --skip-complete: an out_dir that holds a complete run of this very scene (same hash) is
+  /// left as it is and the run is skipped; one that holds an interrupted or failed run is
+  /// replaced. What makes a re-run sweep pick up where it stopped, on any engine.
+  bool skip_complete = false;
+  /// Provenance for summary.json: the command line as given, and the scene overrides.
+  std::vector<std::string> command_line;
+  std::vector<Override> overrides;
+};
+
+/// How run_scene ended (a failed run throws after writing its folder).
+struct RunOutcome {
+  RunStatus status = RunStatus::complete;
+  int signal = 0;        ///< the stop signal of an interrupted run
+  bool skipped = false;  ///< --skip-complete found this run complete already
+  std::filesystem::path folder;
 };
 
 /// Where a run of the scene goes when no folder is named.
@@ -28,7 +45,9 @@ std::filesystem::path default_run_folder(const Scene& scene);
 /// output. Throws OutputRefused before anything is written when the folder holds something
 /// that is not a replaceable run; on an I/O failure throws leaving no folder under its name.
 /// When the state stops being finite the run stops, its folder is written with status
-/// `failed`, and it throws naming the robot, the step and the quantity.
-void run_scene(const Scene& scene, const RunOptions& opt);
+/// `failed`, and it throws naming the robot, the step and the quantity. Under an
+/// InterruptGuard, a stop signal ends the run after the current step: every output is written
+/// and the folder is put in place with status `interrupted`.
+RunOutcome run_scene(const Scene& scene, const RunOptions& opt);
 
 }  // namespace covsim

@@ -135,11 +135,30 @@ std::string output_refusal(const fs::path& dir, bool replace_run) {
          " marker): covsim replaces only its own run folders; name a new or empty folder";
 }
 
-int remove_stale_staging(const fs::path& parent) {
+std::optional<RunMarker> read_run_marker(const fs::path& dir) {
+  if (!is_run_folder(dir)) return std::nullopt;
+  const std::string text = read_small_file(dir / kRunMarker);
+  RunMarker m;
+  auto value_of = [&text](const std::string& key) -> std::string {
+    const std::string mark = "\n" + key + ": ";
+    const std::size_t at = text.find(mark);
+    if (at == std::string::npos) return {};
+    const std::size_t from = at + mark.size();
+    return text.substr(from, text.find('\n', from) - from);
+  };
+  const std::string status = value_of("status");
+  for (RunStatus s : {RunStatus::complete, RunStatus::interrupted, RunStatus::failed}) {
+    if (status == to_string(s)) m.status = s;
+  }
+  m.scene_hash = value_of("scene_hash");
+  return m;
+}
+
+std::vector<fs::path> remove_stale_staging(const fs::path& parent, bool dry_run) {
   std::error_code ec;
   fs::directory_iterator it(parent, ec);
-  if (ec) return 0;
-  int removed = 0;
+  std::vector<fs::path> removed;
+  if (ec) return removed;
   for (const fs::directory_entry& e : it) {
     const long pid = leftover_pid(e.path().filename().string());
     if (pid < 0 || !fs::is_directory(e.symlink_status(ec)) || !process_gone(pid)) continue;
@@ -151,13 +170,18 @@ int remove_stale_staging(const fs::path& parent) {
       const fs::path original = parent / file.substr(1, old_at - 1);
       std::error_code back;
       if (!fs::exists(fs::symlink_status(original, back))) {
+        if (dry_run) continue;
         fs::rename(e.path(), original, back);
         if (!back) continue;
       }
     }
+    if (dry_run) {
+      removed.push_back(e.path());
+      continue;
+    }
     std::error_code rm;
     fs::remove_all(e.path(), rm);
-    if (!rm) ++removed;
+    if (!rm) removed.push_back(e.path());
   }
   return removed;
 }
@@ -200,10 +224,11 @@ StagedDir::~StagedDir() {
   fs::remove_all(temp_, ec);  // best effort: a destructor never throws
 }
 
-void StagedDir::commit(RunStatus status) {
+void StagedDir::commit(RunStatus status, const std::string& scene_hash) {
   if (committed_) return;
-  write_file_atomic(temp_ / kRunMarker,
-                    std::string("covsim run\nstatus: ") + to_string(status) + "\n");
+  std::string marker = std::string("covsim run\nstatus: ") + to_string(status) + "\n";
+  if (!scene_hash.empty()) marker += "scene_hash: " + scene_hash + "\n";
+  write_file_atomic(temp_ / kRunMarker, marker);
   // Checked again: the target may have changed since the run started.
   if (const std::string why = output_refusal(final_, replace_run_); !why.empty())
     throw OutputRefused(why);

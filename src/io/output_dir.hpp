@@ -5,8 +5,10 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace covsim {
 
@@ -26,6 +28,17 @@ inline constexpr const char* kRunMarker = ".covsim-run";
 
 /// Whether `dir` is a folder (not a link) holding covsim's run marker.
 bool is_run_folder(const std::filesystem::path& dir);
+
+/// What a run folder's marker says: how the run ended and the hash of its resolved scene
+/// (empty for folders written before the marker carried it).
+struct RunMarker {
+  RunStatus status = RunStatus::failed;
+  std::string scene_hash;
+};
+
+/// The marker of the run folder `dir`, or nothing when `dir` is not a run folder. A status
+/// that cannot be read counts as `failed`: such a folder is never taken for a complete run.
+std::optional<RunMarker> read_run_marker(const std::filesystem::path& dir);
 
 /// Why a run may not be written to `dir`, or an empty string when it may: `dir` is absent,
 /// an empty folder, or a covsim run folder and `replace_run` is set. A file, a device, a
@@ -50,12 +63,12 @@ class StagedDir {
   const std::filesystem::path& final_path() const { return final_; }
   bool committed() const { return committed_; }
 
-  /// Writes the run marker with `status`, moves an existing run folder at `final_dir` aside,
-  /// renames the temporary folder to `final_dir`, then removes the old one. The target is
-  /// checked again first: whatever appeared there meanwhile is refused, never removed.
+  /// Writes the run marker with `status` and `scene_hash`, moves an existing run folder at
+  /// `final_dir` aside, renames the temporary folder to `final_dir`, then removes the old one. The
+  /// target is checked again first: whatever appeared there meanwhile is refused, never removed.
   /// Throws naming the paths; on failure the old folder is put back where possible. A
   /// second call is a no-op.
-  void commit(RunStatus status = RunStatus::complete);
+  void commit(RunStatus status = RunStatus::complete, const std::string& scene_hash = {});
 
  private:
   std::filesystem::path final_;
@@ -65,9 +78,12 @@ class StagedDir {
 };
 
 /// Removes `<parent>/.<anything>.partial-<host>-<pid>-<n>` and `.old-<host>-<pid>` folders
-/// whose process on this host is gone (killed, crashed); returns how many it removed.
+/// whose process on this host is gone (killed, crashed); returns the paths it removed (an
+/// `.old-` folder whose original name is free is put back instead, and not listed).
 /// Folders of live processes, and of other hosts sharing the file system, are kept.
-int remove_stale_staging(const std::filesystem::path& parent);
+/// With `dry_run` nothing is touched and the paths that would go are returned.
+std::vector<std::filesystem::path> remove_stale_staging(const std::filesystem::path& parent,
+                                                        bool dry_run = false);
 
 /// Writes `content` to `file` through a temporary sibling and a rename, so readers never see
 /// a partial file. Throws std::runtime_error naming the file on any failure (a full disk

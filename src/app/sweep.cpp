@@ -1,0 +1,535 @@
+#include "app/sweep.hpp"
+
+#include <fcntl.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <ostream>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "app/cli_args.hpp"
+#include "app/interrupt.hpp"
+#include "app/resources.hpp"
+#include "io/output_dir.hpp"
+
+namespace fs = std::filesystem;
+
+namespace covsim {
+namespace {
+
+constexpr const char* kSweepMarker = ".covsim-sweep";
+
+constexpr const char* kUsage =
+    "usage: covsim sweep SWEEP.yaml [options]\n"
+    "\n"
+    "Runs every run of a sweep file (a base scene, axes of scene keys with their values,\n"
+    "combined as a product or zipped) into <out>/<key-value_key-value>/, one covsim run\n"
+    "folder each, with a log in <out>/logs/. Every run is checked before any starts; a\n"
+    "re-run skips the runs that are already complete.\n"
+    "\n"
+    "options:\n"
+    "  --jobs N               run N runs at a time on this machine (default: the cores)\n"
+    "  --emit parallel FILE   write a GNU parallel job list instead of running:\n"
+    "                         parallel --jobs N < FILE   (--sshlogin for other hosts)\n"
+    "  --emit slurm FILE      write an sbatch job-array script instead: sbatch FILE\n"
+    "  --out DIR              the sweep's folder (default: the file's `out`, else\n"
+    "                         output/sweeps/<name>)\n"
+    "  --threads N            threads within each run (default 1: see README, Threads)\n"
+    "  --rerun                run again the runs that are complete\n"
+    "  --overwrite            replace an existing --emit FILE\n"
+    "  --dry-run              check the sweep and list its runs; run nothing\n"
+    "  --quiet                no progress line\n"
+    "  -h, --help             this text\n"
+    "\n"
+    "exit status: 0 every run complete, 1 a run failed, 2 bad input,\n"
+    "             130 / 143 interrupted by SIGINT / SIGTERM (the runs stop and save)\n";
+
+std::string quoted(const fs::path& p) { return "'" + p.string() + "'"; }
+
+// Quoted only when the shell would split or expand it, so the job lists stay readable.
+std::string shell_quote(const std::string& s) {
+  const bool plain = !s.empty() && std::all_of(s.begin(), s.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) != 0 ||
+           std::strchr("/._-+=:,@%", c) != nullptr;
+  });
+  if (plain) return s;
+  std::string q = "'";
+  for (char c : s) {
+    if (c == '\'')
+      q += "'\\''";
+    else
+      q += c;
+  }
+  return q + "'";
+}
+
+// A value as a file-name word: anything but letters, digits, '.', '+' and '-' becomes '_'.
+std::string name_word(const std::string& s) {
+  std::string w;
+  for (char c : s) {
+    const bool keep = std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '.' || c == '+' ||
+                      c == '-' || c == '_';
+    w += keep ? c : '_';
+  }
+  return w.empty() ? "_" : w;
+}
+
+fs::path self_binary() {
+  std::error_code ec;
+  const fs::path p = fs::read_symlink("/proc/self/exe", ec);
+  if (ec)
+    throw std::runtime_error("cannot find the covsim binary (/proc/self/exe): " + ec.message());
+  return p;
+}
+
+// Each run's axis values: the product (first axis slowest) or the zip of the axes.
+std::vector<std::vector<std::size_t>> points(const SweepSpec& s) {
+  std::vector<std::vector<std::size_t>> out;
+  if (s.combine == SweepCombine::zip) {
+    for (std::size_t k = 0; k < s.axes.front().values.size(); ++k)
+      out.emplace_back(s.axes.size(), k);
+    return out;
+  }
+  std::vector<std::size_t> idx(s.axes.size(), 0);
+  while (true) {
+    out.push_back(idx);
+    std::size_t a = s.axes.size();
+    while (a > 0) {
+      --a;
+      if (++idx[a] < s.axes[a].values.size()) break;
+      idx[a] = 0;
+      if (a == 0) return out;
+    }
+  }
+}
+
+std::string scene_reason(const SceneError& e, const fs::path& base) {
+  // The scene's message starts with its origin; the axis is named by the caller.
+  std::string m = e.what();
+  const std::string prefix = base.string() + ":";
+  return m.rfind(prefix, 0) == 0 ? base.string() + m.substr(base.string().size()) : m;
+}
+
+std::uint64_t run_memory_limit() {
+  if (const char* env = std::getenv("COVSIM_MAX_MEMORY"); env != nullptr && *env != '\0') {
+    if (const auto v = parse_size(env)) return *v;
+  }
+  return default_memory_limit();
+}
+
+}  // namespace
+
+SweepPlan plan_sweep(const fs::path& file, const std::optional<fs::path>& out) {
+  SweepPlan plan;
+  plan.spec = load_sweep(file);
+  const SweepSpec& s = plan.spec;
+  const fs::path base = fs::absolute(s.base).lexically_normal();
+  plan.out = fs::absolute(out     ? *out
+                          : s.out ? *s.out
+                                  : fs::path("output/sweeps") / s.name)
+                 .lexically_normal();
+  const std::string origin = file.string();
+  // Each value alone first, so that a rejected value is named with its axis.
+  for (const SweepAxis& a : s.axes) {
+    for (const std::string& v : a.values) {
+      std::vector<Override> o = s.set;
+      o.push_back({a.key, v});
+      try {
+        (void)load_scene(base.string(), o);
+      } catch (const SceneError& e) {
+        throw SceneError(origin + ": axes." + a.key + ": the value '" + v +
+                         "' is rejected by the base scene: " + scene_reason(e, base));
+      }
+    }
+  }
+  const std::uint64_t limit = run_memory_limit();
+  std::set<std::string> names;
+  for (const std::vector<std::size_t>& p : points(s)) {
+    SweepRun run;
+    run.overrides = s.set;
+    std::string point;
+    for (std::size_t a = 0; a < s.axes.size(); ++a) {
+      const std::string& v = s.axes[a].values[p[a]];
+      run.overrides.push_back({s.axes[a].key, v});
+      run.name += (a ? "_" : "") + name_word(s.axes[a].key) + "-" + name_word(v);
+      point += (a ? ", " : "") + s.axes[a].key + " = " + v;
+    }
+    if (!names.insert(run.name).second)
+      throw SceneError(origin + ": axes: two runs would share the folder name '" + run.name +
+                       "' (values that differ only in characters other than letters, digits, "
+                       "'.', '+', '-' and '_'); make the values distinct in those");
+    try {
+      const Scene scene = load_scene(base.string(), run.overrides);
+      check_memory(scene, true, limit, "half of physical memory or COVSIM_MAX_MEMORY");
+      run.scene_hash = scene_hash(scene);
+    } catch (const SceneError& e) {
+      throw SceneError(origin + ": the run " + point +
+                       " is rejected by the base scene: " + scene_reason(e, base));
+    }
+    run.folder = plan.out / run.name;
+    plan.runs.push_back(std::move(run));
+  }
+  plan.spec.base = base;
+  return plan;
+}
+
+std::vector<std::string> run_command(const SweepPlan& plan, const SweepRun& run,
+                                     const fs::path& covsim_binary, int threads, bool overwrite) {
+  std::vector<std::string> argv{covsim_binary.string(), "run", plan.spec.base.string()};
+  for (const Override& o : run.overrides) {
+    argv.push_back("--set");
+    argv.push_back(o.path + "=" + o.value);
+  }
+  argv.insert(argv.end(), {"--out", run.folder.string(), "--threads", std::to_string(threads),
+                           "--quiet", overwrite ? "--overwrite" : "--skip-complete"});
+  return argv;
+}
+
+namespace {
+
+std::string shell_line(const std::vector<std::string>& argv) {
+  std::string line;
+  for (const std::string& a : argv) line += (line.empty() ? "" : " ") + shell_quote(a);
+  return line;
+}
+
+fs::path log_of(const SweepPlan& plan, const SweepRun& run) {
+  return plan.out / "logs" / (run.name + ".log");
+}
+
+}  // namespace
+
+std::string parallel_job_list(const SweepPlan& plan, const fs::path& covsim_binary,
+                              bool overwrite) {
+  std::string text;
+  for (const SweepRun& r : plan.runs) {
+    text += shell_line(run_command(plan, r, covsim_binary, 1, overwrite)) + " > " +
+            shell_quote(log_of(plan, r).string()) + " 2>&1\n";
+  }
+  return text;
+}
+
+std::string slurm_script(const SweepPlan& plan, const fs::path& covsim_binary, bool overwrite) {
+  const SlurmResources& res = plan.spec.slurm;
+  std::ostringstream s;
+  s << "#!/bin/bash\n"
+    << "#SBATCH --job-name=" << plan.spec.name << '\n'
+    << "#SBATCH --array=0-" << plan.runs.size() - 1 << '\n'
+    << "#SBATCH --time=" << res.time << '\n'
+    << "#SBATCH --cpus-per-task=" << res.cpus_per_task << '\n'
+    << "#SBATCH --mem=" << res.mem << '\n';
+  if (res.partition) s << "#SBATCH --partition=" << *res.partition << '\n';
+  for (const std::string& o : res.sbatch) s << "#SBATCH " << o << '\n';
+  s << "#SBATCH --output=" << (plan.out / "slurm" / "%A_%a.out").string() << '\n'
+    << "# Written by covsim sweep from " << fs::absolute(plan.spec.file).string() << ": "
+    << plan.runs.size() << " runs, one array task each.\n"
+    << "# At the time limit Slurm sends SIGTERM: the run stops after its current step and\n"
+    << "# writes its folder marked interrupted (exit 143). Submitting again skips the runs that\n"
+    << "# are complete.\n"
+    << "set -eu\n"
+    << "case \"${SLURM_ARRAY_TASK_ID:?not a Slurm array task}\" in\n";
+  for (std::size_t i = 0; i < plan.runs.size(); ++i) {
+    const SweepRun& r = plan.runs[i];
+    s << "  " << i << ") exec "
+      << shell_line(run_command(plan, r, covsim_binary, res.cpus_per_task, overwrite)) << " > "
+      << shell_quote(log_of(plan, r).string()) << " 2>&1 ;;\n";
+  }
+  s << "  *) echo \"no run for array task $SLURM_ARRAY_TASK_ID\" >&2; exit 2 ;;\n"
+    << "esac\n";
+  return s.str();
+}
+
+namespace {
+
+// The sweep's folder: new, empty, or one this sweep wrote before. Holds the sweep file as it
+// was, the run list, the logs and the Slurm output.
+void prepare_folder(const SweepPlan& plan) {
+  const fs::path& out = plan.out;
+  std::error_code ec;
+  const fs::file_status st = fs::symlink_status(out, ec);
+  if (st.type() != fs::file_type::not_found) {
+    if (st.type() != fs::file_type::directory)
+      throw OutputRefused(quoted(out) + " is not a folder");
+    const fs::path marker = out / kSweepMarker;
+    if (fs::is_regular_file(fs::symlink_status(marker, ec))) {
+      std::ifstream in(marker);
+      std::string first, name;
+      std::getline(in, first);
+      std::getline(in, name);
+      if (name != "name: " + plan.spec.name)
+        throw OutputRefused(quoted(out) + " holds another sweep (" + name +
+                            "); name another folder with --out");
+    } else if (!fs::is_empty(out, ec)) {
+      throw OutputRefused(quoted(out) +
+                          " is a folder that is not a covsim sweep (it has no .covsim-sweep "
+                          "marker): name a new or empty folder with --out");
+    }
+  }
+  fs::create_directories(out / "logs", ec);
+  if (!ec) fs::create_directories(out / "slurm", ec);
+  if (ec)
+    throw std::runtime_error("cannot create the sweep folder " + quoted(out) + ": " + ec.message());
+  write_file_atomic(out / kSweepMarker, "covsim sweep\nname: " + plan.spec.name + "\n");
+  std::ifstream in(plan.spec.file, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  write_file_atomic(out / "sweep.yaml", text.str());
+  std::string csv = "run,folder,scene_hash";
+  for (const SweepAxis& a : plan.spec.axes) csv += "," + a.key;
+  csv += "\n";
+  for (const SweepRun& r : plan.runs) {
+    csv += r.name + "," + r.folder.string() + "," + r.scene_hash;
+    for (std::size_t a = 0; a < plan.spec.axes.size(); ++a)
+      csv += "," + r.overrides[plan.spec.set.size() + a].value;
+    csv += "\n";
+  }
+  write_file_atomic(out / "runs.csv", csv);
+}
+
+bool complete_already(const SweepRun& r) {
+  const std::optional<RunMarker> m = read_run_marker(r.folder);
+  return m && m->status == RunStatus::complete && m->scene_hash == r.scene_hash;
+}
+
+struct Child {
+  pid_t pid = -1;
+  std::size_t run = 0;
+};
+
+// Starts argv with stdout and stderr into `log`, in its own process group (so that Ctrl-C
+// reaches the sweep alone, which forwards it once), and stopped by SIGTERM if the sweep dies.
+pid_t spawn(const std::vector<std::string>& argv, const fs::path& log) {
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  const std::string log_path = log.string();
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid < 0)
+    throw std::runtime_error(std::string("cannot start a run: fork: ") + std::strerror(errno));
+  if (pid == 0) {
+    ::setpgid(0, 0);
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (::getppid() != parent) ::_exit(143);
+    const int fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd >= 0) {
+      ::dup2(fd, STDOUT_FILENO);
+      ::dup2(fd, STDERR_FILENO);
+    }
+    ::execv(args[0], args.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+class SweepProgress {
+ public:
+  SweepProgress(std::ostream& err, bool quiet, std::string name, std::size_t total)
+      : err_(err),
+        quiet_(quiet),
+        tty_(::isatty(STDERR_FILENO) != 0),
+        name_(std::move(name)),
+        total_(total) {}
+  void show(std::size_t done, std::size_t skipped, std::size_t failed, std::size_t running,
+            bool force = false) {
+    if (quiet_) return;
+    const auto now = std::chrono::steady_clock::now();
+    const bool changed = done != last_done_ || running != last_running_;
+    if (!changed && !(force && tty_) && now - last_ < std::chrono::seconds(tty_ ? 1 : 30)) return;
+    last_ = now;
+    last_done_ = done;
+    last_running_ = running;
+    const long secs =
+        static_cast<long>(std::chrono::duration_cast<std::chrono::seconds>(now - start_).count());
+    std::ostringstream line;
+    line << "sweep " << name_ << ": " << done << "/" << total_ << " done (" << skipped
+         << " skipped, " << failed << " failed), " << running << " running, " << secs << " s";
+    if (tty_) {
+      err_ << '\r' << line.str() << "\033[K" << (force ? "\n" : "") << std::flush;
+    } else {
+      err_ << line.str() << '\n' << std::flush;
+    }
+  }
+
+ private:
+  std::ostream& err_;
+  bool quiet_, tty_;
+  std::string name_;
+  std::size_t total_;
+  std::size_t last_done_ = static_cast<std::size_t>(-1);
+  std::size_t last_running_ = static_cast<std::size_t>(-1);
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point last_{};
+};
+
+int run_local(const SweepPlan& plan, int jobs, int threads, bool rerun, bool quiet,
+              std::ostream& out, std::ostream& err) {
+  const fs::path binary = self_binary();
+  std::vector<std::size_t> queue;
+  std::size_t skipped = 0;
+  for (std::size_t i = 0; i < plan.runs.size(); ++i) {
+    if (!rerun && complete_already(plan.runs[i]))
+      ++skipped;
+    else
+      queue.push_back(i);
+  }
+  std::reverse(queue.begin(), queue.end());  // popped from the back: in the file's order
+  InterruptGuard guard(false);
+  std::vector<Child> running;
+  std::vector<std::size_t> failed, interrupted;
+  std::size_t done = skipped, complete = 0;
+  int forwarded = 0;
+  SweepProgress progress(err, quiet, plan.spec.name, plan.runs.size());
+  progress.show(done, skipped, failed.size(), running.size(), true);
+  while ((!queue.empty() && interrupt_signal() == 0) || !running.empty()) {
+    // Each signal the sweep gets, every run gets once: the first stops them after their
+    // step (they save, marked interrupted), a second at once.
+    while (forwarded < interrupt_count()) {
+      ++forwarded;
+      for (const Child& c : running) ::kill(c.pid, interrupt_signal());
+    }
+    while (interrupt_signal() == 0 && !queue.empty() && static_cast<int>(running.size()) < jobs) {
+      const std::size_t i = queue.back();
+      queue.pop_back();
+      running.push_back({spawn(run_command(plan, plan.runs[i], binary, threads, rerun),
+                               log_of(plan, plan.runs[i])),
+                         i});
+    }
+    progress.show(done, skipped, failed.size(), running.size());
+    int status = 0;
+    const pid_t pid = ::waitpid(-1, &status, WNOHANG);
+    if (pid <= 0) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      continue;
+    }
+    const auto it = std::find_if(running.begin(), running.end(),
+                                 [pid](const Child& c) { return c.pid == pid; });
+    if (it == running.end()) continue;
+    const std::size_t i = it->run;
+    running.erase(it);
+    ++done;
+    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    if (code == 0) {
+      ++complete;
+    } else if (code == 128 + SIGINT || code == 128 + SIGTERM) {
+      interrupted.push_back(i);
+    } else {
+      failed.push_back(i);
+      if (!quiet) {
+        err << (::isatty(STDERR_FILENO) ? "\r\033[K" : "") << "covsim sweep: run "
+            << plan.runs[i].name << " failed (exit " << code
+            << "); its log: " << log_of(plan, plan.runs[i]).string() << '\n';
+      }
+    }
+  }
+  progress.show(done, skipped, failed.size(), 0, true);
+  out << "covsim: sweep " << plan.spec.name << ": " << plan.runs.size()
+      << " runs: " << complete + skipped << " complete (" << skipped
+      << " skipped as complete before), " << failed.size() << " failed, " << interrupted.size()
+      << " interrupted, " << queue.size() << " not started; folders in " << plan.out.string()
+      << '\n';
+  for (std::size_t i : failed)
+    out << "  failed: " << plan.runs[i].name << " (log " << log_of(plan, plan.runs[i]).string()
+        << ")\n";
+  if (interrupt_signal() != 0) return 128 + interrupt_signal();
+  return failed.empty() && interrupted.empty() ? 0 : 1;
+}
+
+}  // namespace
+
+int sweep_command(const std::vector<std::string>& raw, std::ostream& out, std::ostream& err) {
+  const std::vector<std::string> args =
+      split_equals(raw, {"--jobs", "--out", "--threads", "--emit"});
+  std::optional<fs::path> file, out_dir, emit_file;
+  std::string emit_kind;
+  int jobs = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  int threads = 1;
+  bool rerun = false, overwrite = false, dry_run = false, quiet = false, jobs_given = false;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "-h" || a == "--help") {
+      out << kUsage;
+      return 0;
+    } else if (a == "--jobs") {
+      jobs = parse_int(a, need_value(args, i), 1, 1024);
+      jobs_given = true;
+    } else if (a == "--threads") {
+      threads = parse_int(a, need_value(args, i), 1, 256);
+    } else if (a == "--out") {
+      const std::string d = need_value(args, i);
+      if (d.empty()) throw UsageError("option --out: the folder name is empty");
+      out_dir = d;
+    } else if (a == "--emit") {
+      emit_kind = need_value(args, i);
+      if (emit_kind != "parallel" && emit_kind != "slurm")
+        throw UsageError("option --emit: '" + emit_kind + "' is not an engine (parallel or slurm)");
+      if (i + 1 >= args.size() || args[i + 1].empty())
+        throw UsageError("option --emit " + emit_kind + " needs the FILE to write");
+      emit_file = args[++i];
+    } else if (a == "--rerun") {
+      rerun = true;
+    } else if (a == "--overwrite") {
+      overwrite = true;
+    } else if (a == "--dry-run") {
+      dry_run = true;
+    } else if (a == "--quiet") {
+      quiet = true;
+    } else if (!a.empty() && a[0] == '-') {
+      throw UsageError("unknown option '" + a + "'");
+    } else if (!file) {
+      file = a;
+    } else {
+      throw UsageError("more than one sweep file given ('" + file->string() + "' and '" + a + "')");
+    }
+  }
+  if (!file) throw UsageError("no sweep file given");
+  if (emit_file && jobs_given)
+    throw UsageError("--jobs runs the sweep here; --emit writes it for another engine: pick one");
+  if (overwrite && !emit_file)
+    throw UsageError("--overwrite replaces an --emit FILE; to run complete runs again, --rerun");
+  if (emit_file) {
+    std::error_code ec;
+    const fs::file_status st = fs::symlink_status(*emit_file, ec);
+    if (st.type() == fs::file_type::directory)
+      throw OutputRefused(quoted(*emit_file) + " is a folder; --emit writes a file");
+    if (st.type() != fs::file_type::not_found && !overwrite)
+      throw OutputRefused(quoted(*emit_file) + " exists; pass --overwrite to replace it");
+  }
+  const SweepPlan plan = plan_sweep(*file, out_dir);
+  if (dry_run) {
+    const fs::path binary = self_binary();
+    out << "sweep " << plan.spec.name << ": " << plan.runs.size() << " runs into "
+        << plan.out.string() << '\n';
+    for (const SweepRun& r : plan.runs)
+      out << r.name << (complete_already(r) ? "  (complete)" : "") << "\n  "
+          << shell_line(run_command(plan, r, binary, threads, rerun)) << '\n';
+    return 0;
+  }
+  prepare_folder(plan);
+  if (emit_file) {
+    const fs::path binary = self_binary();
+    const std::string text = emit_kind == "parallel" ? parallel_job_list(plan, binary, rerun)
+                                                     : slurm_script(plan, binary, rerun);
+    write_file_atomic(*emit_file, text);
+    if (emit_kind == "slurm")
+      fs::permissions(*emit_file, fs::perms::owner_exec, fs::perm_options::add);
+    out << "covsim: sweep " << plan.spec.name << ": " << plan.runs.size() << " runs written to "
+        << emit_file->string()
+        << "; run them with: " << (emit_kind == "parallel" ? "parallel --jobs N < " : "sbatch ")
+        << emit_file->string() << '\n';
+    return 0;
+  }
+  return run_local(plan, jobs, threads, rerun, quiet, out, err);
+}
+
+}  // namespace covsim

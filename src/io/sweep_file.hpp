@@ -1,0 +1,52 @@
+// Sweep files: a base scene, axes of scene keys with their values, how the axes combine, and
+// the resources of a batch job. Parsed here (yaml-cpp stays in io); src/app/sweep.hpp turns
+// a spec into runs and runs them.
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "io/scene.hpp"
+
+namespace covsim {
+
+/// One swept scene key and its values, as YAML scalars' text.
+struct SweepAxis {
+  std::string key;
+  std::vector<std::string> values;
+};
+
+enum class SweepCombine { product, zip };
+
+/// What an sbatch job-array script asks of Slurm for each run.
+struct SlurmResources {
+  std::string time = "01:00:00";  ///< Slurm's --time (minutes, MM:SS, HH:MM:SS, D-HH:MM ...)
+  int cpus_per_task = 1;
+  std::string mem = "2G";  ///< Slurm's --mem (a number with K, M, G or T)
+  std::optional<std::string> partition;
+  std::vector<std::string> sbatch;  ///< further `#SBATCH` options, e.g. --qos=low
+};
+
+struct SweepSpec {
+  std::filesystem::path file;  ///< the sweep file
+  std::string name;            ///< `name`, default the file's stem
+  std::filesystem::path base;  ///< `base`: the scene, resolved against the sweep file's folder
+  std::optional<std::filesystem::path> out;  ///< `out`, relative to the current folder
+  SweepCombine combine = SweepCombine::product;
+  std::vector<Override> set;    ///< `set`: overrides every run shares
+  std::vector<SweepAxis> axes;  ///< in the file's order
+  SlurmResources slurm;
+};
+
+/// The most runs one sweep may expand to.
+inline constexpr std::size_t kMaxSweepRuns = 10000;
+
+/// Reads and checks a sweep file. Throws SceneError as `file:line: field: reason` for an
+/// unreadable file, unknown or duplicate keys, an empty or duplicate axis, a value that is not
+/// a scalar, a bad range, zip axes of unequal length, too many runs or bad Slurm resources.
+/// Whether the base scene accepts the values is checked by plan_sweep (src/app/sweep.hpp).
+SweepSpec load_sweep(const std::filesystem::path& file);
+
+}  // namespace covsim
