@@ -85,6 +85,15 @@ std::string read_small_file(const fs::path& p) {
   return s;
 }
 
+// Whether `dir` is a folder (not a link) holding the marker of `kind`.
+bool is_marked_folder(const fs::path& dir, const FolderKind& kind) {
+  std::error_code ec;
+  if (!fs::is_directory(fs::symlink_status(dir, ec))) return false;
+  const fs::path marker = dir / kind.marker;
+  if (!fs::is_regular_file(fs::symlink_status(marker, ec))) return false;
+  return read_small_file(marker).rfind(std::string("covsim ") + kind.noun + "\n", 0) == 0;
+}
+
 }  // namespace
 
 const char* to_string(RunStatus s) {
@@ -99,15 +108,9 @@ const char* to_string(RunStatus s) {
   return "failed";
 }
 
-bool is_run_folder(const fs::path& dir) {
-  std::error_code ec;
-  if (!fs::is_directory(fs::symlink_status(dir, ec))) return false;
-  const fs::path marker = dir / kRunMarker;
-  if (!fs::is_regular_file(fs::symlink_status(marker, ec))) return false;
-  return read_small_file(marker).rfind("covsim run\n", 0) == 0;
-}
+bool is_run_folder(const fs::path& dir) { return is_marked_folder(dir, kRunFolder); }
 
-std::string output_refusal(const fs::path& dir, bool replace_run) {
+std::string output_refusal(const fs::path& dir, bool replace_run, const FolderKind& kind) {
   if (dir.empty()) return "the output path is empty";
   std::error_code ec;
   const fs::file_status st = fs::symlink_status(dir, ec);
@@ -123,16 +126,17 @@ std::string output_refusal(const fs::path& dir, bool replace_run) {
     default:
       return quoted(dir) + " is a device, pipe or socket, not a folder";
   }
-  if (is_run_folder(dir)) {
+  if (is_marked_folder(dir, kind)) {
     if (replace_run) return {};
-    return quoted(dir) +
-           " holds an earlier covsim run; pass --overwrite to replace it, or name another folder";
+    return quoted(dir) + " holds an earlier covsim " + kind.noun +
+           "; pass --overwrite to replace it, or name another folder";
   }
   const bool empty = fs::is_empty(dir, ec);
   if (ec) return quoted(dir) + " cannot be read: " + ec.message();
   if (empty) return {};
-  return quoted(dir) + " is a folder that is not a covsim run (it has no " + kRunMarker +
-         " marker): covsim replaces only its own run folders; name a new or empty folder";
+  return quoted(dir) + " is a folder that is not a covsim " + kind.noun + " (it has no " +
+         kind.marker + " marker): covsim replaces only its own " + kind.noun +
+         " folders; name a new or empty folder";
 }
 
 std::optional<RunMarker> read_run_marker(const fs::path& dir) {
@@ -186,13 +190,13 @@ std::vector<fs::path> remove_stale_staging(const fs::path& parent, bool dry_run)
   return removed;
 }
 
-StagedDir::StagedDir(fs::path final_dir, bool replace_run)
-    : final_(normalised(final_dir)), replace_run_(replace_run) {
+StagedDir::StagedDir(fs::path final_dir, bool replace_run, const FolderKind& kind)
+    : final_(normalised(final_dir)), replace_run_(replace_run), kind_(kind) {
   const std::string name = final_.filename().string();
   if (name.empty() || name == "." || name == "..") {
     throw OutputRefused("invalid output folder " + quoted(final_dir) + ": it has no name");
   }
-  if (const std::string why = output_refusal(final_, replace_run); !why.empty())
+  if (const std::string why = output_refusal(final_, replace_run, kind_); !why.empty())
     throw OutputRefused(why);
   const fs::path parent = parent_or_dot(final_);
   std::error_code ec;
@@ -226,11 +230,12 @@ StagedDir::~StagedDir() {
 
 void StagedDir::commit(RunStatus status, const std::string& scene_hash) {
   if (committed_) return;
-  std::string marker = std::string("covsim run\nstatus: ") + to_string(status) + "\n";
+  std::string marker =
+      std::string("covsim ") + kind_.noun + "\nstatus: " + to_string(status) + "\n";
   if (!scene_hash.empty()) marker += "scene_hash: " + scene_hash + "\n";
-  write_file_atomic(temp_ / kRunMarker, marker);
+  write_file_atomic(temp_ / kind_.marker, marker);
   // Checked again: the target may have changed since the run started.
-  if (const std::string why = output_refusal(final_, replace_run_); !why.empty())
+  if (const std::string why = output_refusal(final_, replace_run_, kind_); !why.empty())
     throw OutputRefused(why);
   std::error_code ec;
   fs::path old;

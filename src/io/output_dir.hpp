@@ -26,6 +26,15 @@ const char* to_string(RunStatus s);
 /// The marker file that makes a folder a covsim run folder.
 inline constexpr const char* kRunMarker = ".covsim-run";
 
+/// A kind of folder covsim writes, known by its marker file, whose first line is
+/// "covsim <noun>": a staged folder only ever replaces a folder of its own kind.
+struct FolderKind {
+  const char* noun;    ///< "run", "report"
+  const char* marker;  ///< the marker file's name
+};
+inline constexpr FolderKind kRunFolder{"run", kRunMarker};
+inline constexpr FolderKind kReportFolder{"report", ".covsim-report"};
+
 /// Whether `dir` is a folder (not a link) holding covsim's run marker.
 bool is_run_folder(const std::filesystem::path& dir);
 
@@ -40,10 +49,12 @@ struct RunMarker {
 /// that cannot be read counts as `failed`: such a folder is never taken for a complete run.
 std::optional<RunMarker> read_run_marker(const std::filesystem::path& dir);
 
-/// Why a run may not be written to `dir`, or an empty string when it may: `dir` is absent,
-/// an empty folder, or a covsim run folder and `replace_run` is set. A file, a device, a
-/// symbolic link or a folder with anything else in it is never replaced.
-std::string output_refusal(const std::filesystem::path& dir, bool replace_run);
+/// Why a run (or another `kind` of folder) may not be written to `dir`, or an empty string
+/// when it may: `dir` is absent, an empty folder, or a folder of that kind and `replace_run`
+/// is set. A file, a device, a symbolic link or a folder with anything else in it (a folder
+/// of another kind too) is never replaced.
+std::string output_refusal(const std::filesystem::path& dir, bool replace_run,
+                           const FolderKind& kind = kRunFolder);
 
 /// A fresh temporary folder `<parent>/.<name>.partial-<host>-<pid>-<n>` next to `final_dir`.
 /// commit() replaces `final_dir` by it; otherwise the destructor removes it.
@@ -53,7 +64,9 @@ class StagedDir {
   /// staging folders of runs on this host that are no longer alive from the parent; creates
   /// the parents and the temporary folder. Throws std::runtime_error naming the path and the
   /// reason when it cannot.
-  explicit StagedDir(std::filesystem::path final_dir, bool replace_run = false);
+  /// `kind` is what the folder becomes: its marker is written at commit.
+  explicit StagedDir(std::filesystem::path final_dir, bool replace_run = false,
+                     const FolderKind& kind = kRunFolder);
   ~StagedDir();
   StagedDir(const StagedDir&) = delete;
   StagedDir& operator=(const StagedDir&) = delete;
@@ -63,10 +76,10 @@ class StagedDir {
   const std::filesystem::path& final_path() const { return final_; }
   bool committed() const { return committed_; }
 
-  /// Writes the run marker with `status` and `scene_hash`, moves an existing run folder at
-  /// `final_dir` aside, renames the temporary folder to `final_dir`, then removes the old one. The
-  /// target is checked again first: whatever appeared there meanwhile is refused, never removed.
-  /// Throws naming the paths; on failure the old folder is put back where possible. A
+  /// Writes the marker of its kind with `status` and `scene_hash`, moves an existing folder
+  /// at `final_dir` aside, renames the temporary folder to `final_dir`, then removes the old one.
+  /// The target is checked again first: whatever appeared there meanwhile is refused, never
+  /// removed. Throws naming the paths; on failure the old folder is put back where possible. A
   /// second call is a no-op.
   void commit(RunStatus status = RunStatus::complete, const std::string& scene_hash = {});
 
@@ -74,6 +87,7 @@ class StagedDir {
   std::filesystem::path final_;
   std::filesystem::path temp_;
   bool replace_run_ = false;
+  FolderKind kind_ = kRunFolder;
   bool committed_ = false;
 };
 

@@ -214,6 +214,31 @@ TEST_F(OutputDirTest, CommitWritesTheMarkerWithTheStatus) {
   EXPECT_EQ(read(root_ / "run" / covsim::kRunMarker), "covsim run\nstatus: failed\n");
 }
 
+TEST_F(OutputDirTest, AFolderOfAnotherKindReplacesOnlyItsOwnKind) {
+  const fs::path report = root_ / "report";
+  {
+    StagedDir staged(report, true, covsim::kReportFolder);
+    write(staged.path() / "report.md", "old");
+    staged.commit();
+  }
+  EXPECT_EQ(read(report / ".covsim-report"), "covsim report\nstatus: complete\n");
+  EXPECT_FALSE(covsim::is_run_folder(report));
+  expect_refused(report, true, "not a covsim run");  // a run never replaces a report
+  StagedDir again(report, true, covsim::kReportFolder);
+  write(again.path() / "report.md", "new");
+  again.commit();
+  EXPECT_EQ(read(report / "report.md"), "new");
+
+  const fs::path run = root_ / "run";
+  fs::create_directories(run);
+  mark_run(run);
+  EXPECT_NE(covsim::output_refusal(run, true, covsim::kReportFolder)
+                .find("is a folder that is not a covsim report (it has no .covsim-report marker)"),
+            std::string::npos);
+  EXPECT_THROW(StagedDir(run, true, covsim::kReportFolder), covsim::OutputRefused);
+  EXPECT_TRUE(covsim::is_run_folder(run));
+}
+
 TEST_F(OutputDirTest, SomethingThatAppearsBeforeCommitIsNotRemoved) {
   const fs::path final_dir = root_ / "run";
   StagedDir staged(final_dir);
