@@ -33,6 +33,7 @@ endif()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(Threads REQUIRED)
 find_package(assimp REQUIRED)
@@ -57,7 +58,8 @@ add_library(covsim_core STATIC
   src/core/safety.cpp
   src/core/supervisor.cpp
   src/core/team.cpp
-  src/core/neighbour_grid.cpp)
+  src/core/neighbour_grid.cpp
+  src/core/statistics.cpp)
 target_include_directories(covsim_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
   $<INSTALL_INTERFACE:include/covsim>)
 target_link_libraries(covsim_core PUBLIC Eigen3::Eigen PRIVATE covsim_warnings OpenMP::OpenMP_CXX)
@@ -82,7 +84,8 @@ add_library(covsim_render STATIC
   src/render/renderer.cpp)
 target_link_libraries(covsim_render PUBLIC covsim_core PRIVATE covsim_warnings OpenGL::OpenGL OpenGL::EGL)
 
-# io: scene files, logs, images, plots. yaml-cpp and OpenCV live here only.
+# io: scene files, logs, images, plots. yaml-cpp, nlohmann-json and OpenCV live here only;
+# nlohmann-json is header-only, so the installed library does not ask consumers for it.
 add_library(covsim_io STATIC
   src/io/yaml_fields.cpp
   src/io/scene_keys.cpp
@@ -96,8 +99,11 @@ add_library(covsim_io STATIC
   src/io/heatmap.cpp
   src/io/plots.cpp
   src/io/run_log.cpp
-  src/io/video.cpp)
+  src/io/video.cpp
+  src/io/run_results.cpp
+  src/io/report_plots.cpp)
 target_link_libraries(covsim_io PUBLIC covsim_core PRIVATE covsim_warnings yaml-cpp assimp::assimp
+  $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
   opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
 # The default meshes are found through the asset search path (src/io/assets.hpp): in the
 # build tree at <build>/assets, copied here on every build.
@@ -115,6 +121,7 @@ add_library(covsim_app STATIC
   src/app/resources.cpp
   src/app/state_check.cpp
   src/app/stretches.cpp
+  src/app/report.cpp
   src/app/interrupt.cpp
   src/app/cli_args.cpp
   src/app/sweep.cpp

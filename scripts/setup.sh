@@ -9,7 +9,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config
   libgtest-dev libgmock-dev libbenchmark-dev
-  libeigen3-dev libopencv-dev libyaml-cpp-dev gnuplot-nox
+  libeigen3-dev libopencv-dev libyaml-cpp-dev nlohmann-json3-dev gnuplot-nox
   libbullet-dev libassimp-dev
   libegl-dev libopengl-dev libgl1-mesa-dri libegl-mesa0
   ccache clang libclang-rt-dev libomp-dev clang-format

@@ -28,6 +28,7 @@ add_executable(covsim_unit_tests
   core/strategy_test.cpp
   core/safety_test.cpp
   core/supervisor_test.cpp
+  core/statistics_test.cpp
   render/camera_math_test.cpp
   world/kinematic_world_test.cpp
   world/bullet_world_test.cpp
@@ -40,7 +41,8 @@ add_executable(covsim_unit_tests
   io/run_log_test.cpp
   app/resources_test.cpp
   app/state_check_test.cpp
-  app/stretches_test.cpp)
+  app/stretches_test.cpp
+  app/report_test.cpp)
 target_link_libraries(covsim_unit_tests PRIVATE covsim_app GTest::gtest_main covsim_warnings yaml-cpp)
 target_compile_definitions(covsim_unit_tests PRIVATE
   COVSIM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"

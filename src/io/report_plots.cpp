@@ -1,0 +1,240 @@
+#include "io/report_plots.hpp"
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+#include <system_error>
+
+#include "io/output_dir.hpp"
+#include "io/plots.hpp"
+#include "io/run_log.hpp"
+
+namespace fs = std::filesystem;
+
+namespace covsim {
+namespace {
+
+const char* const kMissingWarning = "gnuplot not found: plots skipped (install gnuplot-nox)";
+
+// Group colours (one per group, cycling), as the run plots' robot colours.
+const char* const kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd",
+                                "#8c564b", "#e377c2", "#17becf", "#bcbd22", "#7f7f7f"};
+constexpr int kColourCount = sizeof kColours / sizeof kColours[0];
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
+// A gnuplot double-quoted string, in which "\n" breaks a tic label onto two lines.
+std::string gp_quote(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\')
+      out += std::string("\\") + c;
+    else if (c == '\n')
+      out += "\\n";
+    else if (c != '\r')
+      out += c;
+  }
+  return out + "\"";
+}
+
+// A shell single-quoted word.
+std::string sh_quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) {
+    if (c == '\'')
+      out += "'\\''";
+    else
+      out += c;
+  }
+  return out + "'";
+}
+
+int linetype(std::size_t group) { return static_cast<int>(group % kColourCount) + 1; }
+
+// One box per group at x = 1, 2, ...: quartile 1 to 3, whiskers to the extremes, a black
+// line at the median, the runs as dots spread across the box so equal values stay visible.
+// `tic` names each group on the x axis. False when no group has a value to draw.
+template <typename Values, typename Tic>
+bool box_plot(std::ostream& gp, const std::vector<ReportPlotGroup>& groups, const std::string& file,
+              const std::string& title, const std::string& ylabel, Values values, Tic tic,
+              bool draw_r) {
+  std::ostringstream boxes, dots, radii, tics;
+  bool two_line_tics = false;
+  for (std::size_t k = 0; k < groups.size(); ++k) {
+    const double x = static_cast<double>(k + 1);
+    const std::string name = tic(groups[k]);
+    two_line_tics = two_line_tics || name.find('\n') != std::string::npos;
+    tics << (k > 0 ? ", " : "") << gp_quote(name) << " " << num(x);
+    const std::vector<double>& v = values(groups[k]);
+    if (draw_r && groups[k].r) radii << num(x) << "," << num(*groups[k].r) << "\n";
+    if (v.empty()) continue;
+    const SampleSummary s = summarise(v);
+    boxes << num(x) << "," << num(s.min) << "," << num(s.q1) << "," << num(s.median) << ","
+          << num(s.q3) << "," << num(s.max) << "," << linetype(k) << "\n";
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const double spread =
+          v.size() > 1 ? 0.3 * (static_cast<double>(i) / static_cast<double>(v.size() - 1) - 0.5)
+                       : 0.0;
+      dots << num(x + spread) << "," << num(v[i]) << "\n";
+    }
+  }
+  if (boxes.str().empty()) return false;
+  gp << "\n# --- " << title << " ---\n"
+     << "$boxes << EOD\n"
+     << "# x,min,q1,median,q3,max,linetype\n"
+     << boxes.str() << "EOD\n"
+     << "$dots << EOD\n"
+     << dots.str() << "EOD\n";
+  if (!radii.str().empty()) gp << "$radii << EOD\n" << radii.str() << "EOD\n";
+  gp << "set output '" << file << "'\n"
+     << "set title " << gp_quote(title) << " noenhanced\n"
+     << "unset xlabel\n"
+     << "set ylabel " << gp_quote(ylabel) << " noenhanced\n"
+     << "set xrange [0.4:" << num(static_cast<double>(groups.size()) + 0.6) << "]\n"
+     << "set yrange [0:*]\n"
+     << "set offsets 0, 0, graph 0.2, 0  # headroom for the key\n"
+     << "set xtics (" << tics.str() << ") noenhanced\n"
+     << (two_line_tics ? "set bmargin 4\n" : "") << "set style fill solid 0.35 border\n"
+     << "set boxwidth 0.5\n"
+     << "plot $boxes using 1:3:2:6:5:7 with candlesticks whiskerbars 0.5 lc variable notitle, \\\n"
+     << "     $boxes using 1:4:4:4:4 with candlesticks lw 3 lc rgb 'black' title 'median', \\\n"
+     << "     $dots using 1:2 with points pt 7 ps 0.9 lc rgb '#303030' title 'runs'";
+  if (!radii.str().empty()) {
+    gp << ", \\\n     $radii using ($1-0.35):2:(0.7):(0) with vectors nohead lw 2 dt 2 "
+          "lc rgb 'red' title 'avoidance radius r'";
+  }
+  gp << "\nset xtics autofreq\nset offsets 0, 0, 0, 0\nunset bmargin\n";
+  return true;
+}
+
+}  // namespace
+
+ReportPlots write_report_plots(const ReportPlotInputs& in) {
+  ReportPlots out;
+  if (!gnuplot_available()) {
+    out.warnings.push_back(kMissingWarning);
+    return out;
+  }
+  std::ostringstream gp;
+  gp << "# covsim report plots. Re-run from this folder: gnuplot report.gp\n"
+     << "set terminal pngcairo size 1000,700 font 'sans,12' enhanced\n"
+     << "set datafile separator comma\n"
+     << "set grid\n"
+     << "set key top right box opaque\n";
+  for (int k = 0; k < kColourCount; ++k) {
+    gp << "set linetype " << (k + 1) << " lc rgb '" << kColours[k] << "' lw 2\n";
+  }
+  gp << "set linetype cycle " << kColourCount << "\n";
+
+  // E(t): rows of all groups in one file, each group's rows picked by their range (`every`).
+  std::ostringstream band_csv;
+  band_csv << "group,t,runs,min,q1,median,q3,max\n";
+  std::vector<std::string> curves;
+  std::size_t row = 0;
+  for (std::size_t k = 0; k < in.groups.size(); ++k) {
+    const ReportPlotGroup& g = in.groups[k];
+    const SeriesBand& b = g.error;
+    if (b.t.empty()) continue;
+    const std::size_t first = row;
+    for (std::size_t i = 0; i < b.t.size(); ++i, ++row) {
+      band_csv << g.label << ',' << format_double(b.t[i]) << ',' << g.error_runs << ','
+               << format_double(b.min[i]) << ',' << format_double(b.q1[i]) << ','
+               << format_double(b.median[i]) << ',' << format_double(b.q3[i]) << ','
+               << format_double(b.max[i]) << '\n';
+    }
+    const std::string rows = "every ::" + std::to_string(first) + "::" + std::to_string(row - 1);
+    const std::string lt = std::to_string(linetype(k));
+    curves.push_back("'error_band.csv' skip 1 " + rows + " using 2:5:7 with filledcurves lt " + lt +
+                     " fs transparent solid 0.2 noborder notitle");
+    curves.push_back("'error_band.csv' skip 1 " + rows + " using 2:6 with lines lt " + lt +
+                     " title " +
+                     gp_quote(g.label + (g.settings.empty() ? "" : ": " + g.settings) + " (" +
+                              std::to_string(g.error_runs) + " runs)") +
+                     " noenhanced");
+  }
+  if (!curves.empty()) {
+    gp << "\n# --- E(t) across the runs of each group ---\n"
+       << "set output 'plot_error_band.png'\n"
+       << "set title 'Global coverage error E(t): median over the runs of each group, band "
+          "from quartile 1 to 3'\n"
+       << "set xlabel 't [s]'\n"
+       << "set ylabel 'E(t): fraction of D with Q < C* [-]'\n"
+       << "set xrange [*:*]\n"
+       << "set yrange [0:1.05]\n"
+       << "plot ";
+    for (std::size_t i = 0; i < curves.size(); ++i) gp << (i > 0 ? ", \\\n     " : "") << curves[i];
+    gp << "\n";
+    out.files.push_back("plot_error_band.png");
+  }
+
+  const auto label = [](const ReportPlotGroup& g) { return g.label; };
+  if (box_plot(
+          gp, in.groups, "plot_time_to_covered.png",
+          "Time to covered per group (runs that reached it)", "time to covered [s]",
+          [](const ReportPlotGroup& g) -> const std::vector<double>& { return g.time_to_covered; },
+          [](const ReportPlotGroup& g) {
+            return g.label + "\n" + std::to_string(g.time_to_covered.size()) + "/" +
+                   std::to_string(g.runs) + " reached";
+          },
+          false)) {
+    out.files.push_back("plot_time_to_covered.png");
+  }
+  if (box_plot(
+          gp, in.groups, "plot_min_pair_distance.png",
+          "Minimum distance between two robots over each run", "minimum pair distance [m]",
+          [](const ReportPlotGroup& g) -> const std::vector<double>& {
+            return g.min_pair_distance;
+          },
+          label, true)) {
+    out.files.push_back("plot_min_pair_distance.png");
+  }
+  if (box_plot(
+          gp, in.groups, "plot_min_obstacle_clearance.png",
+          "Minimum clearance between a robot and an obstacle over each run",
+          "minimum obstacle clearance [m]",
+          [](const ReportPlotGroup& g) -> const std::vector<double>& {
+            return g.min_obstacle_clearance;
+          },
+          label, false)) {
+    out.files.push_back("plot_min_obstacle_clearance.png");
+  }
+  if (out.files.empty()) return out;
+  gp << "\nunset output\n";
+
+  if (row > 0) write_file_atomic(in.dir / "error_band.csv", band_csv.str());
+  const fs::path script = in.dir / "report.gp";
+  write_file_atomic(script, gp.str());
+  const std::string cmd = "cd " + sh_quote(in.dir.string()) + " && gnuplot report.gp 2>&1";
+  std::FILE* p = ::popen(cmd.c_str(), "r");
+  if (p == nullptr) throw std::runtime_error("cannot run gnuplot on '" + script.string() + "'");
+  std::string output;
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, p) != nullptr) output += buf;
+  const int status = ::pclose(p);
+  if (status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    throw std::runtime_error("gnuplot failed on '" + script.string() + "'" +
+                             (output.empty() ? std::string() : ":\n" + output));
+  }
+  std::istringstream lines(output);
+  std::string line;
+  while (std::getline(lines, line)) {
+    if (line.find_first_not_of(" \t^") != std::string::npos)
+      out.warnings.push_back("gnuplot: " + line);
+  }
+  for (const std::string& f : out.files) {
+    std::error_code ec;
+    if (fs::file_size(in.dir / f, ec) == 0 || ec) {
+      throw std::runtime_error("gnuplot did not write '" + (in.dir / f).string() + "' from '" +
+                               script.string() + "'");
+    }
+  }
+  return out;
+}
+
+}  // namespace covsim
