@@ -9,6 +9,7 @@
 #include "app/clean.hpp"
 #include "app/cli_args.hpp"
 #include "app/interrupt.hpp"
+#include "app/report.hpp"
 #include "app/resources.hpp"
 #include "app/run.hpp"
 #include "app/sweep.hpp"
@@ -23,6 +24,7 @@ namespace {
 constexpr const char* kCommands =
     "usage: covsim run SCENE [options]     run a scene (covsim run --help)\n"
     "       covsim sweep SWEEP [options]   many runs: locally, GNU parallel or Slurm\n"
+    "       covsim report DIR... [--out D] merge the runs below DIR: tables, plots, report.md\n"
     "       covsim clean [DIR...]          remove what killed runs left behind\n"
     "       covsim defaults                print a scene file with every key at its default\n"
     "       covsim reference               print the scene key reference\n"
@@ -76,6 +78,7 @@ int cli_main(const std::vector<std::string>& raw_args, std::ostream& out, std::o
     const std::vector<std::string> rest(raw_args.begin() + 1, raw_args.end());
     if (raw_args[0] == "sweep") return sweep_command(rest, out, err);
     if (raw_args[0] == "clean") return clean_command(rest, out, err);
+    if (raw_args[0] == "report") return report_command(rest, out, err);
     const std::vector<std::string> args = split_equals(
         raw_args,
         {"--out", "--set", "--duration", "--seed", "--threads", "--device", "--max-memory"});
@@ -90,7 +93,7 @@ int cli_main(const std::vector<std::string>& raw_args, std::ostream& out, std::o
     }
     if (args[0] != "run")
       throw UsageError("unknown command '" + args[0] +
-                       "' (commands: run, sweep, clean, defaults, reference)");
+                       "' (commands: run, sweep, report, clean, defaults, reference)");
     std::optional<std::string> scene_path;
     std::vector<Override> overrides;
     RunOptions opt;
