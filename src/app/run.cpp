@@ -21,15 +21,13 @@
 #include "io/output_dir.hpp"
 #include "io/plots.hpp"
 #include "io/run_log.hpp"
+#include "io/run_results.hpp"
 
 namespace covsim {
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-// The layout of summary.json; `covsim report` merges only summaries of its own version.
-constexpr std::int64_t kSummarySchemaVersion = 2;
 
 std::string utc_now() {
   const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());

@@ -126,11 +126,11 @@ RunResult read_run_result(const fs::path& dir) {
   const auto version = root.find("schema_version");
   if (version == root.end()) {
     throw OtherSchemaError(quoted(file) + " has no schema_version (written by a covsim before " +
-                           "schema " + std::to_string(kReadableSummarySchema) + ")");
+                           "schema " + std::to_string(kSummarySchemaVersion) + ")");
   }
-  if (!version->is_number_integer() || version->get<std::int64_t>() != kReadableSummarySchema) {
+  if (!version->is_number_integer() || version->get<std::int64_t>() != kSummarySchemaVersion) {
     throw OtherSchemaError(quoted(file) + " has schema_version " + version->dump() +
-                           "; this covsim reads schema " + std::to_string(kReadableSummarySchema));
+                           "; this covsim reads schema " + std::to_string(kSummarySchemaVersion));
   }
 
   const Fields f(root, file);

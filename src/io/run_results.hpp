@@ -16,8 +16,8 @@
 
 namespace covsim {
 
-/// The summary.json schema this reader understands (written by covsim run since schema 2).
-inline constexpr std::int64_t kReadableSummarySchema = 2;
+/// The layout of summary.json: what covsim run writes and the only one this reader merges.
+inline constexpr std::int64_t kSummarySchemaVersion = 2;
 
 /// A run folder that cannot be merged: its message names the file and the reason.
 class RunReadError : public std::runtime_error {
