@@ -106,11 +106,17 @@ add_test(NAME install.package
     -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.cmake)
 set_tests_properties(install.package PROPERTIES LABELS install TIMEOUT 300 ENVIRONMENT "${covsim_test_env}")
 
-# A private one-node Slurm cluster started and stopped by the test (tests/cluster/slurm_cluster.sh):
-# label `cluster`. Needs slurm-wlm, munge and python3 (scripts/setup.sh) and root, or fails.
+# Sweeps through the covsim binary on each engine (tests/cluster/README.md): local processes,
+# GNU parallel, and a private one-node Slurm cluster the test starts and stops, with
+# `covsim report` checked against the runs: label `cluster`. They need parallel, slurm-wlm,
+# munge and python3 (scripts/setup.sh) and, for Slurm, root; without them they fail.
+foreach(engine local parallel slurm)
+  add_test(NAME cluster.sweep_${engine}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/sweep_${engine}.sh $<TARGET_FILE:covsim>)
+endforeach()
 add_test(NAME cluster.slurm_harness COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_harness.sh)
-set_tests_properties(cluster.slurm_harness PROPERTIES LABELS cluster TIMEOUT 120
-  ENVIRONMENT "${covsim_test_env}")
+set_tests_properties(cluster.sweep_local cluster.sweep_parallel cluster.sweep_slurm
+  cluster.slurm_harness PROPERTIES LABELS cluster TIMEOUT 120 ENVIRONMENT "${covsim_test_env}")
 
 # gtest_discover_tests keeps only the first entry of a list-valued property, so the discovered
 # tests get the environment from this file, which ctest includes after their lists.

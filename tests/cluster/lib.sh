@@ -11,6 +11,10 @@
 set -euo pipefail
 
 cluster_dir="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+# Debian's python3 (scripts/setup.sh installs it) before whatever is first on PATH: a version
+# manager's shim there can take most of a second to start.
+python=python3
+[[ -x /usr/bin/python3 ]] && python=/usr/bin/python3
 test_name=""
 covsim=""
 work=""
@@ -22,7 +26,7 @@ fail() {
   exit 1
 }
 
-note() { echo "$test_name: $*" >&2; }
+note() { echo "$test_name: [${SECONDS} s] $*" >&2; }
 
 # A missing tool fails the test: CI installs them (scripts/setup.sh), so a skip would hide a
 # broken setup.
@@ -61,9 +65,9 @@ cluster_test_exit() {
     fi
   fi
   if ((rc == 0)); then
-    note "PASS (${SECONDS} s)"
+    note PASS
   else
-    note "FAIL (exit $rc after ${SECONDS} s)"
+    note "FAIL (exit $rc)"
   fi
   exit "$rc"
 }
@@ -80,9 +84,10 @@ cluster_test_init() {
   trap 'note "interrupted (SIGINT)"; exit 130' INT
   trap 'note "stopped (SIGTERM)"; exit 143' TERM
   work="$(mktemp -d "${TMPDIR:-/tmp}/covsim-$test_name.XXXXXX")"
-  # The deadline: TERM to this shell's children (the command it waits on), then to the shell,
-  # whose TERM trap exits through the cleanup. Quiet and short-sleeping, so that it holds
-  # ctest's output pipe for at most 0.1 s once killed.
+  # The deadline: TERM to this shell's children (the command it waits on) but a private
+  # cluster's daemons (its stop needs them), then to the shell, whose TERM trap exits through
+  # the cleanup. Quiet and short-sleeping, so that it holds ctest's output pipe for at most
+  # 0.1 s once killed.
   local main=$$
   (
     for ((i = 0; i < deadline * 10; i++)); do
@@ -90,9 +95,11 @@ cluster_test_init() {
       kill -0 "$main" 2>/dev/null || exit 0
     done
     echo "$test_name: over the ${deadline} s deadline: stopping" >&2
-    for p in $(ps -o pid= --ppid "$main"); do
-      [[ "$p" == "$BASHPID" ]] || kill -TERM "$p" 2>/dev/null
-    done
+    self=$BASHPID
+    while read -r p comm; do
+      case "$comm" in munged | slurmctld | slurmd) continue ;; esac
+      [[ "$p" == "$self" ]] || kill -TERM "$p" 2>/dev/null
+    done < <(ps -o pid=,comm= --ppid "$main")
     kill -TERM "$main" 2>/dev/null
   ) </dev/null >/dev/null &
   watchdog_pid=$!
@@ -106,7 +113,7 @@ report_and_check() {
   shift 2
   "$covsim" report "$sweep_out" --out "$report_dir" || fail "covsim report $sweep_out failed (exit $?)"
   [[ -f "$report_dir/results.csv" ]] || fail "covsim report wrote no $report_dir/results.csv"
-  python3 "$cluster_dir/check_results.py" "$sweep_out" "$report_dir/results.csv" "$@" ||
+  "$python" "$cluster_dir/check_results.py" "$sweep_out" "$report_dir/results.csv" "$@" ||
     fail "results.csv does not match the runs (above)"
 }
 

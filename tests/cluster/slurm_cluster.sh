@@ -22,6 +22,11 @@ slurm_cluster_slurmd_pid=""
 
 slurm_cluster_log() { echo "slurm_cluster: $*" >&2; }
 
+# Debian's python3 (scripts/setup.sh installs it) before whatever is first on PATH: a version
+# manager's shim there can take most of a second to start.
+slurm_cluster_python=python3
+[[ -x /usr/bin/python3 ]] && slurm_cluster_python=/usr/bin/python3
+
 # Fails with a message naming what is missing: the tests must not pass without a cluster.
 slurm_cluster_check_tools() {
   local missing=() t
@@ -40,7 +45,7 @@ slurm_cluster_check_tools() {
 
 # Prints N TCP ports that are free on this machine now (the kernel picks them).
 slurm_cluster_free_ports() {
-  python3 - "$1" <<'EOF'
+  "$slurm_cluster_python" - "$1" <<'EOF'
 import socket, sys
 socks = []
 for _ in range(int(sys.argv[1])):
@@ -171,19 +176,45 @@ EOF
 
 # Pids of the processes this cluster's jobs run (`processes`), or of those and their
 # slurmstepd (`all`): slurmstepd carries the private SLURM_CONF from slurmd, the jobs carry
-# it from sbatch, plus SLURM_JOB_ID.
+# it from sbatch, plus SLURM_JOB_ID. The caller and its ancestors are never listed (a test run
+# inside a Slurm job has a SLURM_JOB_ID of its own). One pass over /proc in Python: a shell
+# loop forking grep for each process takes seconds.
 slurm_cluster_job_pids() {
-  local which="$1" p exe
   [[ -n "${SLURM_CONF:-}" ]] || return 0
-  for p in /proc/[0-9]*; do
-    p="${p#/proc/}"
-    [[ "$p" == "$$" || "$p" == "${BASHPID:-}" ]] && continue
-    grep -qzxF "SLURM_CONF=$SLURM_CONF" "/proc/$p/environ" 2>/dev/null || continue
-    exe="$(readlink "/proc/$p/exe" 2>/dev/null || true)"
-    if [[ "$which" == all && "$exe" == */slurmstepd ]] || grep -qz '^SLURM_JOB_ID=' "/proc/$p/environ" 2>/dev/null; then
-      echo "$p"
-    fi
-  done
+  "$slurm_cluster_python" - "$SLURM_CONF" "$1" <<'EOF'
+import os, sys
+
+conf = ("SLURM_CONF=" + sys.argv[1]).encode()
+which = sys.argv[2]
+mine = set()
+p = os.getpid()
+while p > 1:
+    mine.add(p)
+    try:
+        with open(f"/proc/{p}/stat", "rb") as f:
+            p = int(f.read().rsplit(b")", 1)[1].split()[1])
+    except (OSError, ValueError, IndexError):
+        break
+for name in os.listdir("/proc"):
+    if not name.isdigit() or int(name) in mine:
+        continue
+    try:
+        with open(f"/proc/{name}/environ", "rb") as f:
+            env = f.read().split(b"\0")
+    except OSError:
+        continue
+    if conf not in env:
+        continue
+    try:
+        exe = os.readlink(f"/proc/{name}/exe")
+    except OSError:
+        exe = ""
+    # Debian's is /usr/sbin/slurmstepd-wlm.
+    if (which == "all" and os.path.basename(exe).startswith("slurmstepd")) or any(
+        e.startswith(b"SLURM_JOB_ID=") for e in env
+    ):
+        print(name)
+EOF
 }
 
 # Sends TERM to the pids, waits up to $1 tenths of a second for them, then KILLs the rest.
@@ -214,20 +245,21 @@ slurm_cluster_stop() {
   local i
   if slurm_cluster_alive "$slurm_cluster_slurmctld_pid"; then
     # Cancel the pending jobs, so that none starts meanwhile, and end the running ones.
-    scancel --quiet --user=root 2>/dev/null || true
+    # Bounded: a controller that is going away makes the clients retry for many seconds.
+    timeout 5 scancel --quiet --user=root 2>/dev/null || true
   fi
   # shellcheck disable=SC2046
   kill -KILL $(slurm_cluster_job_pids processes) 2>/dev/null || true
   if slurm_cluster_alive "$slurm_cluster_slurmctld_pid"; then
     for ((i = 0; i < 30; i++)); do
-      [[ -z "$(squeue -h -t running,completing,pending -o %i 2>/dev/null)" ]] && break
+      [[ -z "$(timeout 2 squeue -h -t running,completing,pending -o %i 2>/dev/null)" ]] && break
       sleep 0.1
     done
   fi
   slurm_cluster_kill_pids 50 $slurm_cluster_slurmd_pid $slurm_cluster_slurmctld_pid
   # Whatever is left of the jobs (slurmstepd outlives slurmd).
   # shellcheck disable=SC2046
-  slurm_cluster_kill_pids 30 $(slurm_cluster_job_pids all)
+  slurm_cluster_kill_pids 10 $(slurm_cluster_job_pids all)
   slurm_cluster_kill_pids 30 $slurm_cluster_munged_pid
   slurm_cluster_slurmd_pid="" slurm_cluster_slurmctld_pid="" slurm_cluster_munged_pid=""
   if [[ "${SLURM_CLUSTER_KEEP:-0}" == 1 ]]; then
