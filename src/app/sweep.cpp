@@ -56,6 +56,8 @@ constexpr const char* kUsage =
 
 std::string quoted(const fs::path& p) { return "'" + p.string() + "'"; }
 
+std::string runs_word(std::size_t n) { return std::to_string(n) + (n == 1 ? " run" : " runs"); }
+
 // Quoted only when the shell would split or expand it, so the job lists stay readable.
 std::string shell_quote(const std::string& s) {
   const bool plain = !s.empty() && std::all_of(s.begin(), s.end(), [](char c) {
@@ -232,7 +234,7 @@ std::string slurm_script(const SweepPlan& plan, const fs::path& covsim_binary, b
   for (const std::string& o : res.sbatch) s << "#SBATCH " << o << '\n';
   s << "#SBATCH --output=" << (plan.out / "slurm" / "%A_%a.out").string() << '\n'
     << "# Written by covsim sweep from " << fs::absolute(plan.spec.file).string() << ": "
-    << plan.runs.size() << " runs, one array task each.\n"
+    << runs_word(plan.runs.size()) << ", one array task each.\n"
     << "# At the time limit Slurm sends SIGTERM: the run stops after its current step and\n"
     << "# writes its folder marked interrupted (exit 143). Submitting again skips the runs that\n"
     << "# are complete.\n"
@@ -433,11 +435,10 @@ int run_local(const SweepPlan& plan, int jobs, int threads, bool rerun, bool qui
     }
   }
   progress.show(done, skipped, failed.size(), 0, true);
-  out << "covsim: sweep " << plan.spec.name << ": " << plan.runs.size()
-      << " runs: " << complete + skipped << " complete (" << skipped
-      << " skipped as complete before), " << failed.size() << " failed, " << interrupted.size()
-      << " interrupted, " << queue.size() << " not started; folders in " << plan.out.string()
-      << '\n';
+  out << "covsim: sweep " << plan.spec.name << ": " << runs_word(plan.runs.size()) << ": "
+      << complete + skipped << " complete (" << skipped << " skipped as complete before), "
+      << failed.size() << " failed, " << interrupted.size() << " interrupted, " << queue.size()
+      << " not started; folders in " << plan.out.string() << '\n';
   for (std::size_t i : failed)
     out << "  failed: " << plan.runs[i].name << " (log " << log_of(plan, plan.runs[i]).string()
         << ")\n";
@@ -508,7 +509,7 @@ int sweep_command(const std::vector<std::string>& raw, std::ostream& out, std::o
   const SweepPlan plan = plan_sweep(*file, out_dir);
   if (dry_run) {
     const fs::path binary = self_binary();
-    out << "sweep " << plan.spec.name << ": " << plan.runs.size() << " runs into "
+    out << "sweep " << plan.spec.name << ": " << runs_word(plan.runs.size()) << " into "
         << plan.out.string() << '\n';
     for (const SweepRun& r : plan.runs)
       out << r.name << (complete_already(r) ? "  (complete)" : "") << "\n  "
@@ -523,8 +524,8 @@ int sweep_command(const std::vector<std::string>& raw, std::ostream& out, std::o
     write_file_atomic(*emit_file, text);
     if (emit_kind == "slurm")
       fs::permissions(*emit_file, fs::perms::owner_exec, fs::perm_options::add);
-    out << "covsim: sweep " << plan.spec.name << ": " << plan.runs.size() << " runs written to "
-        << emit_file->string()
+    out << "covsim: sweep " << plan.spec.name << ": " << runs_word(plan.runs.size())
+        << " written to " << emit_file->string()
         << "; run them with: " << (emit_kind == "parallel" ? "parallel --jobs N < " : "sbatch ")
         << emit_file->string() << '\n';
     return 0;
