@@ -36,6 +36,7 @@ add_executable(covsim_unit_tests
   io/mesh_loader_test.cpp
   io/video_test.cpp
   io/output_dir_test.cpp
+  io/sweep_file_test.cpp
   io/heatmap_test.cpp
   io/plots_test.cpp
   io/run_log_test.cpp
@@ -66,7 +67,10 @@ gtest_discover_tests(covsim_render_tests PROPERTIES LABELS render DISCOVERY_TIME
 # Whole runs in-process and through the covsim binary: label `scenario`.
 add_executable(covsim_scenario_tests
   app/simulation_test.cpp
-  app/cli_test.cpp)
+  app/cli_test.cpp
+  app/interrupt_test.cpp
+  app/sweep_test.cpp
+  app/clean_test.cpp)
 target_link_libraries(covsim_scenario_tests PRIVATE covsim_app GTest::gtest_main covsim_warnings)
 target_compile_definitions(covsim_scenario_tests PRIVATE
   COVSIM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"

@@ -5,9 +5,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <vector>
 
 namespace fs = std::filesystem;
 using covsim::StagedDir;
@@ -283,6 +285,117 @@ TEST_F(OutputDirTest, StaleStagingOfDeadRunsIsRemovedOthersAreKept) {
   // A previous run moved aside by a commit that died is the only copy: it goes back.
   EXPECT_FALSE(fs::exists(moved_aside));
   EXPECT_EQ(read(root_ / "d" / "timeseries.csv"), "t\n");
+}
+
+// This host as staging folders spell it: `.probe.partial-<host>-<pid>-<n>`.
+std::string staging_host(const fs::path& root) {
+  StagedDir probe(root / "probe");
+  const std::string name = probe.path().filename().string();
+  const std::string head = ".probe.partial-";
+  return name.substr(head.size(), name.rfind("-" + std::to_string(::getpid()) + "-") - head.size());
+}
+
+TEST_F(OutputDirTest, ReadRunMarkerGivesStatusAndSceneHash) {
+  const fs::path run = root_ / "run";
+  EXPECT_FALSE(covsim::read_run_marker(run).has_value());  // absent
+  fs::create_directories(run);
+  EXPECT_FALSE(covsim::read_run_marker(run).has_value());  // no marker
+  const auto marker_says = [&](const std::string& text) {
+    write(run / covsim::kRunMarker, text);
+    return covsim::read_run_marker(run);
+  };
+  auto m = marker_says("covsim run\nstatus: complete\nscene_hash: 0123abcd\n");
+  ASSERT_TRUE(m.has_value());
+  EXPECT_EQ(m->status, covsim::RunStatus::complete);
+  EXPECT_EQ(m->scene_hash, "0123abcd");
+  m = marker_says("covsim run\nstatus: interrupted\nscene_hash: ff\n");
+  ASSERT_TRUE(m.has_value());
+  EXPECT_EQ(m->status, covsim::RunStatus::interrupted);
+  EXPECT_EQ(m->scene_hash, "ff");
+  // Written before the marker carried the hash.
+  m = marker_says("covsim run\nstatus: complete\n");
+  ASSERT_TRUE(m.has_value());
+  EXPECT_EQ(m->status, covsim::RunStatus::complete);
+  EXPECT_EQ(m->scene_hash, "");
+  // No final line break.
+  m = marker_says("covsim run\nstatus: complete\nscene_hash: 77");
+  ASSERT_TRUE(m.has_value());
+  EXPECT_EQ(m->status, covsim::RunStatus::complete);
+  EXPECT_EQ(m->scene_hash, "77");
+  // A status it cannot read is never taken for a complete run.
+  for (const char* text :
+       {"covsim run\nstatus: completed\n", "covsim run\nstatus: complete\r\n", "covsim run\n",
+        "covsim run\nstatus:complete\n", "covsim run\nnot_status: complete\n"}) {
+    m = marker_says(text);
+    ASSERT_TRUE(m.has_value()) << text;
+    EXPECT_EQ(m->status, covsim::RunStatus::failed) << text;
+  }
+  // Not covsim's run marker.
+  EXPECT_FALSE(marker_says("status: complete\n").has_value());
+  EXPECT_FALSE(marker_says("covsim report\nstatus: complete\n").has_value());
+  // Links are not followed: neither to a run folder nor to a marker.
+  write(run / covsim::kRunMarker, "covsim run\nstatus: complete\n");
+  fs::create_directory_symlink(run, root_ / "link");
+  EXPECT_FALSE(covsim::read_run_marker(root_ / "link").has_value());
+  const fs::path other = root_ / "other";
+  fs::create_directories(other);
+  fs::create_symlink(run / covsim::kRunMarker, other / covsim::kRunMarker);
+  EXPECT_FALSE(covsim::read_run_marker(other).has_value());
+}
+
+TEST_F(OutputDirTest, CommitWritesAMarkerThatReadsBack) {
+  for (const auto status :
+       {covsim::RunStatus::complete, covsim::RunStatus::interrupted, covsim::RunStatus::failed}) {
+    const fs::path run = root_ / (std::string("run_") + covsim::to_string(status));
+    StagedDir staged(run);
+    staged.commit(status, "cafe0123");
+    const auto m = covsim::read_run_marker(run);
+    ASSERT_TRUE(m.has_value());
+    EXPECT_EQ(m->status, status);
+    EXPECT_EQ(m->scene_hash, "cafe0123");
+  }
+}
+
+TEST_F(OutputDirTest, RemoveStaleStagingDryRunListsTheSameAndTouchesNothing) {
+  const std::string host = staging_host(root_);
+  ASSERT_FALSE(host.empty());
+  const std::string dead = std::to_string(dead_pid());
+  const fs::path stale = root_ / (".a.partial-" + host + "-" + dead + "-0");
+  const fs::path stale2 = root_ / (".b.c.partial-" + host + "-" + dead + "-12");
+  const fs::path live = root_ / (".d.partial-" + host + "-" + std::to_string(::getpid()) + "-0");
+  const fs::path other_host = root_ / (".e.partial-x" + host + "-" + dead + "-0");
+  // Moved aside by a commit that died: it goes back to its name if that is free, else it goes.
+  const fs::path aside_free = root_ / (".f.old-" + host + "-" + dead);
+  const fs::path aside_taken = root_ / (".g.old-" + host + "-" + dead);
+  const fs::path user = root_ / ".h.partial-notes";
+  for (const fs::path& d : {stale, stale2, live, other_host, aside_free, aside_taken, user}) {
+    fs::create_directories(d);
+    write(d / "timeseries.csv", "t\n");
+  }
+  fs::create_directories(root_ / "g");
+  write(root_ / "g" / "new.txt", "new");
+  write(root_ / (".i.partial-" + host + "-" + dead + "-0"), "a file, not a folder");
+  const auto sorted = [](std::vector<fs::path> v) {
+    std::sort(v.begin(), v.end());
+    return v;
+  };
+  const std::vector<fs::path> expected = sorted({stale, stale2, aside_taken});
+
+  const std::size_t before = entries();
+  EXPECT_EQ(sorted(covsim::remove_stale_staging(root_, true)), expected);
+  EXPECT_EQ(entries(), before);
+  for (const fs::path& d : {stale, stale2, live, other_host, aside_free, aside_taken, user})
+    EXPECT_EQ(read(d / "timeseries.csv"), "t\n") << d;
+  EXPECT_FALSE(fs::exists(root_ / "f"));
+
+  EXPECT_EQ(sorted(covsim::remove_stale_staging(root_)), expected);
+  for (const fs::path& d : expected) EXPECT_FALSE(fs::exists(d)) << d;
+  for (const fs::path& d : {live, other_host, user}) EXPECT_TRUE(fs::exists(d)) << d;
+  EXPECT_FALSE(fs::exists(aside_free));
+  EXPECT_EQ(read(root_ / "f" / "timeseries.csv"), "t\n");
+  EXPECT_EQ(read(root_ / "g" / "new.txt"), "new");
+  EXPECT_TRUE(covsim::remove_stale_staging(root_).empty());  // nothing left to do
+  EXPECT_TRUE(covsim::remove_stale_staging(root_ / "absent", true).empty());
 }
 
 }  // namespace

@@ -1,0 +1,285 @@
+// `covsim clean`: removes the staging folders of dead runs on this host, and with --incomplete
+// interrupted and failed run folders, below every folder it is given; keeps staging folders
+// of live runs and of other hosts, complete runs, and everything that is not covsim's;
+// --dry-run lists the same and removes nothing.
+#include "app/clean.hpp"
+
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "app/cli.hpp"
+#include "io/output_dir.hpp"
+
+namespace covsim {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int code;
+  std::string out, err;
+};
+
+Result clean(const std::vector<std::string>& args) {
+  std::vector<std::string> a{"clean"};
+  a.insert(a.end(), args.begin(), args.end());
+  std::ostringstream out, err;
+  const int code = cli_main(a, out, err);
+  return {code, out.str(), err.str()};
+}
+
+// A pid that no process has: a child that has exited and been reaped.
+pid_t dead_pid() {
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  ::waitpid(child, nullptr, 0);
+  return child;
+}
+
+// Every path below `dir`, with its contents: to show that nothing was touched.
+std::string snapshot(const fs::path& dir) {
+  std::vector<std::string> lines;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    std::string line = e.path().string();
+    if (e.is_regular_file() && !e.is_symlink()) {
+      std::ifstream in(e.path(), std::ios::binary);
+      std::stringstream s;
+      s << in.rdbuf();
+      line += " = " + s.str();
+    }
+    lines.push_back(line);
+  }
+  std::sort(lines.begin(), lines.end());
+  std::string out;
+  for (const std::string& l : lines) out += l + "\n";
+  return out;
+}
+
+class CleanTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    root_ = fs::temp_directory_path() /
+            ("covsim_clean_test_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    fs::remove_all(root_);
+    fs::create_directories(root_);
+    // This host as staging folders spell it: `.probe.partial-<host>-<pid>-<n>`.
+    {
+      StagedDir probe(root_ / "probe");
+      const std::string name = probe.path().filename().string();
+      const std::string head = ".probe.partial-";
+      host_ = name.substr(head.size(),
+                          name.rfind("-" + std::to_string(::getpid()) + "-") - head.size());
+    }
+    dead_ = std::to_string(dead_pid());
+  }
+  void TearDown() override { fs::remove_all(root_); }
+
+  // A folder with one file in it.
+  static fs::path folder(const fs::path& p) {
+    fs::create_directories(p);
+    std::ofstream(p / "timeseries.csv") << "t\n";
+    return p;
+  }
+  static fs::path run_folder(const fs::path& p, const std::string& status) {
+    folder(p);
+    std::ofstream(p / kRunMarker) << "covsim run\nstatus: " << status << "\nscene_hash: abc\n";
+    return p;
+  }
+  std::string staging(const std::string& name, const std::string& pid) const {
+    return "." + name + ".partial-" + host_ + "-" + pid + "-0";
+  }
+
+  fs::path root_;
+  std::string host_, dead_;
+};
+
+TEST_F(CleanTest, RemovesStagingOfDeadRunsOnlyAndKeepsEverythingElse) {
+  const fs::path stale = folder(root_ / staging("x", dead_));
+  const fs::path nested = folder(root_ / "sweep" / staging("seed-1", dead_));
+  const fs::path deep = folder(root_ / "sweep" / "group" / staging("seed-2", dead_));
+  const fs::path live = folder(root_ / staging("y", std::to_string(::getpid())));
+  const fs::path init = folder(root_ / staging("z", "1"));  // alive, another user's
+  const fs::path other_host = folder(root_ / (".w.partial-other" + host_ + "-" + dead_ + "-0"));
+  const fs::path user_hidden = folder(root_ / ".my_notes");
+  const fs::path user = folder(root_ / "thesis");
+  std::ofstream(root_ / ("." + std::string("f.partial-") + host_ + "-" + dead_ + "-0")) << "a file";
+  const fs::path complete = run_folder(root_ / "sweep" / "seed-3", "complete");
+  const fs::path interrupted = run_folder(root_ / "sweep" / "seed-4", "interrupted");
+
+  const Result r = clean({root_.string()});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(stale));
+  EXPECT_FALSE(fs::exists(nested));
+  EXPECT_FALSE(fs::exists(deep));
+  for (const fs::path& p : {live, init, other_host, user_hidden, user, complete, interrupted})
+    EXPECT_TRUE(fs::exists(p / "timeseries.csv")) << p;
+  EXPECT_TRUE(
+      fs::is_regular_file(root_ / ("." + std::string("f.partial-") + host_ + "-" + dead_ + "-0")));
+  for (const fs::path& p : {stale, nested, deep}) {
+    EXPECT_NE(r.out.find("removed " + p.string() + " (staging folder of a dead run)"),
+              std::string::npos)
+        << p << "\n"
+        << r.out;
+  }
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 3) << r.out;
+  EXPECT_NE(r.err.find("removed 3 staging folders"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("incomplete"), std::string::npos) << r.err;
+}
+
+TEST_F(CleanTest, IncompleteRemovesInterruptedAndFailedRunsAndKeepsCompleteOnes) {
+  const fs::path complete = run_folder(root_ / "a" / "complete", "complete");
+  const fs::path interrupted = run_folder(root_ / "a" / "interrupted", "interrupted");
+  const fs::path failed = run_folder(root_ / "b" / "c" / "failed", "failed");
+  const fs::path unreadable = run_folder(root_ / "unreadable", "who knows");
+  const fs::path user = folder(root_ / "a" / "mine");
+  // A run folder's own content is not searched for runs.
+  const fs::path inside = run_folder(complete / "sub", "interrupted");
+  // Links are not followed: a run elsewhere stays.
+  const fs::path elsewhere = root_.string() + "_elsewhere";
+  fs::remove_all(elsewhere);
+  const fs::path away = run_folder(elsewhere / "away", "interrupted");
+  fs::create_directory_symlink(elsewhere, root_ / "link");
+  fs::create_directory_symlink(away, root_ / "link_to_run");
+  const fs::path stale = folder(root_ / "a" / staging("run", dead_));
+
+  const Result r = clean({root_.string(), "--incomplete"});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(complete / "timeseries.csv"));
+  EXPECT_TRUE(fs::exists(inside / "timeseries.csv"));
+  EXPECT_TRUE(fs::exists(user / "timeseries.csv"));
+  EXPECT_FALSE(fs::exists(interrupted));
+  EXPECT_FALSE(fs::exists(failed));
+  EXPECT_FALSE(fs::exists(unreadable));  // a status that cannot be read counts as failed
+  EXPECT_FALSE(fs::exists(stale));
+  EXPECT_TRUE(fs::exists(away / "timeseries.csv"));
+  EXPECT_TRUE(fs::is_symlink(root_ / "link_to_run"));
+  EXPECT_NE(r.out.find("removed " + interrupted.string() + " (run interrupted)"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("removed " + failed.string() + " (run failed)"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("removed 1 staging folder and 3 incomplete runs"), std::string::npos)
+      << r.err;
+  fs::remove_all(elsewhere);
+}
+
+TEST_F(CleanTest, DryRunListsTheSameAndRemovesNothing) {
+  const fs::path stale = folder(root_ / staging("x", dead_));
+  const fs::path nested = folder(root_ / "sweep" / staging("seed-1", dead_));
+  folder(root_ / staging("y", std::to_string(::getpid())));
+  run_folder(root_ / "sweep" / "seed-2", "complete");
+  const fs::path interrupted = run_folder(root_ / "sweep" / "seed-3", "interrupted");
+  // A commit that died after moving the previous run aside: the only copy of it.
+  const fs::path aside = folder(root_ / (".old_run.old-" + host_ + "-" + dead_));
+  const std::string before = snapshot(root_);
+
+  const Result dry = clean({root_.string(), "--incomplete", "--dry-run"});
+  EXPECT_EQ(dry.code, 0) << dry.err;
+  EXPECT_EQ(snapshot(root_), before);
+  for (const fs::path& p : {stale, nested}) {
+    EXPECT_NE(dry.out.find("would remove " + p.string() + " (staging folder of a dead run)"),
+              std::string::npos)
+        << dry.out;
+  }
+  EXPECT_NE(dry.out.find("would remove " + interrupted.string() + " (run interrupted)"),
+            std::string::npos)
+      << dry.out;
+  EXPECT_EQ(dry.out.find(aside.string()), std::string::npos) << "it goes back, not away";
+  EXPECT_EQ(dry.out.find("removed"), std::string::npos) << dry.out;
+  EXPECT_NE(dry.err.find("would remove 2 staging folders and 1 incomplete run"), std::string::npos)
+      << dry.err;
+
+  // Without --dry-run: exactly what was listed goes; the moved-aside run goes back.
+  const Result real = clean({root_.string(), "--incomplete"});
+  EXPECT_EQ(real.code, 0) << real.err;
+  std::string listed = dry.out;
+  for (std::size_t at; (at = listed.find("would remove ")) != std::string::npos;)
+    listed.replace(at, 13, "removed ");
+  EXPECT_EQ(real.out, listed);
+  EXPECT_FALSE(fs::exists(stale));
+  EXPECT_FALSE(fs::exists(interrupted));
+  EXPECT_FALSE(fs::exists(aside));
+  EXPECT_TRUE(fs::exists(root_ / "old_run" / "timeseries.csv"));
+}
+
+TEST_F(CleanTest, SeveralFoldersAndBadArguments) {
+  const fs::path a = root_ / "a", b = root_ / "b";
+  const fs::path sa = folder(a / staging("x", dead_));
+  const fs::path sb = folder(b / staging("y", dead_));
+  const Result r = clean({a.string(), b.string()});
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(fs::exists(sa));
+  EXPECT_FALSE(fs::exists(sb));
+  EXPECT_NE(r.err.find("removed 2 staging folders"), std::string::npos) << r.err;
+
+  const Result bogus = clean({root_.string(), "--bogus"});
+  EXPECT_EQ(bogus.code, 2);
+  EXPECT_NE(bogus.err.find("unknown option '--bogus'"), std::string::npos) << bogus.err;
+  EXPECT_NE(bogus.err.find("covsim clean --help"), std::string::npos) << bogus.err;
+  const Result missing = clean({(root_ / "nope").string()});
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.err.find((root_ / "nope").string() + "' is not a folder"), std::string::npos)
+      << missing.err;
+  std::ofstream(root_ / "file") << "x";
+  EXPECT_EQ(clean({(root_ / "file").string()}).code, 2);
+  // A bad folder anywhere in the list: nothing is removed at all.
+  const fs::path sc = folder(a / staging("z", dead_));
+  EXPECT_EQ(clean({a.string(), (root_ / "nope").string()}).code, 2);
+  EXPECT_TRUE(fs::exists(sc));
+  const Result help = clean({"--help"});
+  EXPECT_EQ(help.code, 0);
+  EXPECT_NE(help.out.find("usage: covsim clean"), std::string::npos);
+}
+
+// Through the binary, after a real run killed before it could save: the staging folder it
+// left is what clean removes, and the default folder is ./output.
+TEST_F(CleanTest, BinaryRemovesWhatAKilledRunLeftInOutput) {
+  const fs::path out = root_ / "output" / "small" / "run";
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int fd = ::open("/dev/null", O_WRONLY);
+    ::dup2(fd, STDOUT_FILENO);
+    ::dup2(fd, STDERR_FILENO);
+    ::execl(COVSIM_BINARY, COVSIM_BINARY, "run", COVSIM_TEST_DIR "/scenes/small.yaml", "--out",
+            out.c_str(), "--duration", "2000", "--no-render", "--quiet",
+            static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  const std::string prefix = ".run.partial-" + host_ + "-" + std::to_string(pid) + "-";
+  fs::path staged;
+  for (int i = 0; i < 5000 && staged.empty(); ++i) {
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(out.parent_path(), ec)) {
+      if (e.path().filename().string().rfind(prefix, 0) == 0 &&
+          fs::exists(e.path() / "timeseries.csv"))
+        staged = e.path();
+    }
+    ::usleep(2000);
+  }
+  ::kill(pid, SIGKILL);
+  ::waitpid(pid, nullptr, 0);
+  ASSERT_FALSE(staged.empty()) << "the run never staged its folder";
+  ASSERT_TRUE(fs::exists(staged));
+  const std::string cmd =
+      "cd " + root_.string() + " && " + COVSIM_BINARY + " clean > clean.txt 2>&1";
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  EXPECT_FALSE(fs::exists(staged));
+  std::ifstream in(root_ / "clean.txt");
+  std::stringstream s;
+  s << in.rdbuf();
+  EXPECT_NE(s.str().find("removed 1 staging folder"), std::string::npos) << s.str();
+}
+
+}  // namespace
+}  // namespace covsim

@@ -1,0 +1,496 @@
+// `covsim run` through the binary, stopped by SIGINT or SIGTERM while it steps: it writes every
+// output marked interrupted and exits 128 + signal; a second signal ends it at once, leaving
+// only the staging folder, which the next run into the same parent removes. Also the run's
+// identity in summary.json (schema 2) and --skip-complete on complete, interrupted, failed and
+// foreign runs.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "io/video.hpp"
+
+namespace covsim {
+namespace {
+
+namespace fs = std::filesystem;
+using Json = nlohmann::ordered_json;
+using Clock = std::chrono::steady_clock;
+
+const std::string kSmall = std::string(COVSIM_TEST_DIR) + "/scenes/small.yaml";
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+Json summary_of(const fs::path& run) { return Json::parse(slurp(run / "summary.json")); }
+
+// A child process started by fork and exec with stdout and stderr into a log and default
+// signal handling (whatever this process inherited); killed at the end of its scope unless
+// it was waited for, so that a failed test leaves no run behind.
+class Child {
+ public:
+  Child(const std::vector<std::string>& argv, const fs::path& log, const fs::path& cwd = {}) {
+    std::vector<char*> args;
+    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    const std::string log_path = log.string(), dir = cwd.string();
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      sigset_t none;
+      sigemptyset(&none);
+      ::sigprocmask(SIG_SETMASK, &none, nullptr);
+      ::signal(SIGINT, SIG_DFL);
+      ::signal(SIGTERM, SIG_DFL);
+      if (!dir.empty() && ::chdir(dir.c_str()) != 0) ::_exit(126);
+      const int fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      if (fd >= 0) {
+        ::dup2(fd, STDOUT_FILENO);
+        ::dup2(fd, STDERR_FILENO);
+      }
+      ::execv(args[0], args.data());
+      ::_exit(127);
+    }
+  }
+  ~Child() {
+    if (pid_ > 0) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, nullptr, 0);
+    }
+  }
+  Child(const Child&) = delete;
+  Child& operator=(const Child&) = delete;
+
+  pid_t pid() const { return pid_; }
+  // Whether it has ended; its wait status then.
+  std::optional<int> ended() {
+    int status = 0;
+    if (pid_ <= 0 || ::waitpid(pid_, &status, WNOHANG) != pid_) return std::nullopt;
+    pid_ = -1;
+    return status;
+  }
+  // Its wait status, or nothing (after killing it) when it runs past `timeout_s`.
+  std::optional<int> wait(double timeout_s) {
+    const auto end = Clock::now() + std::chrono::duration<double>(timeout_s);
+    while (Clock::now() < end) {
+      if (const std::optional<int> s = ended()) return s;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return std::nullopt;  // the destructor kills it
+  }
+
+ private:
+  pid_t pid_ = -1;
+};
+
+// Polls `done` every 2 ms for at most `timeout_s`.
+bool poll_until(const std::function<bool()>& done, double timeout_s) {
+  const auto end = Clock::now() + std::chrono::duration<double>(timeout_s);
+  while (Clock::now() < end) {
+    if (done()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return done();
+}
+
+// The hidden staging folders `.<name>.partial-...` of the run folder `out`.
+std::vector<fs::path> staging_of(const fs::path& out) {
+  std::vector<fs::path> found;
+  std::error_code ec;
+  const std::string prefix = "." + out.filename().string() + ".partial-";
+  for (const auto& e : fs::directory_iterator(out.parent_path(), ec)) {
+    if (e.path().filename().string().rfind(prefix, 0) == 0) found.push_back(e.path());
+  }
+  return found;
+}
+
+// True once the run into `out` has stepped long enough to push a full stdio buffer of
+// timeseries rows to its staging folder.
+bool stepping(const fs::path& out) {
+  for (const fs::path& s : staging_of(out)) {
+    std::error_code ec;
+    const auto size = fs::file_size(s / "timeseries.csv", ec);
+    if (!ec && size >= 8192) return true;
+  }
+  return false;
+}
+
+// A fresh folder per test, removed afterwards.
+class RunBinaryTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    std::string name = std::string(info->test_suite_name()) + "_" + info->name();
+    for (char& c : name) {
+      if (c == '/') c = '_';
+    }
+    root_ = fs::temp_directory_path() /
+            ("covsim_interrupt_test_" + name + "_" + std::to_string(::getpid()));
+    fs::remove_all(root_);
+    fs::create_directories(root_);
+  }
+  void TearDown() override { fs::remove_all(root_); }
+
+  // `covsim run SCENE --out OUT args...` to completion: the wait status.
+  int run(const std::vector<std::string>& args, const std::string& log_name = "run.log") const {
+    std::vector<std::string> argv{COVSIM_BINARY};
+    argv.insert(argv.end(), args.begin(), args.end());
+    Child child(argv, root_ / log_name);
+    const std::optional<int> status = child.wait(60);
+    EXPECT_TRUE(status.has_value()) << "covsim did not finish:\n" << slurp(root_ / log_name);
+    return status.value_or(-1);
+  }
+  std::string log(const std::string& log_name = "run.log") const { return slurp(root_ / log_name); }
+
+  fs::path root_;
+};
+
+int exit_code(int status) { return WIFEXITED(status) ? WEXITSTATUS(status) : -1; }
+
+// A run long enough to be stopped while it steps; plots on so that writing the outputs takes
+// a while after the stop.
+std::vector<std::string> long_run(const fs::path& out) {
+  return {COVSIM_BINARY, "run",  kSmall,        "--out", out.string(),
+          "--duration",  "2000", "--no-render", "--set", "outputs.plots=true"};
+}
+
+// ---- one signal: stop after the step, write everything, marked interrupted ---------------
+
+class InterruptTest : public RunBinaryTest, public ::testing::WithParamInterface<int> {};
+
+TEST_P(InterruptTest, OneSignalStopsAfterTheStepAndSavesEverythingMarkedInterrupted) {
+  const int sig = GetParam();
+  const std::string name = sig == SIGINT ? "SIGINT" : "SIGTERM";
+  const fs::path out = root_ / "run";
+  Child child(long_run(out), root_ / "run.log");
+  ASSERT_TRUE(poll_until([&] { return stepping(out); }, 20)) << log();
+  ASSERT_EQ(::kill(child.pid(), sig), 0);
+  const std::optional<int> status = child.wait(20);
+  ASSERT_TRUE(status.has_value()) << "the run did not stop on " << name << ":\n" << log();
+  ASSERT_TRUE(WIFEXITED(*status)) << "killed by signal " << WTERMSIG(*status) << "\n" << log();
+  EXPECT_EQ(WEXITSTATUS(*status), 128 + sig) << log();
+
+  // The folder is in place under its name, nothing staged beside it.
+  ASSERT_TRUE(fs::is_directory(out)) << log();
+  EXPECT_TRUE(staging_of(out).empty());
+  for (const char* f : {"scene.yaml", "timeseries.csv", "global.csv", "events.csv", "modes.csv",
+                        "summary.json", "heatmap_final.png", "heatmap_t0001.png"}) {
+    EXPECT_TRUE(fs::is_regular_file(out / f)) << f;
+    EXPECT_GT(fs::file_size(out / f), 0u) << f;
+  }
+  const Json s = summary_of(out);
+  EXPECT_EQ(s["schema_version"], 2);
+  EXPECT_EQ(s["status"], "interrupted");
+  EXPECT_EQ(s["interrupted_by"], name);
+  EXPECT_TRUE(s["failure"].is_null());
+  const double sim_time = s["sim_time"].get<double>();
+  EXPECT_GT(sim_time, 1.0);  // it was stepping
+  EXPECT_LT(sim_time, 2000.0);
+  // The last row of global.csv is where the run stopped.
+  std::ifstream global(out / "global.csv");
+  std::string line, last;
+  while (std::getline(global, line)) last = line;
+  EXPECT_NEAR(std::stod(last.substr(0, last.find(','))), sim_time, 1e-9) << last;
+
+  const std::string marker = slurp(out / ".covsim-run");
+  EXPECT_EQ(marker.rfind("covsim run\nstatus: interrupted\n", 0), 0u) << marker;
+  EXPECT_NE(marker.find("scene_hash: " + s["scene_hash"].get<std::string>() + "\n"),
+            std::string::npos)
+      << marker;
+  const std::string text = log();
+  EXPECT_NE(text.find("stopping after this step"), std::string::npos) << text;
+  EXPECT_NE(text.find("interrupted by " + name), std::string::npos) << text;
+
+  // --skip-complete replaces an interrupted run, of this scene or another.
+  const int again = run({"run", kSmall, "--out", out.string(), "--duration", "0.3", "--no-render",
+                         "--quiet", "--skip-complete", "--set", "outputs.plots=false"},
+                        "again.log");
+  EXPECT_EQ(exit_code(again), 0) << log("again.log");
+  EXPECT_EQ(summary_of(out)["status"], "complete");
+  EXPECT_EQ(slurp(out / ".covsim-run").rfind("covsim run\nstatus: complete\n", 0), 0u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Signals, InterruptTest, ::testing::Values(SIGINT, SIGTERM),
+                         [](const ::testing::TestParamInfo<int>& i) {
+                           return std::string(i.param == SIGINT ? "SIGINT" : "SIGTERM");
+                         });
+
+// ---- a second signal: at once, leaving only the staging folder ---------------------------
+
+class SecondSignalTest : public RunBinaryTest, public ::testing::WithParamInterface<int> {};
+
+TEST_P(SecondSignalTest, ASecondSignalKillsAtOnceLeavingOnlyTheStagingFolder) {
+  const int sig = GetParam();
+  const fs::path out = root_ / "run";
+  Child child(long_run(out), root_ / "run.log");
+  const pid_t pid = child.pid();
+  ASSERT_TRUE(poll_until([&] { return stepping(out); }, 20)) << log();
+  ASSERT_EQ(::kill(pid, sig), 0);
+  // Once the run says it is stopping (it is writing its outputs), the second one.
+  ASSERT_TRUE(
+      poll_until([&] { return log().find("stopping after this step") != std::string::npos; }, 20))
+      << log();
+  ASSERT_EQ(::kill(pid, sig), 0);
+  const std::optional<int> status = child.wait(20);
+  ASSERT_TRUE(status.has_value()) << log();
+  ASSERT_TRUE(WIFSIGNALED(*status)) << "exit " << exit_code(*status) << "\n" << log();
+  EXPECT_EQ(WTERMSIG(*status), sig);
+
+  EXPECT_FALSE(fs::exists(out)) << log();
+  const std::vector<fs::path> left = staging_of(out);
+  ASSERT_EQ(left.size(), 1u);
+  const std::string tag = "-" + std::to_string(pid) + "-";
+  EXPECT_NE(left[0].filename().string().find(tag), std::string::npos) << left[0];
+  // Nothing else in the parent.
+  EXPECT_EQ(std::distance(fs::directory_iterator(root_), fs::directory_iterator()), 2)
+      << "the staging folder and run.log only";
+
+  // The next run into the same parent removes it.
+  const fs::path next = root_ / "next";
+  const int again = run({"run", kSmall, "--out", next.string(), "--duration", "0.2", "--no-render",
+                         "--quiet", "--set", "outputs.plots=false"},
+                        "next.log");
+  EXPECT_EQ(exit_code(again), 0) << log("next.log");
+  EXPECT_FALSE(fs::exists(left[0]));
+  EXPECT_TRUE(fs::is_directory(next));
+}
+
+INSTANTIATE_TEST_SUITE_P(Signals, SecondSignalTest, ::testing::Values(SIGINT, SIGTERM),
+                         [](const ::testing::TestParamInfo<int>& i) {
+                           return std::string(i.param == SIGINT ? "SIGINT" : "SIGTERM");
+                         });
+
+// ---- with rendering: the videos of an interrupted run are closed and readable ------------
+
+TEST_F(RunBinaryTest, InterruptedRenderingRunLeavesReadableVideos) {
+  const fs::path out = root_ / "run";
+  Child child({COVSIM_BINARY,
+               "run",
+               kSmall,
+               "--out",
+               out.string(),
+               "--duration",
+               "2000",
+               "--set",
+               "render.enabled=true",
+               "--set",
+               "render.rate=10",
+               "--set",
+               "render.camera.width=64",
+               "--set",
+               "render.camera.height=48",
+               "--set",
+               "render.overview_size.width=96",
+               "--set",
+               "render.overview_size.height=96",
+               "--set",
+               "outputs.plots=false"},
+              root_ / "run.log");
+  // Until it steps, or ends: without EGL it fails at once naming --no-render.
+  std::optional<int> ended;
+  ASSERT_TRUE(poll_until(
+      [&] {
+        if (const std::optional<int> st = child.ended()) ended = st;
+        return ended.has_value() || stepping(out);
+      },
+      30))
+      << log();
+  if (ended) {
+    const std::string text = log();
+    if (exit_code(*ended) == 1 &&
+        (text.find("EGL") != std::string::npos || text.find("--no-render") != std::string::npos))
+      GTEST_SKIP() << "EGL rendering is unavailable here:\n" << text;
+    FAIL() << "the run ended before it stepped:\n" << text;
+  }
+  // Frames need some simulated time: at 10 frames/s, 2 s give 20 of each.
+  ASSERT_TRUE(poll_until(
+      [&] {
+        for (const fs::path& s : staging_of(out)) {
+          std::error_code ec;
+          if (fs::file_size(s / "timeseries.csv", ec) > 40000 && !ec) return true;
+        }
+        return false;
+      },
+      20));
+  ASSERT_EQ(::kill(child.pid(), SIGINT), 0);
+  const std::optional<int> status = child.wait(30);
+  ASSERT_TRUE(status.has_value()) << log();
+  EXPECT_EQ(exit_code(*status), 130) << log();
+  ASSERT_TRUE(fs::is_directory(out)) << log();
+  EXPECT_EQ(summary_of(out)["status"], "interrupted");
+  for (const char* v : {"overview.mp4", "robots.mp4"}) {
+    const fs::path video = out / "video" / v;
+    ASSERT_TRUE(fs::is_regular_file(video)) << v;
+    EXPECT_GT(fs::file_size(video), 0u) << v;
+    EXPECT_GT(count_video_frames(video), 1) << v;
+  }
+}
+
+// ---- summary.json schema 2: who ran it, how and when --------------------------------------
+
+std::string utc_now() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+TEST_F(RunBinaryTest, SummaryRecordsCommandLineOverridesHostAndTimes) {
+  const fs::path out = root_ / "run";
+  const std::vector<std::string> args = {"run",
+                                         kSmall,
+                                         "--out=" + out.string(),
+                                         "--duration",
+                                         "0.3",
+                                         "--set",
+                                         "coverage.k_u=0.25",
+                                         "--seed",
+                                         "4",
+                                         "--no-render",
+                                         "--quiet",
+                                         "--set=outputs.plots=false",
+                                         "--set",
+                                         "time.duration=0.5"};
+  const std::string before = utc_now();
+  ASSERT_EQ(exit_code(run(args)), 0) << log();
+  const std::string after = utc_now();
+  const Json s = summary_of(out);
+  EXPECT_EQ(s["schema_version"], 2);
+  EXPECT_EQ(s["status"], "complete");
+  EXPECT_TRUE(s["interrupted_by"].is_null());
+  EXPECT_TRUE(s["failure"].is_null());
+  // The command line as given (the program named covsim), every word, in order.
+  std::vector<std::string> expected{"covsim"};
+  expected.insert(expected.end(), args.begin(), args.end());
+  EXPECT_EQ(s["command_line"].get<std::vector<std::string>>(), expected);
+  // The overrides as given, as text, in order; a key given twice holds what was applied.
+  const Json& o = s["overrides"];
+  ASSERT_TRUE(o.is_object()) << o.dump();
+  std::vector<std::string> keys;
+  for (auto it = o.begin(); it != o.end(); ++it) keys.push_back(it.key());
+  EXPECT_EQ(keys,
+            (std::vector<std::string>{"time.duration", "coverage.k_u", "seed", "outputs.plots"}));
+  EXPECT_EQ(o["time.duration"], "0.5");
+  EXPECT_EQ(o["coverage.k_u"], "0.25");
+  EXPECT_EQ(o["seed"], "4");
+  EXPECT_EQ(o["outputs.plots"], "false");
+  EXPECT_EQ(s["seed"], 4);
+  EXPECT_NEAR(s["sim_time"].get<double>(), 0.5, 1e-9);
+  char host[256] = {};
+  ::gethostname(host, sizeof host - 1);
+  EXPECT_EQ(s["host"], std::string(host));
+  const std::regex iso(R"(\d{4}-\d{2}-\d{2}T\d{2}:\d{2}:\d{2}Z)");
+  const std::string started = s["started_at"].get<std::string>();
+  const std::string ended = s["ended_at"].get<std::string>();
+  EXPECT_TRUE(std::regex_match(started, iso)) << started;
+  EXPECT_TRUE(std::regex_match(ended, iso)) << ended;
+  // Fixed-width UTC: text order is time order.
+  EXPECT_LE(before, started);
+  EXPECT_LE(started, ended);
+  EXPECT_LE(ended, after);
+  // The marker carries the same scene hash.
+  EXPECT_NE(slurp(out / ".covsim-run").find("scene_hash: " + s["scene_hash"].get<std::string>()),
+            std::string::npos);
+}
+
+// ---- --skip-complete -----------------------------------------------------------------------
+
+// Every path below `dir` with its size, mtime and contents: to show that nothing changed.
+std::string snapshot(const fs::path& dir) {
+  std::string out;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    struct stat st {};
+    ::lstat(e.path().c_str(), &st);
+    out += e.path().string() + " " + std::to_string(st.st_mtim.tv_sec) + "." +
+           std::to_string(st.st_mtim.tv_nsec) + "\n";
+    if (e.is_regular_file()) out += slurp(e.path()) + "\n";
+  }
+  return out;
+}
+
+std::vector<std::string> quick(const fs::path& out, const std::string& seed) {
+  return {"run",
+          kSmall,
+          "--out",
+          out.string(),
+          "--duration",
+          "0.3",
+          "--no-render",
+          "--seed",
+          seed,
+          "--set",
+          "outputs.plots=false",
+          "--quiet",
+          "--skip-complete"};
+}
+
+TEST_F(RunBinaryTest, SkipCompleteLeavesACompleteRunOfThisSceneUntouched) {
+  const fs::path out = root_ / "run";
+  ASSERT_EQ(exit_code(run(quick(out, "3"))), 0) << log();
+  const std::string before = snapshot(out);
+  std::vector<std::string> args = quick(out, "3");
+  args.erase(std::find(args.begin(), args.end(), "--quiet"));
+  ASSERT_EQ(exit_code(run(args)), 0) << log();
+  EXPECT_NE(log().find("already holds this run: skipped"), std::string::npos) << log();
+  EXPECT_EQ(snapshot(out), before);
+}
+
+TEST_F(RunBinaryTest, SkipCompleteReplacesAnInterruptedOrFailedRun) {
+  const fs::path out = root_ / "run";
+  for (const char* status : {"interrupted", "failed"}) {
+    SCOPED_TRACE(status);
+    ASSERT_EQ(exit_code(run(quick(out, "3"))), 0) << log();
+    const std::string marker = slurp(out / ".covsim-run");
+    const std::string hash = marker.substr(marker.find("scene_hash: "));
+    std::ofstream(out / ".covsim-run") << "covsim run\nstatus: " << status << "\n" << hash;
+    std::ofstream(out / "left_by_the_earlier_run.txt") << "x";
+    ASSERT_EQ(exit_code(run(quick(out, "3"))), 0) << log();
+    EXPECT_EQ(slurp(out / ".covsim-run"), marker);
+    EXPECT_FALSE(fs::exists(out / "left_by_the_earlier_run.txt"));  // replaced whole
+    EXPECT_EQ(summary_of(out)["status"], "complete");
+    EXPECT_TRUE(staging_of(out).empty());
+  }
+}
+
+TEST_F(RunBinaryTest, SkipCompleteRefusesACompleteRunOfAnotherScene) {
+  const fs::path out = root_ / "run";
+  ASSERT_EQ(exit_code(run(quick(out, "3"))), 0) << log();
+  const std::string before = snapshot(out);
+  ASSERT_EQ(exit_code(run(quick(out, "4"))), 2) << log();
+  EXPECT_NE(log().find(out.string()), std::string::npos) << log();
+  EXPECT_EQ(snapshot(out), before);
+  EXPECT_TRUE(staging_of(out).empty());
+  // Nor is a folder that is not a covsim run touched.
+  const fs::path mine = root_ / "mine";
+  fs::create_directories(mine);
+  std::ofstream(mine / "notes.txt") << "keep";
+  const std::string mine_before = snapshot(mine);
+  EXPECT_EQ(exit_code(run(quick(mine, "3"))), 2) << log();
+  EXPECT_EQ(snapshot(mine), mine_before);
+}
+
+}  // namespace
+}  // namespace covsim
