@@ -26,8 +26,8 @@ struct RunOptions {
   /// replaced. What makes a re-run sweep pick up where it stopped, on any engine.
   bool skip_complete = false;
   /// Provenance for summary.json: the command line as given, and the scene overrides.
-  std::vector<std::string> command_line;
-  std::vector<Override> overrides;
+  std::vector<std::string> command_line{};
+  std::vector<Override> overrides{};
 };
 
 /// How run_scene ended (a failed run throws after writing its folder).

@@ -141,7 +141,12 @@ SweepPlan plan_sweep(const fs::path& file, const std::optional<fs::path>& out) {
                                   : fs::path("output/sweeps") / s.name)
                  .lexically_normal();
   const std::string origin = file.string();
-  // Each value alone first, so that a rejected value is named with its axis.
+  try {
+    (void)load_scene(base.string(), s.set);
+  } catch (const SceneError& e) {
+    throw SceneError(origin + ": set: rejected by the base scene: " + scene_reason(e, base));
+  }
+  // Each value alone next, so that a rejected value is named with its axis.
   for (const SweepAxis& a : s.axes) {
     for (const std::string& v : a.values) {
       std::vector<Override> o = s.set;
@@ -156,6 +161,7 @@ SweepPlan plan_sweep(const fs::path& file, const std::optional<fs::path>& out) {
   }
   const std::uint64_t limit = run_memory_limit();
   std::set<std::string> names;
+  std::map<std::string, std::string> by_hash;  // scene hash -> the run's point
   for (const std::vector<std::size_t>& p : points(s)) {
     SweepRun run;
     run.overrides = s.set;
@@ -178,6 +184,10 @@ SweepPlan plan_sweep(const fs::path& file, const std::optional<fs::path>& out) {
       throw SceneError(origin + ": the run " + point +
                        " is rejected by the base scene: " + scene_reason(e, base));
     }
+    if (const auto [at, fresh] = by_hash.emplace(run.scene_hash, point); !fresh)
+      throw SceneError(origin + ": axes: the runs " + at->second + " and " + point +
+                       " are the same scene (hash " + run.scene_hash +
+                       "): the values differ only in how they are written; list each once");
     run.folder = plan.out / run.name;
     plan.runs.push_back(std::move(run));
   }
@@ -232,7 +242,18 @@ std::string slurm_script(const SweepPlan& plan, const fs::path& covsim_binary, b
     << "#SBATCH --mem=" << res.mem << '\n';
   if (res.partition) s << "#SBATCH --partition=" << *res.partition << '\n';
   for (const std::string& o : res.sbatch) s << "#SBATCH " << o << '\n';
-  s << "#SBATCH --output=" << (plan.out / "slurm" / "%A_%a.out").string() << '\n'
+  // sbatch splits its lines at blanks but reads double quotes, and expands '%' patterns: a
+  // folder may have spaces and '%', not quotes or line breaks.
+  const std::string folder = (plan.out / "slurm").string();
+  if (folder.find_first_of("\"\\\n\r") != std::string::npos)
+    throw OutputRefused("the sweep folder " + quoted(plan.out) +
+                        " has a quote, backslash or line break, which an #SBATCH line cannot "
+                        "carry; name another folder with --out");
+  std::string log;
+  for (char c : folder) log += c == '%' ? std::string("%%") : std::string(1, c);
+  log += "/%A_%a.out";
+  if (log.find_first_of(" \t") != std::string::npos) log = "\"" + log + "\"";
+  s << "#SBATCH --output=" << log << '\n'
     << "# Written by covsim sweep from " << fs::absolute(plan.spec.file).string() << ": "
     << runs_word(plan.runs.size()) << ", one array task each.\n"
     << "# At the time limit Slurm sends SIGTERM: the run stops after its current step and\n"

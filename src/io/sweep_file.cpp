@@ -45,17 +45,27 @@ std::vector<std::string> read_range(const Reporter& rep, const Field& f) {
   const long long b = yaml_fields::read_integer(rep, to);
   const long long s = step.present() ? yaml_fields::read_integer(rep, step) : (b >= a ? 1 : -1);
   if (s == 0) rep.fail(step.node, step.path, "the step of a range may not be 0");
-  if ((b - a) / s < 0 || (b != a && (b > a) != (s > 0)))
+  if (b != a && (b > a) != (s > 0))
     rep.fail(f.node, f.path,
              "the range from " + std::to_string(a) + " to " + std::to_string(b) + " by step " +
                  std::to_string(s) + " is empty");
-  const long long count = (b - a) / s + 1;
-  if (count > static_cast<long long>(kMaxSweepRuns))
+  // In unsigned arithmetic: the span of two long longs may not fit in one.
+  using U = unsigned long long;
+  const U span =
+      b >= a ? static_cast<U>(b) - static_cast<U>(a) : static_cast<U>(a) - static_cast<U>(b);
+  const U stride = s > 0 ? static_cast<U>(s) : U{0} - static_cast<U>(s);
+  const U steps = span / stride;
+  if (steps >= kMaxSweepRuns)
     rep.fail(f.node, f.path,
-             "the range has " + std::to_string(count) + " values, more than the " +
-                 std::to_string(kMaxSweepRuns) + " runs a sweep may have");
+             "the range has " + (steps == ~U{0} ? "2^64" : std::to_string(steps + 1)) +
+                 " values, more than the " + std::to_string(kMaxSweepRuns) +
+                 " runs a sweep may have");
   std::vector<std::string> values;
-  for (long long k = 0; k < count; ++k) values.push_back(std::to_string(a + k * s));
+  for (U k = 0; k <= steps; ++k) {
+    const U offset = k * stride;  // at most span: within [a, b]
+    values.push_back(std::to_string(b >= a ? static_cast<long long>(static_cast<U>(a) + offset)
+                                           : static_cast<long long>(static_cast<U>(a) - offset)));
+  }
   return values;
 }
 
