@@ -31,7 +31,6 @@ if(COVSIM_FUZZ)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
@@ -44,7 +43,7 @@ pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)
 set(OpenGL_GL_PREFERENCE GLVND)
 find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
 
-# core: the pure model. Eigen (and OpenMP for the footprint passes) only.
+# core: the pure model. Eigen (and threads for the footprint passes) only.
 add_library(covsim_core STATIC
   src/core/geometry.cpp
   src/core/unicycle.cpp
@@ -58,11 +57,12 @@ add_library(covsim_core STATIC
   src/core/safety.cpp
   src/core/supervisor.cpp
   src/core/team.cpp
+  src/core/work_pool.cpp
   src/core/neighbour_grid.cpp
   src/core/statistics.cpp)
 target_include_directories(covsim_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
   $<INSTALL_INTERFACE:include/covsim>)
-target_link_libraries(covsim_core PUBLIC Eigen3::Eigen PRIVATE covsim_warnings OpenMP::OpenMP_CXX)
+target_link_libraries(covsim_core PUBLIC Eigen3::Eigen PRIVATE covsim_warnings Threads::Threads)
 # The per-cell loops (core/lanes.hpp) use GCC vector extensions with AVX2/SSE clones. These
 # flags allow the compiler min/max instructions and no errno; they never reassociate, so the
 # results stay bit-identical for every vector width and thread count.
@@ -127,8 +127,7 @@ add_library(covsim_app STATIC
   src/app/sweep.cpp
   src/app/clean.cpp
   src/app/cli.cpp)
-target_link_libraries(covsim_app PUBLIC covsim_core covsim_world covsim_io covsim_render PRIVATE covsim_warnings Threads::Threads
-  OpenMP::OpenMP_CXX)
+target_link_libraries(covsim_app PUBLIC covsim_core covsim_world covsim_io covsim_render PRIVATE covsim_warnings Threads::Threads)
 
 # Provenance for --version and summary.json: the version and `git describe` of the source.
 execute_process(COMMAND git describe --always --dirty --tags WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}

@@ -1,6 +1,9 @@
 // covsim-bench: throughput of the footprint pass and real-time factor of whole runs.
 //   build/release/covsim-bench [--benchmark_filter=...]
 #include <benchmark/benchmark.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -8,6 +11,7 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 #include "app/run.hpp"
@@ -65,6 +69,50 @@ void BM_FootprintCells(benchmark::State& state) {
   t.report(state);
 }
 BENCHMARK(BM_FootprintCells)
+    ->Arg(1)
+    ->Arg(2)
+    ->ArgName("threads")
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
+
+// A child process that keeps one core busy for as long as this object lives: the other runs
+// of a sweep that share the machine with this one.
+class BusyProcess {
+ public:
+  BusyProcess() : parent_(::getpid()), pid_(::fork()) {
+    if (pid_ < 0) throw std::runtime_error("fork failed");
+    if (pid_ > 0) return;
+    // Dies with the bench even if the bench is killed before it can kill the child.
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent_) ::_exit(0);
+    for (volatile std::uint64_t spin = 0;; spin = spin + 1) {
+    }
+  }
+  ~BusyProcess() {
+    ::kill(pid_, SIGKILL);
+    ::waitpid(pid_, nullptr, 0);
+  }
+  BusyProcess(const BusyProcess&) = delete;
+  BusyProcess& operator=(const BusyProcess&) = delete;
+
+ private:
+  pid_t parent_;
+  pid_t pid_;
+};
+
+// BM_FootprintCells beside a process that keeps one core busy: on a machine shared by
+// several runs, a thread of the team may wait for its core while the others want its work.
+void BM_FootprintCellsBusy(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(0));
+  PaperTeam t;
+  const BusyProcess busy;
+  for (auto _ : state) {
+    t.team.step(t.poses, 1e-6, threads);
+    t.count_and_turn();
+  }
+  t.report(state);
+}
+BENCHMARK(BM_FootprintCellsBusy)
     ->Arg(1)
     ->Arg(2)
     ->ArgName("threads")

@@ -24,6 +24,7 @@ add_executable(covsim_unit_tests
   core/sensing_test.cpp
   core/coverage_map_test.cpp
   core/coverage_law_test.cpp
+  core/work_pool_test.cpp
   core/avoidance_test.cpp
   core/strategy_test.cpp
   core/safety_test.cpp

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "core/lanes.hpp"
+#include "core/work_pool.hpp"
 
 namespace covsim {
 
@@ -163,21 +164,20 @@ void CoverageMap::deposit(const FootprintPatch& p) {
               static_cast<std::int64_t>(lanes::sum(acc.covered)));
 }
 
-void CoverageMap::deposit_all(const std::vector<FootprintPatch>& patches, int threads) {
+void CoverageMap::deposit_all(const std::vector<FootprintPatch>& patches, WorkPool& pool) {
   if (tracking_ != Tracking::coverage_only) {
     for (const FootprintPatch& p : patches) deposit(p);
     return;
   }
   const auto c = static_cast<float>(c_star_f_);
   double covered[kDepositBands] = {};
-#pragma omp parallel for schedule(static, 1) num_threads(threads) if (threads > 1)
-  for (int b = 0; b < kDepositBands; ++b) {
+  pool.run(kDepositBands, [&](int b) {
     lanes::CoveredCount acc;
     const int iy0 = b * grid_.ny / kDepositBands, iy1 = (b + 1) * grid_.ny / kDepositBands;
     for (const FootprintPatch& p : patches)
       deposit_rows(grid_, q_.data(), p, mask_->data(), c, iy0, iy1, acc);
     covered[b] = lanes::sum(acc.covered);
-  }
+  });
   double total = 0.0;
   for (double v : covered) total += v;
   add_to_sums(0.0, 0.0, static_cast<std::int64_t>(total));

@@ -16,6 +16,7 @@ struct CoverageParams;
 struct FootprintSums;
 struct FootprintPatch;
 struct SliceSums;
+class WorkPool;
 
 /// Regular grid over D. Cell (ix, iy) is the square [xmin + ix h, xmin + (ix + 1) h) x
 /// [ymin + iy h, ymin + (iy + 1) h); it is evaluated at its centre (xmin + (ix + 1/2) h, ...)
@@ -77,9 +78,9 @@ class CoverageMap {
 
   /// Adds a footprint's increments; cells outside D carry none (footprint_pass zeroes them).
   void deposit(const FootprintPatch& p);
-  /// Adds several footprints' increments, in order, on up to `threads` threads: the map is
-  /// split into fixed row bands, so the result does not depend on the thread count.
-  void deposit_all(const std::vector<FootprintPatch>& patches, int threads);
+  /// Adds several footprints' increments, in order, on the pool's threads: the map is split
+  /// into fixed row bands, so the result does not depend on the thread count.
+  void deposit_all(const std::vector<FootprintPatch>& patches, WorkPool& pool);
 
   Tracking tracking() const { return tracking_; }
   /// e = integral over D of h(C* - Q), m^2 (spec eq. 6); 0 for a coverage_only map.

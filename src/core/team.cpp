@@ -45,20 +45,20 @@ void CoverageTeam::step(const std::vector<Pose>& poses, double dt, int threads) 
   for (std::size_t k = 0; k < n; ++k) plan_footprint(sp_, poses[k], global_.grid(), patches_[k]);
   slices_.resize(n * kBands);
   const bool global_law = law_map_ == LawMap::global;
+  if (!pool_ || pool_->threads() != threads) pool_ = std::make_unique<WorkPool>(threads);
   // A band's work is every agent's rows in that band, agent after agent. Bands are disjoint,
   // so they run concurrently; within a band each cell of Q gets its increments in agent
   // order, whatever the thread count. With the global law, the passes read Q(t), so Q is
   // written only afterwards.
-#pragma omp parallel for schedule(static, 1) num_threads(threads) if (threads > 1)
-  for (int b = 0; b < kBands; ++b) {
+  pool_->run(kBands, [&](int b) {
     for (std::size_t k = 0; k < n; ++k) {
       const auto [r0, r1] = band_rows(patches_[k], b, ny);
       slices_[k * kBands + static_cast<std::size_t>(b)] =
           evaluate_rows(sp_, cp_, poses[k], dt, own_[k], global_law ? &global_ : nullptr,
                         global_law ? nullptr : &global_, patches_[k], r0, r1);
     }
-  }
-  if (global_law) global_.deposit_all(patches_, threads);
+  });
+  if (global_law) global_.deposit_all(patches_, *pool_);
   for (std::size_t k = 0; k < n; ++k) {
     sums_[k] = FootprintSums{};
     for (int b = 0; b < kBands; ++b) {

@@ -8,6 +8,7 @@
 #include "core/coverage_law.hpp"
 #include "core/coverage_map.hpp"
 #include "core/sensing.hpp"
+#include "core/work_pool.hpp"
 
 namespace covsim {
 
@@ -20,8 +21,8 @@ class CoverageTeam {
                const SensingParams& sp, const CoverageParams& cp, LawMap law_map);
 
   /// Evaluates every agent's footprint at its pose (law sums against Q(t)), then adds
-  /// S dt to each Q_i and to Q. Agents run on up to `threads` threads; the result does not
-  /// depend on the thread count.
+  /// S dt to each Q_i and to Q. The passes run on `threads` threads (a pool kept from step
+  /// to step); the result does not depend on the thread count.
   void step(const std::vector<Pose>& poses, double dt, int threads);
 
   std::size_t size() const { return own_.size(); }
@@ -46,6 +47,7 @@ class CoverageTeam {
   std::vector<FootprintPatch> patches_;
   std::vector<FootprintSums> sums_;
   std::vector<SliceSums> slices_;
+  std::unique_ptr<WorkPool> pool_;
 };
 
 }  // namespace covsim
