@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Installs the Debian packages covsim builds and runs with, only if any is missing (a re-run
-# when all are installed takes well under a second); ccache and clang (libFuzzer, its runtime
-# and OpenMP) serve scripts/test.sh and scripts/fuzz.sh. Used by scripts/run.sh, test.sh and
-# fuzz.sh; set COVSIM_SKIP_SETUP=1 to skip it (e.g. on a non-Debian system where you
-# installed the equivalents yourself).
+# when all are installed takes well under a second); ccache and clang (libFuzzer and its
+# runtime) serve scripts/test.sh and scripts/fuzz.sh, parallel, slurm-wlm and munge the
+# cluster tests. Used by scripts/run.sh, test.sh and fuzz.sh; set COVSIM_SKIP_SETUP=1 to skip
+# it (e.g. on a non-Debian system where you installed the equivalents yourself).
 set -euo pipefail
 
 packages=(
@@ -12,7 +12,7 @@ packages=(
   libeigen3-dev libopencv-dev libyaml-cpp-dev nlohmann-json3-dev gnuplot-nox
   libbullet-dev libassimp-dev
   libegl-dev libopengl-dev libgl1-mesa-dri libegl-mesa0
-  ccache clang libclang-rt-dev libomp-dev clang-format
+  ccache clang libclang-rt-dev clang-format
   parallel slurm-wlm munge python3
 )
 

@@ -95,7 +95,9 @@ __attribute__((target_clones("avx2", "default"))) int row_kernel(
   const vf step = {0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f};
   int evaluated = 0;
   // Returns whether the group was evaluated; o and d come back for the caller to store.
-  auto group = [&](int i, vf& o, const vf& l, vi in_d, vf& d) {
+  // Always inlined: a call between this function's target clones would pass the 8-lane
+  // vectors by value under two different ABIs (what -Wno-psabi silences).
+  auto group = [&](int i, vf& o, const vf& l, vi in_d, vf& d) __attribute__((always_inline)) {
     if (!lanes::any(in_d & (o < k.c_star))) {
       d = vf{};
       return false;
