@@ -198,7 +198,7 @@ void FrameRecorder::capture(const StepRecord& rec) {
     m.frame.robot_ground.resize(rec.team->size());
     for (std::size_t i = 0; i < rec.team->size(); ++i) {
       const CoverageMap& own = rec.team->own_map(i);
-      m.own_maps[i] = heatmap_bgr(own.grid(), own.values(), own.mask(), own.c_star());
+      m.own_maps[i] = heatmap_bgr(own.grid(), own.to_dense(), own.mask(), own.c_star());
       m.frame.robot_ground[i] = &m.own_maps[i];
     }
   }

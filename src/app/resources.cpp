@@ -2,24 +2,48 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <limits>
+
+#include "core/coverage_map.hpp"
+#include "core/robot_profile.hpp"
 
 namespace covsim {
 
+namespace {
+
+// Cells an agent's own map can hold at the end of the run: all of D's, or fewer when a top
+// speed v bounds the path (length v T) that the robot drives. The path spans at most v T in x
+// and in y, and the footprint reaches R beyond it, so the map holds at most that many metres
+// of rows, each a span of whole blocks that widens by less than a block at either end.
+double own_map_cells(const Scene& s, double nx, double ny) {
+  double speed = s.profile.ideal ? std::numeric_limits<double>::infinity() : max_speed(s.profile);
+  if (s.limits.u_max) speed = std::min(speed, *s.limits.u_max);
+  if (!std::isfinite(speed)) return nx * ny;
+  const double reach = std::ceil((speed * s.duration + 2.0 * s.sensing.R) / s.grid_resolution) + 1;
+  return std::min(ny, reach) * std::min(nx, reach + 2.0 * CoverageMap::kBlock);
+}
+
+}  // namespace
+
 MemoryEstimate estimate_memory(const Scene& s, bool render) {
   MemoryEstimate m;
-  const double cells = std::round(s.domain.width() / s.grid_resolution) *
-                       std::round(s.domain.height() / s.grid_resolution);
+  const double nx = std::round(s.domain.width() / s.grid_resolution);
+  const double ny = std::round(s.domain.height() / s.grid_resolution);
+  const double cells = nx * ny;
   const double robots = static_cast<double>(s.robots.size());
-  // float Q per robot and for Q; mask and supervisor marks a byte each; region labels and
-  // the search queue of the supervisor's scan (an int a cell at worst).
-  m.maps = cells * (4.0 * (robots + 1.0) + 2.0 + 8.0);
+  // float Q; mask and supervisor marks a byte each; region labels and the search queue of the
+  // supervisor's scan (an int a cell at worst). Each Q_i: a float a cell it can reach, and a
+  // row's vector and first column (32 bytes) for each row of D.
+  m.maps = cells * (4.0 + 2.0 + 8.0) + robots * (own_map_cells(s, nx, ny) * 4.0 + ny * 32.0);
   const double ppm = s.outputs.heatmap_pixels_per_metre;
   const double pixels = s.domain.width() * s.domain.height() * ppm * ppm;
-  // Cell raster (level and colour), the canvas and its resized copy, and the PNG encoder's.
-  m.heatmaps = cells * 4.0 + pixels * 3.0 * 3.0;
+  // Cell raster (level and colour), the canvas and its resized copy, and the PNG encoder's;
+  // a robot's heatmap first copies its tiled map dense.
+  m.heatmaps = cells * (s.outputs.robot_heatmaps ? 8.0 : 4.0) + pixels * 3.0 * 3.0;
   if (render && s.render.enabled) {
     const double cam = static_cast<double>(s.render.camera.width) * s.render.camera.height;
     const double over = static_cast<double>(s.render.overview_width) * s.render.overview_height;

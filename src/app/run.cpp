@@ -470,7 +470,7 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& opt) {
       o.robots = {last.poses[i]};
       o.waypoints.clear();
       write_heatmap_png(
-          dir / ("robot_" + std::to_string(i) + "_final.png"), m.grid(), m.values(), m.mask(),
+          dir / ("robot_" + std::to_string(i) + "_final.png"), m.grid(), m.to_dense(), m.mask(),
           m.c_star(), o, scene.outputs.heatmap_pixels_per_metre,
           scene.name + "  robot " + std::to_string(i) + " own map Q_" + std::to_string(i));
     }

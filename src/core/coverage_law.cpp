@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <vector>
 
 #include "core/lanes.hpp"
 
@@ -180,8 +181,13 @@ SliceSums evaluate_rows(const SensingParams& sp, const CoverageParams& cp, const
   const Grid& g = own.grid();
   float* global_q = global != nullptr ? global->q_.data() : nullptr;
   const bool law_is_own = law_map == nullptr || law_map == &own;
-  const float* law_q = law_is_own ? own.q_.data() : law_map->values().data();
-  float* own_q = own.q_.data();
+  // A tiled own map holds every row of the patch (allocate); a tiled law map other than the own
+  // one may not, so its rows go through a copy.
+  const bool own_tiled = own.layout_ == CoverageMap::Layout::tiled;
+  const bool law_tiled = !law_is_own && law_map->layout_ == CoverageMap::Layout::tiled;
+  const float* law_q = law_is_own || law_tiled ? nullptr : law_map->q_.data();
+  float* own_q = own_tiled ? nullptr : own.q_.data();
+  thread_local std::vector<float> law_row;
   const std::uint8_t* mask = own.mask_->data();
   RowConstants k{};
   k.h = static_cast<float>(g.h);
@@ -199,12 +205,20 @@ SliceSums evaluate_rows(const SensingParams& sp, const CoverageParams& cp, const
   SliceSums out;
   for (std::size_t r = r0; r < r1; ++r) {
     const int n = patch.count[r];
-    k.dx0 = static_cast<float>(g.centre_x(patch.ix0[r]) - q.x);
-    k.dy = static_cast<float>(g.centre_y(patch.iy[r]) - q.y);
-    const std::size_t base = g.index(patch.ix0[r], patch.iy[r]);
+    const int ix0 = patch.ix0[r], iy = patch.iy[r];
+    k.dx0 = static_cast<float>(g.centre_x(ix0) - q.x);
+    k.dy = static_cast<float>(g.centre_y(iy) - q.y);
+    const std::size_t base = g.index(ix0, iy);
+    float* qo = own_tiled ? own.held(ix0, iy) : own_q + base;
+    const float* ql = law_q != nullptr ? law_q + base : nullptr;
+    if (law_tiled) {
+      law_row.resize(static_cast<std::size_t>(n));
+      law_map->read_row(iy, ix0, n, law_row.data());
+      ql = law_row.data();
+    }
     out.law.cells_evaluated +=
-        row_kernel(k, n, law_q + base, own_q + base, global_q ? global_q + base : nullptr,
-                   mask + base, patch.dq.data() + patch.offset[r], law_is_own, acc);
+        row_kernel(k, n, ql, qo, global_q ? global_q + base : nullptr, mask + base,
+                   patch.dq.data() + patch.offset[r], law_is_own, acc);
     out.law.cells_visited += n;
   }
   const double area = g.cell_area();
@@ -237,6 +251,7 @@ FootprintSums footprint_pass(const SensingParams& sp, const CoverageParams& cp, 
                              double dt, CoverageMap& own, const CoverageMap* law_map,
                              FootprintPatch& patch) {
   plan_footprint(sp, q, own.grid(), patch);
+  own.allocate(patch);
   FootprintSums total;
   add_slice(own, evaluate_rows(sp, cp, q, dt, own, law_map, nullptr, patch, 0, patch.iy.size()),
             total);

@@ -1,5 +1,6 @@
 #include "core/coverage_map.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
@@ -56,32 +57,85 @@ std::vector<std::uint8_t> domain_mask(const Grid& g, const std::vector<Obstacle>
 }
 
 CoverageMap::CoverageMap(const Grid& g, std::shared_ptr<const std::vector<std::uint8_t>> mask,
-                         double c_star, Tracking tracking)
+                         double c_star, Tracking tracking, Layout layout)
     : grid_(g),
       mask_(std::move(mask)),
       c_star_(c_star),
       tracking_(tracking),
       c_star_f_(static_cast<float>(c_star)),
-      q_(static_cast<std::size_t>(g.nx) * g.ny, 0.0f) {
-  if (!mask_ || mask_->size() != q_.size())
+      layout_(layout) {
+  const std::size_t cells = static_cast<std::size_t>(g.nx) * g.ny;
+  if (!mask_ || mask_->size() != cells)
     throw std::invalid_argument("coverage map: mask size mismatch");
+  if (layout_ == Layout::dense) {
+    q_.assign(cells, 0.0f);
+  } else {
+    if (tracking_ != Tracking::errors)
+      throw std::invalid_argument("coverage map: a tiled map must track errors");
+    row_lo_.assign(static_cast<std::size_t>(g.ny), 0);
+    rows_.resize(static_cast<std::size_t>(g.ny));
+  }
   recompute_sums();
 }
 
+void CoverageMap::read_row(int iy, int ix0, int n, float* out) const {
+  std::fill(out, out + n, 0.0f);
+  const std::vector<float>& row = rows_[static_cast<std::size_t>(iy)];
+  const int lo = row_lo_[static_cast<std::size_t>(iy)];
+  const int a = std::max(ix0, lo), b = std::min(ix0 + n, lo + static_cast<int>(row.size()));
+  if (a < b) std::copy(row.begin() + (a - lo), row.begin() + (b - lo), out + (a - ix0));
+}
+
+void CoverageMap::allocate(const FootprintPatch& p) {
+  if (layout_ != Layout::tiled) return;
+  for (std::size_t r = 0; r < p.iy.size(); ++r) {
+    const auto iy = static_cast<std::size_t>(p.iy[r]);
+    std::vector<float>& row = rows_[iy];
+    const int lo = row_lo_[iy], hi = lo + static_cast<int>(row.size());
+    const int a = p.ix0[r], b = p.ix0[r] + p.count[r];
+    if (!row.empty() && a >= lo && b <= hi) continue;
+    const int new_lo = (row.empty() ? a : std::min(a, lo)) / kBlock * kBlock;
+    const int new_hi =
+        std::min(grid_.nx, ((row.empty() ? b : std::max(b, hi)) + kBlock - 1) / kBlock * kBlock);
+    std::vector<float> wider(static_cast<std::size_t>(new_hi - new_lo), 0.0f);
+    std::copy(row.begin(), row.end(), wider.begin() + (lo - new_lo));
+    allocated_cells_ += wider.size() - row.size();
+    row.swap(wider);
+    row_lo_[iy] = new_lo;
+  }
+}
+
+const std::vector<float>& CoverageMap::values() const {
+  if (layout_ == Layout::dense) return q_;
+  dense_copy_ = to_dense();
+  return dense_copy_;
+}
+
+std::vector<float> CoverageMap::to_dense() const {
+  if (layout_ == Layout::dense) return q_;
+  std::vector<float> q(static_cast<std::size_t>(grid_.nx) * grid_.ny);
+  for (int iy = 0; iy < grid_.ny; ++iy) read_row(iy, 0, grid_.nx, q.data() + grid_.index(0, iy));
+  return q;
+}
+
+// Row-major in both layouts, so that a tiled map starts from the very sums of a dense one.
 void CoverageMap::recompute_sums() {
   sum_h_ = 0.0;
   sum_hprime_ = 0.0;
   uncovered_ = 0;
   domain_cells_ = 0;
   const std::vector<std::uint8_t>& m = *mask_;
-  for (std::size_t k = 0; k < q_.size(); ++k) {
-    if (!m[k]) continue;
-    ++domain_cells_;
-    const double w = c_star_f_ - static_cast<double>(q_[k]);
-    if (w > 0.0) ++uncovered_;
-    if (tracking_ == Tracking::coverage_only) continue;
-    sum_h_ += h_of(w);
-    sum_hprime_ += hprime_of(w);
+  for (int iy = 0; iy < grid_.ny; ++iy) {
+    for (int ix = 0; ix < grid_.nx; ++ix) {
+      const std::size_t k = grid_.index(ix, iy);
+      if (!m[k]) continue;
+      ++domain_cells_;
+      const double w = c_star_f_ - static_cast<double>(at(ix, iy));
+      if (w > 0.0) ++uncovered_;
+      if (tracking_ == Tracking::coverage_only) continue;
+      sum_h_ += h_of(w);
+      sum_hprime_ += hprime_of(w);
+    }
   }
 }
 
@@ -148,10 +202,28 @@ __attribute__((target_clones("avx2", "default"))) void deposit_rows(const Grid& 
   deposit_band(g, q, p, mask, c_star, iy0, iy1, acc);
 }
 
+__attribute__((target_clones("avx2", "default"))) void deposit_segment(float* q, const float* dq,
+                                                                       const std::uint8_t* mask,
+                                                                       int n, float c_star,
+                                                                       lanes::CoverageDelta& acc) {
+  deposit_row(q, dq, mask, n, c_star, acc);
+}
+
 constexpr int kDepositBands = 8;
 
 void CoverageMap::deposit(const FootprintPatch& p) {
   const auto c = static_cast<float>(c_star_f_);
+  if (layout_ == Layout::tiled) {
+    allocate(p);
+    lanes::CoverageDelta acc;
+    for (std::size_t r = 0; r < p.iy.size(); ++r) {
+      deposit_segment(held(p.ix0[r], p.iy[r]), p.dq.data() + p.offset[r],
+                      mask_->data() + grid_.index(p.ix0[r], p.iy[r]), p.count[r], c, acc);
+    }
+    add_to_sums(lanes::sum(acc.dh), lanes::sum(acc.dhp),
+                static_cast<std::int64_t>(lanes::sum(acc.covered)));
+    return;
+  }
   if (tracking_ == Tracking::coverage_only) {
     lanes::CoveredCount acc;
     deposit_rows(grid_, q_.data(), p, mask_->data(), c, 0, grid_.ny, acc);

@@ -65,16 +65,35 @@ class CoverageMap {
   /// What the incremental sums cover: everything (an agent's map, whose e_i and e^_i the law
   /// and the logs use) or only the uncovered count (the global map, for E).
   enum class Tracking { errors, coverage_only };
+  /// How Q is stored: one float a cell of the grid, or (an agent's map: it sees a small part
+  /// of a large D) row by row, each row holding one span of whole kBlock-cell blocks that grows
+  /// when a footprint first reaches past it. Rows stay contiguous, so the kernels run on them
+  /// in place. A cell outside its row's span holds Q = 0; the sums count it so from the start.
+  enum class Layout { dense, tiled };
+  static constexpr int kBlock = 64;
 
+  /// A tiled map must track errors (the global map, which the supervisor scans, stays dense).
   CoverageMap(const Grid& g, std::shared_ptr<const std::vector<std::uint8_t>> mask, double c_star,
-              Tracking tracking = Tracking::errors);
+              Tracking tracking = Tracking::errors, Layout layout = Layout::dense);
 
   const Grid& grid() const { return grid_; }
   double c_star() const { return c_star_; }
-  const std::vector<float>& values() const { return q_; }
+  /// Q of every cell, row-major (Grid::index). A tiled map fills a dense copy on each call:
+  /// O(D) time and memory, for checks; pictures take to_dense().
+  const std::vector<float>& values() const;
+  /// Q of every cell, row-major, as a new vector.
+  std::vector<float> to_dense() const;
   const std::vector<std::uint8_t>& mask() const { return *mask_; }
   const std::shared_ptr<const std::vector<std::uint8_t>>& shared_mask() const { return mask_; }
-  float at(int ix, int iy) const { return q_[grid_.index(ix, iy)]; }
+  float at(int ix, int iy) const {
+    return layout_ == Layout::dense ? q_[grid_.index(ix, iy)] : tiled_at(ix, iy);
+  }
+  /// Cells a tiled map holds (4 bytes each); 0 for a dense map.
+  std::size_t allocated_cells() const { return allocated_cells_; }
+
+  /// Widens the spans of a tiled map's rows to hold the patch's cells. The footprint pass
+  /// writes only cells held (its row bands run concurrently), so the team calls this first.
+  void allocate(const FootprintPatch& p);
 
   /// Adds a footprint's increments; cells outside D carry none (footprint_pass zeroes them).
   void deposit(const FootprintPatch& p);
@@ -110,13 +129,31 @@ class CoverageMap {
     sum_hprime_ += dhprime;
     uncovered_ -= newly_covered;
   }
+  float tiled_at(int ix, int iy) const {
+    const int k = ix - row_lo_[static_cast<std::size_t>(iy)];
+    const std::vector<float>& row = rows_[static_cast<std::size_t>(iy)];
+    return k >= 0 && k < static_cast<int>(row.size()) ? row[static_cast<std::size_t>(k)] : 0.0f;
+  }
+  /// Cell (ix, iy) of a tiled map, which must hold it.
+  float* held(int ix, int iy) {
+    return rows_[static_cast<std::size_t>(iy)].data() +
+           (ix - row_lo_[static_cast<std::size_t>(iy)]);
+  }
+  /// Q of cells (ix0 .. ix0 + n - 1, iy) of a tiled map, held or not, into out.
+  void read_row(int iy, int ix0, int n, float* out) const;
 
   Grid grid_;
   std::shared_ptr<const std::vector<std::uint8_t>> mask_;
   double c_star_;
   Tracking tracking_;
   double c_star_f_;  ///< C* as the single-precision kernel sees it, so both agree on 'covered'
-  std::vector<float> q_;
+  Layout layout_;
+  std::vector<float> q_;  ///< dense layout
+  // Tiled layout: row iy holds cells row_lo_[iy] .. row_lo_[iy] + rows_[iy].size() - 1.
+  std::vector<std::int32_t> row_lo_;
+  std::vector<std::vector<float>> rows_;
+  std::size_t allocated_cells_ = 0;
+  mutable std::vector<float> dense_copy_;
   double sum_h_ = 0.0;
   double sum_hprime_ = 0.0;
   std::int64_t uncovered_ = 0;

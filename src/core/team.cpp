@@ -20,8 +20,9 @@ CoverageTeam::CoverageTeam(const Grid& g, const std::vector<Obstacle>& obstacles
       global_(g, shared_mask(g, obstacles), cp.c_star, CoverageMap::Tracking::coverage_only),
       patches_(agents),
       sums_(agents) {
-  own_.reserve(agents);
-  for (std::size_t i = 0; i < agents; ++i) own_.emplace_back(g, global_.shared_mask(), cp.c_star);
+  // The sums of an empty map take a scan of D: done once, and copied with the (empty) map.
+  own_.assign(agents, CoverageMap(g, global_.shared_mask(), cp.c_star,
+                                  CoverageMap::Tracking::errors, CoverageMap::Layout::tiled));
 }
 
 namespace {
@@ -42,7 +43,10 @@ std::pair<std::size_t, std::size_t> band_rows(const FootprintPatch& p, int b, in
 void CoverageTeam::step(const std::vector<Pose>& poses, double dt, int threads) {
   const std::size_t n = own_.size();
   const int ny = global_.grid().ny;
-  for (std::size_t k = 0; k < n; ++k) plan_footprint(sp_, poses[k], global_.grid(), patches_[k]);
+  for (std::size_t k = 0; k < n; ++k) {
+    plan_footprint(sp_, poses[k], global_.grid(), patches_[k]);
+    own_[k].allocate(patches_[k]);
+  }
   slices_.resize(n * kBands);
   const bool global_law = law_map_ == LawMap::global;
   if (!pool_ || pool_->threads() != threads) pool_ = std::make_unique<WorkPool>(threads);

@@ -1,5 +1,6 @@
-// The coverage state of a team: each agent's own map Q_i, the global map Q = sum Q_i, and
-// one fused footprint pass per agent per step.
+// The coverage state of a team: each agent's own map Q_i (tiled: memory follows the area the
+// agent has seen), the global map Q = sum Q_i (dense), and one fused footprint pass per agent
+// per step.
 #pragma once
 
 #include <memory>
