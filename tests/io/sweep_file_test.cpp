@@ -289,16 +289,18 @@ TEST_F(SweepFileTest, TooManyRuns) {
 }
 
 // A range whose length does not fit in a long long must be refused like any long range. It
-// is read in a child process with 1 GiB of address space and 20 s: when the count wraps
-// around, reading it runs on, filling memory, so the child reports how it ended.
+// is read in a child process with 1 GiB of address space (not under ASan) and 20 s: when the
+// count wraps around, reading it runs on, filling memory, so the child reports how it ended.
 TEST_F(SweepFileTest, RangeLongerThanALongLongIsRefused) {
   const fs::path file =
       write("base: base.yaml\naxes:\n  seed: {from: 0, to: 9223372036854775807}\n");
   const fs::path result = root_ / "result.txt";
   const pid_t child = ::fork();
   if (child == 0) {
+#if !defined(__SANITIZE_ADDRESS__)  // ASan reserves terabytes of address space up front
     const rlimit limit{1ul << 30, 1ul << 30};
     ::setrlimit(RLIMIT_AS, &limit);
+#endif
     std::string what;
     try {
       const SweepSpec s = load_sweep(file);
