@@ -115,13 +115,6 @@ std::vector<std::vector<std::size_t>> points(const SweepSpec& s) {
   }
 }
 
-std::string scene_reason(const SceneError& e, const fs::path& base) {
-  // The scene's message starts with its origin; the axis is named by the caller.
-  std::string m = e.what();
-  const std::string prefix = base.string() + ":";
-  return m.rfind(prefix, 0) == 0 ? base.string() + m.substr(base.string().size()) : m;
-}
-
 std::uint64_t run_memory_limit() {
   if (const char* env = std::getenv("COVSIM_MAX_MEMORY"); env != nullptr && *env != '\0') {
     if (const auto v = parse_size(env)) return *v;
@@ -144,7 +137,7 @@ SweepPlan plan_sweep(const fs::path& file, const std::optional<fs::path>& out) {
   try {
     (void)load_scene(base.string(), s.set);
   } catch (const SceneError& e) {
-    throw SceneError(origin + ": set: rejected by the base scene: " + scene_reason(e, base));
+    throw SceneError(origin + ": set: rejected by the base scene: " + e.what());
   }
   // Each value alone next, so that a rejected value is named with its axis.
   for (const SweepAxis& a : s.axes) {
@@ -155,7 +148,7 @@ SweepPlan plan_sweep(const fs::path& file, const std::optional<fs::path>& out) {
         (void)load_scene(base.string(), o);
       } catch (const SceneError& e) {
         throw SceneError(origin + ": axes." + a.key + ": the value '" + v +
-                         "' is rejected by the base scene: " + scene_reason(e, base));
+                         "' is rejected by the base scene: " + e.what());
       }
     }
   }
@@ -182,7 +175,7 @@ SweepPlan plan_sweep(const fs::path& file, const std::optional<fs::path>& out) {
       run.scene_hash = scene_hash(scene);
     } catch (const SceneError& e) {
       throw SceneError(origin + ": the run " + point +
-                       " is rejected by the base scene: " + scene_reason(e, base));
+                       " is rejected by the base scene: " + e.what());
     }
     if (const auto [at, fresh] = by_hash.emplace(run.scene_hash, point); !fresh)
       throw SceneError(origin + ": axes: the runs " + at->second + " and " + point +
