@@ -56,8 +56,10 @@ add_library(covsim_core STATIC
   src/core/strategy.cpp
   src/core/safety.cpp
   src/core/supervisor.cpp
+  src/core/uncovered_search.cpp
   src/core/team.cpp
   src/core/work_pool.cpp
+  src/core/disc_grid.cpp
   src/core/neighbour_grid.cpp
   src/core/statistics.cpp)
 target_include_directories(covsim_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>

@@ -66,13 +66,19 @@ Simulation::Simulation(const Scene& scene, int threads)
       grid_(neighbour_radius(scene)),
       neighbours_(scene.robots.size()),
       rear_(scene.robots.size()),
+      obstacle_grid_(neighbour_radius(scene)),
       patch_uncovered_(scene.robots.size(), std::numeric_limits<std::int64_t>::max()),
       turn_commit_(scene.robots.size(), 0),
       turn_kept_until_(scene.robots.size(), -1.0),
       deadlock_(scene.robots.size()) {
   const std::size_t n = scene.robots.size();
-  below_r_.assign(n * (n + scene.obstacles.size()), 0);
-  touching_.assign(n * (n + scene.obstacles.size() + kWalls), 0);
+  std::vector<Eigen::Vector2d> centres;
+  std::vector<double> radii;
+  for (const Obstacle& o : scene.obstacles) {
+    centres.push_back(o.centre);
+    radii.push_back(o.radius);
+  }
+  obstacle_grid_.build(centres, radii);
   counters_.min_pair_distance = std::numeric_limits<double>::infinity();
   counters_.min_obstacle_clearance = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < n; ++i) robots_[i].pose = scene.robots[i];
@@ -124,14 +130,16 @@ void Simulation::sense(std::vector<Pose>& poses) {
       rear_[i][static_cast<std::size_t>(k)] = {wrap_angle(bearings[static_cast<std::size_t>(k)]),
                                                hits_[idx].range, hits_[idx].kind, hits_[idx].id};
     }
-    // Neighbours from poses, as the paper assumes; obstacles are neighbours that do not move.
+    // Neighbours from poses, as the paper assumes; obstacles are neighbours that do not move,
+    // within the same radius of their surface as robots are of their centre.
     std::vector<Neighbour>& nb = neighbours_[i];
     nb.clear();
     grid_.neighbours(i, near_);
     for (std::size_t j : near_)
       nb.push_back({poses[j].position(), world_->velocity(j), 0.0, poses[j].theta,
                     static_cast<int>(j), false});
-    for (std::size_t o = 0; o < scene_.obstacles.size(); ++o) {
+    obstacle_grid_.near(poses[i].position(), neighbour_radius(scene_), near_obstacles_);
+    for (std::size_t o : near_obstacles_) {
       nb.push_back({scene_.obstacles[o].centre, Eigen::Vector2d::Zero(), scene_.obstacles[o].radius,
                     0.0, static_cast<int>(o), true});
     }
@@ -319,15 +327,14 @@ void Simulation::finish_record() {
 
 void Simulation::measure() {
   const std::size_t n = world_->robot_count();
-  const std::size_t stride = n + scene_.obstacles.size();
+  // One key per (robot, body): bodies are robots, then obstacles, then the walls.
+  const std::uint64_t bodies = n + scene_.obstacles.size() + kWalls;
+  auto key = [&](std::size_t robot, std::uint64_t body) { return robot * bodies + body; };
   const double r = scene_.avoidance.r;
   metrics_.min_pair_distance = std::numeric_limits<double>::infinity();
   metrics_.min_obstacle_clearance = std::numeric_limits<double>::infinity();
-  auto track_below = [&](std::size_t slot, double dist) {
-    const bool below = dist < r;
-    if (below && !below_r_[slot]) ++counters_.violations;
-    below_r_[slot] = below;
-  };
+  // A pair below r now that was not at the last step is a violation's onset.
+  below_r_now_.clear();
   positions_.resize(n);
   for (std::size_t i = 0; i < n; ++i) positions_[i] = world_->pose(i).position();
   grid_.build(positions_);  // once a step: sense() of the next step uses it too
@@ -339,7 +346,7 @@ void Simulation::measure() {
       if (j <= i) continue;
       const double d = (positions_[i] - positions_[j]).norm();
       metrics_.min_pair_distance = std::min(metrics_.min_pair_distance, d);
-      track_below(i * stride + j, d);
+      if (d < r) below_r_now_.push_back(key(i, j));
     }
   }
   if (!std::isfinite(metrics_.min_pair_distance)) {
@@ -352,12 +359,19 @@ void Simulation::measure() {
   }
   for (std::size_t i = 0; i < n; ++i) {
     const Eigen::Vector2d& pi = positions_[i];
-    for (std::size_t o = 0; o < scene_.obstacles.size(); ++o) {
+    metrics_.min_obstacle_clearance =
+        std::min(metrics_.min_obstacle_clearance, obstacle_grid_.nearest_surface(pi));
+    obstacle_grid_.near(pi, r, near_obstacles_);
+    for (std::size_t o : near_obstacles_) {
       const double c = (pi - scene_.obstacles[o].centre).norm() - scene_.obstacles[o].radius;
-      metrics_.min_obstacle_clearance = std::min(metrics_.min_obstacle_clearance, c);
-      track_below(i * stride + n + o, c);
+      if (c < r) below_r_now_.push_back(key(i, n + o));
     }
   }
+  std::sort(below_r_now_.begin(), below_r_now_.end());
+  for (std::uint64_t k : below_r_now_) {
+    if (!std::binary_search(below_r_.begin(), below_r_.end(), k)) ++counters_.violations;
+  }
+  below_r_.swap(below_r_now_);
   // Time outside D: the steps that end with the centre outside count in full.
   for (std::size_t i = 0; i < n; ++i) {
     const double x = excursion(world_->pose(i));
@@ -370,32 +384,31 @@ void Simulation::measure() {
 
   contacts_ = world_->contacts();
   metrics_.contacts = static_cast<int>(contacts_.size());
-  // One slot per (robot, body): bodies are robots, then obstacles, then the walls.
-  const std::size_t bodies = n + scene_.obstacles.size() + kWalls;
   auto body = [&](HitKind kind, int id) {
-    const auto k = static_cast<std::size_t>(id);
+    const auto k = static_cast<std::uint64_t>(id);
     return kind == HitKind::robot      ? k
            : kind == HitKind::obstacle ? n + k
                                        : n + scene_.obstacles.size() + k;
   };
-  std::vector<std::uint8_t> now(touching_.size(), 0);
+  touching_now_.clear();
   for (const Contact& c : contacts_) {
     const bool a_is_robot = c.kind_a == HitKind::robot;
     if (!a_is_robot && c.kind_b != HitKind::robot) continue;  // worlds report robot contacts only
     const std::size_t robot = static_cast<std::size_t>(a_is_robot ? c.a : c.b);
-    const std::size_t other = a_is_robot ? body(c.kind_b, c.b) : body(c.kind_a, c.a);
+    const std::uint64_t other = a_is_robot ? body(c.kind_b, c.b) : body(c.kind_a, c.a);
     if (robot >= n || other >= bodies) continue;
-    const std::size_t slot = robot * bodies + other;
-    if (!touching_[slot]) {
+    const std::uint64_t slot = key(robot, other);
+    if (!std::binary_search(touching_.begin(), touching_.end(), slot)) {
       ++counters_.contact_onsets;
       const HitKind other_kind = a_is_robot ? c.kind_b : c.kind_a;
       if (other_kind == HitKind::robot) ++counters_.robot_contacts;
       if (other_kind == HitKind::obstacle) ++counters_.obstacle_contacts;
       if (other_kind == HitKind::wall) ++counters_.wall_contacts;
     }
-    now[slot] = 1;
+    touching_now_.push_back(slot);
   }
-  touching_.swap(now);
+  std::sort(touching_now_.begin(), touching_now_.end());
+  touching_.swap(touching_now_);
 }
 
 }  // namespace covsim

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "app/step_record.hpp"
+#include "core/disc_grid.hpp"
 #include "core/neighbour_grid.hpp"
 #include "core/safety.hpp"
 #include "core/strategy.hpp"
@@ -85,8 +86,12 @@ class Simulation {
   std::vector<std::vector<RearReading>> rear_;
   std::vector<Ray> rays_;
   std::vector<RayHit> hits_;
-  std::vector<std::uint8_t> below_r_;          ///< per robot pair and robot-obstacle pair
-  std::vector<std::uint8_t> touching_;         ///< per body pair, for contact onsets
+  DiscGrid obstacle_grid_;
+  std::vector<std::size_t> near_obstacles_;
+  /// Pairs (robot, body) below r and in contact at the last step, as sorted keys: memory and
+  /// time follow the pairs that are near, not all pairs.
+  std::vector<std::uint64_t> below_r_, below_r_now_;
+  std::vector<std::uint64_t> touching_, touching_now_;
   std::vector<std::int64_t> patch_uncovered_;  ///< uncovered cells in each footprint, last step
   std::vector<int> turn_commit_;               ///< the rear rule's turn, kept while blocked
   std::vector<double> turn_kept_until_;        ///< the turn is remembered until then

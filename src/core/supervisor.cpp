@@ -176,41 +176,6 @@ void Supervisor::update(double t, const CoverageMap& global, const std::vector<P
   }
 }
 
-void Supervisor::mark_regions(const CoverageMap& global) {
-  const Grid& g = global.grid();
-  const float c = static_cast<float>(global.c_star());
-  const std::size_t n = global.values().size();
-  auto uncovered = [&](std::size_t k) { return global.mask()[k] && global.values()[k] < c; };
-  candidate_.assign(n, 0);
-  std::vector<std::uint8_t> seen(n, 0);
-  std::vector<std::size_t> region, stack;
-  const auto min_cells = static_cast<std::size_t>(std::ceil(p_.min_region_area / g.cell_area()));
-  for (std::size_t start = 0; start < n; ++start) {
-    if (seen[start] || !uncovered(start)) continue;
-    region.clear();
-    stack.assign(1, start);
-    seen[start] = 1;
-    while (!stack.empty()) {
-      const std::size_t k = stack.back();
-      stack.pop_back();
-      region.push_back(k);
-      const int ix = static_cast<int>(k % static_cast<std::size_t>(g.nx));
-      const int iy = static_cast<int>(k / static_cast<std::size_t>(g.nx));
-      const int nb[4][2] = {{ix - 1, iy}, {ix + 1, iy}, {ix, iy - 1}, {ix, iy + 1}};
-      for (const auto& [jx, jy] : nb) {
-        if (jx < 0 || jy < 0 || jx >= g.nx || jy >= g.ny) continue;
-        const std::size_t j = g.index(jx, jy);
-        if (seen[j] || !uncovered(j)) continue;
-        seen[j] = 1;
-        stack.push_back(j);
-      }
-    }
-    if (region.size() >= min_cells) {
-      for (std::size_t k : region) candidate_[k] = 1;
-    }
-  }
-}
-
 bool Supervisor::feasible(const Eigen::Vector2d& p, const std::vector<Obstacle>& obstacles,
                           const std::vector<Eigen::Vector2d>& taken) const {
   for (const Obstacle& o : obstacles) {
@@ -257,51 +222,43 @@ std::optional<Eigen::Vector2d> Supervisor::waypoint_for(
 
 std::optional<Supervisor::Pick> Supervisor::pick_closest(
     const CoverageMap& global, const Eigen::Vector2d& from, const std::vector<Obstacle>& obstacles,
-    const std::vector<Eigen::Vector2d>& taken) const {
+    const std::vector<Eigen::Vector2d>& taken) {
   const Grid& g = global.grid();
   // Candidate cells nearest first (ties by index: deterministic); the first with a waypoint.
-  std::vector<std::pair<double, std::size_t>> order;
-  for (int iy = 0; iy < g.ny; ++iy) {
-    for (int ix = 0; ix < g.nx; ++ix) {
-      if (!candidate_[g.index(ix, iy)]) continue;
-      const Eigen::Vector2d p(g.centre_x(ix), g.centre_y(iy));
-      order.emplace_back((p - from).squaredNorm(), g.index(ix, iy));
-    }
-  }
-  std::sort(order.begin(), order.end());
-  for (const auto& [d2, k] : order) {
+  std::optional<Pick> pick;
+  search_->nearest(from, [&](std::size_t k) {
     const int ix = static_cast<int>(k % static_cast<std::size_t>(g.nx));
     const int iy = static_cast<int>(k / static_cast<std::size_t>(g.nx));
     const Eigen::Vector2d p(g.centre_x(ix), g.centre_y(iy));
-    if (auto w = waypoint_for(g, p, from, obstacles, taken)) return Pick{*w, p};
-  }
-  return std::nullopt;
+    if (auto w = waypoint_for(g, p, from, obstacles, taken)) pick = Pick{*w, p};
+    return pick.has_value();
+  });
+  return pick;
 }
 
 std::optional<Supervisor::Pick> Supervisor::pick_random_interior(
     const CoverageMap& global, const Eigen::Vector2d& from, const std::vector<Obstacle>& obstacles,
     const std::vector<Eigen::Vector2d>& taken) {
   const Grid& g = global.grid();
-  const float c = static_cast<float>(global.c_star());
   auto uncovered = [&](int ix, int iy) {
     if (ix < 0 || iy < 0 || ix >= g.nx || iy >= g.ny)
       return true;  // D's edge does not bound the region
-    const std::size_t k = g.index(ix, iy);
-    return global.mask()[k] && global.values()[k] < c;
+    return search_->uncovered(g.index(ix, iy));
   };
   // Interior: the cells half a metre away in the 8 principal directions are uncovered too.
   const int m = std::max(1, static_cast<int>(std::lround(0.5 / g.h)));
+  std::vector<std::size_t> candidates;
+  search_->all(candidates);
   std::vector<Eigen::Vector2d> interior, any;
-  for (int iy = 0; iy < g.ny; ++iy) {
-    for (int ix = 0; ix < g.nx; ++ix) {
-      if (!candidate_[g.index(ix, iy)]) continue;
-      const Eigen::Vector2d p(g.centre_x(ix), g.centre_y(iy));
-      any.push_back(p);
-      bool inner = true;
-      for (int dy = -1; dy <= 1 && inner; ++dy)
-        for (int dx = -1; dx <= 1 && inner; ++dx) inner = uncovered(ix + dx * m, iy + dy * m);
-      if (inner) interior.push_back(p);
-    }
+  for (std::size_t k : candidates) {
+    const int ix = static_cast<int>(k % static_cast<std::size_t>(g.nx));
+    const int iy = static_cast<int>(k / static_cast<std::size_t>(g.nx));
+    const Eigen::Vector2d p(g.centre_x(ix), g.centre_y(iy));
+    any.push_back(p);
+    bool inner = true;
+    for (int dy = -1; dy <= 1 && inner; ++dy)
+      for (int dx = -1; dx <= 1 && inner; ++dx) inner = uncovered(ix + dx * m, iy + dy * m);
+    if (inner) interior.push_back(p);
   }
   const std::vector<Eigen::Vector2d>& pool = interior.empty() ? any : interior;
   if (pool.empty()) return std::nullopt;
@@ -318,7 +275,11 @@ std::optional<Supervisor::Pick> Supervisor::pick_random_interior(
 void Supervisor::activate(double t, const CoverageMap& global, const std::vector<Pose>& poses,
                           const std::vector<Obstacle>& obstacles,
                           const std::vector<std::size_t>& who) {
-  mark_regions(global);
+  if (!search_) {
+    search_.emplace(static_cast<std::size_t>(
+        std::ceil(p_.min_region_area / global.grid().cell_area())));
+  }
+  search_->begin(global);
   // Waypoints of agents already on a leg are taken; with stand-offs, so are the places of
   // the agents that stay (a waypoint inside another robot's barrier cannot be reached).
   const bool team = who.size() == agents_.size();

@@ -13,6 +13,7 @@
 #include "core/coverage_law.hpp"
 #include "core/coverage_map.hpp"
 #include "core/geometry.hpp"
+#include "core/uncovered_search.hpp"
 
 namespace covsim {
 
@@ -120,7 +121,7 @@ class Supervisor {
   };
   std::optional<Pick> pick_closest(const CoverageMap& global, const Eigen::Vector2d& from,
                                    const std::vector<Obstacle>& obstacles,
-                                   const std::vector<Eigen::Vector2d>& taken) const;
+                                   const std::vector<Eigen::Vector2d>& taken);
   std::optional<Pick> pick_random_interior(const CoverageMap& global, const Eigen::Vector2d& from,
                                            const std::vector<Obstacle>& obstacles,
                                            const std::vector<Eigen::Vector2d>& taken);
@@ -132,9 +133,6 @@ class Supervisor {
                                               const std::vector<Eigen::Vector2d>& taken) const;
   bool feasible(const Eigen::Vector2d& p, const std::vector<Obstacle>& obstacles,
                 const std::vector<Eigen::Vector2d>& taken) const;
-  /// Marks the uncovered cells that belong to a 4-connected uncovered region of at least
-  /// min_region_area: isolated specks left by the quadrature are not worth a trip.
-  void mark_regions(const CoverageMap& global);
 
   SupervisorParams p_;
   std::vector<Agent> agents_;
@@ -143,7 +141,8 @@ class Supervisor {
   double idle_since_ = 0.0;                        ///< when all agents were last in coverage
   double last_t_ = 0.0;
   std::vector<Eigen::Vector2d> abandoned_;
-  std::vector<std::uint8_t> candidate_;  ///< per cell, from mark_regions
+  /// Where uncovered points are: cells of uncovered regions of at least min_region_area.
+  std::optional<UncoveredSearch> search_;
   std::vector<SupervisorEvent> events_;
   int activations_ = 0;
   int sends_alone_ = 0;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+
 namespace covsim {
 
 KinematicWorld::KinematicWorld(std::vector<Pose> poses, double body_radius,
@@ -10,7 +11,24 @@ KinematicWorld::KinematicWorld(std::vector<Pose> poses, double body_radius,
       velocity_(poses_.size(), Eigen::Vector2d::Zero()),
       commands_(poses_.size()),
       body_radius_(body_radius),
-      obstacles_(std::move(obstacles)) {}
+      obstacles_(std::move(obstacles)),
+      robot_grid_(kGridCell),
+      obstacle_grid_(kGridCell) {
+  std::vector<Eigen::Vector2d> centres;
+  std::vector<double> radii;
+  for (const Obstacle& o : obstacles_) {
+    centres.push_back(o.centre);
+    radii.push_back(o.radius);
+  }
+  obstacle_grid_.build(centres, radii);
+  index_robots();
+}
+
+void KinematicWorld::index_robots() {
+  positions_.resize(poses_.size());
+  for (std::size_t i = 0; i < poses_.size(); ++i) positions_[i] = poses_[i].position();
+  robot_grid_.build(positions_, {}, body_radius_);
+}
 
 void KinematicWorld::step(double dt) {
   for (std::size_t i = 0; i < poses_.size(); ++i) {
@@ -18,6 +36,7 @@ void KinematicWorld::step(double dt) {
     velocity_[i] = (next.position() - poses_[i].position()) / dt;
     poses_[i] = next;
   }
+  index_robots();
 }
 
 namespace {
@@ -48,12 +67,16 @@ void KinematicWorld::cast_rays(const std::vector<Ray>& rays, std::vector<RayHit>
         hit.id = id;
       }
     };
-    for (std::size_t j = 0; j < poses_.size(); ++j) {
+    // Candidates in increasing index, robots before obstacles: ties go as in a full scan.
+    const Eigen::Vector2d end = ray.origin + ray.max_range * ray.direction;
+    robot_grid_.along(ray.origin, end, 0.0, near_);
+    for (std::size_t j : near_) {
       if (static_cast<int>(j) == ray.ignore_robot) continue;
       consider(ray_circle(ray, poses_[j].position(), body_radius_), HitKind::robot,
                static_cast<int>(j));
     }
-    for (std::size_t j = 0; j < obstacles_.size(); ++j) {
+    obstacle_grid_.along(ray.origin, end, 0.0, near_);
+    for (std::size_t j : near_) {
       consider(ray_circle(ray, obstacles_[j].centre, obstacles_[j].radius), HitKind::obstacle,
                static_cast<int>(j));
     }
@@ -63,14 +86,17 @@ void KinematicWorld::cast_rays(const std::vector<Ray>& rays, std::vector<RayHit>
 std::vector<Contact> KinematicWorld::contacts() const {
   std::vector<Contact> out;
   for (std::size_t i = 0; i < poses_.size(); ++i) {
-    for (std::size_t j = i + 1; j < poses_.size(); ++j) {
+    robot_grid_.near(positions_[i], body_radius_, near_);
+    for (std::size_t j : near_) {
+      if (j <= i) continue;
       const double d = (poses_[i].position() - poses_[j].position()).norm();
       if (d < 2.0 * body_radius_) {
         out.push_back({HitKind::robot, static_cast<int>(i), HitKind::robot, static_cast<int>(j),
                        2.0 * body_radius_ - d});
       }
     }
-    for (std::size_t j = 0; j < obstacles_.size(); ++j) {
+    obstacle_grid_.near(positions_[i], body_radius_, near_);
+    for (std::size_t j : near_) {
       const double d = (poses_[i].position() - obstacles_[j].centre).norm();
       const double reach = obstacles_[j].radius + body_radius_;
       if (d < reach) {

@@ -4,6 +4,7 @@
 
 #include <vector>
 
+#include "core/disc_grid.hpp"
 #include "core/unicycle.hpp"
 #include "world/world.hpp"
 
@@ -22,11 +23,19 @@ class KinematicWorld final : public World {
   std::vector<Contact> contacts() const override;
 
  private:
+  // Pitch of the robot and obstacle grids, m: about a rear ray's length.
+  static constexpr double kGridCell = 4.0;
+  void index_robots();
+
   std::vector<Pose> poses_;
   std::vector<Eigen::Vector2d> velocity_;
   std::vector<Command> commands_;
   double body_radius_;
   std::vector<Obstacle> obstacles_;
+  std::vector<Eigen::Vector2d> positions_;
+  DiscGrid robot_grid_;
+  DiscGrid obstacle_grid_;
+  mutable std::vector<std::size_t> near_;  // scratch of the const queries
 };
 
 }  // namespace covsim
