@@ -3,10 +3,12 @@
 #include <benchmark/benchmark.h>
 #include <signal.h>
 #include <sys/prctl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -72,6 +74,30 @@ BENCHMARK(BM_FootprintCells)
     ->Arg(1)
     ->Arg(2)
     ->ArgName("threads")
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
+
+// BM_FootprintCells on 1 thread with one build of the per-cell loop: 1 = sixteen AVX-512 lanes,
+// 2 = eight AVX2 lanes, 3 = eight SSE2 lanes (core::FootprintKernel; all give the same bits).
+void BM_FootprintCellsKernel(benchmark::State& state) {
+  const auto kernel = static_cast<FootprintKernel>(state.range(0));
+  if (!select_footprint_kernel(kernel)) {
+    state.SkipWithError("this CPU lacks that build");
+    return;
+  }
+  PaperTeam t;
+  for (auto _ : state) {
+    t.team.step(t.poses, 1e-6, 1);
+    t.count_and_turn();
+  }
+  t.report(state);
+  select_footprint_kernel(FootprintKernel::best);
+}
+BENCHMARK(BM_FootprintCellsKernel)
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(3)
+    ->ArgName("kernel")
     ->Unit(benchmark::kMicrosecond)
     ->UseRealTime();
 
@@ -336,6 +362,161 @@ BENCHMARK(BM_PaperRunRendered)
     ->Unit(benchmark::kSecond)
     ->UseRealTime()
     ->Iterations(1);
+
+// Swarms at the paper's density (5 robots and 2 cylinders per 625 m^2: a square of side
+// sqrt(125 N)), the obstacles those of scenes/swarm_1000.yaml repeated every 250 m, robots
+// placed uncongested from the seed, safe mode: the first simulated second, where every robot
+// covers and nothing is covered yet (the costliest). Each configuration runs in a child
+// process, so that its peak resident memory is its own (getrusage of the child). Counters:
+// wall seconds per simulated second, peak RSS, footprint cells per second, and each phase's
+// wall time per step. BM_SwarmScaling then fits wall ~ N^k over the robot counts measured in
+// this run, per world. Arg 0 robots (0: scenes/swarm_1000.yaml as it is, 1,000 robots in
+// 250 x 250 m), arg 1 kinematic.
+struct SwarmFigures {
+  double wall_per_sim_s = 0.0;
+  double cells_per_s = 0.0;
+  double rss_mib = 0.0;
+  PhaseTimes phases;  // per step
+  int robots = 0, obstacles = 0;
+};
+
+std::string swarm_scene() { return std::string(COVSIM_SOURCE_DIR) + "/scenes/swarm_1000.yaml"; }
+
+Scene swarm_at_density(int robots, bool kinematic) {
+  std::vector<Override> overrides{{"world", kinematic ? "kinematic" : "bullet"},
+                                  {"outputs.plots", "false"}};
+  if (robots == 0) return load_scene(swarm_scene(), overrides);
+  const Scene field = load_scene(swarm_scene(), {{"robots.placement.count", "1"}});
+  const double period = field.domain.width();
+  // A whole number of cells across.
+  const double side = std::round(std::sqrt(125.0 * robots) / field.grid_resolution) * field.grid_resolution;
+  std::string list = "[";
+  for (int ty = 0; ty * period < side; ++ty) {
+    for (int tx = 0; tx * period < side; ++tx) {
+      for (const Obstacle& o : field.obstacles) {
+        const double x = o.centre.x() + tx * period, y = o.centre.y() + ty * period;
+        if (x - o.radius < 0 || y - o.radius < 0 || x + o.radius > side || y + o.radius > side)
+          continue;
+        list += (list.size() > 1 ? ", " : "") + std::string("{centre: [") + std::to_string(x) +
+                ", " + std::to_string(y) + "], radius: " + std::to_string(o.radius) +
+                ", height: " + std::to_string(o.height) + "}";
+      }
+    }
+  }
+  list += "]";
+  overrides.push_back({"domain.max", "[" + std::to_string(side) + ", " + std::to_string(side) + "]"});
+  overrides.push_back({"robots.placement.count", std::to_string(robots)});
+  overrides.push_back({"obstacles", list});
+  return load_scene(swarm_scene(), overrides);
+}
+
+SwarmFigures measure_swarm(int robots, bool kinematic, double span) {
+  int fd[2];
+  if (::pipe(fd) != 0) throw std::runtime_error("pipe failed");
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error("fork failed");
+  if (pid == 0) {
+    ::close(fd[0]);
+    SwarmFigures f;
+    try {
+      const Scene scene = swarm_at_density(robots, kinematic);
+      Simulation sim(scene, 1);
+      std::int64_t cells = 0;
+      const auto t0 = std::chrono::steady_clock::now();
+      while (sim.time() < span - 1e-9) {
+        sim.step();
+        for (std::size_t i = 0; i < scene.robots.size(); ++i)
+          cells += sim.team().sums(i).cells_evaluated;
+      }
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      f.wall_per_sim_s = wall / sim.time();
+      f.cells_per_s = static_cast<double>(cells) / wall;
+      const double steps = static_cast<double>(sim.steps());
+      const PhaseTimes& p = sim.phase_times();
+      f.phases = {p.sense / steps,   p.coverage / steps, p.supervisor / steps,
+                  p.control / steps, p.world / steps,    p.measure / steps};
+      f.robots = static_cast<int>(scene.robots.size());
+      f.obstacles = static_cast<int>(scene.obstacles.size());
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "BM_Swarm: %s\n", e.what());
+      ::_exit(1);
+    }
+    const bool sent = ::write(fd[1], &f, sizeof f) == static_cast<ssize_t>(sizeof f);
+    ::_exit(sent ? 0 : 1);
+  }
+  ::close(fd[1]);
+  SwarmFigures f;
+  const bool got = ::read(fd[0], &f, sizeof f) == static_cast<ssize_t>(sizeof f);
+  ::close(fd[0]);
+  int status = 0;
+  rusage usage{};
+  ::wait4(pid, &status, 0, &usage);
+  if (!got || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw std::runtime_error("BM_Swarm: the child run failed");
+  f.rss_mib = static_cast<double>(usage.ru_maxrss) / 1024.0;  // kB on Linux
+  return f;
+}
+
+// (robots, wall per simulated second) of each world, as measured in this run.
+std::vector<std::pair<double, double>>& swarm_series(bool kinematic) {
+  static std::vector<std::pair<double, double>> series[2];
+  return series[kinematic ? 1 : 0];
+}
+
+void BM_Swarm(benchmark::State& state) {
+  const int robots = static_cast<int>(state.range(0));
+  const bool kinematic = state.range(1) != 0;
+  SwarmFigures f;
+  try {
+    for (auto _ : state) f = measure_swarm(robots, kinematic, 1.0);
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+    return;
+  }
+  if (robots > 0) swarm_series(kinematic).emplace_back(f.robots, f.wall_per_sim_s);
+  state.counters["robots"] = f.robots;
+  state.counters["obstacles"] = f.obstacles;
+  state.counters["wall_per_sim_s"] = f.wall_per_sim_s;
+  state.counters["real_time_factor"] = 1.0 / f.wall_per_sim_s;
+  state.counters["peak_rss_MiB"] = f.rss_mib;
+  state.counters["cells_per_s"] = f.cells_per_s;
+  state.counters["us_sense"] = 1e6 * f.phases.sense;
+  state.counters["us_coverage"] = 1e6 * f.phases.coverage;
+  state.counters["us_supervisor"] = 1e6 * f.phases.supervisor;
+  state.counters["us_control"] = 1e6 * f.phases.control;
+  state.counters["us_world"] = 1e6 * f.phases.world;
+  state.counters["us_measure"] = 1e6 * f.phases.measure;
+}
+BENCHMARK(BM_Swarm)
+    ->ArgsProduct({{5, 50, 200, 1000}, {1, 0}})
+    ->Args({0, 1})
+    ->ArgNames({"robots", "kinematic"})
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime()
+    ->Iterations(1);
+
+// The least-squares slope of log(wall per simulated second) on log(robots) over this run's
+// BM_Swarm rows: the cost exponent (1 is linear in robots).
+void BM_SwarmScaling(benchmark::State& state) {
+  for (auto _ : state) {
+  }
+  for (const bool kinematic : {true, false}) {
+    const auto& series = swarm_series(kinematic);
+    if (series.size() < 2) continue;
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    for (const auto& [n, w] : series) {
+      const double x = std::log(n), y = std::log(w);
+      sx += x;
+      sy += y;
+      sxx += x * x;
+      sxy += x * y;
+    }
+    const double m = static_cast<double>(series.size());
+    state.counters[kinematic ? "exponent_kinematic" : "exponent_bullet"] =
+        (m * sxy - sx * sy) / (m * sxx - sx * sx);
+  }
+}
+BENCHMARK(BM_SwarmScaling)->Iterations(1);
 
 }  // namespace
 }  // namespace covsim

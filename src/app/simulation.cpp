@@ -1,6 +1,7 @@
 #include "app/simulation.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -147,6 +148,13 @@ void Simulation::sense(std::vector<Pose>& poses) {
 }
 
 void Simulation::step() {
+  using Clock = std::chrono::steady_clock;
+  Clock::time_point mark = Clock::now();
+  auto lap = [&mark](double& phase) {
+    const Clock::time_point now = Clock::now();
+    phase += std::chrono::duration<double>(now - mark).count();
+    mark = now;
+  };
   const std::size_t n = world_->robot_count();
   std::vector<Pose> poses;
   sense(poses);
@@ -157,28 +165,34 @@ void Simulation::step() {
     record_.robots[i].e = team_.own_map(i).error();
     record_.robots[i].rear = &rear_[i];
   }
+  lap(phases_.sense);
 
   // Control. The coverage pass evaluates law (11) against Q(t) and, visiting the same cells,
   // integrates Q over [t, t + dt] with the step's start footprint (rectangle rule).
   team_.step(poses, scene_.dt, threads_);
+  lap(phases_.coverage);
   // Whether each footprint touches uncovered area: a turning agent resumes on it, an agent
   // whose footprint has long touched none is idle.
   std::vector<bool> touches(n, false), progressing(n, false);
   for (std::size_t i = 0; i < n; ++i) {
-    const std::int64_t count = uncovered_in_patch(team_.global_map(), team_.patch(i));
+    const std::int64_t count = team_.uncovered_in_footprint(i);
     touches[i] = count > 0;
     progressing[i] = count < patch_uncovered_[i];
     patch_uncovered_[i] = count;
   }
   supervisor_.update(t_, team_.global_map(), poses, scene_.obstacles, touches, progressing);
+  lap(phases_.supervisor);
 
   for (std::size_t i = 0; i < n; ++i) control(i, poses[i]);
+  lap(phases_.control);
 
   world_->step(scene_.dt);
   ++steps_;
   t_ = static_cast<double>(steps_) * scene_.dt;
+  lap(phases_.world);
   measure();
   finish_record();
+  lap(phases_.measure);
 }
 
 std::optional<double> Simulation::distance_to_edge(const Ray& ray) const {

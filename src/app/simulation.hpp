@@ -32,6 +32,16 @@ struct RobotState {
   bool returning = false;  ///< its footprint left D: it drives back
 };
 
+/// Wall seconds spent in each phase of the steps so far (the bench reports them per step).
+struct PhaseTimes {
+  double sense = 0.0;       ///< rear rays, neighbours
+  double coverage = 0.0;    ///< the footprint passes: law sums, Q_i, Q
+  double supervisor = 0.0;  ///< footprints' uncovered counts, stall test, waypoints
+  double control = 0.0;     ///< strategy, safety filter, drive limits
+  double world = 0.0;       ///< physics or kinematic integration
+  double measure = 0.0;     ///< distances, violations, contacts, the step's record
+};
+
 class Simulation {
  public:
   /// `threads` for the footprint passes; results do not depend on it.
@@ -52,6 +62,7 @@ class Simulation {
   const Supervisor& supervisor() const { return supervisor_; }
   const std::vector<RobotState>& robots() const { return robots_; }
   const RunCounters& counters() const { return counters_; }
+  const PhaseTimes& phase_times() const { return phases_; }
   /// Global error E: fraction of D with Q < C*.
   double global_error() const { return team_.global_map().uncovered_fraction(); }
   /// Robot i's rear proximity readings of the last step.
@@ -96,6 +107,7 @@ class Simulation {
   std::vector<int> turn_commit_;               ///< the rear rule's turn, kept while blocked
   std::vector<double> turn_kept_until_;        ///< the turn is remembered until then
   std::vector<DeadlockState> deadlock_;
+  PhaseTimes phases_;
   double t_ = 0.0;
   std::int64_t steps_ = 0;
   StepRecord record_;

@@ -258,15 +258,20 @@ FootprintSums footprint_pass(const SensingParams& sp, const CoverageParams& cp, 
   return total;
 }
 
-std::int64_t uncovered_in_patch(const CoverageMap& m, const FootprintPatch& p) {
+std::int64_t uncovered_in_patch(const CoverageMap& m, const FootprintPatch& p, std::size_t r0,
+                                std::size_t r1) {
   std::int64_t n = 0;
   const Grid& g = m.grid();
   const float c = static_cast<float>(m.c_star());
-  for (std::size_t r = 0; r < p.iy.size(); ++r) {
-    const std::size_t base = g.index(p.ix0[r], p.iy[r]);
-    for (int k = 0; k < p.count[r]; ++k) {
-      if (p.dq[p.offset[r] + k] > 0.0f && m.values()[base + k] < c) ++n;
-    }
+  // Plain pointers and a branch-free count: the loop vectorises (it visits every footprint
+  // cell of every robot each step, as many cells as the pass itself).
+  const float* q = m.values().data();
+  for (std::size_t r = r0; r < r1; ++r) {
+    const float* qr = q + g.index(p.ix0[r], p.iy[r]);
+    const float* dq = p.dq.data() + p.offset[r];
+    int row = 0;
+    for (int k = 0; k < p.count[r]; ++k) row += (dq[k] > 0.0f) & (qr[k] < c);
+    n += row;
   }
   return n;
 }

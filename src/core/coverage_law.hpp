@@ -67,8 +67,9 @@ inline Command coverage_command(const CoverageParams& cp, const FootprintSums& s
   return {cp.k_u * s.a1, cp.k_omega * s.a2};
 }
 
-/// Cells of the patch (S > 0) whose value in `m` is below C*: does the footprint touch
-/// uncovered area of m?
-std::int64_t uncovered_in_patch(const CoverageMap& m, const FootprintPatch& p);
+/// Cells of the patch's rows [r0, r1) (S > 0) whose value in `m` is below C*: does the
+/// footprint touch uncovered area of m?
+std::int64_t uncovered_in_patch(const CoverageMap& m, const FootprintPatch& p, std::size_t r0,
+                                std::size_t r1);
 
 }  // namespace covsim

@@ -19,7 +19,8 @@ CoverageTeam::CoverageTeam(const Grid& g, const std::vector<Obstacle>& obstacles
       law_map_(law_map),
       global_(g, shared_mask(g, obstacles), cp.c_star, CoverageMap::Tracking::coverage_only),
       patches_(agents),
-      sums_(agents) {
+      sums_(agents),
+      uncovered_(agents, 0) {
   // The sums of an empty map take a scan of D: done once, and copied with the (empty) map.
   own_.assign(agents, CoverageMap(g, global_.shared_mask(), cp.c_star,
                                   CoverageMap::Tracking::errors, CoverageMap::Layout::tiled));
@@ -54,6 +55,16 @@ void CoverageTeam::step(const std::vector<Pose>& poses, double dt, int threads) 
   // so they run concurrently; within a band each cell of Q gets its increments in agent
   // order, whatever the thread count. With the global law, the passes read Q(t), so Q is
   // written only afterwards.
+  // Once a band's Q is final, each footprint's uncovered cells in it are counted while the
+  // band is still in cache (a count after the step would read every footprint again).
+  band_uncovered_.assign(n * kBands, 0);
+  auto count_band = [&](int b) {
+    for (std::size_t k = 0; k < n; ++k) {
+      const auto [r0, r1] = band_rows(patches_[k], b, ny);
+      band_uncovered_[k * kBands + static_cast<std::size_t>(b)] =
+          uncovered_in_patch(global_, patches_[k], r0, r1);
+    }
+  };
   pool_->run(kBands, [&](int b) {
     for (std::size_t k = 0; k < n; ++k) {
       const auto [r0, r1] = band_rows(patches_[k], b, ny);
@@ -61,8 +72,17 @@ void CoverageTeam::step(const std::vector<Pose>& poses, double dt, int threads) 
           evaluate_rows(sp_, cp_, poses[k], dt, own_[k], global_law ? &global_ : nullptr,
                         global_law ? nullptr : &global_, patches_[k], r0, r1);
     }
+    if (!global_law) count_band(b);
   });
-  if (global_law) global_.deposit_all(patches_, *pool_);
+  if (global_law) {
+    global_.deposit_all(patches_, *pool_);
+    pool_->run(kBands, count_band);
+  }
+  uncovered_.assign(n, 0);
+  for (std::size_t k = 0; k < n; ++k) {
+    for (int b = 0; b < kBands; ++b)
+      uncovered_[k] += band_uncovered_[k * kBands + static_cast<std::size_t>(b)];
+  }
   for (std::size_t k = 0; k < n; ++k) {
     sums_[k] = FootprintSums{};
     for (int b = 0; b < kBands; ++b) {

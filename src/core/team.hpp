@@ -29,6 +29,8 @@ class CoverageTeam {
   std::size_t size() const { return own_.size(); }
   const FootprintSums& sums(std::size_t i) const { return sums_[i]; }
   const FootprintPatch& patch(std::size_t i) const { return patches_[i]; }
+  /// Cells of agent i's footprint (S > 0) that are still uncovered in Q after the last step.
+  std::int64_t uncovered_in_footprint(std::size_t i) const { return uncovered_[i]; }
   const CoverageMap& own_map(std::size_t i) const { return own_[i]; }
   /// Q = sum Q_i; tracks coverage only (E), not the error sums of the agents' maps.
   const CoverageMap& global_map() const { return global_; }
@@ -48,6 +50,7 @@ class CoverageTeam {
   std::vector<FootprintPatch> patches_;
   std::vector<FootprintSums> sums_;
   std::vector<SliceSums> slices_;
+  std::vector<std::int64_t> band_uncovered_, uncovered_;
   std::unique_ptr<WorkPool> pool_;
 };
 
