@@ -18,6 +18,8 @@ endif()
 add_executable(covsim_unit_tests
   core/geometry_test.cpp
   core/neighbour_grid_test.cpp
+  core/disc_grid_test.cpp
+  core/uncovered_search_test.cpp
   core/unicycle_test.cpp
   core/robot_profile_test.cpp
   core/sector_test.cpp
