@@ -41,6 +41,7 @@ def main():
     if not 1 <= n <= 10000:
         sys.exit("swarm_scene.py: ROBOTS must be in [1, 10000]")
     side = args.side if args.side else math.sqrt(625.0 * n / 5.0)
+    side = round(side / 0.05) * 0.05  # a whole number of grid cells across
     if not 10.0 <= side <= 2000.0:
         sys.exit("swarm_scene.py: --side must be in [10, 2000] m")
     count = round(2.0 * side * side / 625.0)
@@ -48,15 +49,16 @@ def main():
     cmd = f"scripts/swarm_scene.py {n}" + (f" --side {args.side:g}" if args.side else "")
     print(f"""# Swarm of {n} robots ({density:.3g} per 625 m^2; the paper has 5) among {count} cylinders
 # of radius 1 m (the paper's 2 per 625 m^2) in a {side:.2f} x {side:.2f} m domain, safe mode,
-# the supervisor, the Bullet world. Written by `{cmd}`. The paper's sensing,
-# coverage and avoidance parameters; robots placed uncongested from the seed (6 m apart).
+# the supervisor, the Bullet world; the paper's sensing, coverage and avoidance parameters;
+# robots placed uncongested from the seed (6 m apart where D holds them).
+# Written by `{cmd}`.
 # Covering it takes far longer than the default duration; runs are about scale (README,
 # Performance, "Swarms").
 name: swarm_{n}
 seed: 1
 mode: safe
 world: bullet
-domain: {{min: [0, 0], max: [{side:.4f}, {side:.4f}]}}
+domain: {{min: [0, 0], max: [{side:.2f}, {side:.2f}]}}
 grid: {{resolution: 0.05}}
 time: {{dt: 0.01, duration: 60}}
 stop_when_covered: true

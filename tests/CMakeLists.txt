@@ -86,10 +86,16 @@ gtest_discover_tests(covsim_scenario_tests PROPERTIES LABELS scenario DISCOVERY_
 file(GLOB shipped_scenes CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenes/*.yaml)
 foreach(scene ${shipped_scenes})
   get_filename_component(stem ${scene} NAME_WE)
+  # A swarm's step costs hundreds of the paper's: its smoke run is shorter.
+  set(duration 3)
+  if(stem MATCHES "^swarm_")
+    set(duration 1.2)
+  endif()
   foreach(world bullet kinematic)
     add_test(NAME smoke.${world}.${stem}
       COMMAND ${CMAKE_COMMAND} -DCOVSIM=$<TARGET_FILE:covsim> -DSCENE=${scene} -DWORLD=${world}
-        -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke/${world}/${stem} -P ${CMAKE_CURRENT_SOURCE_DIR}/smoke.cmake)
+        -DDURATION=${duration} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/smoke/${world}/${stem}
+        -P ${CMAKE_CURRENT_SOURCE_DIR}/smoke.cmake)
     set_tests_properties(smoke.${world}.${stem} PROPERTIES LABELS "scenario;smoke" TIMEOUT 300
       ENVIRONMENT "${covsim_test_env}")
   endforeach()

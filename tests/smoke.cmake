@@ -1,5 +1,6 @@
 # One shipped scene, a short run through the covsim binary, then its outputs file by file:
-#   cmake -DCOVSIM=<covsim> -DSCENE=<scene.yaml> -DOUT=<folder> [-DWORLD=bullet|kinematic] -P smoke.cmake
+#   cmake -DCOVSIM=<covsim> -DSCENE=<scene.yaml> -DOUT=<folder> [-DWORLD=bullet|kinematic]
+#         [-DDURATION=<s>, at least 1.1: the heatmap at 1 s is checked] -P smoke.cmake
 foreach(var COVSIM SCENE OUT)
   if(NOT DEFINED ${var} OR "${${var}}" STREQUAL "")
     message(FATAL_ERROR "smoke.cmake: -D${var}=... is required")
@@ -10,8 +11,11 @@ file(REMOVE_RECURSE "${OUT}")
 if(NOT DEFINED WORLD OR WORLD STREQUAL "")
   set(WORLD bullet)
 endif()
+if(NOT DEFINED DURATION OR DURATION STREQUAL "")
+  set(DURATION 3)
+endif()
 execute_process(
-  COMMAND "${COVSIM}" run "${SCENE}" --out "${OUT}" --duration 3 --quiet
+  COMMAND "${COVSIM}" run "${SCENE}" --out "${OUT}" --duration ${DURATION} --quiet
           --set "outputs.heatmap_times=[1]" --set "world=${WORLD}"
   RESULT_VARIABLE rc
   OUTPUT_VARIABLE out
@@ -20,9 +24,17 @@ if(NOT rc STREQUAL "0")
   message(FATAL_ERROR "smoke: covsim run ${SCENE} failed (exit ${rc})\nstdout:\n${out}\nstderr:\n${err}")
 endif()
 
+# What the scene asks for, from the resolved scene.yaml that the run wrote: a swarm scene
+# turns the robot cameras and the per-robot pictures off.
+file(READ "${OUT}/scene.yaml" resolved)
 set(expected scene.yaml timeseries.csv global.csv summary.json events.csv contacts.csv modes.csv
-    video/overview.mp4 video/robots.mp4
-    heatmap_final.png heatmap_t0001.png robot_0_final.png)
+    video/overview.mp4 heatmap_final.png heatmap_t0001.png)
+if(NOT resolved MATCHES "\n  robots: false\n")
+  list(APPEND expected video/robots.mp4)
+endif()
+if(NOT resolved MATCHES "\n  robot_heatmaps: false\n")
+  list(APPEND expected robot_0_final.png)
+endif()
 find_program(GNUPLOT gnuplot)
 if(GNUPLOT)
   list(APPEND expected plot_error.png plot_distances.png plot_paths.png)

@@ -64,8 +64,10 @@ void DiscGrid::gather(double x0, double y0, double x1, double y1,
   y0 -= max_radius_;
   x1 += max_radius_;
   y1 += max_radius_;
+  // Clamped as doubles: a point 2^31 pitches away must not overflow the cast.
   const auto lo = [&](double v, double origin, int n) {
-    return std::clamp(static_cast<int>(std::floor((v - origin) / pitch_)), 0, n);
+    const double c = std::floor((v - origin) / pitch_);
+    return static_cast<int>(std::clamp(std::isnan(c) ? 0.0 : c, 0.0, double(n)));
   };
   const int ix0 = lo(x0, x0_, nx_), ix1 = lo(x1, x0_, nx_ - 1);
   const int iy0 = lo(y0, y0_, ny_), iy1 = lo(y1, y0_, ny_ - 1);

@@ -95,8 +95,13 @@ std::optional<std::size_t> UncoveredSearch::nearest(
     const Eigen::Vector2d& from, const std::function<bool(std::size_t)>& accept) {
   const Grid& g = map_->grid();
   const double side = kBlock * g.h;
-  const int fx = std::clamp(static_cast<int>(std::floor((from.x() - g.xmin) / side)), 0, bnx_ - 1);
-  const int fy = std::clamp(static_cast<int>(std::floor((from.y() - g.ymin) / side)), 0, bny_ - 1);
+  // Clamped as doubles: a far (or non-finite) position must not overflow the cast.
+  auto block_of = [&](double v, double origin, int n) {
+    const double b = std::floor((v - origin) / side);
+    return static_cast<int>(std::clamp(std::isnan(b) ? 0.0 : b, 0.0, double(n - 1)));
+  };
+  const int fx = block_of(from.x(), g.xmin, bnx_);
+  const int fy = block_of(from.y(), g.ymin, bny_);
   const int rings = std::max({fx, bnx_ - 1 - fx, fy, bny_ - 1 - fy});
   std::vector<std::pair<double, std::size_t>> pending;
   std::vector<std::size_t> cells;

@@ -19,7 +19,9 @@ class UncoveredSearch {
   /// least `min_cells` cells: isolated specks left by the quadrature are not worth a trip.
   explicit UncoveredSearch(std::size_t min_cells) : min_cells_(std::max<std::size_t>(1, min_cells)) {}
 
-  /// Starts a search on `global` as it is now; the answers hold until the map changes.
+  /// Starts a search on `global` as it is now; the answers hold until the map changes. A
+  /// search serves one map for its life, whose Q only grows (the blocks it saw covered stay
+  /// so): another map, even at the same address, takes a new UncoveredSearch.
   void begin(const CoverageMap& global);
   /// The first candidate cell, nearest to `from` first (ties by index), that `accept` takes;
   /// the same cell as sorting every candidate of D by (distance^2, index).

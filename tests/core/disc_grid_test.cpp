@@ -298,13 +298,10 @@ TEST(DiscGrid, FarOutlierKeepsTheGridSmallAndAnswersExact) {
   }
 }
 
-// Known bug, disabled so the suite stays green (run with --gtest_also_run_disabled_tests):
-// gather() turns (v - x0) / pitch into an int with static_cast<int>(std::floor(...)) before
-// clamping, which overflows (undefined; x86 gives INT_MIN, clamped to cell 0) once a query box
-// reaches about 2^31 pitches from the grid. nearest_surface() widens its box to ~2x the
-// point's distance, so from 4e8 m at a 0.2 m pitch it sees only column 0 and returns the
-// wrong disc: 399999999.9 instead of 399999989.9.
-TEST(DiscGrid, DISABLED_QueriesBeyondTheIntRangeOfCells) {
+// Far queries: (v - x0) / pitch once overflowed the int it was cast to (undefined; x86 gave
+// INT_MIN, clamped to cell 0) at about 2^31 pitches, and from 4e8 m at a 0.2 m pitch
+// nearest_surface() saw only column 0 and returned the wrong disc.
+TEST(DiscGrid, QueriesBeyondTheIntRangeOfCells) {
   const Points c{{0.0, 0.0}, {10.0, 0.0}};
   const std::vector<double> r{0.1, 0.1};
   DiscGrid grid(0.05);  // two discs 10 m apart: the pitch widens to 0.2 m
