@@ -1,6 +1,12 @@
+// No contraction into FMA: the AVX-512 build has FMA, the others do not, and a fused
+// multiply-add rounds once where they round twice. Before every include, so that every function
+// of this file (those inlined into the kernels too) is compiled alike.
+#pragma GCC optimize("fp-contract=off")
+
 #include "core/coverage_law.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <vector>
@@ -11,30 +17,7 @@ namespace covsim {
 
 namespace {
 
-using lanes::splat;
-using lanes::vb;
 using lanes::vf;
-using lanes::vi;
-using lanes::vmax;
-using lanes::vmin;
-using lanes::vselect;
-constexpr int kLanes = lanes::kWidth;
-
-// atan(t) for t in [0, 1]: t P(t^2) with P of degree 7, a least-squares fit in relative
-// error (|error| < 4e-8, below single precision). Estrin's scheme keeps the dependency chain
-// short, which is what bounds this loop.
-inline vf atan_unit(vf t) {
-  const vf z = t * t;
-  const vf z2 = z * z;
-  const vf z4 = z2 * z2;
-  const vf p01 = 0.9999993347899369f - 0.3332985361684279f * z;
-  const vf p23 = 0.19946477179988623f - 0.1390819091076637f * z;
-  const vf p45 = 0.09641109126103085f - 0.05589800054340731f * z;
-  const vf p67 = 0.021853388923843513f - 0.004052014882595998f * z;
-  const vf p03 = p01 + p23 * z2;
-  const vf p47 = p45 + p67 * z2;
-  return t * (p03 + p47 * z4);
-}
 
 struct RowConstants {
   float dx0, h, dy, c, s, R2, alpha, alpha2, c_star, dt, apex2;
@@ -46,105 +29,76 @@ struct Lanes {
   lanes::CoveredCount global;
 };
 
-// Eight cells starting at dx: law integrands against ql, the own map qo updated in place,
-// S dt into dq. Lanes with in_d false (outside D, or past the row's end) change nothing.
-__attribute__((always_inline)) inline void cells8(const RowConstants& k, vf dx, vi in_d, vf ql,
-                                                  vf& qo, vf& dq, Lanes& acc) {
-  const vf bx = dx * k.c + k.dy * k.s;   // body frame: along the heading
-  const vf by = -dx * k.s + k.dy * k.c;  // body frame: to the left
-  const vf rho2 = vmax(dx * dx + k.dy * k.dy, splat(1e-30f));
-  const vf c1 = k.R2 - rho2;
-  const vi sign = lanes::bits(by) & static_cast<int>(0x80000000u);
-  const vf aby = lanes::from_bits(lanes::bits(by) ^ sign);  // |by|
-  // Points behind (bx <= 0) get |phi| >= pi/2 > alpha, so the cone test below rejects them.
-  const vf base = atan_unit(vmin(vmax(bx, splat(0.0f)), aby) / vmax(vmax(bx, aby), splat(1e-30f)));
-  const vf mag = vselect(aby > bx, 1.5707963267948966f - base, base);
-  const vf phi = lanes::from_bits(lanes::bits(mag) | sign);  // sign of by
-  const vf g = k.alpha2 - phi * phi;                         // C2 C3 = alpha^2 - phi^2
-  const vf inside = lanes::ones((c1 > 0.0f) & (g > 0.0f) & in_d);
-  // One division for two reciprocals: 1/D and 1/rho^2 from 1/(D rho^2).
-  const vf den = vmax(g + 2.0f * k.alpha * c1, splat(1e-30f));
-  const vf r = 1.0f / (den * rho2);
-  const vf inv_den = inside * rho2 * r;  // 0 outside the sector
-  const vf inv_rho2 = den * r;
-  const vf sv = c1 * g * inv_den;  // S = 1/(1/C1 + 1/C2 + 1/C3)
-  const vf gd = g * inv_den;
-  const vf a1 = gd * gd;  // S^2 / C1^2
-  const vf cd = c1 * inv_den;
-  const vf b = -4.0f * k.alpha * phi * cd * cd;         // S^2 (1/C3^2 - 1/C2^2)
-  const vf ds_ds = 2.0f * a1 * bx + b * by * inv_rho2;  // dS/dx cos th + dS/dy sin th
-  const vf wl = vmax(k.c_star - ql, splat(0.0f));
-  const vf hp = inside * 3.0f * wl * wl;
-  // The gradient has an integrable 1/rho singularity at the apex, which the midpoint rule
-  // samples badly: a cell centre next to the apex would jolt u by several m/s.
-  const vf hp_law = vselect(rho2 > k.apex2, hp, splat(0.0f));
-  acc.mu += hp_law * ds_ds;
-  acc.nu -= hp_law * b;  // dS/dtheta = -b
-  acc.hs += hp * sv;
-  acc.inside += inside;
-  dq = sv * k.dt;
-  acc.own.add(qo, dq, k.c_star);
+// The row loop twice: for the eight-lane builds, and compiled as AVX-512 code.
+namespace narrow {
+#include "core/coverage_law.inc"
+}  // namespace narrow
+#pragma GCC push_options
+#pragma GCC target("arch=x86-64-v4")
+namespace wide {
+#include "core/coverage_law.inc"
+}  // namespace wide
+#pragma GCC pop_options
+
+// The builds of the row loop (the whole loop inlined into each, so that it is compiled for
+// that target; a call between them would pass the vectors by value under two different ABIs,
+// what -Wno-psabi silences). Plain functions rather than target_clones, so that a test can
+// run each and compare their bits.
+using RowKernel = int (*)(const RowConstants&, int, const float*, float*, float*,
+                          const std::uint8_t*, float*, bool, Lanes&);
+
+__attribute__((target("arch=x86-64-v4"))) int row_kernel_avx512(const RowConstants& k, int n,
+                                                                const float* ql, float* qo,
+                                                                float* qg, const std::uint8_t* mask,
+                                                                float* dq, bool law_is_own,
+                                                                Lanes& acc) {
+  return wide::row_kernel_lanes<true>(k, n, ql, qo, qg, mask, dq, law_is_own, acc);
 }
 
-// One row of n cells, eight at a time; the tail goes through zero-padded copies whose extra
-// lanes have mask 0. A group whose cells of D all have Q_i >= C* is skipped: there h and h'
-// vanish (no law integrand, no change of e_i, e^_i or E), so nothing observable depends on
-// integrating Q_i further. Returns the number of cells evaluated.
-__attribute__((target_clones("avx2", "default"))) int row_kernel(
-    const RowConstants& k, int n, const float* ql, float* qo, float* qg, const std::uint8_t* mask,
-    float* dq, bool law_is_own, Lanes& acc) {
-  const vf step = {0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f};
-  int evaluated = 0;
-  // Returns whether the group was evaluated; o and d come back for the caller to store.
-  // Always inlined: a call between this function's target clones would pass the 8-lane
-  // vectors by value under two different ABIs (what -Wno-psabi silences).
-  auto group = [&](int i, vf& o, const vf& l, vi in_d, vf& d) __attribute__((always_inline)) {
-    if (!lanes::any(in_d & (o < k.c_star))) {
-      d = vf{};
-      return false;
-    }
-    const vf dx = k.dx0 + (static_cast<float>(i) + step) * k.h;
-    cells8(k, dx, in_d, law_is_own ? o : l, o, d, acc);
-    return true;
-  };
-  constexpr std::size_t kBytes = sizeof(vf);
-  int i = 0;
-  for (; i + kLanes <= n; i += kLanes) {
-    vf o, l{}, d;
-    std::memcpy(&o, qo + i, kBytes);
-    if (!law_is_own) std::memcpy(&l, ql + i, kBytes);
-    if (group(i, o, l, lanes::mask_lanes(mask + i), d)) {
-      std::memcpy(qo + i, &o, kBytes);
-      if (qg != nullptr) {
-        vf gv;
-        std::memcpy(&gv, qg + i, kBytes);
-        acc.global.add(gv, d, k.c_star);
-        std::memcpy(qg + i, &gv, kBytes);
-      }
-      evaluated += kLanes;
-    }
-    std::memcpy(dq + i, &d, kBytes);
+__attribute__((target("avx2"))) int row_kernel_avx2(const RowConstants& k, int n, const float* ql,
+                                                    float* qo, float* qg, const std::uint8_t* mask,
+                                                    float* dq, bool law_is_own, Lanes& acc) {
+  return narrow::row_kernel_lanes<false>(k, n, ql, qo, qg, mask, dq, law_is_own, acc);
+}
+
+int row_kernel_baseline(const RowConstants& k, int n, const float* ql, float* qo, float* qg,
+                        const std::uint8_t* mask, float* dq, bool law_is_own, Lanes& acc) {
+  return narrow::row_kernel_lanes<false>(k, n, ql, qo, qg, mask, dq, law_is_own, acc);
+}
+
+bool cpu_has(FootprintKernel k) {
+  __builtin_cpu_init();
+  switch (k) {
+    case FootprintKernel::avx512:
+      return __builtin_cpu_supports("x86-64-v4");
+    case FootprintKernel::avx2:
+      return __builtin_cpu_supports("avx2");
+    case FootprintKernel::baseline:
+    case FootprintKernel::best:
+      return true;
   }
-  if (i < n) {
-    const std::size_t m = static_cast<std::size_t>(n - i);
-    vf o{}, l{}, d;
-    std::uint8_t mb[kLanes] = {};
-    std::memcpy(&o, qo + i, sizeof(float) * m);
-    if (!law_is_own) std::memcpy(&l, ql + i, sizeof(float) * m);
-    std::memcpy(mb, mask + i, m);
-    if (group(i, o, l, lanes::mask_lanes(mb), d)) {
-      std::memcpy(qo + i, &o, sizeof(float) * m);
-      if (qg != nullptr) {
-        vf gv{};
-        std::memcpy(&gv, qg + i, sizeof(float) * m);
-        acc.global.add(gv, d, k.c_star);
-        std::memcpy(qg + i, &gv, sizeof(float) * m);
-      }
-      evaluated += static_cast<int>(m);
-    }
-    std::memcpy(dq + i, &d, sizeof(float) * m);
+  return false;
+}
+
+RowKernel kernel_of(FootprintKernel k) {
+  switch (k) {
+    case FootprintKernel::avx512:
+      return row_kernel_avx512;
+    case FootprintKernel::avx2:
+      return row_kernel_avx2;
+    case FootprintKernel::baseline:
+      return row_kernel_baseline;
+    case FootprintKernel::best:
+      break;
   }
-  return evaluated;
+  if (cpu_has(FootprintKernel::avx512)) return row_kernel_avx512;
+  if (cpu_has(FootprintKernel::avx2)) return row_kernel_avx2;
+  return row_kernel_baseline;
+}
+
+std::atomic<RowKernel>& row_kernel() {
+  static std::atomic<RowKernel> k{kernel_of(FootprintKernel::best)};
+  return k;
 }
 
 }  // namespace
@@ -203,6 +157,7 @@ SliceSums evaluate_rows(const SensingParams& sp, const CoverageParams& cp, const
   // far below the grid's quadrature error.
   Lanes acc;
   SliceSums out;
+  const RowKernel row_kernel_now = row_kernel().load(std::memory_order_relaxed);
   for (std::size_t r = r0; r < r1; ++r) {
     const int n = patch.count[r];
     const int ix0 = patch.ix0[r], iy = patch.iy[r];
@@ -217,8 +172,8 @@ SliceSums evaluate_rows(const SensingParams& sp, const CoverageParams& cp, const
       ql = law_row.data();
     }
     out.law.cells_evaluated +=
-        row_kernel(k, n, ql, qo, global_q ? global_q + base : nullptr, mask + base,
-                   patch.dq.data() + patch.offset[r], law_is_own, acc);
+        row_kernel_now(k, n, ql, qo, global_q ? global_q + base : nullptr, mask + base,
+                       patch.dq.data() + patch.offset[r], law_is_own, acc);
     out.law.cells_visited += n;
   }
   const double area = g.cell_area();
@@ -231,6 +186,12 @@ SliceSums evaluate_rows(const SensingParams& sp, const CoverageParams& cp, const
   out.newly_covered = static_cast<std::int64_t>(lanes::sum(acc.own.covered));
   out.global_newly_covered = static_cast<std::int64_t>(lanes::sum(acc.global.covered));
   return out;
+}
+
+bool select_footprint_kernel(FootprintKernel k) {
+  if (!cpu_has(k)) return false;
+  row_kernel().store(kernel_of(k), std::memory_order_relaxed);
+  return true;
 }
 
 void add_slice(CoverageMap& own, const SliceSums& s, FootprintSums& total) {

@@ -62,6 +62,14 @@ void add_slice(CoverageMap& own, const SliceSums& s, FootprintSums& total);
 /// Adds a slice's count of newly covered cells to the global map it wrote.
 void add_to_global(CoverageMap& global, const SliceSums& s);
 
+/// The builds of the per-cell loop: sixteen AVX-512 lanes, eight AVX2 lanes, eight SSE2 lanes.
+/// All give the same bits (the same IEEE operations in the same order per cell, no FMA, sums
+/// in eight fixed lanes); `best` is the widest this CPU runs, the default.
+enum class FootprintKernel { best, avx512, avx2, baseline };
+/// Makes every later pass, on every thread, use build k; false (and no change) when this CPU
+/// cannot run it. For tests and benchmarks: not to be called while a pass runs.
+bool select_footprint_kernel(FootprintKernel k);
+
 /// Law (11): u = k_u a1, omega = k_omega a2.
 inline Command coverage_command(const CoverageParams& cp, const FootprintSums& s) {
   return {cp.k_u * s.a1, cp.k_omega * s.a2};

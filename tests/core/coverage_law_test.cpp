@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <random>
+#include <vector>
 
 #include "core/team.hpp"
 #include "world/kinematic_world.hpp"
@@ -170,6 +173,82 @@ TEST(FootprintPass, ResultDoesNotDependOnThreadCount) {
     }
   }
   EXPECT_EQ(one.global_map().values(), two.global_map().values());
+}
+
+// Everything a run of team steps leaves: every sum of every step, and the maps' cells.
+struct TeamTrace {
+  std::vector<double> sums;
+  std::vector<std::int64_t> counts;
+  std::vector<float> cells;
+};
+
+TeamTrace trace_team(LawMap law, int threads) {
+  const Grid g = make_grid(Domain{0, 0, 20, 16}, 0.05);
+  const std::vector<Obstacle> obstacles{{{9, 8}, 1.0, 1.0}, {{14, 4}, 0.7, 1.0}};
+  std::vector<Pose> poses{{3, 3, 0.4}, {16, 4, 2.2}, {10, 12, -1.3}, {9.5, 8.2, 0.0}};
+  CoverageTeam team(g, obstacles, poses.size(), kSensing, kCoverage, law);
+  TeamTrace t;
+  // dt large enough that many groups reach C* and are skipped, some halves of sixteen only.
+  for (int step = 0; step < 60; ++step) {
+    team.step(poses, 1.0, threads);
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      const FootprintSums& s = team.sums(i);
+      t.sums.insert(t.sums.end(),
+                    {s.a1, s.a2, s.hS, team.own_map(i).error(), team.own_map(i).hprime_integral()});
+      t.counts.insert(t.counts.end(), {s.cells_visited, s.cells_evaluated, s.cells_inside,
+                                       team.own_map(i).uncovered_cells()});
+      poses[i].theta = wrap_angle(poses[i].theta + 0.02 * static_cast<double>(i + 1));
+      poses[i].x += 0.01 * std::cos(poses[i].theta);
+      poses[i].y += 0.01 * std::sin(poses[i].theta);
+    }
+    t.counts.push_back(team.global_map().uncovered_cells());
+  }
+  t.cells = team.global_map().values();
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    const std::vector<float> own = team.own_map(i).to_dense();
+    t.cells.insert(t.cells.end(), own.begin(), own.end());
+  }
+  return t;
+}
+
+// The AVX-512 (sixteen lanes), AVX2 and SSE2 builds of the per-cell loop give the same bits,
+// with either law map and on 1 or 2 threads; a build this CPU lacks is left out.
+TEST(FootprintPass, KernelBuildsGiveIdenticalBits) {
+  for (const LawMap law : {LawMap::own, LawMap::global}) {
+    ASSERT_TRUE(select_footprint_kernel(FootprintKernel::baseline));
+    const TeamTrace ref = trace_team(law, 1);
+    ASSERT_GT(ref.counts.size(), 0u);
+    for (const FootprintKernel k : {FootprintKernel::avx2, FootprintKernel::avx512}) {
+      if (!select_footprint_kernel(k)) {
+        std::printf("kernel %d: not on this CPU, not compared\n", static_cast<int>(k));
+        continue;
+      }
+      for (const int threads : {1, 2}) {
+        const TeamTrace t = trace_team(law, threads);
+        SCOPED_TRACE(testing::Message() << "kernel " << static_cast<int>(k) << ", threads "
+                                        << threads << ", global law " << (law == LawMap::global));
+        EXPECT_EQ(t.counts, ref.counts);
+        ASSERT_EQ(t.sums.size(), ref.sums.size());
+        EXPECT_EQ(0, std::memcmp(t.sums.data(), ref.sums.data(), sizeof(double) * t.sums.size()));
+        ASSERT_EQ(t.cells.size(), ref.cells.size());
+        EXPECT_EQ(0, std::memcmp(t.cells.data(), ref.cells.data(), sizeof(float) * t.cells.size()));
+      }
+    }
+  }
+  // Some groups were skipped as covered, so the skipping paths ran too.
+  ASSERT_TRUE(select_footprint_kernel(FootprintKernel::baseline));
+  const TeamTrace t = trace_team(LawMap::own, 1);
+  std::int64_t visited = 0, evaluated = 0;
+  // Per step: 4 counts for each of the 4 agents, then the global map's.
+  for (std::size_t s = 0; s < 60; ++s) {
+    for (std::size_t i = 0; i < 4; ++i) {
+      visited += t.counts[s * 17 + i * 4];
+      evaluated += t.counts[s * 17 + i * 4 + 1];
+    }
+  }
+  EXPECT_LT(evaluated, visited * 9 / 10);
+  EXPECT_GT(evaluated, 0);
+  ASSERT_TRUE(select_footprint_kernel(FootprintKernel::best));
 }
 
 // Theorem 1: with no neighbours, the modified error (8) never decreases under law (11).
