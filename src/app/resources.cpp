@@ -35,8 +35,8 @@ MemoryEstimate estimate_memory(const Scene& s, bool render) {
   const double ny = std::round(s.domain.height() / s.grid_resolution);
   const double cells = nx * ny;
   const double robots = static_cast<double>(s.robots.size());
-  // float Q; mask and supervisor marks a byte each; region labels and the search queue of the
-  // supervisor's scan (an int a cell at worst). Each Q_i: a float a cell it can reach, and a
+  // float Q; the mask and the supervisor search's cell states a byte each; the cells that
+  // search touched and its flood's stack (an index a cell at worst). Each Q_i: a float a cell it can reach, and a
   // row's vector and first column (32 bytes) for each row of D.
   m.maps = cells * (4.0 + 2.0 + 8.0) + robots * (own_map_cells(s, nx, ny) * 4.0 + ny * 32.0);
   const double ppm = s.outputs.heatmap_pixels_per_metre;
@@ -53,7 +53,13 @@ MemoryEstimate estimate_memory(const Scene& s, bool render) {
                (s.render.overview ? over * 3.0 * 8.0 : 0.0) + cells * 4.0;
   }
   const double obstacles = static_cast<double>(s.obstacles.size());
-  m.pairs = robots * (robots + obstacles) + robots * (1024.0 + 64.0 * s.rear_rays);
+  // Pair keys (8 bytes) only for the bodies within r or touching a robot: discs of the body
+  // radius pack at most (r / body_radius + 1)^2 of them round it. Neighbour lists hold every
+  // robot and obstacle within R_d + 1 of a robot, as many more (a Neighbour is 64 bytes).
+  const double near = std::pow(std::max(s.avoidance.R_d + 1.0, s.avoidance.r) /
+                                   s.profile.body_radius + 1.0, 2.0);
+  m.pairs = robots * near * (2.0 * 8.0 + 64.0) + robots * (1024.0 + 64.0 * s.rear_rays) +
+            obstacles * 32.0;
   return m;
 }
 
