@@ -209,6 +209,17 @@ std::optional<double> Simulation::distance_to_edge(const Ray& ray) const {
   return s;
 }
 
+const std::vector<Obstacle>& Simulation::obstacles_on_leg(std::size_t i, const Pose& q) {
+  // A leg's detour looks only at obstacles within clearance of the segment to its waypoint:
+  // those, in the scene's order, rather than every obstacle for every robot on a leg.
+  leg_obstacles_.clear();
+  if (const std::optional<Eigen::Vector2d> w = supervisor_.waypoint(i)) {
+    obstacle_grid_.along(q.position(), *w, scene_.supervisor.obstacle_clearance, near_obstacles_);
+    for (std::size_t o : near_obstacles_) leg_obstacles_.push_back(scene_.obstacles[o]);
+  }
+  return leg_obstacles_;
+}
+
 double Simulation::excursion(const Pose& q) const {
   const Domain& d = scene_.domain;
   return std::max({0.0, d.xmin - q.x, q.x - d.xmax, d.ymin - q.y, q.y - d.ymax});
@@ -221,7 +232,7 @@ void Simulation::control(std::size_t i, const Pose& q) {
   rs.mode = supervisor_.mode(i);
   Command nominal = rs.mode == AgentMode::coverage
                         ? coverage_command(scene_.coverage, team_.sums(i))
-                        : supervisor_.leg_command(i, q, scene_.obstacles);
+                        : supervisor_.leg_command(i, q, obstacles_on_leg(i, q));
   // A robot whose footprint has left D entirely sees nothing the law can act on (u = omega
   // = 0 for good): it drives back to the nearest point well inside D.
   rs.returning = team_.patch(i).iy.empty() && excursion(q) > 0.0;

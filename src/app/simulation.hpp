@@ -78,6 +78,8 @@ class Simulation {
   std::optional<double> distance_to_edge(const Ray& ray) const;
   /// How far q's centre is outside D, m (0 inside).
   double excursion(const Pose& q) const;
+  /// The obstacles that robot i's leg to its waypoint may have to go round.
+  const std::vector<Obstacle>& obstacles_on_leg(std::size_t i, const Pose& q);
   void measure();
   void finish_record();
 
@@ -99,6 +101,7 @@ class Simulation {
   std::vector<RayHit> hits_;
   DiscGrid obstacle_grid_;
   std::vector<std::size_t> near_obstacles_;
+  std::vector<Obstacle> leg_obstacles_;
   /// Pairs (robot, body) below r and in contact at the last step, as sorted keys: memory and
   /// time follow the pairs that are near, not all pairs.
   std::vector<std::uint64_t> below_r_, below_r_now_;
