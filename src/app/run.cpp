@@ -496,6 +496,16 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& opt) {
   JsonObject summary = summary_of(scene, last, wall_s, time_to_covered, times, opt.threads, render,
                                   warnings, status, failure, id);
   summary.add("longest_stretch", stretches.longest_json());
+  // Where the simulation's wall time went, per phase of a step (recorders and encoders apart).
+  const PhaseTimes& p = sim.phase_times();
+  JsonObject phases;
+  phases.add("sense", p.sense)
+      .add("coverage", p.coverage)
+      .add("supervisor", p.supervisor)
+      .add("control", p.control)
+      .add("world", p.world)
+      .add("measure", p.measure);
+  summary.add("phase_wall_s", phases);
   write_file_atomic(dir / "summary.json", summary.dump() + "\n");
   staged.commit(status, hash);
   if (failure) {
