@@ -1,6 +1,7 @@
 #include "core/team.hpp"
 
 #include <algorithm>
+#include <array>
 
 namespace covsim {
 
@@ -41,16 +42,53 @@ std::pair<std::size_t, std::size_t> band_rows(const FootprintPatch& p, int b, in
 
 }  // namespace
 
+// The bands in the order of the pool's items, so that each thread's share of the items holds
+// about the same number of cells: the bands by decreasing cells, each given to the share that
+// has the fewest so far and still has room (the shares' sizes are the pool's, t * 16 / T),
+// each share's bands by decreasing cells, so that what other threads take from its end is
+// small. The order decides only which thread runs a band, never a result.
+void CoverageTeam::order_bands(int ny) {
+  const int threads = pool_->threads();
+  std::array<std::int64_t, kBands> cells{};
+  for (const FootprintPatch& p : patches_) {
+    for (int b = 0; b < kBands; ++b) {
+      const auto [r0, r1] = band_rows(p, b, ny);
+      for (std::size_t r = r0; r < r1; ++r) cells[static_cast<std::size_t>(b)] += p.count[r];
+    }
+  }
+  std::array<int, kBands> by_cells{};
+  for (int b = 0; b < kBands; ++b) by_cells[static_cast<std::size_t>(b)] = b;
+  std::stable_sort(by_cells.begin(), by_cells.end(), [&](int a, int b) {
+    return cells[static_cast<std::size_t>(a)] > cells[static_cast<std::size_t>(b)];
+  });
+  std::vector<std::vector<int>> share(static_cast<std::size_t>(threads));
+  std::vector<std::int64_t> load(static_cast<std::size_t>(threads), 0);
+  for (const int b : by_cells) {
+    std::size_t best = share.size();
+    for (std::size_t t = 0; t < share.size(); ++t) {
+      const auto room = static_cast<std::size_t>((static_cast<int>(t) + 1) * kBands / threads -
+                                                 static_cast<int>(t) * kBands / threads);
+      if (share[t].size() < room && (best == share.size() || load[t] < load[best])) best = t;
+    }
+    share[best].push_back(b);
+    load[best] += cells[static_cast<std::size_t>(b)];
+  }
+  band_order_.clear();
+  for (const std::vector<int>& s : share) band_order_.insert(band_order_.end(), s.begin(), s.end());
+}
+
 void CoverageTeam::step(const std::vector<Pose>& poses, double dt, int threads) {
   const std::size_t n = own_.size();
   const int ny = global_.grid().ny;
-  for (std::size_t k = 0; k < n; ++k) {
+  if (!pool_ || pool_->threads() != threads) pool_ = std::make_unique<WorkPool>(threads);
+  // Each agent's rows and its own map's allocation touch only that agent's data.
+  pool_->run(static_cast<int>(n), [&](int k) {
     plan_footprint(sp_, poses[k], global_.grid(), patches_[k]);
     own_[k].allocate(patches_[k]);
-  }
+  });
   slices_.resize(n * kBands);
   const bool global_law = law_map_ == LawMap::global;
-  if (!pool_ || pool_->threads() != threads) pool_ = std::make_unique<WorkPool>(threads);
+  order_bands(ny);
   // A band's work is every agent's rows in that band, agent after agent. Bands are disjoint,
   // so they run concurrently; within a band each cell of Q gets its increments in agent
   // order, whatever the thread count. With the global law, the passes read Q(t), so Q is
@@ -65,7 +103,8 @@ void CoverageTeam::step(const std::vector<Pose>& poses, double dt, int threads) 
           uncovered_in_patch(global_, patches_[k], r0, r1);
     }
   };
-  pool_->run(kBands, [&](int b) {
+  pool_->run(kBands, [&](int item) {
+    const int b = band_order_[static_cast<std::size_t>(item)];
     for (std::size_t k = 0; k < n; ++k) {
       const auto [r0, r1] = band_rows(patches_[k], b, ny);
       slices_[k * kBands + static_cast<std::size_t>(b)] =
@@ -76,7 +115,7 @@ void CoverageTeam::step(const std::vector<Pose>& poses, double dt, int threads) 
   });
   if (global_law) {
     global_.deposit_all(patches_, *pool_);
-    pool_->run(kBands, count_band);
+    pool_->run(kBands, [&](int item) { count_band(band_order_[static_cast<std::size_t>(item)]); });
   }
   uncovered_.assign(n, 0);
   for (std::size_t k = 0; k < n; ++k) {

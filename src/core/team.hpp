@@ -51,6 +51,9 @@ class CoverageTeam {
   std::vector<FootprintSums> sums_;
   std::vector<SliceSums> slices_;
   std::vector<std::int64_t> band_uncovered_, uncovered_;
+  std::vector<int> band_order_;  ///< the bands in the order of the pool's items
+
+  void order_bands(int ny);
   std::unique_ptr<WorkPool> pool_;
 };
 

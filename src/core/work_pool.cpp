@@ -1,5 +1,6 @@
 #include "core/work_pool.hpp"
 
+#include <chrono>
 #include <stdexcept>
 #include <utility>
 
@@ -9,6 +10,28 @@ namespace {
 int checked(int threads) {
   if (threads < 1) throw std::invalid_argument("work pool: threads must be >= 1");
   return threads;
+}
+
+inline void cpu_relax() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#endif
+}
+
+// Polls done() for up to ns nanoseconds; true if it came true. It yields between rounds of
+// polls, so that a thread waiting for this core (another run of a sweep, or this pass's other
+// thread) gets it at once.
+template <class Done>
+bool spin_until(std::int64_t ns, Done done) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::nanoseconds(ns);
+  for (;;) {
+    for (int k = 0; k < 64; ++k) {
+      if (done()) return true;
+      cpu_relax();
+    }
+    if (std::chrono::steady_clock::now() >= until) return done();
+    std::this_thread::yield();
+  }
 }
 }  // namespace
 
@@ -24,6 +47,7 @@ WorkPool::WorkPool(int threads)
     {
       const std::lock_guard<std::mutex> lk(m_);
       stop_ = true;
+      stopping_.store(true);
     }
     wake_.notify_all();
     for (std::thread& t : workers_) t.join();
@@ -35,6 +59,7 @@ WorkPool::~WorkPool() {
   {
     const std::lock_guard<std::mutex> lk(m_);
     stop_ = true;
+    stopping_.store(true);
   }
   wake_.notify_all();
   for (std::thread& t : workers_) t.join();
@@ -57,14 +82,20 @@ void WorkPool::run_items(int n, Call call, void* ctx) {
     error_ = nullptr;
     open_ = true;
     ++pass_;
+    open_pass_.store(pass_);
   }
   wake_.notify_all();
   claim_items(0);
+  {
+    // A worker that has not joined yet finds the pass closed and waits for the next; the
+    // caller waits only for those that hold an item, never for one that has yet to run.
+    const std::lock_guard<std::mutex> lk(m_);
+    open_ = false;
+    open_pass_.store(0);
+  }
+  spin_until(kCallerSpinNs, [this] { return inside_.load() == 0; });
   std::unique_lock<std::mutex> lk(m_);
-  // A worker that has not woken yet finds the pass closed and sleeps on; the caller waits
-  // only for those that hold an item, never for one that has yet to run.
-  open_ = false;
-  idle_.wait(lk, [this] { return inside_ == 0; });
+  idle_.wait(lk, [this] { return inside_.load() == 0; });
   if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
 }
 
@@ -89,16 +120,21 @@ void WorkPool::claim_items(int self) {
 
 void WorkPool::worker(int self) {
   std::uint64_t seen = 0;
-  std::unique_lock<std::mutex> lk(m_);
   for (;;) {
+    // The next pass usually opens within the spin: joined without a wake-up.
+    spin_until(kWorkerSpinNs, [&] {
+      const std::uint64_t p = open_pass_.load();
+      return stopping_.load() || (p != 0 && p != seen);
+    });
+    std::unique_lock<std::mutex> lk(m_);
     wake_.wait(lk, [&] { return stop_ || (open_ && pass_ != seen); });
     if (stop_) return;
     seen = pass_;
-    ++inside_;
+    inside_.fetch_add(1);
     lk.unlock();
     claim_items(self);
     lk.lock();
-    if (--inside_ == 0) idle_.notify_one();
+    if (inside_.fetch_sub(1) == 1) idle_.notify_one();
   }
 }
 

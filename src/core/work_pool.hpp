@@ -1,8 +1,11 @@
 // A small set of worker threads for the footprint passes. Sweeps run many processes on one
 // machine, so a thread of a pass is often descheduled: items are claimed one at a time, so
 // that the threads that do run do the work; the caller waits only for items already begun,
-// never for a thread to start; and idle threads block (they never spin), so that they leave
-// their core to the other processes.
+// never for a thread to start; and idle threads block, so that they leave their core to the
+// other processes. Passes come every 100-200 us and a wake-up through the kernel costs tens of
+// us on a virtual machine, so a thread first spins for a short while (kWorkerSpinNs, pausing) on
+// the next pass (a worker) or on the last item's end (the caller), yielding between polls, before
+// it blocks.
 #pragma once
 
 #include <atomic>
@@ -27,6 +30,11 @@ class WorkPool {
   WorkPool& operator=(const WorkPool&) = delete;
 
   int threads() const { return threads_; }
+
+  /// How long an idle worker polls for the next pass, and the caller for the pass's last
+  /// items, before they block (ns).
+  static constexpr std::int64_t kWorkerSpinNs = 10'000;
+  static constexpr std::int64_t kCallerSpinNs = 5'000;
 
   /// Calls item(i) once for each i in [0, n), on the calling thread and the workers, and
   /// returns when every call has returned. Items run in no particular order, so each must
@@ -64,7 +72,10 @@ class WorkPool {
   std::unique_ptr<Share[]> shares_;  ///< one per thread, the caller's first
   std::uint64_t pass_ = 0;           ///< counts passes, so that a worker joins each at most once
   bool open_ = false;                ///< workers may still join the pass
-  int inside_ = 0;                   ///< workers inside the pass
+  // Written under m_; also read without it by the spinning threads.
+  std::atomic<std::uint64_t> open_pass_{0};  ///< pass_ while open_, else 0
+  std::atomic<int> inside_{0};               ///< workers inside the pass
+  std::atomic<bool> stopping_{false};
   bool stop_ = false;
   std::exception_ptr error_;
   std::vector<std::thread> workers_;
