@@ -80,12 +80,13 @@ void CoverageTeam::order_bands(int ny) {
 void CoverageTeam::step(const std::vector<Pose>& poses, double dt, int threads) {
   const std::size_t n = own_.size();
   const int ny = global_.grid().ny;
-  if (!pool_ || pool_->threads() != threads) pool_ = std::make_unique<WorkPool>(threads);
-  // Each agent's rows and its own map's allocation touch only that agent's data.
-  pool_->run(static_cast<int>(n), [&](int k) {
+  // On the calling thread: a pass of its own would gain about 5 us on a quiet machine and lose
+  // more where a busy core holds up one of its items.
+  for (std::size_t k = 0; k < n; ++k) {
     plan_footprint(sp_, poses[k], global_.grid(), patches_[k]);
     own_[k].allocate(patches_[k]);
-  });
+  }
+  if (!pool_ || pool_->threads() != threads) pool_ = std::make_unique<WorkPool>(threads);
   slices_.resize(n * kBands);
   const bool global_law = law_map_ == LawMap::global;
   order_bands(ny);
