@@ -8,8 +8,8 @@
 #include <unistd.h>
 
 #include <chrono>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -389,7 +389,8 @@ Scene swarm_at_density(int robots, bool kinematic) {
   const Scene field = load_scene(swarm_scene(), {{"robots.placement.count", "1"}});
   const double period = field.domain.width();
   // A whole number of cells across.
-  const double side = std::round(std::sqrt(125.0 * robots) / field.grid_resolution) * field.grid_resolution;
+  const double side =
+      std::round(std::sqrt(125.0 * robots) / field.grid_resolution) * field.grid_resolution;
   std::string list = "[";
   for (int ty = 0; ty * period < side; ++ty) {
     for (int tx = 0; tx * period < side; ++tx) {
@@ -404,7 +405,8 @@ Scene swarm_at_density(int robots, bool kinematic) {
     }
   }
   list += "]";
-  overrides.push_back({"domain.max", "[" + std::to_string(side) + ", " + std::to_string(side) + "]"});
+  overrides.push_back(
+      {"domain.max", "[" + std::to_string(side) + ", " + std::to_string(side) + "]"});
   overrides.push_back({"robots.placement.count", std::to_string(robots)});
   overrides.push_back({"obstacles", list});
   return load_scene(swarm_scene(), overrides);
@@ -428,7 +430,8 @@ SwarmFigures measure_swarm(int robots, bool kinematic, double span) {
         for (std::size_t i = 0; i < scene.robots.size(); ++i)
           cells += sim.team().sums(i).cells_evaluated;
       }
-      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double wall =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       f.wall_per_sim_s = wall / sim.time();
       f.cells_per_s = static_cast<double>(cells) / wall;
       const double steps = static_cast<double>(sim.steps());

@@ -36,8 +36,8 @@ MemoryEstimate estimate_memory(const Scene& s, bool render) {
   const double cells = nx * ny;
   const double robots = static_cast<double>(s.robots.size());
   // float Q; the mask and the supervisor search's cell states a byte each; the cells that
-  // search touched and its flood's stack (an index a cell at worst). Each Q_i: a float a cell it can reach, and a
-  // row's vector and first column (32 bytes) for each row of D.
+  // search touched and its flood's stack (an index a cell at worst). Each Q_i: a float a cell it
+  // can reach, and a row's vector and first column (32 bytes) for each row of D.
   m.maps = cells * (4.0 + 2.0 + 8.0) + robots * (own_map_cells(s, nx, ny) * 4.0 + ny * 32.0);
   const double ppm = s.outputs.heatmap_pixels_per_metre;
   const double pixels = s.domain.width() * s.domain.height() * ppm * ppm;
@@ -56,8 +56,8 @@ MemoryEstimate estimate_memory(const Scene& s, bool render) {
   // Pair keys (8 bytes) only for the bodies within r or touching a robot: discs of the body
   // radius pack at most (r / body_radius + 1)^2 of them round it. Neighbour lists hold every
   // robot and obstacle within R_d + 1 of a robot, as many more (a Neighbour is 64 bytes).
-  const double near = std::pow(std::max(s.avoidance.R_d + 1.0, s.avoidance.r) /
-                                   s.profile.body_radius + 1.0, 2.0);
+  const double near =
+      std::pow(std::max(s.avoidance.R_d + 1.0, s.avoidance.r) / s.profile.body_radius + 1.0, 2.0);
   m.pairs = robots * near * (2.0 * 8.0 + 64.0) + robots * (1024.0 + 64.0 * s.rear_rays) +
             obstacles * 32.0;
   return m;

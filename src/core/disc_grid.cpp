@@ -84,11 +84,10 @@ void DiscGrid::gather(double x0, double y0, double x1, double y1,
 
 void DiscGrid::near(const Eigen::Vector2d& p, double reach, std::vector<std::size_t>& out) const {
   gather(p.x() - reach, p.y() - reach, p.x() + reach, p.y() + reach, out);
-  out.erase(std::remove_if(out.begin(), out.end(),
-                           [&](std::size_t j) {
-                             return (centres_[j] - p).norm() - radii_[j] > reach;
-                           }),
-            out.end());
+  out.erase(
+      std::remove_if(out.begin(), out.end(),
+                     [&](std::size_t j) { return (centres_[j] - p).norm() - radii_[j] > reach; }),
+      out.end());
 }
 
 void DiscGrid::along(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double reach,

@@ -276,8 +276,8 @@ void Supervisor::activate(double t, const CoverageMap& global, const std::vector
                           const std::vector<Obstacle>& obstacles,
                           const std::vector<std::size_t>& who) {
   if (!search_) {
-    search_.emplace(static_cast<std::size_t>(
-        std::ceil(p_.min_region_area / global.grid().cell_area())));
+    search_.emplace(
+        static_cast<std::size_t>(std::ceil(p_.min_region_area / global.grid().cell_area())));
   }
   search_->begin(global);
   // Waypoints of agents already on a leg are taken; with stand-offs, so are the places of

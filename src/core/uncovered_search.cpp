@@ -69,8 +69,8 @@ bool UncoveredSearch::candidate(std::size_t k, bool whole_region) {
 }
 
 void UncoveredSearch::scan_block(int bx, int by, std::vector<std::size_t>& out) {
-  const std::size_t b = static_cast<std::size_t>(by) * static_cast<std::size_t>(bnx_) +
-                        static_cast<std::size_t>(bx);
+  const std::size_t b =
+      static_cast<std::size_t>(by) * static_cast<std::size_t>(bnx_) + static_cast<std::size_t>(bx);
   if (block_done_[b]) return;
   const Grid& g = map_->grid();
   const float c = static_cast<float>(map_->c_star());
@@ -124,8 +124,8 @@ std::optional<std::size_t> UncoveredSearch::nearest(
     std::sort(pending.begin(), pending.end());
     // Cells of blocks beyond this ring lie more than ring block sides from `from` (by half
     // a cell at least), so every pending cell nearer than that comes before all of them.
-    const double bound = ring == rings ? std::numeric_limits<double>::infinity()
-                                       : (ring * side) * (ring * side);
+    const double bound =
+        ring == rings ? std::numeric_limits<double>::infinity() : (ring * side) * (ring * side);
     std::size_t used = 0;
     for (; used < pending.size() && pending[used].first <= bound; ++used) {
       const std::size_t k = pending[used].second;

@@ -17,7 +17,8 @@ class UncoveredSearch {
  public:
   /// Candidates are uncovered cells (in D, Q < C*) of 4-connected uncovered regions of at
   /// least `min_cells` cells: isolated specks left by the quadrature are not worth a trip.
-  explicit UncoveredSearch(std::size_t min_cells) : min_cells_(std::max<std::size_t>(1, min_cells)) {}
+  explicit UncoveredSearch(std::size_t min_cells)
+      : min_cells_(std::max<std::size_t>(1, min_cells)) {}
 
   /// Starts a search on `global` as it is now; the answers hold until the map changes. A
   /// search serves one map for its life, whose Q only grows (the blocks it saw covered stay

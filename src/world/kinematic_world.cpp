@@ -2,7 +2,6 @@
 
 #include <cmath>
 
-
 namespace covsim {
 
 KinematicWorld::KinematicWorld(std::vector<Pose> poses, double body_radius,
