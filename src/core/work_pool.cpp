@@ -67,7 +67,8 @@ WorkPool::~WorkPool() {
 
 void WorkPool::run_items(int n, Call call, void* ctx) {
   if (n <= 0) return;
-  if (workers_.empty() || n == 1) {
+  if (workers_.empty() || n == 1 || solo_passes_ > 0) {
+    if (solo_passes_ > 0) --solo_passes_;
     for (int i = 0; i < n; ++i) call(ctx, i);
     return;
   }
@@ -85,7 +86,7 @@ void WorkPool::run_items(int n, Call call, void* ctx) {
     open_pass_.store(pass_);
   }
   wake_.notify_all();
-  claim_items(0);
+  const int own = claim_items(0);
   {
     // A worker that has not joined yet finds the pass closed and waits for the next; the
     // caller waits only for those that hold an item, never for one that has yet to run.
@@ -96,15 +97,21 @@ void WorkPool::run_items(int n, Call call, void* ctx) {
   spin_until(kCallerSpinNs, [this] { return inside_.load() == 0; });
   std::unique_lock<std::mutex> lk(m_);
   idle_.wait(lk, [this] { return inside_.load() == 0; });
+  // The workers did (almost) nothing: their cores are busy with other processes. The next
+  // passes run on this thread alone, which then keeps the maps in its own cache and waits for
+  // nobody; the workers are asked again after kSoloPasses.
+  if (8 * own >= 7 * n) solo_passes_ = kSoloPasses;
   if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
 }
 
-void WorkPool::claim_items(int self) {
+int WorkPool::claim_items(int self) {
+  int ran = 0;
   // Relaxed: the counters only hand out indices; the items' writes reach the caller through
   // m_, which every worker takes to leave the pass.
   for (int k = 0; k < threads_; ++k) {
     Share& share = shares_[(self + k) % threads_];
     for (int i; (i = share.next.fetch_add(1, std::memory_order_relaxed)) < share.end;) {
+      ++ran;
       try {
         call_(ctx_, i);
       } catch (...) {
@@ -116,6 +123,7 @@ void WorkPool::claim_items(int self) {
       }
     }
   }
+  return ran;
 }
 
 void WorkPool::worker(int self) {

@@ -35,6 +35,8 @@ class WorkPool {
   /// items, before they block (ns).
   static constexpr std::int64_t kWorkerSpinNs = 10'000;
   static constexpr std::int64_t kCallerSpinNs = 5'000;
+  /// Passes the caller runs alone after one where the workers ran at most 1/8 of the items.
+  static constexpr int kSoloPasses = 8;
 
   /// Calls item(i) once for each i in [0, n), on the calling thread and the workers, and
   /// returns when every call has returned. Items run in no particular order, so each must
@@ -52,7 +54,8 @@ class WorkPool {
   using Call = void (*)(void*, int);
   void run_items(int n, Call call, void* ctx);
   void worker(int self);
-  void claim_items(int self);
+  /// Runs items until none is left; returns how many it ran.
+  int claim_items(int self);
 
   // Thread t's share of a pass's items, [next, end): it starts on its own share, so that on
   // a quiet machine each thread gets the same items pass after pass (their cache lines stay
@@ -77,6 +80,7 @@ class WorkPool {
   std::atomic<int> inside_{0};               ///< workers inside the pass
   std::atomic<bool> stopping_{false};
   bool stop_ = false;
+  int solo_passes_ = 0;  ///< passes still to run on the caller alone (caller's thread only)
   std::exception_ptr error_;
   std::vector<std::thread> workers_;
 };
