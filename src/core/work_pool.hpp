@@ -5,7 +5,8 @@
 // other processes. Passes come every 100-200 us and a wake-up through the kernel costs tens of
 // us on a virtual machine, so a thread first spins for a short while (kWorkerSpinNs, pausing) on
 // the next pass (a worker) or on the last item's end (the caller), yielding between polls, before
-// it blocks.
+// it blocks. When the workers ran almost none of a pass's items (their cores are busy), the
+// caller runs the next kSoloPasses passes alone before it asks them again.
 #pragma once
 
 #include <atomic>
