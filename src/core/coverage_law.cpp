@@ -1,7 +1,11 @@
 // No contraction into FMA: the AVX-512 build has FMA, the others do not, and a fused
 // multiply-add rounds once where they round twice. Before every include, so that every function
 // of this file (those inlined into the kernels too) is compiled alike.
+#if defined(__clang__)
+#pragma STDC FP_CONTRACT OFF
+#else
 #pragma GCC optimize("fp-contract=off")
+#endif
 
 #include "core/coverage_law.hpp"
 
@@ -33,12 +37,16 @@ struct Lanes {
 namespace narrow {
 #include "core/coverage_law.inc"
 }  // namespace narrow
+#if !defined(__clang__)
 #pragma GCC push_options
 #pragma GCC target("arch=x86-64-v4")
+#endif
 namespace wide {
 #include "core/coverage_law.inc"
 }  // namespace wide
+#if !defined(__clang__)
 #pragma GCC pop_options
+#endif
 
 // The builds of the row loop (the whole loop inlined into each, so that it is compiled for
 // that target; a call between them would pass the vectors by value under two different ABIs,
@@ -70,7 +78,10 @@ bool cpu_has(FootprintKernel k) {
   __builtin_cpu_init();
   switch (k) {
     case FootprintKernel::avx512:
-      return __builtin_cpu_supports("x86-64-v4");
+      // x86-64-v4's features by name: clang knows no level names here.
+      return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+             __builtin_cpu_supports("avx512cd") && __builtin_cpu_supports("avx512dq") &&
+             __builtin_cpu_supports("avx512vl");
     case FootprintKernel::avx2:
       return __builtin_cpu_supports("avx2");
     case FootprintKernel::baseline:
