@@ -23,7 +23,8 @@ def obstacles(side, count, seed, spacing=8.0, margin=2.0):
     while len(placed) < count:
         attempts += 1
         if attempts > 1000 * count:
-            sys.exit(f"swarm_scene.py: could not place {count} obstacles {spacing} m apart")
+            sys.stderr.write(f"swarm_scene.py: could not place {count} obstacles {spacing} m apart\n")
+            sys.exit(2)
         x = margin + rng.random() * (side - 2 * margin)
         y = margin + rng.random() * (side - 2 * margin)
         if all(math.hypot(x - a, y - b) >= spacing for a, b in placed):
@@ -39,11 +40,11 @@ def main():
     args = parser.parse_args()
     n = args.robots
     if not 1 <= n <= 10000:
-        sys.exit("swarm_scene.py: ROBOTS must be in [1, 10000]")
+        parser.error(f"ROBOTS must be in [1, 10000], got {n}")
     side = args.side if args.side else math.sqrt(625.0 * n / 5.0)
-    side = round(side / 0.05) * 0.05  # a whole number of grid cells across
     if not 10.0 <= side <= 2000.0:
-        sys.exit("swarm_scene.py: --side must be in [10, 2000] m")
+        parser.error(f"--side must be in [10, 2000] m, got {side:g}")
+    side = round(side / 0.05) * 0.05  # a whole number of grid cells across
     count = round(2.0 * side * side / 625.0)
     density = n / (side * side) * 625.0
     cmd = f"scripts/swarm_scene.py {n}" + (f" --side {args.side:g}" if args.side else "")
@@ -80,7 +81,7 @@ outputs:
   pixels_per_metre: {max(1, min(20, round(2000 / side)))}
 render:
   robots: false                                      # 1 camera tile a robot would be unreadable
-obstacles:""")
+obstacles:""" + ("" if count else " []"))
     for x, y in obstacles(side, count, args.seed):
         print(f"  - {{centre: [{x:.2f}, {y:.2f}], radius: 1, height: 1.0}}")
 
