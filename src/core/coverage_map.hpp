@@ -72,7 +72,7 @@ class CoverageMap {
   enum class Layout { dense, tiled };
   static constexpr int kBlock = 64;
 
-  /// A tiled map must track errors (the global map, which the supervisor scans, stays dense).
+  /// A tiled map must track errors (the global map, which the supervisor searches, stays dense).
   CoverageMap(const Grid& g, std::shared_ptr<const std::vector<std::uint8_t>> mask, double c_star,
               Tracking tracking = Tracking::errors, Layout layout = Layout::dense);
 

@@ -20,9 +20,10 @@ class UncoveredSearch {
   explicit UncoveredSearch(std::size_t min_cells)
       : min_cells_(std::max<std::size_t>(1, min_cells)) {}
 
-  /// Starts a search on `global` as it is now; the answers hold until the map changes. A
-  /// search serves one map for its life, whose Q only grows (the blocks it saw covered stay
-  /// so): another map, even at the same address, takes a new UncoveredSearch.
+  /// Starts a search on `global` as it is now; the answers hold until the map changes. The
+  /// blocks seen covered are remembered while begin() gets the same map, whose Q only grows;
+  /// another map (another address or grid) starts afresh, but a new map built at the address
+  /// of the old one is not noticed: it takes a new UncoveredSearch.
   void begin(const CoverageMap& global);
   /// The first candidate cell, nearest to `from` first (ties by index), that `accept` takes;
   /// the same cell as sorting every candidate of D by (distance^2, index).

@@ -391,6 +391,10 @@ TEST(UncoveredSearch, NothingToFind) {
     ++asked;
     return false;
   };
+  const auto count_and_accept = [&](std::size_t) {
+    ++asked;
+    return true;
+  };
   Cells out;
   // Everything uncovered, nothing accepted: every candidate asked about once.
   search.begin(m);
@@ -403,12 +407,7 @@ TEST(UncoveredSearch, NothingToFind) {
   add(m, inc);
   search.begin(m);
   asked = 0;
-  EXPECT_EQ(search.nearest({5.0, 3.5},
-                           [&](std::size_t) {
-                             ++asked;
-                             return true;
-                           }),
-            std::nullopt);
+  EXPECT_EQ(search.nearest({5.0, 3.5}, count_and_accept), std::nullopt);
   EXPECT_EQ(asked, 0);
   search.all(out);
   EXPECT_EQ(out, Cells{});
@@ -420,18 +419,8 @@ TEST(UncoveredSearch, NothingToFind) {
   ASSERT_EQ(m.uncovered_cells(), 0);
   for (int again = 0; again < 2; ++again) {  // the second time every block is known done
     search.begin(m);
-    EXPECT_EQ(search.nearest({5.0, 3.5},
-                             [&](std::size_t) {
-                               ++asked;
-                               return true;
-                             }),
-              std::nullopt);
-    EXPECT_EQ(search.nearest({-1e3, 50.0},
-                             [&](std::size_t) {
-                               ++asked;
-                               return true;
-                             }),
-              std::nullopt);
+    EXPECT_EQ(search.nearest({5.0, 3.5}, count_and_accept), std::nullopt);
+    EXPECT_EQ(search.nearest({-1e3, 50.0}, count_and_accept), std::nullopt);
     EXPECT_EQ(asked, 0);
     search.all(out);
     EXPECT_EQ(out, Cells{});
