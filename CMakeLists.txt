@@ -46,6 +46,7 @@ find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
 # core: the pure model. Eigen (and threads for the footprint passes) only.
 add_library(covsim_core STATIC
   src/core/geometry.cpp
+  src/core/camera.cpp
   src/core/unicycle.cpp
   src/core/robot_profile.cpp
   src/core/sector.cpp

@@ -29,5 +29,7 @@ using BgrImage = Image<std::uint8_t, 3>;
 using DepthImage = Image<float, 1>;
 /// Depth in millimetres, as a 16-bit depth PNG holds it; 0 where nothing was seen.
 using DepthMmImage = Image<std::uint16_t, 1>;
+/// Which body each pixel shows (see body_id in core/camera.hpp); 0 where no body was seen.
+using IdImage = Image<std::uint32_t, 1>;
 
 }  // namespace covsim

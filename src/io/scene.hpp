@@ -30,6 +30,9 @@ enum class WorldKind { kinematic, bullet };
 /// How avoidance.k_i was given: `paper` (k_i_margin x bound (27a)), `tight` (k_i_margin x the
 /// tight bound, tight_backing_speed_bound), or a number.
 enum class KiRule { paper, tight, number };
+/// Where the switching strategy's forward-cone neighbours come from: the poses (ground truth)
+/// or each robot's rendered depth and body-id images.
+enum class PerceptionSource { poses, camera };
 
 /// Random placement of `count` robots inside D, at least `margin` from D's edges and
 /// `clearance` from obstacle surfaces, uniform headings; seeded by the scene. Robots are placed
@@ -60,6 +63,8 @@ struct RenderSettings {
   bool depth = false;          ///< 16-bit depth PNGs (mm) under frames/robot_<i>_depth/
   bool tint_ground = false;    ///< robot cameras see their own coverage map on the ground
   std::string codec = "avc1";  ///< first choice of video codec: avc1 (H.264), mp4v or MJPG
+  double playback_speed = 1.0;  ///< simulated seconds a video second shows (10: ten times faster)
+  int samples = 4;              ///< multisampling: samples per pixel (1: none)
   CameraSpec camera;           ///< every robot's forward camera
   int overview_width = 500;
   int overview_height = 500;
@@ -94,9 +99,13 @@ struct Scene {
   double covered_threshold = 0.01;
 
   SensingParams sensing;
+  bool occlusion = false;           ///< a cell counts only where the camera sees it
+  bool occluded_by_robots = false;  ///< with occlusion: other robots block the view too
   CoverageParams coverage;
   LawMap law_map = LawMap::own;
   AvoidanceParams avoidance;        ///< k_i resolved (from its rule when the file names one)
+  PerceptionSource perception = PerceptionSource::poses;
+  double perception_rate = 20.0;  ///< camera perception frames a simulated second
   KiRule k_i_rule = KiRule::paper;  ///< what avoidance.k_i said; paper and tight are written back
   double k_i_margin = 1.1;          ///< k_i = margin * bound for the paper and tight rules
   SafetyParams safety;

@@ -318,6 +318,16 @@ void check_against_dt(const Reporter& rep, const Field& root, const Scene& s) {
   check(rep, s.render.rate * s.dt <= 1.0 + 1e-9, at(root, "render.rate"),
         "must not exceed one frame a step, 1 / time.dt = " + fmt(1.0 / s.dt) + ", got " +
             fmt(s.render.rate));
+  check(rep, s.perception_rate * s.dt <= 1.0 + 1e-9, at(root, "avoidance.perception_rate"),
+        "must not exceed one frame a step, 1 / time.dt = " + fmt(1.0 / s.dt) + ", got " +
+            fmt(s.perception_rate));
+  const double fps = s.render.rate * s.render.playback_speed;
+  check(rep, fps <= 240.0 + 1e-9, at(root, "render.playback_speed"),
+        "gives videos of render.rate x render.playback_speed = " + fmt(fps) +
+            " frames/s, more than 240; lower render.rate or this");
+  check(rep, fps >= 0.1 - 1e-12, at(root, "render.playback_speed"),
+        "gives videos of render.rate x render.playback_speed = " + fmt(fps) +
+            " frames/s, fewer than 0.1; raise render.rate or this");
   check(rep, s.physics.substep_hz * s.dt <= 10000.0, at(root, "physics.substep_hz"),
         "asks for more than 10000 substeps a step (time.dt = " + fmt(s.dt) + "), got " +
             fmt(s.physics.substep_hz));
