@@ -55,17 +55,17 @@ struct Physics {
 /// Camera frames and videos (src/render draws them, src/io writes them).
 struct RenderSettings {
   bool enabled = true;
-  double rate = 10.0;          ///< frames per second of simulated time
-  bool overview = true;        ///< the top-down view with the coverage map
-  bool robots = true;          ///< every robot's forward camera
-  bool png = false;            ///< PNG sequences under frames/
-  bool video = true;           ///< video/overview.mp4 and video/robots.mp4 (a mosaic)
-  bool depth = false;          ///< 16-bit depth PNGs (mm) under frames/robot_<i>_depth/
-  bool tint_ground = false;    ///< robot cameras see their own coverage map on the ground
-  std::string codec = "avc1";  ///< first choice of video codec: avc1 (H.264), mp4v or MJPG
+  double rate = 10.0;           ///< frames per second of simulated time
+  bool overview = true;         ///< the top-down view with the coverage map
+  bool robots = true;           ///< every robot's forward camera
+  bool png = false;             ///< PNG sequences under frames/
+  bool video = true;            ///< video/overview.mp4 and video/robots.mp4 (a mosaic)
+  bool depth = false;           ///< 16-bit depth PNGs (mm) under frames/robot_<i>_depth/
+  bool tint_ground = false;     ///< robot cameras see their own coverage map on the ground
+  std::string codec = "avc1";   ///< first choice of video codec: avc1 (H.264), mp4v or MJPG
   double playback_speed = 1.0;  ///< simulated seconds a video second shows (10: ten times faster)
   int samples = 4;              ///< multisampling: samples per pixel (1: none)
-  CameraSpec camera;           ///< every robot's forward camera
+  CameraSpec camera;            ///< every robot's forward camera
   int overview_width = 500;
   int overview_height = 500;
   std::string obstacle_mesh;  ///< unit cylinder for rendering, absolute
@@ -103,9 +103,9 @@ struct Scene {
   bool occluded_by_robots = false;  ///< with occlusion: other robots block the view too
   CoverageParams coverage;
   LawMap law_map = LawMap::own;
-  AvoidanceParams avoidance;        ///< k_i resolved (from its rule when the file names one)
+  AvoidanceParams avoidance;  ///< k_i resolved (from its rule when the file names one)
   PerceptionSource perception = PerceptionSource::poses;
-  double perception_rate = 20.0;  ///< camera perception frames a simulated second
+  double perception_rate = 20.0;    ///< camera perception frames a simulated second
   KiRule k_i_rule = KiRule::paper;  ///< what avoidance.k_i said; paper and tight are written back
   double k_i_margin = 1.1;          ///< k_i = margin * bound for the paper and tight rules
   SafetyParams safety;
