@@ -2,8 +2,9 @@
 # Installs the Debian packages covsim builds and runs with, only if any is missing (a re-run
 # when all are installed takes well under a second); ccache and clang (libFuzzer and its
 # runtime) serve scripts/test.sh and scripts/fuzz.sh, parallel, slurm-wlm and munge the
-# cluster tests. Used by scripts/run.sh, test.sh and fuzz.sh; set COVSIM_SKIP_SETUP=1 to skip
-# it (e.g. on a non-Debian system where you installed the equivalents yourself).
+# cluster tests, python3-numpy the check that NumPy loads the .npy maps. Used by
+# scripts/run.sh, test.sh and fuzz.sh; set COVSIM_SKIP_SETUP=1 to skip it (e.g. on a
+# non-Debian system where you installed the equivalents yourself).
 set -euo pipefail
 
 packages=(
@@ -11,9 +12,10 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libeigen3-dev libopencv-dev libyaml-cpp-dev nlohmann-json3-dev gnuplot-nox
   libbullet-dev libassimp-dev
+  libavcodec-dev libavformat-dev libswscale-dev libavutil-dev
   libegl-dev libopengl-dev libgl1-mesa-dri libegl-mesa0
   ccache clang libclang-rt-dev clang-format
-  parallel slurm-wlm munge python3
+  parallel slurm-wlm munge python3 python3-numpy
 )
 
 if [[ "${COVSIM_SKIP_SETUP:-0}" == 1 ]]; then

@@ -1,7 +1,5 @@
 #include "io/plots.hpp"
 
-#include <sys/wait.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -10,15 +8,15 @@
 #include <map>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
+#include "io/gnuplot.hpp"
 #include "io/output_dir.hpp"
 
 namespace fs = std::filesystem;
 
 namespace covsim {
 namespace {
-
-const char* const kMissingWarning = "gnuplot not found: plots skipped (install gnuplot-nox)";
 
 // Robot colours (one per robot, cycling): distinct on white.
 const char* const kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd",
@@ -40,18 +38,6 @@ std::string gp_quote(const std::string& s) {
       out += "''";
     else if (c == '\n' || c == '\r')
       out += ' ';
-    else
-      out += c;
-  }
-  return out + "'";
-}
-
-// A shell single-quoted word.
-std::string sh_quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) {
-    if (c == '\'')
-      out += "'\\''";
     else
       out += c;
   }
@@ -105,10 +91,8 @@ struct Box {
 
 }  // namespace
 
-bool gnuplot_available() { return std::system("gnuplot --version >/dev/null 2>&1") == 0; }
-
 std::vector<std::string> write_plots(const PlotInputs& in) {
-  if (!gnuplot_available()) return {kMissingWarning};
+  if (!gnuplot_available()) return {kGnuplotMissing};
   std::vector<std::string> warnings;
   const fs::path global_csv = in.dir / "global.csv";
   const fs::path series_csv = in.dir / "timeseries.csv";
@@ -164,9 +148,7 @@ std::vector<std::string> write_plots(const PlotInputs& in) {
   std::replace(one_line.begin(), one_line.end(), '\n', ' ');
   std::replace(one_line.begin(), one_line.end(), '\r', ' ');
   gp << "# covsim plots of scene " << one_line << ".\n"
-     << "# Re-run from this folder: gnuplot plots.gp\n"
-     << "set terminal pngcairo size 1000,700 font 'sans,12' enhanced\n"
-     << "set datafile separator comma\n"
+     << gnuplot_terminal("plots.gp", 1000, 700) << "set datafile separator comma\n"
      << "# NaN is 'missing': a robot's path connects across the other robots' rows\n"
      << "set datafile missing NaN\n"
      << "set grid\n"
@@ -181,7 +163,7 @@ std::vector<std::string> write_plots(const PlotInputs& in) {
   if (global_rows > 0) {
     // Fig. 10: the normalised global coverage error with the supervisor's activations.
     gp << "\n# --- E(t) ---\n"
-       << "set output 'plot_error.png'\n"
+       << gnuplot_output("plot_error") << "\n"
        << "set title " << gp_quote("Global coverage error E(t)" + scene) << " noenhanced\n"
        << "set xlabel 't [s]'\n"
        << "set ylabel 'E(t): fraction of D with Q < C* [-]'\n"
@@ -200,7 +182,7 @@ std::vector<std::string> write_plots(const PlotInputs& in) {
 
     // Fig. 11A: minimum distances against the avoidance and detection radii.
     gp << "\n# --- distances ---\n"
-       << "set output 'plot_distances.png'\n"
+       << gnuplot_output("plot_distances") << "\n"
        << "set title " << gp_quote("Minimum distances" + scene) << " noenhanced\n"
        << "set xlabel 't [s]'\n"
        << "set ylabel 'distance [m]'\n"
@@ -240,7 +222,7 @@ std::vector<std::string> write_plots(const PlotInputs& in) {
          << (k % kColourCount + 1) << "\n";
     }
     gp << "EOD\n"
-       << "set output 'plot_paths.png'\n"
+       << gnuplot_output("plot_paths") << "\n"
        << "set title " << gp_quote("Robot paths" + scene) << " noenhanced\n"
        << "set xlabel 'x [m]'\n"
        << "set ylabel 'y [m]'\n"
@@ -288,35 +270,12 @@ std::vector<std::string> write_plots(const PlotInputs& in) {
   gp << "\nunset output\n";
 
   if (global_rows == 0 && tracks.empty()) return warnings;
-  const fs::path script = in.dir / "plots.gp";
-  write_file_atomic(script, gp.str());
-
-  const std::string cmd = "cd " + sh_quote(in.dir.string()) + " && gnuplot plots.gp 2>&1";
-  std::FILE* p = ::popen(cmd.c_str(), "r");
-  if (p == nullptr) throw std::runtime_error("cannot run gnuplot on '" + script.string() + "'");
-  std::string output;
-  char buf[512];
-  while (std::fgets(buf, sizeof buf, p) != nullptr) output += buf;
-  const int status = ::pclose(p);
-  if (status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    throw std::runtime_error("gnuplot failed on '" + script.string() + "'" +
-                             (output.empty() ? std::string() : ":\n" + output));
-  }
-  std::istringstream lines(output);
-  std::string line;
-  while (std::getline(lines, line)) {
-    if (line.find_first_not_of(" \t^") != std::string::npos) warnings.push_back("gnuplot: " + line);
-  }
-  std::vector<std::string> expected;
-  if (global_rows > 0) expected = {"plot_error.png", "plot_distances.png"};
-  if (!tracks.empty()) expected.push_back("plot_paths.png");
-  for (const std::string& f : expected) {
-    std::error_code ec;
-    if (fs::file_size(in.dir / f, ec) == 0 || ec) {
-      throw std::runtime_error("gnuplot did not write '" + (in.dir / f).string() + "' from '" +
-                               script.string() + "'");
-    }
-  }
+  write_file_atomic(in.dir / "plots.gp", gp.str());
+  std::vector<std::string> stems;
+  if (global_rows > 0) stems = {"plot_error", "plot_distances"};
+  if (!tracks.empty()) stems.push_back("plot_paths");
+  for (std::string& w : run_gnuplot(in.dir, "plots.gp", stems, in.formats))
+    warnings.push_back(std::move(w));
   return warnings;
 }
 

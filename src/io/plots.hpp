@@ -8,11 +8,9 @@
 #include <vector>
 
 #include "core/geometry.hpp"
+#include "io/gnuplot.hpp"
 
 namespace covsim {
-
-/// True when `gnuplot --version` runs successfully.
-bool gnuplot_available();
 
 struct PlotInputs {
   std::filesystem::path dir;  ///< holds timeseries.csv, global.csv, events.csv; receives the plots
@@ -22,15 +20,16 @@ struct PlotInputs {
   std::string scene_name;
   std::vector<Obstacle> obstacles;  ///< optional: drawn on the paths plot
   std::optional<Domain> domain;     ///< optional: the paths plot's extent and D's outline
+  std::vector<std::string> formats = plot_extensions(PlotFormats::png_svg);  ///< png first
 };
 
 /// Writes dir/plot_error.png (E(t), dashed lines at supervisor activations from events.csv),
 /// dir/plot_distances.png (minimum inter-agent distance and obstacle clearance vs t, lines
 /// at r and R_d), dir/plot_paths.png (each robot's x-y path, start dot, end cross, equal
-/// scale) and the script dir/plots.gp. Returns warnings (missing or empty logs, gnuplot's own
-/// warnings); without gnuplot returns only "gnuplot not found: plots skipped (install
-/// gnuplot-nox)" and writes nothing. Throws std::runtime_error naming the script when gnuplot
-/// fails or leaves a plot unwritten.
+/// scale), each also in the other `formats` (plot_paths.svg...), and the script dir/plots.gp.
+/// Returns warnings (missing or empty logs, gnuplot's own warnings); without gnuplot returns
+/// only kGnuplotMissing and writes nothing. Throws std::runtime_error naming the script when
+/// gnuplot fails or leaves a plot unwritten (run_gnuplot: then no plot is written).
 std::vector<std::string> write_plots(const PlotInputs& in);
 
 }  // namespace covsim

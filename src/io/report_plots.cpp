@@ -1,22 +1,16 @@
 #include "io/report_plots.hpp"
 
-#include <sys/wait.h>
-
 #include <cstdio>
 #include <sstream>
-#include <stdexcept>
-#include <system_error>
 
+#include "io/gnuplot.hpp"
 #include "io/output_dir.hpp"
-#include "io/plots.hpp"
 #include "io/run_log.hpp"
 
 namespace fs = std::filesystem;
 
 namespace covsim {
 namespace {
-
-const char* const kMissingWarning = "gnuplot not found: plots skipped (install gnuplot-nox)";
 
 // Group colours (one per group, cycling), as the run plots' robot colours.
 const char* const kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd",
@@ -43,25 +37,13 @@ std::string gp_quote(const std::string& s) {
   return out + "\"";
 }
 
-// A shell single-quoted word.
-std::string sh_quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) {
-    if (c == '\'')
-      out += "'\\''";
-    else
-      out += c;
-  }
-  return out + "'";
-}
-
 int linetype(std::size_t group) { return static_cast<int>(group % kColourCount) + 1; }
 
 // One box per group at x = 1, 2, ...: quartile 1 to 3, whiskers to the extremes, a black
 // line at the median, the runs as dots spread across the box so equal values stay visible.
 // `tic` names each group on the x axis. False when no group has a value to draw.
 template <typename Values, typename Tic>
-bool box_plot(std::ostream& gp, const std::vector<ReportPlotGroup>& groups, const std::string& file,
+bool box_plot(std::ostream& gp, const std::vector<ReportPlotGroup>& groups, const std::string& stem,
               const std::string& title, const std::string& ylabel, Values values, Tic tic,
               bool draw_r) {
   std::ostringstream boxes, dots, radii, tics;
@@ -92,7 +74,7 @@ bool box_plot(std::ostream& gp, const std::vector<ReportPlotGroup>& groups, cons
      << "$dots << EOD\n"
      << dots.str() << "EOD\n";
   if (!radii.str().empty()) gp << "$radii << EOD\n" << radii.str() << "EOD\n";
-  gp << "set output '" << file << "'\n"
+  gp << gnuplot_output(stem) << "\n"
      << "set title " << gp_quote(title) << " noenhanced\n"
      << "unset xlabel\n"
      << "set ylabel " << gp_quote(ylabel) << " noenhanced\n"
@@ -118,13 +100,12 @@ bool box_plot(std::ostream& gp, const std::vector<ReportPlotGroup>& groups, cons
 ReportPlots write_report_plots(const ReportPlotInputs& in) {
   ReportPlots out;
   if (!gnuplot_available()) {
-    out.warnings.push_back(kMissingWarning);
+    out.warnings.push_back(kGnuplotMissing);
     return out;
   }
   std::ostringstream gp;
-  gp << "# covsim report plots. Re-run from this folder: gnuplot report.gp\n"
-     << "set terminal pngcairo size 1000,700 font 'sans,12' enhanced\n"
-     << "set datafile separator comma\n"
+  gp << "# covsim report plots.\n"
+     << gnuplot_terminal("report.gp", 1000, 700) << "set datafile separator comma\n"
      << "set grid\n"
      << "set key top right box opaque\n";
   for (int k = 0; k < kColourCount; ++k) {
@@ -136,6 +117,7 @@ ReportPlots write_report_plots(const ReportPlotInputs& in) {
   std::ostringstream band_csv;
   band_csv << "group,t,runs,min,q1,median,q3,max\n";
   std::vector<std::string> curves;
+  std::vector<std::string> stems;
   std::size_t row = 0;
   for (std::size_t k = 0; k < in.groups.size(); ++k) {
     const ReportPlotGroup& g = in.groups[k];
@@ -160,7 +142,7 @@ ReportPlots write_report_plots(const ReportPlotInputs& in) {
   }
   if (!curves.empty()) {
     gp << "\n# --- E(t) across the runs of each group ---\n"
-       << "set output 'plot_error_band.png'\n"
+       << gnuplot_output("plot_error_band") << "\n"
        << "set title 'Global coverage error E(t): median over the runs of each group, band "
           "from quartile 1 to 3'\n"
        << "set xlabel 't [s]'\n"
@@ -170,70 +152,47 @@ ReportPlots write_report_plots(const ReportPlotInputs& in) {
        << "plot ";
     for (std::size_t i = 0; i < curves.size(); ++i) gp << (i > 0 ? ", \\\n     " : "") << curves[i];
     gp << "\n";
-    out.files.push_back("plot_error_band.png");
+    stems.push_back("plot_error_band");
   }
 
   const auto label = [](const ReportPlotGroup& g) { return g.label; };
   if (box_plot(
-          gp, in.groups, "plot_time_to_covered.png",
-          "Time to covered per group (runs that reached it)", "time to covered [s]",
+          gp, in.groups, "plot_time_to_covered", "Time to covered per group (runs that reached it)",
+          "time to covered [s]",
           [](const ReportPlotGroup& g) -> const std::vector<double>& { return g.time_to_covered; },
           [](const ReportPlotGroup& g) {
             return g.label + "\n" + std::to_string(g.time_to_covered.size()) + "/" +
                    std::to_string(g.runs) + " reached";
           },
           false)) {
-    out.files.push_back("plot_time_to_covered.png");
+    stems.push_back("plot_time_to_covered");
   }
   if (box_plot(
-          gp, in.groups, "plot_min_pair_distance.png",
+          gp, in.groups, "plot_min_pair_distance",
           "Minimum distance between two robots over each run", "minimum pair distance [m]",
           [](const ReportPlotGroup& g) -> const std::vector<double>& {
             return g.min_pair_distance;
           },
           label, true)) {
-    out.files.push_back("plot_min_pair_distance.png");
+    stems.push_back("plot_min_pair_distance");
   }
   if (box_plot(
-          gp, in.groups, "plot_min_obstacle_clearance.png",
+          gp, in.groups, "plot_min_obstacle_clearance",
           "Minimum clearance between a robot and an obstacle over each run",
           "minimum obstacle clearance [m]",
           [](const ReportPlotGroup& g) -> const std::vector<double>& {
             return g.min_obstacle_clearance;
           },
           label, false)) {
-    out.files.push_back("plot_min_obstacle_clearance.png");
+    stems.push_back("plot_min_obstacle_clearance");
   }
-  if (out.files.empty()) return out;
+  if (stems.empty()) return out;
   gp << "\nunset output\n";
 
   if (row > 0) write_file_atomic(in.dir / "error_band.csv", band_csv.str());
-  const fs::path script = in.dir / "report.gp";
-  write_file_atomic(script, gp.str());
-  const std::string cmd = "cd " + sh_quote(in.dir.string()) + " && gnuplot report.gp 2>&1";
-  std::FILE* p = ::popen(cmd.c_str(), "r");
-  if (p == nullptr) throw std::runtime_error("cannot run gnuplot on '" + script.string() + "'");
-  std::string output;
-  char buf[512];
-  while (std::fgets(buf, sizeof buf, p) != nullptr) output += buf;
-  const int status = ::pclose(p);
-  if (status == -1 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    throw std::runtime_error("gnuplot failed on '" + script.string() + "'" +
-                             (output.empty() ? std::string() : ":\n" + output));
-  }
-  std::istringstream lines(output);
-  std::string line;
-  while (std::getline(lines, line)) {
-    if (line.find_first_not_of(" \t^") != std::string::npos)
-      out.warnings.push_back("gnuplot: " + line);
-  }
-  for (const std::string& f : out.files) {
-    std::error_code ec;
-    if (fs::file_size(in.dir / f, ec) == 0 || ec) {
-      throw std::runtime_error("gnuplot did not write '" + (in.dir / f).string() + "' from '" +
-                               script.string() + "'");
-    }
-  }
+  write_file_atomic(in.dir / "report.gp", gp.str());
+  out.warnings = run_gnuplot(in.dir, "report.gp", stems, in.formats);
+  for (const std::string& stem : stems) out.files.push_back(stem + ".png");
   return out;
 }
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/statistics.hpp"
+#include "io/gnuplot.hpp"
 
 namespace covsim {
 
@@ -30,6 +31,7 @@ struct ReportPlotGroup {
 struct ReportPlotInputs {
   std::filesystem::path dir;  ///< receives the plots, the script and error_band.csv
   std::vector<ReportPlotGroup> groups;
+  std::vector<std::string> formats = plot_extensions(PlotFormats::png_svg);  ///< png first
 };
 
 struct ReportPlots {
@@ -41,9 +43,10 @@ struct ReportPlots {
 /// plot_time_to_covered.png, plot_min_pair_distance.png (with each group's r) and
 /// plot_min_obstacle_clearance.png (boxes from quartile 1 to 3, a line at the median,
 /// whiskers to the minimum and maximum, one dot per run), each only when some group has
-/// data for it, and the script report.gp with error_band.csv. Without gnuplot writes nothing
-/// and returns only the warning "gnuplot not found: plots skipped (install gnuplot-nox)".
-/// Throws std::runtime_error naming the script when gnuplot fails or leaves a plot unwritten.
+/// data for it, each also in the other `formats` (plot_time_to_covered.svg...), and the script
+/// report.gp with error_band.csv. Without gnuplot writes nothing and returns only the warning
+/// kGnuplotMissing. Throws std::runtime_error naming the script when gnuplot fails or leaves a
+/// plot unwritten (run_gnuplot: then no plot is written).
 ReportPlots write_report_plots(const ReportPlotInputs& in);
 
 }  // namespace covsim

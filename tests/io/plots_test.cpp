@@ -1,6 +1,7 @@
 // The plots writer on its own: the gnuplot script it writes from the logs (series, columns,
 // activations, paths), its warnings and errors, with a stand-in gnuplot on PATH that writes
-// every `set output` file; the real gnuplot's PNGs where it is installed; and no gnuplot.
+// every `set output` file in each format; the real gnuplot's PNGs, SVGs and PDFs where it is
+// installed; and no gnuplot.
 #include "io/plots.hpp"
 
 #include <gtest/gtest.h>
@@ -13,6 +14,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "io/heatmap.hpp"
 #include "io/run_log.hpp"
@@ -47,15 +49,20 @@ std::string fmt(const char* f, double a, double b, double c, double d) {
   return buf;
 }
 
-// Answers --version; run on a script, writes "PNG" to each of its `set output` files, prints
-// $COVSIM_FAKE_GNUPLOT_SAY and exits with $COVSIM_FAKE_GNUPLOT_EXIT; with
-// COVSIM_FAKE_GNUPLOT_LAZY set it writes nothing.
+// Answers --version; run as `gnuplot -e "fmt='svg'; outdir='<dir>/'" <script>` (the -e text
+// is also shell), writes the format's name to each `set output` file of the script, prints
+// $COVSIM_FAKE_GNUPLOT_SAY and exits with $COVSIM_FAKE_GNUPLOT_EXIT, or with 1 in the format
+// $COVSIM_FAKE_GNUPLOT_FAIL_FMT; with COVSIM_FAKE_GNUPLOT_LAZY set it writes nothing.
 const char* const kFakeGnuplot = R"sh(#!/bin/sh
 if [ "$1" = "--version" ]; then echo "gnuplot 0.0 (covsim test stand-in)"; exit 0; fi
+eval "$2"
 if [ -z "$COVSIM_FAKE_GNUPLOT_LAZY" ]; then
-  sed -n "s/^set output '\(.*\)'$/\1/p" "$1" | while read -r f; do printf PNG > "$f"; done
+  sed -n "s/^set output outdir\.'\(.*\)\.'\.fmt$/\1/p" "$3" | while read -r f; do
+    printf '%s' "$fmt" > "$outdir$f.$fmt"
+  done
 fi
 if [ -n "$COVSIM_FAKE_GNUPLOT_SAY" ]; then echo "$COVSIM_FAKE_GNUPLOT_SAY"; fi
+if [ "$fmt" = "$COVSIM_FAKE_GNUPLOT_FAIL_FMT" ]; then echo "cannot draw $fmt"; exit 1; fi
 exit "${COVSIM_FAKE_GNUPLOT_EXIT:-0}"
 )sh";
 
@@ -78,8 +85,8 @@ class PlotsWriter : public ::testing::Test {
   }
   void TearDown() override {
     ::setenv("PATH", saved_path_.c_str(), 1);
-    for (const char* v :
-         {"COVSIM_FAKE_GNUPLOT_SAY", "COVSIM_FAKE_GNUPLOT_EXIT", "COVSIM_FAKE_GNUPLOT_LAZY"}) {
+    for (const char* v : {"COVSIM_FAKE_GNUPLOT_SAY", "COVSIM_FAKE_GNUPLOT_EXIT",
+                          "COVSIM_FAKE_GNUPLOT_LAZY", "COVSIM_FAKE_GNUPLOT_FAIL_FMT"}) {
       ::unsetenv(v);
     }
     std::error_code ec;
@@ -144,7 +151,7 @@ TEST_F(PlotsWriter, ScriptHasEverySeriesFromTheLogs) {
   }
   const std::string gp = script();
   // Fig. 10: E(t) over the logged time span, one dashed line per activation time.
-  EXPECT_TRUE(has(gp, "set output 'plot_error.png'")) << gp;
+  EXPECT_TRUE(has(gp, "set output outdir.'plot_error.'.fmt")) << gp;
   EXPECT_TRUE(has(gp, "plot 'global.csv' skip 1 using 1:2 with lines")) << gp;
   EXPECT_EQ(count(gp, "set xrange [0:10]"), 2u) << gp;
   EXPECT_EQ(count(gp, "set arrow from 5, graph 0 to 5, graph 1"), 1u) << gp;
@@ -152,7 +159,7 @@ TEST_F(PlotsWriter, ScriptHasEverySeriesFromTheLogs) {
   EXPECT_EQ(count(gp, "set arrow from"), 2u) << "only activations: " << gp;
   EXPECT_TRUE(has(gp, "title 'supervisor activation'")) << gp;
   // Fig. 11A: both distances and the two radii.
-  EXPECT_TRUE(has(gp, "set output 'plot_distances.png'")) << gp;
+  EXPECT_TRUE(has(gp, "set output outdir.'plot_distances.'.fmt")) << gp;
   EXPECT_TRUE(has(gp,
                   "'global.csv' skip 1 using 1:3 with lines lw 2 lc rgb '#1f77b4' title 'min "
                   "inter-agent distance'"))
@@ -166,7 +173,7 @@ TEST_F(PlotsWriter, ScriptHasEverySeriesFromTheLogs) {
   EXPECT_TRUE(has(gp, "4 with lines lw 2 dt 2 lc rgb '#00a000' title 'detection radius R_d = 4 m'"))
       << gp;
   // Fig. 11B: a path per robot in its colour, its first and last points, D and the obstacle.
-  EXPECT_TRUE(has(gp, "set output 'plot_paths.png'")) << gp;
+  EXPECT_TRUE(has(gp, "set output outdir.'plot_paths.'.fmt")) << gp;
   for (int k = 0; k < 3; ++k) {
     const std::string n = std::to_string(k);
     EXPECT_TRUE(has(gp, "'timeseries.csv' skip 1 using ($2==" + n +
@@ -219,9 +226,9 @@ TEST_F(PlotsWriter, MissingLogsAreWarningsAndSkipTheirPlots) {
   EXPECT_EQ(warnings[1], "cannot read " + (in_.dir / "events.csv").string() +
                              ": no supervisor activations drawn");
   const std::string gp = script();
-  EXPECT_FALSE(has(gp, "plot_error.png")) << gp;
-  EXPECT_FALSE(has(gp, "plot_distances.png")) << gp;
-  EXPECT_TRUE(has(gp, "plot_paths.png")) << gp;
+  EXPECT_FALSE(has(gp, "'plot_error.'")) << gp;
+  EXPECT_FALSE(has(gp, "'plot_distances.'")) << gp;
+  EXPECT_TRUE(has(gp, "'plot_paths.'")) << gp;
   EXPECT_TRUE(fs::exists(in_.dir / "plot_paths.png"));
   EXPECT_FALSE(fs::exists(in_.dir / "plot_error.png"));
 }
@@ -312,6 +319,73 @@ TEST_F(PlotsWriter, RealGnuplotWritesThePngs) {
     EXPECT_EQ(img.width, 1000) << f;
     EXPECT_EQ(img.height, 700) << f;
   }
+}
+
+TEST(PlotFormatsExtensions, PngComesFirst) {
+  EXPECT_EQ(plot_extensions(PlotFormats::png), (std::vector<std::string>{"png"}));
+  EXPECT_EQ(plot_extensions(PlotFormats::png_svg), (std::vector<std::string>{"png", "svg"}));
+  EXPECT_EQ(plot_extensions(PlotFormats::png_pdf), (std::vector<std::string>{"png", "pdf"}));
+  EXPECT_EQ(plot_extensions(PlotFormats::png_svg_pdf),
+            (std::vector<std::string>{"png", "svg", "pdf"}));
+  EXPECT_EQ(PlotInputs{}.formats, plot_extensions(PlotFormats::png_svg)) << "the scene's default";
+}
+
+TEST_F(PlotsWriter, EachFormatIsDrawnBesideThePngs) {
+  use_fake_gnuplot();
+  write_logs();
+  in_.formats = plot_extensions(PlotFormats::png_svg_pdf);
+  const auto warnings = write_plots(in_);
+  for (const auto& w : warnings) ADD_FAILURE() << "unexpected warning: " << w;
+  for (const char* stem : {"plot_error", "plot_distances", "plot_paths"}) {
+    for (const char* ext : {"png", "svg", "pdf"}) {
+      const fs::path f = in_.dir / (std::string(stem) + "." + ext);
+      EXPECT_EQ(read(f), ext) << f << ": drawn by the run in its own format";
+    }
+  }
+  // The logs, the script and nine plots: the temporary folder is gone.
+  EXPECT_EQ(std::distance(fs::directory_iterator(in_.dir), fs::directory_iterator()), 13);
+  const std::string gp = script();
+  EXPECT_TRUE(has(gp, "if (fmt eq 'svg') set terminal svg size 1000,700")) << gp;
+  EXPECT_TRUE(has(gp, "if (fmt eq 'pdf') set terminal pdfcairo size 10in,7in")) << gp;
+  EXPECT_TRUE(has(gp, "if (!exists('fmt')) fmt = 'png'\n")) << gp;
+}
+
+TEST_F(PlotsWriter, AFormatFailingLeavesNoPlotAtAll) {
+  use_fake_gnuplot();
+  write_logs();
+  in_.formats = plot_extensions(PlotFormats::png_svg_pdf);
+  ::setenv("COVSIM_FAKE_GNUPLOT_FAIL_FMT", "pdf", 1);
+  try {
+    write_plots(in_);
+    FAIL() << "expected an exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_TRUE(has(e.what(), "gnuplot failed on '" + (in_.dir / "plots.gp").string() + "' (pdf)"))
+        << e.what();
+    EXPECT_TRUE(has(e.what(), "cannot draw pdf")) << e.what();
+  }
+  // The PNGs and SVGs that were drawn before the PDF failed never reached the folder.
+  EXPECT_EQ(std::distance(fs::directory_iterator(in_.dir), fs::directory_iterator()), 4)
+      << "the logs and the script";
+}
+
+TEST_F(PlotsWriter, RealGnuplotWritesSvgAndPdf) {
+  if (!gnuplot_available()) GTEST_SKIP() << "gnuplot not installed";
+  write_logs();
+  in_.domain = Domain{0, -3, 10, 6};
+  in_.formats = plot_extensions(PlotFormats::png_svg_pdf);
+  const auto warnings = write_plots(in_);
+  for (const auto& w : warnings) ADD_FAILURE() << "unexpected warning: " << w;
+  for (const char* stem : {"plot_error", "plot_distances", "plot_paths"}) {
+    const std::string svg = read(in_.dir / (std::string(stem) + ".svg"));
+    EXPECT_EQ(svg.rfind("<?xml", 0), 0u) << stem;
+    EXPECT_TRUE(has(svg, "<svg")) << stem;
+    EXPECT_TRUE(has(svg, "viewBox=\"0 0 1000 700\"")) << stem;
+    EXPECT_TRUE(has(svg, "</svg>")) << stem << ": complete";
+    const std::string pdf = read(in_.dir / (std::string(stem) + ".pdf"));
+    EXPECT_EQ(pdf.rfind("%PDF-", 0), 0u) << stem;
+    EXPECT_TRUE(has(pdf, "%%EOF")) << stem << ": complete";
+  }
+  EXPECT_TRUE(has(read(in_.dir / "plot_paths.svg"), "robot 2")) << "the key's text is text";
 }
 
 }  // namespace
