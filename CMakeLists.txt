@@ -100,7 +100,13 @@ add_library(covsim_io STATIC
   src/io/output_dir.cpp
   src/io/sweep_file.cpp
   src/io/heatmap.cpp
+  src/io/frame_panels.cpp
   src/io/plots.cpp
+  src/io/gnuplot.cpp
+  src/io/npy.cpp
+  src/io/camera_info.cpp
+  src/io/frame_index.cpp
+  src/io/depth_preview.cpp
   src/io/run_log.cpp
   src/io/video.cpp
   src/io/run_results.cpp

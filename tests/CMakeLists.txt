@@ -41,6 +41,11 @@ add_executable(covsim_unit_tests
   io/output_dir_test.cpp
   io/sweep_file_test.cpp
   io/heatmap_test.cpp
+  io/frame_panels_test.cpp
+  io/npy_test.cpp
+  io/camera_info_test.cpp
+  io/frame_index_test.cpp
+  io/depth_preview_test.cpp
   io/plots_test.cpp
   io/run_log_test.cpp
   app/resources_test.cpp

@@ -7,9 +7,14 @@
 #include <mutex>
 #include <thread>
 
+#include "io/camera_info.hpp"
+#include "io/depth_preview.hpp"
+#include "io/frame_index.hpp"
+#include "io/frame_panels.hpp"
 #include "io/heatmap.hpp"
 #include "io/mesh_loader.hpp"
 #include "io/video.hpp"
+#include "render/camera_math.hpp"
 #include "render/renderer.hpp"
 
 namespace covsim {
@@ -24,6 +29,12 @@ Eigen::Vector3f robot_colour(std::size_t i) {
       {0.74f, 0.74f, 0.13f}, {0.09f, 0.75f, 0.81f}};
   const float* c = kPalette[i % 10];
   return {c[0], c[1], c[2]};
+}
+
+std::string time_caption(const StepRecord& rec) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "t = %.1f s", rec.t_end);
+  return buf;
 }
 
 RenderOptions render_options(const Scene& s, std::optional<int> device) {
@@ -115,6 +126,23 @@ class EncoderQueue {
 
 }  // namespace
 
+void check_frame_outputs(const Scene& s, bool render) {
+  if (!render || !s.render.enabled || !s.render.video || !s.render.robots) return;
+  // The depth mosaic's tiles carry their legend strip: it is the taller of the two.
+  const int tile_h = s.render.camera.height + (s.render.depth ? kDepthLegendHeight : 0);
+  const MosaicLayout l = mosaic_layout(s.robots.size(), s.render.camera.width, tile_h);
+  constexpr double kMaxSide = 8192, kMaxPixels = 139264.0 * 256.0;
+  if (l.width > kMaxSide || l.height > kMaxSide ||
+      static_cast<double>(l.width) * l.height > kMaxPixels) {
+    throw SceneError(s.source_path + ": render.robots: the mosaic of " +
+                     std::to_string(s.robots.size()) + " cameras of " +
+                     std::to_string(s.render.camera.width) + " x " + std::to_string(tile_h) +
+                     " px is " + std::to_string(l.width) + " x " + std::to_string(l.height) +
+                     " px, more than a video frame may be (8192 px a side, 35.7 Mpx); lower "
+                     "render.camera.width and height, or set render.robots or render.video false");
+  }
+}
+
 struct FrameRecorder::Impl {
   const Scene& scene;
   Renderer renderer;
@@ -127,11 +155,18 @@ struct FrameRecorder::Impl {
   std::vector<BgrImage> cameras;
   DepthImage depth;
   BgrImage robots_mosaic;
+  BgrImage overview_frame;  ///< the render with its decorations
+  MosaicText mosaic_text;
+  OverviewText overview_text;
+  std::vector<BgrImage> depth_views;  ///< colour-mapped depth, one per robot
+  BgrImage depth_mosaic;
+  MosaicText depth_text;
   std::optional<PngSequence> overview_png;
-  std::vector<PngSequence> camera_png;
-  std::optional<VideoFile> overview_video, robots_video;
+  std::vector<PngSequence> camera_png, depth_preview_png;
+  std::optional<VideoFile> overview_video, robots_video, depth_video;
   // One encoder thread per video, declared after the videos: they stop before those close.
-  std::optional<EncoderQueue> overview_encoder, robots_encoder;
+  std::optional<EncoderQueue> overview_encoder, robots_encoder, depth_encoder;
+  std::optional<FrameIndex> index;
   std::filesystem::path dir;
 
   Impl(const Scene& s, const std::filesystem::path& d, std::optional<int> device)
@@ -140,30 +175,61 @@ struct FrameRecorder::Impl {
     frame.domain = s.domain;
     frame.obstacles = s.obstacles;
     frame.sensing = s.sensing;
-    for (std::size_t i = 0; i < n; ++i) frame.robot_colours.push_back(robot_colour(i));
+    for (std::size_t i = 0; i < n; ++i) {
+      frame.robot_colours.push_back(robot_colour(i));
+      mosaic_text.labels.push_back("robot " + std::to_string(i));
+      mosaic_text.colours.push_back(robot_colour(i));
+      overview_text.robot_labels.push_back(std::to_string(i));
+    }
+    mosaic_text.legend = {"sky: beyond the far plane", "dark ground: outside D",
+                          s.render.tint_ground ? "ground: the robot's own Q" : "ground: D",
+                          "line on the ground: R"};
+    overview_text.c_star = s.coverage.c_star;
+    depth_text = mosaic_text;
+    depth_text.legend = {"depth along the optical axis", "black: no return"};
     cameras.resize(n);
-    const double fps = s.render.rate;  // one frame per simulated frame period: real-time playback
+    const bool with_depth = s.render.robots && s.render.depth;
+    if (with_depth) depth_views.resize(n);
+    const double fps = s.render.rate * s.render.playback_speed;
     if (s.render.overview && s.render.png) overview_png.emplace(d / "frames" / "overview");
     if (s.render.robots && s.render.png) {
-      for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t i = 0; i < n; ++i) {
         camera_png.emplace_back(d / "frames" / ("robot_" + std::to_string(i)));
+        if (with_depth)
+          depth_preview_png.emplace_back(d / "frames" /
+                                         ("robot_" + std::to_string(i) + "_depth_preview"));
+      }
+    }
+    if (s.render.robots) {
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::string name = "robot_" + std::to_string(i);
+        write_camera_info(d / "frames" / name / "camera_info.yaml", name, s.render.camera,
+                          s.sensing.alpha, camera_far_plane(s.domain, s.sensing.R));
+      }
     }
     if (s.render.video) {
       std::filesystem::create_directories(d / "video");
       if (s.render.overview) {
-        overview_video.emplace(d / "video" / "overview.mp4", s.render.overview_width,
-                               s.render.overview_height, fps, s.render.codec);
+        overview_video.emplace(
+            d / "video" / "overview.mp4",
+            s.render.overview_width + overview_panel_width(s.render.overview_height),
+            s.render.overview_height, fps, s.render.codec);
       }
       if (s.render.robots) {
-        // The mosaic's size, from a mosaic of blank tiles.
-        BgrImage blank{s.render.camera.width, s.render.camera.height, {}};
-        blank.pixels.assign(blank.value_count(), 0);
-        mosaic(std::vector<const BgrImage*>(n, &blank), robots_mosaic);
-        robots_video.emplace(d / "video" / "robots.mp4", robots_mosaic.width, robots_mosaic.height,
-                             fps, s.render.codec);
+        const MosaicLayout l = mosaic_layout(n, s.render.camera.width, s.render.camera.height);
+        robots_video.emplace(d / "video" / "robots.mp4", l.width, l.height, fps, s.render.codec);
+      }
+      if (with_depth) {
+        const MosaicLayout l =
+            mosaic_layout(n, s.render.camera.width, s.render.camera.height + kDepthLegendHeight);
+        depth_video.emplace(d / "video" / "depth.mp4", l.width, l.height, fps, s.render.codec);
       }
       if (overview_video) overview_encoder.emplace(8);
       if (robots_video) robots_encoder.emplace(8);
+      if (depth_video) depth_encoder.emplace(8);
+    }
+    if (s.render.robots && (s.render.png || s.render.video || with_depth)) {
+      index.emplace(d / "frames" / "index.csv");
     }
   }
 };
@@ -204,22 +270,37 @@ void FrameRecorder::capture(const StepRecord& rec) {
   }
   if (s.render.robots) {
     std::vector<const BgrImage*> tiles;
+    const bool depth = !m.depth_views.empty();
     for (std::size_t i = 0; i < m.cameras.size(); ++i) {
-      m.renderer.robot_camera(m.frame, i, m.cameras[i], s.render.depth ? &m.depth : nullptr);
+      m.renderer.robot_camera(m.frame, i, m.cameras[i], depth ? &m.depth : nullptr);
       if (!m.camera_png.empty()) m.camera_png[i].write(m.cameras[i]);
-      if (s.render.depth) {
-        const std::filesystem::path d =
-            m.dir / "frames" / ("robot_" + std::to_string(i) + "_depth");
-        std::filesystem::create_directories(d);
-        char name[32];
-        std::snprintf(name, sizeof name, "%06lld.png", static_cast<long long>(m.next));
-        write_depth_png(d / name, m.depth);
+      if (depth) {
+        const std::filesystem::path file = m.dir / "frames" / robot_depth_file(i, m.next);
+        std::filesystem::create_directories(file.parent_path());
+        write_depth_png(file, m.depth);
+        // Twice the sensing range: the footprint's depths take the lower half of the colours.
+        depth_preview(m.depth, 2.0 * s.sensing.R, m.depth_views[i]);
+        if (!m.depth_preview_png.empty()) m.depth_preview_png[i].write(m.depth_views[i]);
+      }
+      if (m.index) {
+        m.index->row(
+            {m.next, rec.t_end, static_cast<int>(i), rec.poses[i],
+             robot_frame_file(i, m.next, !m.camera_png.empty(), m.robots_video.has_value()),
+             depth ? robot_depth_file(i, m.next) : std::string()});
       }
       tiles.push_back(&m.cameras[i]);
     }
     if (m.robots_video) {
-      mosaic(tiles, m.robots_mosaic);
+      m.mosaic_text.caption = time_caption(rec);
+      labelled_mosaic(tiles, m.mosaic_text, m.robots_mosaic);
       m.robots_encoder->push(*m.robots_video, m.robots_mosaic);
+    }
+    if (m.depth_video) {
+      std::vector<const BgrImage*> views;
+      for (const BgrImage& v : m.depth_views) views.push_back(&v);
+      m.depth_text.caption = time_caption(rec);
+      labelled_mosaic(views, m.depth_text, m.depth_mosaic);
+      m.depth_encoder->push(*m.depth_video, m.depth_mosaic);
     }
   }
   if (s.render.overview) {
@@ -227,8 +308,20 @@ void FrameRecorder::capture(const StepRecord& rec) {
     m.global_map = heatmap_bgr(g.grid(), g.values(), g.mask(), g.c_star());
     m.frame.overview_ground = &m.global_map;
     m.renderer.overview(m.frame, m.overview_image);
-    if (m.overview_png) m.overview_png->write(m.overview_image);
-    if (m.overview_video) m.overview_encoder->push(*m.overview_video, m.overview_image);
+    const render::OverviewWindow win =
+        render::overview_window(s.domain, m.overview_image.width, m.overview_image.height);
+    OverviewText& ot = m.overview_text;
+    ot.t = rec.t_end;
+    ot.E = rec.E;
+    ot.metres_per_pixel = win.metres_per_pixel;
+    ot.robots.clear();
+    for (const Pose& p : rec.poses) {
+      ot.robots.emplace_back((p.x - win.left()) / win.metres_per_pixel,
+                             (win.top() - p.y) / win.metres_per_pixel);
+    }
+    decorate_overview(m.overview_image, ot, m.overview_frame);
+    if (m.overview_png) m.overview_png->write(m.overview_frame);
+    if (m.overview_video) m.overview_encoder->push(*m.overview_video, m.overview_frame);
   }
 }
 
@@ -236,8 +329,11 @@ void FrameRecorder::close() {
   Impl& m = *impl_;
   if (m.overview_encoder) m.overview_encoder->finish();
   if (m.robots_encoder) m.robots_encoder->finish();
-  for (VideoFile* v : {m.overview_video ? &*m.overview_video : nullptr,
-                       m.robots_video ? &*m.robots_video : nullptr}) {
+  if (m.depth_encoder) m.depth_encoder->finish();
+  if (m.index) m.index->close();
+  for (VideoFile* v :
+       {m.overview_video ? &*m.overview_video : nullptr,
+        m.robots_video ? &*m.robots_video : nullptr, m.depth_video ? &*m.depth_video : nullptr}) {
     if (v == nullptr) continue;
     v->close();
     if (!v->warning().empty())
@@ -266,6 +362,12 @@ JsonObject FrameRecorder::summary() const {
     r.add("robots_video_frames", m.robots_video->frames());
     r.add("codec", m.robots_video->codec());
   }
+  if (m.depth_video) {
+    r.add("depth_video", m.depth_video->path().filename().string());
+    r.add("depth_video_frames", m.depth_video->frames());
+  }
+  if (m.index) r.add("frame_index", "frames/index.csv");
+  r.add("playback_speed", m.scene.render.playback_speed);
   if (m.overview_png) r.add("overview_png_frames", m.overview_png->frames());
   if (!m.camera_png.empty()) r.add("robot_png_frames", m.camera_png.front().frames());
   return r;

@@ -18,6 +18,7 @@
 #include "app/stretches.hpp"
 #include "core/robot_profile.hpp"
 #include "io/heatmap.hpp"
+#include "io/npy.hpp"
 #include "io/output_dir.hpp"
 #include "io/plots.hpp"
 #include "io/run_log.hpp"
@@ -99,6 +100,7 @@ void write_global_heatmap(const Scene& scene, const StepRecord& rec,
   const CoverageMap& m = rec.team->global_map();
   write_heatmap_png(file, m.grid(), m.values(), m.mask(), m.c_star(), overlay_of(scene, rec),
                     scene.outputs.heatmap_pixels_per_metre, title);
+  write_coverage_npy(std::filesystem::path(file).replace_extension(".npy"), m.grid(), m.values());
 }
 
 // Progress on stderr: a bar on a terminal, a plain line every few seconds otherwise.
@@ -295,6 +297,7 @@ std::filesystem::path default_run_folder(const Scene& scene) {
 }
 
 RunOutcome run_scene(const Scene& scene, const RunOptions& opt) {
+  check_frame_outputs(scene, opt.render);
   RunIdentity id{opt.command_line, opt.overrides, host_name(), utc_now(), {}, 0};
   // The default folder is named by the resolved scene and seed, so what it holds is this
   // very run (deterministic): replacing it loses nothing. An explicit folder is the user's.
@@ -463,16 +466,21 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& opt) {
 
   write_global_heatmap(scene, last, dir / "heatmap_final.png",
                        scene.name + "  final, t = " + format_double(last.t_end) + " s");
+  write_coverage_grid(dir, last.team->global_map().grid(), last.team->global_map().mask(),
+                      last.team->global_map().c_star());
   if (scene.outputs.robot_heatmaps) {
     for (std::size_t i = 0; i < last.poses.size(); ++i) {
       const CoverageMap& m = last.team->own_map(i);
       HeatmapOverlay o = overlay_of(scene, last);
       o.robots = {last.poses[i]};
       o.waypoints.clear();
+      const std::vector<float> q = m.to_dense();
+      const std::string name = "robot_" + std::to_string(i) + "_final";
       write_heatmap_png(
-          dir / ("robot_" + std::to_string(i) + "_final.png"), m.grid(), m.to_dense(), m.mask(),
-          m.c_star(), o, scene.outputs.heatmap_pixels_per_metre,
+          dir / (name + ".png"), m.grid(), q, m.mask(), m.c_star(), o,
+          scene.outputs.heatmap_pixels_per_metre,
           scene.name + "  robot " + std::to_string(i) + " own map Q_" + std::to_string(i));
+      write_coverage_npy(dir / (name + ".npy"), m.grid(), q);
     }
   }
   if (scene.outputs.plots) {
@@ -484,6 +492,7 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& opt) {
     pi.scene_name = scene.name;
     pi.obstacles = scene.obstacles;
     pi.domain = scene.domain;
+    pi.formats = plot_extensions(scene.outputs.plot_formats);
     for (const std::string& w : write_plots(pi)) {
       std::cerr << "covsim: warning: " << w << '\n';
       warnings.push_back(w);

@@ -17,6 +17,7 @@
 #include "core/sensing.hpp"
 #include "core/supervisor.hpp"
 #include "core/team.hpp"
+#include "io/gnuplot.hpp"
 
 namespace covsim {
 
@@ -66,8 +67,8 @@ struct RenderSettings {
   double playback_speed = 1.0;  ///< simulated seconds a video second shows (10: ten times faster)
   int samples = 4;              ///< multisampling: samples per pixel (1: none)
   CameraSpec camera;            ///< every robot's forward camera
-  int overview_width = 500;
-  int overview_height = 500;
+  int overview_width = 800;  ///< resolved at load: D's aspect unless both sides are given
+  int overview_height = 800;
   std::string obstacle_mesh;  ///< unit cylinder for rendering, absolute
 };
 
@@ -81,6 +82,7 @@ struct Outputs {
   std::vector<double> heatmap_times;  ///< s; the final map is always written
   bool robot_heatmaps = true;         ///< each robot's own map at the end
   bool plots = true;
+  PlotFormats plot_formats = PlotFormats::png_svg;  ///< the plots' files beside their PNGs
   int heatmap_pixels_per_metre = 20;
 };
 

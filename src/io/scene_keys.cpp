@@ -733,6 +733,13 @@ std::vector<Key> make_keys() {
        "gnuplot plots of E, distances and paths",
        {},
        COVSIM_BOOL(outputs.plots)},
+      {"outputs.plot_formats",
+       Kind::choice,
+       kNone,
+       "",
+       "files of each plot: PNG, and SVG and/or PDF beside it (vector, for papers)",
+       {"png", "png+svg", "png+pdf", "png+svg+pdf"},
+       COVSIM_ENUM(outputs.plot_formats, PlotFormats)},
       {"outputs.pixels_per_metre",
        Kind::integer,
        closed(1, 10000),
@@ -861,19 +868,32 @@ std::vector<Key> make_keys() {
        {},
        COVSIM_NUMBER(render.camera.pitch)},
       {"render.overview_size.width",
-       Kind::integer,
+       Kind::derived_number,
        pixels,
        "px",
-       "overview width",
+       "overview width, whole pixels (the colour bar's panel is added beside it); given alone, "
+       "the height follows D's aspect",
        {},
-       COVSIM_INTEGER(render.overview_width)},
+       [](const Scene& s) {
+         Value v;
+         v.number = s.render.overview_width;
+         return v;
+       },
+       [](Scene& s, const Value& v) { s.render.overview_width = static_cast<int>(v.number); },
+       "D's aspect, 800 px on D's longer side"},
       {"render.overview_size.height",
-       Kind::integer,
+       Kind::derived_number,
        pixels,
        "px",
-       "overview height",
+       "overview height, whole pixels; given alone, the width follows D's aspect",
        {},
-       COVSIM_INTEGER(render.overview_height)},
+       [](const Scene& s) {
+         Value v;
+         v.number = s.render.overview_height;
+         return v;
+       },
+       [](Scene& s, const Value& v) { s.render.overview_height = static_cast<int>(v.number); },
+       "D's aspect, 800 px on D's longer side"},
       {"render.obstacle_mesh",
        Kind::mesh,
        kNone,

@@ -333,6 +333,42 @@ void check_against_dt(const Reporter& rep, const Field& root, const Scene& s) {
             fmt(s.physics.substep_hz));
 }
 
+/// The overview's size: as given, or D's aspect from the one side given, or 800 px on D's longer
+/// side; a side that follows from the aspect is even (video encoders want even sizes).
+void read_overview_size(const Reporter& rep, const Field& root, Scene& s) {
+  auto whole = [&](const char* path) -> std::optional<int> {
+    const Field f = at(root, path);
+    if (!f.present()) return std::nullopt;
+    const double v = read_number(rep, f);
+    check(rep, v == std::floor(v), f, "must be a whole number of pixels, got " + fmt(v));
+    check_range(rep, f, v, key(path));
+    return static_cast<int>(v);
+  };
+  const std::optional<int> w = whole("render.overview_size.width");
+  const std::optional<int> h = whole("render.overview_size.height");
+  const double aspect = s.domain.width() / s.domain.height();
+  auto side = [](double v) {
+    return std::clamp(2 * static_cast<int>(std::lround(v / 2.0)), 16, 8192);
+  };
+  constexpr int kLongSide = 800;
+  if (w && h) {
+    s.render.overview_width = *w;
+    s.render.overview_height = *h;
+  } else if (w) {
+    s.render.overview_width = *w;
+    s.render.overview_height = side(*w / aspect);
+  } else if (h) {
+    s.render.overview_width = side(*h * aspect);
+    s.render.overview_height = *h;
+  } else if (aspect >= 1.0) {
+    s.render.overview_width = kLongSide;
+    s.render.overview_height = side(kLongSide / aspect);
+  } else {
+    s.render.overview_width = side(kLongSide * aspect);
+    s.render.overview_height = kLongSide;
+  }
+}
+
 void read_avoidance(const Reporter& rep, const Field& root, Scene& s) {
   AvoidanceParams& a = s.avoidance;
   a.alpha = s.sensing.alpha;
@@ -681,6 +717,7 @@ Scene build_scene(const YAML::Node& root_node, const Reporter& rep, const std::s
   s.robot_mesh = read_mesh(rep, root, key("robots.mesh"), origin, true, true);
   read_domain_grid_time(rep, root, s);
   check_against_dt(rep, root, s);
+  read_overview_size(rep, root, s);
   check_profile(rep, root, s);
   read_avoidance(rep, root, s);
   read_obstacles(rep, root, s);
