@@ -5,12 +5,15 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "app/run.hpp"
+#include "io/depth_preview.hpp"
+#include "io/frame_panels.hpp"
 #include "io/heatmap.hpp"
 #include "io/scene.hpp"
 #include "io/video.hpp"
@@ -45,7 +48,8 @@ TEST(Frames, PaperSceneWritesFramesAndVideosThatReopen) {
   const fs::path out = temp_dir("paper");
   run_scene(s, {out, 1, true, true, std::nullopt});
   // t = 0, 0.1, ..., 3.0: 31 frames of each stream.
-  for (const std::string stream : {"overview", "robot_0", "robot_4", "robot_2_depth"}) {
+  for (const std::string stream :
+       {"overview", "robot_0", "robot_4", "robot_2_depth", "robot_3_depth_preview"}) {
     EXPECT_TRUE(fs::exists(out / "frames" / stream / "000000.png")) << stream;
     EXPECT_TRUE(fs::exists(out / "frames" / stream / "000030.png")) << stream;
     EXPECT_FALSE(fs::exists(out / "frames" / stream / "000031.png")) << stream;
@@ -53,11 +57,30 @@ TEST(Frames, PaperSceneWritesFramesAndVideosThatReopen) {
   const BgrImage cam = read_image_bgr(out / "frames" / "robot_0" / "000010.png");
   EXPECT_EQ(cam.width, s.render.camera.width);
   EXPECT_EQ(cam.height, s.render.camera.height);
+  // The paper's D is 50 x 50: a square overview, with the colour bar's panel beside it.
   const BgrImage over = read_image_bgr(out / "frames" / "overview" / "000030.png");
-  EXPECT_EQ(over.width, s.render.overview_width);
-  for (const char* v : {"overview.mp4", "robots.mp4"}) {
+  EXPECT_EQ(s.render.overview_width, 800);
+  EXPECT_EQ(s.render.overview_height, 800);
+  EXPECT_EQ(over.width, 800 + overview_panel_width(800));
+  EXPECT_EQ(over.height, 800);
+  const BgrImage preview = read_image_bgr(out / "frames" / "robot_3_depth_preview" / "000030.png");
+  EXPECT_EQ(preview.width, s.render.camera.width);
+  EXPECT_EQ(preview.height, s.render.camera.height + kDepthLegendHeight);
+  for (const char* v : {"overview.mp4", "robots.mp4", "depth.mp4"}) {
     ASSERT_TRUE(fs::exists(out / "video" / v)) << v;
     EXPECT_EQ(count_video_frames(out / "video" / v), 31) << v;
+  }
+  // Five robots: 3 x 2 tiles with a key in the sixth cell, one row per robot per frame in the
+  // index, a calibration per camera.
+  const MosaicLayout l = mosaic_layout(5, s.render.camera.width, s.render.camera.height);
+  EXPECT_EQ(l.cols, 3);
+  EXPECT_EQ(l.rows, 2);
+  const std::string index = slurp(out / "frames" / "index.csv");
+  EXPECT_EQ(std::count(index.begin(), index.end(), '\n'), 1 + 31 * 5);
+  EXPECT_NE(index.find("\n30,3,4,"), std::string::npos) << index.substr(index.size() - 300);
+  for (int i = 0; i < 5; ++i) {
+    EXPECT_TRUE(fs::exists(out / "frames" / ("robot_" + std::to_string(i)) / "camera_info.yaml"))
+        << i;
   }
   const std::string summary = slurp(out / "summary.json");
   for (const char* key : {"\"render\"", "\"device\"", "\"gl_renderer\"", "\"frames\": 31"}) {
