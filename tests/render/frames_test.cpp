@@ -99,6 +99,31 @@ TEST(Frames, NoRenderWritesNoFrames) {
   fs::remove_all(out);
 }
 
+// 36 cameras of 2000 x 1500 make a mosaic of 6 x 6 tiles, 12,000 px wide: refused before the
+// output folder exists, naming the key; without video, or with --no-render, the same scene runs.
+TEST(Frames, MosaicTooLargeForAVideoIsRefusedBeforeAnythingIsWritten) {
+  const Scene s = load_scene(kPaper, {{"time.duration", "0.1"},
+                                      {"robots.placement.count", "36"},
+                                      {"robots.placement.clearance", "0.5"},
+                                      {"render.camera.width", "2000"},
+                                      {"render.camera.height", "1500"}});
+  const fs::path out = temp_dir("mosaic_too_large");
+  fs::remove_all(out);
+  try {
+    run_scene(s, {out, 1, true, true, std::nullopt});
+    FAIL() << "a 12,000 px mosaic was accepted";
+  } catch (const SceneError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("render.robots"), std::string::npos) << m;
+    EXPECT_NE(m.find("render.camera.width"), std::string::npos) << m;
+  }
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_NO_THROW(check_frame_outputs(s, false));
+  Scene no_video = s;
+  no_video.render.video = false;
+  EXPECT_NO_THROW(check_frame_outputs(no_video, true));
+}
+
 // Without EGL vendor files GLVND finds no implementation: the run fails with what was tried
 // and the way out, exit status 1, and leaves no output folder.
 TEST(Frames, NoEglDeviceFailsCleanly) {
