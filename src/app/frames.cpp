@@ -185,7 +185,9 @@ struct FrameRecorder::Impl {
                           s.render.tint_ground ? "ground: the robot's own Q" : "ground: D",
                           "line on the ground: R"};
     overview_text.c_star = s.coverage.c_star;
+    if (s.render.tint_ground) mosaic_text.colour_bar_c_star = s.coverage.c_star;
     depth_text = mosaic_text;
+    depth_text.colour_bar_c_star = 0.0;
     depth_text.legend = {"depth along the optical axis", "black: no return"};
     cameras.resize(n);
     const bool with_depth = s.render.robots && s.render.depth;

@@ -157,10 +157,35 @@ void labelled_mosaic(const std::vector<const BgrImage*>& tiles, const MosaicText
                   cv::LINE_AA);
     }
   }
+  const int strip_y = l.height - l.caption;
   if (!t.caption.empty()) {
     const double s = font_for(l.caption - 6);
     cv::putText(m, t.caption, {l.border * 2, l.height - l.caption / 4 - 2}, kFont, s, kText, 1,
                 cv::LINE_AA);
+  }
+  if (t.colour_bar_c_star > 0.0) {
+    const double s = font_for(l.caption - 8);
+    const std::string lo = "Q 0", hi = format("%g = C*", t.colour_bar_c_star);
+    int base = 0;
+    const int hi_w = cv::getTextSize(hi, kFont, s, 1, &base).width;
+    const int lo_w = cv::getTextSize(lo, kFont, s, 1, &base).width;
+    const int bar_w = std::min(200, l.width / 4), bar_h = std::max(6, l.caption / 2);
+    const int x1 = l.width - 2 * l.border - hi_w - 6, x0 = x1 - bar_w;
+    const int y0 = strip_y + (l.caption - bar_h) / 2;
+    if (x0 - lo_w - 6 > l.width / 3) {
+      cv::Mat level(1, bar_w, CV_8UC1);
+      for (int c = 0; c < bar_w; ++c) {
+        level.at<std::uint8_t>(c) =
+            static_cast<std::uint8_t>(std::lround(255.0 * c / std::max(1, bar_w - 1)));
+      }
+      cv::Mat colours, tall;
+      cv::applyColorMap(level, colours, cv::COLORMAP_JET);
+      cv::resize(colours, tall, {bar_w, bar_h}, 0, 0, cv::INTER_NEAREST);
+      tall.copyTo(m(cv::Rect(x0, y0, bar_w, bar_h)));
+      const int ty = l.height - l.caption / 4 - 2;
+      cv::putText(m, lo, {x0 - lo_w - 6, ty}, kFont, s, kText, 1, cv::LINE_AA);
+      cv::putText(m, hi, {x1 + 6, ty}, kFont, s, kText, 1, cv::LINE_AA);
+    }
   }
   to_image(m, out);
 }

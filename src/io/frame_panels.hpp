@@ -32,7 +32,10 @@ struct MosaicText {
   std::vector<std::string> labels;       ///< one per tile, drawn in its top-left corner
   std::vector<Eigen::Vector3f> colours;  ///< one per tile (RGB in [0, 1]): label and border
   std::string caption;                   ///< the strip under the grid, e.g. the time
-  std::vector<std::string> legend;       ///< lines for the legend cells
+  /// When positive, the strip's right end holds the colour bar of Q from 0 to this C* (the
+  /// heatmaps' colours), for tiles whose ground shows coverage.
+  double colour_bar_c_star = 0.0;
+  std::vector<std::string> legend;  ///< lines for the legend cells
 };
 
 /// Tiles of one size into `out` at mosaic_layout's size. Throws std::invalid_argument on no
