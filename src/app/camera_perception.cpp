@@ -1,0 +1,166 @@
+#include "app/camera_perception.hpp"
+
+#include <cmath>
+
+#include "core/statistics.hpp"
+#include "io/mesh_loader.hpp"
+#include "render/renderer.hpp"
+
+namespace covsim {
+
+namespace {
+
+RenderOptions sensor_options(const Scene& s, std::optional<int> device) {
+  RenderOptions o;
+  o.device = device;
+  o.robot_mesh = load_mesh(s.robot_mesh);
+  o.obstacle_mesh = load_mesh(s.render.obstacle_mesh);
+  o.camera = s.render.camera;
+  // The sensor's depth and ids are single-sampled whatever this says; colour is never read.
+  o.samples = 1;
+  return o;
+}
+
+}  // namespace
+
+void check_perception(const Scene& s, bool render) {
+  if (s.perception != PerceptionSource::camera || (render && s.render.enabled)) return;
+  throw SceneError(s.source_path +
+                   ": avoidance.perception: camera reads each robot's rendered depth and "
+                   "body-id images, but rendering is off (" +
+                   (render ? "render.enabled is false" : "--no-render was given") +
+                   "); turn rendering on or set avoidance.perception: poses");
+}
+
+struct CameraPerception::Impl {
+  const Scene& scene;
+  Renderer renderer;
+  CameraIntrinsics k;
+  PerceptionParams params;
+  double period;
+  std::int64_t next = 0;  ///< index of the next frame; its time is next * period
+  RenderScene frame;
+  DepthImage depth;
+  IdImage ids;
+  std::vector<std::vector<Neighbour>> neighbours;
+  /// Per observer, per robot: the last frame's estimate of its centre and that frame's index.
+  std::vector<std::vector<std::pair<Eigen::Vector2d, std::int64_t>>> last_seen;
+  std::vector<TrueBody> truth;
+  PerceptionScore score;
+  std::vector<double> velocity_error;
+
+  Impl(const Scene& s, std::optional<int> device)
+      : scene(s),
+        renderer(sensor_options(s, device)),
+        k(camera_intrinsics(s.render.camera, s.sensing.alpha,
+                            camera_far_plane(s.domain, s.sensing.R))),
+        period(1.0 / s.perception_rate) {
+    const std::size_t n = s.robots.size();
+    params.robots = n;
+    params.body_radius = s.profile.body_radius;
+    frame.domain = s.domain;
+    frame.obstacles = s.obstacles;
+    frame.sensing = s.sensing;
+    frame.robot_colours.assign(n, Eigen::Vector3f(0.5f, 0.5f, 0.5f));
+    neighbours.resize(n);
+    last_seen.assign(
+        n, std::vector<std::pair<Eigen::Vector2d, std::int64_t>>(n, {Eigen::Vector2d::Zero(), -2}));
+    for (std::size_t j = 0; j < n; ++j)
+      truth.push_back({Eigen::Vector2d::Zero(), s.profile.body_radius, static_cast<int>(j), false});
+    for (std::size_t o = 0; o < s.obstacles.size(); ++o)
+      truth.push_back({s.obstacles[o].centre, s.obstacles[o].radius, static_cast<int>(o), true});
+  }
+};
+
+CameraPerception::CameraPerception(const Scene& scene, std::optional<int> device)
+    : impl_(std::make_unique<Impl>(scene, device)) {}
+
+CameraPerception::~CameraPerception() = default;
+
+bool CameraPerception::update(double t, const std::vector<Pose>& poses,
+                              const std::vector<Eigen::Vector2d>& velocities) {
+  Impl& m = *impl_;
+  if (t + 1e-9 < static_cast<double>(m.next) * m.period) return false;
+  const std::int64_t now = m.next++;
+  const std::size_t n = poses.size();
+  m.frame.robots = poses;
+  for (std::size_t j = 0; j < n; ++j) m.truth[j].position = poses[j].position();
+  for (std::size_t i = 0; i < n; ++i) {
+    m.renderer.robot_sensor(m.frame, i, m.depth, m.ids);
+    const std::vector<Detection> seen =
+        detect_bodies(m.depth, m.ids, m.scene.render.camera, m.k, poses[i], i,
+                      m.scene.obstacles.size(), m.params);
+    std::vector<Neighbour>& nb = m.neighbours[i];
+    nb.clear();
+    for (const Detection& d : seen) {
+      Eigen::Vector2d v = Eigen::Vector2d::Zero();
+      bool tracked = false;
+      if (!d.is_obstacle) {
+        auto& [last, when] = m.last_seen[i][static_cast<std::size_t>(d.index)];
+        tracked = when == now - 1;
+        if (tracked) v = (d.position - last) / m.period;
+        last = d.position;
+        when = now;
+      }
+      nb.push_back(to_neighbour(d, v));
+      if (tracked && in_view(m.scene.avoidance, poses[i], nb.back()))
+        m.velocity_error.push_back((v - velocities[static_cast<std::size_t>(d.index)]).norm());
+    }
+    score_frame(m.scene.avoidance, poses[i], i,
+                camera_frame(poses[i], m.scene.render.camera).eye.head<2>(), m.truth, seen,
+                m.score);
+  }
+  return true;
+}
+
+const std::vector<Neighbour>& CameraPerception::neighbours(std::size_t robot) const {
+  return impl_->neighbours[robot];
+}
+
+std::int64_t CameraPerception::frames() const { return impl_->next; }
+
+const PerceptionScore& CameraPerception::score() const { return impl_->score; }
+
+const std::vector<double>& CameraPerception::velocity_error() const {
+  return impl_->velocity_error;
+}
+
+std::string CameraPerception::device_line() const {
+  return impl_->renderer.device() + ", GL_RENDERER " + impl_->renderer.gl_renderer();
+}
+
+JsonObject perception_summary(const Scene& scene, const CameraPerception* perception) {
+  JsonObject out;
+  out.add("source", std::string(perception ? "camera" : "poses"));
+  // The barriers of safe mode and the measures (violations, contacts) always read the poses.
+  out.add("barrier", std::string("poses"));
+  if (!perception) return out;
+  const PerceptionScore& s = perception->score();
+  auto stats = [](const std::vector<double>& x, double scale) {
+    JsonObject o;
+    o.add("samples", static_cast<std::int64_t>(x.size()));
+    o.add("mean", sample_mean(x) * scale);
+    o.add("p95", quantile(x, 0.95) * scale);
+    return o;
+  };
+  out.add("rate", scene.perception_rate);
+  out.add("frames", perception->frames());
+  out.add("device", perception->device_line());
+  out.add("min_pixels", static_cast<std::int64_t>(PerceptionParams{}.min_pixels));
+  out.add("truth", std::string("bodies whose true centre is in the strategy's view: within "
+                               "R_d of the centre (robots) or surface (obstacles), "
+                               "|bearing| < alpha"));
+  out.add("truth_in_view", s.truth_in_view);
+  out.add("recall", s.recall());
+  out.add("recall_unoccluded", s.recall_unoccluded());
+  out.add("precision", s.precision());
+  out.add("range_error_m", stats(s.range_error, 1.0));
+  out.add("bearing_error_deg", stats(s.bearing_error, 180.0 / kPi));
+  std::vector<double> radius_error = s.radius_error;
+  for (double& e : radius_error) e = std::abs(e);
+  out.add("obstacle_radius_error_m", stats(radius_error, 1.0));
+  out.add("velocity_error_m_s", stats(perception->velocity_error(), 1.0));
+  return out;
+}
+
+}  // namespace covsim
