@@ -13,6 +13,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstring>
+#include <utility>
 #include <vector>
 
 #include "core/lanes.hpp"
@@ -114,8 +115,11 @@ std::atomic<RowKernel>& row_kernel() {
 
 }  // namespace
 
-void plan_footprint(const SensingParams& sp, const Pose& q, const Grid& g, FootprintPatch& patch) {
+void plan_footprint(const SensingParams& sp, const Pose& q, const Grid& g, FootprintPatch& patch,
+                    const Viewpoint* view) {
   patch.clear();
+  const bool occluded = view != nullptr && !view->discs.empty();
+  thread_local std::vector<std::pair<int, int>> runs;
   const Bounds b = sector_bounds(sp, q);
   // Rows whose centre lies within the sector's y-extent; a cell is inside only if its centre is.
   const int iy0 = std::max(0, static_cast<int>(std::floor((b.ymin - g.ymin) / g.h - 0.5)));
@@ -129,11 +133,18 @@ void plan_footprint(const SensingParams& sp, const Pose& q, const Grid& g, Footp
     const int ix0 = std::max(0, static_cast<int>(std::ceil((x0 - g.xmin) / g.h - 0.5)) - 1);
     const int ix1 = std::min(g.nx - 1, static_cast<int>(std::floor((x1 - g.xmin) / g.h - 0.5)) + 1);
     if (ix1 < ix0) continue;
-    patch.iy.push_back(iy);
-    patch.ix0.push_back(ix0);
-    patch.count.push_back(ix1 - ix0 + 1);
-    patch.offset.push_back(used);
-    used += ix1 - ix0 + 1;
+    if (occluded) {
+      view->visible_runs(g, iy, ix0, ix1, runs);
+    } else {
+      runs.assign(1, {ix0, ix1 - ix0 + 1});
+    }
+    for (const auto& [start, count] : runs) {
+      patch.iy.push_back(iy);
+      patch.ix0.push_back(start);
+      patch.count.push_back(count);
+      patch.offset.push_back(used);
+      used += count;
+    }
   }
   // Grow only: the values are all written by the pass, so no need to clear them.
   if (patch.dq.size() < static_cast<std::size_t>(used))
@@ -221,8 +232,8 @@ void add_to_global(CoverageMap& global, const SliceSums& s) {
 
 FootprintSums footprint_pass(const SensingParams& sp, const CoverageParams& cp, const Pose& q,
                              double dt, CoverageMap& own, const CoverageMap* law_map,
-                             FootprintPatch& patch) {
-  plan_footprint(sp, q, own.grid(), patch);
+                             FootprintPatch& patch, const Viewpoint* view) {
+  plan_footprint(sp, q, own.grid(), patch, view);
   own.allocate(patch);
   FootprintSums total;
   add_slice(own, evaluate_rows(sp, cp, q, dt, own, law_map, nullptr, patch, 0, patch.iy.size()),

@@ -7,6 +7,7 @@
 #include "core/coverage_map.hpp"
 #include "core/geometry.hpp"
 #include "core/sensing.hpp"
+#include "core/visibility.hpp"
 
 namespace covsim {
 
@@ -22,7 +23,7 @@ struct FootprintSums {
   double a1 = 0.0;  ///< integral of h'(C* - Q) (dS/dx cos th + dS/dy sin th), paper's a1
   double a2 = 0.0;  ///< integral of h'(C* - Q) dS/dtheta, paper's a2
   double hS = 0.0;  ///< integral of h'(C* - Q) S over the footprint
-  std::int64_t cells_visited = 0;    ///< cells of the rows that bound the sector
+  std::int64_t cells_visited = 0;    ///< cells of the rows (their seen runs) that bound the sector
   std::int64_t cells_evaluated = 0;  ///< of those, in groups not skipped as covered
   std::int64_t cells_inside = 0;     ///< of those, strictly inside the sector and in D
 };
@@ -35,12 +36,20 @@ struct FootprintSums {
 /// are skipped (nothing depends on Q_i beyond C*). Cells outside D contribute nothing, and cells
 /// within one cell size of the apex are left out of a1 and a2 (the gradient's 1/rho
 /// singularity there is integrable but the midpoint rule samples it badly).
+/// With a viewpoint (sensing.occlusion), the pass visits only the cells its camera sees.
 FootprintSums footprint_pass(const SensingParams& sp, const CoverageParams& cp, const Pose& q,
                              double dt, CoverageMap& own, const CoverageMap* law_map,
-                             FootprintPatch& patch);
+                             FootprintPatch& patch, const Viewpoint* view = nullptr);
 
-/// The footprint's rows (row spans of the sector, clipped to the grid) into `patch`.
-void plan_footprint(const SensingParams& sp, const Pose& q, const Grid& g, FootprintPatch& patch);
+/// The footprint's rows (row spans of the sector, clipped to the grid) into `patch`. With a
+/// viewpoint whose discs hide part of a row, the row goes in as its visible runs, left to right
+/// (several patch rows of one iy): the footprint is then S times the visibility indicator, and
+/// the pass a midpoint rule over the visible cells. The law's integrals (a1, a2, hS) take that
+/// footprint as it stands at the step's pose: the motion of the shadow edges as the robot moves
+/// (a boundary term of the derivative of S times the indicator) is neglected, as a midpoint rule
+/// over the visible cells neglects it.
+void plan_footprint(const SensingParams& sp, const Pose& q, const Grid& g, FootprintPatch& patch,
+                    const Viewpoint* view = nullptr);
 
 /// One slice of a pass: its share of the law's integrals and of the own map's sums.
 struct SliceSums {

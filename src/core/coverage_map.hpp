@@ -45,7 +45,8 @@ std::vector<std::uint8_t> domain_mask(const Grid& g, const std::vector<Obstacle>
 
 /// The increments S dt of one footprint, row by row: row k covers cells
 /// (ix0[k] .. ix0[k] + count[k] - 1, iy[k]) and its values start at offset[k] in dq
-/// (dq may be longer than the rows need: it is reused from step to step).
+/// (dq may be longer than the rows need: it is reused from step to step). Rows are sorted by
+/// iy; with occlusion one iy may hold several rows, the runs its camera sees.
 struct FootprintPatch {
   std::vector<int> iy, ix0, count, offset;
   std::vector<float> dq;

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
+#include <utility>
 
 namespace covsim {
 
@@ -21,7 +23,8 @@ CoverageTeam::CoverageTeam(const Grid& g, const std::vector<Obstacle>& obstacles
       global_(g, shared_mask(g, obstacles), cp.c_star, CoverageMap::Tracking::coverage_only),
       patches_(agents),
       sums_(agents),
-      uncovered_(agents, 0) {
+      uncovered_(agents, 0),
+      views_(agents) {
   // The sums of an empty map take a scan of D: done once, and copied with the (empty) map.
   own_.assign(agents, CoverageMap(g, global_.shared_mask(), cp.c_star,
                                   CoverageMap::Tracking::errors, CoverageMap::Layout::tiled));
@@ -77,13 +80,107 @@ void CoverageTeam::order_bands(int ny) {
   for (const std::vector<int>& s : share) band_order_.insert(band_order_.end(), s.begin(), s.end());
 }
 
+void CoverageTeam::set_occlusion(const std::vector<Obstacle>& obstacles, const OcclusionParams& p,
+                                 OcclusionUse use) {
+  occlusion_ = true;
+  occlusion_use_ = use;
+  occlusion_params_ = p;
+  obstacle_discs_.clear();
+  std::vector<Eigen::Vector2d> centres;
+  std::vector<double> radii;
+  for (const Obstacle& o : obstacles) {
+    obstacle_discs_.push_back({o.centre, o.radius});
+    centres.push_back(o.centre);
+    radii.push_back(o.radius);
+  }
+  // Pitched at the reach of a camera's view, so that its query visits 4 to 9 cells.
+  const double reach = sp_.R + std::abs(p.camera_ahead);
+  obstacle_grid_ = DiscGrid(reach);
+  obstacle_grid_.build(centres, radii);
+  robot_grid_ = DiscGrid(reach);
+  if (use == OcclusionUse::audit) {
+    seen_ = std::make_unique<CoverageMap>(global_.grid(), global_.shared_mask(), cp_.c_star,
+                                          CoverageMap::Tracking::coverage_only);
+    seen_patches_.resize(own_.size());
+  } else {
+    seen_.reset();
+    seen_patches_.clear();
+  }
+}
+
+// Each camera's position and the discs that may hide a cell of its footprint: those whose
+// surface lies within R + |camera_ahead| of the camera (a footprint cell is no farther from it,
+// and a disc farther off meets no segment to one).
+void CoverageTeam::look(const std::vector<Pose>& poses) {
+  const std::size_t n = own_.size();
+  const OcclusionParams& p = occlusion_params_;
+  const double reach = sp_.R + std::abs(p.camera_ahead);
+  if (p.robots) {
+    positions_.resize(n);
+    for (std::size_t k = 0; k < n; ++k) positions_[k] = poses[k].position();
+    robot_grid_.build(positions_, {}, p.body_radius);
+  }
+  for (std::size_t k = 0; k < n; ++k) {
+    Viewpoint& v = views_[k];
+    v.eye = poses[k].position() +
+            p.camera_ahead * Eigen::Vector2d(std::cos(poses[k].theta), std::sin(poses[k].theta));
+    v.discs.clear();
+    obstacle_grid_.near(v.eye, reach, near_);
+    for (const std::size_t j : near_) v.discs.push_back(obstacle_discs_[j]);
+    if (!p.robots) continue;
+    robot_grid_.near(v.eye, reach, near_);
+    for (const std::size_t j : near_) {
+      if (j != k) v.discs.push_back({positions_[j], p.body_radius});
+    }
+  }
+}
+
+// The blind patches' increments on the cells their cameras see, into the seen map.
+void CoverageTeam::deposit_seen() {
+  const Grid& g = global_.grid();
+  std::vector<std::pair<int, int>> runs;
+  for (std::size_t k = 0; k < own_.size(); ++k) {
+    const FootprintPatch& blind = patches_[k];
+    FootprintPatch& seen = seen_patches_[k];
+    seen.clear();
+    seen.dq.clear();
+    for (std::size_t r = 0; r < blind.iy.size(); ++r) {
+      const int ix0 = blind.ix0[r];
+      views_[k].visible_runs(g, blind.iy[r], ix0, ix0 + blind.count[r] - 1, runs);
+      for (const auto& [start, count] : runs) {
+        seen.iy.push_back(blind.iy[r]);
+        seen.ix0.push_back(start);
+        seen.count.push_back(count);
+        seen.offset.push_back(static_cast<int>(seen.dq.size()));
+        const auto from = blind.dq.begin() + blind.offset[r] + (start - ix0);
+        seen.dq.insert(seen.dq.end(), from, from + count);
+      }
+    }
+  }
+  seen_->deposit_all(seen_patches_, *pool_);
+}
+
+double CoverageTeam::unseen_covered_fraction() const {
+  if (!seen_ || global_.domain_cells() == 0) return 0.0;
+  const auto c = static_cast<float>(cp_.c_star);
+  const std::vector<float>& q = global_.values();
+  const std::vector<float>& seen = seen_->values();
+  const std::vector<std::uint8_t>& mask = global_.mask();
+  std::int64_t unseen = 0;
+  for (std::size_t k = 0; k < q.size(); ++k) unseen += mask[k] && q[k] >= c && seen[k] < c;
+  return static_cast<double>(unseen) / static_cast<double>(global_.domain_cells());
+}
+
 void CoverageTeam::step(const std::vector<Pose>& poses, double dt, int threads) {
   const std::size_t n = own_.size();
   const int ny = global_.grid().ny;
+  if (occlusion_) look(poses);
+  const bool occluded_footprints = occlusion_ && occlusion_use_ == OcclusionUse::footprint;
   // On the calling thread: a pass of its own would gain about 5 us on a quiet machine and lose
   // more where a busy core holds up one of its items.
   for (std::size_t k = 0; k < n; ++k) {
-    plan_footprint(sp_, poses[k], global_.grid(), patches_[k]);
+    plan_footprint(sp_, poses[k], global_.grid(), patches_[k],
+                   occluded_footprints ? &views_[k] : nullptr);
     own_[k].allocate(patches_[k]);
   }
   if (!pool_ || pool_->threads() != threads) pool_ = std::make_unique<WorkPool>(threads);
@@ -131,6 +228,7 @@ void CoverageTeam::step(const std::vector<Pose>& poses, double dt, int threads) 
       add_to_global(global_, slice);
     }
   }
+  if (seen_) deposit_seen();
 }
 
 }  // namespace covsim

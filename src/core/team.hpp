@@ -8,13 +8,21 @@
 
 #include "core/coverage_law.hpp"
 #include "core/coverage_map.hpp"
+#include "core/disc_grid.hpp"
 #include "core/sensing.hpp"
+#include "core/visibility.hpp"
 #include "core/work_pool.hpp"
 
 namespace covsim {
 
 /// Which map law (11) integrates against: the agent's own Q_i (the paper) or Q = sum Q_j.
 enum class LawMap { own, global };
+
+/// What the cameras' occlusion does: footprint, a cell counts for an agent only where its camera
+/// sees it (the law's integrals, Q_i, Q and the uncovered counts all take the visible footprint);
+/// audit, the footprint stays occlusion-blind and a second global map takes the blind increments
+/// of the cells the cameras saw, to measure what the blind model claims that no camera saw.
+enum class OcclusionUse { footprint, audit };
 
 class CoverageTeam {
  public:
@@ -25,6 +33,20 @@ class CoverageTeam {
   /// S dt to each Q_i and to Q. The passes run on `threads` threads (a pool kept from step
   /// to step); the result does not depend on the thread count.
   void step(const std::vector<Pose>& poses, double dt, int threads);
+
+  /// From the next step on, the obstacles (and, with p.robots, the other agents' bodies) hide
+  /// cells from each agent's camera, for `use`. An agent's camera sees from its position plus
+  /// p.camera_ahead along its heading; its own body never hides anything.
+  void set_occlusion(const std::vector<Obstacle>& obstacles, const OcclusionParams& p,
+                     OcclusionUse use);
+  /// The camera and the discs that may hide agent i's footprint at the last step (empty discs
+  /// without occlusion).
+  const Viewpoint& viewpoint(std::size_t i) const { return views_[i]; }
+  /// Audit only (null otherwise): Q of the blind increments on the cells the cameras saw.
+  const CoverageMap* seen_map() const { return seen_.get(); }
+  /// Audit only: cells of D covered (Q >= C*) in the global map but not in seen_map(), as a
+  /// fraction of D (0 without audit).
+  double unseen_covered_fraction() const;
 
   std::size_t size() const { return own_.size(); }
   const FootprintSums& sums(std::size_t i) const { return sums_[i]; }
@@ -55,6 +77,19 @@ class CoverageTeam {
 
   void order_bands(int ny);
   std::unique_ptr<WorkPool> pool_;
+
+  void look(const std::vector<Pose>& poses);
+  void deposit_seen();
+  bool occlusion_ = false;
+  OcclusionUse occlusion_use_ = OcclusionUse::footprint;
+  OcclusionParams occlusion_params_;
+  std::vector<Disc> obstacle_discs_;
+  DiscGrid obstacle_grid_{1.0}, robot_grid_{1.0};
+  std::vector<std::size_t> near_;
+  std::vector<Eigen::Vector2d> positions_;
+  std::vector<Viewpoint> views_;
+  std::unique_ptr<CoverageMap> seen_;
+  std::vector<FootprintPatch> seen_patches_;
 };
 
 }  // namespace covsim

@@ -182,11 +182,14 @@ struct TeamTrace {
   std::vector<float> cells;
 };
 
-TeamTrace trace_team(LawMap law, int threads) {
+TeamTrace trace_team(LawMap law, int threads, bool occlusion = false) {
   const Grid g = make_grid(Domain{0, 0, 20, 16}, 0.05);
   const std::vector<Obstacle> obstacles{{{9, 8}, 1.0, 1.0}, {{14, 4}, 0.7, 1.0}};
   std::vector<Pose> poses{{3, 3, 0.4}, {16, 4, 2.2}, {10, 12, -1.3}, {9.5, 8.2, 0.0}};
   CoverageTeam team(g, obstacles, poses.size(), kSensing, kCoverage, law);
+  // Rows split into visible runs (the obstacles' and the robots' shadows): runs start and end
+  // anywhere in a group of eight.
+  if (occlusion) team.set_occlusion(obstacles, {true, 0.4, 0.3}, OcclusionUse::footprint);
   TeamTrace t;
   // dt large enough that many groups reach C* and are skipped, some halves of sixteen only.
   for (int step = 0; step < 60; ++step) {
@@ -212,29 +215,38 @@ TeamTrace trace_team(LawMap law, int threads) {
 }
 
 // The AVX-512 (sixteen lanes), AVX2 and SSE2 builds of the per-cell loop give the same bits,
-// with either law map and on 1 or 2 threads; a build this CPU lacks is left out.
+// with either law map, with and without occlusion, and on 1 or 2 threads; a build this CPU
+// lacks is left out.
 TEST(FootprintPass, KernelBuildsGiveIdenticalBits) {
-  for (const LawMap law : {LawMap::own, LawMap::global}) {
-    ASSERT_TRUE(select_footprint_kernel(FootprintKernel::baseline));
-    const TeamTrace ref = trace_team(law, 1);
-    ASSERT_GT(ref.counts.size(), 0u);
-    for (const FootprintKernel k : {FootprintKernel::avx2, FootprintKernel::avx512}) {
-      if (!select_footprint_kernel(k)) {
-        std::printf("kernel %d: not on this CPU, not compared\n", static_cast<int>(k));
-        continue;
-      }
-      for (const int threads : {1, 2}) {
-        const TeamTrace t = trace_team(law, threads);
-        SCOPED_TRACE(testing::Message() << "kernel " << static_cast<int>(k) << ", threads "
-                                        << threads << ", global law " << (law == LawMap::global));
-        EXPECT_EQ(t.counts, ref.counts);
-        ASSERT_EQ(t.sums.size(), ref.sums.size());
-        EXPECT_EQ(0, std::memcmp(t.sums.data(), ref.sums.data(), sizeof(double) * t.sums.size()));
-        ASSERT_EQ(t.cells.size(), ref.cells.size());
-        EXPECT_EQ(0, std::memcmp(t.cells.data(), ref.cells.data(), sizeof(float) * t.cells.size()));
+  for (const bool occlusion : {false, true}) {
+    for (const LawMap law : {LawMap::own, LawMap::global}) {
+      ASSERT_TRUE(select_footprint_kernel(FootprintKernel::baseline));
+      const TeamTrace ref = trace_team(law, 1, occlusion);
+      ASSERT_GT(ref.counts.size(), 0u);
+      for (const FootprintKernel k : {FootprintKernel::avx2, FootprintKernel::avx512}) {
+        if (!select_footprint_kernel(k)) {
+          std::printf("kernel %d: not on this CPU, not compared\n", static_cast<int>(k));
+          continue;
+        }
+        for (const int threads : {1, 2}) {
+          const TeamTrace t = trace_team(law, threads, occlusion);
+          SCOPED_TRACE(testing::Message() << "kernel " << static_cast<int>(k) << ", threads "
+                                          << threads << ", global law " << (law == LawMap::global)
+                                          << ", occlusion " << occlusion);
+          EXPECT_EQ(t.counts, ref.counts);
+          ASSERT_EQ(t.sums.size(), ref.sums.size());
+          EXPECT_EQ(0, std::memcmp(t.sums.data(), ref.sums.data(), sizeof(double) * t.sums.size()));
+          ASSERT_EQ(t.cells.size(), ref.cells.size());
+          EXPECT_EQ(0,
+                    std::memcmp(t.cells.data(), ref.cells.data(), sizeof(float) * t.cells.size()));
+        }
       }
     }
   }
+  // Occlusion hid some cells: fewer visited than without.
+  ASSERT_TRUE(select_footprint_kernel(FootprintKernel::baseline));
+  const TeamTrace blind = trace_team(LawMap::own, 1), occluded = trace_team(LawMap::own, 1, true);
+  EXPECT_LT(occluded.counts[0] + occluded.counts[12], blind.counts[0] + blind.counts[12]);
   // Some groups were skipped as covered, so the skipping paths ran too.
   ASSERT_TRUE(select_footprint_kernel(FootprintKernel::baseline));
   const TeamTrace t = trace_team(LawMap::own, 1);
