@@ -15,11 +15,13 @@ namespace covsim::render {
 Eigen::Matrix4d robot_camera_view(const Pose& p, const CameraSpec& cam);
 
 /// Perspective projection of the robot camera: horizontal field of view 2 alpha, the vertical
-/// one from the aspect cam.width / cam.height, depth from cam.near_plane to `far` (m).
+/// one from the aspect cam.width / cam.height, depth from cam.near_plane to `far` (m), which
+/// the renderer takes from camera_far_plane (core/camera.hpp). Its pinhole model is
+/// camera_intrinsics(cam, alpha, far).
 Eigen::Matrix4d robot_camera_projection(const CameraSpec& cam, double alpha, double far);
 
 /// Distance along the optical axis (m) of a window depth d in [0, 1] of that projection; 0 for
-/// d >= 1, the far plane, where nothing was drawn.
+/// d >= 1, the far plane, where nothing was drawn (the sky).
 inline float depth_metres(double d, double near, double far) {
   return d >= 1.0 ? 0.0f : static_cast<float>(near * far / (far - d * (far - near)));
 }

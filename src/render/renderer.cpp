@@ -7,7 +7,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <initializer_list>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <utility>
 
@@ -34,9 +36,11 @@ using render::VertexArray;
 
 constexpr int kMinSize = 16;
 constexpr int kMaxSize = 8192;
+constexpr int kMaxSamples = 16;
 
 // Colours (linear RGB in [0, 1]) of what is not the scene's own.
-const Eigen::Vector3f kSky(0.72f, 0.80f, 0.90f);       // camera background beyond the far plane
+const Eigen::Vector3f kHorizon(0.80f, 0.85f, 0.90f);  // the sky low down, and the haze
+const Eigen::Vector3f kZenith(0.40f, 0.58f, 0.84f);
 const Eigen::Vector3f kPlainGround(0.5f, 0.5f, 0.5f);  // D without a coverage image
 const Eigen::Vector3f kOutside(0.22f, 0.22f, 0.22f);   // the ground plane outside D
 const Eigen::Vector3f kFootprint(1.0f, 1.0f, 1.0f);
@@ -85,6 +89,10 @@ const RenderOptions& validated(const RenderOptions& o) {
   check_size("camera.height", o.camera.height);
   check_size("overview_width", o.overview_width);
   check_size("overview_height", o.overview_height);
+  if (o.samples < 1 || o.samples > kMaxSamples) {
+    throw RenderError("samples = " + std::to_string(o.samples) + ": must be in [1, " +
+                      std::to_string(kMaxSamples) + "] (1: no multisampling)");
+  }
   const CameraSpec& c = o.camera;
   if (!(c.near_plane > 0.0) || !std::isfinite(c.near_plane)) {
     throw RenderError("camera.near_plane = " + num(c.near_plane) + ": must be > 0");
@@ -116,17 +124,16 @@ void check_scene(const RenderScene& s, double near_plane) {
                       ": the camera needs a half-angle in (0, pi/2)");
   }
   if (!(s.sensing.R > near_plane) || !std::isfinite(s.sensing.R)) {
-    throw RenderError(
-        "sensing.R = " + num(s.sensing.R) +
-        ": the camera's far plane must lie beyond camera.near_plane = " + num(near_plane));
+    throw RenderError("sensing.R = " + num(s.sensing.R) +
+                      ": the sensing range must lie beyond camera.near_plane = " + num(near_plane));
   }
 }
 
 // ---------------------------------------------------------------------------------------------
 // GL helpers
 
-void compile(const Shader& s, const char* src, const char* what) {
-  glShaderSource(s.id(), 1, &src, nullptr);
+void compile(const Shader& s, std::initializer_list<const char*> parts, const char* what) {
+  glShaderSource(s.id(), static_cast<GLsizei>(parts.size()), parts.begin(), nullptr);
   glCompileShader(s.id());
   GLint ok = 0;
   glGetShaderiv(s.id(), GL_COMPILE_STATUS, &ok);
@@ -139,8 +146,8 @@ void compile(const Shader& s, const char* src, const char* what) {
 
 void build_program(const Program& p, const render::ShaderSource& src) {
   Shader v(GL_VERTEX_SHADER), f(GL_FRAGMENT_SHADER);
-  compile(v, src.vertex, src.name);
-  compile(f, src.fragment, src.name);
+  compile(v, {src.vertex}, src.name);
+  compile(f, {render::kFragmentPrelude, src.defines, src.fragment}, src.name);
   glAttachShader(p.id(), v.id());
   glAttachShader(p.id(), f.id());
   glLinkProgram(p.id());
@@ -169,35 +176,52 @@ void check_gl(const char* where) {
 // ---------------------------------------------------------------------------------------------
 // GPU-side pieces
 
+/// Each triangle corner's normal where the mesh gives none: the area-weighted normals of the
+/// triangles around its vertex that meet the corner's own at less than 40 degrees, so that a
+/// cylinder's side shades smoothly and its rims stay sharp.
+std::vector<Eigen::Vector3f> crease_normals(const TriangleMesh& m) {
+  const std::size_t nt = m.indices.size() / 3;
+  std::vector<Eigen::Vector3f> face(nt);
+  std::vector<std::vector<std::size_t>> around(m.vertices.size());
+  for (std::size_t t = 0; t < nt; ++t) {
+    const Eigen::Vector3f& a = m.vertices[m.indices[3 * t]];
+    face[t] = (m.vertices[m.indices[3 * t + 1]] - a).cross(m.vertices[m.indices[3 * t + 2]] - a);
+    for (std::size_t k = 0; k < 3; ++k) around[m.indices[3 * t + k]].push_back(t);
+  }
+  const float cos_crease = std::cos(40.0f * static_cast<float>(kPi) / 180.0f);
+  std::vector<Eigen::Vector3f> corner(m.indices.size(), Eigen::Vector3f::Zero());
+  for (std::size_t t = 0; t < nt; ++t) {
+    const Eigen::Vector3f own = face[t].normalized();
+    for (std::size_t k = 0; k < 3; ++k) {
+      for (std::size_t u : around[m.indices[3 * t + k]]) {
+        if (face[u].normalized().dot(own) >= cos_crease) corner[3 * t + k] += face[u];
+      }
+    }
+  }
+  return corner;
+}
+
+/// A mesh as one vertex per triangle corner (position, normal, colour), drawn as arrays.
 struct GpuMesh {
   VertexArray vao;
   Buffer vbo;
-  Buffer ebo;
   GLsizei count = 0;
   float top = 0.0f;  ///< highest z of the mesh
 
   explicit GpuMesh(const TriangleMesh& m) {
-    const std::size_t nv = m.vertices.size();
-    std::vector<Eigen::Vector3f> normals = m.normals;
-    if (normals.empty()) {  // area-weighted vertex normals
-      normals.assign(nv, Eigen::Vector3f::Zero());
-      for (std::size_t t = 0; t + 2 < m.indices.size(); t += 3) {
-        const std::uint32_t a = m.indices[t], b = m.indices[t + 1], c = m.indices[t + 2];
-        const Eigen::Vector3f n =
-            (m.vertices[b] - m.vertices[a]).cross(m.vertices[c] - m.vertices[a]);
-        normals[a] += n;
-        normals[b] += n;
-        normals[c] += n;
-      }
-    }
+    const std::vector<Eigen::Vector3f> creased =
+        m.normals.empty() ? crease_normals(m) : std::vector<Eigen::Vector3f>{};
     std::vector<float> data;
-    data.reserve(nv * 9);
-    for (std::size_t i = 0; i < nv; ++i) {
+    data.reserve(m.indices.size() * 9);
+    for (std::size_t k = 0; k < m.indices.size(); ++k) {
+      const std::uint32_t i = m.indices[k];
       const Eigen::Vector3f c = m.colours.empty() ? Eigen::Vector3f(1, 1, 1) : m.colours[i];
-      const Eigen::Vector3f& n = normals[i];
+      const Eigen::Vector3f& n = creased.empty() ? m.normals[i] : creased[k];
       for (const Eigen::Vector3f* v : {&m.vertices[i], &n, &c}) {
         data.insert(data.end(), {v->x(), v->y(), v->z()});
       }
+    }
+    for (std::size_t i = 0; i < m.vertices.size(); ++i) {
       top = i == 0 ? m.vertices[i].z() : std::max(top, m.vertices[i].z());
     }
     count = static_cast<GLsizei>(m.indices.size());
@@ -205,10 +229,6 @@ struct GpuMesh {
     glBindBuffer(GL_ARRAY_BUFFER, vbo.id());
     glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.data(),
                  GL_STATIC_DRAW);
-    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ebo.id());
-    glBufferData(GL_ELEMENT_ARRAY_BUFFER,
-                 static_cast<GLsizeiptr>(m.indices.size() * sizeof(std::uint32_t)),
-                 m.indices.data(), GL_STATIC_DRAW);
     const auto stride = static_cast<GLsizei>(9 * sizeof(float));
     for (GLuint k = 0; k < 3; ++k) {
       glEnableVertexAttribArray(k);
@@ -220,19 +240,29 @@ struct GpuMesh {
   }
 };
 
-/// Colour (RGBA8) and depth (24 bit) renderbuffers of one size behind one framebuffer.
+/// A colour renderbuffer of `format` and a 24-bit depth renderbuffer of one size and sample
+/// count behind one framebuffer.
 struct Target {
   int width = 0;
   int height = 0;
+  int samples = 1;  ///< as the renderbuffers got it
   Framebuffer fbo;
   Renderbuffer colour;
   Renderbuffer depth;
 
-  Target(int w, int h, const char* what) : width(w), height(h) {
-    glBindRenderbuffer(GL_RENDERBUFFER, colour.id());
-    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, w, h);
-    glBindRenderbuffer(GL_RENDERBUFFER, depth.id());
-    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, w, h);
+  Target(int w, int h, GLenum format, int n, const char* what) : width(w), height(h) {
+    auto storage = [&](const Renderbuffer& rb, GLenum f) {
+      glBindRenderbuffer(GL_RENDERBUFFER, rb.id());
+      if (n > 1)
+        glRenderbufferStorageMultisample(GL_RENDERBUFFER, n, f, w, h);
+      else
+        glRenderbufferStorage(GL_RENDERBUFFER, f, w, h);
+    };
+    storage(colour, format);
+    storage(depth, GL_DEPTH_COMPONENT24);
+    GLint got = 0;
+    glGetRenderbufferParameteriv(GL_RENDERBUFFER, GL_RENDERBUFFER_SAMPLES, &got);
+    samples = std::max(1, static_cast<int>(got));
     glBindRenderbuffer(GL_RENDERBUFFER, 0);
     glBindFramebuffer(GL_FRAMEBUFFER, fbo.id());
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, colour.id());
@@ -241,11 +271,74 @@ struct Target {
     glBindFramebuffer(GL_FRAMEBUFFER, 0);
     if (status != GL_FRAMEBUFFER_COMPLETE) {
       std::ostringstream s;
-      s << what << " framebuffer " << w << " x " << h << " incomplete (status 0x" << std::hex
-        << status << ")";
+      s << what << " framebuffer " << w << " x " << h << " (" << n
+        << " samples) incomplete (status 0x" << std::hex << status << ")";
       throw RenderError(s.str());
     }
   }
+};
+
+/// Where a colour view is drawn: into `ms` when multisampling, then resolved into `single`,
+/// which is read back; without multisampling straight into `single`.
+struct Canvas {
+  Target single;
+  std::optional<Target> ms;
+
+  Canvas(int w, int h, int samples, const char* what) : single(w, h, GL_RGBA8, 1, what) {
+    if (samples > 1) ms.emplace(w, h, GL_RGBA8, samples, what);
+  }
+  const Target& draw() const { return ms ? *ms : single; }
+  int samples() const { return ms ? ms->samples : 1; }
+  void resolve() const {
+    if (!ms) return;
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, ms->fbo.id());
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, single.fbo.id());
+    glBlitFramebuffer(0, 0, single.width, single.height, 0, 0, single.width, single.height,
+                      GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  }
+};
+
+/// The uniforms of kFragmentPrelude in one program.
+struct ShadingUniforms {
+  GLint light_dir = -1, depth_row = -1, fog_far = -1, fog_colour = -1;
+
+  explicit ShadingUniforms(const Program& p)
+      : light_dir(glGetUniformLocation(p.id(), "u_light_dir")),
+        depth_row(glGetUniformLocation(p.id(), "u_depth_row")),
+        fog_far(glGetUniformLocation(p.id(), "u_fog_far")),
+        fog_colour(glGetUniformLocation(p.id(), "u_fog_colour")) {}
+};
+
+ShadingUniforms built(const Program& p, const render::ShaderSource& src) {
+  build_program(p, src);
+  return ShadingUniforms(p);
+}
+
+/// A ground program (the overview's or the robot cameras') and its uniforms.
+struct GroundProgram {
+  Program prog;
+  ShadingUniforms shading;
+  GLint view_proj, extent, domain, textured, texture, plain, outside, robot, range;
+
+  explicit GroundProgram(const render::ShaderSource& src)
+      : shading(built(prog, src)),
+        view_proj(glGetUniformLocation(prog.id(), "u_view_proj")),
+        extent(glGetUniformLocation(prog.id(), "u_extent")),
+        domain(glGetUniformLocation(prog.id(), "u_domain")),
+        textured(glGetUniformLocation(prog.id(), "u_textured")),
+        texture(glGetUniformLocation(prog.id(), "u_texture")),
+        plain(glGetUniformLocation(prog.id(), "u_plain")),
+        outside(glGetUniformLocation(prog.id(), "u_outside")),
+        robot(glGetUniformLocation(prog.id(), "u_robot")),
+        range(glGetUniformLocation(prog.id(), "u_range")) {}
+};
+
+/// Robot i's camera for one frame: its matrices, planes and where the horizon lies.
+struct CameraView {
+  Eigen::Matrix4f view_proj;
+  Eigen::Vector4f depth_row;  ///< distance along the optical axis of a world point (x, y, z, 1)
+  double near = 0, far = 0;
+  float horizon_y = 0;  ///< window row (from the bottom) of the horizontal through the eye
 };
 
 Eigen::Matrix4f to_float(const Eigen::Matrix4d& m) { return m.cast<float>(); }
@@ -278,13 +371,21 @@ struct Renderer::Impl {
   RenderOptions opt;
   EglContext egl;
 
-  Program mesh_prog, ground_prog, line_prog;
+  Program mesh_prog, sky_prog, line_prog, mesh_id_prog, ground_id_prog;
   struct {
-    GLint view_proj, model, normal_matrix, colour, light_dir;
+    GLint view_proj, model, normal_matrix, colour;
   } mu{};
   struct {
-    GLint view_proj, extent, domain, textured, texture, plain, outside;
-  } gu{};
+    GLint bottom, horizon, span, zenith;
+  } su{};
+  struct {
+    GLint view_proj, model, id;
+  } miu{};
+  struct {
+    GLint view_proj, extent, id;
+  } giu{};
+  ShadingUniforms mesh_shading, sky_shading;
+  GroundProgram overview_ground, camera_ground;
   GLint lu_view_proj = -1;
 
   GpuMesh robot;
@@ -296,50 +397,67 @@ struct Renderer::Impl {
   std::size_t line_capacity = 0;  ///< bytes allocated in line_vbo
   GroundLines lines;
 
-  Target camera_target;
-  Target overview_target;
+  Canvas camera_canvas;
+  Canvas overview_canvas;
+  Target sensor_target;                             ///< body ids (R32UI) and depth, single-sampled
   std::map<std::pair<int, int>, Texture> textures;  ///< one per ground-image size
   GLint max_texture = 0;
 
   std::vector<std::uint8_t> pixels;  ///< readback scratch, bottom row first
   std::vector<float> depths;
+  std::vector<std::uint32_t> id_rows;
 
   explicit Impl(const RenderOptions& o)
       : opt(validated(o)),
         egl(o.device),
+        mesh_shading(built(mesh_prog, render::kMeshShader)),
+        sky_shading(built(sky_prog, render::kSkyShader)),
+        overview_ground(render::kGroundShader),
+        camera_ground(render::kCameraGroundShader),
         robot(o.robot_mesh.indices.empty() ? render::default_robot_mesh() : o.robot_mesh),
         obstacle(o.obstacle_mesh.indices.empty() ? render::default_obstacle_mesh()
                                                  : o.obstacle_mesh),
-        camera_target(o.camera.width, o.camera.height, "camera"),
-        overview_target(o.overview_width, o.overview_height, "overview") {
+        camera_canvas(o.camera.width, o.camera.height, device_samples(o.samples), "camera"),
+        overview_canvas(o.overview_width, o.overview_height, device_samples(o.samples), "overview"),
+        sensor_target(o.camera.width, o.camera.height, GL_R32UI, 1, "sensor") {
     // The meshes are on the GPU: drop the copies.
     opt.robot_mesh = {};
     opt.obstacle_mesh = {};
 
-    build_program(mesh_prog, render::kMeshShader);
-    build_program(ground_prog, render::kGroundShader);
     build_program(line_prog, render::kLineShader);
-    mu = {glGetUniformLocation(mesh_prog.id(), "u_view_proj"),
-          glGetUniformLocation(mesh_prog.id(), "u_model"),
-          glGetUniformLocation(mesh_prog.id(), "u_normal_matrix"),
-          glGetUniformLocation(mesh_prog.id(), "u_colour"),
-          glGetUniformLocation(mesh_prog.id(), "u_light_dir")};
-    gu = {glGetUniformLocation(ground_prog.id(), "u_view_proj"),
-          glGetUniformLocation(ground_prog.id(), "u_extent"),
-          glGetUniformLocation(ground_prog.id(), "u_domain"),
-          glGetUniformLocation(ground_prog.id(), "u_textured"),
-          glGetUniformLocation(ground_prog.id(), "u_texture"),
-          glGetUniformLocation(ground_prog.id(), "u_plain"),
-          glGetUniformLocation(ground_prog.id(), "u_outside")};
-    lu_view_proj = glGetUniformLocation(line_prog.id(), "u_view_proj");
+    build_program(mesh_id_prog, render::kMeshIdShader);
+    build_program(ground_id_prog, render::kGroundIdShader);
+    const auto at = [](const Program& p, const char* name) {
+      return glGetUniformLocation(p.id(), name);
+    };
+    mu = {at(mesh_prog, "u_view_proj"), at(mesh_prog, "u_model"), at(mesh_prog, "u_normal_matrix"),
+          at(mesh_prog, "u_colour")};
+    su = {at(sky_prog, "u_bottom"), at(sky_prog, "u_horizon"), at(sky_prog, "u_span"),
+          at(sky_prog, "u_zenith")};
+    miu = {at(mesh_id_prog, "u_view_proj"), at(mesh_id_prog, "u_model"), at(mesh_id_prog, "u_id")};
+    giu = {at(ground_id_prog, "u_view_proj"), at(ground_id_prog, "u_extent"),
+           at(ground_id_prog, "u_id")};
+    lu_view_proj = at(line_prog, "u_view_proj");
 
-    glUseProgram(mesh_prog.id());
     const Eigen::Vector3f light = Eigen::Vector3f(0.40f, 0.30f, 0.85f).normalized();
-    glUniform3f(mu.light_dir, light.x(), light.y(), light.z());
-    glUseProgram(ground_prog.id());
-    glUniform1i(gu.texture, 0);
-    glUniform3f(gu.plain, kPlainGround.x(), kPlainGround.y(), kPlainGround.z());
-    glUniform3f(gu.outside, kOutside.x(), kOutside.y(), kOutside.z());
+    for (const auto& [prog, u] :
+         {std::pair{&mesh_prog, &mesh_shading}, std::pair{&sky_prog, &sky_shading},
+          std::pair{&overview_ground.prog, &overview_ground.shading},
+          std::pair{&camera_ground.prog, &camera_ground.shading}}) {
+      glUseProgram(prog->id());
+      glUniform3f(u->light_dir, light.x(), light.y(), light.z());
+      glUniform3f(u->fog_colour, kHorizon.x(), kHorizon.y(), kHorizon.z());
+    }
+    glUseProgram(sky_prog.id());
+    glUniform3f(su.zenith, kZenith.x(), kZenith.y(), kZenith.z());
+    for (const GroundProgram* g : {&overview_ground, &camera_ground}) {
+      glUseProgram(g->prog.id());
+      glUniform1i(g->texture, 0);
+      glUniform3f(g->plain, kPlainGround.x(), kPlainGround.y(), kPlainGround.z());
+      glUniform3f(g->outside, kOutside.x(), kOutside.y(), kOutside.z());
+    }
+    glUseProgram(ground_id_prog.id());
+    glUniform1ui(giu.id, 0u);
     glUseProgram(0);
 
     const std::array<float, 12> unit = render::unit_square();
@@ -381,6 +499,34 @@ struct Renderer::Impl {
     }
   }
 
+  /// The requested samples per pixel, at most what the device's renderbuffers take.
+  static int device_samples(int requested) {
+    GLint max_samples = 1;
+    glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
+    return std::clamp(requested, 1, std::max(1, static_cast<int>(max_samples)));
+  }
+
+  /// Robot i's camera, with the checks every camera frame makes.
+  CameraView camera_view(const RenderScene& scene, std::size_t i, const char* what) const {
+    if (i >= scene.robots.size()) {
+      throw RenderError(std::string(what) + ": robot " + std::to_string(i) + " of " +
+                        std::to_string(scene.robots.size()));
+    }
+    const CameraSpec& cam = opt.camera;
+    check_scene(scene, cam.near_plane);
+    CameraView v;
+    v.near = cam.near_plane;
+    v.far = camera_far_plane(scene.domain, scene.sensing.R);
+    const Eigen::Matrix4d view = render::robot_camera_view(scene.robots[i], cam);
+    const Eigen::Matrix4d proj = render::robot_camera_projection(cam, scene.sensing.alpha, v.far);
+    v.view_proj = to_float(proj * view);
+    v.depth_row = (-view.row(2)).transpose().cast<float>();
+    const double th = scene.robots[i].theta;
+    const Eigen::Vector4d h = proj * view * Eigen::Vector4d(std::cos(th), std::sin(th), 0.0, 0.0);
+    v.horizon_y = static_cast<float>((0.5 * h.y() / h.w() + 0.5) * cam.height);
+    return v;
+  }
+
   /// Binds the texture of `img`, uploading its pixels.
   void bind_ground(const BgrImage& img, const char* what) {
     if (img.width < 1 || img.height < 1 || img.width > max_texture || img.height > max_texture) {
@@ -416,49 +562,120 @@ struct Renderer::Impl {
                     img.pixels.data());
   }
 
-  /// The ground plane, showing `img` over D (plain ground when null).
+  /// The ground's quad: beyond the far plane from anywhere in D, so that it reaches the horizon.
+  static Eigen::Vector4f ground_extent(const RenderScene& s) {
+    const Domain& d = s.domain;
+    const double pad = camera_far_plane(d, s.sensing.R) + 10.0;
+    return Eigen::Vector4d(d.xmin - pad, d.ymin - pad, d.xmax + pad, d.ymax + pad).cast<float>();
+  }
+
+  /// The haze of the programs that light: towards the camera's far plane, or none (far = 0).
+  static void set_fog(const ShadingUniforms& u, const Eigen::Vector4f& depth_row, double far) {
+    glUniform4fv(u.depth_row, 1, depth_row.data());
+    glUniform1f(u.fog_far, static_cast<float>(far));
+  }
+
+  /// The ground plane, showing `img` over D (plain ground when null); for robot i's camera
+  /// `cam` (else the overview) with the grid, robot i's range arc and the haze.
   void draw_ground(const RenderScene& s, const Eigen::Matrix4f& vp, const BgrImage* img,
-                   const char* what) {
+                   const char* what, const CameraView* cam, const Pose* robot_pose) {
     const bool textured = img != nullptr;
     if (textured) bind_ground(*img, what);
     const Domain& d = s.domain;
-    const double pad = std::hypot(d.width(), d.height()) + 4 * s.sensing.R + 10.0;
-    glUseProgram(ground_prog.id());
-    glUniformMatrix4fv(gu.view_proj, 1, GL_FALSE, vp.data());
-    glUniform4f(gu.extent, static_cast<float>(d.xmin - pad), static_cast<float>(d.ymin - pad),
-                static_cast<float>(d.xmax + pad), static_cast<float>(d.ymax + pad));
-    glUniform4f(gu.domain, static_cast<float>(d.xmin), static_cast<float>(d.ymin),
+    const Eigen::Vector4f extent = ground_extent(s);
+    const GroundProgram& g = cam ? camera_ground : overview_ground;
+    glUseProgram(g.prog.id());
+    glUniformMatrix4fv(g.view_proj, 1, GL_FALSE, vp.data());
+    glUniform4fv(g.extent, 1, extent.data());
+    glUniform4f(g.domain, static_cast<float>(d.xmin), static_cast<float>(d.ymin),
                 static_cast<float>(d.xmax), static_cast<float>(d.ymax));
-    glUniform1i(gu.textured, textured ? 1 : 0);
+    glUniform1i(g.textured, textured ? 1 : 0);
+    if (cam) {
+      set_fog(g.shading, cam->depth_row, cam->far);
+      glUniform4f(g.robot, static_cast<float>(robot_pose->x), static_cast<float>(robot_pose->y),
+                  static_cast<float>(std::cos(robot_pose->theta)),
+                  static_cast<float>(std::sin(robot_pose->theta)));
+      glUniform2f(g.range, static_cast<float>(s.sensing.R),
+                  static_cast<float>(std::cos(s.sensing.alpha)));
+    }
     glBindVertexArray(ground_vao.id());
     glDrawArrays(GL_TRIANGLES, 0, 6);
   }
 
-  void draw_mesh(const GpuMesh& m, const Eigen::Matrix4d& model, const Eigen::Vector3f& colour) {
-    const Eigen::Matrix4f mf = to_float(model);
-    const Eigen::Matrix3f nm = model.topLeftCorner<3, 3>().inverse().transpose().cast<float>();
-    glUniformMatrix4fv(mu.model, 1, GL_FALSE, mf.data());
-    glUniformMatrix3fv(mu.normal_matrix, 1, GL_FALSE, nm.data());
-    glUniform3f(mu.colour, colour.x(), colour.y(), colour.z());
-    glBindVertexArray(m.vao.id());
-    glDrawElements(GL_TRIANGLES, m.count, GL_UNSIGNED_INT, nullptr);
-  }
-
-  /// Obstacles, and every robot but `skip`.
-  void draw_objects(const RenderScene& s, const Eigen::Matrix4f& vp, std::size_t skip) {
-    glUseProgram(mesh_prog.id());
-    glUniformMatrix4fv(mu.view_proj, 1, GL_FALSE, vp.data());
-    for (const Obstacle& o : s.obstacles) {
-      draw_mesh(obstacle,
-                model_matrix(o.centre.x(), o.centre.y(), 0.0, o.radius, o.radius, o.height),
-                Eigen::Vector3f(1, 1, 1));
+  /// Calls f(mesh, model matrix, colour, body id) for the obstacles and every robot but `skip`.
+  template <class F>
+  void for_each_body(const RenderScene& s, std::size_t skip, F&& f) const {
+    const std::size_t n = s.robots.size();
+    for (std::size_t k = 0; k < s.obstacles.size(); ++k) {
+      const Obstacle& o = s.obstacles[k];
+      f(obstacle, model_matrix(o.centre.x(), o.centre.y(), 0.0, o.radius, o.radius, o.height),
+        Eigen::Vector3f(1, 1, 1), obstacle_body_id(n, k));
     }
-    for (std::size_t i = 0; i < s.robots.size(); ++i) {
+    for (std::size_t i = 0; i < n; ++i) {
       if (i == skip) continue;
       const Pose& p = s.robots[i];
       const Eigen::Vector3f& c = i < s.robot_colours.size() ? s.robot_colours[i] : palette(i);
-      draw_mesh(robot, model_matrix(p.x, p.y, p.theta, 1, 1, 1), c);
+      f(robot, model_matrix(p.x, p.y, p.theta, 1, 1, 1), c, robot_body_id(i));
     }
+  }
+
+  /// Obstacles, and every robot but `skip`, lit (and hazed for a camera).
+  void draw_objects(const RenderScene& s, const Eigen::Matrix4f& vp, std::size_t skip,
+                    const CameraView* fog) {
+    glUseProgram(mesh_prog.id());
+    glUniformMatrix4fv(mu.view_proj, 1, GL_FALSE, vp.data());
+    set_fog(mesh_shading, fog ? fog->depth_row : Eigen::Vector4f::Zero(), fog ? fog->far : 0.0);
+    for_each_body(s, skip,
+                  [&](const GpuMesh& m, const Eigen::Matrix4d& model, const Eigen::Vector3f& c,
+                      std::uint32_t) {
+                    const Eigen::Matrix4f mf = to_float(model);
+                    const Eigen::Matrix3f nm =
+                        model.topLeftCorner<3, 3>().inverse().transpose().cast<float>();
+                    glUniformMatrix4fv(mu.model, 1, GL_FALSE, mf.data());
+                    glUniformMatrix3fv(mu.normal_matrix, 1, GL_FALSE, nm.data());
+                    glUniform3f(mu.colour, c.x(), c.y(), c.z());
+                    glBindVertexArray(m.vao.id());
+                    glDrawArrays(GL_TRIANGLES, 0, m.count);
+                  });
+  }
+
+  /// The sky above the horizon wherever nothing was drawn, from the horizon colour up to the
+  /// zenith's; below the horizon what nothing covered keeps the clear colour, the horizon's.
+  void draw_sky(const CameraView& v) {
+    const float h = static_cast<float>(opt.camera.height);
+    if (v.horizon_y >= h) return;
+    glUseProgram(sky_prog.id());
+    glUniform1f(su.bottom, std::max(-1.0f, 2.0f * v.horizon_y / h - 1.0f));
+    glUniform1f(su.horizon, v.horizon_y);
+    glUniform1f(su.span, 0.8f * h);
+    glDepthMask(GL_FALSE);
+    glBindVertexArray(ground_vao.id());  // the core profile draws only with a vertex array bound
+    glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+    glDepthMask(GL_TRUE);
+  }
+
+  /// Robot i's view into the sensor target: the ground (id 0) and every body but robot i's.
+  void draw_ids(const RenderScene& s, std::size_t i, const CameraView& v) {
+    begin(sensor_target);
+    const GLuint none = 0;
+    glClearBufferuiv(GL_COLOR, 0, &none);
+    const Eigen::Vector4f extent = ground_extent(s);
+    glUseProgram(ground_id_prog.id());
+    glUniformMatrix4fv(giu.view_proj, 1, GL_FALSE, v.view_proj.data());
+    glUniform4fv(giu.extent, 1, extent.data());
+    glBindVertexArray(ground_vao.id());
+    glDrawArrays(GL_TRIANGLES, 0, 6);
+    glUseProgram(mesh_id_prog.id());
+    glUniformMatrix4fv(miu.view_proj, 1, GL_FALSE, v.view_proj.data());
+    for_each_body(s, i,
+                  [&](const GpuMesh& m, const Eigen::Matrix4d& model, const Eigen::Vector3f&,
+                      std::uint32_t id) {
+                    const Eigen::Matrix4f mf = to_float(model);
+                    glUniformMatrix4fv(miu.model, 1, GL_FALSE, mf.data());
+                    glUniform1ui(miu.id, id);
+                    glBindVertexArray(m.vao.id());
+                    glDrawArrays(GL_TRIANGLES, 0, m.count);
+                  });
   }
 
   void draw_lines(const Eigen::Matrix4f& vp) {
@@ -479,13 +696,18 @@ struct Renderer::Impl {
     glDrawArrays(GL_TRIANGLES, 0, static_cast<GLsizei>(v.size() / 6));
   }
 
-  void begin(const Target& t, const Eigen::Vector3f& clear) {
+  /// Binds t for drawing and clears its depth (and its colour to `clear` when given).
+  void begin(const Target& t, const Eigen::Vector3f* clear = nullptr) {
     egl.make_current();
     glBindFramebuffer(GL_FRAMEBUFFER, t.fbo.id());
     glViewport(0, 0, t.width, t.height);
-    glClearColor(clear.x(), clear.y(), clear.z(), 1.0f);
     glClearDepth(1.0);
-    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    GLbitfield bits = GL_DEPTH_BUFFER_BIT;
+    if (clear) {
+      glClearColor(clear->x(), clear->y(), clear->z(), 1.0f);
+      bits |= GL_COLOR_BUFFER_BIT;
+    }
+    glClear(bits);
   }
 
   void read_colour(const Target& t, BgrImage& out) {
@@ -518,6 +740,22 @@ struct Renderer::Impl {
       for (std::size_t x = 0; x < w; ++x) dst[x] = render::depth_metres(src[x], near, far);
     }
   }
+
+  void read_ids(IdImage& out) {
+    const Target& t = sensor_target;
+    const std::size_t w = static_cast<std::size_t>(t.width), h = static_cast<std::size_t>(t.height);
+    id_rows.resize(w * h);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, t.fbo.id());
+    glReadBuffer(GL_COLOR_ATTACHMENT0);
+    glReadPixels(0, 0, t.width, t.height, GL_RED_INTEGER, GL_UNSIGNED_INT, id_rows.data());
+    out.width = t.width;
+    out.height = t.height;
+    out.pixels.resize(w * h);
+    for (std::size_t y = 0; y < h; ++y) {
+      std::copy_n(id_rows.begin() + static_cast<std::ptrdiff_t>((h - 1 - y) * w), w,
+                  out.pixels.begin() + static_cast<std::ptrdiff_t>(y * w));
+    }
+  }
 };
 
 Renderer::Renderer(const RenderOptions& opt) : impl_(std::make_unique<Impl>(opt)) {}
@@ -526,21 +764,12 @@ Renderer::~Renderer() = default;
 
 const std::string& Renderer::device() const { return impl_->egl.device(); }
 const std::string& Renderer::gl_renderer() const { return impl_->egl.gl_renderer(); }
+int Renderer::samples() const { return impl_->camera_canvas.samples(); }
 
 void Renderer::robot_camera(const RenderScene& scene, std::size_t i, BgrImage& colour,
-                            DepthImage* depth) {
+                            DepthImage* depth, IdImage* ids) {
   Impl& m = *impl_;
-  if (i >= scene.robots.size()) {
-    throw RenderError("robot_camera: robot " + std::to_string(i) + " of " +
-                      std::to_string(scene.robots.size()));
-  }
-  const CameraSpec& cam = m.opt.camera;
-  check_scene(scene, cam.near_plane);
-  const double near = cam.near_plane, far = scene.sensing.R;
-  const Eigen::Matrix4f vp =
-      to_float(render::robot_camera_projection(cam, scene.sensing.alpha, far) *
-               render::robot_camera_view(scene.robots[i], cam));
-
+  const CameraView v = m.camera_view(scene, i, "robot_camera");
   const BgrImage* ground = scene.overview_ground;
   const char* what = "overview_ground";
   if (i < scene.robot_ground.size() && scene.robot_ground[i] != nullptr) {
@@ -548,19 +777,40 @@ void Renderer::robot_camera(const RenderScene& scene, std::size_t i, BgrImage& c
     what = "robot_ground";
   }
 
-  m.begin(m.camera_target, kSky);
-  m.draw_ground(scene, vp, ground, what);
-  m.draw_objects(scene, vp, i);  // the robot's own body would block its camera
-  m.read_colour(m.camera_target, colour);
-  if (depth != nullptr) m.read_depth(m.camera_target, near, far, *depth);
+  m.begin(m.camera_canvas.draw(), &kHorizon);
+  m.draw_ground(scene, v.view_proj, ground, what, &v, &scene.robots[i]);
+  m.draw_objects(scene, v.view_proj, i, &v);  // the robot's own body would block its camera
+  m.draw_sky(v);
+  m.camera_canvas.resolve();
+  m.read_colour(m.camera_canvas.single, colour);
+  // A multisampled depth buffer holds several surfaces per pixel: depth then comes from the
+  // single-sampled id pass, as robot_sensor's.
+  if (ids != nullptr || (depth != nullptr && m.camera_canvas.ms)) {
+    m.draw_ids(scene, i, v);
+    if (ids != nullptr) m.read_ids(*ids);
+    if (depth != nullptr) m.read_depth(m.sensor_target, v.near, v.far, *depth);
+  } else if (depth != nullptr) {
+    m.read_depth(m.camera_canvas.single, v.near, v.far, *depth);
+  }
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   check_gl("robot_camera");
+}
+
+void Renderer::robot_sensor(const RenderScene& scene, std::size_t i, DepthImage& depth,
+                            IdImage& ids) {
+  Impl& m = *impl_;
+  const CameraView v = m.camera_view(scene, i, "robot_sensor");
+  m.draw_ids(scene, i, v);
+  m.read_ids(ids);
+  m.read_depth(m.sensor_target, v.near, v.far, depth);
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  check_gl("robot_sensor");
 }
 
 void Renderer::overview(const RenderScene& scene, BgrImage& colour) {
   Impl& m = *impl_;
   check_scene(scene, m.opt.camera.near_plane);
-  const Target& tgt = m.overview_target;
+  const Target& tgt = m.overview_canvas.single;
 
   // Everything drawn lies between the ground's outside (z = -1) and above the tallest thing.
   double ztop = std::max(10.0, static_cast<double>(m.robot.top) + 1.0);
@@ -581,10 +831,11 @@ void Renderer::overview(const RenderScene& scene, BgrImage& colour) {
   for (const Eigen::Vector2d& w : scene.waypoints)
     m.lines.add_waypoint(w, wr, hw * 0.75, 0.03, kWaypoint);
 
-  m.begin(tgt, kOutside);
-  m.draw_ground(scene, vp, scene.overview_ground, "overview_ground");
-  m.draw_objects(scene, vp, scene.robots.size());
+  m.begin(m.overview_canvas.draw(), &kOutside);
+  m.draw_ground(scene, vp, scene.overview_ground, "overview_ground", nullptr, nullptr);
+  m.draw_objects(scene, vp, scene.robots.size(), nullptr);
   m.draw_lines(vp);
+  m.overview_canvas.resolve();
   m.read_colour(tgt, colour);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   check_gl("overview");

@@ -1,6 +1,6 @@
-// Off-screen rendering with EGL + OpenGL 3.3 core: each robot's forward camera (colour and
-// depth) and a top-down overview with the coverage map on the ground. EGL and GL live in
-// src/render and nowhere else; this header includes neither.
+// Off-screen rendering with EGL + OpenGL 3.3 core: each robot's forward camera (colour, depth
+// and body ids) and a top-down overview with the coverage map on the ground. EGL and GL live
+// in src/render and nowhere else; this header includes neither.
 #pragma once
 
 #include <Eigen/Core>
@@ -40,6 +40,9 @@ struct RenderOptions {
   CameraSpec camera;
   int overview_width = 500;
   int overview_height = 500;
+  /// Multisampling of the colour images: samples per pixel, 1..16 (1: none), at most what the
+  /// device offers (Renderer::samples() says what it got). Depth and ids are never blended.
+  int samples = 4;
 };
 
 class Renderer {
@@ -56,11 +59,21 @@ class Renderer {
   const std::string& device() const;
   const std::string& gl_renderer() const;
 
-  /// What robot i's camera sees. Fills colour (and depth when not null) at the camera's size;
-  /// depth is in metres along the optical axis, 0 where nothing lies between the near and far
-  /// planes.
+  /// Samples per pixel of the colour images: RenderOptions::samples, clamped to GL_MAX_SAMPLES
+  /// (1: no multisampling).
+  int samples() const;
+
+  /// What robot i's camera sees, out to camera_far_plane(scene.domain, scene.sensing.R): the
+  /// lit scene under a sky, the ground with a 1 m grid and the arc at R of the robot's cone.
+  /// Fills colour (and depth, ids when not null) at the camera's size. Depth is in metres
+  /// along the optical axis, 0 where nothing was drawn (the sky); depth and ids are those of
+  /// robot_sensor, one surface per pixel centre. The robot's own body is not drawn.
   void robot_camera(const RenderScene& scene, std::size_t robot, BgrImage& colour,
-                    DepthImage* depth);
+                    DepthImage* depth, IdImage* ids = nullptr);
+  /// Robot i's camera as the perception reads it, without colour: depth as robot_camera's and
+  /// each pixel's body id (robot_body_id, obstacle_body_id of core/camera.hpp; 0 for the
+  /// ground and the sky), single-sampled at the pixel centres.
+  void robot_sensor(const RenderScene& scene, std::size_t robot, DepthImage& depth, IdImage& ids);
   /// Top-down orthographic view of D: the ground shows scene.overview_ground, with obstacles,
   /// robots, their footprints outlined in white and the waypoints.
   void overview(const RenderScene& scene, BgrImage& colour);

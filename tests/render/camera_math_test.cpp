@@ -1,5 +1,5 @@
 // The renderer's camera matrices without GL: where the robot camera looks and how far it sees,
-// the overview's window onto D, and depth read back into metres.
+// its pinhole intrinsics, the overview's window onto D, and depth read back into metres.
 #include "render/camera_math.hpp"
 
 #include <gtest/gtest.h>
@@ -72,13 +72,51 @@ TEST(RobotCameraProjection, ConeEdgesAtTheImageSidesAndDepthRange) {
 
 TEST(RobotCameraProjection, DepthMetresInvertsTheWindowDepth) {
   const CameraSpec c = camera();
-  const double far = 6.0;
+  // The paper's D (25 m square) and R = 6: the cameras see out to 59.4 m.
+  const double far = camera_far_plane(Domain{0, 0, 25, 25}, 6.0);
+  ASSERT_GT(far, 59.0);
   const Eigen::Matrix4d proj = robot_camera_projection(c, kPi / 6, far);
-  for (double z : {0.05, 0.3, 1.0, 2.5, 5.9}) {
+  for (double z : {0.05, 0.3, 1.0, 2.5, 5.9, 6.1, 20.0, 59.0}) {
     const double window = 0.5 * ndc(proj, {0.1, -0.2, -z}).z() + 0.5;
     EXPECT_NEAR(depth_metres(window, c.near_plane, far), z, 1e-5 * z) << z;
+    // A 24-bit depth buffer's step there stays far below a centimetre.
+    const double step = 1.0 / (1 << 24);
+    EXPECT_LT(depth_metres(window + step, c.near_plane, far) - z, 0.01) << z;
   }
   EXPECT_EQ(depth_metres(1.0, c.near_plane, far), 0.0f);  // nothing drawn
+}
+
+TEST(RobotCameraProjection, IntrinsicsAreThePinholeOfTheProjection) {
+  // A world point through view and projection to the window, as GL maps it (pixel centres at
+  // half-integers, rows from the bottom), lands at u = fx X / Z + cx, v = fy Y / Z + cy of
+  // camera_intrinsics in the optical frame (X right, Y down, Z ahead).
+  for (const auto& [w, h] : {std::pair{320, 240}, std::pair{160, 120}, std::pair{640, 360}}) {
+    CameraSpec c = camera();
+    c.width = w;
+    c.height = h;
+    c.pitch = 0.12;
+    const double alpha = kPi / 5, far = 60.0;
+    const CameraIntrinsics k = camera_intrinsics(c, alpha, far);
+    EXPECT_EQ(k.width, w);
+    EXPECT_EQ(k.height, h);
+    EXPECT_DOUBLE_EQ(k.fx, k.fy);
+    EXPECT_DOUBLE_EQ(k.far_plane, far);
+    const Pose pose{1.5, -2.0, 0.8};
+    const Eigen::Matrix4d view = robot_camera_view(pose, c);
+    const Eigen::Matrix4d proj = robot_camera_projection(c, alpha, far);
+    for (const Eigen::Vector3d& p :
+         {Eigen::Vector3d(4.0, 1.0, 0.0), Eigen::Vector3d(3.0, -0.5, 1.2),
+          Eigen::Vector3d(10.0, 6.0, 0.3), Eigen::Vector3d(2.6, -0.8, 0.05)}) {
+      const Eigen::Vector3d e = (view * p.homogeneous()).head<3>();
+      const double X = e.x(), Y = -e.y(), Z = -e.z();
+      ASSERT_GT(Z, c.near_plane);
+      const Eigen::Vector3d n = ndc(proj * view, p);
+      const double u = 0.5 * (n.x() + 1.0) * w - 0.5;
+      const double v = h - 0.5 * (n.y() + 1.0) * h - 0.5;  // rows from the top
+      EXPECT_NEAR(u, k.fx * X / Z + k.cx, 1e-9) << w << " x " << h;
+      EXPECT_NEAR(v, k.fy * Y / Z + k.cy, 1e-9) << w << " x " << h;
+    }
+  }
 }
 
 TEST(OverviewWindow, FramesTheDomainWithAMarginAndSquarePixels) {

@@ -1,6 +1,7 @@
-// Off-screen rendering: camera geometry against the pinhole model, golden images, the overview's
-// ground against its image, failure paths and determinism. Runs on whatever EGL offers; on
-// Mesa's llvmpipe the output is byte-stable, a GPU needs the goldens' tolerance.
+// Off-screen rendering: camera geometry and the body-id image against the pinhole model, golden
+// images, the overview's ground against its image, multisampling, failure paths and
+// determinism. Runs on whatever EGL offers; on Mesa's llvmpipe the output is byte-stable, a GPU
+// needs the goldens' tolerance.
 //
 // COVSIM_UPDATE_GOLDEN=1 rewrites tests/render/golden/*.png from this machine's output.
 #include "render/renderer.hpp"
@@ -83,6 +84,35 @@ float depth_at(const DepthImage& d, int col, int row) {
                   static_cast<std::size_t>(col)];
 }
 
+std::uint32_t id_at(const IdImage& ids, int col, int row) {
+  return ids.pixels[static_cast<std::size_t>(row) * static_cast<std::size_t>(ids.width) +
+                    static_cast<std::size_t>(col)];
+}
+
+// The mean column and the first and last rows of the pixels showing body `id`; n = 0: none.
+struct Silhouette {
+  int n = 0;
+  double mean_col = 0;
+  int top = 0, bottom = -1;
+};
+Silhouette silhouette(const IdImage& ids, std::uint32_t id, int row_lo = 0, int row_hi = -1) {
+  Silhouette s;
+  s.top = ids.height;
+  if (row_hi < 0) row_hi = ids.height - 1;
+  double sum = 0;
+  for (int row = row_lo; row <= row_hi; ++row) {
+    for (int col = 0; col < ids.width; ++col) {
+      if (id_at(ids, col, row) != id) continue;
+      ++s.n;
+      sum += col;
+      s.top = std::min(s.top, row);
+      s.bottom = std::max(s.bottom, row);
+    }
+  }
+  if (s.n > 0) s.mean_col = sum / s.n;
+  return s;
+}
+
 // ------------------------------------------------------------------------------------------------
 // Camera geometry: a thin marker cylinder in front of a robot at the origin heading +x.
 
@@ -104,10 +134,15 @@ class CameraGeometry : public ::testing::Test {
     scene_.sensing.alpha = kPi / 6;
   }
 
-  void render_marker(std::optional<Eigen::Vector2d> at, BgrImage& c, DepthImage& d) {
+  void render_marker(std::optional<Eigen::Vector2d> at, BgrImage& c, DepthImage& d,
+                     IdImage* ids = nullptr) {
     scene_.obstacles.clear();
     if (at) scene_.obstacles.push_back(Obstacle{*at, kMarkerR, kMarkerH});
-    renderer_->robot_camera(scene_, 0, c, &d);
+    renderer_->robot_camera(scene_, 0, c, &d, ids);
+  }
+  CameraIntrinsics intrinsics() const {
+    return camera_intrinsics(options(kW, kH, 64, 64).camera, scene_.sensing.alpha,
+                             camera_far_plane(scene_.domain, scene_.sensing.R));
   }
   static Eigen::Vector2d polar(double phi, double dist) {
     return {dist * std::cos(phi), dist * std::sin(phi)};
@@ -163,24 +198,23 @@ TEST_F(CameraGeometry, MarkerAppearsAtThePinholeColumnAndDepth) {
   }
 }
 
-TEST_F(CameraGeometry, MarkerOutsideTheConeOrBeyondRIsNotSeen) {
+TEST_F(CameraGeometry, MarkerOutsideTheConeIsNotSeen) {
   BgrImage empty, c;
   DepthImage empty_d, d;
   render_marker(std::nullopt, empty, empty_d);
-  const double alpha = scene_.sensing.alpha, R = scene_.sensing.R;
+  const double alpha = scene_.sensing.alpha;
   const double dist = 3.0, b = std::asin(kMarkerR / dist);
 
-  // Just inside each limit it is seen ...
-  for (const Eigen::Vector2d& at : {polar(alpha - b - 0.02, dist), polar(-(alpha - b - 0.02), dist),
-                                    polar(0.0, R - 0.05 + kMarkerR - 0.1)}) {
+  // Just inside each side of the cone it is seen ...
+  for (const Eigen::Vector2d& at :
+       {polar(alpha - b - 0.02, dist), polar(-(alpha - b - 0.02), dist)}) {
     render_marker(at, c, d);
     EXPECT_NE(c.pixels, empty.pixels)
         << "marker at (" << at.x() << ", " << at.y() << ") should be seen";
   }
   // ... and just outside it is not: the image equals the empty scene's byte for byte.
   for (const Eigen::Vector2d& at :
-       {polar(alpha + b + 0.01, dist), polar(-(alpha + b + 0.01), dist),
-        polar(0.0, R + kMarkerR + 0.05), polar(0.2, R / std::cos(0.2) + kMarkerR + 0.05)}) {
+       {polar(alpha + b + 0.01, dist), polar(-(alpha + b + 0.01), dist)}) {
     render_marker(at, c, d);
     EXPECT_EQ(c.pixels, empty.pixels)
         << "marker at (" << at.x() << ", " << at.y() << ") should not be seen";
@@ -189,6 +223,127 @@ TEST_F(CameraGeometry, MarkerOutsideTheConeOrBeyondRIsNotSeen) {
   // Nothing above the horizon in the empty scene: sky, depth 0.
   for (int row = 0; row < kH / 2 - 1; ++row) {
     for (int col = 0; col < kW; ++col) ASSERT_EQ(depth_at(empty_d, col, row), 0.0f);
+  }
+  // Below it the ground, out to the far plane, well beyond R: the level camera 0.5 m up sees
+  // the ground of row v at Z = 0.5 fy / (v - cy), or the sky where that lies beyond the far plane.
+  const double far = camera_far_plane(scene_.domain, scene_.sensing.R);
+  const CameraIntrinsics k = intrinsics();
+  float deepest = 0.0f;
+  for (int row = kH / 2; row < kH; ++row) {
+    const double z = 0.5 * k.fy / (row - k.cy);
+    const float got = depth_at(empty_d, kW / 2, row);
+    if (z > far * 1.001) {
+      EXPECT_EQ(got, 0.0f) << "row " << row << " Z " << z;
+    } else if (z < far * 0.999) {
+      EXPECT_NEAR(got, z, 1e-3 * z) << "row " << row;
+    }
+    deepest = std::max(deepest, got);
+  }
+  EXPECT_GT(deepest, 4 * scene_.sensing.R);
+}
+
+TEST_F(CameraGeometry, ObstacleBeyondRIsDrawnWhole) {
+  // A 1 m cylinder of radius 0.5 at 2.5 R straight ahead: all of it, from the ground to its
+  // top, at the rows the pinhole model gives, every pixel deeper than R.
+  const double R = scene_.sensing.R, dist = 2.5 * R, r = 0.5;
+  scene_.obstacles = {Obstacle{{dist, 0.0}, r, kMarkerH}};
+  BgrImage c;
+  DepthImage d;
+  IdImage ids;
+  renderer_->robot_camera(scene_, 0, c, &d, &ids);
+  const Silhouette sil = silhouette(ids, obstacle_body_id(1, 0));
+  ASSERT_GT(sil.n, 0) << "obstacle beyond R not drawn";
+  const CameraIntrinsics k = intrinsics();
+  // The camera sits level with the middle of the cylinder (0.5 m up): its top's front edge
+  // at Z = dist - r, 0.5 m above the axis; its base's front edge 0.5 m below.
+  const double z = dist - r;
+  EXPECT_NEAR(sil.top, k.cy - k.fy * 0.5 / z, 1.5);
+  EXPECT_NEAR(sil.bottom, k.cy + k.fy * 0.5 / z, 1.5);
+  EXPECT_NEAR(sil.mean_col, k.cx, 0.5);
+  for (int row = 0; row < kH; ++row) {
+    for (int col = 0; col < kW; ++col) {
+      if (id_at(ids, col, row) != obstacle_body_id(1, 0)) continue;
+      ASSERT_GT(depth_at(d, col, row), R) << "col " << col << " row " << row;
+      ASSERT_LT(depth_at(d, col, row), dist + r);
+    }
+  }
+}
+
+TEST_F(CameraGeometry, IdImageShowsEachBodyAtItsPinholeColumn) {
+  // A cylinder ahead to the left and another robot ahead to the right: each body's pixels
+  // carry its id, centred on the column u = fx X / Z + cx of its axis.
+  const Eigen::Vector2d cyl = polar(0.3, 3.0), other = polar(-0.25, 4.0);
+  scene_.obstacles = {Obstacle{cyl, 0.2, kMarkerH}};
+  scene_.robots.push_back(Pose{other.x(), other.y(), 1.0});
+  const CameraIntrinsics k = intrinsics();
+  DepthImage d;
+  IdImage ids;
+  renderer_->robot_sensor(scene_, 0, d, ids);
+  ASSERT_EQ(ids.width, kW);
+  ASSERT_EQ(ids.height, kH);
+  ASSERT_EQ(ids.pixels.size(), static_cast<std::size_t>(kW * kH));
+  // Optical frame of the level camera at the origin: X right (-y), Y down, Z ahead (+x).
+  const auto u_of = [&](const Eigen::Vector2d& p) { return k.fx * -p.y() / p.x() + k.cx; };
+  const auto v_of = [&](const Eigen::Vector2d& p, double height) {
+    return k.fy * (kMarkerH / 2.0 - height) / p.x() + k.cy;
+  };
+  // Rows through the middle of each body: the cylinder at 0.5 m, the chassis at 0.2 m.
+  const int cyl_row = static_cast<int>(std::lround(v_of(cyl, 0.5)));
+  const int bot_row = static_cast<int>(std::lround(v_of(other, 0.2)));
+  const Silhouette sc = silhouette(ids, obstacle_body_id(2, 0), cyl_row, cyl_row);
+  const Silhouette sr = silhouette(ids, robot_body_id(1), bot_row, bot_row);
+  ASSERT_GT(sc.n, 0);
+  ASSERT_GT(sr.n, 0);
+  EXPECT_NEAR(sc.mean_col, u_of(cyl), 1.0);
+  EXPECT_NEAR(sr.mean_col, u_of(other), 1.5);
+  // Its width: between the tangent bearings of a disc of radius 0.2 at 3 m.
+  const double b = std::asin(0.2 / 3.0);
+  EXPECT_NEAR(sc.n, k.fx * (std::tan(0.3 + b) - std::tan(0.3 - b)), 2.0);
+  // Depth where the ids say cylinder: its front, about 3 m - r along the ray.
+  const int col = static_cast<int>(std::lround(u_of(cyl)));
+  ASSERT_EQ(id_at(ids, col, cyl_row), obstacle_body_id(2, 0));
+  EXPECT_NEAR(depth_at(d, col, cyl_row), (3.0 - 0.2) * std::cos(0.3), 0.03);
+  // Only ground (0) and these two bodies anywhere; sky has id 0 and depth 0.
+  for (int row = 0; row < kH; ++row) {
+    for (int c = 0; c < kW; ++c) {
+      const std::uint32_t id = id_at(ids, c, row);
+      ASSERT_TRUE(id == 0 || id == robot_body_id(1) || id == obstacle_body_id(2, 0)) << id;
+      if (id != 0) {
+        ASSERT_GT(depth_at(d, c, row), 0.0f);
+      }
+    }
+  }
+  EXPECT_EQ(id_at(ids, kW / 2, 2), 0u);
+  EXPECT_EQ(depth_at(d, kW / 2, 2), 0.0f);
+}
+
+TEST_F(CameraGeometry, SensorDepthIsTheCameraDepth) {
+  scene_.obstacles = {Obstacle{polar(0.2, 3.0), 0.3, kMarkerH},
+                      Obstacle{polar(-0.1, 9.0), 0.6, 2.0}};
+  scene_.robots.push_back(Pose{2.5, -0.6, 0.4});
+  for (int samples : {1, 4}) {
+    SCOPED_TRACE("samples " + std::to_string(samples));
+    RenderOptions o = options(kW, kH, 64, 64);
+    o.camera.mount_x = 0.0;
+    o.camera.mount_z = kMarkerH / 2.0;
+    o.samples = samples;
+    Renderer r(o);
+    BgrImage c;
+    DepthImage camera_depth, sensor_depth;
+    IdImage camera_ids, sensor_ids;
+    r.robot_camera(scene_, 0, c, &camera_depth);
+    r.robot_sensor(scene_, 0, sensor_depth, sensor_ids);
+    ASSERT_EQ(sensor_depth.pixels.size(), camera_depth.pixels.size());
+    int bodies = 0;
+    for (std::size_t k = 0; k < sensor_ids.pixels.size(); ++k) {
+      if (sensor_ids.pixels[k] == 0) continue;
+      ++bodies;
+      ASSERT_EQ(sensor_depth.pixels[k], camera_depth.pixels[k]) << "pixel " << k;
+    }
+    EXPECT_GT(bodies, 1000);
+    EXPECT_EQ(sensor_depth.pixels, camera_depth.pixels) << "the ground and sky too";
+    r.robot_camera(scene_, 0, c, nullptr, &camera_ids);
+    EXPECT_EQ(camera_ids.pixels, sensor_ids.pixels);
   }
 }
 
@@ -203,12 +358,23 @@ TEST_F(CameraGeometry, OwnBodyDoesNotBlockTheCameraButOthersDo) {
   // A second robot 2 m ahead shows up in the centre, in its colour (red dominant).
   scene_.robots.push_back(Pose{2.3, 0.0, kPi / 2});
   scene_.robot_colours.push_back({0.9f, 0.1f, 0.1f});
-  r.robot_camera(scene_, 0, with_other, &d);
+  IdImage ids;
+  r.robot_camera(scene_, 0, with_other, &d, &ids);
   const int row = kH / 2 + 20;  // below the horizon: the other robot's chassis
   EXPECT_NEAR(depth_at(d, kW / 2, row), 2.3 - 0.4 - 0.3, 0.03);  // its front, seen from the mount
+  EXPECT_EQ(id_at(ids, kW / 2, row), robot_body_id(1));
   const std::size_t i = px(with_other, kW / 2, row);
-  EXPECT_GT(with_other.pixels[i + 2], with_other.pixels[i + 1] + 60);  // R well above G
-  EXPECT_GT(with_other.pixels[i + 2], with_other.pixels[i + 0] + 60);  // and above B
+  // Its side turned from the sun, in shade but red: R well above G and B.
+  EXPECT_GT(with_other.pixels[i + 2], with_other.pixels[i + 1] + 50);
+  EXPECT_GT(with_other.pixels[i + 2], with_other.pixels[i + 0] + 50);
+  // Each robot's own body is missing from its own id image, however close the others stand.
+  scene_.robots.push_back(Pose{-1.5, 0.0, 0.0});  // behind robot 0, looking at its back
+  for (std::size_t k = 0; k < scene_.robots.size(); ++k) {
+    r.robot_sensor(scene_, k, d, ids);
+    EXPECT_EQ(std::count(ids.pixels.begin(), ids.pixels.end(), robot_body_id(k)), 0) << k;
+  }
+  EXPECT_GT(std::count(ids.pixels.begin(), ids.pixels.end(), robot_body_id(0)), 100)
+      << "robot 2 sees robot 0";
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -222,7 +388,8 @@ struct GoldenScene {
     scene.domain = {0, 0, 10, 8};
     scene.robots = {Pose{3.0, 3.0, 0.3}, Pose{6.5, 4.5, 2.6}};
     scene.robot_colours = {{0.12f, 0.47f, 0.71f}, {0.84f, 0.15f, 0.16f}};
-    scene.obstacles = {Obstacle{{5.5, 3.2}, 0.5, 1.2}};
+    // Robot 0 (at 3, 3 heading 0.3) sees the first inside R, the second beyond it.
+    scene.obstacles = {Obstacle{{5.5, 3.2}, 0.5, 1.2}, Obstacle{{9.2, 6.0}, 0.4, 1.5}};
     scene.sensing.R = 6.0;
     scene.sensing.alpha = kPi / 6;
     scene.waypoints = {{8.5, 6.5}};
@@ -232,7 +399,7 @@ struct GoldenScene {
     for (int r = 0; r < ny; ++r) {
       for (int c = 0; c < nx; ++c) {
         const std::size_t i = (static_cast<std::size_t>(r) * nx + static_cast<std::size_t>(c)) * 3;
-        const bool dark = ((r / 2) + (c / 2)) % 2 == 0;  // 1 m squares
+        const bool dark = ((r / 4) + (c / 4)) % 2 == 0;  // 2 m squares: the 1 m grid shows
         const std::array<std::uint8_t, 3> a = dark ? std::array<std::uint8_t, 3>{120, 60, 30}
                                                    : std::array<std::uint8_t, 3>{200, 220, 230};
         std::copy(a.begin(), a.end(), checker.pixels.begin() + static_cast<std::ptrdiff_t>(i));
@@ -500,11 +667,91 @@ TEST(RendererFailure, BadResolutionNamesTheSetting) {
   }
 }
 
+TEST(RendererFailure, BadSamplesAreNamed) {
+  for (int n : {0, 17, -4}) {
+    RenderOptions o = options(32, 32, 32, 32);
+    o.samples = n;
+    try {
+      Renderer r(o);
+      ADD_FAILURE() << "accepted samples = " << n;
+    } catch (const RenderError& e) {
+      EXPECT_NE(
+          std::string(e.what()).find("samples = " + std::to_string(n) + ": must be in [1, 16]"),
+          std::string::npos)
+          << e.what();
+    }
+  }
+}
+
+TEST(RendererSamples, ClampedToTheDeviceAndReported) {
+  for (int n : {1, 2, 4, 16}) {
+    RenderOptions o = options(32, 32, 32, 32);
+    o.samples = n;
+    Renderer r(o);
+    EXPECT_GE(r.samples(), 1) << n;
+    EXPECT_LE(r.samples(), n == 1 ? 1 : 16) << n;
+    if (n == 1) {
+      EXPECT_EQ(r.samples(), 1);
+    }
+    std::printf("samples %d: got %d\n", n, r.samples());
+  }
+}
+
+TEST(RendererSamples, MultisamplingBlendsEdgesOnly) {
+  // A robot camera at 1 and 4 samples: pixels whose 3 x 3 neighbourhood shows one body (or
+  // only ground and sky) barely change, edge pixels do; the 4-sample image has colours
+  // between a body's and its background's that the 1-sample one lacks.
+  GoldenScene g;
+  BgrImage one, four;
+  IdImage ids;
+  DepthImage d;
+  for (int n : {1, 4}) {
+    RenderOptions o = options(160, 120, 32, 32);
+    o.samples = n;
+    Renderer r(o);
+    if (n > 1 && r.samples() == 1) GTEST_SKIP() << "no multisampling on " << r.gl_renderer();
+    r.robot_camera(g.scene, 0, n == 1 ? one : four, &d, &ids);
+  }
+  ASSERT_EQ(one.pixels.size(), four.pixels.size());
+  int interior_changed = 0, edge_changed = 0, interior = 0;
+  for (int row = 1; row < ids.height - 1; ++row) {
+    for (int col = 1; col < ids.width - 1; ++col) {
+      bool uniform = true;
+      for (int dr = -1; dr <= 1; ++dr) {
+        for (int dc = -1; dc <= 1; ++dc)
+          uniform &= id_at(ids, col + dc, row + dr) == id_at(ids, col, row);
+      }
+      const std::size_t k = px(one, col, row);
+      int diff = 0;
+      for (int ch = 0; ch < 3; ++ch)
+        diff = std::max(diff, std::abs(one.pixels[k + ch] - four.pixels[k + ch]));
+      if (uniform && id_at(ids, col, row) != 0) {
+        ++interior;
+        interior_changed += diff > 8;
+      } else if (!uniform) {
+        edge_changed += diff > 8;
+      }
+    }
+  }
+  EXPECT_GT(interior, 500);
+  EXPECT_LT(interior_changed, interior / 50) << "multisampling changed the inside of bodies";
+  EXPECT_GT(edge_changed, 20) << "multisampling left the bodies' edges as they were";
+}
+
 TEST(RendererFailure, BadFrameInputsAreNamed) {
   Renderer r(options(32, 32, 32, 32));
   GoldenScene g;
   BgrImage c;
   EXPECT_THROW(r.robot_camera(g.scene, 2, c, nullptr), RenderError);
+  DepthImage d;
+  IdImage ids;
+  try {
+    r.robot_sensor(g.scene, 2, d, ids);
+    ADD_FAILURE() << "robot_sensor accepted robot 2 of 2";
+  } catch (const RenderError& e) {
+    EXPECT_NE(std::string(e.what()).find("robot_sensor: robot 2 of 2"), std::string::npos)
+        << e.what();
+  }
   const BgrImage short_image{20, 16, std::vector<std::uint8_t>(10)};
   RenderScene s = g.scene;
   s.overview_ground = &short_image;
@@ -522,17 +769,21 @@ TEST(RendererFailure, BadFrameInputsAreNamed) {
 TEST(RendererDeterminism, SameSceneSameBytes) {
   GoldenScene g;
   RenderOptions o = options(160, 120, 128, 128);
+  o.samples = 4;
   BgrImage a, b, c, ov_a, ov_b;
   DepthImage da, db;
+  IdImage ia, ib;
   {
     Renderer r(o);
-    r.robot_camera(g.scene, 0, a, &da);
+    r.robot_camera(g.scene, 0, a, &da, &ia);
     r.overview(g.scene, ov_a);
     r.robot_camera(g.scene, 1, c, nullptr);  // something else in between
-    r.robot_camera(g.scene, 0, b, &db);
+    r.robot_sensor(g.scene, 1, db, ib);
+    r.robot_camera(g.scene, 0, b, &db, &ib);
     r.overview(g.scene, ov_b);
     EXPECT_EQ(a.pixels, b.pixels);
     EXPECT_EQ(da.pixels, db.pixels);
+    EXPECT_EQ(ia.pixels, ib.pixels);
     EXPECT_EQ(ov_a.pixels, ov_b.pixels);
   }
   Renderer fresh(o);  // and from a fresh context, two renderers alive at once
