@@ -34,6 +34,8 @@ layout(location = 2) in vec3 a_colour;
 uniform mat4 u_view_proj;
 uniform mat4 u_model;
 uniform mat3 u_normal_matrix;
+// The colour and id passes share this shader: invariant, they rasterise the same depths.
+invariant gl_Position;
 out vec3 v_world;
 out vec3 v_normal;
 out vec3 v_colour;
@@ -64,6 +66,7 @@ const char* const kGroundVs = R"(#version 330 core
 layout(location = 0) in vec2 a_unit;
 uniform mat4 u_view_proj;
 uniform vec4 u_extent;
+invariant gl_Position;
 out vec2 v_xy;
 void main() {
   v_xy = mix(u_extent.xy, u_extent.zw, a_unit);

@@ -28,7 +28,8 @@ extern const ShaderSource kSkyShader;
 /// Flat-coloured triangles: footprint outlines and waypoint markers.
 extern const ShaderSource kLineShader;
 /// Meshes and the ground writing u_id into an unsigned-integer target (the body-id image).
-/// Their vertex shaders are the colour pass's, so both passes rasterise the same depths.
+/// Their vertex shaders are the colour pass's, with an invariant gl_Position, so both passes
+/// rasterise the same depths.
 extern const ShaderSource kMeshIdShader;
 extern const ShaderSource kGroundIdShader;
 
