@@ -1,14 +1,21 @@
 #include "io/video.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <iterator>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "io/heatmap.hpp"
 
@@ -142,37 +149,142 @@ TEST_F(DepthPngTest, ReadRejectsColourImagesAndMissingFiles) {
   EXPECT_TRUE(contains(msg, "none.png")) << msg;
 }
 
+// ISO base media (MP4) boxes: type and payload range, read from the file's bytes.
+struct Box {
+  std::string type;
+  std::size_t begin = 0;  // payload
+  std::size_t end = 0;
+};
+
+std::uint64_t big_endian(const std::string& d, std::size_t at, int bytes) {
+  std::uint64_t v = 0;
+  for (int i = 0; i < bytes; ++i) v = (v << 8) | static_cast<unsigned char>(d[at + i]);
+  return v;
+}
+
+// The boxes directly inside d[begin, end); stops at a box that runs past the end.
+std::vector<Box> boxes(const std::string& d, std::size_t begin, std::size_t end) {
+  std::vector<Box> out;
+  std::size_t at = begin;
+  while (at + 8 <= end) {
+    std::uint64_t size = big_endian(d, at, 4);
+    std::size_t header = 8;
+    if (size == 1) {
+      size = big_endian(d, at + 8, 8);
+      header = 16;
+    } else if (size == 0) {
+      size = end - at;
+    }
+    if (size < header || at + size > end) break;
+    out.push_back({d.substr(at + 4, 4), at + header, static_cast<std::size_t>(at + size)});
+    at += static_cast<std::size_t>(size);
+  }
+  return out;
+}
+
+std::string read_all(const fs::path& f) {
+  std::ifstream in(f, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+std::optional<Box> child(const std::string& d, const Box& parent, const std::string& type) {
+  for (const Box& b : boxes(d, parent.begin, parent.end)) {
+    if (b.type == type) return b;
+  }
+  return std::nullopt;
+}
+
+// What an MP4's moov says: the movie's duration in seconds and the (first) track's size.
+struct Mp4Facts {
+  std::vector<std::string> top;  // top-level box types in file order
+  double duration_s = -1.0;
+  int width = 0;
+  int height = 0;
+};
+
+Mp4Facts mp4_facts(const fs::path& f) {
+  const std::string d = read_all(f);
+  Mp4Facts r;
+  const std::vector<Box> top = boxes(d, 0, d.size());
+  const Box* moov = nullptr;
+  for (const Box& b : top) {
+    r.top.push_back(b.type);
+    if (b.type == "moov") moov = &b;
+  }
+  if (moov == nullptr) return r;
+  const std::vector<Box> in_moov = boxes(d, moov->begin, moov->end);
+  for (const Box& b : in_moov) {
+    if (b.type == "mvhd") {
+      const bool v1 = d[b.begin] == 1;
+      const std::size_t ts_at = b.begin + (v1 ? 20 : 12);
+      const double timescale = static_cast<double>(big_endian(d, ts_at, 4));
+      const double duration = static_cast<double>(big_endian(d, ts_at + 4, v1 ? 8 : 4));
+      r.duration_s = duration / timescale;
+    }
+    if (b.type == "trak" && r.width == 0) {
+      const std::optional<Box> tkhd = child(d, b, "tkhd");
+      if (!tkhd) continue;
+      const std::size_t wh_at = tkhd->begin + (d[tkhd->begin] == 1 ? 88 : 76);
+      r.width = static_cast<int>(big_endian(d, wh_at, 4) >> 16);  // 16.16 fixed point
+      r.height = static_cast<int>(big_endian(d, wh_at + 4, 4) >> 16);
+    }
+  }
+  return r;
+}
+
+fs::path partial_of(const fs::path& video) { return fs::path(video.string() + ".partial"); }
+
 TEST_F(VideoFileTest, MovingSquareWritesAndVerifies) {
   VideoFile video(root_ / "video" / "robots.mp4", 160, 120, 10.0);
-  const std::string codec = video.codec();
-  EXPECT_TRUE(codec == "avc1" || codec == "mp4v" || codec == "MJPG") << codec;
-  EXPECT_EQ(video.path().extension(), codec == "MJPG" ? ".avi" : ".mp4");
+  // Debian's libavcodec carries libx264: the first choice opens.
+  EXPECT_EQ(video.codec(), "avc1");
+  EXPECT_EQ(video.backend(), "libx264");
+  EXPECT_EQ(video.path(), root_ / "video" / "robots.mp4");
   EXPECT_EQ(video.encoded_width(), 160);
   EXPECT_EQ(video.encoded_height(), 120);
   for (int k = 0; k < 20; ++k) {
     video.write(square_frame(160, 120, 6 * k, 4 * k));
   }
   EXPECT_EQ(video.frames(), 20);
+  // Until close() the file exists only under its partial name.
+  EXPECT_FALSE(fs::exists(video.path()));
+  EXPECT_TRUE(fs::exists(partial_of(video.path())));
   video.close();
   EXPECT_TRUE(video.closed());
   EXPECT_NO_THROW(video.close());
-  // A fallback (codec != avc1) says so; a verified first choice says nothing.
-  EXPECT_EQ(video.warning().empty(), codec == "avc1") << video.warning();
+  EXPECT_TRUE(video.warning().empty()) << video.warning();
+  EXPECT_FALSE(fs::exists(partial_of(video.path())));
   EXPECT_GT(fs::file_size(video.path()), 0u);
   EXPECT_EQ(count_video_frames(video.path()), 20);
+  const Mp4Facts mp4 = mp4_facts(video.path());
+  EXPECT_EQ(mp4.width, 160);
+  EXPECT_EQ(mp4.height, 120);
+  EXPECT_NEAR(mp4.duration_s, 2.0, 0.1);
   EXPECT_THROW(video.write(square_frame(160, 120, 0, 0)), std::runtime_error);  // closed
-  std::cout << "codec " << codec << " via " << video.backend() << ", "
-            << fs::file_size(video.path()) << " bytes"
-            << (video.warning().empty() ? "" : ", warning: " + video.warning()) << "\n";
+  std::cout << "codec " << video.codec() << " via " << video.backend() << ", "
+            << fs::file_size(video.path()) << " bytes\n";
 }
 
 TEST_F(VideoFileTest, FirstChoiceOfCodecIsTriedFirst) {
-  VideoFile video(root_ / "mp4v.mp4", 64, 48, 10.0, "mp4v");
-  EXPECT_EQ(video.codec(), "mp4v");  // Debian's OpenCV has it; the fallback codec
+  VideoFile mp4v(root_ / "mp4v.mp4", 64, 48, 10.0, "mp4v");
+  EXPECT_EQ(mp4v.codec(), "mp4v");
+  EXPECT_EQ(mp4v.backend(), "mpeg4");
   const BgrImage img = square_frame(64, 48, 3, 3);
-  for (int k = 0; k < 5; ++k) video.write(img);
-  video.close();
-  EXPECT_EQ(count_video_frames(video.path()), 5);
+  for (int k = 0; k < 5; ++k) mp4v.write(img);
+  mp4v.close();
+  EXPECT_TRUE(mp4v.warning().empty()) << mp4v.warning();
+  EXPECT_EQ(count_video_frames(mp4v.path()), 5);
+  // Motion-JPEG goes into .avi whatever the name asked, and takes odd sizes as they are.
+  VideoFile mjpg(root_ / "mjpg.mp4", 63, 47, 10.0, "MJPG");
+  EXPECT_EQ(mjpg.codec(), "MJPG");
+  EXPECT_EQ(mjpg.path(), root_ / "mjpg.avi");
+  EXPECT_EQ(mjpg.encoded_width(), 63);
+  EXPECT_EQ(mjpg.encoded_height(), 47);
+  for (int k = 0; k < 4; ++k) mjpg.write(square_frame(63, 47, k, k));
+  mjpg.close();
+  EXPECT_TRUE(mjpg.warning().empty()) << mjpg.warning();
+  EXPECT_EQ(count_video_frames(mjpg.path()), 4);
+  EXPECT_FALSE(fs::exists(root_ / "mjpg.mp4"));
   EXPECT_TRUE(contains(error_of([&] { VideoFile bad(root_ / "x.mp4", 64, 48, 10.0, "divx"); }),
                        "unknown codec 'divx'"));
 }
@@ -192,18 +304,134 @@ TEST_F(VideoFileTest, WrongFrameThrowsNamingFile) {
 }
 
 TEST_F(VideoFileTest, OddSizeIsPaddedForMp4) {
-  VideoFile video(root_ / "odd.mp4", 161, 121, 10.0);
-  if (video.codec() == "MJPG") {
-    EXPECT_EQ(video.encoded_width(), 161);
-  } else {
-    EXPECT_EQ(video.encoded_width(), 162);
-    EXPECT_EQ(video.encoded_height(), 122);
+  for (const char* codec : {"avc1", "mp4v"}) {
+    VideoFile video(root_ / (std::string(codec) + ".mp4"), 161, 121, 10.0, codec);
+    EXPECT_EQ(video.width(), 161);
+    EXPECT_EQ(video.encoded_width(), 162) << codec;
+    EXPECT_EQ(video.encoded_height(), 122) << codec;
+    for (int k = 0; k < 3; ++k) video.write(square_frame(161, 121, 10 * k, 0));
+    video.close();
+    EXPECT_TRUE(video.warning().empty()) << video.warning();
+    EXPECT_EQ(count_video_frames(video.path()), 3) << codec;
+    const Mp4Facts mp4 = mp4_facts(video.path());
+    EXPECT_EQ(mp4.width, 162) << codec;
+    EXPECT_EQ(mp4.height, 122) << codec;
   }
-  for (int k = 0; k < 3; ++k) {
-    video.write(square_frame(161, 121, 10 * k, 0));
+}
+
+TEST_F(VideoFileTest, Mp4IndexComesFirst) {
+  for (const char* codec : {"avc1", "mp4v"}) {
+    VideoFile video(root_ / (std::string(codec) + ".mp4"), 96, 64, 10.0, codec);
+    for (int k = 0; k < 30; ++k) video.write(square_frame(96, 64, 2 * k, k));
+    video.close();
+    const std::vector<std::string> top = mp4_facts(video.path()).top;
+    ASSERT_GE(top.size(), 3u) << codec;
+    EXPECT_EQ(top[0], "ftyp") << codec;
+    EXPECT_EQ(top[1], "moov") << codec;  // fast start: the index before the media data
+    const auto mdat = std::find(top.begin(), top.end(), "mdat");
+    EXPECT_NE(mdat, top.end()) << codec;
+    EXPECT_EQ(std::count(top.begin(), top.end(), "moov"), 1) << codec;
   }
-  video.close();
-  EXPECT_EQ(count_video_frames(video.path()), 3);
+}
+
+TEST_F(VideoFileTest, FractionalFrameRatesLastFramesOverFps) {
+  struct Case {
+    double fps;
+    int frames;
+  };
+  for (const Case c : {Case{0.5, 4}, Case{2.5, 10}, Case{29.97, 30}, Case{240.0, 48}}) {
+    for (const char* codec : {"avc1", "mp4v"}) {
+      VideoFile video(root_ / "rate.mp4", 64, 48, c.fps, codec);
+      EXPECT_EQ(video.fps(), c.fps);
+      for (int k = 0; k < c.frames; ++k) video.write(square_frame(64, 48, k, k));
+      video.close();
+      const double expected = c.frames / c.fps;
+      EXPECT_NEAR(mp4_facts(video.path()).duration_s, expected, 1.0 / c.fps)
+          << codec << " at " << c.fps << " fps";
+      EXPECT_EQ(count_video_frames(video.path()), c.frames) << codec << " at " << c.fps;
+    }
+  }
+}
+
+TEST_F(VideoFileTest, GoneWithoutCloseLeavesNoFile) {
+  const fs::path file = root_ / "dropped.mp4";
+  {
+    VideoFile video(file, 64, 48, 10.0);
+    for (int k = 0; k < 12; ++k) video.write(square_frame(64, 48, k, k));
+  }
+  EXPECT_FALSE(fs::exists(file));
+  EXPECT_FALSE(fs::exists(partial_of(file)));
+  // Moved onto, the open file goes too; the moved one carries on.
+  VideoFile a(root_ / "a.mp4", 64, 48, 10.0);
+  VideoFile b(root_ / "b.mp4", 64, 48, 10.0);
+  a.write(square_frame(64, 48, 0, 0));
+  b.write(square_frame(64, 48, 0, 0));
+  a = std::move(b);
+  a.write(square_frame(64, 48, 1, 1));
+  a.close();
+  EXPECT_EQ(a.path(), root_ / "b.mp4");
+  EXPECT_EQ(count_video_frames(root_ / "b.mp4"), 2);
+  EXPECT_FALSE(fs::exists(root_ / "a.mp4"));
+  EXPECT_FALSE(fs::exists(partial_of(root_ / "a.mp4")));
+}
+
+// A full disk, as the encoder's thread meets it: a file size limit of 64 KiB (in a child
+// process, so that the limit stays there) while frames of noise, which hardly compress, go in.
+// The error comes back from write() or close(), naming the file; nothing is left behind.
+void write_until_the_disk_is_full(const fs::path& file) {
+  rlimit limit{64 * 1024, 64 * 1024};
+  std::signal(SIGXFSZ, SIG_IGN);  // write() fails with EFBIG instead of killing the process
+  if (setrlimit(RLIMIT_FSIZE, &limit) != 0) std::_Exit(3);
+  BgrImage noise{320, 240, std::vector<std::uint8_t>(320 * 240 * 3)};
+  std::uint32_t x = 12345;
+  std::string from_write, from_close;
+  {
+    VideoFile video(file, 320, 240, 10.0);
+    for (int k = 0; k < 200 && from_write.empty(); ++k) {
+      for (std::uint8_t& v : noise.pixels) {
+        x = x * 1664525u + 1013904223u;
+        v = static_cast<std::uint8_t>(x >> 24);
+      }
+      from_write = error_of([&] { video.write(noise); });
+    }
+    from_close = error_of([&] { video.close(); });
+  }
+  std::fprintf(stderr, "write: %s\nclose: %s\n", from_write.c_str(), from_close.c_str());
+  const bool named = contains(from_close, file.string()) &&
+                     (from_write.empty() || contains(from_write, file.string()));
+  const bool said = contains(from_close, "encoder failed at frame");
+  const bool gone = !fs::exists(file) && !fs::exists(partial_of(file));
+  std::_Exit(named && said && gone ? 0 : 1);
+}
+
+TEST_F(VideoFileTest, EncoderErrorSurfacesNamingFileAndLeavesNothing) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  const fs::path file = root_ / "full.mp4";
+  EXPECT_EXIT(write_until_the_disk_is_full(file), ::testing::ExitedWithCode(0),
+              "close: cannot finish video .*full\\.mp4.*: the encoder failed at frame");
+}
+
+TEST_F(VideoFileTest, BadRateOrSizeIsRefusedAtOpening) {
+  const fs::path file = root_ / "bad.mp4";
+  for (double fps : {0.0, -1.0, 240.5, std::numeric_limits<double>::quiet_NaN(),
+                     std::numeric_limits<double>::infinity()}) {
+    const std::string msg = error_of([&] { VideoFile v(file, 64, 48, fps); });
+    EXPECT_TRUE(contains(msg, "fps")) << fps << ": " << msg;
+    EXPECT_THROW(VideoFile(file, 64, 48, fps), std::invalid_argument) << fps;
+  }
+  EXPECT_NO_THROW(VideoFile(file, 64, 48, 240.0));
+  // Beyond libx264's 16384 a side, and beyond H.264's largest level (139,264 macroblocks).
+  for (const auto& [w, h] : {std::pair{16386, 16}, std::pair{16, 20000}, std::pair{8192, 8192}}) {
+    const std::string msg = error_of([&, w = w, h = h] { VideoFile v(file, w, h, 10.0); });
+    EXPECT_TRUE(contains(msg, std::to_string(w) + "x" + std::to_string(h))) << msg;
+    EXPECT_TRUE(contains(msg, file.string())) << msg;
+    EXPECT_THROW(VideoFile(file, w, h, 10.0), std::invalid_argument);
+  }
+  // MPEG-4 part 2 stops at 8190 a side (FFmpeg's encoder); Motion-JPEG does not.
+  EXPECT_THROW(VideoFile(file, 8192, 16, 10.0, "mp4v"), std::invalid_argument);
+  EXPECT_THROW(VideoFile(file, 0, 120, 10.0), std::invalid_argument);
+  EXPECT_FALSE(fs::exists(file));
+  EXPECT_FALSE(fs::exists(partial_of(file)));
 }
 
 TEST_F(VideoFileTest, UnwritablePathThrowsNamingIt) {
@@ -218,8 +446,7 @@ TEST_F(VideoFileTest, UnwritablePathThrowsNamingIt) {
   EXPECT_TRUE(contains(all, (root_ / "dir.mp4").string())) << all;
   for (const char* c : {"avc1", "mp4v", "MJPG"}) EXPECT_TRUE(contains(all, c)) << all;
   EXPECT_TRUE(fs::is_directory(root_ / "dir.mp4"));  // left alone
-  EXPECT_THROW(VideoFile(root_ / "v.mp4", 0, 120, 10.0), std::invalid_argument);
-  EXPECT_THROW(VideoFile(root_ / "v.mp4", 160, 120, 0.0), std::invalid_argument);
+  EXPECT_FALSE(fs::exists(partial_of(root_ / "dir.mp4")));
   EXPECT_THROW(count_video_frames(root_ / "none.mp4"), std::runtime_error);
 }
 
