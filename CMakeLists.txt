@@ -33,13 +33,15 @@ endif()
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(Threads REQUIRED)
 find_package(assimp REQUIRED)
 find_package(PkgConfig REQUIRED)
 # Debian's BulletConfig.cmake is broken; pkg-config carries the right flags. The single-
 # precision build is chosen on purpose (see src/world/bullet_convert.hpp).
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)
+# Videos are encoded through FFmpeg's libraries directly (src/io/video.cpp).
+pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libswscale libavutil)
 set(OpenGL_GL_PREFERENCE GLVND)
 find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
 
@@ -59,9 +61,11 @@ add_library(covsim_core STATIC
   src/core/supervisor.cpp
   src/core/uncovered_search.cpp
   src/core/team.cpp
+  src/core/visibility.cpp
   src/core/work_pool.cpp
   src/core/disc_grid.cpp
   src/core/neighbour_grid.cpp
+  src/core/perception.cpp
   src/core/statistics.cpp)
 target_include_directories(covsim_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
   $<INSTALL_INTERFACE:include/covsim>)
@@ -87,8 +91,9 @@ add_library(covsim_render STATIC
   src/render/renderer.cpp)
 target_link_libraries(covsim_render PUBLIC covsim_core PRIVATE covsim_warnings OpenGL::OpenGL OpenGL::EGL)
 
-# io: scene files, logs, images, plots. yaml-cpp, nlohmann-json and OpenCV live here only;
-# nlohmann-json is header-only, so the installed library does not ask consumers for it.
+# io: scene files, logs, images, plots, videos. yaml-cpp, nlohmann-json, OpenCV and libav
+# (FFmpeg's libraries) live here only; nlohmann-json is header-only, so the installed library
+# does not ask consumers for it.
 add_library(covsim_io STATIC
   src/io/yaml_fields.cpp
   src/io/scene_keys.cpp
@@ -113,7 +118,7 @@ add_library(covsim_io STATIC
   src/io/report_plots.cpp)
 target_link_libraries(covsim_io PUBLIC covsim_core PRIVATE covsim_warnings yaml-cpp assimp::assimp
   $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
-  opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)
+  opencv_core opencv_imgproc opencv_imgcodecs PkgConfig::LIBAV)
 # The default meshes are found through the asset search path (src/io/assets.hpp): in the
 # build tree at <build>/assets, copied here on every build.
 add_custom_target(covsim_assets ALL
@@ -126,6 +131,7 @@ target_include_directories(covsim_io SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 add_library(covsim_app STATIC
   src/app/simulation.cpp
   src/app/frames.cpp
+  src/app/camera_perception.cpp
   src/app/run.cpp
   src/app/resources.cpp
   src/app/state_check.cpp

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -19,6 +20,7 @@
 #include "app/run.hpp"
 #include "app/simulation.hpp"
 #include "core/team.hpp"
+#include "io/frame_panels.hpp"
 #include "io/mesh_loader.hpp"
 #include "io/scene.hpp"
 #include "io/video.hpp"
@@ -145,6 +147,96 @@ BENCHMARK(BM_FootprintCellsBusy)
     ->Unit(benchmark::kMicrosecond)
     ->UseRealTime();
 
+std::string obstacle_course() {
+  return std::string(COVSIM_SOURCE_DIR) + "/scenes/obstacle_course.yaml";
+}
+
+// The footprint pass on scenes/obstacle_course.yaml's six robots and eight cylinders, blind,
+// with occlusion (sensing.occlusion and occluded_by_robots: the visible runs of each row) and
+// blind with the audit's seen map, stepped in turn on the same poses (the start placement, each
+// robot turning a full circle in 126 steps), 1 thread, dt so small that nothing is covered. The
+// iteration's time is the three passes'; the counters give each one's CPU time per step (the
+// thread's own, so that other processes on the machine do not weigh on one pass more than on
+// another) and the ratios.
+void BM_FootprintCellsOcclusion(benchmark::State& state) {
+  const Scene s = load_scene(obstacle_course());
+  const Grid g = make_grid(s.domain, s.grid_resolution);
+  const OcclusionParams op{true, s.profile.body_radius, s.render.camera.mount_x};
+  const std::size_t n = s.robots.size();
+  CoverageTeam blind(g, s.obstacles, n, s.sensing, s.coverage, s.law_map);
+  CoverageTeam occluded(g, s.obstacles, n, s.sensing, s.coverage, s.law_map);
+  occluded.set_occlusion(s.obstacles, op, OcclusionUse::footprint);
+  CoverageTeam audited(g, s.obstacles, n, s.sensing, s.coverage, s.law_map);
+  audited.set_occlusion(s.obstacles, op, OcclusionUse::audit);
+  std::vector<Pose> poses = s.robots;
+  double t_blind = 0.0, t_occluded = 0.0, t_audit = 0.0;
+  std::int64_t cells_blind = 0, cells_occluded = 0, steps = 0;
+  const auto cpu_s = [] {
+    timespec t{};
+    ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+  };
+  const auto timed = [&](CoverageTeam& team, const std::vector<Pose>& q, double& acc) {
+    const double t0 = cpu_s();
+    team.step(q, 1e-6, 1);
+    acc += cpu_s() - t0;
+  };
+  for (auto _ : state) {
+    timed(blind, poses, t_blind);
+    timed(occluded, poses, t_occluded);
+    timed(audited, poses, t_audit);
+    for (std::size_t i = 0; i < n; ++i) {
+      cells_blind += blind.sums(i).cells_visited;
+      cells_occluded += occluded.sums(i).cells_visited;
+      poses[i].theta = wrap_angle(poses[i].theta + 0.05);
+    }
+    ++steps;
+  }
+  const double per = 1e6 / static_cast<double>(std::max<std::int64_t>(1, steps));
+  state.counters["blind_us"] = t_blind * per;
+  state.counters["occluded_us"] = t_occluded * per;
+  state.counters["audit_us"] = t_audit * per;
+  state.counters["occluded_ratio"] = t_occluded / t_blind;
+  state.counters["audit_ratio"] = t_audit / t_blind;
+  state.counters["cells_seen"] = static_cast<double>(cells_occluded) /
+                                 static_cast<double>(std::max<std::int64_t>(1, cells_blind));
+}
+BENCHMARK(BM_FootprintCellsOcclusion)->Unit(benchmark::kMicrosecond)->UseRealTime();
+
+// scenes/obstacle_course.yaml run blind until covered (E <= 0.1 %, as `covsim run` stops),
+// with the audit's seen map beside it: the fraction of D that the blind global map calls
+// covered (Q >= C*) but that no camera saw, at the end and at 100 s. Arg: 1 = the cameras'
+// view is blocked by the other robots too.
+void BM_OcclusionAudit(benchmark::State& state) {
+  const bool robots = state.range(0) != 0;
+  const Scene scene =
+      load_scene(obstacle_course(), {{"sensing.occluded_by_robots", robots ? "true" : "false"}});
+  double at_100 = 0.0, at_end = 0.0, E = 0.0, sim_s = 0.0;
+  for (auto _ : state) {
+    Simulation sim(scene, 1);
+    sim.audit_occlusion();
+    while (sim.time() < scene.duration - 1e-9 && sim.global_error() > scene.covered_threshold) {
+      sim.step();
+      if (sim.steps() == static_cast<std::int64_t>(std::lround(100.0 / scene.dt)))
+        at_100 = sim.team().unseen_covered_fraction();
+    }
+    at_end = sim.team().unseen_covered_fraction();
+    E = sim.global_error();
+    sim_s = sim.time();
+  }
+  state.counters["unseen_covered_at_100s"] = at_100;
+  state.counters["unseen_covered_at_end"] = at_end;
+  state.counters["E_end"] = E;
+  state.counters["sim_s"] = sim_s;
+}
+BENCHMARK(BM_OcclusionAudit)
+    ->Arg(0)
+    ->Arg(1)
+    ->ArgName("robots")
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime()
+    ->Iterations(1);
+
 // The paper scene with the supervisor, no file output: simulated seconds per wall second, in
 // the Bullet world (kinematic = 0) or the kinematic one (1). span = 0 runs until E <= 1 %
 // (as `covsim run` does); span = 200 runs exactly the first 200 s, where E is still above
@@ -246,18 +338,23 @@ BENCHMARK(BM_WorldSecond)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
-// Five robot cameras at 320 x 240 in the paper scene's first pose. encode 0: bare render
-// and readback (depth 1: of the depth image too); 1: the full path of a run, render, readback,
-// mosaic and H.264 encoding of video/robots.mp4 on this thread; 2: the same with MPEG-4 part 2
-// (mp4v). Frames/s counts camera frames.
+// Five robot cameras at 320 x 240 from the paper scene's first pose, turning, three ways in
+// each iteration, so that all three meet the same machine: bare render and readback (depth 1:
+// of the depth image too) at the scene's render.samples; the full path of a run, render,
+// readback, labelled mosaic and VideoFile::write into a 978 x 516 video (encoded on the video's own
+// thread; codec 0: H.264, 1: mp4v); and the encoder alone, writing the same mosaics, rendered
+// before the timing. A way is 100 mosaics (500 camera frames, 10 s of video at 10 Hz), the video
+// closed (drained, finished, verified) inside its time. Counters: camera frames/s of each way,
+// full_vs_bare and full_vs_encoder (the targets: full >= 70 % of bare, or >= 90 % of the encoder
+// where it is the slower), each way's CPU ms per mosaic, the video's kB per 10 s.
 void BM_RobotCameras(benchmark::State& state) {
-  const bool encode = state.range(0) != 0;
-  const char* codec = state.range(0) == 2 ? "mp4v" : "avc1";
+  const char* codec = state.range(0) == 1 ? "mp4v" : "avc1";
   const bool with_depth = state.range(1) != 0;
   const Scene scene = load_scene(paper_scene());
   RenderOptions opt;
   opt.robot_mesh = load_mesh(scene.robot_mesh);
   opt.obstacle_mesh = load_mesh(scene.render.obstacle_mesh);
+  opt.samples = scene.render.samples;  // as a run renders them
   Renderer renderer(opt);
   RenderScene frame;
   frame.domain = scene.domain;
@@ -267,40 +364,84 @@ void BM_RobotCameras(benchmark::State& state) {
   frame.robot_colours.assign(scene.robots.size(), Eigen::Vector3f(0.2f, 0.4f, 0.8f));
   std::vector<BgrImage> cams(scene.robots.size());
   DepthImage depth;
-  BgrImage robots_mosaic;
-  const std::filesystem::path file = std::filesystem::temp_directory_path() /
-                                     ("covsim_bench_" + std::to_string(::getpid()) + ".mp4");
-  std::optional<VideoFile> video;
-  std::int64_t frames = 0;
-  for (auto _ : state) {
+  MosaicText text;  // labelled as a run labels them
+  for (std::size_t i = 0; i < cams.size(); ++i) {
+    text.labels.push_back("robot " + std::to_string(i));
+    text.colours.emplace_back(0.2f, 0.4f, 0.8f);
+  }
+  text.caption = "t = 0.0 s";
+  text.legend = {"sky: beyond the far plane", "dark ground: outside D"};
+  constexpr int kMosaics = 100;
+  // Mosaic k: every robot turned by 0.01 k from the start, a new picture each time.
+  const auto render_mosaic = [&](int k, BgrImage* out) {
     std::vector<const BgrImage*> tiles;
     for (std::size_t i = 0; i < cams.size(); ++i) {
-      frame.robots[i].theta += 0.01;  // a new picture each time
+      frame.robots[i].theta = scene.robots[i].theta + 0.01 * k;
       renderer.robot_camera(frame, i, cams[i], with_depth ? &depth : nullptr);
       tiles.push_back(&cams[i]);
     }
-    frames += static_cast<std::int64_t>(cams.size());
-    if (!encode) continue;
-    mosaic(tiles, robots_mosaic);
-    if (!video) video.emplace(file, robots_mosaic.width, robots_mosaic.height, 10.0, codec);
-    video->write(robots_mosaic);
+    if (out != nullptr) labelled_mosaic(tiles, text, *out);
+  };
+  std::vector<BgrImage> sequence(kMosaics);
+  for (int k = 0; k < kMosaics; ++k) render_mosaic(k, &sequence[static_cast<std::size_t>(k)]);
+  const std::filesystem::path file = std::filesystem::temp_directory_path() /
+                                     ("covsim_bench_" + std::to_string(::getpid()) + ".mp4");
+  // Wall and process CPU seconds of each way (the CPU of every thread, llvmpipe's and the
+  // encoder's too): on a loaded machine the CPU per mosaic still tells the work apart.
+  struct Way {
+    double wall_s = 0.0, cpu_s = 0.0;
+  };
+  const auto timed = [](Way& way, const auto& body) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::clock_t c0 = std::clock();
+    body();
+    way.cpu_s += static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+    way.wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  Way bare, full, alone;
+  double bytes = 0.0;
+  BgrImage robots_mosaic;
+  for (auto _ : state) {
+    timed(bare, [&] {
+      for (int k = 0; k < kMosaics; ++k) render_mosaic(k, nullptr);
+    });
+    VideoFile video(file, sequence[0].width, sequence[0].height, 10.0, codec);
+    timed(full, [&] {
+      for (int k = 0; k < kMosaics; ++k) {
+        render_mosaic(k, &robots_mosaic);
+        video.write(robots_mosaic);
+      }
+      video.close();
+    });
+    bytes += static_cast<double>(std::filesystem::file_size(video.path()));
+    state.SetLabel(video.codec() + " (" + video.backend() + ")");
+    VideoFile encoded(file, sequence[0].width, sequence[0].height, 10.0, codec);
+    timed(alone, [&] {
+      for (const BgrImage& m : sequence) encoded.write(m);
+      encoded.close();
+    });
+    std::filesystem::remove(encoded.path());
   }
-  if (video) {
-    state.SetLabel(video->codec());
-    video->close();
-    std::filesystem::remove(video->path());
-  }
-  state.counters["camera_frames_per_s"] =
-      benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
+  const double n = static_cast<double>(state.iterations());
+  const double camera_frames = n * kMosaics * static_cast<double>(cams.size());
+  state.counters["bare_fps"] = camera_frames / bare.wall_s;
+  state.counters["full_fps"] = camera_frames / full.wall_s;
+  state.counters["encoder_fps"] = camera_frames / alone.wall_s;
+  state.counters["full_vs_bare"] = bare.wall_s / full.wall_s;
+  state.counters["full_vs_encoder"] = alone.wall_s / full.wall_s;
+  state.counters["bare_cpu_ms"] = 1e3 * bare.cpu_s / (n * kMosaics);
+  state.counters["full_cpu_ms"] = 1e3 * full.cpu_s / (n * kMosaics);
+  state.counters["encoder_cpu_ms"] = 1e3 * alone.cpu_s / (n * kMosaics);
+  state.counters["video_kB_per_10s"] = bytes / n / 1000.0;
 }
 BENCHMARK(BM_RobotCameras)
     ->Args({0, 0})
-    ->Args({0, 1})
     ->Args({1, 0})
-    ->Args({2, 0})
-    ->ArgNames({"encode", "depth"})
+    ->Args({0, 1})
+    ->ArgNames({"codec", "depth"})
     ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+    ->UseRealTime()
+    ->MinTime(3.0);
 
 // The paper scene's overview at its 500 x 500 with the global map on the ground, one texel a
 // cell, uploaded every frame as in a run. Frames/s counts overview frames.
@@ -334,9 +475,63 @@ void BM_Overview(benchmark::State& state) {
 }
 BENCHMARK(BM_Overview)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// What multisampling costs: the paper scene's five cameras at 320 x 240 (view 0: colour, 1:
+// colour and depth, 2: robot_sensor's depth and ids; plain ground) or its overview (3: 500 x
+// 500, 4: 800 x 400; the global map on the ground) at `samples` per pixel. Frames/s counts
+// images.
+void BM_RenderSamples(benchmark::State& state) {
+  const int view = static_cast<int>(state.range(0));
+  const Scene scene = load_scene(paper_scene());
+  RenderOptions opt;
+  opt.robot_mesh = load_mesh(scene.robot_mesh);
+  opt.obstacle_mesh = load_mesh(scene.render.obstacle_mesh);
+  opt.overview_width = view == 4 ? 800 : 500;
+  opt.overview_height = view == 4 ? 400 : 500;
+  opt.samples = static_cast<int>(state.range(1));
+  Renderer renderer(opt);
+  RenderScene frame;
+  frame.domain = scene.domain;
+  frame.robots = scene.robots;
+  frame.obstacles = scene.obstacles;
+  frame.sensing = scene.sensing;
+  frame.robot_colours.assign(scene.robots.size(), Eigen::Vector3f(0.2f, 0.4f, 0.8f));
+  const Grid g = make_grid(scene.domain, scene.grid_resolution);
+  BgrImage ground{g.nx, g.ny, {}};
+  ground.pixels.assign(ground.value_count(), 90);
+  if (view >= 3) frame.overview_ground = &ground;
+  BgrImage image;
+  DepthImage depth;
+  IdImage ids;
+  std::int64_t frames = 0;
+  for (auto _ : state) {
+    for (Pose& p : frame.robots) p.theta += 0.01;  // a new picture each time
+    if (view >= 3) {
+      renderer.overview(frame, image);
+      ++frames;
+      continue;
+    }
+    for (std::size_t i = 0; i < frame.robots.size(); ++i) {
+      if (view == 2)
+        renderer.robot_sensor(frame, i, depth, ids);
+      else
+        renderer.robot_camera(frame, i, image, view == 1 ? &depth : nullptr);
+    }
+    frames += static_cast<std::int64_t>(frame.robots.size());
+  }
+  state.SetLabel(std::to_string(renderer.samples()) + " samples");
+  state.counters["frames_per_s"] =
+      benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_RenderSamples)
+    ->ArgsProduct({{0, 1, 2, 3, 4}, {1, 4}})
+    ->ArgNames({"view", "samples"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
 // The paper scene for 30 s as `covsim run` does it, with the overview and all 5 robot
 // cameras at 10 Hz into video/overview.mp4 and video/robots.mp4 (no plots, no heatmaps);
-// codec 0: H.264 (the default), 1: mp4v.
+// codec 0: H.264 (the default), 1: mp4v. Counters: the real-time factor and the two videos'
+// sizes.
 void BM_PaperRunRendered(benchmark::State& state) {
   const Scene scene =
       load_scene(paper_scene(), {{"time.duration", "30"},
@@ -346,14 +541,20 @@ void BM_PaperRunRendered(benchmark::State& state) {
                                  {"outputs.heatmap_times", "[]"}});
   const std::filesystem::path out =
       std::filesystem::temp_directory_path() / ("covsim_bench_run_" + std::to_string(::getpid()));
-  double wall = 0.0;
+  double wall = 0.0, overview_bytes = 0.0, robots_bytes = 0.0;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
     run_scene(scene, {out, 1, true, true, std::nullopt});
     wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const std::filesystem::path videos = out / "video";
+    overview_bytes += static_cast<double>(std::filesystem::file_size(videos / "overview.mp4"));
+    robots_bytes += static_cast<double>(std::filesystem::file_size(videos / "robots.mp4"));
     std::filesystem::remove_all(out);
   }
-  state.counters["real_time_factor"] = 30.0 * static_cast<double>(state.iterations()) / wall;
+  const double n = static_cast<double>(state.iterations());
+  state.counters["real_time_factor"] = 30.0 * n / wall;
+  state.counters["overview_kB"] = overview_bytes / n / 1000.0;
+  state.counters["robots_kB"] = robots_bytes / n / 1000.0;
 }
 BENCHMARK(BM_PaperRunRendered)
     ->Arg(0)

@@ -26,12 +26,14 @@ add_executable(covsim_unit_tests
   core/sensing_test.cpp
   core/coverage_map_test.cpp
   core/coverage_law_test.cpp
+  core/visibility_test.cpp
   core/work_pool_test.cpp
   core/avoidance_test.cpp
   core/strategy_test.cpp
   core/safety_test.cpp
   core/supervisor_test.cpp
   core/statistics_test.cpp
+  core/perception_test.cpp
   render/camera_math_test.cpp
   world/kinematic_world_test.cpp
   world/bullet_world_test.cpp
@@ -42,11 +44,11 @@ add_executable(covsim_unit_tests
   io/sweep_file_test.cpp
   io/heatmap_test.cpp
   io/frame_panels_test.cpp
+  io/plots_test.cpp
   io/npy_test.cpp
   io/camera_info_test.cpp
   io/frame_index_test.cpp
   io/depth_preview_test.cpp
-  io/plots_test.cpp
   io/run_log_test.cpp
   app/resources_test.cpp
   app/state_check_test.cpp
@@ -62,7 +64,9 @@ gtest_discover_tests(covsim_unit_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 
 # Off-screen rendering through EGL (Mesa's llvmpipe where there is no GPU): label `render`.
 add_executable(covsim_render_tests
   render/renderer_test.cpp
-  render/frames_test.cpp)
+  render/frames_test.cpp
+  render/camera_perception_test.cpp
+  render/visibility_render_test.cpp)
 target_link_libraries(covsim_render_tests PRIVATE covsim_app GTest::gtest_main covsim_warnings)
 target_compile_definitions(covsim_render_tests PRIVATE
   COVSIM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
@@ -75,6 +79,7 @@ gtest_discover_tests(covsim_render_tests PROPERTIES LABELS render DISCOVERY_TIME
 # Whole runs in-process and through the covsim binary: label `scenario`.
 add_executable(covsim_scenario_tests
   app/simulation_test.cpp
+  app/simulation_occlusion_test.cpp
   app/cli_test.cpp
   app/interrupt_test.cpp
   app/sweep_test.cpp

@@ -1,11 +1,6 @@
 #include "app/frames.hpp"
 
-#include <condition_variable>
 #include <cstdio>
-#include <deque>
-#include <exception>
-#include <mutex>
-#include <thread>
 
 #include "io/camera_info.hpp"
 #include "io/depth_preview.hpp"
@@ -45,84 +40,9 @@ RenderOptions render_options(const Scene& s, std::optional<int> device) {
   o.camera = s.render.camera;
   o.overview_width = s.render.overview_width;
   o.overview_height = s.render.overview_height;
+  o.samples = s.render.samples;
   return o;
 }
-
-// Encodes video frames on a second thread, so that H.264 runs beside the simulation instead
-// of after it. Frames are copied in; at most `capacity` wait, then push() blocks. An error
-// of the encoder comes back from the next push() or from finish().
-class EncoderQueue {
- public:
-  explicit EncoderQueue(std::size_t capacity) : capacity_(capacity), worker_([this] { run(); }) {}
-  ~EncoderQueue() {
-    try {
-      finish();
-    } catch (...) {  // an error already reported through finish(), or being unwound
-    }
-  }
-  EncoderQueue(const EncoderQueue&) = delete;
-  EncoderQueue& operator=(const EncoderQueue&) = delete;
-
-  void push(VideoFile& video, const BgrImage& frame) {
-    std::unique_lock<std::mutex> lock(mutex_);
-    space_.wait(lock, [this] { return jobs_.size() < capacity_ || error_; });
-    if (error_) std::rethrow_exception(error_);
-    jobs_.push_back({&video, frame});
-    ready_.notify_one();
-  }
-
-  /// Waits until every frame is written and stops the thread.
-  void finish() {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      done_ = true;
-    }
-    ready_.notify_one();
-    if (worker_.joinable()) worker_.join();
-    if (error_) {
-      std::exception_ptr e = error_;
-      error_ = nullptr;
-      std::rethrow_exception(e);
-    }
-  }
-
- private:
-  struct Job {
-    VideoFile* video;
-    BgrImage frame;
-  };
-
-  void run() {
-    for (;;) {
-      Job job;
-      {
-        std::unique_lock<std::mutex> lock(mutex_);
-        ready_.wait(lock, [this] { return !jobs_.empty() || done_; });
-        if (jobs_.empty()) return;
-        job = std::move(jobs_.front());
-        jobs_.pop_front();
-      }
-      space_.notify_one();
-      try {
-        job.video->write(job.frame);
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mutex_);
-        error_ = std::current_exception();
-        jobs_.clear();
-        space_.notify_all();
-        return;
-      }
-    }
-  }
-
-  std::size_t capacity_;
-  std::mutex mutex_;
-  std::condition_variable ready_, space_;
-  std::deque<Job> jobs_;
-  bool done_ = false;
-  std::exception_ptr error_;
-  std::thread worker_;  // last: starts once the members it uses exist
-};
 
 }  // namespace
 
@@ -164,8 +84,6 @@ struct FrameRecorder::Impl {
   std::optional<PngSequence> overview_png;
   std::vector<PngSequence> camera_png, depth_preview_png;
   std::optional<VideoFile> overview_video, robots_video, depth_video;
-  // One encoder thread per video, declared after the videos: they stop before those close.
-  std::optional<EncoderQueue> overview_encoder, robots_encoder, depth_encoder;
   std::optional<FrameIndex> index;
   std::filesystem::path dir;
 
@@ -226,9 +144,6 @@ struct FrameRecorder::Impl {
             mosaic_layout(n, s.render.camera.width, s.render.camera.height + kDepthLegendHeight);
         depth_video.emplace(d / "video" / "depth.mp4", l.width, l.height, fps, s.render.codec);
       }
-      if (overview_video) overview_encoder.emplace(8);
-      if (robots_video) robots_encoder.emplace(8);
-      if (depth_video) depth_encoder.emplace(8);
     }
     if (s.render.robots && (s.render.png || s.render.video || with_depth)) {
       index.emplace(d / "frames" / "index.csv");
@@ -295,14 +210,14 @@ void FrameRecorder::capture(const StepRecord& rec) {
     if (m.robots_video) {
       m.mosaic_text.caption = time_caption(rec);
       labelled_mosaic(tiles, m.mosaic_text, m.robots_mosaic);
-      m.robots_encoder->push(*m.robots_video, m.robots_mosaic);
+      m.robots_video->write(m.robots_mosaic);
     }
     if (m.depth_video) {
       std::vector<const BgrImage*> views;
       for (const BgrImage& v : m.depth_views) views.push_back(&v);
       m.depth_text.caption = time_caption(rec);
       labelled_mosaic(views, m.depth_text, m.depth_mosaic);
-      m.depth_encoder->push(*m.depth_video, m.depth_mosaic);
+      m.depth_video->write(m.depth_mosaic);
     }
   }
   if (s.render.overview) {
@@ -323,15 +238,12 @@ void FrameRecorder::capture(const StepRecord& rec) {
     }
     decorate_overview(m.overview_image, ot, m.overview_frame);
     if (m.overview_png) m.overview_png->write(m.overview_frame);
-    if (m.overview_video) m.overview_encoder->push(*m.overview_video, m.overview_frame);
+    if (m.overview_video) m.overview_video->write(m.overview_frame);
   }
 }
 
 void FrameRecorder::close() {
   Impl& m = *impl_;
-  if (m.overview_encoder) m.overview_encoder->finish();
-  if (m.robots_encoder) m.robots_encoder->finish();
-  if (m.depth_encoder) m.depth_encoder->finish();
   if (m.index) m.index->close();
   for (VideoFile* v :
        {m.overview_video ? &*m.overview_video : nullptr,
@@ -352,6 +264,7 @@ JsonObject FrameRecorder::summary() const {
   JsonObject r;
   r.add("device", m.renderer.device());
   r.add("gl_renderer", m.renderer.gl_renderer());
+  r.add("samples", m.renderer.samples());
   r.add("rate", m.scene.render.rate);
   r.add("frames", m.next);
   if (m.overview_video) {

@@ -11,6 +11,7 @@
 #include <limits>
 #include <optional>
 
+#include "app/camera_perception.hpp"
 #include "app/frames.hpp"
 #include "app/interrupt.hpp"
 #include "app/simulation.hpp"
@@ -298,6 +299,7 @@ std::filesystem::path default_run_folder(const Scene& scene) {
 
 RunOutcome run_scene(const Scene& scene, const RunOptions& opt) {
   check_frame_outputs(scene, opt.render);
+  check_perception(scene, opt.render);
   RunIdentity id{opt.command_line, opt.overrides, host_name(), utc_now(), {}, 0};
   // The default folder is named by the resolved scene and seed, so what it holds is this
   // very run (deterministic): replacing it loses nothing. An explicit folder is the user's.
@@ -334,7 +336,9 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& opt) {
   for (const std::string& w : warnings) std::cerr << "covsim: warning: " << w << '\n';
 
   write_file_atomic(dir / "scene.yaml", scene_to_yaml(scene));
-  Simulation sim(scene, opt.threads);
+  Simulation sim(scene, opt.threads, opt.device);
+  if (sim.perception() && !opt.quiet)
+    std::cerr << "covsim: camera perception on " << sim.perception()->device_line() << '\n';
   std::optional<FrameRecorder> frames;
   if (scene.render.enabled && opt.render) {
     frames.emplace(scene, dir, opt.device);
@@ -505,6 +509,7 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& opt) {
   JsonObject summary = summary_of(scene, last, wall_s, time_to_covered, times, opt.threads, render,
                                   warnings, status, failure, id);
   summary.add("longest_stretch", stretches.longest_json());
+  summary.add("perception", perception_summary(scene, sim.perception()));
   // Where the simulation's wall time went, per phase of a step (recorders and encoders apart).
   const PhaseTimes& p = sim.phase_times();
   JsonObject phases;

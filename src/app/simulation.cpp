@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "app/camera_perception.hpp"
 #include "core/safety.hpp"
 #include "core/sector.hpp"
 #include "core/unicycle.hpp"
@@ -48,6 +49,10 @@ constexpr std::size_t kWalls = 4;
 // that could bind within one step (|u| <= k_i ~ 10 m/s, dt ~ 0.01 s).
 double neighbour_radius(const Scene& s) { return s.avoidance.R_d + 1.0; }
 
+OcclusionParams occlusion_params(const Scene& s) {
+  return {s.occluded_by_robots, s.profile.body_radius, s.render.camera.mount_x};
+}
+
 double clamp_abs(double v, double limit, std::int64_t& binds) {
   if (std::abs(v) <= limit) return v;
   ++binds;
@@ -56,7 +61,7 @@ double clamp_abs(double v, double limit, std::int64_t& binds) {
 
 }  // namespace
 
-Simulation::Simulation(const Scene& scene, int threads)
+Simulation::Simulation(const Scene& scene, int threads, std::optional<int> device)
     : scene_(scene),
       threads_(std::max(1, threads)),
       world_(make_world(scene)),
@@ -80,9 +85,15 @@ Simulation::Simulation(const Scene& scene, int threads)
     radii.push_back(o.radius);
   }
   obstacle_grid_.build(centres, radii);
+  // sensing.occluded_by_robots without sensing.occlusion changes nothing (its key says "with
+  // sensing.occlusion").
+  if (scene.occlusion)
+    team_.set_occlusion(scene.obstacles, occlusion_params(scene), OcclusionUse::footprint);
   counters_.min_pair_distance = std::numeric_limits<double>::infinity();
   counters_.min_obstacle_clearance = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < n; ++i) robots_[i].pose = scene.robots[i];
+  if (scene.perception == PerceptionSource::camera)
+    perception_ = std::make_unique<CameraPerception>(scene_, device);
   measure();
   record_.robots.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -93,6 +104,11 @@ Simulation::Simulation(const Scene& scene, int threads)
 }
 
 Simulation::~Simulation() = default;
+
+void Simulation::audit_occlusion() {
+  if (!scene_.occlusion)
+    team_.set_occlusion(scene_.obstacles, occlusion_params(scene_), OcclusionUse::audit);
+}
 
 void Simulation::sense(std::vector<Pose>& poses) {
   const std::size_t n = world_->robot_count();
@@ -143,6 +159,23 @@ void Simulation::sense(std::vector<Pose>& poses) {
     for (std::size_t o : near_obstacles_) {
       nb.push_back({scene_.obstacles[o].centre, Eigen::Vector2d::Zero(), scene_.obstacles[o].radius,
                     0.0, static_cast<int>(o), true});
+    }
+  }
+  // With the camera the strategy sees in its cone what the last perception frame detected
+  // (held between frames), and outside it what it did before: the camera's field is the cone,
+  // and the obstacles' surface rule also bounds backing towards an obstacle behind. The
+  // neighbours above, from the poses, stay the safety layer's.
+  if (perception_) {
+    velocities_.resize(n);
+    for (std::size_t j = 0; j < n; ++j) velocities_[j] = world_->velocity(j);
+    perception_->update(t_, poses, velocities_);
+    strategy_neighbours_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      strategy_neighbours_[i] = perception_->neighbours(i);
+      for (const Neighbour& nb : neighbours_[i]) {
+        if (std::abs(bearing(poses[i], nb.position)) >= scene_.avoidance.alpha)
+          strategy_neighbours_[i].push_back(nb);
+      }
     }
   }
 }
@@ -252,7 +285,8 @@ void Simulation::control(std::size_t i, const Pose& q) {
   if (leg && scene_.mode == ControlMode::safe) {
     sr.cmd = nominal;
   } else {
-    sr = switching_strategy(scene_.avoidance, q, nominal, neighbours_[i], rear_[i],
+    sr = switching_strategy(scene_.avoidance, q, nominal,
+                            perception_ ? strategy_neighbours_[i] : neighbours_[i], rear_[i],
                             scene_.supervisor.turn_rate, turn_commit_[i]);
   }
   // In safe mode the barrier guards every direction: a robot that may not back away keeps

@@ -19,6 +19,8 @@
 
 namespace covsim {
 
+class CameraPerception;
+
 /// What one robot did in the last step.
 struct RobotState {
   Pose pose;       ///< at the start of the step
@@ -44,13 +46,17 @@ struct PhaseTimes {
 
 class Simulation {
  public:
-  /// `threads` for the footprint passes; results do not depend on it.
-  Simulation(const Scene& scene, int threads);
+  /// `threads` for the footprint passes; results do not depend on it. `device`: the EGL
+  /// device of the camera perception (avoidance.perception: camera).
+  Simulation(const Scene& scene, int threads, std::optional<int> device = std::nullopt);
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
   ~Simulation();
 
   void step();
+  /// Without sensing.occlusion: from the next step on, also keeps the map of what the cameras
+  /// saw (CoverageTeam's audit), for team().unseen_covered_fraction(). A no-op with occlusion.
+  void audit_occlusion();
   /// The last step, or the initial state before any (step 0): what recorders read.
   const StepRecord& record() const { return record_; }
 
@@ -69,6 +75,8 @@ class Simulation {
   const std::vector<RearReading>& rear(std::size_t robot) const { return rear_[robot]; }
   /// Bodies interpenetrating after the last step.
   const std::vector<Contact>& contacts() const { return contacts_; }
+  /// The camera perception that feeds the switching strategy; null with perception from poses.
+  const CameraPerception* perception() const { return perception_.get(); }
 
  private:
   void sense(std::vector<Pose>& poses);
@@ -110,6 +118,11 @@ class Simulation {
   std::vector<int> turn_commit_;               ///< the rear rule's turn, kept while blocked
   std::vector<double> turn_kept_until_;        ///< the turn is remembered until then
   std::vector<DeadlockState> deadlock_;
+  /// avoidance.perception camera: the strategy's neighbours, the camera's in the cone and the
+  /// poses' outside it (the safety layer keeps the poses').
+  std::unique_ptr<CameraPerception> perception_;
+  std::vector<std::vector<Neighbour>> strategy_neighbours_;
+  std::vector<Eigen::Vector2d> velocities_;
   PhaseTimes phases_;
   double t_ = 0.0;
   std::int64_t steps_ = 0;

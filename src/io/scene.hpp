@@ -65,9 +65,9 @@ struct RenderSettings {
   bool tint_ground = false;     ///< robot cameras see their own coverage map on the ground
   std::string codec = "avc1";   ///< first choice of video codec: avc1 (H.264), mp4v or MJPG
   double playback_speed = 1.0;  ///< simulated seconds a video second shows (10: ten times faster)
-  int samples = 4;              ///< multisampling: samples per pixel (1: none)
+  int samples = 0;              ///< multisampling: samples per pixel (1: none, 0: by device)
   CameraSpec camera;            ///< every robot's forward camera
-  int overview_width = 800;  ///< resolved at load: D's aspect unless both sides are given
+  int overview_width = 800;     ///< resolved at load: D's aspect unless both sides are given
   int overview_height = 800;
   std::string obstacle_mesh;  ///< unit cylinder for rendering, absolute
 };

@@ -827,9 +827,10 @@ std::vector<Key> make_keys() {
        COVSIM_NUMBER(render.playback_speed)},
       {"render.samples",
        Kind::integer,
-       closed(1, 16),
+       closed(0, 16),
        "",
-       "multisampling: samples per pixel (1: none)",
+       "multisampling: samples per pixel (1: none), at most what the device offers; 0: 4 on a "
+       "GPU, 1 on a software renderer (llvmpipe, where 4 cost 2.5x a frame)",
        {},
        COVSIM_INTEGER(render.samples)},
       {"render.camera.width",

@@ -714,41 +714,4 @@ std::int64_t count_video_frames(const fs::path& file) {
   return n;
 }
 
-// ---------------------------------------------------------------------------------------------
-// Mosaic
-
-void mosaic(const std::vector<const BgrImage*>& tiles, BgrImage& out) {
-  if (tiles.empty()) throw std::invalid_argument("mosaic: no tiles");
-  for (std::size_t i = 0; i < tiles.size(); ++i) {
-    if (tiles[i] == nullptr)
-      throw std::invalid_argument("mosaic: tile " + std::to_string(i) + " is null");
-  }
-  const int tw = tiles[0]->width;
-  const int th = tiles[0]->height;
-  for (std::size_t i = 0; i < tiles.size(); ++i) {
-    const std::string problem = frame_problem(*tiles[i], i == 0 ? 0 : tw, th);
-    if (!problem.empty())
-      throw std::invalid_argument("mosaic: tile " + std::to_string(i) + ": " + problem);
-  }
-  const int n = static_cast<int>(tiles.size());
-  int cols = 1;
-  while (cols * cols < n) ++cols;  // ceil(sqrt(n)), exactly
-  const int rows = (n + cols - 1) / cols;
-  out.width = cols * tw;
-  out.height = rows * th;
-  out.pixels.assign(out.value_count(), 0);
-  const std::size_t tile_row = static_cast<std::size_t>(tw) * 3;
-  const std::size_t out_row = static_cast<std::size_t>(out.width) * 3;
-  for (int i = 0; i < n; ++i) {
-    const std::uint8_t* src = tiles[static_cast<std::size_t>(i)]->pixels.data();
-    std::uint8_t* dst = out.pixels.data() + static_cast<std::size_t>(i / cols) * th * out_row +
-                        static_cast<std::size_t>(i % cols) * tile_row;
-    for (int y = 0; y < th; ++y) {
-      std::copy(src, src + tile_row, dst);
-      src += tile_row;
-      dst += out_row;
-    }
-  }
-}
-
 }  // namespace covsim

@@ -1,5 +1,6 @@
-// Frame output: numbered PNG sequences, 16-bit depth PNGs, MP4 (or AVI fallback) videos and
-// mosaics of several cameras. Plain data in and out; OpenCV and libav stay inside video.cpp.
+// Frame output: numbered PNG sequences, 16-bit depth PNGs and MP4 (or AVI fallback) videos;
+// plain data in and out (frame_panels.hpp lays out mosaics); OpenCV and libav stay inside
+// video.cpp.
 #pragma once
 
 #include <cstdint>
@@ -120,11 +121,5 @@ class VideoFile {
 /// The number of frames in a video, counted by decoding them all (not the container's
 /// estimate). Throws std::runtime_error naming the file when it cannot be opened.
 std::int64_t count_video_frames(const std::filesystem::path& file);
-
-/// Tiles n >= 1 frames of one size into `out`, a mosaic of ceil(sqrt(n)) columns and as many
-/// rows as needed, left to right then top to bottom, unused cells black. Throws
-/// std::invalid_argument on no tiles, a null, empty or mismatched tile, or pixels of the wrong
-/// length.
-void mosaic(const std::vector<const BgrImage*>& tiles, BgrImage& out);
 
 }  // namespace covsim

@@ -89,9 +89,9 @@ const RenderOptions& validated(const RenderOptions& o) {
   check_size("camera.height", o.camera.height);
   check_size("overview_width", o.overview_width);
   check_size("overview_height", o.overview_height);
-  if (o.samples < 1 || o.samples > kMaxSamples) {
-    throw RenderError("samples = " + std::to_string(o.samples) + ": must be in [1, " +
-                      std::to_string(kMaxSamples) + "] (1: no multisampling)");
+  if (o.samples < 0 || o.samples > kMaxSamples) {
+    throw RenderError("samples = " + std::to_string(o.samples) + ": must be in [0, " +
+                      std::to_string(kMaxSamples) + "] (0: by device, 1: no multisampling)");
   }
   const CameraSpec& c = o.camera;
   if (!(c.near_plane > 0.0) || !std::isfinite(c.near_plane)) {
@@ -499,8 +499,17 @@ struct Renderer::Impl {
     }
   }
 
-  /// The requested samples per pixel, at most what the device's renderbuffers take.
+  /// The requested samples per pixel, at most what the device's renderbuffers take; 0 asks for
+  /// 4 on a GPU and 1 on a software rasteriser, where 4 samples cost 2.5 times the frame.
   static int device_samples(int requested) {
+    if (requested == 0) {
+      const auto* r = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+      const std::string name = r != nullptr ? r : "";
+      const bool software = name.find("llvmpipe") != std::string::npos ||
+                            name.find("softpipe") != std::string::npos ||
+                            name.find("swrast") != std::string::npos;
+      requested = software ? 1 : 4;
+    }
     GLint max_samples = 1;
     glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
     return std::clamp(requested, 1, std::max(1, static_cast<int>(max_samples)));

@@ -40,8 +40,9 @@ struct RenderOptions {
   CameraSpec camera;
   int overview_width = 500;
   int overview_height = 500;
-  /// Multisampling of the colour images: samples per pixel, 1..16 (1: none), at most what the
-  /// device offers (Renderer::samples() says what it got). Depth and ids are never blended.
+  /// Multisampling of the colour images: samples per pixel, 1..16 (1: none), or 0 for 4 on a GPU
+  /// and 1 on a software rasteriser; at most what the device offers (Renderer::samples() says
+  /// what it got). Depth and ids are never blended.
   int samples = 4;
 };
 

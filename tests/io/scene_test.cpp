@@ -1301,8 +1301,9 @@ TEST(SceneRender, OverviewTakesDsAspectUnlessBothSidesAreGiven) {
   EXPECT_EQ(s.render.overview_height, 400);  // 400.8, to even
   s = load_scene_text(kGood, kOrigin, {{"render.overview_size.height", "300"}});
   EXPECT_EQ(s.render.overview_width, 376);  // 375, to even
-  s = load_scene_text(kGood, kOrigin,
-                      {{"render.overview_size.width", "300"}, {"render.overview_size.height", "90"}});
+  s = load_scene_text(
+      kGood, kOrigin,
+      {{"render.overview_size.width", "300"}, {"render.overview_size.height", "90"}});
   EXPECT_EQ(s.render.overview_width, 300);
   EXPECT_EQ(s.render.overview_height, 90);
   // The resolved sizes are written back and read as given.
@@ -1318,19 +1319,19 @@ TEST(SceneRender, BadOverviewSizesAndPlaybackSpeedsAreNamed) {
                        {"render.overview_size.height"}));
   EXPECT_TRUE(Mentions(error_of(kGood, {{"render.overview_size.width", "1e9"}}),
                        {"render.overview_size.width"}));
-  EXPECT_TRUE(Mentions(error_of(kGood, {{"render.playback_speed", "0"}}),
-                       {"render.playback_speed"}));
-  EXPECT_TRUE(Mentions(error_of(kGood, {{"render.playback_speed", "-2"}}),
-                       {"render.playback_speed"}));
-  EXPECT_TRUE(Mentions(error_of(kGood, {{"render.playback_speed", ".nan"}}),
-                       {"render.playback_speed"}));
+  EXPECT_TRUE(
+      Mentions(error_of(kGood, {{"render.playback_speed", "0"}}), {"render.playback_speed"}));
+  EXPECT_TRUE(
+      Mentions(error_of(kGood, {{"render.playback_speed", "-2"}}), {"render.playback_speed"}));
+  EXPECT_TRUE(
+      Mentions(error_of(kGood, {{"render.playback_speed", ".nan"}}), {"render.playback_speed"}));
   // 10 frames a simulated second at 100x would be a 1000 fps video.
   EXPECT_TRUE(Mentions(error_of(kGood, {{"render.playback_speed", "100"}}),
                        {"render.playback_speed", "240"}));
   EXPECT_TRUE(Mentions(error_of(kGood, {{"render.rate", "0.1"}, {"render.playback_speed", "0.5"}}),
                        {"render.playback_speed", "0.1"}));
   EXPECT_NO_THROW(load_scene_text(kGood, kOrigin, {{"render.playback_speed", "10"}}));
-  EXPECT_TRUE(Mentions(error_of(kGood, {{"render.samples", "0"}}), {"render.samples"}));
+  EXPECT_TRUE(Mentions(error_of(kGood, {{"render.samples", "-1"}}), {"render.samples"}));
   EXPECT_TRUE(Mentions(error_of(kGood, {{"render.samples", "17"}}), {"render.samples"}));
 }
 

@@ -668,7 +668,7 @@ TEST(RendererFailure, BadResolutionNamesTheSetting) {
 }
 
 TEST(RendererFailure, BadSamplesAreNamed) {
-  for (int n : {0, 17, -4}) {
+  for (int n : {17, -4}) {
     RenderOptions o = options(32, 32, 32, 32);
     o.samples = n;
     try {
@@ -676,7 +676,7 @@ TEST(RendererFailure, BadSamplesAreNamed) {
       ADD_FAILURE() << "accepted samples = " << n;
     } catch (const RenderError& e) {
       EXPECT_NE(
-          std::string(e.what()).find("samples = " + std::to_string(n) + ": must be in [1, 16]"),
+          std::string(e.what()).find("samples = " + std::to_string(n) + ": must be in [0, 16]"),
           std::string::npos)
           << e.what();
     }
@@ -694,6 +694,16 @@ TEST(RendererSamples, ClampedToTheDeviceAndReported) {
       EXPECT_EQ(r.samples(), 1);
     }
     std::printf("samples %d: got %d\n", n, r.samples());
+  }
+  // 0 chooses by device: no multisampling on a software rasteriser, 4 on a GPU (if it has 4).
+  RenderOptions o = options(32, 32, 32, 32);
+  o.samples = 0;
+  Renderer r(o);
+  const std::string name = r.gl_renderer();
+  if (name.find("llvmpipe") != std::string::npos || name.find("softpipe") != std::string::npos) {
+    EXPECT_EQ(r.samples(), 1) << name;
+  } else {
+    EXPECT_GE(r.samples(), 1) << name;
   }
 }
 
