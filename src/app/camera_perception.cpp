@@ -1,7 +1,10 @@
 #include "app/camera_perception.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
+#include "core/robot_profile.hpp"
 #include "core/statistics.hpp"
 #include "io/mesh_loader.hpp"
 #include "render/renderer.hpp"
@@ -38,6 +41,7 @@ struct CameraPerception::Impl {
   CameraIntrinsics k;
   PerceptionParams params;
   double period;
+  double top_speed;       ///< m/s: the profile's, or the scene's limit where lower
   std::int64_t next = 0;  ///< index of the next frame; its time is next * period
   RenderScene frame;
   DepthImage depth;
@@ -54,7 +58,10 @@ struct CameraPerception::Impl {
         renderer(sensor_options(s, device)),
         k(camera_intrinsics(s.render.camera, s.sensing.alpha,
                             camera_far_plane(s.domain, s.sensing.R))),
-        period(1.0 / s.perception_rate) {
+        period(1.0 / s.perception_rate),
+        top_speed(std::min(
+            s.profile.ideal ? std::numeric_limits<double>::infinity() : max_speed(s.profile),
+            s.limits.u_max.value_or(std::numeric_limits<double>::infinity()))) {
     const std::size_t n = s.robots.size();
     params.robots = n;
     params.body_radius = s.profile.body_radius;
@@ -97,8 +104,12 @@ bool CameraPerception::update(double t, const std::vector<Pose>& poses,
       bool tracked = false;
       if (!d.is_obstacle) {
         auto& [last, when] = m.last_seen[i][static_cast<std::size_t>(d.index)];
-        tracked = when == now - 1;
-        if (tracked) v = (d.position - last) / m.period;
+        if (when == now - 1) {
+          const std::optional<Eigen::Vector2d> tv =
+              tracked_velocity(last, d.position, m.period, m.top_speed);
+          tracked = tv.has_value();
+          if (tracked) v = *tv;
+        }
         last = d.position;
         when = now;
       }

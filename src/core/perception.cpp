@@ -206,6 +206,14 @@ std::vector<Detection> detect_bodies(const DepthImage& depth, const IdImage& ids
   return out;
 }
 
+std::optional<Eigen::Vector2d> tracked_velocity(const Eigen::Vector2d& last,
+                                                const Eigen::Vector2d& now, double period,
+                                                double top_speed) {
+  const Eigen::Vector2d v = (now - last) / period;
+  if (!(v.norm() <= 1.5 * top_speed)) return std::nullopt;
+  return v;
+}
+
 Neighbour to_neighbour(const Detection& d, const Eigen::Vector2d& velocity) {
   return {d.position,   d.is_obstacle ? Eigen::Vector2d::Zero() : velocity, d.radius, 0.0, d.index,
           d.is_obstacle};

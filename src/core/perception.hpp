@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "core/avoidance.hpp"
@@ -72,6 +73,14 @@ std::vector<Detection> detect_bodies(const DepthImage& depth, const IdImage& ids
                                      const CameraSpec& cam, const CameraIntrinsics& k,
                                      const Pose& robot, std::size_t observer, std::size_t obstacles,
                                      const PerceptionParams& p);
+
+/// The velocity of a body estimated at `last` one frame (`period` s) before `now`, or none when
+/// it would exceed 1.5 x `top_speed` (m/s; infinite: no bound): then the estimate jumped (a
+/// body half hidden in one frame and whole in the next) rather than the body moved, and a
+/// velocity that large would drive (27b) for a whole frame.
+std::optional<Eigen::Vector2d> tracked_velocity(const Eigen::Vector2d& last,
+                                                const Eigen::Vector2d& now, double period,
+                                                double top_speed);
 
 /// A detection as the switching strategy's neighbour. `velocity` is what the caller tracked
 /// (zero for obstacles); heading is 0: only the safety layer's look-ahead reads it, and it

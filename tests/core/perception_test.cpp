@@ -314,5 +314,20 @@ TEST(ScoreFrame, CountsRecallPrecisionAndErrors) {
   EXPECT_EQ(PerceptionScore{}.recall(), 1.0);
 }
 
+TEST(TrackedVelocity, AMoveAtUpToOneAndAHalfTopSpeedsIsAVelocityAJumpIsNot) {
+  const Eigen::Vector2d a(1.0, 2.0);
+  // 0.05 s frames, top speed 2 m/s: 0.1 m is 2 m/s, 0.15 m the bound, 0.2 m a jump.
+  const auto v = tracked_velocity(a, a + Eigen::Vector2d(0.1, 0.0), 0.05, 2.0);
+  ASSERT_TRUE(v.has_value());
+  EXPECT_NEAR(v->x(), 2.0, 1e-12);
+  EXPECT_NEAR(v->y(), 0.0, 1e-12);
+  EXPECT_TRUE(tracked_velocity(a, a + Eigen::Vector2d(0.0, 0.149), 0.05, 2.0).has_value());
+  EXPECT_FALSE(tracked_velocity(a, a + Eigen::Vector2d(0.0, 0.2), 0.05, 2.0).has_value());
+  EXPECT_FALSE(tracked_velocity(a, Eigen::Vector2d(NAN, 0.0), 0.05, 2.0).has_value());
+  // Without a top speed (the ideal profile) any finite move is a velocity.
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_TRUE(tracked_velocity(a, a + Eigen::Vector2d(50.0, 0.0), 0.05, inf).has_value());
+}
+
 }  // namespace
 }  // namespace covsim
