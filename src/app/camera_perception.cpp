@@ -17,6 +17,7 @@ RenderOptions sensor_options(const Scene& s, std::optional<int> device) {
   RenderOptions o;
   o.device = device;
   o.robot_mesh = load_mesh(s.robot_mesh);
+  o.robot_radius = s.profile.body_radius;
   o.obstacle_mesh = load_mesh(s.render.obstacle_mesh);
   o.camera = s.render.camera;
   // The sensor's depth and ids are single-sampled whatever this says; colour is never read.

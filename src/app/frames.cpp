@@ -36,6 +36,7 @@ RenderOptions render_options(const Scene& s, std::optional<int> device) {
   RenderOptions o;
   o.device = device;
   o.robot_mesh = load_mesh(s.robot_mesh);
+  o.robot_radius = s.profile.body_radius;
   o.obstacle_mesh = load_mesh(s.render.obstacle_mesh);
   o.camera = s.render.camera;
   o.overview_width = s.render.overview_width;

@@ -108,6 +108,9 @@ const RenderOptions& validated(const RenderOptions& o) {
     throw RenderError("device = " + std::to_string(*o.device) + ": an EGL device index is >= 0");
   }
   check_mesh("robot_mesh", o.robot_mesh);
+  if (!(o.robot_radius >= 0.0) || !std::isfinite(o.robot_radius)) {
+    throw RenderError("robot_radius = " + num(o.robot_radius) + ": must be >= 0 and finite");
+  }
   check_mesh("obstacle_mesh", o.obstacle_mesh);
   return o;
 }
@@ -206,7 +209,8 @@ struct GpuMesh {
   VertexArray vao;
   Buffer vbo;
   GLsizei count = 0;
-  float top = 0.0f;  ///< highest z of the mesh
+  float top = 0.0f;    ///< highest z of the mesh
+  float reach = 0.0f;  ///< largest distance of a vertex from the z axis
 
   explicit GpuMesh(const TriangleMesh& m) {
     const std::vector<Eigen::Vector3f> creased =
@@ -223,6 +227,7 @@ struct GpuMesh {
     }
     for (std::size_t i = 0; i < m.vertices.size(); ++i) {
       top = i == 0 ? m.vertices[i].z() : std::max(top, m.vertices[i].z());
+      reach = std::max(reach, std::hypot(m.vertices[i].x(), m.vertices[i].y()));
     }
     count = static_cast<GLsizei>(m.indices.size());
     glBindVertexArray(vao.id());
@@ -389,6 +394,7 @@ struct Renderer::Impl {
   GLint lu_view_proj = -1;
 
   GpuMesh robot;
+  double robot_scale = 1.0;  ///< of the robot mesh, so that its reach is opt.robot_radius
   GpuMesh obstacle;
   VertexArray ground_vao;
   Buffer ground_vbo;
@@ -420,6 +426,7 @@ struct Renderer::Impl {
         camera_canvas(o.camera.width, o.camera.height, device_samples(o.samples), "camera"),
         overview_canvas(o.overview_width, o.overview_height, device_samples(o.samples), "overview"),
         sensor_target(o.camera.width, o.camera.height, GL_R32UI, 1, "sensor") {
+    if (o.robot_radius > 0.0 && robot.reach > 0.0f) robot_scale = o.robot_radius / robot.reach;
     // The meshes are on the GPU: drop the copies.
     opt.robot_mesh = {};
     opt.obstacle_mesh = {};
@@ -624,7 +631,8 @@ struct Renderer::Impl {
       if (i == skip) continue;
       const Pose& p = s.robots[i];
       const Eigen::Vector3f& c = i < s.robot_colours.size() ? s.robot_colours[i] : palette(i);
-      f(robot, model_matrix(p.x, p.y, p.theta, 1, 1, 1), c, robot_body_id(i));
+      f(robot, model_matrix(p.x, p.y, p.theta, robot_scale, robot_scale, robot_scale), c,
+        robot_body_id(i));
     }
   }
 
@@ -822,7 +830,7 @@ void Renderer::overview(const RenderScene& scene, BgrImage& colour) {
   const Target& tgt = m.overview_canvas.single;
 
   // Everything drawn lies between the ground's outside (z = -1) and above the tallest thing.
-  double ztop = std::max(10.0, static_cast<double>(m.robot.top) + 1.0);
+  double ztop = std::max(10.0, m.robot_scale * m.robot.top + 1.0);
   for (const Obstacle& o : scene.obstacles) ztop = std::max(ztop, o.height + 1.0);
   const render::OverviewWindow win = render::overview_window(scene.domain, tgt.width, tgt.height);
   const Eigen::Matrix4f vp = to_float(render::overview_projection(win, -1.0, ztop));

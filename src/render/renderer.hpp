@@ -36,6 +36,9 @@ struct RenderOptions {
   std::optional<int>
       device;  ///< EGL device index; default: COVSIM_EGL_DEVICE, else the first GPU, else software
   TriangleMesh robot_mesh;
+  /// The robots' body radius, m: the robot mesh is scaled evenly so that its farthest vertex
+  /// from its axis lies this far out, as the physics' body; 0 draws the mesh as it is.
+  double robot_radius = 0.0;
   TriangleMesh obstacle_mesh;  ///< unit cylinder (radius 1, height 1, base at z = 0)
   CameraSpec camera;
   int overview_width = 500;

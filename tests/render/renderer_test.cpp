@@ -269,6 +269,44 @@ TEST_F(CameraGeometry, ObstacleBeyondRIsDrawnWhole) {
   }
 }
 
+// The robot mesh is drawn at the robots' body radius: a robot seen broadside at 3 m spans the
+// tangent bearings of a disc of robot_radius, half the columns at half the radius.
+TEST(RendererRobotRadius, TheRobotMeshIsScaledToTheBodyRadius) {
+  const auto columns = [](double radius) {
+    RenderOptions o = options(320, 240, 64, 64);
+    o.camera.mount_x = 0.0;
+    o.camera.mount_z = 0.15;
+    o.robot_radius = radius;
+    Renderer r(o);
+    RenderScene scene;
+    scene.domain = {-10, -10, 10, 10};
+    scene.sensing.R = 6.0;
+    scene.sensing.alpha = 0.5;
+    scene.robots = {Pose{0, 0, 0}, Pose{3, 0, kPi / 2}};
+    DepthImage d;
+    IdImage ids;
+    r.robot_sensor(scene, 0, d, ids);
+    int lo = ids.width, hi = -1;
+    for (int row = 0; row < ids.height; ++row) {
+      for (int col = 0; col < ids.width; ++col) {
+        if (id_at(ids, col, row) != robot_body_id(1)) continue;
+        lo = std::min(lo, col);
+        hi = std::max(hi, col);
+      }
+    }
+    return hi - lo + 1;
+  };
+  const int full = columns(0.0), at_04 = columns(0.4), at_02 = columns(0.2);
+  const double fx = 160.0 / std::tan(0.5);
+  // robot.obj reaches 0.40 m from its axis: radius 0.4 draws it as it is.
+  EXPECT_NEAR(at_04, full, 1);
+  EXPECT_NEAR(at_02, 2.0 * fx * std::tan(std::asin(0.2 / 3.0)), 3.0);
+  EXPECT_LT(at_02, 0.6 * full);
+  RenderOptions bad = options(32, 32, 32, 32);
+  bad.robot_radius = -1.0;
+  EXPECT_THROW(Renderer{bad}, RenderError);
+}
+
 TEST_F(CameraGeometry, IdImageShowsEachBodyAtItsPinholeColumn) {
   // A cylinder ahead to the left and another robot ahead to the right: each body's pixels
   // carry its id, centred on the column u = fx X / Z + cx of its axis.
