@@ -443,8 +443,8 @@ BENCHMARK(BM_RobotCameras)
     ->UseRealTime()
     ->MinTime(3.0);
 
-// The paper scene's overview at its 500 x 500 with the global map on the ground, one texel a
-// cell, uploaded every frame as in a run. Frames/s counts overview frames.
+// The paper scene's overview at its size (800 x 800) and render.samples, with the global map on
+// the ground, one texel a cell, uploaded every frame as in a run. Frames/s counts overview frames.
 void BM_Overview(benchmark::State& state) {
   const Scene scene = load_scene(paper_scene());
   RenderOptions opt;
@@ -452,6 +452,7 @@ void BM_Overview(benchmark::State& state) {
   opt.obstacle_mesh = load_mesh(scene.render.obstacle_mesh);
   opt.overview_width = scene.render.overview_width;
   opt.overview_height = scene.render.overview_height;
+  opt.samples = scene.render.samples;  // as a run renders it
   Renderer renderer(opt);
   RenderScene frame;
   frame.domain = scene.domain;
