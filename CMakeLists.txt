@@ -131,6 +131,7 @@ target_include_directories(covsim_io SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 add_library(covsim_app STATIC
   src/app/simulation.cpp
   src/app/frames.cpp
+  src/app/render_options.cpp
   src/app/camera_perception.cpp
   src/app/run.cpp
   src/app/resources.cpp

@@ -338,6 +338,17 @@ BENCHMARK(BM_WorldSecond)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
+// What a frame of the scene shows at its start, every robot in one colour.
+RenderScene render_scene_of(const Scene& scene) {
+  RenderScene frame;
+  frame.domain = scene.domain;
+  frame.robots = scene.robots;
+  frame.obstacles = scene.obstacles;
+  frame.sensing = scene.sensing;
+  frame.robot_colours.assign(scene.robots.size(), Eigen::Vector3f(0.2f, 0.4f, 0.8f));
+  return frame;
+}
+
 // Five robot cameras at 320 x 240 from the paper scene's first pose, turning, three ways in
 // each iteration, so that all three meet the same machine: bare render and readback (depth 1:
 // of the depth image too) at the scene's render.samples; the full path of a run, render,
@@ -356,12 +367,7 @@ void BM_RobotCameras(benchmark::State& state) {
   opt.obstacle_mesh = load_mesh(scene.render.obstacle_mesh);
   opt.samples = scene.render.samples;  // as a run renders them
   Renderer renderer(opt);
-  RenderScene frame;
-  frame.domain = scene.domain;
-  frame.robots = scene.robots;
-  frame.obstacles = scene.obstacles;
-  frame.sensing = scene.sensing;
-  frame.robot_colours.assign(scene.robots.size(), Eigen::Vector3f(0.2f, 0.4f, 0.8f));
+  RenderScene frame = render_scene_of(scene);
   std::vector<BgrImage> cams(scene.robots.size());
   DepthImage depth;
   MosaicText text;  // labelled as a run labels them
@@ -454,12 +460,7 @@ void BM_Overview(benchmark::State& state) {
   opt.overview_height = scene.render.overview_height;
   opt.samples = scene.render.samples;  // as a run renders it
   Renderer renderer(opt);
-  RenderScene frame;
-  frame.domain = scene.domain;
-  frame.robots = scene.robots;
-  frame.obstacles = scene.obstacles;
-  frame.sensing = scene.sensing;
-  frame.robot_colours.assign(scene.robots.size(), Eigen::Vector3f(0.2f, 0.4f, 0.8f));
+  RenderScene frame = render_scene_of(scene);
   const Grid g = make_grid(scene.domain, scene.grid_resolution);
   BgrImage ground{g.nx, g.ny, {}};
   ground.pixels.assign(ground.value_count(), 90);
@@ -490,12 +491,7 @@ void BM_RenderSamples(benchmark::State& state) {
   opt.overview_height = view == 4 ? 400 : 500;
   opt.samples = static_cast<int>(state.range(1));
   Renderer renderer(opt);
-  RenderScene frame;
-  frame.domain = scene.domain;
-  frame.robots = scene.robots;
-  frame.obstacles = scene.obstacles;
-  frame.sensing = scene.sensing;
-  frame.robot_colours.assign(scene.robots.size(), Eigen::Vector3f(0.2f, 0.4f, 0.8f));
+  RenderScene frame = render_scene_of(scene);
   const Grid g = make_grid(scene.domain, scene.grid_resolution);
   BgrImage ground{g.nx, g.ny, {}};
   ground.pixels.assign(ground.value_count(), 90);

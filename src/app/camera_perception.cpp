@@ -4,9 +4,9 @@
 #include <cmath>
 #include <limits>
 
+#include "app/render_options.hpp"
 #include "core/robot_profile.hpp"
 #include "core/statistics.hpp"
-#include "io/mesh_loader.hpp"
 #include "render/renderer.hpp"
 
 namespace covsim {
@@ -14,12 +14,7 @@ namespace covsim {
 namespace {
 
 RenderOptions sensor_options(const Scene& s, std::optional<int> device) {
-  RenderOptions o;
-  o.device = device;
-  o.robot_mesh = load_mesh(s.robot_mesh);
-  o.robot_radius = s.profile.body_radius;
-  o.obstacle_mesh = load_mesh(s.render.obstacle_mesh);
-  o.camera = s.render.camera;
+  RenderOptions o = render_options(s, device);
   // The sensor's depth and ids are single-sampled whatever this says; colour is never read.
   o.samples = 1;
   return o;

@@ -2,12 +2,12 @@
 
 #include <cstdio>
 
+#include "app/render_options.hpp"
 #include "io/camera_info.hpp"
 #include "io/depth_preview.hpp"
 #include "io/frame_index.hpp"
 #include "io/frame_panels.hpp"
 #include "io/heatmap.hpp"
-#include "io/mesh_loader.hpp"
 #include "io/video.hpp"
 #include "render/camera_math.hpp"
 #include "render/renderer.hpp"
@@ -30,19 +30,6 @@ std::string time_caption(const StepRecord& rec) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "t = %.1f s", rec.t_end);
   return buf;
-}
-
-RenderOptions render_options(const Scene& s, std::optional<int> device) {
-  RenderOptions o;
-  o.device = device;
-  o.robot_mesh = load_mesh(s.robot_mesh);
-  o.robot_radius = s.profile.body_radius;
-  o.obstacle_mesh = load_mesh(s.render.obstacle_mesh);
-  o.camera = s.render.camera;
-  o.overview_width = s.render.overview_width;
-  o.overview_height = s.render.overview_height;
-  o.samples = s.render.samples;
-  return o;
 }
 
 }  // namespace
