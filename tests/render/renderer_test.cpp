@@ -731,7 +731,6 @@ TEST(RendererSamples, ClampedToTheDeviceAndReported) {
     if (n == 1) {
       EXPECT_EQ(r.samples(), 1);
     }
-    std::printf("samples %d: got %d\n", n, r.samples());
   }
   // 0 chooses by device: no multisampling on a software rasteriser, 4 on a GPU (if it has 4).
   RenderOptions o = options(32, 32, 32, 32);
