@@ -346,6 +346,20 @@ struct CameraView {
   float horizon_y = 0;  ///< window row (from the bottom) of the horizontal through the eye
 };
 
+/// GL reads rows bottom first; images hold them top first.
+template <class T, int Channels>
+void flip_rows(const std::vector<T>& bottom_first, int width, int height, Image<T, Channels>& out) {
+  const std::size_t row = static_cast<std::size_t>(width) * Channels;
+  const std::size_t h = static_cast<std::size_t>(height);
+  out.width = width;
+  out.height = height;
+  out.pixels.resize(row * h);
+  for (std::size_t y = 0; y < h; ++y) {
+    std::copy_n(bottom_first.begin() + static_cast<std::ptrdiff_t>((h - 1 - y) * row), row,
+                out.pixels.begin() + static_cast<std::ptrdiff_t>(y * row));
+  }
+}
+
 Eigen::Matrix4f to_float(const Eigen::Matrix4d& m) { return m.cast<float>(); }
 
 /// Translation to (x, y, 0), yaw theta about z, then scale (sx, sy, sz).
@@ -728,19 +742,11 @@ struct Renderer::Impl {
   }
 
   void read_colour(const Target& t, BgrImage& out) {
-    const std::size_t row = static_cast<std::size_t>(t.width) * 3;
-    const std::size_t h = static_cast<std::size_t>(t.height);
-    pixels.resize(row * h);
+    pixels.resize(static_cast<std::size_t>(t.width) * static_cast<std::size_t>(t.height) * 3);
     glBindFramebuffer(GL_READ_FRAMEBUFFER, t.fbo.id());
     glReadBuffer(GL_COLOR_ATTACHMENT0);
     glReadPixels(0, 0, t.width, t.height, GL_BGR, GL_UNSIGNED_BYTE, pixels.data());
-    out.width = t.width;
-    out.height = t.height;
-    out.pixels.resize(row * h);
-    for (std::size_t y = 0; y < h; ++y) {
-      std::copy_n(pixels.begin() + static_cast<std::ptrdiff_t>((h - 1 - y) * row), row,
-                  out.pixels.begin() + static_cast<std::ptrdiff_t>(y * row));
-    }
+    flip_rows(pixels, t.width, t.height, out);
   }
 
   void read_depth(const Target& t, double near, double far, DepthImage& out) {
@@ -760,18 +766,11 @@ struct Renderer::Impl {
 
   void read_ids(IdImage& out) {
     const Target& t = sensor_target;
-    const std::size_t w = static_cast<std::size_t>(t.width), h = static_cast<std::size_t>(t.height);
-    id_rows.resize(w * h);
+    id_rows.resize(static_cast<std::size_t>(t.width) * static_cast<std::size_t>(t.height));
     glBindFramebuffer(GL_READ_FRAMEBUFFER, t.fbo.id());
     glReadBuffer(GL_COLOR_ATTACHMENT0);
     glReadPixels(0, 0, t.width, t.height, GL_RED_INTEGER, GL_UNSIGNED_INT, id_rows.data());
-    out.width = t.width;
-    out.height = t.height;
-    out.pixels.resize(w * h);
-    for (std::size_t y = 0; y < h; ++y) {
-      std::copy_n(id_rows.begin() + static_cast<std::ptrdiff_t>((h - 1 - y) * w), w,
-                  out.pixels.begin() + static_cast<std::ptrdiff_t>(y * w));
-    }
+    flip_rows(id_rows, t.width, t.height, out);
   }
 };
 
