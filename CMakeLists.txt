@@ -59,6 +59,7 @@ add_library(covsim_core STATIC
   src/core/strategy.cpp
   src/core/safety.cpp
   src/core/supervisor.cpp
+  src/core/paper_controller.cpp
   src/core/uncovered_search.cpp
   src/core/team.cpp
   src/core/visibility.cpp

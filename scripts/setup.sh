@@ -15,7 +15,7 @@ packages=(
   libavcodec-dev libavformat-dev libswscale-dev libavutil-dev
   libegl-dev libopengl-dev libgl1-mesa-dri libegl-mesa0
   ccache clang libclang-rt-dev clang-format
-  parallel slurm-wlm munge python3 python3-numpy
+  parallel slurm-wlm munge python3 python3-dev python3-numpy pybind11-dev python3-pytest python3-matplotlib
 )
 
 if [[ "${COVSIM_SKIP_SETUP:-0}" == 1 ]]; then

@@ -28,6 +28,9 @@ class SceneError : public std::runtime_error {
 
 enum class ControlMode { paper, safe };
 enum class WorldKind { kinematic, bullet };
+/// The scene's controller (the `controller:` key): the paper's, or one of two baselines.
+enum class ControllerKind { paper, isotropic, lawnmower };
+const char* to_string(ControllerKind c);
 /// How avoidance.k_i was given: `paper` (k_i_margin x bound (27a)), `tight` (k_i_margin x the
 /// tight bound, tight_backing_speed_bound), or a number.
 enum class KiRule { paper, tight, number };
@@ -91,6 +94,7 @@ struct Scene {
   std::string source_path;  ///< the file it came from
   std::uint64_t seed = 1;
   ControlMode mode = ControlMode::paper;
+  ControllerKind controller = ControllerKind::paper;
   WorldKind world = WorldKind::bullet;
 
   Domain domain;

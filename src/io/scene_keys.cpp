@@ -118,6 +118,15 @@ std::vector<Key> make_keys() {
        "paper: the paper's controller alone; safe: with the safety layer",
        {"paper", "safe"},
        COVSIM_ENUM(mode, ControlMode)},
+      {"controller",
+       Kind::choice,
+       kNone,
+       "",
+       "paper: law (11), the switching strategy and the supervisor; isotropic: the same on a "
+       "disk footprint of the cone's area (baseline); lawnmower: boustrophedon lanes split "
+       "among the robots (baseline)",
+       {"paper", "isotropic", "lawnmower"},
+       COVSIM_ENUM(controller, ControllerKind)},
       {"world",
        Kind::choice,
        kNone,
@@ -944,4 +953,17 @@ std::vector<std::string> children(const std::string& prefix) {
 }
 
 }  // namespace scene_table
+
+const char* to_string(ControllerKind c) {
+  switch (c) {
+    case ControllerKind::paper:
+      return "paper";
+    case ControllerKind::isotropic:
+      return "isotropic";
+    case ControllerKind::lawnmower:
+      return "lawnmower";
+  }
+  return "paper";
+}
+
 }  // namespace covsim

@@ -1,0 +1,78 @@
+// The controller interface: what a robot may know at the start of a step and the command it
+// asks for. The safety layer, the robot profile's limits, the world and every output stay
+// outside it, so any controller (the paper's, a baseline, one written in Python) runs
+// through the same ones.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/command.hpp"
+#include "core/coverage_law.hpp"
+#include "core/coverage_map.hpp"
+#include "core/geometry.hpp"
+#include "core/strategy.hpp"
+#include "core/supervisor.hpp"
+
+namespace covsim {
+
+/// What the team's controller may know once a step, before any robot's command: what a
+/// central supervisor knows (the global map Q and every pose) and each footprint's progress.
+struct TeamView {
+  double t = 0.0;
+  double dt = 0.0;
+  const std::vector<Pose>* poses = nullptr;
+  const CoverageMap* global = nullptr;
+  const std::vector<Obstacle>* obstacles = nullptr;
+  const std::vector<bool>* touches = nullptr;  ///< footprint i meets cells of Q below C*
+  /// Footprint i brought a cell of Q to C* or left one this step.
+  const std::vector<bool>* progressing = nullptr;
+};
+
+/// What robot `id` may know at the start of a step [t, t + dt].
+struct RobotView {
+  std::size_t id = 0;
+  double t = 0.0;
+  double dt = 0.0;
+  Pose pose;
+  const CoverageMap* own_map = nullptr;  ///< Q_i, as of t
+  /// The integrals of its footprint at `pose` against the map its law uses (Q(t)).
+  const FootprintSums* sums = nullptr;
+  const FootprintPatch* footprint = nullptr;  ///< its footprint's cells; no rows: outside D
+  /// Robots and obstacles within its detection radius R_d (plus a metre), as it perceives
+  /// them: from the poses, or from its camera inside its cone (avoidance.perception).
+  const std::vector<Neighbour>* neighbours = nullptr;
+  const std::vector<RearReading>* rear = nullptr;  ///< its rear proximity fan, sensed at t
+};
+
+/// What a controller asks of one robot over the step, with the labels its logs carry.
+struct ControlOutput {
+  Command cmd;
+  AgentMode mode = AgentMode::coverage;
+  StrategyCase strategy = StrategyCase::coverage;
+  bool returning = false;     ///< it drives back into D (counted in summary's return_steps)
+  bool rear_refused = false;  ///< the rear rule refused backing away (counted in rear_blocks)
+  /// Where it is heading, if anywhere (drawn on heatmaps and the overview).
+  std::optional<Eigen::Vector2d> waypoint;
+  /// The log's label when neither mode nor strategy say it (a controller from outside).
+  const char* label = nullptr;
+};
+
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  /// The name the scene's `controller:` key gives it.
+  virtual std::string name() const = 0;
+  /// Once a step, before the robots' commands.
+  virtual void begin_step(const TeamView& /*team*/) {}
+  /// Robot view.id's command for the step; called once per robot per step, in id order
+  /// (a controller may keep state per robot).
+  virtual ControlOutput command(const RobotView& view) = 0;
+  /// The supervisor of a controller that has one (its events and stall go to the outputs).
+  virtual const Supervisor* supervisor() const { return nullptr; }
+};
+
+}  // namespace covsim

@@ -1,0 +1,107 @@
+#include "core/paper_controller.hpp"
+
+#include <algorithm>
+
+#include "core/unicycle.hpp"
+
+namespace covsim {
+
+namespace {
+
+// How long the rear rule's turn is remembered after the robot leaves rear_blocked, s.
+constexpr double kTurnMemory = 2.0;
+
+}  // namespace
+
+double excursion(const Domain& d, const Pose& q) {
+  return std::max({0.0, d.xmin - q.x, q.x - d.xmax, d.ymin - q.y, q.y - d.ymax});
+}
+
+PaperController::PaperController(const PaperControllerParams& p, std::size_t robots)
+    : p_(p),
+      supervisor_(p.supervisor, robots, p.seed),
+      obstacle_grid_(p.avoidance.R_d + 1.0),
+      turn_commit_(robots, 0),
+      turn_kept_until_(robots, -1.0) {
+  std::vector<Eigen::Vector2d> centres;
+  std::vector<double> radii;
+  for (const Obstacle& o : p.obstacles) {
+    centres.push_back(o.centre);
+    radii.push_back(o.radius);
+  }
+  obstacle_grid_.build(centres, radii);
+}
+
+void PaperController::begin_step(const TeamView& team) {
+  supervisor_.update(team.t, *team.global, *team.poses, *team.obstacles, *team.touches,
+                     *team.progressing);
+}
+
+Command PaperController::coverage_command_of(const FootprintSums& s) const {
+  return coverage_command(p_.coverage, s);
+}
+
+const std::vector<Obstacle>& PaperController::obstacles_on_leg(std::size_t i, const Pose& q) {
+  // A leg's detour looks only at obstacles within clearance of the segment to its waypoint:
+  // those, in the scene's order, rather than every obstacle for every robot on a leg.
+  leg_obstacles_.clear();
+  if (const std::optional<Eigen::Vector2d> w = supervisor_.waypoint(i)) {
+    obstacle_grid_.along(q.position(), *w, p_.supervisor.obstacle_clearance, near_obstacles_);
+    for (std::size_t o : near_obstacles_) leg_obstacles_.push_back(p_.obstacles[o]);
+  }
+  return leg_obstacles_;
+}
+
+ControlOutput PaperController::command(const RobotView& v) {
+  const std::size_t i = v.id;
+  const Pose& q = v.pose;
+  ControlOutput out;
+  out.mode = supervisor_.mode(i);
+  out.waypoint = supervisor_.waypoint(i);
+  Command nominal = out.mode == AgentMode::coverage
+                        ? coverage_command_of(*v.sums)
+                        : supervisor_.leg_command(i, q, obstacles_on_leg(i, q));
+  // A robot whose footprint has left D entirely sees nothing the law can act on (u = omega
+  // = 0 for good): it drives back to the nearest point well inside D.
+  out.returning = v.footprint->iy.empty() && excursion(p_.domain, q) > 0.0;
+  if (out.returning) {
+    const Domain& d = p_.domain;
+    const double in = std::min({0.5 * p_.sensing.R, 0.25 * d.width(), 0.25 * d.height()});
+    const Eigen::Vector2d home(std::clamp(q.x, d.xmin + in, d.xmax - in),
+                               std::clamp(q.y, d.ymin + in, d.ymax - in));
+    nominal = go_to(q, home, p_.supervisor.cruise_speed, p_.supervisor.heading_gain);
+  }
+  // In safe mode a supervisor leg is guarded by the barrier alone: the paper's backing away
+  // from every neighbour within R_d turns a leg towards one into a stand-off at the cone's
+  // edge. Coverage keeps the paper's strategy in both modes.
+  const bool leg = out.mode != AgentMode::coverage || out.returning;
+  StrategyResult sr;
+  if (leg && p_.safe_mode) {
+    sr.cmd = nominal;
+  } else {
+    sr = switching_strategy(p_.avoidance, q, nominal, *v.neighbours, *v.rear,
+                            p_.supervisor.turn_rate, turn_commit_[i]);
+  }
+  // In safe mode the barrier guards every direction: a robot that may not back away keeps
+  // its controller's command under the barrier instead of turning in place, which in a crowd
+  // could be refused both ways for good (counted in rear_blocks, logged as coverage).
+  if (p_.safe_mode && sr.which == StrategyCase::rear_blocked) {
+    out.rear_refused = true;
+    sr.cmd = nominal;
+    sr.which = StrategyCase::coverage;
+  }
+  // The rear rule's turn is kept for kTurnMemory after the robot leaves rear_blocked: it
+  // leaves with the neighbour at the cone's edge, and a fresh choice on re-entry would turn
+  // it back and forth across that edge.
+  if (sr.which == StrategyCase::rear_blocked) {
+    turn_commit_[i] = sr.turn;
+    turn_kept_until_[i] = v.t + kTurnMemory;
+  } else if (v.t >= turn_kept_until_[i]) {
+    turn_commit_[i] = 0;
+  }
+  out.strategy = sr.which;
+  out.cmd = sr.cmd;
+  return out;
+}
+
+}  // namespace covsim
