@@ -1,0 +1,65 @@
+#include "arrays.hpp"
+
+#include <limits>
+
+namespace covsim::python {
+
+namespace {
+
+template <class T>
+py::array read_only_view(const Grid& g, const T* data, py::handle owner) {
+  const auto ny = static_cast<py::ssize_t>(g.ny);
+  const auto nx = static_cast<py::ssize_t>(g.nx);
+  const auto item = static_cast<py::ssize_t>(sizeof(T));
+  py::array a(py::dtype::of<T>(), {ny, nx}, {nx * item, item}, data, owner);
+  // The simulation owns the values; a write from Python would bypass its incremental sums.
+  py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+  return a;
+}
+
+}  // namespace
+
+py::array_t<double> new_matrix(std::size_t rows, std::size_t cols) {
+  return py::array_t<double>({static_cast<py::ssize_t>(rows), static_cast<py::ssize_t>(cols)});
+}
+
+py::array_t<double> poses_array(const std::vector<Pose>& poses) {
+  py::array_t<double> a = new_matrix(poses.size(), 3);
+  auto m = a.mutable_unchecked<2>();
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    const auto r = static_cast<py::ssize_t>(i);
+    m(r, 0) = poses[i].x;
+    m(r, 1) = poses[i].y;
+    m(r, 2) = poses[i].theta;
+  }
+  return a;
+}
+
+py::array map_view(const Grid& g, const float* values, py::handle owner) {
+  return read_only_view(g, values, owner);
+}
+
+py::array mask_view(const Grid& g, const std::uint8_t* mask, py::handle owner) {
+  return read_only_view(g, mask, owner);
+}
+
+py::dict grid_dict(const Grid& g, double c_star) {
+  py::dict d;
+  d["xmin"] = g.xmin;
+  d["ymin"] = g.ymin;
+  d["xmax"] = g.xmin + g.nx * g.h;
+  d["ymax"] = g.ymin + g.ny * g.h;
+  d["h"] = g.h;
+  d["nx"] = g.nx;
+  d["ny"] = g.ny;
+  d["c_star"] = c_star;
+  return d;
+}
+
+void fill_rear_ranges(const std::vector<RearReading>& rear, double* row) {
+  for (std::size_t j = 0; j < rear.size(); ++j) {
+    row[j] = rear[j].range ? *rear[j].range : std::numeric_limits<double>::quiet_NaN();
+  }
+}
+
+}  // namespace covsim::python

@@ -1,0 +1,38 @@
+// NumPy arrays out of the simulation's plain data: copies for small per-robot state, and
+// read-only views for the maps, whose base object keeps their owner alive.
+#pragma once
+
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include <cstdint>
+#include <vector>
+
+#include "core/coverage_map.hpp"
+#include "core/geometry.hpp"
+#include "core/strategy.hpp"
+
+namespace covsim::python {
+
+namespace py = pybind11;
+
+/// A new C-ordered (rows, cols) float64 array, to be filled.
+py::array_t<double> new_matrix(std::size_t rows, std::size_t cols);
+
+/// (n, 3) [x, y, theta] of the poses.
+py::array_t<double> poses_array(const std::vector<Pose>& poses);
+
+/// (ny, nx) read-only view of a map's dense values (row-major, Grid::index); `owner` is the
+/// array's base, kept alive as long as the view.
+py::array map_view(const Grid& g, const float* values, py::handle owner);
+/// The same for the domain mask (uint8, 1 for cells of D).
+py::array mask_view(const Grid& g, const std::uint8_t* mask, py::handle owner);
+
+/// The grid as a dict: xmin, ymin, xmax, ymax, h, nx, ny and c_star.
+py::dict grid_dict(const Grid& g, double c_star);
+
+/// Ranges of one rear fan, NaN where a ray has no return, into row `row` of `out` (rows of
+/// at least `rear.size()` values; the rest of the row stays NaN).
+void fill_rear_ranges(const std::vector<RearReading>& rear, double* row);
+
+}  // namespace covsim::python

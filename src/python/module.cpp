@@ -1,0 +1,63 @@
+// The compiled half of the covsim package; covsim/__init__.py is its Python face.
+#include <pybind11/stl.h>
+
+#include <filesystem>
+
+#include "app/simulation.hpp"
+#include "bindings.hpp"
+#include "io/assets.hpp"
+#include "io/output_dir.hpp"
+#include "io/scene.hpp"
+
+namespace covsim::python {
+
+PyObject* controller_error_type = nullptr;
+
+void bind_errors(py::module_& m) {
+  // A class of the module, not a pybind11 exception wrapper: it takes attributes (robot,
+  // step) and a __cause__ like any Python exception.
+  controller_error_type =
+      PyErr_NewExceptionWithDoc("covsim._covsim.ControllerError",
+                                "A controller (a Python one, or the scene's) failed at a step: "
+                                "the message names it, the robot(s) and the step. With `out`, "
+                                "the run's folder was written with status failed.",
+                                PyExc_RuntimeError, nullptr);
+  m.attr("ControllerError") = py::handle(controller_error_type);
+  // Scene errors name the file, the field and the reason: bad input, as for `covsim run`
+  // (exit 2). Translators registered later are tried first.
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const SceneError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const OutputRefused& e) {
+      PyErr_SetString(PyExc_FileExistsError, e.what());
+    } catch (const ControllerError& e) {
+      PyErr_SetString(controller_error_type, e.what());
+    }
+  });
+}
+
+}  // namespace covsim::python
+
+PYBIND11_MODULE(_covsim, m) {
+  namespace py = pybind11;
+  m.doc() = "covsim's C++ core: scenes, simulations, runs; use the covsim package.";
+  covsim::python::bind_errors(m);
+  covsim::python::bind_scene(m);
+  covsim::python::bind_simulation(m);
+  m.def(
+      "add_asset_folder",
+      [](const std::string& dir) { covsim::add_asset_folder(std::filesystem::path(dir)); },
+      py::arg("dir"),
+      "Adds a folder to the asset search path, after COVSIM_ASSET_PATH (the package adds the "
+      "build tree's or the install's assets at import).");
+  m.def(
+      "asset_search_path",
+      []() {
+        std::vector<std::string> out;
+        for (const auto& p : covsim::asset_search_path()) out.push_back(p.string());
+        return out;
+      },
+      "The folders searched for covsim's assets (meshes), in order.");
+}

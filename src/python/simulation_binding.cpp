@@ -1,0 +1,437 @@
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "app/render_options.hpp"
+#include "app/run.hpp"
+#include "app/simulation.hpp"
+#include "arrays.hpp"
+#include "bindings.hpp"
+#include "io/heatmap.hpp"
+#include "python_controller.hpp"
+#include "render/renderer.hpp"
+
+namespace covsim::python {
+
+namespace {
+
+// As frames.cpp colours the robots of a run's videos (tab10), so pictures from Python match.
+Eigen::Vector3f robot_colour(std::size_t i) {
+  static const float kPalette[10][3] = {
+      {0.12f, 0.47f, 0.71f}, {0.84f, 0.15f, 0.16f}, {0.17f, 0.63f, 0.17f}, {1.00f, 0.50f, 0.05f},
+      {0.58f, 0.40f, 0.74f}, {0.55f, 0.34f, 0.29f}, {0.89f, 0.47f, 0.76f}, {0.50f, 0.50f, 0.50f},
+      {0.74f, 0.74f, 0.13f}, {0.09f, 0.75f, 0.81f}};
+  const float* c = kPalette[i % 10];
+  return {c[0], c[1], c[2]};
+}
+
+// As contacts.csv names the bodies.
+std::string body_name(HitKind kind, int id) {
+  switch (kind) {
+    case HitKind::robot:
+      return "robot_" + std::to_string(id);
+    case HitKind::obstacle:
+      return "obstacle_" + std::to_string(id);
+    case HitKind::wall:
+      return "wall_" + std::to_string(id);
+    case HitKind::none:
+      break;
+  }
+  return "none";
+}
+
+// As timeseries.csv labels a robot's row.
+const char* mode_label(const RobotStep& r) {
+  if (r.label != nullptr) return r.label;
+  return r.strategy == StrategyCase::coverage ? to_string(r.mode) : to_string(r.strategy);
+}
+
+// (H, W, 3) RGB copy of a BGR image.
+py::array_t<std::uint8_t> rgb_array(const BgrImage& img) {
+  py::array_t<std::uint8_t> a({static_cast<py::ssize_t>(img.height),
+                               static_cast<py::ssize_t>(img.width), static_cast<py::ssize_t>(3)});
+  std::uint8_t* out = a.mutable_data();
+  const std::size_t n = static_cast<std::size_t>(img.width) * static_cast<std::size_t>(img.height);
+  for (std::size_t p = 0; p < n; ++p) {
+    out[3 * p + 0] = img.pixels[3 * p + 2];
+    out[3 * p + 1] = img.pixels[3 * p + 1];
+    out[3 * p + 2] = img.pixels[3 * p + 0];
+  }
+  return a;
+}
+
+struct SimulationArgs {
+  int threads = 1;
+  std::optional<std::string> out;
+  bool overwrite = false;
+  bool render = false;
+  std::optional<int> device;
+  bool dense_own_maps = true;
+  bool quiet = true;
+  std::vector<std::string> command_line;
+};
+
+// A bare Simulation, or (with `out`) a Run that writes a run folder as `covsim run` does.
+class PySimulation {
+ public:
+  PySimulation(std::shared_ptr<LoadedScene> scene, const SimulationArgs& a)
+      : scene_(std::move(scene)), device_(a.device) {
+    if (a.out) {
+      RunOptions opt;
+      opt.out_dir = *a.out;
+      opt.threads = a.threads;
+      opt.quiet = a.quiet;
+      opt.render = a.render;
+      opt.device = a.device;
+      opt.overwrite = a.overwrite;
+      opt.dense_own_maps = a.dense_own_maps;
+      opt.command_line = a.command_line;
+      opt.overrides = scene_->overrides;
+      run_ = std::make_unique<Run>(scene_->scene, opt);
+      folder_ = run_->folder().string();
+    } else {
+      SimulationOptions opt;
+      opt.threads = a.threads;
+      opt.device = a.device;
+      opt.dense_own_maps = a.dense_own_maps;
+      bare_ = std::make_unique<Simulation>(scene_->scene, opt);
+    }
+  }
+
+  const Simulation& sim() const { return bare_ ? *bare_ : run_->simulation(); }
+  Simulation& sim() { return const_cast<Simulation&>(std::as_const(*this).sim()); }
+
+  /// n steps, or fewer if the run ends; false once it is over (a bare simulation never is).
+  /// A run that ends writes its folder.
+  bool step(std::int64_t n) {
+    check_open();
+    for (std::int64_t k = 0; k < n; ++k) {
+      if (!step_once()) return false;
+      if (k % 256 == 255 && PyErr_CheckSignals() != 0) throw py::error_already_set();
+    }
+    return true;
+  }
+
+  /// Steps until t >= until (default: the scene's duration) or, with until_covered, E <=
+  /// covered_threshold; a run that reaches its end writes its folder.
+  void run(std::optional<double> until, bool until_covered) {
+    check_open();
+    const Scene& s = scene_->scene;
+    const double end = until.value_or(s.duration);
+    std::int64_t k = 0;
+    while (sim().time() < end - 1e-9 &&
+           !(until_covered && sim().global_error() <= s.covered_threshold)) {
+      if (!step_once()) return;
+      if (++k % 256 == 0 && PyErr_CheckSignals() != 0) throw py::error_already_set();
+    }
+  }
+
+  /// Writes the run's folder (nothing for a bare simulation); again: nothing. A failed run
+  /// raises after writing it.
+  void close() {
+    if (!run_ || finished_) return;
+    finished_ = true;
+    try {
+      run_->finish();
+    } catch (const ControllerError& e) {
+      raise_controller_error(e);
+    }
+  }
+
+  /// Stops the run as failed and writes its folder (the run's own error is not raised).
+  void abort(const std::string& why) {
+    if (!run_ || finished_) return;
+    finished_ = true;
+    run_->fail(why);
+    try {
+      run_->finish();
+    } catch (const std::runtime_error&) {
+      // A failed run's finish() says it failed; the caller raises its own error.
+    }
+  }
+
+  void set_controller(py::handle self, py::object obj,
+                      std::optional<std::vector<std::size_t>> robots) {
+    if (obj.is_none()) {
+      sim().drive(nullptr);
+      controller_.reset();
+      return;
+    }
+    auto c = std::make_shared<PythonController>(std::move(obj), sim(), self);
+    sim().drive(c, robots.value_or(std::vector<std::size_t>{}));
+    controller_ = c;
+  }
+
+  std::optional<std::string> out() const {
+    return folder_.empty() ? std::nullopt : std::optional(folder_);
+  }
+  bool closed() const { return finished_; }
+  const Scene& scene() const { return scene_->scene; }
+  std::shared_ptr<LoadedScene> loaded_scene() const { return scene_; }
+
+  Renderer& renderer() {
+    if (!renderer_) renderer_ = std::make_unique<Renderer>(render_options(scene_->scene, device_));
+    return *renderer_;
+  }
+
+  RenderScene render_scene() const {
+    const Scene& s = scene_->scene;
+    const StepRecord& rec = sim().record();
+    RenderScene f;
+    f.domain = s.domain;
+    f.robots = rec.poses;
+    for (std::size_t i = 0; i < rec.poses.size(); ++i) f.robot_colours.push_back(robot_colour(i));
+    f.obstacles = s.obstacles;
+    f.sensing = s.sensing;
+    for (const auto& w : rec.waypoints) {
+      if (w) f.waypoints.push_back(*w);
+    }
+    return f;
+  }
+
+ private:
+  void check_open() const {
+    if (finished_) {
+      throw std::runtime_error("the run into " + folder_ + " is closed: it takes no more steps");
+    }
+  }
+
+  // One step; false once a run is over, which then writes its folder.
+  bool step_once() {
+    if (run_) {
+      if (run_->step() && !run_->over()) return true;
+      close();
+      return false;
+    }
+    try {
+      bare_->step();
+    } catch (const ControllerError& e) {
+      raise_controller_error(e);
+    }
+    return true;
+  }
+
+  // covsim.ControllerError with the robot and the step, chained to the Python exception
+  // that caused it.
+  [[noreturn]] void raise_controller_error(const ControllerError& e) {
+    py::object error = py::reinterpret_borrow<py::object>(controller_error_type)(e.what());
+    error.attr("robot") = e.robot;
+    error.attr("step") = e.step;
+    if (controller_ && controller_->cause())
+      error.attr("__cause__") = controller_->cause()->value();
+    PyErr_SetObject(controller_error_type, error.ptr());
+    throw py::error_already_set();
+  }
+
+  std::shared_ptr<LoadedScene> scene_;
+  std::optional<int> device_;
+  std::unique_ptr<Simulation> bare_;
+  std::unique_ptr<Run> run_;
+  bool finished_ = false;
+  std::string folder_;
+  std::shared_ptr<PythonController> controller_;
+  std::unique_ptr<Renderer> renderer_;
+};
+
+py::array_t<double> command_array(const StepRecord& rec, bool wanted) {
+  py::array_t<double> a = new_matrix(rec.robots.size(), 2);
+  auto m = a.mutable_unchecked<2>();
+  for (std::size_t i = 0; i < rec.robots.size(); ++i) {
+    const Command& c = wanted ? rec.robots[i].wanted : rec.robots[i].cmd;
+    m(static_cast<py::ssize_t>(i), 0) = c.u;
+    m(static_cast<py::ssize_t>(i), 1) = c.omega;
+  }
+  return a;
+}
+
+}  // namespace
+
+void bind_simulation(py::module_& m) {
+  bind_observation(m);
+  py::class_<PySimulation>(m, "Simulation", R"doc(
+A run of a scene, step by step. Without `out` a bare simulation; with `out` (a folder) the
+run writes every output as `covsim run --out OUT` does, put in place by close(), by leaving a
+`with` block, or by run() reaching the end of the scene.
+
+Arguments: scene (covsim.Scene), threads (footprint passes; results do not depend on it),
+out, overwrite (out may hold an earlier run), render (frames and videos in out; off like
+--no-render by default), device (EGL device), dense_own_maps (keep every Q_i as one array,
+so own_map() is a view), quiet (no progress on stderr), command_line (for summary.json).)doc")
+      .def(py::init([](std::shared_ptr<LoadedScene> scene, int threads,
+                       std::optional<std::string> out, bool overwrite, bool render,
+                       std::optional<int> device, bool dense_own_maps, bool quiet,
+                       std::vector<std::string> command_line) {
+             SimulationArgs a{threads,   out,
+                              overwrite, render,
+                              device,    dense_own_maps,
+                              quiet,     std::move(command_line)};
+             return std::make_unique<PySimulation>(std::move(scene), a);
+           }),
+           py::arg("scene"), py::kw_only(), py::arg("threads") = 1, py::arg("out") = py::none(),
+           py::arg("overwrite") = false, py::arg("render") = false, py::arg("device") = py::none(),
+           py::arg("dense_own_maps") = true, py::arg("quiet") = true,
+           py::arg("command_line") = std::vector<std::string>{})
+      .def("step", &PySimulation::step, py::arg("n") = 1,
+           "Takes n steps (fewer if the run ends). Returns False once the run is over "
+           "(duration reached, covered with stop_when_covered, failed); a bare simulation "
+           "steps on past its duration.")
+      .def("run", &PySimulation::run, py::arg("until") = py::none(),
+           py::arg("until_covered") = false,
+           "Steps (in C++) until t >= until (default: the scene's duration) or, with "
+           "until_covered, E <= covered_threshold; a run that reaches its end writes its folder.")
+      .def("close", &PySimulation::close,
+           "Writes the run's folder and puts it in place (status complete); nothing for a bare "
+           "simulation. The state stays readable.")
+      .def("_abort", &PySimulation::abort, py::arg("why"),
+           "Stops the run as failed and writes its folder.")
+      .def(
+          "set_controller",
+          [](py::object self, py::object obj, std::optional<std::vector<std::size_t>> robots) {
+            self.cast<PySimulation&>().set_controller(self, std::move(obj), std::move(robots));
+          },
+          py::arg("controller"), py::arg("robots") = py::none(),
+          "From the next step on, controller.command(obs) drives `robots` (default all): it "
+          "gets a covsim.Observation of its k robots and returns (k, 2) [u, omega]. None gives "
+          "every robot back to the scene's controller.")
+      .def_property_readonly("closed", &PySimulation::closed,
+                             "True once the run's folder is written (always False when bare).")
+      .def_property_readonly("scene", &PySimulation::loaded_scene)
+      .def_property_readonly("out", &PySimulation::out,
+                             "The run's folder (None for a bare simulation).")
+      .def_property_readonly(
+          "t", [](const PySimulation& s) { return s.sim().time(); }, "Simulated time, s.")
+      .def_property_readonly(
+          "steps", [](const PySimulation& s) { return s.sim().steps(); }, "Steps taken.")
+      .def_property_readonly(
+          "E", [](const PySimulation& s) { return s.sim().global_error(); },
+          "Global error E: the fraction of D with Q < C*.")
+      .def_property_readonly(
+          "poses", [](const PySimulation& s) { return poses_array(s.sim().record().poses); },
+          "(n, 3) float64 [x, y, theta] of every robot now (a copy).")
+      .def_property_readonly(
+          "commands", [](const PySimulation& s) { return command_array(s.sim().record(), false); },
+          "(n, 2) float64 [u, omega] applied over the last step.")
+      .def_property_readonly(
+          "wanted", [](const PySimulation& s) { return command_array(s.sim().record(), true); },
+          "(n, 2) float64 [u, omega] the controllers asked over the last step, before the "
+          "safety layer and the drive's limits.")
+      .def_property_readonly(
+          "modes",
+          [](const PySimulation& s) {
+            std::vector<std::string> out;
+            for (const RobotStep& r : s.sim().record().robots) out.emplace_back(mode_label(r));
+            return out;
+          },
+          "Each robot's label over the last step, as timeseries.csv's `mode` column.")
+      .def_property_readonly(
+          "e",
+          [](const PySimulation& s) {
+            const std::vector<double>& e = s.sim().record().e;
+            py::array_t<double> a(static_cast<py::ssize_t>(e.size()));
+            std::copy(e.begin(), e.end(), a.mutable_data());
+            return a;
+          },
+          "(n,) float64: each robot's coverage error e_i now, m^2.")
+      .def(
+          "rear",
+          [](const PySimulation& s, std::size_t i) {
+            if (i >= s.scene().robots.size())
+              throw py::index_error("no robot " + std::to_string(i));
+            const std::vector<RearReading>& r = s.sim().rear(i);
+            py::array_t<double> ranges(static_cast<py::ssize_t>(r.size()));
+            py::array_t<double> bearings(static_cast<py::ssize_t>(r.size()));
+            fill_rear_ranges(r, ranges.mutable_data());
+            for (std::size_t j = 0; j < r.size(); ++j) bearings.mutable_data()[j] = r[j].bearing;
+            return py::make_tuple(ranges, bearings);
+          },
+          py::arg("i"),
+          "Robot i's rear proximity fan of the last step as (ranges, bearings): ranges in m, "
+          "NaN where a ray has no return; bearings in the body frame, rad.")
+      .def_property_readonly(
+          "contacts",
+          [](const PySimulation& s) {
+            py::list out;
+            for (const Contact& c : s.sim().contacts()) {
+              out.append(
+                  py::make_tuple(body_name(c.kind_a, c.a), body_name(c.kind_b, c.b), c.depth));
+            }
+            return out;
+          },
+          "Bodies interpenetrating after the last step: (body_a, body_b, depth in m), named "
+          "as in contacts.csv.")
+      .def_property_readonly(
+          "global_map",
+          [](py::object self) {
+            const CoverageMap& g = self.cast<const PySimulation&>().sim().team().global_map();
+            return map_view(g.grid(), g.values().data(), self);
+          },
+          "(ny, nx) float32 read-only view of the global map Q (element [iy, ix] is the cell "
+          "centred at (xmin + (ix + 0.5) h, ymin + (iy + 0.5) h)); it follows the simulation "
+          "and keeps it alive.")
+      .def(
+          "own_map",
+          [](py::object self, std::size_t i) -> py::array {
+            const PySimulation& s = self.cast<const PySimulation&>();
+            if (i >= s.scene().robots.size())
+              throw py::index_error("no robot " + std::to_string(i));
+            const CoverageMap& q = s.sim().team().own_map(i);
+            if (q.allocated_cells() > 0) {
+              const std::vector<float> v = q.to_dense();
+              py::array_t<float> copy(
+                  {static_cast<py::ssize_t>(q.grid().ny), static_cast<py::ssize_t>(q.grid().nx)});
+              std::copy(v.begin(), v.end(), copy.mutable_data());
+              return std::move(copy);
+            }
+            return map_view(q.grid(), q.values().data(), self);
+          },
+          py::arg("i"),
+          "(ny, nx) float32 map Q_i of robot i: a read-only view like global_map with "
+          "dense_own_maps (the default), else a copy.")
+      .def_property_readonly(
+          "mask",
+          [](py::object self) {
+            const CoverageMap& g = self.cast<const PySimulation&>().sim().team().global_map();
+            return mask_view(g.grid(), g.mask().data(), self);
+          },
+          "(ny, nx) uint8 read-only: 1 for cells of D, 0 for obstacle cells.")
+      .def_property_readonly(
+          "grid",
+          [](const PySimulation& s) {
+            const CoverageMap& g = s.sim().team().global_map();
+            return grid_dict(g.grid(), g.c_star());
+          },
+          "The maps' grid: xmin, ymin, xmax, ymax, h (cell size, m), nx, ny, c_star.")
+      .def(
+          "render_camera",
+          [](PySimulation& s, std::size_t i) {
+            if (i >= s.scene().robots.size())
+              throw py::index_error("no robot " + std::to_string(i));
+            Renderer& r = s.renderer();
+            BgrImage img;
+            r.robot_camera(s.render_scene(), i, img, nullptr);
+            return rgb_array(img);
+          },
+          py::arg("i"),
+          "(H, W, 3) uint8 RGB: what robot i's forward camera sees now (render.camera's size). "
+          "The renderer starts on the first call; an EGL failure raises RuntimeError.")
+      .def(
+          "render_overview",
+          [](PySimulation& s) {
+            Renderer& r = s.renderer();
+            RenderScene f = s.render_scene();
+            const CoverageMap& g = s.sim().team().global_map();
+            const BgrImage ground = heatmap_bgr(g.grid(), g.values(), g.mask(), g.c_star());
+            f.overview_ground = &ground;
+            BgrImage img;
+            r.overview(f, img);
+            return rgb_array(img);
+          },
+          "(H, W, 3) uint8 RGB: the top-down view of D with the global map on the ground "
+          "(render.overview_width x height).");
+}
+
+}  // namespace covsim::python

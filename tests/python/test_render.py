@@ -1,0 +1,24 @@
+"""Rendering from Python: a robot's camera and the overview as NumPy images (Mesa's llvmpipe
+where there is no GPU)."""
+
+import covsim
+import numpy as np
+
+
+def test_camera_and_overview_images(source_dir):
+    scene = covsim.load_scene(source_dir / "tests" / "scenes" / "small_obstacle.yaml",
+                              {"render.camera.width": 160, "render.camera.height": 120,
+                               "render.overview_size.width": 200,
+                               "render.overview_size.height": 200})
+    sim = covsim.Simulation(scene)
+    sim.step(20)
+    cam = sim.render_camera(0)
+    assert cam.shape == (120, 160, 3) and cam.dtype == np.uint8
+    assert cam.std() > 5.0, "a camera image of one colour"
+    over = sim.render_overview()
+    assert over.shape == (200, 200, 3) and over.dtype == np.uint8
+    assert over.std() > 5.0, "an overview of one colour"
+    # The overview shows the global map: after more steps, more of it is covered.
+    sim.step(100)
+    assert not np.array_equal(sim.render_overview(), over)
+    assert not np.array_equal(sim.render_camera(0), cam)
