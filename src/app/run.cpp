@@ -58,6 +58,7 @@ struct RunIdentity {
 
 // The label of a robot's row: the supervisor's mode, or the avoidance branch when it rules.
 const char* mode_label(const RobotStep& r) {
+  if (r.label) return r.label;
   return r.strategy == StrategyCase::coverage ? to_string(r.mode) : to_string(r.strategy);
 }
 
@@ -168,8 +169,10 @@ JsonObject summary_of(const Scene& s, const StepRecord& rec, double wall_s,
   };
   JsonObject coverage;
   coverage.add("final_uncovered_fraction", rec.E);
-  if (auto st = rec.supervisor->first_stall_time()) {
-    coverage.add("first_stall_time", *st);
+  const std::optional<double> stall =
+      rec.supervisor ? rec.supervisor->first_stall_time() : std::nullopt;
+  if (stall) {
+    coverage.add("first_stall_time", *stall);
     coverage.add("uncovered_at_first_stall", rec.supervisor->uncovered_at_first_stall());
   } else {
     coverage.add_null("first_stall_time");
@@ -190,8 +193,11 @@ JsonObject summary_of(const Scene& s, const StepRecord& rec, double wall_s,
       reached.add_null(name);
   }
   coverage.add("time_to_E", reached);
-  coverage.add("supervisor_activations", static_cast<std::int64_t>(rec.supervisor->activations()));
-  coverage.add("robots_sent_alone", static_cast<std::int64_t>(rec.supervisor->sends_alone()));
+  // A controller without a supervisor never activates one.
+  coverage.add("supervisor_activations",
+               static_cast<std::int64_t>(rec.supervisor ? rec.supervisor->activations() : 0));
+  coverage.add("robots_sent_alone",
+               static_cast<std::int64_t>(rec.supervisor ? rec.supervisor->sends_alone() : 0));
 
   JsonObject safety;
   safety.add("mode", s.mode == ControlMode::safe ? std::string("safe") : std::string("paper"));
@@ -273,6 +279,7 @@ JsonObject summary_of(const Scene& s, const StepRecord& rec, double wall_s,
   out.add("ended_at", id.ended_at);
   out.add("seed", static_cast<std::int64_t>(s.seed));
   out.add("world", std::string(s.world == WorldKind::bullet ? "bullet" : "kinematic"));
+  out.add("controller", std::string(to_string(s.controller)));
   out.add("robots", static_cast<std::int64_t>(s.robots.size()));
   out.add("sim_time", rec.t_end);
   out.add("steps", rec.step);
@@ -297,70 +304,136 @@ std::filesystem::path default_run_folder(const Scene& scene) {
          (std::to_string(scene.seed) + "-" + scene_hash(scene).substr(0, 8));
 }
 
-RunOutcome run_scene(const Scene& scene, const RunOptions& opt) {
+// Everything a run holds between its steps: the staged folder, the simulation and the
+// recorders that read its records.
+struct Run::Impl {
+  Impl(const Scene& sc, const RunOptions& o) : scene(sc), opt(o) {}
+
+  Scene scene;
+  RunOptions opt;
+  RunIdentity id;
+  std::filesystem::path out;
+  std::string hash;
+  bool skipped = false;
+  bool over = false;
+  bool finished = false;
+  std::optional<StagedDir> staged;
+  std::filesystem::path dir;
+  std::vector<std::string> warnings;
+  std::unique_ptr<Simulation> sim;
+  std::optional<FrameRecorder> frames;
+  std::optional<CsvLog> timeseries, global, contacts, modes;
+  std::optional<StretchRecorder> stretches;
+  std::int64_t record_stride = 1;
+  std::int64_t total_steps = 0;
+  std::vector<double> heat_times;
+  std::size_t next_heat = 0;
+  std::optional<Progress> progress;
+  Clock::time_point start;
+  std::optional<double> time_to_covered;
+  CoverageTimes times;
+  std::optional<std::string> failure;  ///< what summary.json says
+  std::string failure_sentence;        ///< and the error thrown at the end
+  bool diverged = false;               ///< the last state is not finite: no final rows
+  std::optional<ControllerError> controller_failure;
+  bool told_stop = false;
+
+  void heatmaps_due(const StepRecord& rec) {
+    while (next_heat < heat_times.size() && rec.t_end >= heat_times[next_heat] - 1e-9) {
+      write_global_heatmap(scene, rec, dir / heatmap_name(heat_times[next_heat]),
+                           scene.name + "  t = " + format_double(heat_times[next_heat]) + " s");
+      ++next_heat;
+    }
+  }
+  // A timeseries row holds a robot's pose and e_i at t and the command it applied over
+  // [t, t + dt]: so it is written once the step from t has run. The last row, at the end of
+  // the run, has no command.
+  void robot_rows(const StepRecord& rec) {
+    for (std::size_t i = 0; i < rec.robots.size(); ++i) {
+      const RobotStep& r = rec.robots[i];
+      timeseries->row(format_robot_row(
+          {rec.t, static_cast<int>(i), r.pose, r.cmd.u, r.cmd.omega, mode_label(r), r.e}));
+    }
+  }
+  void final_robot_rows(const StepRecord& rec) {
+    for (std::size_t i = 0; i < rec.poses.size(); ++i) {
+      timeseries->row(
+          format_final_robot_row(rec.t_end, static_cast<int>(i), rec.poses[i], rec.e[i]));
+    }
+  }
+  void global_row(const StepRecord& rec) {
+    global->row(format_global_row({rec.t_end, rec.E, rec.metrics.min_pair_distance,
+                                   rec.metrics.min_obstacle_clearance, rec.metrics.contacts}));
+  }
+  RunOutcome write_outputs();
+};
+
+Run::Run(const Scene& scene, const RunOptions& opt) : impl_(std::make_unique<Impl>(scene, opt)) {
+  Impl& r = *impl_;
   check_frame_outputs(scene, opt.render);
   check_perception(scene, opt.render);
-  RunIdentity id{opt.command_line, opt.overrides, host_name(), utc_now(), {}, 0};
+  r.id = RunIdentity{opt.command_line, opt.overrides, host_name(), utc_now(), {}, 0};
   // The default folder is named by the resolved scene and seed, so what it holds is this
   // very run (deterministic): replacing it loses nothing. An explicit folder is the user's.
   const bool explicit_out = opt.out_dir.has_value();
-  const std::filesystem::path out = explicit_out ? *opt.out_dir : default_run_folder(scene);
-  const std::string hash = scene_hash(scene);
-  const std::optional<RunMarker> earlier = read_run_marker(out);
+  r.out = explicit_out ? *opt.out_dir : default_run_folder(scene);
+  r.hash = scene_hash(scene);
+  const std::optional<RunMarker> earlier = read_run_marker(r.out);
   if (opt.skip_complete && earlier && earlier->status == RunStatus::complete &&
-      earlier->scene_hash == hash) {
-    if (!opt.quiet) std::cerr << "covsim: " << out.string() << " already holds this run: skipped\n";
-    return {RunStatus::complete, 0, true, out};
+      earlier->scene_hash == r.hash) {
+    if (!opt.quiet)
+      std::cerr << "covsim: " << r.out.string() << " already holds this run: skipped\n";
+    r.skipped = true;
+    r.over = true;
+    return;
   }
   const bool replace = opt.overwrite || !explicit_out ||
                        (opt.skip_complete && earlier && earlier->status != RunStatus::complete);
   if (earlier && replace && !opt.quiet) {
     std::cerr << "covsim: replacing the earlier run (" << to_string(earlier->status) << ") in "
-              << out.string() << '\n';
+              << r.out.string() << '\n';
   }
-  StagedDir staged(out, replace);
-  const std::filesystem::path dir = staged.path();
-  std::vector<std::string> warnings = scene.warnings;
+  r.staged.emplace(r.out, replace);
+  r.dir = r.staged->path();
+  r.warnings = scene.warnings;
   if (!scene.profile.ideal && max_speed(scene.profile) < scene.avoidance.k_i) {
-    warnings.push_back("robots.profile " + scene.profile.name + " backs away at most " +
-                       format_double(max_speed(scene.profile)) +
-                       " m/s, below k_i = " + format_double(scene.avoidance.k_i) +
-                       " m/s: the guarantee of bound (27a) does not hold (steps where the "
-                       "drive's limits bind are counted in summary.json, limits)");
+    r.warnings.push_back("robots.profile " + scene.profile.name + " backs away at most " +
+                         format_double(max_speed(scene.profile)) +
+                         " m/s, below k_i = " + format_double(scene.avoidance.k_i) +
+                         " m/s: the guarantee of bound (27a) does not hold (steps where the "
+                         "drive's limits bind are counted in summary.json, limits)");
   }
   if (scene.limits.u_max && *scene.limits.u_max < scene.avoidance.k_i) {
-    warnings.push_back("limits.u_max = " + std::to_string(*scene.limits.u_max) +
-                       " is below k_i = " + std::to_string(scene.avoidance.k_i) +
-                       ": backing away is clipped and the guarantee of bound (27a) does not hold");
+    r.warnings.push_back(
+        "limits.u_max = " + std::to_string(*scene.limits.u_max) +
+        " is below k_i = " + std::to_string(scene.avoidance.k_i) +
+        ": backing away is clipped and the guarantee of bound (27a) does not hold");
   }
-  for (const std::string& w : warnings) std::cerr << "covsim: warning: " << w << '\n';
+  for (const std::string& w : r.warnings) std::cerr << "covsim: warning: " << w << '\n';
 
-  write_file_atomic(dir / "scene.yaml", scene_to_yaml(scene));
-  Simulation sim(scene, opt.threads, opt.device);
-  if (sim.perception() && !opt.quiet)
-    std::cerr << "covsim: camera perception on " << sim.perception()->device_line() << '\n';
-  std::optional<FrameRecorder> frames;
+  write_file_atomic(r.dir / "scene.yaml", scene_to_yaml(scene));
+  r.sim = std::make_unique<Simulation>(
+      scene, SimulationOptions{opt.threads, opt.device, opt.dense_own_maps});
+  if (r.sim->perception() && !opt.quiet)
+    std::cerr << "covsim: camera perception on " << r.sim->perception()->device_line() << '\n';
   if (scene.render.enabled && opt.render) {
-    frames.emplace(scene, dir, opt.device);
-    if (!opt.quiet) {
-      std::cerr << "covsim: rendering on " << frames->device_line() << '\n';
-    }
+    r.frames.emplace(scene, r.dir, opt.device);
+    if (!opt.quiet) std::cerr << "covsim: rendering on " << r.frames->device_line() << '\n';
   }
-  CsvLog timeseries(dir / "timeseries.csv", kTimeseriesHeader);
-  CsvLog global(dir / "global.csv", kGlobalHeader);
-  CsvLog contacts(dir / "contacts.csv", "t,body_a,body_b,depth");
+  r.timeseries.emplace(r.dir / "timeseries.csv", kTimeseriesHeader);
+  r.global.emplace(r.dir / "global.csv", kGlobalHeader);
+  r.contacts.emplace(r.dir / "contacts.csv", "t,body_a,body_b,depth");
   // Every step's stretches in non-coverage states, so nothing hides between timeseries rows.
-  CsvLog modes(dir / "modes.csv", kModesHeader);
-  StretchRecorder stretches([&modes](const Stretch& st) { modes.row(format_stretch_row(st)); });
+  r.modes.emplace(r.dir / "modes.csv", kModesHeader);
+  CsvLog* modes = &*r.modes;
+  r.stretches.emplace([modes](const Stretch& st) { modes->row(format_stretch_row(st)); });
 
-  const std::int64_t record_stride =
-      std::max<std::int64_t>(1, std::llround(scene.outputs.record_every / scene.dt));
-  const std::int64_t total_steps = std::llround(scene.duration / scene.dt);
-  std::vector<double> heat_times;
+  r.record_stride = std::max<std::int64_t>(1, std::llround(scene.outputs.record_every / scene.dt));
+  r.total_steps = std::llround(scene.duration / scene.dt);
   std::vector<std::string> late;
   for (double t : scene.outputs.heatmap_times) {
     if (t <= scene.duration + 1e-9) {
-      heat_times.push_back(t);
+      r.heat_times.push_back(t);
     } else {
       late.push_back(format_double(t) + " s");
     }
@@ -368,93 +441,109 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& opt) {
   if (!late.empty()) {
     std::string list;
     for (const std::string& t : late) list += (list.empty() ? "" : ", ") + t;
-    warnings.push_back("outputs.heatmap_times: " + list + (late.size() == 1 ? " is" : " are") +
-                       " after the end of the run (" + format_double(scene.duration) +
-                       " s): no heatmap for " + (late.size() == 1 ? "it" : "them"));
-    std::cerr << "covsim: warning: " << warnings.back() << '\n';
+    r.warnings.push_back("outputs.heatmap_times: " + list + (late.size() == 1 ? " is" : " are") +
+                         " after the end of the run (" + format_double(scene.duration) +
+                         " s): no heatmap for " + (late.size() == 1 ? "it" : "them"));
+    std::cerr << "covsim: warning: " << r.warnings.back() << '\n';
   }
-  std::sort(heat_times.begin(), heat_times.end());
-  std::size_t next_heat = 0;
-  auto heatmaps_due = [&](const StepRecord& rec) {
-    while (next_heat < heat_times.size() && rec.t_end >= heat_times[next_heat] - 1e-9) {
-      write_global_heatmap(scene, rec, dir / heatmap_name(heat_times[next_heat]),
-                           scene.name + "  t = " + format_double(heat_times[next_heat]) + " s");
-      ++next_heat;
-    }
-  };
-  // A timeseries row holds a robot's pose and e_i at t and the command it applied over
-  // [t, t + dt]: so it is written once the step from t has run. The last row, at the end of
-  // the run, has no command.
-  auto robot_rows = [&](const StepRecord& rec) {
-    for (std::size_t i = 0; i < rec.robots.size(); ++i) {
-      const RobotStep& r = rec.robots[i];
-      timeseries.row(format_robot_row(
-          {rec.t, static_cast<int>(i), r.pose, r.cmd.u, r.cmd.omega, mode_label(r), r.e}));
-    }
-  };
-  auto final_robot_rows = [&](const StepRecord& rec) {
-    for (std::size_t i = 0; i < rec.poses.size(); ++i) {
-      timeseries.row(
-          format_final_robot_row(rec.t_end, static_cast<int>(i), rec.poses[i], rec.e[i]));
-    }
-  };
-  auto global_row = [&](const StepRecord& rec) {
-    global.row(format_global_row({rec.t_end, rec.E, rec.metrics.min_pair_distance,
-                                  rec.metrics.min_obstacle_clearance, rec.metrics.contacts}));
-  };
+  std::sort(r.heat_times.begin(), r.heat_times.end());
+  r.progress.emplace(opt.quiet, scene.duration);
+  r.start = Clock::now();
+  r.global_row(r.sim->record());
+  r.heatmaps_due(r.sim->record());
+  if (r.frames) r.frames->maybe_capture(r.sim->record());
+  r.over = r.total_steps <= 0;
+}
 
-  Progress progress(opt.quiet, scene.duration);
-  const auto start = Clock::now();
-  std::optional<double> time_to_covered;
-  CoverageTimes times;
-  std::optional<std::string> failure;
-  global_row(sim.record());
-  heatmaps_due(sim.record());
-  if (frames) frames->maybe_capture(sim.record());
-  bool told_stop = false;
-  while (sim.steps() < total_steps) {
-    if (const int sig = interrupt_signal(); sig != 0) {
-      id.stop_signal = sig;
-      break;
-    }
-    sim.step();
-    const StepRecord& rec = sim.record();
-    failure = state_fault(rec);
-    if (failure) break;
-    stretches.feed(rec);
-    if (frames) frames->maybe_capture(rec);
-    for (const Contact& c : *rec.contacts) {
-      contacts.row(format_double(rec.t_end) + "," + body_name(c.kind_a, c.a) + "," +
-                   body_name(c.kind_b, c.b) + "," + format_double(c.depth));
-    }
-    if ((rec.step - 1) % record_stride == 0) robot_rows(rec);
-    if (rec.step % record_stride == 0) global_row(rec);
-    heatmaps_due(rec);
-    times.update(rec);
-    if (!time_to_covered && rec.E <= scene.covered_threshold) {
-      time_to_covered = rec.t_end;
-      if (scene.stop_when_covered) break;
-    }
-    progress.update(rec);
-    if (interrupt_signal() != 0 && !told_stop && !opt.quiet) {
-      told_stop = true;
-      std::cerr << "\ncovsim: " << signal_name(interrupt_signal())
-                << ": stopping after this step and writing the outputs (again to stop at once)\n";
-    }
+Run::~Run() = default;
+
+bool Run::skipped() const { return impl_->skipped; }
+bool Run::over() const { return impl_->over; }
+const std::filesystem::path& Run::folder() const { return impl_->out; }
+
+Simulation& Run::simulation() {
+  if (!impl_->sim) throw std::logic_error("a skipped run has no simulation");
+  return *impl_->sim;
+}
+
+void Run::fail(const std::string& why) {
+  impl_->failure = why;
+  impl_->failure_sentence = why;
+  impl_->over = true;
+}
+
+bool Run::step() {
+  Impl& r = *impl_;
+  if (r.over) return false;
+  if (const int sig = interrupt_signal(); sig != 0) {
+    r.id.stop_signal = sig;
+    r.over = true;
+    return false;
   }
-  if (!failure) {
-    final_robot_rows(sim.record());
-    if (sim.steps() % record_stride != 0) global_row(sim.record());
+  try {
+    r.sim->step();
+  } catch (const ControllerError& e) {
+    r.failure = e.what();
+    r.failure_sentence = e.what();
+    r.controller_failure = e;
+    r.over = true;
+    return false;
+  }
+  const StepRecord& rec = r.sim->record();
+  if (const std::optional<std::string> fault = state_fault(rec)) {
+    r.failure = *fault;
+    r.diverged = true;
+    r.failure_sentence = "the simulation diverged at " + *fault;
+    r.over = true;
+    return false;
+  }
+  r.stretches->feed(rec);
+  if (r.frames) r.frames->maybe_capture(rec);
+  for (const Contact& c : *rec.contacts) {
+    r.contacts->row(format_double(rec.t_end) + "," + body_name(c.kind_a, c.a) + "," +
+                    body_name(c.kind_b, c.b) + "," + format_double(c.depth));
+  }
+  if ((rec.step - 1) % r.record_stride == 0) r.robot_rows(rec);
+  if (rec.step % r.record_stride == 0) r.global_row(rec);
+  r.heatmaps_due(rec);
+  r.times.update(rec);
+  if (!r.time_to_covered && rec.E <= r.scene.covered_threshold) {
+    r.time_to_covered = rec.t_end;
+    if (r.scene.stop_when_covered) r.over = true;
+  }
+  r.progress->update(rec);
+  if (interrupt_signal() != 0 && !r.told_stop && !r.opt.quiet) {
+    r.told_stop = true;
+    std::cerr << "\ncovsim: " << signal_name(interrupt_signal())
+              << ": stopping after this step and writing the outputs (again to stop at once)\n";
+  }
+  if (r.sim->steps() >= r.total_steps) r.over = true;
+  return true;
+}
+
+RunOutcome Run::finish() {
+  Impl& r = *impl_;
+  if (r.skipped) return {RunStatus::complete, 0, true, r.out};
+  if (r.finished) throw std::logic_error("the run of " + r.out.string() + " is finished already");
+  r.finished = true;
+  r.over = true;
+  return r.write_outputs();
+}
+
+RunOutcome Run::Impl::write_outputs() {
+  if (!diverged) {
+    final_robot_rows(sim->record());
+    if (sim->steps() % record_stride != 0) global_row(sim->record());
   }
   const double wall_s = std::chrono::duration<double>(Clock::now() - start).count();
-  progress.update(sim.record(), true);
-  timeseries.close();
-  global.close();
-  contacts.close();
-  stretches.close();  // the stretches still open end with the run
-  modes.close();
+  progress->update(sim->record(), true);
+  timeseries->close();
+  global->close();
+  contacts->close();
+  stretches->close();  // the stretches still open end with the run
+  modes->close();
 
-  const StepRecord& last = sim.record();
+  const StepRecord& last = sim->record();
   JsonObject render;
   if (frames) {
     frames->close();
@@ -465,7 +554,9 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& opt) {
   }
 
   CsvLog events(dir / "events.csv", kEventsHeader);
-  for (const SupervisorEvent& e : last.supervisor->events()) events.row(format_event_row(e));
+  if (last.supervisor) {
+    for (const SupervisorEvent& e : last.supervisor->events()) events.row(format_event_row(e));
+  }
   events.close();
 
   write_global_heatmap(scene, last, dir / "heatmap_final.png",
@@ -508,10 +599,10 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& opt) {
   id.ended_at = utc_now();
   JsonObject summary = summary_of(scene, last, wall_s, time_to_covered, times, opt.threads, render,
                                   warnings, status, failure, id);
-  summary.add("longest_stretch", stretches.longest_json());
-  summary.add("perception", perception_summary(scene, sim.perception()));
+  summary.add("longest_stretch", stretches->longest_json());
+  summary.add("perception", perception_summary(scene, sim->perception()));
   // Where the simulation's wall time went, per phase of a step (recorders and encoders apart).
-  const PhaseTimes& p = sim.phase_times();
+  const PhaseTimes& p = sim->phase_times();
   JsonObject phases;
   phases.add("sense", p.sense)
       .add("coverage", p.coverage)
@@ -521,11 +612,15 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& opt) {
       .add("measure", p.measure);
   summary.add("phase_wall_s", phases);
   write_file_atomic(dir / "summary.json", summary.dump() + "\n");
-  staged.commit(status, hash);
+  staged->commit(status, hash);
   if (failure) {
-    throw std::runtime_error(scene.source_path + ": the simulation diverged at " + *failure +
-                             "; the run stopped there, its outputs are in " + out.string() +
-                             " (status failed)");
+    const std::string where =
+        "; the run stopped there, its outputs are in " + out.string() + " (status failed)";
+    if (controller_failure) {
+      throw ControllerError(scene.source_path + ": " + failure_sentence + where,
+                            controller_failure->robot, controller_failure->step);
+    }
+    throw std::runtime_error(scene.source_path + ": " + failure_sentence + where);
   }
   if (!opt.quiet) {
     std::cerr << "covsim: " << scene.name << ": t = " << format_double(last.t_end)
@@ -540,6 +635,13 @@ RunOutcome run_scene(const Scene& scene, const RunOptions& opt) {
   }
   std::cout << "covsim: outputs in " << out.string() << '\n';
   return {status, id.stop_signal, false, out};
+}
+
+RunOutcome run_scene(const Scene& scene, const RunOptions& opt) {
+  Run run(scene, opt);
+  while (run.step()) {
+  }
+  return run.finish();
 }
 
 }  // namespace covsim

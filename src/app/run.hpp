@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -28,6 +29,8 @@ struct RunOptions {
   /// Provenance for summary.json: the command line as given, and the scene overrides.
   std::vector<std::string> command_line{};
   std::vector<Override> overrides{};
+  /// Every Q_i as one dense array (what zero-copy views of it need); results do not change.
+  bool dense_own_maps = false;
 };
 
 /// How run_scene ended (a failed run throws after writing its folder).
@@ -40,6 +43,41 @@ struct RunOutcome {
 
 /// Where a run of the scene goes when no folder is named.
 std::filesystem::path default_run_folder(const Scene& scene);
+
+class Simulation;
+
+/// A run taken step by step (what the Python API drives): the checks and the staged folder
+/// at construction, every record as its step is taken, every output at finish(). A Run
+/// destroyed before finish() leaves nothing under its folder's name.
+class Run {
+ public:
+  /// Throws what run_scene throws before its first step (OutputRefused, a bad render
+  /// setting, an EGL that cannot start).
+  Run(const Scene& scene, const RunOptions& opt);
+  ~Run();
+  Run(const Run&) = delete;
+  Run& operator=(const Run&) = delete;
+
+  /// --skip-complete found this run complete: nothing to do, no simulation.
+  bool skipped() const;
+  /// No step is left: the duration is reached, D is covered (stop_when_covered), a stop
+  /// signal came, the state diverged or a controller failed.
+  bool over() const;
+  /// Takes one step and writes its records; false (and no step) once over(). A controller's
+  /// failure or a diverged state makes it over, with status failed.
+  bool step();
+  /// Ends the run as failed for `why` (summary.json's failure).
+  void fail(const std::string& why);
+  /// Writes every output and puts the folder in place. A failed run throws after that
+  /// (ControllerError when a controller failed), naming the folder.
+  RunOutcome finish();
+  Simulation& simulation();
+  const std::filesystem::path& folder() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 /// Runs the scene to its duration (or until covered, if the scene asks) and writes every
 /// output. Throws OutputRefused before anything is written when the folder holds something

@@ -6,10 +6,12 @@
 #include <limits>
 
 #include "app/camera_perception.hpp"
+#include "core/paper_controller.hpp"
 #include "core/safety.hpp"
 #include "core/sector.hpp"
 #include "core/unicycle.hpp"
 #include "io/mesh_loader.hpp"
+#include "io/run_log.hpp"
 #include "world/bullet_world.hpp"
 #include "world/kinematic_world.hpp"
 
@@ -38,9 +40,6 @@ std::unique_ptr<World> make_world(const Scene& s) {
   return nullptr;
 }
 
-// How long the rear rule's turn is remembered after the robot leaves rear_blocked, s.
-constexpr double kTurnMemory = 2.0;
-
 // The Bullet world's walls on D's boundary, when the scene has them.
 constexpr std::size_t kWalls = 4;
 
@@ -59,23 +58,49 @@ double clamp_abs(double v, double limit, std::int64_t& binds) {
   return std::copysign(limit, v);
 }
 
+bool finite(const Command& c) { return std::isfinite(c.u) && std::isfinite(c.omega); }
+
 }  // namespace
 
+std::unique_ptr<Controller> make_controller(const Scene& s) {
+  switch (s.controller) {
+    case ControllerKind::paper:
+    case ControllerKind::isotropic:
+    case ControllerKind::lawnmower: {
+      PaperControllerParams p;
+      p.coverage = s.coverage;
+      p.avoidance = s.avoidance;
+      p.supervisor = s.supervisor;
+      p.sensing = s.sensing;
+      p.domain = s.domain;
+      p.obstacles = s.obstacles;
+      p.safe_mode = s.mode == ControlMode::safe;
+      p.seed = s.seed;
+      return std::make_unique<PaperController>(p, s.robots.size());
+    }
+  }
+  return nullptr;
+}
+
 Simulation::Simulation(const Scene& scene, int threads, std::optional<int> device)
+    : Simulation(scene, SimulationOptions{threads, device, false}) {}
+
+Simulation::Simulation(const Scene& scene, const SimulationOptions& opt)
     : scene_(scene),
-      threads_(std::max(1, threads)),
+      threads_(std::max(1, opt.threads)),
       world_(make_world(scene)),
       team_(make_grid(scene.domain, scene.grid_resolution), scene.obstacles, scene.robots.size(),
-            scene.sensing, scene.coverage, scene.law_map),
-      supervisor_(scene.supervisor, scene.robots.size(), scene.seed),
+            scene.sensing, scene.coverage, scene.law_map,
+            opt.dense_own_maps ? CoverageMap::Layout::dense : CoverageMap::Layout::tiled),
+      controller_(make_controller(scene)),
+      external_drives_(scene.robots.size(), false),
+      waypoints_(scene.robots.size()),
       robots_(scene.robots.size()),
       grid_(neighbour_radius(scene)),
       neighbours_(scene.robots.size()),
       rear_(scene.robots.size()),
       obstacle_grid_(neighbour_radius(scene)),
       patch_uncovered_(scene.robots.size(), std::numeric_limits<std::int64_t>::max()),
-      turn_commit_(scene.robots.size(), 0),
-      turn_kept_until_(scene.robots.size(), -1.0),
       deadlock_(scene.robots.size()) {
   const std::size_t n = scene.robots.size();
   std::vector<Eigen::Vector2d> centres;
@@ -93,7 +118,7 @@ Simulation::Simulation(const Scene& scene, int threads, std::optional<int> devic
   counters_.min_obstacle_clearance = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < n; ++i) robots_[i].pose = scene.robots[i];
   if (scene.perception == PerceptionSource::camera)
-    perception_ = std::make_unique<CameraPerception>(scene_, device);
+    perception_ = std::make_unique<CameraPerception>(scene_, opt.device);
   measure();
   record_.robots.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -191,8 +216,6 @@ void Simulation::step() {
   const std::size_t n = world_->robot_count();
   std::vector<Pose> poses;
   sense(poses);
-  record_.step = steps_ + 1;
-  record_.t = t_;
   for (std::size_t i = 0; i < n; ++i) {
     record_.robots[i].pose = poses[i];
     record_.robots[i].e = team_.own_map(i).error();
@@ -213,10 +236,23 @@ void Simulation::step() {
     progressing[i] = count < patch_uncovered_[i];
     patch_uncovered_[i] = count;
   }
-  supervisor_.update(t_, team_.global_map(), poses, scene_.obstacles, touches, progressing);
+  TeamView team;
+  team.t = t_;
+  team.dt = scene_.dt;
+  team.poses = &poses;
+  team.global = &team_.global_map();
+  team.obstacles = &scene_.obstacles;
+  team.touches = &touches;
+  team.progressing = &progressing;
+  controller_->begin_step(team);
   lap(phases_.supervisor);
 
-  for (std::size_t i = 0; i < n; ++i) control(i, poses[i]);
+  // Every output is checked before any robot acts: a failing controller leaves the world and
+  // the record as the last step left them.
+  decide(poses, team);
+  record_.step = steps_ + 1;
+  record_.t = t_;
+  for (std::size_t i = 0; i < n; ++i) actuate(i, poses[i], outputs_[i]);
   lap(phases_.control);
 
   world_->step(scene_.dt);
@@ -242,75 +278,119 @@ std::optional<double> Simulation::distance_to_edge(const Ray& ray) const {
   return s;
 }
 
-const std::vector<Obstacle>& Simulation::obstacles_on_leg(std::size_t i, const Pose& q) {
-  // A leg's detour looks only at obstacles within clearance of the segment to its waypoint:
-  // those, in the scene's order, rather than every obstacle for every robot on a leg.
-  leg_obstacles_.clear();
-  if (const std::optional<Eigen::Vector2d> w = supervisor_.waypoint(i)) {
-    obstacle_grid_.along(q.position(), *w, scene_.supervisor.obstacle_clearance, near_obstacles_);
-    for (std::size_t o : near_obstacles_) leg_obstacles_.push_back(scene_.obstacles[o]);
+void Simulation::drive(std::shared_ptr<ExternalController> c, std::vector<std::size_t> robots) {
+  const std::size_t n = world_->robot_count();
+  for (std::size_t i : robots) {
+    if (i >= n)
+      throw std::invalid_argument("robot " + std::to_string(i) + " does not exist: the scene has " +
+                                  std::to_string(n) + " robots (0 to " + std::to_string(n - 1) +
+                                  ")");
   }
-  return leg_obstacles_;
+  external_ = std::move(c);
+  std::fill(external_drives_.begin(), external_drives_.end(), external_ && robots.empty());
+  if (external_) {
+    for (std::size_t i : robots) external_drives_[i] = true;
+  }
 }
 
-double Simulation::excursion(const Pose& q) const {
-  const Domain& d = scene_.domain;
-  return std::max({0.0, d.xmin - q.x, q.x - d.xmax, d.ymin - q.y, q.y - d.ymax});
+void Simulation::decide(const std::vector<Pose>& poses, const TeamView& team) {
+  const std::size_t n = poses.size();
+  const std::int64_t step = steps_ + 1;
+  auto where = [&](std::size_t i) {
+    return "robot " + std::to_string(i) + " at step " + std::to_string(step) +
+           " (t = " + format_double(t_) + " s)";
+  };
+  views_.resize(n);
+  outputs_.assign(n, ControlOutput{});
+  for (std::size_t i = 0; i < n; ++i) {
+    RobotView& v = views_[i];
+    v.id = i;
+    v.t = t_;
+    v.dt = scene_.dt;
+    v.pose = poses[i];
+    v.own_map = &team_.own_map(i);
+    v.sums = &team_.sums(i);
+    v.footprint = &team_.patch(i);
+    v.neighbours = perception_ ? &strategy_neighbours_[i] : &neighbours_[i];
+    v.rear = &rear_[i];
+  }
+  auto scene_command = [&](std::size_t i) {
+    try {
+      return controller_->command(views_[i]);
+    } catch (const std::exception& e) {
+      throw ControllerError(
+          "controller " + controller_->name() + " failed for " + where(i) + ": " + e.what(), i,
+          step);
+    }
+  };
+  // The scene's controller is asked in id order, as it may keep state per robot; the
+  // external controller's robots only when it asks.
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!external_drives_[i]) outputs_[i] = scene_command(i);
+  }
+  if (external_) {
+    external_views_.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (external_drives_[i]) external_views_.push_back(views_[i]);
+    }
+    external_outputs_.assign(external_views_.size(), ControlOutput{});
+    std::vector<bool> asked(external_views_.size(), false);
+    std::vector<ControlOutput> answered(external_views_.size());
+    const std::function<ControlOutput(std::size_t)> ask = [&](std::size_t k) {
+      if (k >= external_views_.size())
+        throw std::out_of_range("scene_command(" + std::to_string(k) +
+                                "): the external controller drives " +
+                                std::to_string(external_views_.size()) + " robots");
+      answered[k] = scene_command(external_views_[k].id);
+      asked[k] = true;
+      return answered[k];
+    };
+    // ControllerError names the robot already; anything else is the external controller's.
+    external_->command(team, external_views_, ask, external_outputs_);
+    if (external_outputs_.size() != external_views_.size())
+      throw ControllerError("the external controller gave " +
+                                std::to_string(external_outputs_.size()) + " commands for " +
+                                std::to_string(external_views_.size()) + " robots at step " +
+                                std::to_string(step),
+                            external_views_.empty() ? 0 : external_views_.front().id, step);
+    for (std::size_t k = 0; k < external_views_.size(); ++k) {
+      ControlOutput out = external_outputs_[k];
+      const bool same =
+          asked[k] && out.cmd.u == answered[k].cmd.u && out.cmd.omega == answered[k].cmd.omega;
+      if (same) {
+        out = answered[k];
+      } else {
+        out.label = "external";
+      }
+      outputs_[external_views_[k].id] = out;
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const Command& c = outputs_[i].cmd;
+    if (!finite(c)) {
+      throw ControllerError(
+          std::string("controller ") + (external_drives_[i] ? "external" : controller_->name()) +
+              " asked a non-finite command of " + where(i) + ": u = " + format_double(c.u) +
+              ", omega = " + format_double(c.omega),
+          i, step);
+    }
+  }
 }
 
-void Simulation::control(std::size_t i, const Pose& q) {
+void Simulation::actuate(std::size_t i, const Pose& q, const ControlOutput& out) {
   RobotState& rs = robots_[i];
   const Command previous = rs.cmd;
   rs.pose = q;
-  rs.mode = supervisor_.mode(i);
-  Command nominal = rs.mode == AgentMode::coverage
-                        ? coverage_command(scene_.coverage, team_.sums(i))
-                        : supervisor_.leg_command(i, q, obstacles_on_leg(i, q));
-  // A robot whose footprint has left D entirely sees nothing the law can act on (u = omega
-  // = 0 for good): it drives back to the nearest point well inside D.
-  rs.returning = team_.patch(i).iy.empty() && excursion(q) > 0.0;
-  if (rs.returning) {
-    const Domain& d = scene_.domain;
-    const double in = std::min({0.5 * scene_.sensing.R, 0.25 * d.width(), 0.25 * d.height()});
-    const Eigen::Vector2d home(std::clamp(q.x, d.xmin + in, d.xmax - in),
-                               std::clamp(q.y, d.ymin + in, d.ymax - in));
-    nominal = go_to(q, home, scene_.supervisor.cruise_speed, scene_.supervisor.heading_gain);
-    ++counters_.returns;
-  }
-  // In safe mode a supervisor leg is guarded by the barrier alone: the paper's backing away
-  // from every neighbour within R_d turns a leg towards one into a stand-off at the cone's
-  // edge. Coverage keeps the paper's strategy in both modes.
-  const bool leg = rs.mode != AgentMode::coverage || rs.returning;
-  StrategyResult sr;
-  if (leg && scene_.mode == ControlMode::safe) {
-    sr.cmd = nominal;
-  } else {
-    sr = switching_strategy(scene_.avoidance, q, nominal,
-                            perception_ ? strategy_neighbours_[i] : neighbours_[i], rear_[i],
-                            scene_.supervisor.turn_rate, turn_commit_[i]);
-  }
-  // In safe mode the barrier guards every direction: a robot that may not back away keeps
-  // its controller's command under the barrier instead of turning in place, which in a crowd
-  // could be refused both ways for good (counted in rear_blocks, logged as coverage).
-  if (scene_.mode == ControlMode::safe && sr.which == StrategyCase::rear_blocked) {
-    ++counters_.rear_blocks;
-    sr.cmd = nominal;
-    sr.which = StrategyCase::coverage;
-  }
-  // The rear rule's turn is kept for kTurnMemory after the robot leaves rear_blocked: it
-  // leaves with the neighbour at the cone's edge, and a fresh choice on re-entry would turn
-  // it back and forth across that edge.
-  if (sr.which == StrategyCase::rear_blocked) {
-    turn_commit_[i] = sr.turn;
-    turn_kept_until_[i] = t_ + kTurnMemory;
-  } else if (t_ >= turn_kept_until_[i]) {
-    turn_commit_[i] = 0;
-  }
-  rs.strategy = sr.which;
-  if (sr.which == StrategyCase::avoid || sr.which == StrategyCase::avoid_ahead)
+  rs.mode = out.mode;
+  rs.strategy = out.strategy;
+  rs.returning = out.returning;
+  rs.label = out.label;
+  waypoints_[i] = out.waypoint;
+  if (out.returning) ++counters_.returns;
+  if (out.rear_refused || out.strategy == StrategyCase::rear_blocked) ++counters_.rear_blocks;
+  if (out.strategy == StrategyCase::avoid || out.strategy == StrategyCase::avoid_ahead)
     ++counters_.avoid_steps;
-  if (sr.which == StrategyCase::rear_blocked) ++counters_.rear_blocks;
-  Command c = sr.cmd;
+  Command c = out.cmd;
   rs.wanted = c;
   rs.safety_modified = false;
   rs.deadlock = false;
@@ -361,7 +441,8 @@ void Simulation::control(std::size_t i, const Pose& q) {
   r.safety_modified = rs.safety_modified;
   r.drive_limited = rs.drive_limited;
   r.deadlock = rs.deadlock;
-  r.excursion = excursion(q);
+  r.label = rs.label;
+  r.excursion = excursion(scene_.domain, q);
 }
 
 void Simulation::finish_record() {
@@ -374,13 +455,13 @@ void Simulation::finish_record() {
   for (std::size_t i = 0; i < n; ++i) {
     record_.poses[i] = world_->pose(i);
     record_.e[i] = team_.own_map(i).error();
-    record_.waypoints[i] = supervisor_.waypoint(i);
+    record_.waypoints[i] = waypoints_[i];
   }
   record_.E = team_.global_map().uncovered_fraction();
   record_.metrics = metrics_;
   record_.contacts = &contacts_;
   record_.team = &team_;
-  record_.supervisor = &supervisor_;
+  record_.supervisor = controller_->supervisor();
   record_.totals = &counters_;
 }
 
@@ -433,7 +514,7 @@ void Simulation::measure() {
   below_r_.swap(below_r_now_);
   // Time outside D: the steps that end with the centre outside count in full.
   for (std::size_t i = 0; i < n; ++i) {
-    const double x = excursion(world_->pose(i));
+    const double x = excursion(scene_.domain, world_->pose(i));
     counters_.max_excursion = std::max(counters_.max_excursion, x);
     if (x > 0.0 && steps_ > 0) counters_.time_outside += scene_.dt;
   }

@@ -3,16 +3,19 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "app/step_record.hpp"
+#include "core/controller.hpp"
 #include "core/disc_grid.hpp"
 #include "core/neighbour_grid.hpp"
 #include "core/safety.hpp"
 #include "core/strategy.hpp"
-#include "core/supervisor.hpp"
 #include "core/team.hpp"
 #include "io/scene.hpp"
 #include "world/world.hpp"
@@ -20,6 +23,40 @@
 namespace covsim {
 
 class CameraPerception;
+
+/// The controller the scene's `controller:` key names.
+std::unique_ptr<Controller> make_controller(const Scene& scene);
+
+/// Drives some robots from outside the scene (a Python controller): called once a step,
+/// after the scene controller's begin_step, with the views of its robots in id order.
+class ExternalController {
+ public:
+  virtual ~ExternalController() = default;
+  /// Fills out[k] for views[k]. scene_command(k) gives what the scene's own controller asks
+  /// of robot views[k].id this step (at most once per k a step: it keeps state); a robot
+  /// whose output is that one keeps its labels in the logs.
+  virtual void command(const TeamView& team, const std::vector<RobotView>& views,
+                       const std::function<ControlOutput(std::size_t)>& scene_command,
+                       std::vector<ControlOutput>& out) = 0;
+};
+
+/// A controller threw or asked for a non-finite command: the step was not taken (the
+/// maps hold its footprints; the world and the record stay as the last step left them).
+class ControllerError : public std::runtime_error {
+ public:
+  ControllerError(const std::string& what, std::size_t which_robot, std::int64_t at_step)
+      : std::runtime_error(what), robot(which_robot), step(at_step) {}
+  std::size_t robot;
+  std::int64_t step;
+};
+
+struct SimulationOptions {
+  int threads = 1;            ///< for the footprint passes; results do not depend on it
+  std::optional<int> device;  ///< the EGL device of the camera perception
+  /// Keep every Q_i as one dense array (O(D) memory per robot) instead of growing row spans:
+  /// what zero-copy views of Q_i need. Results do not depend on it.
+  bool dense_own_maps = false;
+};
 
 /// What one robot did in the last step.
 struct RobotState {
@@ -30,8 +67,9 @@ struct RobotState {
   StrategyCase strategy = StrategyCase::coverage;
   bool safety_modified = false;
   bool drive_limited = false;
-  bool deadlock = false;   ///< the deadlock rule steers it
-  bool returning = false;  ///< its footprint left D: it drives back
+  bool deadlock = false;        ///< the deadlock rule steers it
+  bool returning = false;       ///< its footprint left D: it drives back
+  const char* label = nullptr;  ///< the log's label of an external controller's robot
 };
 
 /// Wall seconds spent in each phase of the steps so far (the bench reports them per step).
@@ -49,11 +87,18 @@ class Simulation {
   /// `threads` for the footprint passes; results do not depend on it. `device`: the EGL
   /// device of the camera perception (avoidance.perception: camera).
   Simulation(const Scene& scene, int threads, std::optional<int> device = std::nullopt);
+  Simulation(const Scene& scene, const SimulationOptions& opt);
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;
   ~Simulation();
 
+  /// Throws ControllerError, naming the controller, the robot and the step, when a
+  /// controller fails.
   void step();
+  /// From the next step on, `c` drives `robots` (all of them when empty) instead of the
+  /// scene's controller, through the same safety layer, limits and world; null: the scene's
+  /// controller drives them all again.
+  void drive(std::shared_ptr<ExternalController> c, std::vector<std::size_t> robots = {});
   /// Without sensing.occlusion: from the next step on, also keeps the map of what the cameras
   /// saw (CoverageTeam's audit), for team().unseen_covered_fraction(). A no-op with occlusion.
   void audit_occlusion();
@@ -65,7 +110,9 @@ class Simulation {
   const Scene& scene() const { return scene_; }
   const World& world() const { return *world_; }
   const CoverageTeam& team() const { return team_; }
-  const Supervisor& supervisor() const { return supervisor_; }
+  const Controller& controller() const { return *controller_; }
+  /// The scene controller's supervisor; null for a controller without one.
+  const Supervisor* supervisor() const { return controller_->supervisor(); }
   const std::vector<RobotState>& robots() const { return robots_; }
   const RunCounters& counters() const { return counters_; }
   const PhaseTimes& phase_times() const { return phases_; }
@@ -80,14 +127,12 @@ class Simulation {
 
  private:
   void sense(std::vector<Pose>& poses);
-  /// Robot i's command for the step from pose q: law or leg, strategy, safety, drive.
-  void control(std::size_t i, const Pose& q);
+  /// Every robot's controller output for the step, into outputs_.
+  void decide(const std::vector<Pose>& poses, const TeamView& team);
+  /// Robot i's controller output through the safety layer and the drive, into the world.
+  void actuate(std::size_t i, const Pose& q, const ControlOutput& out);
   /// Where a ray leaves D (0 from outside), if within its range.
   std::optional<double> distance_to_edge(const Ray& ray) const;
-  /// How far q's centre is outside D, m (0 inside).
-  double excursion(const Pose& q) const;
-  /// The obstacles that robot i's leg to its waypoint may have to go round.
-  const std::vector<Obstacle>& obstacles_on_leg(std::size_t i, const Pose& q);
   void measure();
   void finish_record();
 
@@ -95,7 +140,12 @@ class Simulation {
   int threads_;
   std::unique_ptr<World> world_;
   CoverageTeam team_;
-  Supervisor supervisor_;
+  std::unique_ptr<Controller> controller_;
+  std::shared_ptr<ExternalController> external_;
+  std::vector<bool> external_drives_;  ///< per robot
+  std::vector<RobotView> views_, external_views_;
+  std::vector<ControlOutput> outputs_, external_outputs_;
+  std::vector<std::optional<Eigen::Vector2d>> waypoints_;
   std::vector<RobotState> robots_;
   StepMetrics metrics_;
   RunCounters counters_;
@@ -109,14 +159,11 @@ class Simulation {
   std::vector<RayHit> hits_;
   DiscGrid obstacle_grid_;
   std::vector<std::size_t> near_obstacles_;
-  std::vector<Obstacle> leg_obstacles_;
   /// Pairs (robot, body) below r and in contact at the last step, as sorted keys: memory and
   /// time follow the pairs that are near, not all pairs.
   std::vector<std::uint64_t> below_r_, below_r_now_;
   std::vector<std::uint64_t> touching_, touching_now_;
   std::vector<std::int64_t> patch_uncovered_;  ///< uncovered cells in each footprint, last step
-  std::vector<int> turn_commit_;               ///< the rear rule's turn, kept while blocked
-  std::vector<double> turn_kept_until_;        ///< the turn is remembered until then
   std::vector<DeadlockState> deadlock_;
   /// avoidance.perception camera: the strategy's neighbours, the camera's in the cone and the
   /// poses' outside it (the safety layer keeps the poses').

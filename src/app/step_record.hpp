@@ -62,6 +62,7 @@ struct RobotStep {
   bool drive_limited = false;    ///< the profile's wheel speed or acceleration limit bound
   bool deadlock = false;         ///< the safety layer's deadlock rule steered the robot
   double excursion = 0.0;        ///< at t: how far the centre is outside D, m (0 inside)
+  const char* label = nullptr;   ///< the log's label when mode and strategy do not say it
   const std::vector<RearReading>* rear = nullptr;  ///< sensed at t
 };
 

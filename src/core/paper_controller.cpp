@@ -57,7 +57,6 @@ ControlOutput PaperController::command(const RobotView& v) {
   const Pose& q = v.pose;
   ControlOutput out;
   out.mode = supervisor_.mode(i);
-  out.waypoint = supervisor_.waypoint(i);
   Command nominal = out.mode == AgentMode::coverage
                         ? coverage_command_of(*v.sums)
                         : supervisor_.leg_command(i, q, obstacles_on_leg(i, q));
@@ -101,6 +100,7 @@ ControlOutput PaperController::command(const RobotView& v) {
   }
   out.strategy = sr.which;
   out.cmd = sr.cmd;
+  out.waypoint = supervisor_.waypoint(i);  // after the leg, which may have reached it
   return out;
 }
 

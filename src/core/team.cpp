@@ -16,7 +16,7 @@ std::shared_ptr<const std::vector<std::uint8_t>> shared_mask(const Grid& g,
 
 CoverageTeam::CoverageTeam(const Grid& g, const std::vector<Obstacle>& obstacles,
                            std::size_t agents, const SensingParams& sp, const CoverageParams& cp,
-                           LawMap law_map)
+                           LawMap law_map, CoverageMap::Layout own_layout)
     : sp_(sp),
       cp_(cp),
       law_map_(law_map),
@@ -27,7 +27,7 @@ CoverageTeam::CoverageTeam(const Grid& g, const std::vector<Obstacle>& obstacles
       views_(agents) {
   // The sums of an empty map take a scan of D: done once, and copied with the (empty) map.
   own_.assign(agents, CoverageMap(g, global_.shared_mask(), cp.c_star,
-                                  CoverageMap::Tracking::errors, CoverageMap::Layout::tiled));
+                                  CoverageMap::Tracking::errors, own_layout));
 }
 
 namespace {

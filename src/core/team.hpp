@@ -27,7 +27,8 @@ enum class OcclusionUse { footprint, audit };
 class CoverageTeam {
  public:
   CoverageTeam(const Grid& g, const std::vector<Obstacle>& obstacles, std::size_t agents,
-               const SensingParams& sp, const CoverageParams& cp, LawMap law_map);
+               const SensingParams& sp, const CoverageParams& cp, LawMap law_map,
+               CoverageMap::Layout own_layout = CoverageMap::Layout::tiled);
 
   /// Evaluates every agent's footprint at its pose (law sums against Q(t)), then adds
   /// S dt to each Q_i and to Q. The passes run on `threads` threads (a pool kept from step

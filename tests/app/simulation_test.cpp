@@ -81,8 +81,8 @@ TEST(PaperScenario, LocalLawStallsWithPartOfTheDomainUncovered) {
   const double E = sim.global_error();
   EXPECT_GT(E, 0.05) << "the local law alone should leave part of D uncovered";
   EXPECT_LT(E, 0.6);
-  ASSERT_TRUE(sim.supervisor().first_stall_time().has_value());
-  EXPECT_EQ(sim.supervisor().activations(), 0);
+  ASSERT_TRUE(sim.supervisor()->first_stall_time().has_value());
+  EXPECT_EQ(sim.supervisor()->activations(), 0);
 }
 
 // With the supervisor the paper scene reaches E <= 1 %.
@@ -92,7 +92,7 @@ TEST(PaperScenario, SupervisorDrivesTheErrorToOnePercent) {
   while (sim.time() < s.duration - 1e-9 && sim.global_error() > 0.01) sim.step();
   EXPECT_LE(sim.global_error(), 0.01) << "at t = " << sim.time();
   // The team's stall test or the idle test sent someone somewhere.
-  EXPECT_GE(sim.supervisor().activations() + sim.supervisor().sends_alone(), 1);
+  EXPECT_GE(sim.supervisor()->activations() + sim.supervisor()->sends_alone(), 1);
 }
 
 // In safe mode no distance falls below r, in any shipped scene.
