@@ -116,8 +116,8 @@ def main():
     py_loop = loop_wall("py")
     results.update(binary_loop=cli_loop, python_run_out_loop=py_loop)
     print(f"  covsim run --no-render          {t_cli:7.3f} s wall (its loop: {cli_loop:.3f} s)")
-    print(f"  python run into a folder: loop  {py_loop:7.3f} s wall  {py_loop / cli_loop:5.3f}x the "
-          "binary's loop")
+    print(f"  python run into a folder: loop  {py_loop:7.3f} s wall  "
+          f"{py_loop / cli_loop:5.3f}x the binary's loop")
     for key in ("python_run_out", "bare_run", "bare_step_loop"):
         r = results[key]
         print(f"  {key:<31} {r:7.3f} s wall  {r / t_cli:5.3f}x the binary, "

@@ -2,7 +2,7 @@
 """The paper scene over a few seeds for each controller (paper, isotropic, lawnmower): one
 run folder each, then E(t) of every run in output/compare_seeds.png, the seeds' median bold.
 
-    PYTHONPATH=build/release/python python3 examples/python/compare_seeds.py --seeds 3 --duration 200
+    PYTHONPATH=build/release/python python3 examples/python/compare_seeds.py --duration 200
 
 A controller the build does not know is skipped with its message. Reads the runs' global.csv
 with pandas when it is installed, with the csv module otherwise.
@@ -75,10 +75,10 @@ def main():
             # A run that stopped once covered holds its last E to the common end.
             t = curves[0][0] if len(curves) == 1 else max((c[0] for c in curves), key=len)
             median = np.median([np.interp(t, ct, ce) for ct, ce in curves], axis=0)
-            ax.plot(t, median, color=colour, linewidth=2.0, label=f"{controller} (median of {len(curves)})")
+            ax.plot(t, median, color=colour, linewidth=2.0,
+                    label=f"{controller} (median of {len(curves)})")
     ax.set_xlabel("t [s]")
     ax.set_ylabel("E: fraction of D below C*")
-    ax.set_yscale("log")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend()
     ax.set_title(f"{os.path.basename(a.scene)}: E(t) per controller, {a.seeds} seeds")

@@ -78,7 +78,8 @@ def main():
         sim.set_controller(NearestUncovered(sim.grid, sim.mask))
         sim.run()
     s = sim.summary()
-    print(f"{scene.name}: t = {s['sim_time']:g} s, E = {s['coverage']['final_uncovered_fraction']:.4f}, "
+    E = s["coverage"]["final_uncovered_fraction"]
+    print(f"{scene.name}: t = {s['sim_time']:g} s, E = {E:.4f}, "
           f"min pair distance {s['safety']['min_pair_distance']:.2f} m; outputs in {sim.out}")
 
 

@@ -1,5 +1,6 @@
 #include "arrays.hpp"
 
+#include <algorithm>
 #include <limits>
 
 namespace covsim::python {
@@ -37,6 +38,15 @@ py::array_t<double> poses_array(const std::vector<Pose>& poses) {
 
 py::array map_view(const Grid& g, const float* values, py::handle owner) {
   return read_only_view(g, values, owner);
+}
+
+py::array own_map_array(const CoverageMap& m, bool dense, py::handle owner) {
+  if (dense) return map_view(m.grid(), m.values().data(), owner);
+  const std::vector<float> q = m.to_dense();
+  py::array_t<float> copy(
+      {static_cast<py::ssize_t>(m.grid().ny), static_cast<py::ssize_t>(m.grid().nx)});
+  std::copy(q.begin(), q.end(), copy.mutable_data());
+  return std::move(copy);
 }
 
 py::array mask_view(const Grid& g, const std::uint8_t* mask, py::handle owner) {

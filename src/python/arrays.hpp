@@ -25,6 +25,9 @@ py::array_t<double> poses_array(const std::vector<Pose>& poses);
 /// (ny, nx) read-only view of a map's dense values (row-major, Grid::index); `owner` is the
 /// array's base, kept alive as long as the view.
 py::array map_view(const Grid& g, const float* values, py::handle owner);
+/// Robot i's map Q_i: a view as map_view's when the simulation keeps its own maps `dense`; a
+/// copy of a tiled one, which has no one array to view.
+py::array own_map_array(const CoverageMap& m, bool dense, py::handle owner);
 /// The same for the domain mask (uint8, 1 for cells of D).
 py::array mask_view(const Grid& g, const std::uint8_t* mask, py::handle owner);
 

@@ -24,13 +24,14 @@ class Observation {
  public:
   Observation(const TeamView& team, const std::vector<RobotView>& views,
               const std::function<ControlOutput(std::size_t)>& scene_command,
-              std::int64_t step_number, py::handle owner)
+              std::int64_t step_number, bool dense_own_maps, py::handle owner)
       : t(team.t),
         dt(team.dt),
         step(step_number),
         team_(&team),
         views_(&views),
         scene_command_(&scene_command),
+        dense_own_maps_(dense_own_maps),
         owner_(owner) {
     const std::size_t k = views.size();
     py::array_t<std::int64_t> id_array(static_cast<py::ssize_t>(k));
@@ -81,16 +82,7 @@ class Observation {
 
   py::array own_map(std::size_t k) const {
     check_live("own_map()");
-    const CoverageMap& m = *view(k).own_map;
-    // A tiled map has no one array to view (Simulation(dense_own_maps=True) keeps them dense).
-    if (m.allocated_cells() > 0) {
-      const std::vector<float> q = m.to_dense();
-      py::array_t<float> copy(
-          {static_cast<py::ssize_t>(m.grid().ny), static_cast<py::ssize_t>(m.grid().nx)});
-      std::copy(q.begin(), q.end(), copy.mutable_data());
-      return std::move(copy);
-    }
-    return map_view(m.grid(), m.values().data(), owner_);
+    return own_map_array(*view(k).own_map, dense_own_maps_, owner_);
   }
 
   py::list neighbours() const {
@@ -152,6 +144,7 @@ class Observation {
   const TeamView* team_;
   const std::vector<RobotView>* views_;
   const std::function<ControlOutput(std::size_t)>* scene_command_;
+  bool dense_own_maps_;
   py::handle owner_;
   std::optional<py::array_t<double>> scene_;
 };
@@ -173,8 +166,9 @@ std::string shape_text(const py::array& a) {
 
 }  // namespace
 
-PythonController::PythonController(py::object obj, const Simulation& sim, py::handle owner)
-    : obj_(std::move(obj)), sim_(sim), owner_(owner) {
+PythonController::PythonController(py::object obj, const Simulation& sim, bool dense_own_maps,
+                                   py::handle owner)
+    : obj_(std::move(obj)), sim_(sim), dense_own_maps_(dense_own_maps), owner_(owner) {
   name_ = py::str(py::type::handle_of(obj_).attr("__name__"));
   if (!py::hasattr(obj_, "command") || !PyCallable_Check(obj_.attr("command").ptr())) {
     throw py::type_error("set_controller: " + name_ +
@@ -198,26 +192,38 @@ void PythonController::command(const TeamView& team, const std::vector<RobotView
     return ControllerError(who + " " + what, robot, step);
   };
 
-  auto obs = std::make_shared<Observation>(team, views, scene_command, step, owner_);
-  py::array values;
-  try {
-    const py::object result = method_(py::cast(obs));
-    obs->expire();
-    values = py::module_::import("numpy").attr("asarray")(result, "dtype"_a = "float64");
-  } catch (py::error_already_set& e) {
-    obs->expire();
+  auto obs =
+      std::make_shared<Observation>(team, views, scene_command, step, dense_own_maps_, owner_);
+  auto error_text = [](const py::error_already_set& e) {
     const std::string type = py::str(e.type().attr("__name__"));
     const std::string message = py::str(e.value());
+    return type + (message.empty() ? "" : ": " + message);
+  };
+  const std::size_t first = ids.empty() ? 0 : ids[0];
+  py::object result;
+  try {
+    result = method_(py::cast(obs));
+  } catch (py::error_already_set& e) {
+    obs->expire();
     cause_ = e;
-    throw fail("raised " + type + (message.empty() ? "" : ": " + message) + " for " +
-                   robots_text(ids) + when,
-               ids.empty() ? 0 : ids[0]);
+    throw fail("raised " + error_text(e) + " for " + robots_text(ids) + when, first);
+  }
+  obs->expire();
+  py::array values;
+  try {
+    values = py::module_::import("numpy").attr("asarray")(result, "dtype"_a = "float64");
+  } catch (py::error_already_set& e) {
+    cause_ = e;
+    throw fail("returned something that is not numbers (" + error_text(e) + ") for " +
+                   robots_text(ids) + when + "; expected (" + std::to_string(k) +
+                   ", 2) of [u, omega]",
+               first);
   }
   if (values.ndim() != 2 || values.shape(0) != static_cast<py::ssize_t>(k) ||
       values.shape(1) != 2) {
     throw fail("returned shape " + shape_text(values) + " for " + robots_text(ids) + when +
                    "; expected (" + std::to_string(k) + ", 2) of [u, omega]",
-               ids.empty() ? 0 : ids[0]);
+               first);
   }
   const auto m = py::array_t<double>(values).unchecked<2>();
   std::vector<std::size_t> bad;

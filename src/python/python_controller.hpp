@@ -18,9 +18,10 @@ namespace py = pybind11;
 
 class PythonController : public ExternalController {
  public:
-  /// `owner`: the Simulation's Python object (borrowed), the base of the map views it hands
-  /// out; the Simulation holds this controller, so it outlives every call.
-  PythonController(py::object obj, const Simulation& sim, py::handle owner);
+  /// `dense_own_maps`: the simulation keeps its Q_i dense (own_map() views them). `owner`: the
+  /// Simulation's Python object (borrowed), the base of the map views it hands out; the
+  /// Simulation holds this controller, so it outlives every call.
+  PythonController(py::object obj, const Simulation& sim, bool dense_own_maps, py::handle owner);
 
   /// Throws ControllerError naming the controller, the robots and the step when command()
   /// raises or returns anything but finite numbers of shape (k, 2).
@@ -37,6 +38,7 @@ class PythonController : public ExternalController {
   py::object method_;
   std::string name_;
   const Simulation& sim_;
+  bool dense_own_maps_;
   py::handle owner_;
   std::optional<py::error_already_set> cause_;
 };

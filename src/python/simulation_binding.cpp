@@ -79,7 +79,7 @@ struct SimulationArgs {
 class PySimulation {
  public:
   PySimulation(std::shared_ptr<LoadedScene> scene, const SimulationArgs& a)
-      : scene_(std::move(scene)), device_(a.device) {
+      : scene_(std::move(scene)), device_(a.device), dense_own_maps_(a.dense_own_maps) {
     if (a.out) {
       RunOptions opt;
       opt.out_dir = *a.out;
@@ -161,7 +161,7 @@ class PySimulation {
       controller_.reset();
       return;
     }
-    auto c = std::make_shared<PythonController>(std::move(obj), sim(), self);
+    auto c = std::make_shared<PythonController>(std::move(obj), sim(), dense_own_maps_, self);
     sim().drive(c, robots.value_or(std::vector<std::size_t>{}));
     controller_ = c;
   }
@@ -170,6 +170,7 @@ class PySimulation {
     return folder_.empty() ? std::nullopt : std::optional(folder_);
   }
   bool closed() const { return finished_; }
+  bool dense_own_maps() const { return dense_own_maps_; }
   const Scene& scene() const { return scene_->scene; }
   std::shared_ptr<LoadedScene> loaded_scene() const { return scene_; }
 
@@ -229,6 +230,7 @@ class PySimulation {
 
   std::shared_ptr<LoadedScene> scene_;
   std::optional<int> device_;
+  bool dense_own_maps_;
   std::unique_ptr<Simulation> bare_;
   std::unique_ptr<Run> run_;
   bool finished_ = false;
@@ -374,19 +376,11 @@ so own_map() is a view), quiet (no progress on stderr), command_line (for summar
           "and keeps it alive.")
       .def(
           "own_map",
-          [](py::object self, std::size_t i) -> py::array {
+          [](py::object self, std::size_t i) {
             const PySimulation& s = self.cast<const PySimulation&>();
             if (i >= s.scene().robots.size())
               throw py::index_error("no robot " + std::to_string(i));
-            const CoverageMap& q = s.sim().team().own_map(i);
-            if (q.allocated_cells() > 0) {
-              const std::vector<float> v = q.to_dense();
-              py::array_t<float> copy(
-                  {static_cast<py::ssize_t>(q.grid().ny), static_cast<py::ssize_t>(q.grid().nx)});
-              std::copy(v.begin(), v.end(), copy.mutable_data());
-              return std::move(copy);
-            }
-            return map_view(q.grid(), q.values().data(), self);
+            return own_map_array(s.sim().team().own_map(i), s.dense_own_maps(), self);
           },
           py::arg("i"),
           "(ny, nx) float32 map Q_i of robot i: a read-only view like global_map with "

@@ -88,12 +88,18 @@ def test_map_view_keeps_the_simulation_alive(small):
     assert q.base is not None
 
 
-def test_tiled_own_maps_come_as_copies(small):
-    sim = covsim.Simulation(small, dense_own_maps=False)
-    sim.step(20)
-    own = sim.own_map(0)
-    assert own.shape == (100, 100) and own.max() > 0.0
-    assert not np.shares_memory(own, sim.own_map(0))
+def test_tiled_own_maps_come_as_copies_of_the_same_values(small):
+    tiled = covsim.Simulation(small, dense_own_maps=False)
+    dense = covsim.Simulation(small)
+    before = tiled.own_map(0)  # before any footprint: no cell held yet
+    tiled.step(20)
+    dense.step(20)
+    own = tiled.own_map(0)
+    assert before.max() == 0.0 and own.max() > 0.0
+    assert own.shape == (100, 100) and own.dtype == np.float32
+    assert not np.shares_memory(own, tiled.own_map(0))
+    assert np.array_equal(own, dense.own_map(0))
+    assert np.array_equal(tiled.global_map, dense.global_map)
 
 
 class Straight:

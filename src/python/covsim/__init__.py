@@ -27,7 +27,8 @@ def _add_assets():
     up = here
     for _ in range(6):
         up = os.path.dirname(up)
-        for candidate in (os.path.join(up, "assets"), os.path.join(up, "share", "covsim", "assets")):
+        for candidate in (os.path.join(up, "assets"),
+                          os.path.join(up, "share", "covsim", "assets")):
             if os.path.isfile(os.path.join(candidate, "robot.obj")):
                 _covsim.add_asset_folder(candidate)
                 return
@@ -118,4 +119,5 @@ class Simulation(_covsim.Simulation):
 
     def __repr__(self):
         where = f", out={self.out!r}" if self.out else ""
-        return f"<covsim.Simulation of {self.scene.name!r}: t = {self.t:g} s, E = {self.E:.4g}{where}>"
+        return (f"<covsim.Simulation of {self.scene.name!r}: t = {self.t:g} s, "
+                f"E = {self.E:.4g}{where}>")
