@@ -113,6 +113,63 @@ std::atomic<RowKernel>& row_kernel() {
   return k;
 }
 
+// The disk's per-cell loop (the isotropic baseline), scalar and in double, filling what the
+// sector's kernels fill. It skips the cells whose Q_i reached C*, one by one where the kernels
+// skip groups of eight, for the same reason: there h' of Q_i (and of Q >= Q_i) vanishes and Q
+// is covered already, so only Q's values beyond C* would change.
+struct DiskRow {
+  double dx0, dy, h, inv_r02, peak, c, s, dt;  ///< inv_r02 = 1 / rho0^2
+  float c_star;
+};
+
+struct DiskSums {
+  double mu = 0.0, nu = 0.0, hs = 0.0, dh = 0.0, dhp = 0.0;
+  std::int64_t inside = 0, covered = 0, global_covered = 0;
+};
+
+int disk_row(const DiskRow& k, int n, const float* ql, float* qo, float* qg,
+             const std::uint8_t* mask, float* dq, bool law_is_own, DiskSums& acc) {
+  const double cs = k.c_star;
+  int evaluated = 0;
+  for (int i = 0; i < n; ++i) {
+    if (mask[i] == 0 || !(qo[i] < k.c_star)) {
+      dq[i] = 0.0f;
+      continue;
+    }
+    ++evaluated;
+    const double dx = k.dx0 + i * k.h;
+    const double w = 1.0 - (dx * dx + k.dy * k.dy) * k.inv_r02;
+    if (!(w > 0.0)) {
+      dq[i] = 0.0f;
+      continue;
+    }
+    const double S = k.peak * w * w;
+    const double grad = 4.0 * k.peak * w * k.inv_r02;  // dS/d(x, y) = grad (dx, dy)
+    const double gx = grad * dx, gy = grad * k.dy;
+    const double wl = std::max(cs - static_cast<double>(law_is_own ? qo[i] : ql[i]), 0.0);
+    const double hp = 3.0 * wl * wl;
+    acc.mu += hp * (gx * k.c + gy * k.s);
+    acc.nu += hp * (-gx * k.s + gy * k.c);
+    acc.hs += hp * S;
+    ++acc.inside;
+    const float d = static_cast<float>(S * k.dt);
+    dq[i] = d;
+    // h(C* - Q_i) = max(0, C* - Q_i)^3 and its derivative before and after, as the map sums them.
+    const double w0 = std::max(cs - static_cast<double>(qo[i]), 0.0);
+    qo[i] += d;
+    const double w1 = std::max(cs - static_cast<double>(qo[i]), 0.0);
+    acc.dh += w1 * w1 * w1 - w0 * w0 * w0;
+    acc.dhp += 3.0 * (w1 * w1 - w0 * w0);
+    acc.covered += (w0 > 0.0 && w1 <= 0.0) ? 1 : 0;
+    if (qg != nullptr) {
+      const bool before = qg[i] < k.c_star;
+      qg[i] += d;
+      acc.global_covered += (before && qg[i] >= k.c_star) ? 1 : 0;
+    }
+  }
+  return evaluated;
+}
+
 }  // namespace
 
 void plan_footprint(const SensingParams& sp, const Pose& q, const Grid& g, FootprintPatch& patch,
@@ -180,6 +237,19 @@ SliceSums evaluate_rows(const SensingParams& sp, const CoverageParams& cp, const
   Lanes acc;
   SliceSums out;
   const RowKernel row_kernel_now = row_kernel().load(std::memory_order_relaxed);
+  const bool disk = sp.shape == FootprintShape::disk;
+  DiskRow dk{};
+  DiskSums dacc;
+  if (disk) {
+    const double rho0 = disk_radius(sp);
+    dk.h = g.h;
+    dk.inv_r02 = 1.0 / (rho0 * rho0);
+    dk.peak = disk_peak(sp);
+    dk.c = std::cos(q.theta);
+    dk.s = std::sin(q.theta);
+    dk.dt = dt;
+    dk.c_star = k.c_star;
+  }
   for (std::size_t r = r0; r < r1; ++r) {
     const int n = patch.count[r];
     const int ix0 = patch.ix0[r], iy = patch.iy[r];
@@ -193,12 +263,29 @@ SliceSums evaluate_rows(const SensingParams& sp, const CoverageParams& cp, const
       law_map->read_row(iy, ix0, n, law_row.data());
       ql = law_row.data();
     }
-    out.law.cells_evaluated +=
-        row_kernel_now(k, n, ql, qo, global_q ? global_q + base : nullptr, mask + base,
-                       patch.dq.data() + patch.offset[r], law_is_own, acc);
+    float* qg = global_q ? global_q + base : nullptr;
+    float* dq = patch.dq.data() + patch.offset[r];
+    if (disk) {
+      dk.dx0 = g.centre_x(ix0) - q.x;
+      dk.dy = g.centre_y(iy) - q.y;
+      out.law.cells_evaluated += disk_row(dk, n, ql, qo, qg, mask + base, dq, law_is_own, dacc);
+    } else {
+      out.law.cells_evaluated += row_kernel_now(k, n, ql, qo, qg, mask + base, dq, law_is_own, acc);
+    }
     out.law.cells_visited += n;
   }
   const double area = g.cell_area();
+  if (disk) {
+    out.law.a1 = dacc.mu * area;
+    out.law.a2 = dacc.nu * area;
+    out.law.hS = dacc.hs * area;
+    out.law.cells_inside = dacc.inside;
+    out.dh = dacc.dh;
+    out.dhprime = dacc.dhp;
+    out.newly_covered = dacc.covered;
+    out.global_newly_covered = dacc.global_covered;
+    return out;
+  }
   out.law.a1 = lanes::sum(acc.mu) * area;
   out.law.a2 = lanes::sum(acc.nu) * area;
   out.law.hS = lanes::sum(acc.hs) * area;

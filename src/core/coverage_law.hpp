@@ -19,12 +19,15 @@ struct CoverageParams {
 };
 
 /// Footprint integrals at the start of a step, against the map the law uses.
+/// For the disk (FootprintShape::disk), where dS/dtheta = 0, a2 is instead the gradient's normal
+/// component, the integral of h'(C* - Q) (-dS/dx sin th + dS/dy cos th): (a1, a2) is then H&S's
+/// integral of h' grad S in the robot's frame.
 struct FootprintSums {
   double a1 = 0.0;  ///< integral of h'(C* - Q) (dS/dx cos th + dS/dy sin th), paper's a1
-  double a2 = 0.0;  ///< integral of h'(C* - Q) dS/dtheta, paper's a2
+  double a2 = 0.0;  ///< integral of h'(C* - Q) dS/dtheta, paper's a2 (disk: see above)
   double hS = 0.0;  ///< integral of h'(C* - Q) S over the footprint
   std::int64_t cells_visited = 0;    ///< cells of the rows (their seen runs) that bound the sector
-  std::int64_t cells_evaluated = 0;  ///< of those, in groups not skipped as covered
+  std::int64_t cells_evaluated = 0;  ///< of those, in groups (disk: cells) not skipped as covered
   std::int64_t cells_inside = 0;     ///< of those, strictly inside the sector and in D
 };
 
@@ -37,11 +40,14 @@ struct FootprintSums {
 /// within one cell size of the apex are left out of a1 and a2 (the gradient's 1/rho
 /// singularity there is integrable but the midpoint rule samples it badly).
 /// With a viewpoint (sensing.occlusion), the pass visits only the cells its camera sees.
+/// A disk footprint runs a scalar loop of its own, with the same outputs: it skips covered cells
+/// one by one rather than in groups, and leaves out no cells near its centre (its gradient is
+/// smooth there).
 FootprintSums footprint_pass(const SensingParams& sp, const CoverageParams& cp, const Pose& q,
                              double dt, CoverageMap& own, const CoverageMap* law_map,
                              FootprintPatch& patch, const Viewpoint* view = nullptr);
 
-/// The footprint's rows (row spans of the sector, clipped to the grid) into `patch`. With a
+/// The footprint's rows (row spans of the sector or disk, clipped to the grid) into `patch`. With a
 /// viewpoint whose discs hide part of a row, the row goes in as its visible runs, left to right
 /// (several patch rows of one iy): the footprint is then S times the visibility indicator, and
 /// the pass a midpoint rule over the visible cells. The law's integrals (a1, a2, hS) take that

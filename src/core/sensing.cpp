@@ -26,13 +26,57 @@ Constraints constraints(const SensingParams& sp, const Pose& q, const Eigen::Vec
 
 bool inside(const Constraints& c) { return c.rho2 > 0.0 && c.c1 > 0.0 && c.c2 > 0.0 && c.c3 > 0.0; }
 
+// The disk's bump at offset d = p - q: w = 1 - |d|^2 / rho0^2, positive strictly inside.
+struct Bump {
+  double w, dx, dy;
+};
+
+Bump bump(const SensingParams& sp, const Pose& q, const Eigen::Vector2d& p) {
+  const double r0 = disk_radius(sp);
+  const double dx = p.x() - q.x, dy = p.y() - q.y;
+  return {1.0 - (dx * dx + dy * dy) / (r0 * r0), dx, dy};
+}
+
 }  // namespace
 
+double disk_radius(const SensingParams& sp) { return sp.R * std::sqrt(sp.alpha / kPi); }
+
+double cone_sensing_integral(const SensingParams& sp) {
+  constexpr int kPoints = 1024;
+  const double R2 = sp.R * sp.R;
+  const double dphi = sp.alpha / kPoints;
+  double tail = 0.0;
+  for (int j = 0; j < kPoints; ++j) {
+    const double phi = (j + 0.5) * dphi;
+    const double g = (sp.alpha * sp.alpha - phi * phi) / (2.0 * sp.alpha);
+    tail += g * g * std::log1p(R2 / g);
+  }
+  return R2 * sp.alpha * sp.alpha / 3.0 - tail * dphi;
+}
+
+double disk_peak(const SensingParams& sp) {
+  // Every footprint pass asks for it; the quadrature is a thousand logs, so the last answer is
+  // kept (per thread: passes run concurrently).
+  thread_local double R = -1.0, alpha = -1.0, peak = 0.0;
+  if (sp.R != R || sp.alpha != alpha) {
+    R = sp.R;
+    alpha = sp.alpha;
+    const double r0 = disk_radius(sp);
+    peak = 3.0 * cone_sensing_integral(sp) / (kPi * r0 * r0);
+  }
+  return peak;
+}
+
 bool in_sector(const SensingParams& sp, const Pose& q, const Eigen::Vector2d& p) {
+  if (sp.shape == FootprintShape::disk) return bump(sp, q, p).w > 0.0;
   return inside(constraints(sp, q, p));
 }
 
 double sensing(const SensingParams& sp, const Pose& q, const Eigen::Vector2d& p) {
+  if (sp.shape == FootprintShape::disk) {
+    const double w = bump(sp, q, p).w;
+    return w > 0.0 ? disk_peak(sp) * w * w : 0.0;
+  }
   const Constraints c = constraints(sp, q, p);
   if (!inside(c)) return 0.0;
   return 1.0 / (1.0 / c.c1 + 1.0 / c.c2 + 1.0 / c.c3);
@@ -41,6 +85,16 @@ double sensing(const SensingParams& sp, const Pose& q, const Eigen::Vector2d& p)
 SensingValue sensing_with_gradient(const SensingParams& sp, const Pose& q,
                                    const Eigen::Vector2d& p) {
   SensingValue v;
+  if (sp.shape == FootprintShape::disk) {
+    const Bump b = bump(sp, q, p);
+    if (!(b.w > 0.0)) return v;
+    const double M = disk_peak(sp), r0 = disk_radius(sp);
+    v.S = M * b.w * b.w;
+    // Moving the agent towards p raises S there.
+    const double k = 4.0 * M * b.w / (r0 * r0);
+    v.dS_dq = Eigen::Vector3d(k * b.dx, k * b.dy, 0.0);
+    return v;
+  }
   const Constraints c = constraints(sp, q, p);
   if (!inside(c)) return v;
   v.S = 1.0 / (1.0 / c.c1 + 1.0 / c.c2 + 1.0 / c.c3);
@@ -54,10 +108,15 @@ SensingValue sensing_with_gradient(const SensingParams& sp, const Pose& q,
 }
 
 double sensing_supremum(const SensingParams& sp) {
+  if (sp.shape == FootprintShape::disk) return disk_peak(sp);
   return 1.0 / (1.0 / (sp.R * sp.R) + 2.0 / sp.alpha);
 }
 
 Bounds sector_bounds(const SensingParams& sp, const Pose& q) {
+  if (sp.shape == FootprintShape::disk) {
+    const double r0 = disk_radius(sp);
+    return {q.x - r0, q.x + r0, q.y - r0, q.y + r0};
+  }
   Bounds b{q.x, q.x, q.y, q.y};
   auto add = [&b](double x, double y) {
     b.xmin = std::min(b.xmin, x);
@@ -80,19 +139,27 @@ Bounds sector_bounds(const SensingParams& sp, const Pose& q) {
 }
 
 SectorScan sector_scan(const SensingParams& sp, const Pose& q) {
+  if (sp.shape == FootprintShape::disk)
+    return {q.x, q.y, disk_radius(sp), 0.0, 0.0, 0.0, 0.0, true};
   return {q.x,
           q.y,
           sp.R,
           std::cos(q.theta - sp.alpha),
           std::sin(q.theta - sp.alpha),
           std::cos(q.theta + sp.alpha),
-          std::sin(q.theta + sp.alpha)};
+          std::sin(q.theta + sp.alpha),
+          false};
 }
 
 bool sector_row_span(const SectorScan& s, double y, double& x0, double& x1) {
   const double dy = y - s.y;
   if (std::abs(dy) > s.R) return false;
   const double half = std::sqrt(s.R * s.R - dy * dy);
+  if (s.disk) {
+    x0 = s.x - half;
+    x1 = s.x + half;
+    return true;
+  }
   double lo = -half;
   double hi = half;
   // The wedge |phi| <= alpha < pi/2 is the intersection of two half-planes through the apex:

@@ -108,6 +108,11 @@ void draw_overlay(cv::Mat& map, const MapFrame& f, const HeatmapOverlay& o) {
   if (o.draw_footprints) {
     constexpr int kArcSegments = 32;
     for (const Pose& p : o.robots) {
+      if (o.sensing.shape == FootprintShape::disk) {
+        cv::circle(map, f(p.x, p.y), f.len(disk_radius(o.sensing)), kWhite, lw, cv::LINE_AA,
+                   kShift);
+        continue;
+      }
       std::vector<cv::Point> outline;
       for (const Eigen::Vector2d& v : sector_outline(o.sensing, p, kArcSegments))
         outline.push_back(f(v.x(), v.y()));
