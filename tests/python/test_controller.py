@@ -144,6 +144,9 @@ def test_failure_with_out_writes_a_failed_run(tmp_path, ctrl):
     assert summary["status"] == "failed"
     assert "python controller" in summary["failure"]
     assert "python controller" in str(info.value)
+    assert info.value.step == summary["steps"] + 1
+    if isinstance(ctrl, Raises):
+        assert isinstance(info.value.__cause__, ZeroDivisionError)
     assert "status: failed" in (out / ".covsim-run").read_text()
 
 

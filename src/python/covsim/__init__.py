@@ -85,8 +85,9 @@ class Simulation(_covsim.Simulation):
     simulation. With `out` (a folder), the run writes what `covsim run --out OUT` writes
     (render=False is --no-render), put in place by close(), by the end of a `with` block, or
     when run() reaches the scene's end; an exception inside the `with` block writes the
-    folder with status failed. A folder that holds something other than a covsim run (or an
-    earlier run, without overwrite) raises FileExistsError.
+    folder with status failed; a run never closed leaves nothing under its folder's name. A
+    folder that holds something other than a covsim run (or an earlier run, without
+    overwrite) raises FileExistsError.
     """
 
     def __init__(self, scene, *, threads=1, out=None, overwrite=False, render=False,
