@@ -5,6 +5,8 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# The Python module (src/python) links the static libraries into a shared object.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release)
 endif()
@@ -58,8 +60,10 @@ add_library(covsim_core STATIC
   src/core/avoidance.cpp
   src/core/strategy.cpp
   src/core/safety.cpp
+  src/core/lawnmower.cpp
   src/core/supervisor.cpp
   src/core/paper_controller.cpp
+  src/core/isotropic_controller.cpp
   src/core/uncovered_search.cpp
   src/core/team.cpp
   src/core/visibility.cpp
@@ -184,6 +188,9 @@ write_basic_package_version_file(${PROJECT_BINARY_DIR}/covsimConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/covsimConfig.cmake ${PROJECT_BINARY_DIR}/covsimConfigVersion.cmake
   DESTINATION ${COVSIM_INSTALL_CMAKEDIR})
+
+# python: the covsim package (pybind11) and its install, COVSIM_PYTHON (src/python/).
+add_subdirectory(src/python)
 
 if(PROJECT_IS_TOP_LEVEL)
   include(CTest)

@@ -26,10 +26,12 @@ add_executable(covsim_unit_tests
   core/sensing_test.cpp
   core/coverage_map_test.cpp
   core/coverage_law_test.cpp
+  core/isotropic_test.cpp
   core/visibility_test.cpp
   core/work_pool_test.cpp
   core/avoidance_test.cpp
   core/strategy_test.cpp
+  core/lawnmower_test.cpp
   core/safety_test.cpp
   core/supervisor_test.cpp
   core/statistics_test.cpp
@@ -43,6 +45,7 @@ add_executable(covsim_unit_tests
   io/output_dir_test.cpp
   io/sweep_file_test.cpp
   io/heatmap_test.cpp
+  io/heatmap_disk_test.cpp
   io/frame_panels_test.cpp
   io/plots_test.cpp
   io/npy_test.cpp
@@ -140,6 +143,35 @@ endforeach()
 add_test(NAME cluster.slurm_harness COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_harness.sh)
 set_tests_properties(cluster.sweep_local cluster.sweep_parallel cluster.sweep_slurm
   cluster.slurm_harness PROPERTIES LABELS cluster TIMEOUT 120 ENVIRONMENT "${covsim_test_env}")
+
+# The Python module's pytest files (tests/python/), one test each, run by the interpreter the
+# module was built for: label `python` (and `render` for the one that renders). The example
+# runs briefly too; test_install installs the build into a scratch prefix (label `install`).
+if(TARGET covsim_python)
+  set(python_env "${covsim_test_env}" "PYTHONPATH=${COVSIM_PYTHON_DIR}" "PYTHONDONTWRITEBYTECODE=1"
+    "COVSIM_BINARY=$<TARGET_FILE:covsim>" "COVSIM_BUILD_DIR=${PROJECT_BINARY_DIR}"
+    "CMAKE_COMMAND=${CMAKE_COMMAND}")
+  file(GLOB python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(file ${python_tests})
+    get_filename_component(stem ${file} NAME_WE)
+    set(labels python)
+    if(stem STREQUAL "test_render")
+      list(APPEND labels render)
+    elseif(stem STREQUAL "test_install")
+      list(APPEND labels install)
+    endif()
+    add_test(NAME python.${stem}
+      COMMAND ${COVSIM_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${file}
+      WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(python.${stem} PROPERTIES LABELS "${labels}" TIMEOUT 300
+      ENVIRONMENT "${python_env}")
+  endforeach()
+  add_test(NAME python.example.custom_controller
+    COMMAND ${COVSIM_PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/custom_controller.py
+      --duration 2 --out ${CMAKE_CURRENT_BINARY_DIR}/python/custom_controller)
+  set_tests_properties(python.example.custom_controller PROPERTIES LABELS python TIMEOUT 120
+    ENVIRONMENT "${python_env}")
+endif()
 
 # gtest_discover_tests keeps only the first entry of a list-valued property, so the discovered
 # tests get the environment from this file, which ctest includes after their lists.

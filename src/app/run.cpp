@@ -226,6 +226,11 @@ JsonObject summary_of(const Scene& s, const StepRecord& rec, double wall_s,
   arena.add("max_excursion", c.max_excursion);
   arena.add("return_steps", c.returns);
 
+  JsonObject motion;
+  motion.add("distance_travelled", c.distance);
+  motion.add("mean_distance_per_robot",
+             s.robots.empty() ? 0.0 : c.distance / static_cast<double>(s.robots.size()));
+
   JsonObject limits;
   limits.add("profile", s.profile.name);
   limits.add("k_i", s.avoidance.k_i);
@@ -292,6 +297,7 @@ JsonObject summary_of(const Scene& s, const StepRecord& rec, double wall_s,
   out.add("safety", safety);
   out.add("limits", limits);
   out.add("arena", arena);
+  out.add("motion", motion);
   out.add("render", render);
   out.add("warnings", warnings);
   return out;

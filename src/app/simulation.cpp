@@ -6,6 +6,8 @@
 #include <limits>
 
 #include "app/camera_perception.hpp"
+#include "core/isotropic_controller.hpp"
+#include "core/lawnmower.hpp"
 #include "core/paper_controller.hpp"
 #include "core/safety.hpp"
 #include "core/sector.hpp"
@@ -63,23 +65,34 @@ bool finite(const Command& c) { return std::isfinite(c.u) && std::isfinite(c.ome
 }  // namespace
 
 std::unique_ptr<Controller> make_controller(const Scene& s) {
-  switch (s.controller) {
-    case ControllerKind::paper:
-    case ControllerKind::isotropic:
-    case ControllerKind::lawnmower: {
-      PaperControllerParams p;
-      p.coverage = s.coverage;
-      p.avoidance = s.avoidance;
-      p.supervisor = s.supervisor;
-      p.sensing = s.sensing;
-      p.domain = s.domain;
-      p.obstacles = s.obstacles;
-      p.safe_mode = s.mode == ControlMode::safe;
-      p.seed = s.seed;
-      return std::make_unique<PaperController>(p, s.robots.size());
-    }
+  if (s.controller == ControllerKind::lawnmower) {
+    LawnmowerParams p;
+    p.domain = s.domain;
+    p.obstacles = s.obstacles;
+    p.sensing = s.sensing;
+    p.c_star = s.coverage.c_star;
+    p.cruise_speed = s.supervisor.cruise_speed;
+    p.heading_gain = s.supervisor.heading_gain;
+    p.turn_rate = s.supervisor.turn_rate;
+    p.arrive_tolerance = s.supervisor.arrive_tolerance;
+    p.body_radius = s.profile.body_radius;
+    p.obstacle_clearance = s.supervisor.obstacle_clearance;
+    p.avoidance = s.avoidance;
+    p.safe_mode = s.mode == ControlMode::safe;
+    return std::make_unique<LawnmowerController>(p, s.robots.size());
   }
-  return nullptr;
+  PaperControllerParams p;
+  p.coverage = s.coverage;
+  p.avoidance = s.avoidance;
+  p.supervisor = s.supervisor;
+  p.sensing = s.sensing;
+  p.domain = s.domain;
+  p.obstacles = s.obstacles;
+  p.safe_mode = s.mode == ControlMode::safe;
+  p.seed = s.seed;
+  if (s.controller == ControllerKind::isotropic)
+    return std::make_unique<IsotropicController>(p, s.robots.size());
+  return std::make_unique<PaperController>(p, s.robots.size());
 }
 
 Simulation::Simulation(const Scene& scene, int threads, std::optional<int> device)
@@ -346,7 +359,19 @@ void Simulation::decide(const std::vector<Pose>& poses, const TeamView& team) {
       return answered[k];
     };
     // ControllerError names the robot already; anything else is the external controller's.
-    external_->command(team, external_views_, ask, external_outputs_);
+    try {
+      external_->command(team, external_views_, ask, external_outputs_);
+    } catch (const ControllerError&) {
+      throw;
+    } catch (const std::exception& e) {
+      std::string ids;
+      for (const RobotView& v : external_views_)
+        ids += (ids.empty() ? "" : ", ") + std::to_string(v.id);
+      throw ControllerError("the external controller failed for robots [" + ids + "] at step " +
+                                std::to_string(step) + " (t = " + format_double(t_) +
+                                " s): " + e.what(),
+                            external_views_.empty() ? 0 : external_views_.front().id, step);
+    }
     if (external_outputs_.size() != external_views_.size())
       throw ControllerError("the external controller gave " +
                                 std::to_string(external_outputs_.size()) + " commands for " +
@@ -477,6 +502,10 @@ void Simulation::measure() {
   below_r_now_.clear();
   positions_.resize(n);
   for (std::size_t i = 0; i < n; ++i) positions_[i] = world_->pose(i).position();
+  if (steps_ > 0) {
+    for (std::size_t i = 0; i < n; ++i) counters_.distance += (positions_[i] - previous_[i]).norm();
+  }
+  previous_ = positions_;
   grid_.build(positions_);  // once a step: sense() of the next step uses it too
   // Pairs nearer than the grid's radius come from the grid; only when there is none is the
   // closest pair farther, and then all pairs are scanned (sparse teams only).

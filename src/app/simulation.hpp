@@ -150,7 +150,7 @@ class Simulation {
   StepMetrics metrics_;
   RunCounters counters_;
   NeighbourGrid grid_;
-  std::vector<Eigen::Vector2d> positions_;
+  std::vector<Eigen::Vector2d> positions_, previous_;  ///< this step's and the last one's
   std::vector<std::size_t> near_;
   std::vector<Contact> contacts_;
   std::vector<std::vector<Neighbour>> neighbours_;

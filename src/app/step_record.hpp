@@ -46,6 +46,7 @@ struct RunCounters {
   double time_outside = 0.0;       ///< robot-seconds with the centre outside D
   double max_excursion = 0.0;      ///< farthest any centre was outside D, m
   double max_abs_u = 0.0;          ///< fastest applied |u|, m/s
+  double distance = 0.0;           ///< path length of all robots together, m
   double min_pair_distance = 0.0;  ///< over the whole run
   double min_obstacle_clearance = 0.0;
 };

@@ -494,7 +494,8 @@ std::vector<Key> make_keys() {
        closed(0, kMaxLength),
        "m",
        "waypoints this far short of the uncovered point, facing it (0: at the point, as "
-       "the paper)",
+       "the paper); with controller: isotropic at most half the disk's radius, "
+       "sensing.range sqrt(sensing.half_angle / pi) / 2",
        {},
        COVSIM_NUMBER(supervisor.standoff)},
       {"supervisor.edge_clearance",

@@ -695,6 +695,19 @@ int second_document_line(const std::string& yaml) {
   return -1;
 }
 
+/// What the scene's controller implies. isotropic: the disk footprint, which no camera's view
+/// models (occlusion refused), and a supervisor stand-off of at most half the disk's radius, so
+/// that the disk centred on the robot reaches the point it is sent to see.
+void resolve_controller(const Reporter& rep, const Field& root, Scene& s) {
+  if (s.controller != ControllerKind::isotropic) return;
+  check(rep, !s.occlusion, at(root, "sensing.occlusion"),
+        "true is not supported with controller: isotropic: its disk footprint senses all round the "
+        "robot, which no forward camera's view models; set sensing.occlusion: false or "
+        "controller: paper");
+  s.sensing.shape = FootprintShape::disk;
+  s.supervisor.standoff = std::min(s.supervisor.standoff, 0.5 * disk_radius(s.sensing));
+}
+
 Scene build_scene(const YAML::Node& root_node, const Reporter& rep, const std::string& origin) {
   if (!root_node.IsDefined() || root_node.IsNull())
     rep.fail_line(-1, "the scene is empty; expected a map of settings");
@@ -723,6 +736,7 @@ Scene build_scene(const YAML::Node& root_node, const Reporter& rep, const std::s
   read_obstacles(rep, root, s);
   read_robots(rep, root, s);
   read_outputs(rep, root, s);
+  resolve_controller(rep, root, s);
   return s;
 }
 

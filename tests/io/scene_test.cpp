@@ -339,7 +339,32 @@ TEST(SceneLoad, ProfileByNameWithOverrides) {
   EXPECT_EQ(i.profile.mass, find_profile("ideal")->mass);
 }
 
+TEST(SceneLoad, IsotropicControllerTakesTheDiskAndAShortStandoff) {
+  const Scene paper = load_scene_text(kMinimal, kOrigin);
+  EXPECT_EQ(paper.sensing.shape, FootprintShape::cone);
+  EXPECT_EQ(paper.supervisor.standoff, 3.0);
+  const Scene iso = load_scene_text(kMinimal + "controller: isotropic\n", kOrigin);
+  EXPECT_EQ(iso.sensing.shape, FootprintShape::disk);
+  // The default 3 m would leave the point it is sent to see outside its 2.45 m disk.
+  EXPECT_DOUBLE_EQ(iso.supervisor.standoff, 0.5 * disk_radius(iso.sensing));
+  const Scene shorter =
+      load_scene_text(kMinimal + "controller: isotropic\nsupervisor: {standoff: 0.4}\n", kOrigin);
+  EXPECT_EQ(shorter.supervisor.standoff, 0.4);
+  // The resolved scene reads back to the same.
+  const Scene again = load_scene_text(scene_to_yaml(iso), kOrigin);
+  EXPECT_EQ(again.sensing.shape, FootprintShape::disk);
+  EXPECT_EQ(again.supervisor.standoff, iso.supervisor.standoff);
+}
+
 // ---- bad input: one test per case -------------------------------------------------------
+
+TEST(SceneError, IsotropicControllerWithOcclusion) {
+  EXPECT_TRUE(Mentions(error_of(kMinimal + "controller: isotropic\nsensing: {occlusion: true}\n"),
+                       {kOrigin, "sensing.occlusion", "controller: isotropic", "disk"}));
+  EXPECT_TRUE(Mentions(
+      error_of(kMinimal + "sensing: {occlusion: true}\n", {parse_override("controller=isotropic")}),
+      {kOrigin, "sensing.occlusion", "controller: isotropic"}));
+}
 
 TEST(SceneError, UnknownTopLevelKey) {
   EXPECT_TRUE(Mentions(error_of(kGood + "sensnig: {range: 5}\n"),
