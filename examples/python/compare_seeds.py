@@ -1,6 +1,8 @@
 #!/usr/bin/env python3
 """The paper scene over a few seeds for each controller (paper, isotropic, lawnmower): one
-run folder each, then E(t) of every run in output/compare_seeds.png, the seeds' median bold.
+run folder each, then E(t) of every run in output/compare_seeds.png, the seeds' median bold,
+and a Markdown table of the outcomes (the README's comparison is this with --seeds 6
+--duration 600).
 
     PYTHONPATH=build/release/python python3 examples/python/compare_seeds.py --duration 200
 
@@ -39,6 +41,39 @@ def read_error(path):
     return np.array([float(r["t"]) for r in rows]), np.array([float(r["E"]) for r in rows])
 
 
+def error_at(t, e, when):
+    """E at time `when`: the last logged value at or before it (a run that stopped once
+    covered keeps its last E)."""
+    k = np.searchsorted(t, when + 1e-9, side="right") - 1
+    return float(e[max(k, 0)])
+
+
+def fmt(v, digits=1):
+    return "never" if v is None else f"{v:.{digits}f}"
+
+
+def table(rows, at):
+    """Markdown: per controller, the seeds' median (min to max) of each outcome."""
+    out = ["| controller | seeds | time to E <= 1 % [s] | E(%g) | distance [m] | violations | contacts |" % at,
+           "| --- | --- | --- | --- | --- | --- | --- |"]
+    for controller in CONTROLLERS:
+        rs = [r for r in rows if r["controller"] == controller]
+        if not rs:
+            continue
+        reached = [r["t1"] for r in rs if r["t1"] is not None]
+        t1 = (f"{np.median(reached):.0f} ({min(reached):.0f} to {max(reached):.0f})"
+              + ("" if len(reached) == len(rs) else f", {len(rs) - len(reached)} never")
+              if reached else "never")
+
+        def span(key, digits):
+            v = [r[key] for r in rs]
+            return f"{np.median(v):.{digits}f} ({min(v):.{digits}f} to {max(v):.{digits}f})"
+
+        out.append(f"| {controller} | {len(rs)} | {t1} | {span('E_at', 3)} | {span('distance', 0)} | "
+                   f"{span('violations', 0)} | {span('contacts', 0)} |")
+    return "\n".join(out)
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--scene", default=os.path.join(HERE, "..", "..", "scenes", "panagou2015.yaml"))
@@ -46,6 +81,7 @@ def main():
     p.add_argument("--duration", type=float, default=200.0, help="simulated seconds a run")
     p.add_argument("--out", default="output")
     p.add_argument("--threads", type=int, default=1)
+    p.add_argument("--at", type=float, default=180.0, help="the time of the table's E column, s")
     a = p.parse_args()
 
     fig, ax = plt.subplots(figsize=(8, 5))
@@ -67,10 +103,20 @@ def main():
             t, e = read_error(os.path.join(folder, "global.csv"))
             curves.append((t, e))
             ax.plot(t, e, color=colour, alpha=0.3, linewidth=0.8)
-            covered = s["coverage"]["time_to_covered"]
-            rows.append((controller, seed, s["coverage"]["final_uncovered_fraction"], covered))
-            print(f"{controller} seed {seed}: final E = {rows[-1][2]:.4f}, "
-                  f"time to covered = {covered if covered is not None else 'never'}")
+            rows.append({
+                "controller": controller,
+                "seed": seed,
+                "t1": s["coverage"]["time_to_E"]["1%"],
+                "E_at": error_at(t, e, a.at),
+                "E_final": s["coverage"]["final_uncovered_fraction"],
+                "distance": s["motion"]["distance_travelled"],
+                "violations": s["safety"]["violations"],
+                "contacts": s["safety"]["contacts"],
+            })
+            r = rows[-1]
+            print(f"{controller} seed {seed}: E <= 1 % at {fmt(r['t1'])} s, E({a.at:g}) = "
+                  f"{r['E_at']:.4f}, final E = {r['E_final']:.4f}, distance {r['distance']:.0f} m, "
+                  f"violations {r['violations']}, contacts {r['contacts']}")
         if curves:
             # A run that stopped once covered holds its last E to the common end.
             t = curves[0][0] if len(curves) == 1 else max((c[0] for c in curves), key=len)
@@ -86,6 +132,7 @@ def main():
     png = os.path.join(a.out, "compare_seeds.png")
     fig.savefig(png, dpi=120, bbox_inches="tight")
     print(f"plot in {png}")
+    print(table(rows, a.at))
 
 
 if __name__ == "__main__":

@@ -4,6 +4,15 @@
 
 namespace covsim {
 
+Eigen::Vector3f robot_colour(std::size_t i) {
+  static const float kPalette[10][3] = {
+      {0.12f, 0.47f, 0.71f}, {0.84f, 0.15f, 0.16f}, {0.17f, 0.63f, 0.17f}, {1.00f, 0.50f, 0.05f},
+      {0.58f, 0.40f, 0.74f}, {0.55f, 0.34f, 0.29f}, {0.89f, 0.47f, 0.76f}, {0.50f, 0.50f, 0.50f},
+      {0.74f, 0.74f, 0.13f}, {0.09f, 0.75f, 0.81f}};
+  const float* c = kPalette[i % 10];
+  return {c[0], c[1], c[2]};
+}
+
 RenderOptions render_options(const Scene& s, std::optional<int> device) {
   RenderOptions o;
   o.device = device;

@@ -56,26 +56,6 @@ struct RunIdentity {
   int stop_signal = 0;
 };
 
-// The label of a robot's row: the supervisor's mode, or the avoidance branch when it rules.
-const char* mode_label(const RobotStep& r) {
-  if (r.label) return r.label;
-  return r.strategy == StrategyCase::coverage ? to_string(r.mode) : to_string(r.strategy);
-}
-
-std::string body_name(HitKind kind, int id) {
-  switch (kind) {
-    case HitKind::robot:
-      return "robot_" + std::to_string(id);
-    case HitKind::obstacle:
-      return "obstacle_" + std::to_string(id);
-    case HitKind::wall:
-      return "wall_" + std::to_string(id);
-    case HitKind::none:
-      break;
-  }
-  return "none";
-}
-
 std::string heatmap_name(double t) {
   char buf[64];
   if (std::abs(t - std::round(t)) < 1e-9) {

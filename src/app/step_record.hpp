@@ -67,6 +67,13 @@ struct RobotStep {
   const std::vector<RearReading>* rear = nullptr;  ///< sensed at t
 };
 
+/// The label of a robot's row in the logs: an external controller's, the avoidance branch
+/// when it rules, else the supervisor's mode.
+inline const char* mode_label(const RobotStep& r) {
+  if (r.label) return r.label;
+  return r.strategy == StrategyCase::coverage ? to_string(r.mode) : to_string(r.strategy);
+}
+
 struct StepRecord {
   std::int64_t step = 0;  ///< steps taken, this one included (0: the state before the first)
   double t = 0.0;         ///< the step's start

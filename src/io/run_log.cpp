@@ -11,6 +11,20 @@
 
 namespace covsim {
 
+std::string body_name(HitKind kind, int id) {
+  switch (kind) {
+    case HitKind::robot:
+      return "robot_" + std::to_string(id);
+    case HitKind::obstacle:
+      return "obstacle_" + std::to_string(id);
+    case HitKind::wall:
+      return "wall_" + std::to_string(id);
+    case HitKind::none:
+      break;
+  }
+  return "none";
+}
+
 std::string format_double(double v) {
   if (std::isnan(v)) return "nan";
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";

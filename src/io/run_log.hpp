@@ -44,6 +44,9 @@ inline constexpr char kEventsHeader[] = "t,kind,agent,x,y,random";
 /// Locale-free.
 std::string format_double(double v);
 
+/// A body's name in contacts.csv: robot_<i>, obstacle_<i>, wall_<i>.
+std::string body_name(HitKind kind, int id);
+
 std::string format_robot_row(const RobotRow& r);  ///< kTimeseriesHeader's columns
 /// The row at the end of a run: the last pose and e_i, no command (u, omega empty), mode `end`.
 std::string format_final_robot_row(double t, int robot, const Pose& pose, double e);

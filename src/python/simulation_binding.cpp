@@ -12,43 +12,13 @@
 #include "arrays.hpp"
 #include "bindings.hpp"
 #include "io/heatmap.hpp"
+#include "io/run_log.hpp"
 #include "python_controller.hpp"
 #include "render/renderer.hpp"
 
 namespace covsim::python {
 
 namespace {
-
-// As frames.cpp colours the robots of a run's videos (tab10), so pictures from Python match.
-Eigen::Vector3f robot_colour(std::size_t i) {
-  static const float kPalette[10][3] = {
-      {0.12f, 0.47f, 0.71f}, {0.84f, 0.15f, 0.16f}, {0.17f, 0.63f, 0.17f}, {1.00f, 0.50f, 0.05f},
-      {0.58f, 0.40f, 0.74f}, {0.55f, 0.34f, 0.29f}, {0.89f, 0.47f, 0.76f}, {0.50f, 0.50f, 0.50f},
-      {0.74f, 0.74f, 0.13f}, {0.09f, 0.75f, 0.81f}};
-  const float* c = kPalette[i % 10];
-  return {c[0], c[1], c[2]};
-}
-
-// As contacts.csv names the bodies.
-std::string body_name(HitKind kind, int id) {
-  switch (kind) {
-    case HitKind::robot:
-      return "robot_" + std::to_string(id);
-    case HitKind::obstacle:
-      return "obstacle_" + std::to_string(id);
-    case HitKind::wall:
-      return "wall_" + std::to_string(id);
-    case HitKind::none:
-      break;
-  }
-  return "none";
-}
-
-// As timeseries.csv labels a robot's row.
-const char* mode_label(const RobotStep& r) {
-  if (r.label != nullptr) return r.label;
-  return r.strategy == StrategyCase::coverage ? to_string(r.mode) : to_string(r.strategy);
-}
 
 // (H, W, 3) RGB copy of a BGR image.
 py::array_t<std::uint8_t> rgb_array(const BgrImage& img) {
