@@ -24,6 +24,9 @@ constexpr double kArcStep = kPi / 12.0;
 constexpr double kTurnMemory = 2.0;
 // Slack of the geometric tests against rounding, m.
 constexpr double kSlack = 1e-9;
+// A sweep point where the path turns by more than this is a corner to reach, rad (80 degrees:
+// past 90 the carrot folds back onto the robot; just under it the robot would crawl).
+constexpr double kCornerTurn = 4.0 * kPi / 9.0;
 
 double edge_clearance(const LawnmowerParams& p) { return p.body_radius + kWallMargin; }
 
@@ -44,6 +47,15 @@ Eigen::Vector2d world(bool along_x, double s, double c) {
 }
 Eigen::Vector2d local(bool along_x, const Eigen::Vector2d& p) {
   return along_x ? p : Eigen::Vector2d(p.y(), p.x());
+}
+
+// Whether the robot must reach path[k], a sweep point, before it heads on: the lane's end, or a
+// corner sharper than kCornerTurn.
+bool must_reach(const std::vector<PathPoint>& path, std::size_t k) {
+  if (k + 1 == path.size() || !path[k + 1].sweep) return true;
+  const Eigen::Vector2d in = path[k].p - path[k - 1].p;
+  const Eigen::Vector2d out = path[k + 1].p - path[k].p;
+  return in.dot(out) < std::cos(kCornerTurn) * in.norm() * out.norm();
 }
 
 // A lane's points in the other direction: the old end is the new start (the transit's goal).
@@ -209,7 +221,7 @@ std::vector<PathPoint> lane_path(const LawnmowerParams& p, const LaneLayout& lay
 }
 
 std::vector<PathPoint> strip_path(const LawnmowerParams& p, const LaneLayout& lay,
-                                  const Strip& strip, const Pose& start) {
+                                  const Strip& strip) {
   if (strip.count == 0) return {};
   const std::size_t first = strip.first;
   const std::size_t last = strip.first + strip.count - 1;
@@ -221,27 +233,14 @@ std::vector<PathPoint> strip_path(const LawnmowerParams& p, const LaneLayout& la
     lanes.push_back(lane_path(p, lay, j, lower == upper ? 0 : (upper ? 1 : -1)));
   }
 
-  // The four ends of the strip's outer lanes: the nearest one starts the sweep.
-  const Eigen::Vector2d at = start.position();
-  bool from_first = true;
+  // Every robot starts at the same end of its strip's first lane, so the team sweeps in step:
+  // neighbours in adjacent strips run the same way, a strip apart, and never meet head-on
+  // (from the end nearest each robot, the robots of adjacent strips met at their strips'
+  // common edge and stood off in the switching strategy for good).
   bool forward = true;
-  double best = std::numeric_limits<double>::infinity();
-  for (const bool f : {true, false}) {
-    const std::vector<PathPoint>& l = f ? lanes.front() : lanes.back();
-    if (l.empty()) continue;
-    for (const bool fwd : {true, false}) {
-      const double dist = ((fwd ? l.front().p : l.back().p) - at).norm();
-      if (dist < best) {
-        best = dist;
-        from_first = f;
-        forward = fwd;
-      }
-    }
-  }
-
   std::vector<PathPoint> path;
   for (std::size_t k = 0; k < lanes.size(); ++k) {
-    const std::vector<PathPoint>& l = lanes[from_first ? k : lanes.size() - 1 - k];
+    const std::vector<PathPoint>& l = lanes[k];
     if (l.empty()) continue;
     const std::vector<PathPoint> pts = forward ? l : reversed(l);
     path.insert(path.end(), pts.begin(), pts.end());
@@ -273,7 +272,7 @@ void LawnmowerController::begin_step(const TeamView& team) {
     return local(along_x, poses[a].position()).y() < local(along_x, poses[b].position()).y();
   });
   for (std::size_t k = 0; k < order.size(); ++k)
-    paths_[order[k]] = strip_path(p_, layout_, layout_.strips[k], poses[order[k]]);
+    paths_[order[k]] = strip_path(p_, layout_, layout_.strips[k]);
   planned_ = true;
 }
 
@@ -293,18 +292,17 @@ Command LawnmowerController::track(std::size_t i, const Pose& q, Eigen::Vector2d
       const Eigen::Vector2d aim = via_point(at, pt.p, p_.obstacles, p_.obstacle_clearance);
       return go_to(q, aim, p_.cruise_speed, p_.heading_gain);
     }
-    // A sweep point: a lane's end must be reached; a point on a detour arc is passed once the
-    // robot's projection onto the segment to it has gone past it.
+    // A sweep point: a lane's end or a corner must be reached; a point on a detour arc is passed
+    // once the robot's projection onto the segment to it has gone past it.
     const Eigen::Vector2d a = path[k - 1].p;
     const Eigen::Vector2d seg = pt.p - a;
     const double t = (at - a).dot(seg) / std::max(seg.squaredNorm(), kSlack);
-    const bool lane_end = k + 1 == path.size() || !path[k + 1].sweep;
-    if (dist <= p_.arrive_tolerance || (!lane_end && t >= 1.0)) {
+    if (dist <= p_.arrive_tolerance || (!must_reach(path, k) && t >= 1.0)) {
       ++k;
       continue;
     }
-    // The carrot: from the projection, at least a second of travel ahead along the path, so
-    // that go_to's slow-down on arrival binds only at the lane's end.
+    // The carrot: from the projection, at least a second of travel ahead along the path but not
+    // past a point to reach, so that go_to's slow-down on arrival binds only there.
     const double speed = layout_.design.sweep_speed;
     double ahead = std::max(p_.lookahead, speed * 1.0);
     Eigen::Vector2d from = a + std::clamp(t, 0.0, 1.0) * seg;
@@ -316,6 +314,7 @@ Command LawnmowerController::track(std::size_t i, const Pose& q, Eigen::Vector2d
         carrot = from + (ahead / len) * (path[j].p - from);
         break;
       }
+      if (must_reach(path, j)) break;
       ahead -= len;
       from = path[j].p;
     }
@@ -337,6 +336,7 @@ ControlOutput LawnmowerController::command(const RobotView& v) {
   if (next_[i] >= paths_[i].size()) {
     // Done: it stays where it is, and does not back away from robots that come near.
     out.cmd = {};
+    out.label = "done";
     return out;
   }
   out.waypoint = target;

@@ -106,15 +106,21 @@ struct PathPoint {
 std::vector<PathPoint> lane_path(const LawnmowerParams& p, const LaneLayout& lay, std::size_t lane,
                                  int prefer_side);
 
-/// The path of the robot given `strip`, from `start`: its strip's lanes boustrophedon
-/// (alternate directions), from the lane end nearest `start`, detours on the side of the
-/// lane's neighbour in the same strip when it has only one.
+/// The path of the robot given `strip`: its strip's lanes boustrophedon (alternate
+/// directions) from the start (lowest along-coordinate) of its first lane, as every robot of
+/// the team does; detours on the side of the lane's neighbour in the same strip when it has
+/// only one.
 std::vector<PathPoint> strip_path(const LawnmowerParams& p, const LaneLayout& lay,
-                                  const Strip& strip, const Pose& start);
+                                  const Strip& strip);
 
 /// Tracks each robot's path: a carrot `lookahead` ahead along the sweep (go-to-goal onto it at
 /// the sweep speed), transit legs at the cruise speed round obstacles (via_point), the
-/// switching strategy against robots (not obstacles) in its cone; stops for good at the end.
+/// switching strategy against robots (not obstacles) in its cone; stops for good at the end,
+/// with the label "done" (mode coverage). A lane's end, and a sweep point where the path turns
+/// by more than 80 degrees (a detour round an obstacle's far side enters and leaves its arc
+/// turning back), must be reached within arrive_tolerance, and the carrot does not look past
+/// them: past a right angle, the point a fixed length of path ahead folds back onto the robot
+/// and holds it still.
 /// Strips go to robots in the order of their initial across coordinates (ties by id), from the
 /// poses of the first begin_step.
 class LawnmowerController : public Controller {

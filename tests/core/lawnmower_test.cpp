@@ -154,7 +154,7 @@ TEST(Lawnmower, DetoursKeepTheClearanceAndStayInTheStrip) {
   const LaneLayout lay = lay_out_lanes(p, 2);
   for (std::size_t k = 0; k < 2; ++k) {
     const Strip& s = lay.strips[k];
-    const std::vector<PathPoint> path = strip_path(p, lay, s, Pose{0.0, s.lo, 0.0});
+    const std::vector<PathPoint> path = strip_path(p, lay, s);
     ASSERT_GE(path.size(), 2 * s.count);
     EXPECT_GT(path.size(), 2 * s.count);  // some lane went round something
     for (std::size_t j = 0; j < path.size(); ++j) {
@@ -177,22 +177,22 @@ TEST(Lawnmower, DetoursKeepTheClearanceAndStayInTheStrip) {
   for (const PathPoint& q : bottom) EXPECT_GE(q.p.y(), bottom1 - 1e-9);
 }
 
-// From a corner, the robot starts at the nearest lane end and sweeps boustrophedon: lanes in
+// The robot starts at the low end of its strip's first lane and sweeps boustrophedon: lanes in
 // across order, alternating directions, each joined by a transit to the next one's start.
-TEST(Lawnmower, StripPathStartsAtTheNearestEndAndAlternates) {
+TEST(Lawnmower, StripPathStartsAtTheFirstLanesStartAndAlternates) {
   const LawnmowerParams p = params(Domain{0.0, 0.0, 20.0, 12.0});
   const LaneLayout lay = lay_out_lanes(p, 1);
-  const std::vector<PathPoint> path = strip_path(p, lay, lay.strips[0], Pose{19.0, 11.5, 0.0});
+  const std::vector<PathPoint> path = strip_path(p, lay, lay.strips[0]);
   ASSERT_EQ(path.size(), 2 * lay.lanes.size());
   for (std::size_t k = 0; k < lay.lanes.size(); ++k) {
     const PathPoint& a = path[2 * k];
     const PathPoint& b = path[2 * k + 1];
     EXPECT_FALSE(a.sweep);
     EXPECT_TRUE(b.sweep);
-    EXPECT_DOUBLE_EQ(a.p.y(), lay.lanes[lay.lanes.size() - 1 - k]);
+    EXPECT_DOUBLE_EQ(a.p.y(), lay.lanes[k]);
     EXPECT_DOUBLE_EQ(b.p.y(), a.p.y());
-    // The first lane runs from the end at x = 20 (nearest the start), the next one back.
-    EXPECT_EQ(a.p.x() > b.p.x(), k % 2 == 0) << "lane " << k;
+    // The first lane runs from its low end at x = 0, the next one back.
+    EXPECT_EQ(a.p.x() < b.p.x(), k % 2 == 0) << "lane " << k;
   }
 }
 
@@ -327,6 +327,84 @@ TEST(Lawnmower, StripsFollowTheRobotsAcrossOrderDeterministically) {
     ASSERT_EQ(a.path(i).size(), b.path(i).size());
     for (std::size_t k = 0; k < a.path(i).size(); ++k) EXPECT_EQ(a.path(i)[k].p, b.path(i)[k].p);
   }
+}
+
+// The paper's scene (25 x 25 m, obstacles at (11, 15) and (15, 5), clearance 3.5 m, 5 robots):
+// the bottom lane can only go round (15, 5) on its far side, and strip 2's lanes all pass
+// (11, 15). No lane is lost or cut short: each strip's path holds each of its lanes from the
+// lanes' start to their end, with every gap along a lane inside an obstacle's inflated circle.
+LawnmowerParams paper_scene() {
+  LawnmowerParams p =
+      params(Domain{0.0, 0.0, 25.0, 25.0},
+             {{Eigen::Vector2d(11.0, 15.0), 1.0, 1.0}, {Eigen::Vector2d(15.0, 5.0), 1.0, 1.0}});
+  p.body_radius = 0.4;
+  p.obstacle_clearance = 3.5;
+  return p;
+}
+
+TEST(Lawnmower, PaperSceneEveryLaneSpansTheAlongExtent) {
+  const LawnmowerParams p = paper_scene();
+  const LaneLayout lay = lay_out_lanes(p, 5);
+  ASSERT_TRUE(lay.along_x);
+  for (const Strip& s : lay.strips) {
+    const std::vector<PathPoint> path = strip_path(p, lay, s);
+    std::size_t lanes_started = 0;
+    for (const PathPoint& q : path) lanes_started += q.sweep ? 0 : 1;
+    EXPECT_EQ(lanes_started, s.count) << "strip " << s.first;
+    for (std::size_t j = s.first; j < s.first + s.count; ++j) {
+      std::vector<double> xs;  // the lane's own points, on its line
+      for (const PathPoint& q : path)
+        if (std::abs(q.p.y() - lay.lanes[j]) < 1e-9) xs.push_back(q.p.x());
+      ASSERT_GE(xs.size(), 2u) << "lane " << j;
+      std::sort(xs.begin(), xs.end());
+      EXPECT_NEAR(xs.front(), lay.start, 1e-9) << "lane " << j;
+      EXPECT_NEAR(xs.back(), lay.end, 1e-9) << "lane " << j;
+      // Pairs of consecutive points are straight runs or detours; a detour's ends straddle an
+      // inflated circle.
+      for (std::size_t k = 1; k + 1 < xs.size(); k += 2) {
+        const Eigen::Vector2d mid(0.5 * (xs[k] + xs[k + 1]), lay.lanes[j]);
+        bool inside = false;
+        for (const Obstacle& o : p.obstacles)
+          inside = inside || (mid - o.centre).norm() < o.radius + p.obstacle_clearance;
+        EXPECT_TRUE(inside) << "lane " << j << " gap from x " << xs[k] << " to " << xs[k + 1];
+      }
+    }
+  }
+}
+
+// On that scene every robot's path is done (each point passed in order, as exact unicycles
+// with no neighbours), and a robot done reports the label "done". The detours round a far side
+// turn back where they meet the lane, which held robots still before such corners were reached.
+TEST(Lawnmower, PaperSceneEveryRobotFinishesItsPath) {
+  const LawnmowerParams p = paper_scene();
+  LawnmowerController c(p, 5);
+  const std::vector<Pose> start = {{4.08, 4.14, 0.31},
+                                   {18.23, 11.54, 1.22},
+                                   {2.59, 16.98, -0.93},
+                                   {10.16, 5.38, -0.61},
+                                   {7.52, 21.36, 1.50}};
+  double t = 0.0;
+  const double dt = 0.02;
+  drive(c, start, dt, 400.0, [&](const std::vector<Pose>&) {
+    t += dt;
+    for (std::size_t i = 0; i < start.size(); ++i)
+      if (c.next_point(i) < c.path(i).size()) return false;
+    return true;
+  });
+  for (std::size_t i = 0; i < start.size(); ++i)
+    EXPECT_EQ(c.next_point(i), c.path(i).size()) << "robot " << i << " at t " << t;
+  EXPECT_LT(t, 200.0);
+  const std::vector<Neighbour> none;
+  const std::vector<RearReading> rear;
+  RobotView v;
+  v.pose = start[0];
+  v.neighbours = &none;
+  v.rear = &rear;
+  const ControlOutput done = c.command(v);
+  ASSERT_NE(done.label, nullptr);
+  EXPECT_STREQ(done.label, "done");
+  EXPECT_EQ(done.mode, AgentMode::coverage);
+  EXPECT_EQ(done.cmd.u, 0.0);
 }
 
 // End to end in core: the team's coverage maps under the plan of one and of two robots on a
