@@ -293,11 +293,16 @@ std::optional<double> Simulation::distance_to_edge(const Ray& ray) const {
 
 void Simulation::drive(std::shared_ptr<ExternalController> c, std::vector<std::size_t> robots) {
   const std::size_t n = world_->robot_count();
+  std::vector<bool> named(n, false);
   for (std::size_t i : robots) {
     if (i >= n)
       throw std::invalid_argument("robot " + std::to_string(i) + " does not exist: the scene has " +
                                   std::to_string(n) + " robots (0 to " + std::to_string(n - 1) +
                                   ")");
+    if (named[i])
+      throw std::invalid_argument("robot " + std::to_string(i) +
+                                  " is named twice: each robot is driven by one controller");
+    named[i] = true;
   }
   external_ = std::move(c);
   std::fill(external_drives_.begin(), external_drives_.end(), external_ && robots.empty());

@@ -344,10 +344,13 @@ ControlOutput LawnmowerController::command(const RobotView& v) {
   out.mode = transit ? AgentMode::to_waypoint : AgentMode::coverage;
 
   // Obstacles are the plan's business (its detours keep obstacle_clearance); only robots met
-  // in the cone call for the switching strategy.
+  // in the cone call for the switching strategy, and only those of lower id (fixed priorities,
+  // as in prioritised multi-robot planning): where a detour round an obstacle takes a robot
+  // onto the next strip's lane, two robots that both gave way backed off and came back for
+  // good; the one of lower id now keeps to its plan and the other gives way.
   robots_in_view_.clear();
   for (const Neighbour& n : *v.neighbours)
-    if (!n.is_obstacle) robots_in_view_.push_back(n);
+    if (!n.is_obstacle && n.id < static_cast<int>(i)) robots_in_view_.push_back(n);
   StrategyResult sr;
   if (transit && p_.safe_mode) {
     sr.cmd = nominal;

@@ -79,6 +79,9 @@ class PySimulation {
   /// A run that ends writes its folder.
   bool step(std::int64_t n) {
     check_open();
+    if (n < 0)
+      throw py::value_error("step(n): n = " + std::to_string(n) +
+                            " is negative; n counts steps to take");
     for (std::int64_t k = 0; k < n; ++k) {
       if (!step_once()) return false;
       if (k % 256 == 255 && PyErr_CheckSignals() != 0) throw py::error_already_set();
@@ -92,6 +95,13 @@ class PySimulation {
     check_open();
     const Scene& s = scene_->scene;
     const double end = until.value_or(s.duration);
+    if (!std::isfinite(end))
+      throw py::value_error("run(until): until = " + format_double(end) +
+                            " is not a finite time in seconds");
+    if (end < sim().time() - 1e-9)
+      throw py::value_error(
+          "run(until): until = " + format_double(end) +
+          " s is before the simulation's time, t = " + format_double(sim().time()) + " s");
     std::int64_t k = 0;
     while (sim().time() < end - 1e-9 &&
            !(until_covered && sim().global_error() <= s.covered_threshold)) {
@@ -237,6 +247,10 @@ so own_map() is a view), quiet (no progress on stderr), command_line (for summar
                        std::optional<std::string> out, bool overwrite, bool render,
                        std::optional<int> device, bool dense_own_maps, bool quiet,
                        std::vector<std::string> command_line) {
+             // As covsim run --threads takes them.
+             if (threads < 1 || threads > 256)
+               throw py::value_error("threads = " + std::to_string(threads) +
+                                     " is outside 1 to 256 (threads of the footprint passes)");
              SimulationArgs a{threads,   out,
                               overwrite, render,
                               device,    dense_own_maps,

@@ -258,13 +258,15 @@ TEST(Lawnmower, ControllerVisitsEveryPointInOrderAndStops) {
 // there does not (the plan's detour keeps its clearance), nor does anything once it is done.
 TEST(Lawnmower, OnlyRobotsInTheConeCallForTheStrategy) {
   LawnmowerParams p = params(Domain{0.0, 0.0, 20.0, 20.0});
-  LawnmowerController c(p, 1);
+  // Robot 1 of two: it gives way to robot 0 (fixed priorities), not to robots of higher id.
+  LawnmowerController c(p, 2);
+  const std::vector<Pose> starts = {{1.0, 1.0, 0.0}, {1.0, 15.0, 0.0}};
   const std::vector<PathPoint> path = [&] {
-    std::vector<Pose> poses = {{1.0, 1.0, 0.0}};
+    std::vector<Pose> poses = starts;
     TeamView team;
     team.poses = &poses;
     c.begin_step(team);
-    return c.path(0);
+    return c.path(1);
   }();
   // On the first lane, past its start, heading along it.
   const Eigen::Vector2d a = path[0].p, b = path[1].p;
@@ -272,16 +274,17 @@ TEST(Lawnmower, OnlyRobotsInTheConeCallForTheStrategy) {
   const Pose q{a.x() + 2.0 * dir.x(), a.y() + 2.0 * dir.y(), std::atan2(dir.y(), dir.x())};
   const std::vector<RearReading> rear;
   auto run = [&](const std::vector<Neighbour>& n) {
-    LawnmowerController fresh(p, 1);
-    std::vector<Pose> poses = {{1.0, 1.0, 0.0}};
+    LawnmowerController fresh(p, 2);
+    std::vector<Pose> poses = starts;
     TeamView team;
     team.poses = &poses;
     fresh.begin_step(team);
     RobotView v;
-    v.pose = poses[0];
+    v.id = 1;
+    v.pose = poses[1];
     v.neighbours = &n;
     v.rear = &rear;
-    for (int k = 0; k < 2000 && fresh.next_point(0) == 0; ++k) {
+    for (int k = 0; k < 2000 && fresh.next_point(1) == 0; ++k) {
       const ControlOutput o = fresh.command(v);
       v.pose = integrate_unicycle(v.pose, o.cmd, 0.01);
     }
@@ -290,7 +293,7 @@ TEST(Lawnmower, OnlyRobotsInTheConeCallForTheStrategy) {
   };
   Neighbour robot;
   robot.position = q.position() + 4.0 * dir;
-  robot.id = 1;
+  robot.id = 0;
   Neighbour obstacle = robot;
   obstacle.is_obstacle = true;
   obstacle.radius = 0.5;
@@ -304,6 +307,11 @@ TEST(Lawnmower, OnlyRobotsInTheConeCallForTheStrategy) {
   EXPECT_EQ(ignored.strategy, StrategyCase::coverage);
   EXPECT_EQ(ignored.cmd.u, free.cmd.u);
   EXPECT_EQ(ignored.cmd.omega, free.cmd.omega);
+  Neighbour junior = robot;
+  junior.id = 2;
+  const ControlOutput kept = run({junior});
+  EXPECT_EQ(kept.strategy, StrategyCase::coverage);
+  EXPECT_EQ(kept.cmd.u, free.cmd.u);
 }
 
 // Strips go to the robots in the order of their across coordinates, and the same inputs give
