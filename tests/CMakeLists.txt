@@ -82,6 +82,7 @@ gtest_discover_tests(covsim_render_tests PROPERTIES LABELS render DISCOVERY_TIME
 # Whole runs in-process and through the covsim binary: label `scenario`.
 add_executable(covsim_scenario_tests
   app/simulation_test.cpp
+  app/controller_test.cpp
   app/simulation_occlusion_test.cpp
   app/cli_test.cpp
   app/interrupt_test.cpp

@@ -179,3 +179,26 @@ def test_observation_holds_the_robots_state():
     assert np.shares_memory(seen["own"], sim.own_map(1))
     with pytest.raises(RuntimeError, match="only there during the command"):
         seen["obs"].scene_commands()
+
+
+def test_absurd_arguments_are_refused_with_their_name(small):
+    class Still:
+        def command(self, obs):
+            return np.zeros((len(obs.ids), 2))
+
+    sim = covsim.Simulation(small)
+    with pytest.raises(ValueError, match="named twice"):
+        sim.set_controller(Still(), robots=[0, 0])
+    with pytest.raises(ValueError, match="does not exist"):
+        sim.set_controller(Still(), robots=[99])
+    with pytest.raises(ValueError, match="negative"):
+        sim.step(-1)
+    with pytest.raises(ValueError, match="not a finite time"):
+        sim.run(until=float("nan"))
+    sim.step(2)
+    with pytest.raises(ValueError, match="before the simulation's time"):
+        sim.run(until=0.0)
+    for threads in (0, -3, 10**6):
+        with pytest.raises(ValueError, match="threads"):
+            covsim.Simulation(small, threads=threads)
+    assert sim.steps == 2

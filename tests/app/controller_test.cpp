@@ -1,0 +1,109 @@
+// The scene's controllers through the simulation, and an external controller through the same
+// safety layer, limits and world.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "app/simulation.hpp"
+#include "io/scene.hpp"
+
+namespace covsim {
+namespace {
+
+Scene small(const std::vector<Override>& more = {}) {
+  std::vector<Override> o = more;
+  o.push_back({"world", "kinematic"});
+  return load_scene(std::string(COVSIM_TEST_DIR) + "/scenes/small.yaml", o);
+}
+
+// Drives its robots with a fixed command, or hands back the scene's.
+class Fixed : public ExternalController {
+ public:
+  explicit Fixed(Command c, bool scene = false) : c_(c), scene_(scene) {}
+  void command(const TeamView&, const std::vector<RobotView>& views,
+               const std::function<ControlOutput(std::size_t)>& scene_command,
+               std::vector<ControlOutput>& out) override {
+    for (std::size_t k = 0; k < views.size(); ++k) {
+      if (scene_) {
+        out[k] = scene_command(k);
+      } else {
+        out[k].cmd = c_;
+      }
+    }
+  }
+
+ private:
+  Command c_;
+  bool scene_;
+};
+
+// Every controller covers: E never rises and falls on the small scene, and the baselines run
+// without a supervisor (lawnmower) or with the paper's (isotropic).
+TEST(Controllers, EveryControllerRunsAndCovers) {
+  for (const char* name : {"paper", "isotropic", "lawnmower"}) {
+    Simulation sim(small({{"controller", name}, {"time.duration", "20"}}), 1);
+    EXPECT_EQ(sim.controller().name(), name);
+    EXPECT_EQ(sim.supervisor() == nullptr, std::string(name) == "lawnmower") << name;
+    double previous = sim.global_error();
+    for (int k = 0; k < 2000; ++k) {
+      sim.step();
+      ASSERT_LE(sim.global_error(), previous) << name << ": E rose at step " << k;
+      previous = sim.global_error();
+    }
+    EXPECT_LT(sim.global_error(), 0.97) << name;  // at least 3 % of D covered in 20 s
+  }
+}
+
+// Handing back the scene's commands changes nothing, bit for bit; the labels stay the scene
+// controller's.
+TEST(Controllers, ExternalControllerHandingBackTheScenesIsTheScene) {
+  Simulation a(small(), 1), b(small(), 1);
+  b.drive(std::make_shared<Fixed>(Command{}, true));
+  for (int k = 0; k < 300; ++k) {
+    a.step();
+    b.step();
+  }
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(a.record().poses[i].x, b.record().poses[i].x);
+    EXPECT_EQ(a.record().poses[i].theta, b.record().poses[i].theta);
+    EXPECT_EQ(b.record().robots[i].label, nullptr);
+  }
+  EXPECT_EQ(a.global_error(), b.global_error());
+}
+
+// An external controller drives only its robots, logged as external; the paper-mode limits
+// still bind its commands.
+TEST(Controllers, ExternalControllerDrivesItsRobotsThroughTheLimits) {
+  Simulation sim(small({{"limits.u_max", "0.2"}}), 1);
+  sim.drive(std::make_shared<Fixed>(Command{5.0, 0.0}), {1});
+  for (int k = 0; k < 50; ++k) sim.step();
+  EXPECT_STREQ(sim.record().robots[1].label, "external");
+  EXPECT_EQ(sim.record().robots[0].label, nullptr);
+  EXPECT_DOUBLE_EQ(sim.record().robots[1].cmd.u, 0.2);
+  EXPECT_GT(sim.counters().u_limit_binds, 0);
+}
+
+// A non-finite command stops the step before the world moves, naming the robot and the step.
+TEST(Controllers, NonFiniteCommandIsAControllerErrorAndTheWorldStays) {
+  Simulation sim(small(), 1);
+  for (int k = 0; k < 10; ++k) sim.step();
+  const Pose before = sim.record().poses[1];
+  sim.drive(std::make_shared<Fixed>(Command{std::numeric_limits<double>::quiet_NaN(), 0.0}), {1});
+  try {
+    sim.step();
+    FAIL() << "no error";
+  } catch (const ControllerError& e) {
+    EXPECT_EQ(e.robot, 1u);
+    EXPECT_EQ(e.step, 11);
+    EXPECT_NE(std::string(e.what()).find("robot 1 at step 11"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(sim.steps(), 10);
+  EXPECT_EQ(sim.record().step, 10);
+  EXPECT_EQ(sim.record().poses[1].x, before.x);
+  EXPECT_THROW(sim.drive(std::make_shared<Fixed>(Command{}), {0, 0}), std::invalid_argument);
+  EXPECT_THROW(sim.drive(std::make_shared<Fixed>(Command{}), {2}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace covsim
