@@ -54,7 +54,7 @@ def fmt(v, digits=1):
 
 def table(rows, at):
     """Markdown: per controller, the seeds' median (min to max) of each outcome."""
-    out = ["| controller | seeds | time to E <= 1 % [s] | E(%g) | distance [m] | violations | contacts |" % at,
+    out = [f"| controller | seeds | time to E <= 1 % [s] | E({at:g}) | distance [m] | violations | contacts |",
            "| --- | --- | --- | --- | --- | --- | --- |"]
     for controller in CONTROLLERS:
         rs = [r for r in rows if r["controller"] == controller]
