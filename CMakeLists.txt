@@ -63,6 +63,7 @@ add_library(covsim_core STATIC
   src/core/lawnmower.cpp
   src/core/supervisor.cpp
   src/core/paper_controller.cpp
+  src/core/rear_turn.cpp
   src/core/isotropic_controller.cpp
   src/core/uncovered_search.cpp
   src/core/team.cpp

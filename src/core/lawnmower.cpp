@@ -19,9 +19,6 @@ namespace {
 constexpr double kWallMargin = 0.25;
 // The angle between consecutive points of an obstacle's detour arc, rad (15 degrees).
 constexpr double kArcStep = kPi / 12.0;
-// How long the rear rule's turn is remembered after the robot leaves rear_blocked, s (as the
-// paper's controller).
-constexpr double kTurnMemory = 2.0;
 // Slack of the geometric tests against rounding, m.
 constexpr double kSlack = 1e-9;
 // A sweep point where the path turns by more than this is a corner to reach, rad (80 degrees:
@@ -254,8 +251,7 @@ LawnmowerController::LawnmowerController(const LawnmowerParams& p, std::size_t r
       layout_(lay_out_lanes(p, robots)),
       paths_(robots),
       next_(robots, 0),
-      turn_commit_(robots, 0),
-      turn_kept_until_(robots, -1.0) {}
+      rear_turns_(robots) {}
 
 void LawnmowerController::begin_step(const TeamView& team) {
   if (planned_) return;
@@ -356,19 +352,9 @@ ControlOutput LawnmowerController::command(const RobotView& v) {
     sr.cmd = nominal;
   } else {
     sr = switching_strategy(p_.avoidance, q, nominal, robots_in_view_, *v.rear, p_.turn_rate,
-                            turn_commit_[i]);
+                            rear_turns_.committed(i));
   }
-  if (p_.safe_mode && sr.which == StrategyCase::rear_blocked) {
-    out.rear_refused = true;
-    sr.cmd = nominal;
-    sr.which = StrategyCase::coverage;
-  }
-  if (sr.which == StrategyCase::rear_blocked) {
-    turn_commit_[i] = sr.turn;
-    turn_kept_until_[i] = v.t + kTurnMemory;
-  } else if (v.t >= turn_kept_until_[i]) {
-    turn_commit_[i] = 0;
-  }
+  sr = rear_turns_.settle(i, sr, nominal, p_.safe_mode, v.t, out.rear_refused);
   out.strategy = sr.which;
   out.cmd = sr.cmd;
   return out;

@@ -17,6 +17,7 @@
 #include "core/avoidance.hpp"
 #include "core/controller.hpp"
 #include "core/geometry.hpp"
+#include "core/rear_turn.hpp"
 #include "core/sensing.hpp"
 
 namespace covsim {
@@ -146,8 +147,7 @@ class LawnmowerController : public Controller {
   std::vector<std::vector<PathPoint>> paths_;
   std::vector<std::size_t> next_;
   std::vector<Neighbour> robots_in_view_;
-  std::vector<int> turn_commit_;         ///< the rear rule's turn, kept while blocked
-  std::vector<double> turn_kept_until_;  ///< the turn is remembered until then
+  RearTurnMemory rear_turns_;
   bool planned_ = false;
 };
 

@@ -6,13 +6,6 @@
 
 namespace covsim {
 
-namespace {
-
-// How long the rear rule's turn is remembered after the robot leaves rear_blocked, s.
-constexpr double kTurnMemory = 2.0;
-
-}  // namespace
-
 double excursion(const Domain& d, const Pose& q) {
   return std::max({0.0, d.xmin - q.x, q.x - d.xmax, d.ymin - q.y, q.y - d.ymax});
 }
@@ -21,8 +14,7 @@ PaperController::PaperController(const PaperControllerParams& p, std::size_t rob
     : p_(p),
       supervisor_(p.supervisor, robots, p.seed),
       obstacle_grid_(p.avoidance.R_d + 1.0),
-      turn_commit_(robots, 0),
-      turn_kept_until_(robots, -1.0) {
+      rear_turns_(robots) {
   std::vector<Eigen::Vector2d> centres;
   std::vector<double> radii;
   for (const Obstacle& o : p.obstacles) {
@@ -79,25 +71,9 @@ ControlOutput PaperController::command(const RobotView& v) {
     sr.cmd = nominal;
   } else {
     sr = switching_strategy(p_.avoidance, q, nominal, *v.neighbours, *v.rear,
-                            p_.supervisor.turn_rate, turn_commit_[i]);
+                            p_.supervisor.turn_rate, rear_turns_.committed(i));
   }
-  // In safe mode the barrier guards every direction: a robot that may not back away keeps
-  // its controller's command under the barrier instead of turning in place, which in a crowd
-  // could be refused both ways for good (counted in rear_blocks, logged as coverage).
-  if (p_.safe_mode && sr.which == StrategyCase::rear_blocked) {
-    out.rear_refused = true;
-    sr.cmd = nominal;
-    sr.which = StrategyCase::coverage;
-  }
-  // The rear rule's turn is kept for kTurnMemory after the robot leaves rear_blocked: it
-  // leaves with the neighbour at the cone's edge, and a fresh choice on re-entry would turn
-  // it back and forth across that edge.
-  if (sr.which == StrategyCase::rear_blocked) {
-    turn_commit_[i] = sr.turn;
-    turn_kept_until_[i] = v.t + kTurnMemory;
-  } else if (v.t >= turn_kept_until_[i]) {
-    turn_commit_[i] = 0;
-  }
+  sr = rear_turns_.settle(i, sr, nominal, p_.safe_mode, v.t, out.rear_refused);
   out.strategy = sr.which;
   out.cmd = sr.cmd;
   out.waypoint = supervisor_.waypoint(i);  // after the leg, which may have reached it

@@ -9,6 +9,7 @@
 #include "core/avoidance.hpp"
 #include "core/controller.hpp"
 #include "core/disc_grid.hpp"
+#include "core/rear_turn.hpp"
 #include "core/sensing.hpp"
 #include "core/supervisor.hpp"
 
@@ -47,8 +48,7 @@ class PaperController : public Controller {
   DiscGrid obstacle_grid_;
   std::vector<std::size_t> near_obstacles_;
   std::vector<Obstacle> leg_obstacles_;
-  std::vector<int> turn_commit_;         ///< the rear rule's turn, kept while blocked
-  std::vector<double> turn_kept_until_;  ///< the turn is remembered until then
+  RearTurnMemory rear_turns_;
 };
 
 /// How far q's centre is outside D, m (0 inside).

@@ -1,0 +1,30 @@
+#include "core/rear_turn.hpp"
+
+namespace covsim {
+
+namespace {
+
+// How long the rear rule's turn is remembered after the robot leaves rear_blocked, s.
+constexpr double kTurnMemory = 2.0;
+
+}  // namespace
+
+RearTurnMemory::RearTurnMemory(std::size_t robots) : turn_(robots, 0), kept_until_(robots, -1.0) {}
+
+StrategyResult RearTurnMemory::settle(std::size_t i, StrategyResult sr, const Command& nominal,
+                                      bool safe_mode, double t, bool& rear_refused) {
+  if (safe_mode && sr.which == StrategyCase::rear_blocked) {
+    rear_refused = true;
+    sr.cmd = nominal;
+    sr.which = StrategyCase::coverage;
+  }
+  if (sr.which == StrategyCase::rear_blocked) {
+    turn_[i] = sr.turn;
+    kept_until_[i] = t + kTurnMemory;
+  } else if (t >= kept_until_[i]) {
+    turn_[i] = 0;
+  }
+  return sr;
+}
+
+}  // namespace covsim
