@@ -116,13 +116,7 @@ Simulation::Simulation(const Scene& scene, const SimulationOptions& opt)
       patch_uncovered_(scene.robots.size(), std::numeric_limits<std::int64_t>::max()),
       deadlock_(scene.robots.size()) {
   const std::size_t n = scene.robots.size();
-  std::vector<Eigen::Vector2d> centres;
-  std::vector<double> radii;
-  for (const Obstacle& o : scene.obstacles) {
-    centres.push_back(o.centre);
-    radii.push_back(o.radius);
-  }
-  obstacle_grid_.build(centres, radii);
+  obstacle_grid_.build(scene.obstacles);
   // sensing.occluded_by_robots without sensing.occlusion changes nothing (its key says "with
   // sensing.occlusion").
   if (scene.occlusion)

@@ -12,6 +12,16 @@ DiscGrid::DiscGrid(double cell) : cell_(cell) {
     throw std::invalid_argument("DiscGrid: the cell must be positive and finite");
 }
 
+void DiscGrid::build(const std::vector<Obstacle>& obstacles) {
+  std::vector<Eigen::Vector2d> centres;
+  std::vector<double> radii;
+  for (const Obstacle& o : obstacles) {
+    centres.push_back(o.centre);
+    radii.push_back(o.radius);
+  }
+  build(centres, radii);
+}
+
 void DiscGrid::build(const std::vector<Eigen::Vector2d>& centres, const std::vector<double>& radii,
                      double radius) {
   centres_ = centres;

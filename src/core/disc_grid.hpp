@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/geometry.hpp"
+
 namespace covsim {
 
 class DiscGrid {
@@ -19,6 +21,8 @@ class DiscGrid {
   /// its pitch widened where a far outlier would make it hold more cells than discs.
   void build(const std::vector<Eigen::Vector2d>& centres, const std::vector<double>& radii,
              double radius = 0.0);
+  /// The obstacles as discs, in their order.
+  void build(const std::vector<Obstacle>& obstacles);
 
   /// Every disc j whose surface lies within `reach` of p (|c_j - p| - r_j <= reach), in
   /// increasing order of j; a superset filtered by the exact test.

@@ -15,13 +15,7 @@ PaperController::PaperController(const PaperControllerParams& p, std::size_t rob
       supervisor_(p.supervisor, robots, p.seed),
       obstacle_grid_(p.avoidance.R_d + 1.0),
       rear_turns_(robots) {
-  std::vector<Eigen::Vector2d> centres;
-  std::vector<double> radii;
-  for (const Obstacle& o : p.obstacles) {
-    centres.push_back(o.centre);
-    radii.push_back(o.radius);
-  }
-  obstacle_grid_.build(centres, radii);
+  obstacle_grid_.build(p.obstacles);
 }
 
 void PaperController::begin_step(const TeamView& team) {

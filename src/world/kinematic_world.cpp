@@ -13,13 +13,7 @@ KinematicWorld::KinematicWorld(std::vector<Pose> poses, double body_radius,
       obstacles_(std::move(obstacles)),
       robot_grid_(kGridCell),
       obstacle_grid_(kGridCell) {
-  std::vector<Eigen::Vector2d> centres;
-  std::vector<double> radii;
-  for (const Obstacle& o : obstacles_) {
-    centres.push_back(o.centre);
-    radii.push_back(o.radius);
-  }
-  obstacle_grid_.build(centres, radii);
+  obstacle_grid_.build(obstacles_);
   index_robots();
 }
 
