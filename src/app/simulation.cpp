@@ -34,6 +34,7 @@ std::unique_ptr<World> make_world(const Scene& s) {
         RobotDrive drive;
         drive.max_linear_acceleration = s.profile.max_linear_acceleration;
         drive.max_angular_acceleration = s.profile.max_angular_acceleration;
+        drive.traction = s.profile.traction;
         body.drive = drive;
       }
       const BulletConfig config{s.physics.substep_hz, s.physics.walls, s.domain,

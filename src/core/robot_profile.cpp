@@ -7,14 +7,22 @@ namespace covsim {
 
 namespace {
 
-// Top wheel speed from the platform's published top speed: v_max / wheel radius.
-RobotProfile platform(const char* name, double wheel_radius, double track, double top_speed,
-                      double accel, double angular_accel, double mass, double body_radius) {
+// A platform from its published numbers. No maker publishes a top wheel speed: it is the
+// slowest that reaches both the published top speed and the published top turn rate,
+// max(v_max, omega_max x effective track / 2) / wheel radius, so that max_speed() and
+// max_turn_rate() come out as published (the burger's 0.22 m/s alone, 6.67 rad/s on its
+// 0.033 m wheels, would turn it in place at 2.75 rad/s, not its 2.84 rad/s).
+RobotProfile platform(const char* name, double wheel_radius, double track, double multiplier,
+                      double top_speed, double top_turn_rate, double accel, double angular_accel,
+                      double mass, double body_radius) {
   RobotProfile p;
   p.name = name;
   p.wheel_radius = wheel_radius;
   p.track_width = track;
-  p.max_wheel_speed = top_speed / wheel_radius;
+  p.wheel_separation_multiplier = multiplier;
+  p.max_wheel_speed = std::max(top_speed, 0.5 * top_turn_rate * track * multiplier) / wheel_radius;
+  p.max_linear_velocity = top_speed;
+  p.max_angular_velocity = top_turn_rate;
   p.max_linear_acceleration = accel;
   p.max_angular_acceleration = angular_accel;
   p.mass = mass;
@@ -28,12 +36,14 @@ std::vector<RobotProfile> make_profiles() {
   ideal.ideal = true;
   ideal.mass = 10.0;
   ideal.body_radius = 0.4;
-  // Sources and the derivation of each number: assets/README.md, "Robot profiles".
+  // Sources of each number: assets/README.md, "Robot profiles" (the table there and the unit
+  // test RobotProfile.FieldsAreThePublishedNumbers hold the same values).
+  // name, wheel radius, track, multiplier, v_max, omega_max, a_max, alpha_max, mass, body.
   return {
       ideal,
-      platform("turtlebot3_burger", 0.033, 0.160, 0.22, 2.5, 3.2, 1.0, 0.113),
-      platform("jackal", 0.098, 0.37559, 2.0, 20.0, 25.0, 17.0, 0.333),
-      platform("husky", 0.1651, 0.555, 1.0, 3.0, 6.0, 50.0, 0.598),
+      platform("turtlebot3_burger", 0.033, 0.160, 1.0, 0.22, 2.84, 2.5, 3.2, 1.0, 0.113),
+      platform("jackal", 0.098, 0.37559, 1.5, 2.0, 4.0, 2.0, 4.0, 17.0, 0.333),
+      platform("husky", 0.1651, 0.555, 1.875, 1.0, 1.0, 1.0, 1.0, 50.0, 0.598),
   };
 }
 
@@ -51,23 +61,38 @@ const RobotProfile* find_profile(const std::string& name) {
   return nullptr;
 }
 
-double max_speed(const RobotProfile& p) { return p.wheel_radius * p.max_wheel_speed; }
+double effective_track(const RobotProfile& p) {
+  return p.track_width * p.wheel_separation_multiplier;
+}
+
+double max_speed(const RobotProfile& p) {
+  return std::min(p.wheel_radius * p.max_wheel_speed, p.max_linear_velocity);
+}
 
 double max_turn_rate(const RobotProfile& p) {
-  return 2.0 * p.wheel_radius * p.max_wheel_speed / p.track_width;
+  return std::min(2.0 * p.wheel_radius * p.max_wheel_speed / effective_track(p),
+                  p.max_angular_velocity);
 }
+
+double traction_acceleration(const RobotProfile& p) { return p.traction * kGravity; }
 
 DriveCommand drive_command(const RobotProfile& p, const Command& previous, const Command& wanted,
                            double dt) {
   DriveCommand out{wanted, false, false};
   if (p.ideal) return out;
-  // Wheel speeds (rad/s) of the unicycle command; one common factor keeps u / omega.
-  const double half = 0.5 * p.track_width;
+  // Wheel speeds (rad/s) of the unicycle command over the effective track; one common factor
+  // for the wheels and the velocity limits keeps u / omega.
+  const double half = 0.5 * effective_track(p);
   const double left = (wanted.u - half * wanted.omega) / p.wheel_radius;
   const double right = (wanted.u + half * wanted.omega) / p.wheel_radius;
   const double fastest = std::max(std::abs(left), std::abs(right));
-  if (fastest > p.max_wheel_speed) {
-    const double s = p.max_wheel_speed / fastest;
+  double s = 1.0;
+  if (fastest > p.max_wheel_speed) s = std::min(s, p.max_wheel_speed / fastest);
+  if (std::abs(wanted.u) > p.max_linear_velocity)
+    s = std::min(s, p.max_linear_velocity / std::abs(wanted.u));
+  if (std::abs(wanted.omega) > p.max_angular_velocity)
+    s = std::min(s, p.max_angular_velocity / std::abs(wanted.omega));
+  if (s < 1.0) {
     out.cmd.u *= s;
     out.cmd.omega *= s;
     out.speed_bound = true;

@@ -100,16 +100,18 @@ SafetyResult safety_filter(const SafetyParams& sp, const RobotProfile& profile,
   const Eigen::Vector2d n(-e.y(), e.x());
   const Eigen::Vector2d p = in.q.position() + l * e;
 
-  // The limits: the scene's, the wheels' (|u +- omega L / 2| <= v_wheel) and the change the
-  // motors can make in one step.
+  // The limits: the scene's, the wheels' (|u +- omega L / 2| <= v_wheel over the effective
+  // track L), the profile's velocity limits and the change the motors can make in one step.
   std::vector<HalfPlane> limits;
   if (in.u_max) add_box(limits, 1, 0, -*in.u_max, *in.u_max);
   if (in.omega_max) add_box(limits, 0, 1, -l * *in.omega_max, l * *in.omega_max);
   if (!profile.ideal) {
-    const double v = max_speed(profile);
-    const double k = 0.5 * profile.track_width / l;
+    const double v = profile.wheel_radius * profile.max_wheel_speed;
+    const double k = 0.5 * effective_track(profile) / l;
     add_box(limits, 1, k, -v, v);
     add_box(limits, 1, -k, -v, v);
+    add_box(limits, 1, 0, -profile.max_linear_velocity, profile.max_linear_velocity);
+    add_box(limits, 0, 1, -l * profile.max_angular_velocity, l * profile.max_angular_velocity);
     const double du = profile.max_linear_acceleration * in.dt;
     const double dw = profile.max_angular_acceleration * in.dt;
     add_box(limits, 1, 0, in.previous.u - du, in.previous.u + du);

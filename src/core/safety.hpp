@@ -66,8 +66,8 @@ struct SafetyResult {
 };
 
 /// The command nearest to the nominal (in the look-ahead point's velocity) that meets every
-/// barrier and the profile's wheel-speed and acceleration limits and the scene's limits: a
-/// two-variable QP solved exactly by enumerating its vertices.
+/// barrier and the profile's wheel-speed, velocity and acceleration limits and the scene's
+/// limits: a two-variable QP solved exactly by enumerating its vertices.
 SafetyResult safety_filter(const SafetyParams& sp, const RobotProfile& profile,
                            const SafetyInput& in, const std::vector<Neighbour>& neighbours);
 

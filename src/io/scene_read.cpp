@@ -469,9 +469,10 @@ void check_profile(const Reporter& rep, const Field& root, const Scene& s) {
   }
   const Field wheel = at(root, "robots.max_wheel_speed");
   const Field radius = at(root, "robots.wheel_radius");
-  check(rep, max_speed(p) <= kMaxSpeed, wheel.present() ? wheel : radius,
-        "gives a top speed (wheel_radius x max_wheel_speed) of " + fmt(max_speed(p)) +
-            " m/s, more than " + fmt(kMaxSpeed) + " m/s");
+  const double rim = p.wheel_radius * p.max_wheel_speed;
+  check(rep, rim <= kMaxSpeed, wheel.present() ? wheel : radius,
+        "gives a top speed (wheel_radius x max_wheel_speed) of " + fmt(rim) + " m/s, more than " +
+            fmt(kMaxSpeed) + " m/s");
 }
 
 void read_obstacles(const Reporter& rep, const Field& root, Scene& s) {

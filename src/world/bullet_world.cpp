@@ -46,6 +46,7 @@
 #include <tuple>
 #include <utility>
 
+#include "core/robot_profile.hpp"  // kGravity, for the wheels' traction only
 #include "world/bullet_convert.hpp"
 
 namespace covsim {
@@ -56,7 +57,6 @@ constexpr double kLift = 0.001;         ///< m, robots' body origin above the gr
 constexpr double kHullMargin = 0.01;    ///< m, Bullet collision margin of the robot hull
 constexpr double kLinearSlop = 0.002;   ///< m, resting penetration the contact solver allows
 constexpr double kWallThickness = 0.2;  ///< m
-constexpr double kGravity = 9.81;       ///< m/s^2, for the wheels' traction only
 
 // Which of our bodies a btCollisionObject is: user index = HitKind, user index 2 = id.
 void tag(btCollisionObject& o, HitKind kind, int id) {

@@ -20,7 +20,7 @@ struct RobotDrive {
   double max_linear_acceleration = 1.0;   ///< m/s^2
   double max_angular_acceleration = 1.0;  ///< rad/s^2
   double peak = 2.0;
-  double traction = 0.8;  ///< mu, tyre on floor
+  double traction = 0.8;  ///< mu, tyre on floor (the profile's traction)
 };
 
 /// A robot's body. The chassis mesh is scaled so that its largest distance from the z axis

@@ -176,7 +176,8 @@ TEST(RearRule, WithNothingBehindTheRobotBacksAway) {
   const Scene s = load_scene_text(kBackedIn, "backed_in.yaml", {{"obstacles", "[]"}});
   Simulation sim(s, 1);
   const double x0 = sim.world().pose(0).x;
-  for (int k = 0; k < 50; ++k) sim.step();
+  // 1 s: from rest the jackal backs up at 2 m/s^2, so about 1 m.
+  for (int k = 0; k < 100; ++k) sim.step();
   EXPECT_LT(sim.world().pose(0).x, x0 - 0.5);
   EXPECT_EQ(sim.counters().rear_blocks, 0);
 }

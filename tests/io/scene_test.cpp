@@ -1025,7 +1025,7 @@ TEST(SceneRoundTrip, ProfilesAndKiRules) {
   EXPECT_NE(text.find("k_i: paper"), std::string::npos) << text;
   EXPECT_NE(text.find("profile: jackal"), std::string::npos) << text;
   EXPECT_NE(text.find("track_width: 0.37559"), std::string::npos) << text;
-  EXPECT_NE(text.find("max_angular_acceleration: 25"), std::string::npos) << text;
+  EXPECT_NE(text.find("max_angular_acceleration: 4"), std::string::npos) << text;
   const std::string ideal =
       scene_to_yaml(load_scene_text(kMinimal, kOrigin, {parse_override("robots.profile=ideal")}));
   EXPECT_EQ(ideal.find("wheel_radius"), std::string::npos) << ideal;
