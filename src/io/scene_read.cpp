@@ -441,12 +441,19 @@ void read_avoidance(const Reporter& rep, const Field& root, Scene& s) {
 }
 
 /// The profile's fields after the scene's overrides: none of the drive's on the ideal
-/// profile, a body that holds the wheels, a finite top speed.
+/// profile, a body that holds the wheels, a finite top speed, accelerations the tyres can
+/// transmit.
 void check_profile(const Reporter& rep, const Field& root, const Scene& s) {
   const RobotProfile& p = s.profile;
-  static const char* const kDrive[] = {"robots.wheel_radius", "robots.track_width",
-                                       "robots.max_wheel_speed", "robots.max_linear_acceleration",
-                                       "robots.max_angular_acceleration"};
+  static const char* const kDrive[] = {"robots.wheel_radius",
+                                       "robots.track_width",
+                                       "robots.wheel_separation_multiplier",
+                                       "robots.max_wheel_speed",
+                                       "robots.max_linear_velocity",
+                                       "robots.max_angular_velocity",
+                                       "robots.max_linear_acceleration",
+                                       "robots.max_angular_acceleration",
+                                       "robots.traction"};
   if (p.ideal) {
     for (const char* path : kDrive) {
       const Field f = at(root, path);
@@ -473,6 +480,35 @@ void check_profile(const Reporter& rep, const Field& root, const Scene& s) {
   check(rep, rim <= kMaxSpeed, wheel.present() ? wheel : radius,
         "gives a top speed (wheel_radius x max_wheel_speed) of " + fmt(rim) + " m/s, more than " +
             fmt(kMaxSpeed) + " m/s");
+  // The tyres transmit at most mu m g: an acceleration limit above mu g is one the drive
+  // cannot realise. Refused rather than clamped, so that the limit a run uses is the one its
+  // scene states; pointed at the key that broke it (the acceleration, else the traction, else
+  // the track for the turn, else the profile).
+  auto four = [](double v) {  // derived values, to four digits
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.4g", v);
+    return std::string(buf);
+  };
+  const Field mu = at(root, "robots.traction");
+  const double grip = traction_acceleration(p);
+  const std::string within = "more than the tyres can transmit: traction x g = " + fmt(p.traction) +
+                             " x " + fmt(kGravity) + " m/s^2 = " + four(grip) + " m/s^2";
+  auto blame = [&](const Field& own, const Field& also) -> const Field& {
+    return own.present() ? own : mu.present() ? mu : also.present() ? also : named;
+  };
+  const Field lin = at(root, "robots.max_linear_acceleration");
+  const Field& lf = blame(lin, lin);
+  check(rep, p.max_linear_acceleration <= grip, lf,
+        std::string(lin.present() ? "" : "robots.max_linear_acceleration ") +
+            fmt(p.max_linear_acceleration) + " m/s^2 is " + within);
+  const Field ang = at(root, "robots.max_angular_acceleration");
+  const double rim_accel = p.max_angular_acceleration * 0.5 * p.track_width;
+  check(rep, rim_accel <= grip, blame(ang, track),
+        std::string(ang.present() ? "" : "robots.max_angular_acceleration ") +
+            fmt(p.max_angular_acceleration) +
+            " rad/s^2 accelerates the wheels' contact lines (track_width / 2 = " +
+            fmt(0.5 * p.track_width) + " m from the axis) at " + four(rim_accel) + " m/s^2, " +
+            within);
 }
 
 void read_obstacles(const Reporter& rep, const Field& root, Scene& s) {

@@ -146,9 +146,13 @@ void expect_equal(const Scene& a, const Scene& b) {
   EXPECT_EQ(a.profile.ideal, b.profile.ideal);
   EXPECT_EQ(a.profile.wheel_radius, b.profile.wheel_radius);
   EXPECT_EQ(a.profile.track_width, b.profile.track_width);
+  EXPECT_EQ(a.profile.wheel_separation_multiplier, b.profile.wheel_separation_multiplier);
   EXPECT_EQ(a.profile.max_wheel_speed, b.profile.max_wheel_speed);
+  EXPECT_EQ(a.profile.max_linear_velocity, b.profile.max_linear_velocity);
+  EXPECT_EQ(a.profile.max_angular_velocity, b.profile.max_angular_velocity);
   EXPECT_EQ(a.profile.max_linear_acceleration, b.profile.max_linear_acceleration);
   EXPECT_EQ(a.profile.max_angular_acceleration, b.profile.max_angular_acceleration);
+  EXPECT_EQ(a.profile.traction, b.profile.traction);
   EXPECT_EQ(a.profile.mass, b.profile.mass);
   EXPECT_EQ(a.profile.body_radius, b.profile.body_radius);
   EXPECT_EQ(a.rear_rays, b.rear_rays);
@@ -238,9 +242,13 @@ TEST(SceneLoad, DefaultsFillEverythingOptional) {
   EXPECT_EQ(s.profile.mass, jackal.mass);
   EXPECT_EQ(s.profile.wheel_radius, jackal.wheel_radius);
   EXPECT_EQ(s.profile.track_width, jackal.track_width);
+  EXPECT_EQ(s.profile.wheel_separation_multiplier, jackal.wheel_separation_multiplier);
   EXPECT_EQ(s.profile.max_wheel_speed, jackal.max_wheel_speed);
+  EXPECT_EQ(s.profile.max_linear_velocity, jackal.max_linear_velocity);
+  EXPECT_EQ(s.profile.max_angular_velocity, jackal.max_angular_velocity);
   EXPECT_EQ(s.profile.max_linear_acceleration, jackal.max_linear_acceleration);
   EXPECT_EQ(s.profile.max_angular_acceleration, jackal.max_angular_acceleration);
+  EXPECT_EQ(s.profile.traction, jackal.traction);
   EXPECT_EQ(s.robot_friction, 0.5);
   EXPECT_EQ(std::filesystem::path(s.robot_mesh), *find_asset("robot.obj"));
   EXPECT_FALSE(s.stop_when_covered);
@@ -320,15 +328,22 @@ TEST(SceneLoad, ProfileByNameWithOverrides) {
       {parse_override("robots.profile=turtlebot3_burger"),
        parse_override("robots.wheel_radius=0.04"), parse_override("robots.track_width=0.2"),
        parse_override("robots.max_wheel_speed=5"),
+       parse_override("robots.wheel_separation_multiplier=1.2"),
+       parse_override("robots.max_linear_velocity=0.18"),
+       parse_override("robots.max_angular_velocity=2.5"),
        parse_override("robots.max_linear_acceleration=1.5"),
-       parse_override("robots.max_angular_acceleration=2.5"),
+       parse_override("robots.max_angular_acceleration=2.5"), parse_override("robots.traction=0.6"),
        parse_override("robots.body_radius=0.15"), parse_override("robots.mass=1.5")});
   EXPECT_EQ(t.profile.name, "turtlebot3_burger");
   EXPECT_EQ(t.profile.wheel_radius, 0.04);
   EXPECT_EQ(t.profile.track_width, 0.2);
   EXPECT_EQ(t.profile.max_wheel_speed, 5.0);
+  EXPECT_EQ(t.profile.wheel_separation_multiplier, 1.2);
+  EXPECT_EQ(t.profile.max_linear_velocity, 0.18);
+  EXPECT_EQ(t.profile.max_angular_velocity, 2.5);
   EXPECT_EQ(t.profile.max_linear_acceleration, 1.5);
   EXPECT_EQ(t.profile.max_angular_acceleration, 2.5);
+  EXPECT_EQ(t.profile.traction, 0.6);
   EXPECT_EQ(t.profile.body_radius, 0.15);
   EXPECT_EQ(t.profile.mass, 1.5);
   const Scene i = load_scene_text(
@@ -628,6 +643,26 @@ TEST(SceneError, DriveFieldsOutOfRange) {
       {"max_angular_acceleration: -1", "must be > 0"},
       {"max_angular_acceleration: .nan", "finite"},
       {"max_angular_acceleration: 1e300", "must be at most"},
+      // The fields the makers publish that covsim lacked: hostile values of each.
+      {"wheel_separation_multiplier: -1.5", "must be >= 1"},
+      {"wheel_separation_multiplier: 0", "must be >= 1"},
+      {"wheel_separation_multiplier: 0.5", "must be >= 1"},
+      {"wheel_separation_multiplier: .nan", "finite"},
+      {"wheel_separation_multiplier: .inf", "finite"},
+      {"wheel_separation_multiplier: 1e300", "must be at most 5"},
+      {"max_linear_velocity: -2", "must be > 0"},
+      {"max_linear_velocity: 0", "must be > 0"},
+      {"max_linear_velocity: .nan", "finite"},
+      {"max_linear_velocity: 1e300", "must be at most 10000 m/s"},
+      {"max_angular_velocity: -4", "must be > 0"},
+      {"max_angular_velocity: 0", "must be > 0"},
+      {"max_angular_velocity: .nan", "finite"},
+      {"max_angular_velocity: -.inf", "finite"},
+      {"max_angular_velocity: 1e300", "must be at most 100 rad/s"},
+      {"traction: -0.8", "must be > 0"},
+      {"traction: 0", "must be > 0"},
+      {"traction: .nan", "finite"},
+      {"traction: 1e300", "must be at most 2"},
   };
   for (const auto& [line, reason] : cases) {
     const std::string field =
@@ -641,8 +676,10 @@ TEST(SceneError, DriveFieldsOutOfRange) {
 }
 
 TEST(SceneError, DriveFieldOnTheIdealProfile) {
-  for (const char* key : {"wheel_radius: 0.1", "track_width: 0.3", "max_wheel_speed: 10",
-                          "max_linear_acceleration: 2", "max_angular_acceleration: 3"}) {
+  for (const char* key :
+       {"wheel_radius: 0.1", "track_width: 0.3", "wheel_separation_multiplier: 1.5",
+        "max_wheel_speed: 10", "max_linear_velocity: 1", "max_angular_velocity: 2",
+        "max_linear_acceleration: 2", "max_angular_acceleration: 3", "traction: 0.8"}) {
     const std::string field =
         std::string("robots.") + std::string(key).substr(0, std::string(key).find(':'));
     EXPECT_TRUE(Mentions(error_of(with_robot_key(std::string("profile: ideal\n  ") + key)),
@@ -652,6 +689,40 @@ TEST(SceneError, DriveFieldOnTheIdealProfile) {
   }
   // Body and mass are the ideal robot's too.
   EXPECT_EQ(error_of(with_robot_key("profile: ideal\n  mass: 3")), "");
+}
+
+// An acceleration above what the tyres transmit (traction x g) is refused, not clamped: the
+// run's limit is the one its scene states. The message names the field, and points at the
+// key that broke it.
+TEST(SceneError, AccelerationAboveTheTyresTraction) {
+  // The jackal's published ROS 1 acceleration, 20 m/s^2, against 0.8 x 9.81 = 7.848 m/s^2.
+  EXPECT_TRUE(Mentions(error_of(with_robot_key("max_linear_acceleration: 20")),
+                       {"test.yaml:18:", "robots.max_linear_acceleration", "20 m/s^2",
+                        "more than the tyres can transmit", "0.8 x 9.81", "7.848 m/s^2"}));
+  EXPECT_TRUE(Mentions(error_of(kGood, {parse_override("robots.max_linear_acceleration=1e3")}),
+                       {"robots.max_linear_acceleration", "1000 m/s^2", "(set by an override)"}));
+  // Exactly at the limit is allowed; just above it is not.
+  EXPECT_EQ(error_of(with_robot_key("max_linear_acceleration: 7.848")), "");
+  EXPECT_NE(error_of(with_robot_key("max_linear_acceleration: 7.849")), "");
+  // Turning: 100 rad/s^2 moves the jackal's contact lines, 0.188 m out, at 18.78 m/s^2.
+  EXPECT_TRUE(Mentions(error_of(with_robot_key("max_angular_acceleration: 100")),
+                       {"test.yaml:18:", "robots.max_angular_acceleration", "100 rad/s^2",
+                        "0.187795 m from the axis", "18.78 m/s^2", "7.848 m/s^2"}));
+  // A floor too slippery for the profile's own limits: the traction key is named, and the
+  // field it no longer carries.
+  EXPECT_TRUE(Mentions(error_of(with_robot_key("traction: 0.1")),
+                       {"test.yaml:18:", "robots.traction",
+                        "robots.max_linear_acceleration 2 m/s^2", "0.981 m/s^2"}));
+  // A wider track turns the same angular acceleration into a faster rim: the track is named.
+  EXPECT_TRUE(Mentions(
+      error_of(with_line(kMinimal, "robots:", "robots:\n  body_radius: 2.5\n  track_width: 4.5")),
+      {"test.yaml:6:", "robots.track_width", "robots.max_angular_acceleration 4 rad/s^2",
+       "9 m/s^2"}));
+  // Every shipped profile passes as it is.
+  for (const RobotProfile& p : builtin_profiles())
+    EXPECT_EQ(error_of(with_line(kGood, "body_radius:", "body_radius: 0.6\n  profile: " + p.name)),
+              "")
+        << p.name;
 }
 
 TEST(SceneError, BodyThatDoesNotHoldTheWheels) {
@@ -1011,6 +1082,9 @@ TEST(SceneRoundTrip, ProfilesAndKiRules) {
        parse_override("avoidance.k_i=paper")},
       {parse_override("robots.profile=turtlebot3_burger"),
        parse_override("robots.max_wheel_speed=7.5")},
+      {parse_override("robots.wheel_separation_multiplier=1.25"),
+       parse_override("robots.max_linear_velocity=1.5"),
+       parse_override("robots.max_angular_velocity=3.5"), parse_override("robots.traction=0.7")},
   };
   for (const auto& ov : cases) {
     const Scene a = load_scene_text(kGood, kOrigin, ov);
@@ -1025,7 +1099,10 @@ TEST(SceneRoundTrip, ProfilesAndKiRules) {
   EXPECT_NE(text.find("k_i: paper"), std::string::npos) << text;
   EXPECT_NE(text.find("profile: jackal"), std::string::npos) << text;
   EXPECT_NE(text.find("track_width: 0.37559"), std::string::npos) << text;
+  EXPECT_NE(text.find("wheel_separation_multiplier: 1.5"), std::string::npos) << text;
+  EXPECT_NE(text.find("max_angular_velocity: 4"), std::string::npos) << text;
   EXPECT_NE(text.find("max_angular_acceleration: 4"), std::string::npos) << text;
+  EXPECT_NE(text.find("traction: 0.8"), std::string::npos) << text;
   const std::string ideal =
       scene_to_yaml(load_scene_text(kMinimal, kOrigin, {parse_override("robots.profile=ideal")}));
   EXPECT_EQ(ideal.find("wheel_radius"), std::string::npos) << ideal;
