@@ -32,7 +32,9 @@ std::unique_ptr<World> make_world(const Scene& s) {
                      s.robot_friction, std::nullopt};
       if (!s.profile.ideal) {
         RobotDrive drive;
-        drive.max_linear_acceleration = s.profile.max_linear_acceleration;
+        // The motors' peak force serves braking as well as speeding up: the larger limit.
+        drive.max_linear_acceleration =
+            std::max(s.profile.max_linear_acceleration, s.profile.max_linear_deceleration);
         drive.max_angular_acceleration = s.profile.max_angular_acceleration;
         drive.traction = s.profile.traction;
         body.drive = drive;

@@ -13,8 +13,8 @@ namespace {
 // max_turn_rate() come out as published (the burger's 0.22 m/s alone, 6.67 rad/s on its
 // 0.033 m wheels, would turn it in place at 2.75 rad/s, not its 2.84 rad/s).
 RobotProfile platform(const char* name, double wheel_radius, double track, double multiplier,
-                      double top_speed, double top_turn_rate, double accel, double angular_accel,
-                      double mass, double body_radius) {
+                      double top_speed, double top_turn_rate, double accel, double decel,
+                      double angular_accel, double mass, double body_radius) {
   RobotProfile p;
   p.name = name;
   p.wheel_radius = wheel_radius;
@@ -24,6 +24,7 @@ RobotProfile platform(const char* name, double wheel_radius, double track, doubl
   p.max_linear_velocity = top_speed;
   p.max_angular_velocity = top_turn_rate;
   p.max_linear_acceleration = accel;
+  p.max_linear_deceleration = decel;
   p.max_angular_acceleration = angular_accel;
   p.mass = mass;
   p.body_radius = body_radius;
@@ -38,12 +39,13 @@ std::vector<RobotProfile> make_profiles() {
   ideal.body_radius = 0.4;
   // Sources of each number: assets/README.md, "Robot profiles" (the table there and the unit
   // test RobotProfile.FieldsAreThePublishedNumbers hold the same values).
-  // name, wheel radius, track, multiplier, v_max, omega_max, a_max, alpha_max, mass, body.
+  // name, wheel radius, track, multiplier, v_max, omega_max, a_max, braking, alpha_max, mass,
+  // body.
   return {
       ideal,
-      platform("turtlebot3_burger", 0.033, 0.160, 1.0, 0.22, 2.84, 2.5, 3.2, 1.0, 0.113),
-      platform("jackal", 0.098, 0.37559, 1.5, 2.0, 4.0, 2.0, 4.0, 17.0, 0.333),
-      platform("husky", 0.1651, 0.555, 1.875, 1.0, 1.0, 1.0, 1.0, 50.0, 0.598),
+      platform("turtlebot3_burger", 0.033, 0.160, 1.0, 0.22, 2.84, 2.5, 2.5, 3.2, 1.0, 0.113),
+      platform("jackal", 0.098, 0.37559, 1.5, 2.0, 4.0, 2.0, 4.0, 4.0, 17.0, 0.333),
+      platform("husky", 0.1651, 0.555, 1.875, 1.0, 1.0, 1.0, 1.0, 1.0, 50.0, 0.598),
   };
 }
 
@@ -101,8 +103,10 @@ DriveCommand drive_command(const RobotProfile& p, const Command& previous, const
   const double du = out.cmd.u - previous.u;
   const double dw = out.cmd.omega - previous.omega;
   double lambda = 1.0;
-  if (std::abs(du) > p.max_linear_acceleration * dt)
-    lambda = std::min(lambda, p.max_linear_acceleration * dt / std::abs(du));
+  // Braking when u moves towards the other sign of the last step's u, else speeding up.
+  const double du_max =
+      (du * previous.u < 0.0 ? p.max_linear_deceleration : p.max_linear_acceleration) * dt;
+  if (std::abs(du) > du_max) lambda = std::min(lambda, du_max / std::abs(du));
   if (std::abs(dw) > p.max_angular_acceleration * dt)
     lambda = std::min(lambda, p.max_angular_acceleration * dt / std::abs(dw));
   if (lambda < 1.0) {

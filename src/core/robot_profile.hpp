@@ -26,7 +26,8 @@ struct RobotProfile {
   double max_wheel_speed = 2.0 / 0.098;   ///< rad/s, either wheel
   double max_linear_velocity = 2.0;       ///< m/s, top |u| (the maker's velocity limit)
   double max_angular_velocity = 4.0;      ///< rad/s, top |omega| (the maker's velocity limit)
-  double max_linear_acceleration = 2.0;   ///< m/s^2, at most traction x g
+  double max_linear_acceleration = 2.0;   ///< m/s^2, speeding up; at most traction x g
+  double max_linear_deceleration = 4.0;   ///< m/s^2, braking (abs(u) falling); at most traction x g
   double max_angular_acceleration = 4.0;  ///< rad/s^2, at most traction x g / (track_width / 2)
   double traction = 0.8;                  ///< mu, tyre on floor (Bullet world: across the heading)
   double mass = 17.0;                     ///< kg
@@ -65,7 +66,9 @@ struct DriveCommand {
 /// max_linear_velocity and |omega| within max_angular_velocity (which keeps the commanded
 /// curvature); then the change from `previous` (the command of the last step) cut to the
 /// acceleration limits over dt, along the same direction in (u, omega) so that the path's
-/// bend is kept as well as it can be. The ideal profile passes the command through.
+/// bend is kept as well as it can be. A change of u towards the other sign of previous.u is
+/// braking, limited by max_linear_deceleration (past zero too, within the step); any other,
+/// by max_linear_acceleration. The ideal profile passes the command through.
 DriveCommand drive_command(const RobotProfile& p, const Command& previous, const Command& wanted,
                            double dt);
 

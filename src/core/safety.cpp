@@ -112,9 +112,16 @@ SafetyResult safety_filter(const SafetyParams& sp, const RobotProfile& profile,
     add_box(limits, 1, -k, -v, v);
     add_box(limits, 1, 0, -profile.max_linear_velocity, profile.max_linear_velocity);
     add_box(limits, 0, 1, -l * profile.max_angular_velocity, l * profile.max_angular_velocity);
-    const double du = profile.max_linear_acceleration * in.dt;
+    // u falls by at most the braking limit while it is positive, rises by at most it while
+    // negative (drive_command's rule); the acceleration limit bounds every other change.
+    const double up =
+        (in.previous.u < 0.0 ? profile.max_linear_deceleration : profile.max_linear_acceleration) *
+        in.dt;
+    const double down =
+        (in.previous.u > 0.0 ? profile.max_linear_deceleration : profile.max_linear_acceleration) *
+        in.dt;
     const double dw = profile.max_angular_acceleration * in.dt;
-    add_box(limits, 1, 0, in.previous.u - du, in.previous.u + du);
+    add_box(limits, 1, 0, in.previous.u - down, in.previous.u + up);
     add_box(limits, 0, 1, l * (in.previous.omega - dw), l * (in.previous.omega + dw));
   }
 

@@ -657,9 +657,19 @@ std::vector<Key> make_keys() {
        Kind::optional_number,
        open_closed(0, 1e3),
        "m/s^2",
-       "largest change of u a second, at most traction x 9.81 m/s^2 (not for the ideal profile)",
+       "largest rise of abs(u) a second (speeding up), at most traction x 9.81 m/s^2 (not for "
+       "the ideal profile)",
        {},
        COVSIM_DRIVE(max_linear_acceleration),
+       "the profile's"},
+      {"robots.max_linear_deceleration",
+       Kind::optional_number,
+       open_closed(0, 1e3),
+       "m/s^2",
+       "largest fall of abs(u) a second (braking), at most traction x 9.81 m/s^2 (not for the "
+       "ideal profile)",
+       {},
+       COVSIM_DRIVE(max_linear_deceleration),
        "the profile's"},
       {"robots.max_angular_acceleration",
        Kind::optional_number,
@@ -674,9 +684,9 @@ std::vector<Key> make_keys() {
        Kind::optional_number,
        open_closed(0, 2),
        "",
-       "tyre-floor friction coefficient mu: max_linear_acceleration, and "
-       "max_angular_acceleration x track_width / 2, at most mu x 9.81 m/s^2; the Bullet world's "
-       "grip across the heading (not for the ideal profile)",
+       "tyre-floor friction coefficient mu: max_linear_acceleration, max_linear_deceleration "
+       "and max_angular_acceleration x track_width / 2 at most mu x 9.81 m/s^2; the Bullet "
+       "world's grip across the heading (not for the ideal profile)",
        {},
        COVSIM_DRIVE(traction),
        "the profile's"},

@@ -452,6 +452,7 @@ void check_profile(const Reporter& rep, const Field& root, const Scene& s) {
                                        "robots.max_linear_velocity",
                                        "robots.max_angular_velocity",
                                        "robots.max_linear_acceleration",
+                                       "robots.max_linear_deceleration",
                                        "robots.max_angular_acceleration",
                                        "robots.traction"};
   if (p.ideal) {
@@ -496,11 +497,14 @@ void check_profile(const Reporter& rep, const Field& root, const Scene& s) {
   auto blame = [&](const Field& own, const Field& also) -> const Field& {
     return own.present() ? own : mu.present() ? mu : also.present() ? also : named;
   };
-  const Field lin = at(root, "robots.max_linear_acceleration");
-  const Field& lf = blame(lin, lin);
-  check(rep, p.max_linear_acceleration <= grip, lf,
-        std::string(lin.present() ? "" : "robots.max_linear_acceleration ") +
-            fmt(p.max_linear_acceleration) + " m/s^2 is " + within);
+  for (const auto& [path, value] :
+       {std::pair<const char*, double>{"robots.max_linear_acceleration", p.max_linear_acceleration},
+        {"robots.max_linear_deceleration", p.max_linear_deceleration}}) {
+    const Field lin = at(root, path);
+    check(rep, value <= grip, blame(lin, lin),
+          (lin.present() ? std::string() : std::string(path) + " ") + fmt(value) + " m/s^2 is " +
+              within);
+  }
   const Field ang = at(root, "robots.max_angular_acceleration");
   const double rim_accel = p.max_angular_acceleration * 0.5 * p.track_width;
   check(rep, rim_accel <= grip, blame(ang, track),

@@ -12,10 +12,11 @@
 //   body. Velocity is the step's displacement over dt.
 // - A driven robot (RobotDrive) gets, before every substep, the force along its heading, the
 //   force across it and the yaw torque that would bring its velocity to the command within the
-//   substep, each clipped: along the heading to the motors' peak force, across it to the
-//   wheels' traction (no gravity is simulated, so traction is mu m g with g = 9.81 m/s^2),
-//   the torque to the motors' peak. Free of contacts the chassis follows its command within a
-//   substep or two; in contact it pushes and is pushed back through the same bounded forces.
+//   substep, each clipped: along the heading to the motors' peak force or the wheels'
+//   traction, whichever is lower, across it to the traction (no gravity is simulated, so
+//   traction is mu m g with g = 9.81 m/s^2), the torque to the motors' peak. Free of contacts the
+//   chassis follows its command within a substep or two; in contact it pushes and is pushed back
+//   through the same bounded forces.
 // - Robot shape: the convex hull of the chassis mesh, scaled so that its largest distance from
 //   the z axis is body.radius and translated so that it stands on its own z = 0. Bullet
 //   inflates convex hulls by a collision margin; the hull's points are pulled in by that
@@ -199,8 +200,9 @@ struct BulletWorld::Impl {
     const Eigen::Vector2d v = bt::to_eigen2(rb.getLinearVelocity());
     const double w = static_cast<double>(rb.getAngularVelocity().z());
     const double inertia = 1.0 / static_cast<double>(rb.getInvInertiaTensorWorld()[2][2]);
-    const double peak_force = d.peak * mass * d.max_linear_acceleration;
     const double traction = d.traction * mass * kGravity;
+    // The motors push through the tyres: no harder along the heading than they grip.
+    const double peak_force = std::min(d.peak * mass * d.max_linear_acceleration, traction);
     const double peak_torque = d.peak * inertia * d.max_angular_acceleration;
     const double f_along = std::clamp(mass * (c.u - v.dot(along)) / h, -peak_force, peak_force);
     const double f_across = std::clamp(-mass * v.dot(across) / h, -traction, traction);

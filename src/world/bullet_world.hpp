@@ -14,10 +14,11 @@ namespace covsim {
 
 /// A driven chassis: the command is reached through bounded forces and torques, so mass and
 /// inertia matter and a pushed robot resists. The motors' peak force is `peak` times what the
-/// acceleration limit needs (m a_max), their peak torque `peak` times I alpha_max; the wheels
-/// hold the chassis against sliding sideways up to the traction force mu m g.
+/// acceleration limit needs (m a_max), and no more than the tyres transmit (mu m g); their
+/// peak torque is `peak` times I alpha_max; the wheels hold the chassis against sliding
+/// sideways up to the traction force mu m g.
 struct RobotDrive {
-  double max_linear_acceleration = 1.0;   ///< m/s^2
+  double max_linear_acceleration = 1.0;   ///< m/s^2, speeding up or braking, whichever is larger
   double max_angular_acceleration = 1.0;  ///< rad/s^2
   double peak = 2.0;
   double traction = 0.8;  ///< mu, tyre on floor (the profile's traction)

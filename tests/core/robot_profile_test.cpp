@@ -26,13 +26,13 @@ struct Published {
   const char* name;
   double wheel_radius, track_width, multiplier;  // m, m, -
   double top_speed, top_turn_rate;               // m/s, rad/s
-  double accel, angular_accel;                   // m/s^2, rad/s^2
+  double accel, decel, angular_accel;            // m/s^2, m/s^2, rad/s^2
   double mass, footprint_x, footprint_y;         // kg, m, m
 };
 const Published kPublished[] = {
-    {"turtlebot3_burger", 0.033, 0.160, 1.0, 0.22, 2.84, 2.5, 3.2, 1.0, 0.138, 0.178},
-    {"jackal", 0.098, 0.37559, 1.5, 2.0, 4.0, 2.0, 4.0, 17.0, 0.508, 0.430},
-    {"husky", 0.1651, 0.555, 1.875, 1.0, 1.0, 1.0, 1.0, 50.0, 0.990, 0.670},
+    {"turtlebot3_burger", 0.033, 0.160, 1.0, 0.22, 2.84, 2.5, 2.5, 3.2, 1.0, 0.138, 0.178},
+    {"jackal", 0.098, 0.37559, 1.5, 2.0, 4.0, 2.0, 4.0, 4.0, 17.0, 0.508, 0.430},
+    {"husky", 0.1651, 0.555, 1.875, 1.0, 1.0, 1.0, 1.0, 1.0, 50.0, 0.990, 0.670},
 };
 
 TEST(RobotProfile, ShipsTheIdealUnicycleAndThreePlatforms) {
@@ -58,6 +58,7 @@ TEST(RobotProfile, ShipsTheIdealUnicycleAndThreePlatforms) {
   EXPECT_EQ(d.max_linear_velocity, j.max_linear_velocity);
   EXPECT_EQ(d.max_angular_velocity, j.max_angular_velocity);
   EXPECT_EQ(d.max_linear_acceleration, j.max_linear_acceleration);
+  EXPECT_EQ(d.max_linear_deceleration, j.max_linear_deceleration);
   EXPECT_EQ(d.max_angular_acceleration, j.max_angular_acceleration);
   EXPECT_EQ(d.traction, j.traction);
   EXPECT_EQ(d.mass, j.mass);
@@ -74,6 +75,7 @@ TEST(RobotProfile, FieldsAreThePublishedNumbers) {
     EXPECT_EQ(p.max_linear_velocity, row.top_speed);
     EXPECT_EQ(p.max_angular_velocity, row.top_turn_rate);
     EXPECT_EQ(p.max_linear_acceleration, row.accel);
+    EXPECT_EQ(p.max_linear_deceleration, row.decel);
     EXPECT_EQ(p.max_angular_acceleration, row.angular_accel);
     EXPECT_EQ(p.mass, row.mass);
     EXPECT_EQ(p.traction, 0.8);  // covsim's rubber on a dry floor, for every platform
@@ -99,6 +101,7 @@ TEST(RobotProfile, AccelerationsAreWithinTheTyresTraction) {
     const double grip = p.traction * 9.81;
     EXPECT_DOUBLE_EQ(traction_acceleration(p), grip);
     EXPECT_LE(p.max_linear_acceleration, grip);
+    EXPECT_LE(p.max_linear_deceleration, grip);
     // Turning in place, the wheels' contact lines accelerate at alpha x track / 2.
     EXPECT_LE(p.max_angular_acceleration * 0.5 * p.track_width, grip);
   }
@@ -200,7 +203,9 @@ TEST(DriveCommand, RandomCommandsNeverExceedTheCaps) {
       ASSERT_LE(std::abs(d.cmd.u), max_speed(p) * tol) << k;
       ASSERT_LE(std::abs(d.cmd.omega), max_turn_rate(p) * tol) << k;
       ASSERT_LE(fastest_wheel(p, d.cmd), p.max_wheel_speed * tol) << k;
-      ASSERT_LE(std::abs(d.cmd.u - c.u), p.max_linear_acceleration * dt * tol) << k;
+      const bool braking = (d.cmd.u - c.u) * c.u < 0.0;
+      const double a = braking ? p.max_linear_deceleration : p.max_linear_acceleration;
+      ASSERT_LE(std::abs(d.cmd.u - c.u), a * dt * tol) << k;
       ASSERT_LE(std::abs(d.cmd.omega - c.omega), p.max_angular_acceleration * dt * tol) << k;
       ASSERT_LE(std::abs(d.cmd.u - c.u) / dt, traction_acceleration(p)) << k;
       speed_binds += d.speed_bound ? 1 : 0;
@@ -220,14 +225,38 @@ TEST(DriveCommand, PaperBackingSpeedIsCutToWhatTheRobotCanDo) {
   double t = 0.0;
   while (c.u > -max_speed(p) + 1e-9 && t < 10.0) {
     const DriveCommand d = drive_command(p, c, {-10.56, 0.0}, 0.01);
-    EXPECT_LE(std::abs(d.cmd.u - c.u), p.max_linear_acceleration * 0.01 * (1 + 1e-12));
+    const double a = c.u > 0.0 ? p.max_linear_deceleration : p.max_linear_acceleration;
+    EXPECT_LE(std::abs(d.cmd.u - c.u), a * 0.01 * (1 + 1e-12));
     EXPECT_TRUE(d.accel_bound || d.speed_bound);
     c = d.cmd;
     t += 0.01;
   }
   EXPECT_NEAR(c.u, -max_speed(p), 1e-9);
-  // 2.4 m/s of change at 2 m/s^2 takes 1.2 s.
-  EXPECT_NEAR(t, 1.2, 0.011);
+  // Braking from 0.4 m/s at 4 m/s^2 takes 0.1 s, backing up to 2 m/s at 2 m/s^2 1 s more.
+  EXPECT_NEAR(t, 1.1, 0.011);
+}
+
+TEST(DriveCommand, BrakingHasItsOwnLimit) {
+  // The jackal speeds up at 2 m/s^2 and brakes at 4 m/s^2, forwards and backwards.
+  const RobotProfile& p = jackal();
+  for (const double sign : {1.0, -1.0}) {
+    Command c{};
+    int steps = 0;
+    while (std::abs(c.u) < 2.0 - 1e-9 && steps < 1000) {
+      c = drive_command(p, c, {sign * 2.0, 0.0}, 0.01).cmd;
+      ++steps;
+    }
+    EXPECT_EQ(steps, 100) << sign;  // 1 s
+    steps = 0;
+    while (std::abs(c.u) > 1e-9 && steps < 1000) {
+      c = drive_command(p, c, {0.0, 0.0}, 0.01).cmd;
+      ++steps;
+    }
+    EXPECT_EQ(steps, 50) << sign;  // 0.5 s
+  }
+  // A reversal within one step: braking past zero is limited by the braking limit.
+  const DriveCommand r = drive_command(p, {0.01, 0.0}, {-2.0, 0.0}, 0.01);
+  EXPECT_NEAR(r.cmd.u, 0.01 - 0.04, 1e-12);
 }
 
 TEST(DriveCommand, AccelerationCutKeepsTheDirectionOfTheChange) {

@@ -185,8 +185,8 @@ TEST(Safety, InfeasibleBarriersDegradeWithinTheLimitsAndSaySo) {
   EXPECT_FALSE(r.feasible);
   EXPECT_TRUE(r.infeasible_robot);
   EXPECT_FALSE(r.infeasible_obstacle);
-  // Braking as hard as the motors allow: 2 m/s^2 x 0.01 s.
-  EXPECT_NEAR(r.cmd.u, 2.0 - jackal().max_linear_acceleration * 0.01, 1e-9);
+  // Braking as hard as the motors allow: 4 m/s^2 x 0.01 s.
+  EXPECT_NEAR(r.cmd.u, 2.0 - jackal().max_linear_deceleration * 0.01, 1e-9);
 }
 
 // A side-on encounter: two agents heading for a common point, each outside the other's

@@ -151,6 +151,7 @@ void expect_equal(const Scene& a, const Scene& b) {
   EXPECT_EQ(a.profile.max_linear_velocity, b.profile.max_linear_velocity);
   EXPECT_EQ(a.profile.max_angular_velocity, b.profile.max_angular_velocity);
   EXPECT_EQ(a.profile.max_linear_acceleration, b.profile.max_linear_acceleration);
+  EXPECT_EQ(a.profile.max_linear_deceleration, b.profile.max_linear_deceleration);
   EXPECT_EQ(a.profile.max_angular_acceleration, b.profile.max_angular_acceleration);
   EXPECT_EQ(a.profile.traction, b.profile.traction);
   EXPECT_EQ(a.profile.mass, b.profile.mass);
@@ -247,6 +248,7 @@ TEST(SceneLoad, DefaultsFillEverythingOptional) {
   EXPECT_EQ(s.profile.max_linear_velocity, jackal.max_linear_velocity);
   EXPECT_EQ(s.profile.max_angular_velocity, jackal.max_angular_velocity);
   EXPECT_EQ(s.profile.max_linear_acceleration, jackal.max_linear_acceleration);
+  EXPECT_EQ(s.profile.max_linear_deceleration, jackal.max_linear_deceleration);
   EXPECT_EQ(s.profile.max_angular_acceleration, jackal.max_angular_acceleration);
   EXPECT_EQ(s.profile.traction, jackal.traction);
   EXPECT_EQ(s.robot_friction, 0.5);
@@ -332,6 +334,7 @@ TEST(SceneLoad, ProfileByNameWithOverrides) {
        parse_override("robots.max_linear_velocity=0.18"),
        parse_override("robots.max_angular_velocity=2.5"),
        parse_override("robots.max_linear_acceleration=1.5"),
+       parse_override("robots.max_linear_deceleration=3"),
        parse_override("robots.max_angular_acceleration=2.5"), parse_override("robots.traction=0.6"),
        parse_override("robots.body_radius=0.15"), parse_override("robots.mass=1.5")});
   EXPECT_EQ(t.profile.name, "turtlebot3_burger");
@@ -342,6 +345,7 @@ TEST(SceneLoad, ProfileByNameWithOverrides) {
   EXPECT_EQ(t.profile.max_linear_velocity, 0.18);
   EXPECT_EQ(t.profile.max_angular_velocity, 2.5);
   EXPECT_EQ(t.profile.max_linear_acceleration, 1.5);
+  EXPECT_EQ(t.profile.max_linear_deceleration, 3.0);
   EXPECT_EQ(t.profile.max_angular_acceleration, 2.5);
   EXPECT_EQ(t.profile.traction, 0.6);
   EXPECT_EQ(t.profile.body_radius, 0.15);
@@ -663,6 +667,10 @@ TEST(SceneError, DriveFieldsOutOfRange) {
       {"traction: 0", "must be > 0"},
       {"traction: .nan", "finite"},
       {"traction: 1e300", "must be at most 2"},
+      {"max_linear_deceleration: -4", "must be > 0"},
+      {"max_linear_deceleration: 0", "must be > 0"},
+      {"max_linear_deceleration: .nan", "finite"},
+      {"max_linear_deceleration: 1e300", "must be at most 1000 m/s^2"},
   };
   for (const auto& [line, reason] : cases) {
     const std::string field =
@@ -679,7 +687,8 @@ TEST(SceneError, DriveFieldOnTheIdealProfile) {
   for (const char* key :
        {"wheel_radius: 0.1", "track_width: 0.3", "wheel_separation_multiplier: 1.5",
         "max_wheel_speed: 10", "max_linear_velocity: 1", "max_angular_velocity: 2",
-        "max_linear_acceleration: 2", "max_angular_acceleration: 3", "traction: 0.8"}) {
+        "max_linear_acceleration: 2", "max_linear_deceleration: 4", "max_angular_acceleration: 3",
+        "traction: 0.8"}) {
     const std::string field =
         std::string("robots.") + std::string(key).substr(0, std::string(key).find(':'));
     EXPECT_TRUE(Mentions(error_of(with_robot_key(std::string("profile: ideal\n  ") + key)),
@@ -701,6 +710,9 @@ TEST(SceneError, AccelerationAboveTheTyresTraction) {
                         "more than the tyres can transmit", "0.8 x 9.81", "7.848 m/s^2"}));
   EXPECT_TRUE(Mentions(error_of(kGood, {parse_override("robots.max_linear_acceleration=1e3")}),
                        {"robots.max_linear_acceleration", "1000 m/s^2", "(set by an override)"}));
+  EXPECT_TRUE(Mentions(error_of(with_robot_key("max_linear_deceleration: 9.81")),
+                       {"test.yaml:18:", "robots.max_linear_deceleration", "9.81 m/s^2",
+                        "more than the tyres can transmit", "7.848 m/s^2"}));
   // Exactly at the limit is allowed; just above it is not.
   EXPECT_EQ(error_of(with_robot_key("max_linear_acceleration: 7.848")), "");
   EXPECT_NE(error_of(with_robot_key("max_linear_acceleration: 7.849")), "");
@@ -713,6 +725,9 @@ TEST(SceneError, AccelerationAboveTheTyresTraction) {
   EXPECT_TRUE(Mentions(error_of(with_robot_key("traction: 0.1")),
                        {"test.yaml:18:", "robots.traction",
                         "robots.max_linear_acceleration 2 m/s^2", "0.981 m/s^2"}));
+  EXPECT_TRUE(Mentions(error_of(with_robot_key("traction: 0.3")),
+                       {"test.yaml:18:", "robots.traction",
+                        "robots.max_linear_deceleration 4 m/s^2", "2.943 m/s^2"}));
   // A wider track turns the same angular acceleration into a faster rim: the track is named.
   EXPECT_TRUE(Mentions(
       error_of(with_line(kMinimal, "robots:", "robots:\n  body_radius: 2.5\n  track_width: 4.5")),
@@ -1084,7 +1099,8 @@ TEST(SceneRoundTrip, ProfilesAndKiRules) {
        parse_override("robots.max_wheel_speed=7.5")},
       {parse_override("robots.wheel_separation_multiplier=1.25"),
        parse_override("robots.max_linear_velocity=1.5"),
-       parse_override("robots.max_angular_velocity=3.5"), parse_override("robots.traction=0.7")},
+       parse_override("robots.max_angular_velocity=3.5"),
+       parse_override("robots.max_linear_deceleration=5"), parse_override("robots.traction=0.7")},
   };
   for (const auto& ov : cases) {
     const Scene a = load_scene_text(kGood, kOrigin, ov);

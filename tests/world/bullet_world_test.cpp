@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <optional>
@@ -359,22 +360,24 @@ TEST(BulletWorld, RejectsBadBodies) {
   EXPECT_THROW(BulletWorld({{0.0, 0.0, 0.0}}, massless, {}, free_config()), std::invalid_argument);
 }
 
-// A driven chassis (the jackal profile: 17 kg, 2 m/s^2, 4 rad/s^2, traction 0.8), on a floor
-// of `traction` where given.
-RobotBody driven_body(std::optional<double> traction = std::nullopt) {
+// A driven chassis: the jackal profile (17 kg, 2 m/s^2 speeding up and 4 m/s^2 braking,
+// 4 rad/s^2, traction 0.8) with its motors sized for the larger, as the simulation does, or
+// for `motor_acceleration` where given.
+RobotBody driven_body(std::optional<double> motor_acceleration = std::nullopt) {
   const RobotProfile& p = *find_profile("jackal");
   RobotBody b{prism_chassis(), p.body_radius, p.mass, 0.5, std::nullopt};
   RobotDrive d;
-  d.max_linear_acceleration = p.max_linear_acceleration;
+  d.max_linear_acceleration =
+      motor_acceleration.value_or(std::max(p.max_linear_acceleration, p.max_linear_deceleration));
   d.max_angular_acceleration = p.max_angular_acceleration;
-  d.traction = traction.value_or(p.traction);
+  d.traction = p.traction;
   b.drive = d;
   return b;
 }
 
 // Free of contacts, the driven chassis and the kinematic world agree when both are given
 // the profile's limited command: the motors' peak force reaches each step's command within
-// a substep or two. Measured: 1.2 cm apart after 20 s of commands that ask for more than the
+// a substep or two. Measured: 1.1 cm apart after 20 s of commands that ask for more than the
 // robot can do (the limits bind all along; each acceleration step lags by a third of a
 // substep). Tolerance 3 cm: a drive that ignored its peak force or a command reached a step
 // late (1 m per 20 s here) fails it.
@@ -411,17 +414,18 @@ TEST(BulletWorld, DrivenChassisFollowsTheLimitedCommandLikeTheKinematicWorld) {
 // A driven robot commanded to stand still resists a push through its motors: head on, the
 // pusher's peak force meets the same peak force, so after the impact (which shares the
 // pusher's momentum) the pair drifts at a constant speed instead of accelerating to the
-// pusher's command. Pushed from the side it is held by its tyres' traction: on the profile's
-// floor (mu m g = 133 N against the pusher's peak 2 m a_max = 68 N) it gives way by the
-// impact's share alone, on a slippery one (mu = 0.2: 33 N) the push slides it on.
+// pusher's command. Pushed from the side it is held by its tyres' traction, mu m g = 133 N.
+// Motors weaker than that (2 m a_max = 34 N at 1 m/s^2) stop the pair after the impact; the
+// jackal's, sized for its braking (2 m x 4 m/s^2 = 136 N), push no harder than their own
+// tyres grip, 133 N again, so the pair drifts on at the impact's share of the speed, no
+// faster: one robot cannot shove another of its kind.
 TEST(BulletWorld, ADrivenRobotResistsAPush) {
   const double gap0 = 0.75;
   BulletWorld head_on({{0.0, 0.0, 0.0}, {gap0, 0.0, kPi}}, driven_body(), {}, free_config());
   BulletWorld side({{0.0, 0.0, 0.0}, {gap0, 0.0, kPi / 2}}, driven_body(), {}, free_config());
-  BulletWorld slippery({{0.0, 0.0, 0.0}, {gap0, 0.0, kPi / 2}}, driven_body(0.2), {},
-                       free_config());
+  BulletWorld weak({{0.0, 0.0, 0.0}, {gap0, 0.0, kPi / 2}}, driven_body(1.0), {}, free_config());
   for (int k = 0; k < 300; ++k) {
-    for (BulletWorld* w : {&head_on, &side, &slippery}) {
+    for (BulletWorld* w : {&head_on, &side, &weak}) {
       w->set_command(0, {1.0, 0.0});
       w->set_command(1, {0.0, 0.0});
       w->step(0.01);
@@ -431,13 +435,13 @@ TEST(BulletWorld, ADrivenRobotResistsAPush) {
   EXPECT_LT(head_on.pose(0).x, 2.0);
   EXPECT_LT(head_on.velocity(0).x(), 0.6);  // half the command: the impact's share, no more
   EXPECT_FALSE(head_on.contacts().empty());
-  const double held = side.pose(1).x - gap0;
-  const double slid = slippery.pose(1).x - gap0;
-  RecordProperty("side_push_held_m", std::to_string(held));
-  RecordProperty("side_push_slid_m", std::to_string(slid));
+  const double held = weak.pose(1).x - gap0;
+  RecordProperty("side_push_weak_motors_m", std::to_string(held));
+  RecordProperty("side_push_drift_m_s", std::to_string(side.velocity(1).x()));
   EXPECT_LT(held, 0.1);
-  EXPECT_GT(slid, 0.5);
-  EXPECT_LT(slippery.pose(0).x, 3.0);
+  EXPECT_GT(side.velocity(1).x(), 0.3);
+  EXPECT_LT(side.velocity(1).x(), 0.6);
+  EXPECT_LT(side.pose(0).x, 2.0);
 }
 
 }  // namespace
