@@ -61,12 +61,98 @@ std::optional<std::pair<double, double>> nearest_feasible(const std::vector<Half
   return best;
 }
 
+// The axle closes on something in the direction `towards` at c u, c = cos of the heading
+// against it: c u <= bound now and, while outside (bound > 0), for every heading of the arc
+// (both ends of its closing_range hold it for every heading between). Inside, the robot
+// opens the gap along its heading now: the arc's headings would ask for a u of either sign.
+void add_axle_barrier(std::vector<HalfPlane>& cs, const Eigen::Vector2d& towards,
+                      const HeadingArc& arc, double bound, HalfPlane::Kind kind) {
+  const Eigen::Vector2d e(std::cos(arc.theta), std::sin(arc.theta));
+  cs.push_back({-e.dot(towards), 0.0, -bound, kind});
+  if (!(bound > 0.0) || (arc.lo == 0.0 && arc.hi == 0.0)) return;
+  const auto [lo, hi] = closing_range(arc, towards);
+  cs.push_back({-hi, 0.0, -bound, kind});
+  cs.push_back({-lo, 0.0, -bound, kind});
+}
+
+// The look-ahead point closes on something in the direction `towards` at towards . (u e(phi)
+// + l omega n(phi)): the bound now and, while outside, at the arc's ends and middle (the
+// arc is short: between its samples the half-planes' normals differ by under a quarter of
+// it, which the reserve of braking_budget covers).
+void add_point_barrier(std::vector<HalfPlane>& cs, const Eigen::Vector2d& towards,
+                       const HeadingArc& arc, double bound) {
+  auto at = [&](double phi) {
+    const Eigen::Vector2d e(std::cos(phi), std::sin(phi)), n(-e.y(), e.x());
+    cs.push_back({-towards.dot(e), -towards.dot(n), -bound, HalfPlane::Kind::robot});
+  };
+  at(arc.theta);
+  if (!(bound > 0.0) || (arc.lo == 0.0 && arc.hi == 0.0)) return;
+  for (const double f : {arc.lo, 0.5 * (arc.lo + arc.hi), arc.hi}) at(arc.theta + f);
+}
+
+// The corners of the polygon {G y >= b}: where any two of its lines meet within all.
+std::vector<std::pair<double, double>> corners(const std::vector<HalfPlane>& cs) {
+  std::vector<std::pair<double, double>> out;
+  for (std::size_t a = 0; a < cs.size(); ++a) {
+    for (std::size_t b = a + 1; b < cs.size(); ++b) {
+      const double det = cs[a].gu * cs[b].gs - cs[a].gs * cs[b].gu;
+      if (std::abs(det) < 1e-14) continue;
+      const double u = (cs[a].b * cs[b].gs - cs[a].gs * cs[b].b) / det;
+      const double s = (cs[a].gu * cs[b].b - cs[a].b * cs[b].gu) / det;
+      if (meets_all(cs, u, s)) out.emplace_back(u, s);
+    }
+  }
+  return out;
+}
+
 void add_box(std::vector<HalfPlane>& cs, double gu, double gs, double lo, double hi) {
   cs.push_back({gu, gs, lo});
   cs.push_back({-gu, -gs, -hi});
 }
 
 }  // namespace
+
+double closing_speed_bound(double g, double gamma, double deceleration, double dt) {
+  if (g < 0.0) return gamma * g;
+  g -= kBarrierHold;
+  if (g <= 0.0) return 0.0;
+  const double linear = gamma * g;
+  if (!std::isfinite(deceleration)) return linear;
+  const double ad = deceleration * dt;
+  return std::min(linear, -ad + std::sqrt(ad * ad + 2.0 * deceleration * g));
+}
+
+BrakingBudget braking_budget(const RobotProfile& p, double lookahead) {
+  if (p.ideal)
+    return {std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+  const double axle = 0.5 * p.max_linear_deceleration;
+  return {axle, std::min(axle, 0.5 * lookahead * p.max_angular_acceleration)};
+}
+
+HeadingArc heading_arc(const RobotProfile& p, double theta, double omega, double dt) {
+  if (p.ideal) return {theta, 0.0, 0.0};
+  const double a = p.max_angular_acceleration;
+  HeadingArc arc{theta, 0.0, 0.0};
+  for (const double w : {omega - a * dt, omega + a * dt}) {
+    const double end = w * dt + w * std::abs(w) / (2.0 * a);
+    arc.lo = std::min(arc.lo, end);
+    arc.hi = std::max(arc.hi, end);
+  }
+  arc.lo = std::max(arc.lo, -kPi);
+  arc.hi = std::min(arc.hi, kPi);
+  return arc;
+}
+
+std::pair<double, double> closing_range(const HeadingArc& arc, const Eigen::Vector2d& towards) {
+  const double aim = std::atan2(towards.y(), towards.x());
+  const double a = wrap_angle(arc.theta + arc.lo - aim);
+  const double b = a + (arc.hi - arc.lo);
+  double lo = std::min(std::cos(a), std::cos(b)), hi = std::max(std::cos(a), std::cos(b));
+  // The arc passes straight at it (0 mod 2 pi) or straight away (pi mod 2 pi).
+  if (std::floor(b / (2.0 * kPi)) > std::floor(a / (2.0 * kPi))) hi = 1.0;
+  if (std::floor((b - kPi) / (2.0 * kPi)) > std::floor((a - kPi) / (2.0 * kPi))) lo = -1.0;
+  return {lo, hi};
+}
 
 Command turned_right(const Command& nominal, double lookahead, double angle) {
   const double s = lookahead * nominal.omega;
@@ -96,9 +182,6 @@ double escape_angle(const SafetyParams& sp, const DeadlockState& d) {
 SafetyResult safety_filter(const SafetyParams& sp, const RobotProfile& profile,
                            const SafetyInput& in, const std::vector<Neighbour>& neighbours) {
   const double l = sp.lookahead;
-  const Eigen::Vector2d e(std::cos(in.q.theta), std::sin(in.q.theta));
-  const Eigen::Vector2d n(-e.y(), e.x());
-  const Eigen::Vector2d p = in.q.position() + l * e;
 
   // The limits: the scene's, the wheels' (|u +- omega L / 2| <= v_wheel over the effective
   // track L), the profile's velocity limits and the change the motors can make in one step.
@@ -125,39 +208,69 @@ SafetyResult safety_filter(const SafetyParams& sp, const RobotProfile& profile,
     add_box(limits, 0, 1, l * (in.previous.omega - dw), l * (in.previous.omega + dw));
   }
 
+  // Each barrier bounds the speed at which the robot closes a gap g (metres beyond r +
+  // margin): closing(y) <= share x kappa(g), linear in y, with kappa the braking-distance
+  // bound of closing_speed_bound. Riding it never takes more deceleration than the drive
+  // has, so a command that met this step's bounds leaves one that meets the next step's
+  // within the acceleration box: the filter stays feasible by construction where the
+  // heading does not turn the robot onto the gap faster than braking_budget's reserve.
+  const BrakingBudget budget = braking_budget(profile, l);
+  const HeadingArc turn = heading_arc(profile, in.q.theta, in.previous.omega, in.dt);
   std::vector<HalfPlane> cs = limits;
-  // Robot pairs act through the look-ahead points, so that two robots steer round each
-  // other. Obstacles and the arena act on the axle: they do not move, a leg's detour steers
-  // round them, and a barrier on the look-ahead point would forbid turning in place beside
-  // them (the point swings towards the obstacle), pinning a robot that must turn away.
+  // Obstacles and the arena act on the axle, whose speed along any line is u times the
+  // cosine of the heading against it: a turn moves nothing, so turning in place beside them
+  // is always allowed (a barrier on a look-ahead point there would forbid the turn that
+  // takes a robot away), and the heading arc accounts for what the turn will do. Robot
+  // pairs act through the look-ahead points, so that two robots steer round each other (on
+  // the axles, a pair that meets head-on or side-on can only brake, and holds itself still):
+  // there the arc turns the point's whole velocity. Each robot of a pair takes half of the
+  // closing speed (both brake, so twice the deceleration).
   const Eigen::Vector2d x = in.q.position();
+  const Eigen::Vector2d p = x + l * Eigen::Vector2d(std::cos(in.q.theta), std::sin(in.q.theta));
   for (const Neighbour& nb : neighbours) {
     if (nb.is_obstacle) {
-      const double rs = sp.r + sp.margin + nb.radius;
-      const Eigen::Vector2d delta = x - nb.position;
-      const double h = delta.squaredNorm() - rs * rs;
-      cs.push_back({2.0 * delta.dot(e), 0.0, -sp.gamma * h, HalfPlane::Kind::obstacle});
+      const Eigen::Vector2d delta = nb.position - x;
+      const double dist = delta.norm();
+      if (!(dist > 0.0)) continue;
+      const double g = dist - (sp.r + sp.margin + nb.radius);
+      add_axle_barrier(cs, delta / dist, turn, closing_speed_bound(g, sp.gamma, budget.axle, in.dt),
+                       HalfPlane::Kind::obstacle);
       continue;
     }
     const Eigen::Vector2d other =
         nb.position + l * Eigen::Vector2d(std::cos(nb.heading), std::sin(nb.heading));
-    const double rs = sp.r + sp.margin + 2.0 * l;
-    const Eigen::Vector2d delta = p - other;
-    const double h = delta.squaredNorm() - rs * rs;
-    cs.push_back(
-        {2.0 * delta.dot(e), 2.0 * delta.dot(n), -sp.gamma * 0.5 * h, HalfPlane::Kind::robot});
+    const Eigen::Vector2d delta = other - p;
+    const double dist = delta.norm();
+    if (!(dist > 0.0)) continue;
+    const double g = dist - (sp.r + sp.margin + 2.0 * l);
+    add_point_barrier(cs, delta / dist, turn,
+                      0.5 * closing_speed_bound(g, sp.gamma, 2.0 * budget.point, in.dt));
   }
   if (in.arena) {
     const Domain& d = *in.arena;
     const double keep = in.body_radius + sp.margin;
-    // h = distance of the axle inside the edge minus `keep` (the margin keeps the body off a
-    // wall on D's edge); dh/dt = +-u cos(th) or +-u sin(th).
-    const double hs[4] = {x.x() - d.xmin - keep, d.xmax - x.x() - keep, x.y() - d.ymin - keep,
+    // g = distance of the axle inside the edge minus `keep` (the margin keeps the body off a
+    // wall on D's edge); the axle closes it at -+u cos(th) or -+u sin(th).
+    const double gs[4] = {x.x() - d.xmin - keep, d.xmax - x.x() - keep, x.y() - d.ymin - keep,
                           d.ymax - x.y() - keep};
-    const double sx[4] = {1, -1, 0, 0};
-    const double sy[4] = {0, 0, 1, -1};
+    const Eigen::Vector2d towards[4] = {{-1, 0}, {1, 0}, {0, -1}, {0, 1}};
     for (int k = 0; k < 4; ++k) {
-      cs.push_back({sx[k] * e.x() + sy[k] * e.y(), 0.0, -sp.gamma * hs[k], HalfPlane::Kind::arena});
+      add_axle_barrier(cs, towards[k], turn,
+                       closing_speed_bound(gs[k], sp.gamma, budget.axle, in.dt),
+                       HalfPlane::Kind::arena);
+    }
+  }
+
+  // Inside a barrier (it asks the gap opened), ask at most for what the limits can give: the
+  // drive opens the gap as fast as it can, and the barrier alone never makes the step
+  // infeasible (two barriers that squeeze the robot still can).
+  if (!profile.ideal) {
+    const std::vector<std::pair<double, double>> box = corners(limits);
+    for (std::size_t k = limits.size(); k < cs.size() && !box.empty(); ++k) {
+      if (!(cs[k].b > 0.0)) continue;
+      double most = -std::numeric_limits<double>::infinity();
+      for (const auto& [u, s] : box) most = std::max(most, cs[k].gu * u + cs[k].gs * s);
+      cs[k].b = std::min(cs[k].b, most);
     }
   }
 

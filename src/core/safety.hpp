@@ -1,13 +1,17 @@
-// Optional safety layer (mode: safe): a decentralised control barrier function filter on the
-// unicycle's (u, omega) through a look-ahead point, after Wang, Ames and Egerstedt, "Safety
-// barrier certificates for collisions-free multirobot systems", IEEE T-RO 33(3), 2017, and
-// the Robotarium's unicycle certificates (Wilson et al., "The Robotarium", IEEE Control
-// Systems 40(1), 2020). The point p = x + l (cos th, sin th) moves as a single integrator,
-// p' = u e + l omega n, so every barrier is linear in (u, omega): the filter can steer, not
-// only brake.
+// Optional safety layer (mode: safe): a decentralised barrier filter on the unicycle's (u,
+// omega), after Wang, Ames and Egerstedt, "Safety barrier certificates for collisions-free
+// multirobot systems", IEEE T-RO 33(3), 2017: every barrier bounds how fast the robot closes a
+// gap by the speed from which it can still brake to a stop within it, at the drive's own
+// deceleration, so that a command meeting the barriers exists within the profile's speed and
+// acceleration limits at every step (by construction for one barrier; see braking_budget for
+// what it leaves open). The barriers count every heading the robot will pass through before
+// its turn can stop. Robot pairs act through a look-ahead point l ahead of the axle (Wilson
+// et al., "The Robotarium", IEEE Control Systems 40(1), 2020), which moves as p' = u e + l
+// omega n, so the filter can steer a pair round each other, not only brake.
 #pragma once
 
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "core/coverage_law.hpp"
@@ -17,18 +21,18 @@
 
 namespace covsim {
 
-/// h = |p_i - p_j|^2 - (r + margin + 2 l)^2 for a pair of robots, on their look-ahead points
-/// (so that the centres stay r + margin apart whatever the headings, and the pair can steer
-/// round each other); |x - c|^2 - (r_o + r + margin)^2 for an obstacle and the axle's
-/// distance to D's edge minus (body radius + margin) for the arena, on the axle (static
-/// things do not need steering from the barrier, and a look-ahead barrier beside them would
-/// forbid turning in place). Each robot keeps dh/dt >= -gamma h for its own share (half for
-/// robot pairs, all for obstacles and the arena).
+/// The gap g = |p_i - p_j| - (r + margin + 2 l) for a pair of robots, on their look-ahead
+/// points p = x + l (cos th, sin th) (so that the centres stay r + margin apart whatever the
+/// headings, and the pair can steer round each other); |x - c| - (r_o + r + margin) for an
+/// obstacle and the axle's distance to D's edge minus (body radius + margin) for the arena,
+/// on the axle (a turn in place beside them moves nothing). Each robot closes a gap no faster
+/// than its share (half for robot pairs, all for obstacles and the arena) of
+/// closing_speed_bound(g), for every heading of its turn's arc.
 struct SafetyParams {
   double r = 3.0;           ///< the guaranteed separation, metres
   double margin = 0.05;     ///< extra metres that absorb the time discretisation
-  double gamma = 2.0;       ///< 1/s: how fast the barrier lets a pair close in
-  double lookahead = 0.25;  ///< l, metres ahead of the axle
+  double gamma = 2.0;       ///< 1/s: the closing speed per metre of gap, at most
+  double lookahead = 0.25;  ///< l, metres ahead of the axle (the QP weighs omega as l omega)
   /// Deadlock rule: a robot that wants to move but is held below `deadlock_speed` by a
   /// binding barrier for `deadlock_time` seconds turns its wish to the right by
   /// `escape_angle` for `escape_time` seconds (every robot keeps right, so a symmetric jam
@@ -65,7 +69,49 @@ struct SafetyResult {
   bool infeasible_robot = false, infeasible_obstacle = false, infeasible_arena = false;
 };
 
-/// The command nearest to the nominal (in the look-ahead point's velocity) that meets every
+/// The band, m, beyond r + margin in which a barrier holds a gap without asking to open it:
+/// the integration's and the contact solver's error (a few 1e-5 m in the Bullet world) stays
+/// inside it, so it neither crosses r + margin nor pits two barriers' demands to open their
+/// gaps against each other in a pocket between them.
+inline constexpr double kBarrierHold = 1e-3;
+
+/// The fastest speed, m/s, at which a robot may close a gap g (metres beyond what a barrier
+/// keeps) over the next step, with G = g - kBarrierHold: the least of gamma G, so that it
+/// eases in, and the speed v from which braking at `deceleration` after the step still stops
+/// within G, v dt + v^2 / (2 deceleration) = G (Wang, Ames and Egerstedt's braking-distance
+/// barrier, in discrete time). Riding the bound asks for at most 2 x `deceleration` (where
+/// the two meet, at G = 2 deceleration / gamma^2), and for exactly `deceleration` beyond. In
+/// the hold band (0 <= g <= kBarrierHold) it is 0; inside (g < 0) gamma g: the robot must open
+/// the gap. An infinite deceleration (the ideal profile) leaves gamma G.
+double closing_speed_bound(double g, double gamma, double deceleration, double dt);
+
+/// The decelerations, m/s^2, the barriers plan with: half of what the drive can brake, the
+/// axle's by u alone (obstacles, the arena) and the look-ahead point's by u and by l omega
+/// (robot pairs: the least of the two). The other half is the reserve for what the closing
+/// speed bounds do not see: a turn that speeds up, the neighbour's own motion, the body's
+/// slip in the Bullet world.
+struct BrakingBudget {
+  double axle = 0.0;
+  double point = 0.0;
+};
+BrakingBudget braking_budget(const RobotProfile& p, double lookahead);
+
+/// The headings a robot may pass through before its turn can stop, lo <= 0 <= hi radians
+/// about `theta`: from now to where braking omega at the full angular acceleration ends,
+/// from this step's slowest and fastest turn (omega -+ the step's change). While the turn
+/// brakes that end does not move, so a bound met over the whole arc stays met by braking u
+/// and omega together; a turn that speeds up moves it by the step's share, which the reserve
+/// of braking_budget absorbs. The ideal robot stops at once: an empty arc.
+struct HeadingArc {
+  double theta = 0.0, lo = 0.0, hi = 0.0;
+};
+HeadingArc heading_arc(const RobotProfile& p, double theta, double omega, double dt);
+
+/// The least and the greatest of cos(phi - direction of `towards`) over the arc's headings
+/// phi: the share of u at which the axle closes on something that way.
+std::pair<double, double> closing_range(const HeadingArc& arc, const Eigen::Vector2d& towards);
+
+/// The command nearest to the nominal (in (u, l omega)) that meets every
 /// barrier and the profile's wheel-speed, velocity and acceleration limits and the scene's
 /// limits: a two-variable QP solved exactly by enumerating its vertices.
 SafetyResult safety_filter(const SafetyParams& sp, const RobotProfile& profile,

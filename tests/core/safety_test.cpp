@@ -55,16 +55,39 @@ SafetyResult filter(const Pose& q, const Command& c, const std::vector<Neighbour
   return safety_filter(kSp, p, input(q, c), nb);
 }
 
-// dh/dt of the pair barrier of robot q (command c) against a still robot n, and h.
+Eigen::Vector2d ahead_of(const Pose& q) {
+  return q.position() + kSp.lookahead * Eigen::Vector2d(std::cos(q.theta), std::sin(q.theta));
+}
+
+// dg/dt of the pair barrier's gap for robot q (command c) against a still robot n, and g.
 std::pair<double, double> pair_rate(const Pose& q, const Command& c, const Neighbour& n) {
   const double l = kSp.lookahead;
   const Eigen::Vector2d e(std::cos(q.theta), std::sin(q.theta)), nn(-e.y(), e.x());
-  const Eigen::Vector2d p = q.position() + l * e;
-  const Eigen::Vector2d pj =
-      n.position + l * Eigen::Vector2d(std::cos(n.heading), std::sin(n.heading));
-  const double rs = kSp.r + kSp.margin + 2 * l;
-  const Eigen::Vector2d d = p - pj;
-  return {2 * d.dot(c.u * e + l * c.omega * nn), d.squaredNorm() - rs * rs};
+  const Eigen::Vector2d d = ahead_of(q) - ahead_of({n.position.x(), n.position.y(), n.heading});
+  return {d.normalized().dot(c.u * e + l * c.omega * nn), d.norm() - (kSp.r + kSp.margin + 2 * l)};
+}
+
+// The pair barrier as the header states it, for robot `in` of profile p against robot n: the
+// look-ahead point closes at most half of closing_speed_bound, at the heading now and, while
+// outside, at the turn's arc's ends and middle.
+bool meets_pair_barrier(const RobotProfile& p, const SafetyInput& in, const Command& c,
+                        const Neighbour& n) {
+  const double l = kSp.lookahead;
+  const Eigen::Vector2d d = ahead_of({n.position.x(), n.position.y(), n.heading}) - ahead_of(in.q);
+  const double g = d.norm() - (kSp.r + kSp.margin + 2 * l);
+  const double bound =
+      0.5 * closing_speed_bound(g, kSp.gamma, 2.0 * braking_budget(p, l).point, in.dt);
+  auto closing = [&](double phi) {
+    const Eigen::Vector2d e(std::cos(phi), std::sin(phi)), nn(-e.y(), e.x());
+    return d.normalized().dot(c.u * e + l * c.omega * nn);
+  };
+  if (closing(in.q.theta) > bound + 1e-9) return false;
+  if (!(bound > 0.0)) return true;
+  const HeadingArc arc = heading_arc(p, in.q.theta, in.previous.omega, in.dt);
+  for (const double f : {arc.lo, 0.5 * (arc.lo + arc.hi), arc.hi}) {
+    if (closing(in.q.theta + f) > bound + 1e-9) return false;
+  }
+  return true;
 }
 
 TEST(Safety, NoNeighboursLeavesTheCommandUnchanged) {
@@ -95,14 +118,68 @@ TEST(Safety, TheBarrierHoldsAndTheFilterSteersRatherThanOnlyBrakes) {
   const SafetyResult r = filter(q, {2.0, 0.0}, {ahead});
   ASSERT_TRUE(r.modified);
   EXPECT_TRUE(r.binding);
-  const auto [rate, h] = pair_rate(q, r.cmd, ahead);
-  EXPECT_NEAR(rate, -kSp.gamma * 0.5 * h, 1e-9);
+  const auto [rate, g] = pair_rate(q, r.cmd, ahead);
+  EXPECT_NEAR(rate, -kSp.gamma * 0.5 * (g - kBarrierHold), 1e-9);
   // A neighbour ahead and to the left: the filter turns right as well as slowing down.
   const Neighbour left = robot_at({3.9, 1.0});
   const SafetyResult s = filter(q, {2.0, 0.0}, {left});
   ASSERT_TRUE(s.modified);
   EXPECT_LT(s.cmd.omega, 0.0);
   EXPECT_GT(s.cmd.u, 0.0);
+}
+
+TEST(Safety, BesideAnObstacleTheTurnInPlaceIsFree) {
+  // On the obstacle's barrier, facing it: turning in place is allowed, driving at it is not.
+  const Neighbour obs = obstacle_at({kSp.r + kSp.margin + 1.0, 0.0}, 1.0);
+  const SafetyResult t = filter({0.0, 0.0, 0.0}, {1.0, 1.0}, {obs});
+  EXPECT_NEAR(t.cmd.u, 0.0, 1e-9);
+  EXPECT_DOUBLE_EQ(t.cmd.omega, 1.0);
+}
+
+TEST(Safety, ClosingSpeedBoundIsTheBrakingDistanceAndEasesIn) {
+  const double dt = 0.01, a = 2.0, gamma = 2.0;
+  for (double g : {0.01, 0.1, 0.5, 1.0, 2.0, 5.0, 20.0}) {
+    const double v = closing_speed_bound(g, gamma, a, dt);
+    const double G = g - kBarrierHold;
+    EXPECT_LE(v, gamma * G + 1e-12) << g;
+    // After one step at v, braking at a stops within what is left.
+    EXPECT_LE(v * dt + v * v / (2 * a), G + 1e-9) << g;
+    EXPECT_TRUE(v == gamma * G || std::abs(v * dt + v * v / (2 * a) - G) < 1e-9) << g;
+  }
+  // The hold band asks nothing, inside asks the gap opened, and the ideal profile is linear.
+  EXPECT_EQ(closing_speed_bound(0.5 * kBarrierHold, gamma, a, dt), 0.0);
+  EXPECT_DOUBLE_EQ(closing_speed_bound(-0.1, gamma, a, dt), -0.2);
+  EXPECT_DOUBLE_EQ(closing_speed_bound(10.0, gamma, braking_budget(ideal(), 0.25).axle, dt),
+                   gamma * (10.0 - kBarrierHold));
+  EXPECT_DOUBLE_EQ(braking_budget(jackal(), 0.25).axle, 0.5 * jackal().max_linear_deceleration);
+  EXPECT_DOUBLE_EQ(braking_budget(jackal(), 0.25).point,
+                   0.5 * 0.25 * jackal().max_angular_acceleration);
+}
+
+TEST(Safety, BrakingTheTurnKeepsTheArcsEnd) {
+  const RobotProfile& p = jackal();
+  const double dt = 0.01, a = p.max_angular_acceleration;
+  double theta = 0.3, omega = 2.5;
+  const HeadingArc first = heading_arc(p, theta, omega, dt);
+  EXPECT_LE(first.lo, 0.0);
+  EXPECT_GT(first.hi, 0.0);
+  const double end = theta + first.hi;
+  while (omega > 0.0) {
+    omega = std::max(0.0, omega - a * dt);
+    theta += omega * dt;
+    const HeadingArc arc = heading_arc(p, theta, omega, dt);
+    EXPECT_LE(theta + arc.hi, end + 1e-9);
+    EXPECT_GE(theta, first.theta);
+  }
+  EXPECT_LE(theta, end + 1e-9);
+  // The closing share over an arc that passes straight at the thing is 1.
+  const auto [lo, hi] = closing_range({0.0, -0.2, 0.2}, {1.0, 0.0});
+  EXPECT_DOUBLE_EQ(hi, 1.0);
+  EXPECT_NEAR(lo, std::cos(0.2), 1e-12);
+  const auto [lo2, hi2] = closing_range({kPi - 0.1, 0.0, 0.2}, {1.0, 0.0});
+  EXPECT_DOUBLE_EQ(lo2, -1.0);
+  EXPECT_NEAR(hi2, std::cos(kPi - 0.1), 1e-12);
+  EXPECT_EQ(heading_arc(ideal(), 1.0, 3.0, dt).hi, 0.0);
 }
 
 TEST(Safety, ResultMeetsEveryBarrierAndLimitAndIsTheNearestSuchCommand) {
@@ -113,7 +190,7 @@ TEST(Safety, ResultMeetsEveryBarrierAndLimitAndIsTheNearestSuchCommand) {
     std::vector<Neighbour> nbs;
     const int count = 1 + static_cast<int>(rng() % 3);
     for (int k = 0; k < count; ++k) {
-      const double dist = kSp.r + kSp.margin + 2 * kSp.lookahead + uniform(rng, 0.0, 3.0);
+      const double dist = kSp.r + kSp.margin + 4 * kSp.lookahead + uniform(rng, 0.0, 3.0);
       const double a = uniform(rng, -kPi, kPi);
       Neighbour nb = robot_at(q.position() + dist * Eigen::Vector2d(std::cos(a), std::sin(a)));
       nb.heading = uniform(rng, -kPi, kPi);
@@ -123,14 +200,13 @@ TEST(Safety, ResultMeetsEveryBarrierAndLimitAndIsTheNearestSuchCommand) {
     in.previous = {uniform(rng, -1, 1), uniform(rng, -1, 1)};
     const RobotProfile& p = jackal();
     const SafetyResult r = safety_filter(kSp, p, in, nbs);
-    // Driving at a neighbour on its barrier faster than the motors can brake in one step
-    // has no answer; those cases are the infeasible test's.
+    // Neighbours outside the barrier (the points are at most 2 l nearer than the centres):
+    // inside, the filter asks what the limits can give, the infeasible test's case.
     if (!r.feasible) continue;
     ++feasible;
     auto ok = [&](const Command& c) {
       for (const Neighbour& nb : nbs) {
-        const auto [rate, h] = pair_rate(q, c, nb);
-        if (rate < -kSp.gamma * 0.5 * h - 1e-9) return false;
+        if (!meets_pair_barrier(p, in, c, nb)) return false;
       }
       const DriveCommand d = drive_command(p, in.previous, c, in.dt);
       return std::abs(d.cmd.u - c.u) < 1e-9 && std::abs(d.cmd.omega - c.omega) < 1e-9;
@@ -185,8 +261,11 @@ TEST(Safety, InfeasibleBarriersDegradeWithinTheLimitsAndSaySo) {
   EXPECT_FALSE(r.feasible);
   EXPECT_TRUE(r.infeasible_robot);
   EXPECT_FALSE(r.infeasible_obstacle);
-  // Braking as hard as the motors allow: 4 m/s^2 x 0.01 s.
-  EXPECT_NEAR(r.cmd.u, 2.0 - jackal().max_linear_deceleration * 0.01, 1e-9);
+  // Each barrier alone asks for what the drive can give (braking fully, for the one ahead;
+  // the top speed of 2 m/s, for the one behind); together they are relaxed by one common
+  // slack, which lands half way between: u = 2 - 0.04 / 2.
+  EXPECT_NEAR(r.cmd.u, 2.0 - 0.5 * jackal().max_linear_deceleration * 0.01, 1e-6);
+  EXPECT_NEAR(r.cmd.omega, 0.0, 1e-9);
 }
 
 // A side-on encounter: two agents heading for a common point, each outside the other's
@@ -304,6 +383,7 @@ struct Traffic {
   double min_distance = std::numeric_limits<double>::infinity();
   std::vector<double> arrived;  ///< time of arrival, or -1
   int deadlocks = 0;
+  int infeasible = 0;           ///< steps on which no command met every barrier within the limits
   double longest_still = 0.0;   ///< longest time a robot not yet arrived stood (< 1 cm/s)
   bool paper_strategy = false;  ///< the paper's switching strategy alone instead of the filter
 
@@ -339,6 +419,7 @@ struct Traffic {
         in.escape = escaping(dl[i], t);
         in.escape_angle = escape_angle(kSp, dl[i]);
         const SafetyResult r = safety_filter(kSp, p, in, nb);
+        infeasible += r.feasible ? 0 : 1;
         if (update_deadlock(kSp, dl[i], r, in.nominal, t, dt)) ++deadlocks;
         next[i] = drive_command(p, cmd[i], r.cmd, dt).cmd;
       }
@@ -368,7 +449,8 @@ TEST(SafetyClosedLoop, SideOnCrossingPassesWhateverTheHeadStart) {
     tr.run(150.0, jackal());
     EXPECT_GE(tr.arrived[0], 0.0) << "head start " << behind;
     EXPECT_GE(tr.arrived[1], 0.0) << "head start " << behind;
-    EXPECT_GE(tr.min_distance, kSp.r + kSp.margin - 1e-3) << "head start " << behind;
+    EXPECT_GE(tr.min_distance, kSp.r + kSp.margin) << "head start " << behind;
+    EXPECT_EQ(tr.infeasible, 0) << "head start " << behind;
   }
 }
 
@@ -382,7 +464,8 @@ TEST(SafetyClosedLoop, HeadOnDeadlockIsDetectedAndResolved) {
   EXPECT_GE(tr.deadlocks, 1);
   EXPECT_GE(tr.arrived[0], 0.0);
   EXPECT_GE(tr.arrived[1], 0.0);
-  EXPECT_GE(tr.min_distance, kSp.r + kSp.margin - 1e-3);
+  EXPECT_GE(tr.min_distance, kSp.r + kSp.margin);
+  EXPECT_EQ(tr.infeasible, 0);
 }
 
 // 20 robots, starts and goals at random in 30 x 30 m, each set at least 4 m apart: three
