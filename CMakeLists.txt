@@ -66,6 +66,7 @@ add_library(covsim_core STATIC
   src/core/rear_turn.cpp
   src/core/isotropic_controller.cpp
   src/core/uncovered_search.cpp
+  src/core/reachable.cpp
   src/core/team.cpp
   src/core/visibility.cpp
   src/core/work_pool.cpp

@@ -20,6 +20,7 @@ add_executable(covsim_unit_tests
   core/neighbour_grid_test.cpp
   core/disc_grid_test.cpp
   core/uncovered_search_test.cpp
+  core/reachable_test.cpp
   core/unicycle_test.cpp
   core/robot_profile_test.cpp
   core/sector_test.cpp

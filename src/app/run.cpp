@@ -18,6 +18,7 @@
 #include "app/simulation.hpp"
 #include "app/state_check.hpp"
 #include "app/stretches.hpp"
+#include "core/reachable.hpp"
 #include "core/robot_profile.hpp"
 #include "io/heatmap.hpp"
 #include "io/npy.hpp"
@@ -131,6 +132,54 @@ struct CoverageTimes {
     if (!one_percent && rec.E <= 0.01) one_percent = rec.t_end;
     if (!tenth_percent && rec.E <= 0.001) tenth_percent = rec.t_end;
     if (!zero && rec.E <= 0.0) zero = rec.t_end;
+  }
+};
+
+// E over the cells some footprint can reach (core/reachable.hpp), held r from obstacles: E
+// itself counts cells that no robot of the run can see, which no controller brings E below.
+struct ReachableCoverage {
+  double standoff = 0.0, reach = 0.0;
+  std::vector<std::size_t> unreachable;
+  std::int64_t reachable = 0;
+  double E = 1.0;
+  std::optional<double> one_percent, tenth_percent;
+
+  void init(const Scene& s, const CoverageMap& global) {
+    standoff = s.avoidance.r;
+    reach = s.sensing.shape == FootprintShape::disk ? disk_radius(s.sensing) : s.sensing.R;
+    const std::vector<std::uint8_t> in =
+        reachable_cells(global.grid(), global.mask(), s.obstacles, standoff, reach);
+    for (std::size_t k = 0; k < in.size(); ++k)
+      if (global.mask()[k] && !in[k]) unreachable.push_back(k);
+    reachable = global.domain_cells() - static_cast<std::int64_t>(unreachable.size());
+  }
+  void update(const StepRecord& rec) {
+    const CoverageMap& g = rec.team->global_map();
+    std::int64_t unseen = 0;
+    const float c = static_cast<float>(g.c_star());
+    for (std::size_t k : unreachable) unseen += g.values()[k] < c ? 1 : 0;
+    E = reachable > 0
+            ? static_cast<double>(g.uncovered_cells() - unseen) / static_cast<double>(reachable)
+            : 0.0;
+    if (!one_percent && E <= 0.01) one_percent = rec.t_end;
+    if (!tenth_percent && E <= 0.001) tenth_percent = rec.t_end;
+  }
+  JsonObject json(const CoverageMap& global) const {
+    JsonObject o;
+    o.add("standoff", standoff);
+    o.add("reach", reach);
+    o.add("fraction", static_cast<double>(reachable) / static_cast<double>(global.domain_cells()));
+    o.add("final_uncovered_fraction", E);
+    JsonObject t;
+    for (const auto& [name, v] : std::vector<std::pair<std::string, std::optional<double>>>{
+             {"1%", one_percent}, {"0.1%", tenth_percent}}) {
+      if (v)
+        t.add(name, *v);
+      else
+        t.add_null(name);
+    }
+    o.add("time_to_E", t);
+    return o;
   }
 };
 
@@ -323,6 +372,7 @@ struct Run::Impl {
   Clock::time_point start;
   std::optional<double> time_to_covered;
   CoverageTimes times;
+  ReachableCoverage reachable;
   std::optional<std::string> failure;  ///< what summary.json says
   std::string failure_sentence;        ///< and the error thrown at the end
   bool diverged = false;               ///< the last state is not finite: no final rows
@@ -409,6 +459,7 @@ Run::Run(const Scene& scene, const RunOptions& opt) : impl_(std::make_unique<Imp
   write_file_atomic(r.dir / "scene.yaml", scene_to_yaml(scene));
   r.sim = std::make_unique<Simulation>(
       scene, SimulationOptions{opt.threads, opt.device, opt.dense_own_maps});
+  r.reachable.init(scene, r.sim->team().global_map());
   if (r.sim->perception() && !opt.quiet)
     std::cerr << "covsim: camera perception on " << r.sim->perception()->device_line() << '\n';
   if (scene.render.enabled && opt.render) {
@@ -510,6 +561,7 @@ bool Run::step() {
   if (rec.step % r.record_stride == 0) r.global_row(rec);
   r.heatmaps_due(rec);
   r.times.update(rec);
+  r.reachable.update(rec);
   if (!r.time_to_covered && rec.E <= r.scene.covered_threshold) {
     r.time_to_covered = rec.t_end;
     if (r.scene.stop_when_covered) r.over = true;
@@ -605,6 +657,7 @@ RunOutcome Run::Impl::write_outputs() {
                                   warnings, status, failure, id);
   summary.add("longest_stretch", stretches->longest_json());
   summary.add("chatter", chatter->json());
+  summary.add("reachable", reachable.json(sim->team().global_map()));
   summary.add("perception", perception_summary(scene, sim->perception()));
   // Where the simulation's wall time went, per phase of a step (recorders and encoders apart).
   const PhaseTimes& p = sim->phase_times();
