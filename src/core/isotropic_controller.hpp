@@ -1,11 +1,17 @@
 // The isotropic baseline (Hussein and Stipanovic 2007): the paper's controller with a disk
 // footprint of the cone's area (SensingParams::shape = disk) and H&S's gradient law in place of
-// law (11); the switching strategy and the supervisor stay the paper's, so a comparison of the
-// two measures the footprint and the law alone.
+// law (11), with H&S's way off a vanishing gradient; the switching strategy and the supervisor
+// stay the paper's, so a comparison of the two measures the footprint and the law alone.
 #pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <optional>
+#include <vector>
 
 #include "core/coverage_law.hpp"
 #include "core/paper_controller.hpp"
+#include "core/uncovered_search.hpp"
 
 namespace covsim {
 
@@ -23,18 +29,46 @@ double wrap_to_half_pi(double a);
 /// at random.
 Command isotropic_command(const CoverageParams& cp, const FootprintSums& s, double rho0);
 
+/// The escape leg's command towards `target`: the go-to-goal of the supervisor's legs, except
+/// that, the disk knowing no front, it backs towards a target behind it rather than turning
+/// round: u = min(speed, distance) cos(error), omega = gain wrap_to_half_pi(error).
+Command escape_command(const Pose& q, const Eigen::Vector2d& target, double speed, double gain);
+
 class IsotropicController : public PaperController {
  public:
   /// p.sensing.shape must be disk (the footprint sums the command reads are the disk's).
   IsotropicController(const PaperControllerParams& p, std::size_t robots);
 
   std::string name() const override { return "isotropic"; }
+  void begin_step(const TeamView& team) override;
+  ControlOutput command(const RobotView& view) override;
+
+  /// Where robot i is escaping to, if it is (a cell centre of the global map).
+  std::optional<Eigen::Vector2d> escape_target(std::size_t i) const { return escape_[i].target; }
 
  private:
-  Command coverage_command_of(const FootprintSums& s) const override;
+  /// H&S's rule for a vanishing gradient: a robot whose law would move it slower than
+  /// kVanishingSpeed is driven to the nearest uncovered cell of the global map that lies
+  /// outside its disk and that a disk held r from the obstacles can reach, until that cell is
+  /// within half the disk's radius (where S is over half its peak) or covered; then the law.
+  Command coverage_command_of(const RobotView& v) override;
 
-  CoverageParams coverage_;
+  struct Escape {
+    std::optional<Eigen::Vector2d> target;
+    double best_distance = 0.0;  ///< m, the nearest it came
+    double best_time = 0.0;      ///< s, when it came nearer by give_up_progress last
+  };
+
+  PaperControllerParams p_;
   double rho0_;  ///< the disk's radius, m
+  const CoverageMap* global_ = nullptr;
+  /// The cells an escape may aim at: those within half the disk's radius of a position r
+  /// off every obstacle (core/reachable.hpp), built on the first map.
+  std::vector<std::uint8_t> aims_;
+  UncoveredSearch search_;
+  std::vector<Escape> escape_;
+  /// Per robot, the targets it gave up (an obstacle's barrier kept it from them).
+  std::vector<std::vector<Eigen::Vector2d>> given_up_;
 };
 
 }  // namespace covsim

@@ -25,8 +25,8 @@ void PaperController::begin_step(const TeamView& team) {
                      *team.progressing);
 }
 
-Command PaperController::coverage_command_of(const FootprintSums& s) const {
-  return coverage_command(p_.coverage, s);
+Command PaperController::coverage_command_of(const RobotView& v) {
+  return coverage_command(p_.coverage, *v.sums);
 }
 
 const std::vector<Obstacle>& PaperController::obstacles_on_leg(std::size_t i, const Pose& q) {
@@ -46,7 +46,7 @@ ControlOutput PaperController::command(const RobotView& v) {
   ControlOutput out;
   out.mode = supervisor_.mode(i);
   Command nominal = out.mode == AgentMode::coverage
-                        ? coverage_command_of(*v.sums)
+                        ? coverage_command_of(v)
                         : supervisor_.leg_command(i, q, obstacles_on_leg(i, q));
   // A robot whose centre has left D (an arena without walls) covers less and less of D as it
   // goes, and once its footprint has left D entirely the law has nothing to act on (u = omega

@@ -38,8 +38,8 @@ class PaperController : public Controller {
   const Supervisor* supervisor() const override { return &supervisor_; }
 
  private:
-  /// The coverage command from the footprint's integrals.
-  virtual Command coverage_command_of(const FootprintSums& s) const;
+  /// The coverage command of a robot in coverage mode (law (11) on its footprint's integrals).
+  virtual Command coverage_command_of(const RobotView& v);
   /// The obstacles that robot i's leg to its waypoint may have to go round.
   const std::vector<Obstacle>& obstacles_on_leg(std::size_t i, const Pose& q);
 

@@ -7,8 +7,8 @@
 namespace covsim {
 
 std::vector<std::uint8_t> reachable_cells(const Grid& g, const std::vector<std::uint8_t>& mask,
-                                          const std::vector<Obstacle>& obstacles,
-                                          double standoff, double reach) {
+                                          const std::vector<Obstacle>& obstacles, double standoff,
+                                          double reach) {
   const double x0 = g.xmin, y0 = g.ymin, x1 = g.xmin + g.nx * g.h, y1 = g.ymin + g.ny * g.h;
   auto blocked = [&](const Eigen::Vector2d& p) {
     for (const Obstacle& o : obstacles)

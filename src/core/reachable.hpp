@@ -18,7 +18,7 @@ namespace covsim {
 /// rectangle; 0 otherwise. The free set's boundary is sampled at h / 4, so a distance is
 /// within h / 8 of the exact one.
 std::vector<std::uint8_t> reachable_cells(const Grid& g, const std::vector<std::uint8_t>& mask,
-                                          const std::vector<Obstacle>& obstacles,
-                                          double standoff, double reach);
+                                          const std::vector<Obstacle>& obstacles, double standoff,
+                                          double reach);
 
 }  // namespace covsim

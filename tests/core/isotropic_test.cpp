@@ -312,6 +312,68 @@ TEST(IsotropicController, NamesItselfAndWantsTheDisk) {
   EXPECT_THROW(IsotropicController(p, 2), std::invalid_argument);
 }
 
+TEST(IsotropicController, LeavesAZeroGradientForTheNearestUncoveredCell) {
+  // A robot at rest on a uniform map: its disk is symmetric, its gradient zero, and H&S's law
+  // alone would keep it there; the escape sends it on from the first step.
+  const Domain d{0, 0, 20, 20};
+  const Grid g = make_grid(d, 0.05);
+  CoverageTeam team(g, {}, 1, kDisk, kCoverage, LawMap::own);
+  PaperControllerParams p;
+  p.coverage = kCoverage;
+  p.sensing = kDisk;
+  p.domain = d;
+  IsotropicController c(p, 1);
+  std::vector<Pose> poses{{10.0, 10.0, 0.0}};
+  const std::vector<Obstacle> obstacles;
+  const std::vector<Neighbour> neighbours;
+  const std::vector<RearReading> rear;
+  const double dt = 0.01, r0 = disk_radius(kDisk);
+  bool moved_early = false;
+  for (int step = 0; step < 300; ++step) {
+    team.step(poses, dt, 1);
+    std::vector<bool> touches{team.uncovered_in_footprint(0) > 0};
+    TeamView tv;
+    tv.t = step * dt;
+    tv.dt = dt;
+    tv.poses = &poses;
+    tv.global = &team.global_map();
+    tv.obstacles = &obstacles;
+    tv.touches = &touches;
+    tv.progressing = &touches;
+    c.begin_step(tv);
+    RobotView v;
+    v.t = tv.t;
+    v.dt = dt;
+    v.pose = poses[0];
+    v.own_map = &team.own_map(0);
+    v.sums = &team.sums(0);
+    v.footprint = &team.patch(0);
+    v.neighbours = &neighbours;
+    v.rear = &rear;
+    if (step == 0) {
+      EXPECT_EQ(isotropic_command(kCoverage, team.sums(0), r0).u, 0.0);
+    }
+    const ControlOutput out = c.command(v);
+    if (step < 5 && out.cmd.u != 0.0) {
+      moved_early = true;
+      // Towards an uncovered cell just outside its disk, which the heatmaps show.
+      ASSERT_TRUE(c.escape_target(0).has_value());
+      const Eigen::Vector2d to = *c.escape_target(0) - poses[0].position();
+      if (step == 0) {
+        EXPECT_GE(to.norm(), r0);
+        EXPECT_LT(to.norm(), r0 + g.h);
+      }
+      EXPECT_GT(out.cmd.u * (std::cos(poses[0].theta) * to.x() + std::sin(poses[0].theta) * to.y()),
+                0.0);
+      EXPECT_EQ(out.waypoint, c.escape_target(0));
+    }
+    poses[0] = integrate_unicycle(poses[0], out.cmd, dt);
+  }
+  EXPECT_TRUE(moved_early);
+  // Three seconds on it has left its start by more than a third of its disk, and covers.
+  EXPECT_GT((poses[0].position() - Eigen::Vector2d(10.0, 10.0)).norm(), 0.8);
+}
+
 TEST(IsotropicRun, UncoveredFractionNeverIncreases) {
   const Domain d{0, 0, 20, 16};
   const Grid g = make_grid(d, 0.1);
@@ -329,8 +391,8 @@ TEST(IsotropicRun, UncoveredFractionNeverIncreases) {
   const double dt = 0.05;
   const double E0 = team.global_map().uncovered_fraction();
   double E = E0, travelled = 0.0;
-  // Two minutes: a robot at rest on its own symmetric coverage has no gradient and waits for the
-  // supervisor to send it on (about 50 s here), then the law takes it over.
+  // Two minutes: a robot at rest on its own symmetric coverage has no gradient and escapes to
+  // the nearest uncovered cell, then the law takes it over.
   for (int step = 0; step < 2400; ++step) {
     const double t = step * dt;
     team.step(poses, dt, 1);

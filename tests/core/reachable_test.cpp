@@ -1,9 +1,9 @@
 // The cells some footprint can reach from positions that keep a stand-off from obstacles.
+#include "core/reachable.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
-
-#include "core/reachable.hpp"
 
 namespace covsim {
 namespace {
