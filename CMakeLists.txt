@@ -65,6 +65,7 @@ add_library(covsim_core STATIC
   src/core/paper_controller.cpp
   src/core/rear_turn.cpp
   src/core/isotropic_controller.cpp
+  src/core/voronoi_controller.cpp
   src/core/uncovered_search.cpp
   src/core/reachable.cpp
   src/core/team.cpp

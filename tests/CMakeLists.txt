@@ -28,6 +28,7 @@ add_executable(covsim_unit_tests
   core/coverage_map_test.cpp
   core/coverage_law_test.cpp
   core/isotropic_test.cpp
+  core/voronoi_test.cpp
   core/visibility_test.cpp
   core/work_pool_test.cpp
   core/avoidance_test.cpp

@@ -12,6 +12,7 @@
 #include "core/safety.hpp"
 #include "core/sector.hpp"
 #include "core/unicycle.hpp"
+#include "core/voronoi_controller.hpp"
 #include "io/mesh_loader.hpp"
 #include "io/run_log.hpp"
 #include "world/bullet_world.hpp"
@@ -82,6 +83,19 @@ std::unique_ptr<Controller> make_controller(const Scene& s) {
     p.avoidance = s.avoidance;
     p.safe_mode = s.mode == ControlMode::safe;
     return std::make_unique<LawnmowerController>(p, s.robots.size());
+  }
+  if (s.controller == ControllerKind::voronoi) {
+    VoronoiParams p;
+    p.sensing = s.sensing;
+    p.obstacles = s.obstacles;
+    p.avoidance = s.avoidance;
+    p.safe_mode = s.mode == ControlMode::safe;
+    p.cruise_speed = s.supervisor.cruise_speed;
+    p.heading_gain = s.supervisor.heading_gain;
+    p.turn_rate = s.supervisor.turn_rate;
+    p.obstacle_clearance = s.supervisor.obstacle_clearance;
+    p.min_region_area = s.supervisor.min_region_area;
+    return std::make_unique<VoronoiController>(p, s.robots.size());
   }
   PaperControllerParams p;
   p.coverage = s.coverage;

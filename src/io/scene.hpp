@@ -29,7 +29,7 @@ class SceneError : public std::runtime_error {
 enum class ControlMode { paper, safe };
 enum class WorldKind { kinematic, bullet };
 /// The scene's controller (the `controller:` key): the paper's, or one of two baselines.
-enum class ControllerKind { paper, isotropic, lawnmower };
+enum class ControllerKind { paper, isotropic, lawnmower, voronoi };
 const char* to_string(ControllerKind c);
 /// How avoidance.k_i was given: `paper` (k_i_margin x bound (27a)), `tight` (k_i_margin x the
 /// tight bound, tight_backing_speed_bound), or a number.

@@ -124,8 +124,9 @@ std::vector<Key> make_keys() {
        "",
        "paper: law (11), the switching strategy and the supervisor; isotropic: the same on a "
        "disk footprint of the cone's area (baseline); lawnmower: boustrophedon lanes split "
-       "among the robots (baseline)",
-       {"paper", "isotropic", "lawnmower"},
+       "among the robots (baseline); voronoi: each robot to the centroid of its Voronoi cell "
+       "weighted by the coverage still missing, max(0, C* - Q) (baseline)",
+       {"paper", "isotropic", "lawnmower", "voronoi"},
        COVSIM_ENUM(controller, ControllerKind)},
       {"world",
        Kind::choice,
@@ -987,6 +988,8 @@ const char* to_string(ControllerKind c) {
       return "isotropic";
     case ControllerKind::lawnmower:
       return "lawnmower";
+    case ControllerKind::voronoi:
+      return "voronoi";
   }
   return "paper";
 }

@@ -39,12 +39,13 @@ class Fixed : public ExternalController {
 };
 
 // Every controller covers: E never rises and falls on the small scene, and the baselines run
-// without a supervisor (lawnmower) or with the paper's (isotropic).
+// without a supervisor (lawnmower, voronoi) or with the paper's (isotropic).
 TEST(Controllers, EveryControllerRunsAndCovers) {
-  for (const char* name : {"paper", "isotropic", "lawnmower"}) {
+  for (const char* name : {"paper", "isotropic", "lawnmower", "voronoi"}) {
     Simulation sim(small({{"controller", name}, {"time.duration", "20"}}), 1);
     EXPECT_EQ(sim.controller().name(), name);
-    EXPECT_EQ(sim.supervisor() == nullptr, std::string(name) == "lawnmower") << name;
+    const bool alone = std::string(name) == "lawnmower" || std::string(name) == "voronoi";
+    EXPECT_EQ(sim.supervisor() == nullptr, alone) << name;
     double previous = sim.global_error();
     for (int k = 0; k < 2000; ++k) {
       sim.step();

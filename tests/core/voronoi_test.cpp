@@ -1,0 +1,127 @@
+// The Voronoi baseline: the weighted centroids of the robots' cells, the goal projected onto
+// the uncovered set, and the drive that looks at it.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+
+#include "core/voronoi_controller.hpp"
+
+namespace covsim {
+namespace {
+
+CoverageMap map_of(const Grid& g, double c_star = 0.7) {
+  auto mask = std::make_shared<const std::vector<std::uint8_t>>(domain_mask(g, {}));
+  return CoverageMap(g, mask, c_star, CoverageMap::Tracking::coverage_only);
+}
+
+// Adds 1 (over C*) to Q where `covered` says so.
+template <class F>
+void cover(CoverageMap& m, F covered) {
+  const Grid& g = m.grid();
+  FootprintPatch p;
+  for (int iy = 0; iy < g.ny; ++iy) {
+    p.iy.push_back(iy);
+    p.ix0.push_back(0);
+    p.count.push_back(g.nx);
+    p.offset.push_back(static_cast<int>(p.dq.size()));
+    for (int ix = 0; ix < g.nx; ++ix)
+      p.dq.push_back(covered(g.centre_x(ix), g.centre_y(iy)) ? 1.0f : 0.0f);
+  }
+  m.deposit(p);
+}
+
+TEST(WeightedCentroids, AreTheCentroidsOfTheHalvesOfAUniformSquare) {
+  const Grid g = make_grid(Domain{0, 0, 10, 10}, 0.05);
+  const CoverageMap m = map_of(g);
+  // The cells split at x = 4, the bisector of the two robots: [0, 4] and [4, 10].
+  const auto c = weighted_centroids(m, {{3.0, 5.0, 0.0}, {5.0, 5.0, 2.0}});
+  ASSERT_TRUE(c[0] && c[1]);
+  EXPECT_NEAR(c[0]->x(), 2.0, 1e-9);
+  EXPECT_NEAR(c[0]->y(), 5.0, 1e-9);
+  EXPECT_NEAR(c[1]->x(), 7.0, 1e-9);
+  EXPECT_NEAR(c[1]->y(), 5.0, 1e-9);
+  // Side by side along y: the lower and upper halves.
+  const auto d = weighted_centroids(m, {{5.0, 2.0, 0.0}, {5.0, 8.0, 0.0}});
+  EXPECT_NEAR(d[0]->y(), 2.5, 1e-9);
+  EXPECT_NEAR(d[1]->y(), 7.5, 1e-9);
+}
+
+TEST(WeightedCentroids, WeighByTheCoverageStillMissing) {
+  const Grid g = make_grid(Domain{0, 0, 10, 10}, 0.05);
+  CoverageMap m = map_of(g);
+  // The left robot's half is covered where x < 2: its mass is [2, 4] x [0, 10].
+  cover(m, [](double x, double) { return x < 2.0; });
+  auto c = weighted_centroids(m, {{3.0, 5.0, 0.0}, {5.0, 5.0, 0.0}});
+  EXPECT_NEAR(c[0]->x(), 3.0, 1e-9);
+  EXPECT_NEAR(c[1]->x(), 7.0, 1e-9);
+  // Its whole half covered: no centroid.
+  cover(m, [](double x, double) { return x < 4.0; });
+  c = weighted_centroids(m, {{3.0, 5.0, 0.0}, {5.0, 5.0, 0.0}});
+  EXPECT_FALSE(c[0].has_value());
+  EXPECT_TRUE(c[1].has_value());
+}
+
+TEST(LookAt, StopsShortOfTheGoalFacingIt) {
+  const Eigen::Vector2d goal(10.0, 0.0);
+  // Far and ahead: full speed on.
+  Command c = look_at({0.0, 0.0, 0.0}, goal, 3.0, 1.0, 2.0);
+  EXPECT_DOUBLE_EQ(c.u, 1.0);
+  EXPECT_DOUBLE_EQ(c.omega, 0.0);
+  // At the distance: it stays.
+  c = look_at({7.0, 0.0, 0.0}, goal, 3.0, 1.0, 2.0);
+  EXPECT_NEAR(c.u, 0.0, 1e-12);
+  // Too near with the goal ahead: it backs; with the goal behind, it drives away and turns.
+  EXPECT_LT(look_at({9.0, 0.0, 0.0}, goal, 3.0, 1.0, 2.0).u, 0.0);
+  c = look_at({9.0, 0.0, kPi}, goal, 3.0, 1.0, 2.0);
+  EXPECT_GT(c.u, 0.0);
+  EXPECT_NE(c.omega, 0.0);
+  // Far and behind: it turns on the spot.
+  c = look_at({0.0, 0.0, kPi}, goal, 3.0, 1.0, 2.0);
+  EXPECT_EQ(c.u, 0.0);
+  EXPECT_NEAR(std::abs(c.omega), 2.0 * kPi, 1e-12);
+}
+
+// What the controller aims at after its first computation on `m`.
+std::vector<std::optional<Eigen::Vector2d>> goals_on(const CoverageMap& m,
+                                                     const std::vector<Pose>& poses) {
+  VoronoiController c(VoronoiParams{}, poses.size());
+  const std::vector<bool> progressing(poses.size(), true);
+  const std::vector<Obstacle> obstacles;
+  TeamView tv;
+  tv.poses = &poses;
+  tv.global = &m;
+  tv.obstacles = &obstacles;
+  tv.touches = &progressing;
+  tv.progressing = &progressing;
+  c.begin_step(tv);
+  std::vector<std::optional<Eigen::Vector2d>> out;
+  for (std::size_t i = 0; i < poses.size(); ++i) out.push_back(c.goal(i));
+  return out;
+}
+
+TEST(VoronoiController, AimsAtItsCellsCentroidOnUncoveredGround) {
+  const Grid g = make_grid(Domain{0, 0, 10, 10}, 0.05);
+  CoverageMap m = map_of(g);
+  auto goals = goals_on(m, {{3.0, 5.0, 0.0}, {5.0, 5.0, 0.0}});
+  EXPECT_NEAR((*goals[0] - Eigen::Vector2d(2.0, 5.0)).norm(), 0.0, 0.05);
+  EXPECT_NEAR((*goals[1] - Eigen::Vector2d(7.0, 5.0)).norm(), 0.0, 0.05);
+  // The left half covered but for a band round its edge: the centroid (2, 5) is covered ground,
+  // the goal the nearest uncovered cell of the robot's own cell.
+  cover(m, [](double x, double y) { return x > 0.5 && x < 3.5 && y > 0.5 && y < 9.5; });
+  goals = goals_on(m, {{3.0, 5.0, 0.0}, {5.0, 5.0, 0.0}});
+  ASSERT_TRUE(goals[0].has_value());
+  EXPECT_LT(m.at(static_cast<int>(goals[0]->x() / g.h), static_cast<int>(goals[0]->y() / g.h)),
+            0.7f);
+  EXPECT_LT(goals[0]->x(), 4.0);  // in its own cell: the band at x in [3.5, 4]
+  EXPECT_NEAR(goals[0]->x(), 3.525, 1e-9);
+  EXPECT_NEAR(goals[0]->y(), 5.025, 0.05);
+  // Nothing left in its cell: the nearest uncovered cell of D, in the other robot's cell.
+  cover(m, [](double x, double) { return x < 4.0; });
+  goals = goals_on(m, {{3.0, 5.0, 0.0}, {5.0, 5.0, 0.0}});
+  ASSERT_TRUE(goals[0].has_value());
+  EXPECT_NEAR(goals[0]->x(), 4.025, 1e-9);
+}
+
+}  // namespace
+}  // namespace covsim
