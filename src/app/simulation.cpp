@@ -86,6 +86,7 @@ std::unique_ptr<Controller> make_controller(const Scene& s) {
   }
   if (s.controller == ControllerKind::voronoi) {
     VoronoiParams p;
+    p.domain = s.domain;
     p.sensing = s.sensing;
     p.obstacles = s.obstacles;
     p.avoidance = s.avoidance;
@@ -94,6 +95,8 @@ std::unique_ptr<Controller> make_controller(const Scene& s) {
     p.heading_gain = s.supervisor.heading_gain;
     p.turn_rate = s.supervisor.turn_rate;
     p.obstacle_clearance = s.supervisor.obstacle_clearance;
+    p.edge_clearance = s.supervisor.edge_clearance;
+    p.arrive_tolerance = s.supervisor.arrive_tolerance;
     p.min_region_area = s.supervisor.min_region_area;
     return std::make_unique<VoronoiController>(p, s.robots.size());
   }

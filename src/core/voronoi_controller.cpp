@@ -45,22 +45,33 @@ std::vector<std::optional<Eigen::Vector2d>> weighted_centroids(const CoverageMap
   return out;
 }
 
-Command look_at(const Pose& q, const Eigen::Vector2d& goal, double distance, double speed,
-                double gain) {
-  const Eigen::Vector2d to = goal - q.position();
-  const double error = wrap_angle(std::atan2(to.y(), to.x()) - q.theta);
-  const double e = to.norm() - distance;
-  const double c = std::cos(error);
-  const double u = e > 0.0 ? std::min(speed, e) * std::max(0.0, c) : std::max(-speed, e) * c;
-  return {u, gain * error};
+std::optional<Eigen::Vector2d> viewpoint(const Domain& d, const std::vector<Obstacle>& obstacles,
+                                         const Eigen::Vector2d& goal, const Eigen::Vector2d& from,
+                                         double distance, double margin, double clearance) {
+  auto feasible = [&](const Eigen::Vector2d& w) {
+    if (w.x() < d.xmin + margin || w.x() > d.xmax - margin || w.y() < d.ymin + margin ||
+        w.y() > d.ymax - margin)
+      return false;
+    for (const Obstacle& o : obstacles)
+      if ((w - o.centre).norm() - o.radius < clearance) return false;
+    return true;
+  };
+  const Eigen::Vector2d back = from - goal;
+  const double a0 = back.squaredNorm() > 0.0 ? std::atan2(back.y(), back.x()) : 0.0;
+  constexpr int kDirections = 24;
+  for (const double reach : {distance, 1.5 * distance}) {
+    for (int k = 0; k < kDirections; ++k) {
+      const int step = (k + 1) / 2 * (k % 2 == 0 ? 1 : -1);
+      const double a = a0 + 2.0 * kPi * step / kDirections;
+      const Eigen::Vector2d w = goal + reach * Eigen::Vector2d(std::cos(a), std::sin(a));
+      if (feasible(w)) return w;
+    }
+  }
+  return std::nullopt;
 }
 
 VoronoiController::VoronoiController(const VoronoiParams& p, std::size_t robots)
-    : p_(p),
-      goals_(robots),
-      fallback_(robots, false),
-      search_(1),
-      rear_turns_(robots) {}
+    : p_(p), goals_(robots), fallback_(robots, false), search_(1), rear_turns_(robots) {}
 
 void VoronoiController::begin_step(const TeamView& team) {
   if (team.t < next_at_ - 1e-9) return;
@@ -68,8 +79,8 @@ void VoronoiController::begin_step(const TeamView& team) {
   const CoverageMap& global = *team.global;
   const Grid& g = global.grid();
   if (!search_sized_) {
-    search_ = UncoveredSearch(
-        static_cast<std::size_t>(std::ceil(p_.min_region_area / g.cell_area())));
+    search_ =
+        UncoveredSearch(static_cast<std::size_t>(std::ceil(p_.min_region_area / g.cell_area())));
     search_sized_ = true;
   }
   const std::vector<Pose>& poses = *team.poses;
@@ -92,17 +103,35 @@ void VoronoiController::begin_step(const TeamView& team) {
     // missing): as Breitenmoser et al. project the centroid of a non-convex cell onto the cell,
     // the goal is the uncovered cell of its own cell nearest to the centroid.
     std::optional<std::size_t> k;
-    if (centroids[i]) {
+    if (centroids[i])
       k = search_.nearest(*centroids[i],
                           [&](std::size_t c) { return nearest_robot(centre(c)) == i; });
-    } else {
-      // Cortes et al.'s robot with no mass in its cell stays where it is, idle for good on a
-      // map being covered: it goes to the nearest uncovered cell instead, and its cell follows.
-      k = search_.nearest(poses[i].position(), [](std::size_t) { return true; });
-    }
-    fallback_[i] = !centroids[i];
+    // Cortes et al.'s robot with no mass in its cell stays where it is, idle for good on a map
+    // being covered; so would one whose cell holds only specks below min_region_area: it goes
+    // to the nearest uncovered cell of D instead, and its cell follows it.
+    fallback_[i] = !k;
+    if (!k) k = search_.nearest(poses[i].position(), [](std::size_t) { return true; });
     goals_[i] = k ? std::optional<Eigen::Vector2d>(centre(*k)) : std::nullopt;
   }
+}
+
+Eigen::Vector2d VoronoiController::slide(const Eigen::Vector2d& at, Eigen::Vector2d dir) const {
+  // Within obstacle_clearance of an obstacle a robot goes round it, as a bug algorithm follows
+  // a boundary (Breitenmoser et al. use TangentBug): the part of its way towards the obstacle
+  // is dropped. Without this a robot whose way passes beside an obstacle stops at the barrier
+  // r off its surface, where the obstacles' rule cuts u to nothing, for good.
+  const double length = dir.norm();
+  for (const Obstacle& o : p_.obstacles) {
+    const Eigen::Vector2d n = (o.centre - at).normalized();
+    if ((o.centre - at).norm() - o.radius >= p_.obstacle_clearance) continue;
+    const double in = dir.dot(n);
+    if (in <= 0.0) continue;
+    dir -= in * n;
+    // Straight at it: round it to the left.
+    if (!(dir.squaredNorm() > 1e-12 * length * length)) dir = Eigen::Vector2d(-n.y(), n.x());
+  }
+  const double left = dir.norm();
+  return left > 0.0 ? dir * (length / left) : dir;
 }
 
 ControlOutput VoronoiController::command(const RobotView& v) {
@@ -114,14 +143,21 @@ ControlOutput VoronoiController::command(const RobotView& v) {
   Command nominal;
   if (goals_[i]) {
     // It looks at its goal from the middle of its cone's range, where the cone is 2 (R / 2)
-    // tan(alpha) wide (3.5 m for the paper's); round an obstacle on the way as the
-    // supervisor's legs do.
-    const double view = 0.5 * p_.sensing.R;
-    const Eigen::Vector2d aim =
-        via_point(q.position(), *goals_[i], p_.obstacles, p_.obstacle_clearance);
-    nominal = aim == *goals_[i]
-                  ? look_at(q, aim, view, p_.cruise_speed, p_.heading_gain)
-                  : go_to(q, aim, p_.cruise_speed, p_.heading_gain);
+    // tan(alpha) wide (3.5 m for the paper's), and goes round an obstacle on its way there as
+    // the supervisor's legs do; with no viewpoint it drives at the goal, its cone ahead.
+    const Eigen::Vector2d& g = *goals_[i];
+    const std::optional<Eigen::Vector2d> w =
+        viewpoint(p_.domain, p_.obstacles, g, q.position(), 0.5 * p_.sensing.R, p_.edge_clearance,
+                  p_.obstacle_clearance);
+    const Eigen::Vector2d to = w ? *w : g;
+    if (w && (*w - q.position()).norm() <= p_.arrive_tolerance) {
+      const Eigen::Vector2d ahead = g - q.position();
+      nominal = {0.0, p_.heading_gain * wrap_angle(std::atan2(ahead.y(), ahead.x()) - q.theta)};
+    } else {
+      const Eigen::Vector2d at = q.position();
+      const Eigen::Vector2d aim = via_point(at, to, p_.obstacles, p_.obstacle_clearance);
+      nominal = go_to(q, at + slide(at, aim - at), p_.cruise_speed, p_.heading_gain);
+    }
   }
   StrategyResult sr = switching_strategy(p_.avoidance, q, nominal, *v.neighbours, *v.rear,
                                          p_.turn_rate, rear_turns_.committed(i));

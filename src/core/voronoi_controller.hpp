@@ -19,6 +19,7 @@
 namespace covsim {
 
 struct VoronoiParams {
+  Domain domain;
   SensingParams sensing;
   std::vector<Obstacle> obstacles;
   AvoidanceParams avoidance;
@@ -26,8 +27,10 @@ struct VoronoiParams {
   double cruise_speed = 1.0;        ///< m/s
   double heading_gain = 2.0;        ///< 1/s
   double turn_rate = 1.0;           ///< rad/s, the rear rule's turn
-  double obstacle_clearance = 3.5;  ///< m from an obstacle's surface, the detour round it
-  double min_region_area = 0.05;  ///< m^2; smaller uncovered patches are not aimed at
+  double obstacle_clearance = 3.5;  ///< m from an obstacle's surface: viewpoints, detours
+  double edge_clearance = 1.0;      ///< m: viewpoints at least this far inside D
+  double arrive_tolerance = 0.25;   ///< m: at its viewpoint, it turns to face the goal
+  double min_region_area = 0.05;    ///< m^2; smaller uncovered patches are not aimed at
   /// s between two computations of the cells and their centroids (Lloyd's step is a discrete
   /// one; a pass over D every step would cost more than the rest of the step).
   double period = 0.1;
@@ -38,12 +41,13 @@ struct VoronoiParams {
 std::vector<std::optional<Eigen::Vector2d>> weighted_centroids(const CoverageMap& map,
                                                                const std::vector<Pose>& poses);
 
-/// Go-to-goal that stops `distance` short of `goal` facing it, so that a forward cone sees it:
-/// e = |goal - q| - distance; u = min(speed, e) cos(error) when e > 0 (turning on the spot
-/// while the goal is behind), else max(-speed, e) cos(error), which backs away from a goal
-/// ahead and drives away from one behind; omega = gain error.
-Command look_at(const Pose& q, const Eigen::Vector2d& goal, double distance, double speed,
-                double gain);
+/// Where a forward cone sees `goal` from: the point at `distance` from it nearest to `from`
+/// (24 directions, nearest first) that lies at least `margin` inside D and `clearance` off every
+/// obstacle surface; then the same at 1.5 `distance` (one at the edge of D or next to an
+/// obstacle may have none nearer); none if neither has one.
+std::optional<Eigen::Vector2d> viewpoint(const Domain& d, const std::vector<Obstacle>& obstacles,
+                                         const Eigen::Vector2d& goal, const Eigen::Vector2d& from,
+                                         double distance, double margin, double clearance);
 
 class VoronoiController : public Controller {
  public:
@@ -59,9 +63,14 @@ class VoronoiController : public Controller {
   std::optional<Eigen::Vector2d> goal(std::size_t i) const { return goals_[i]; }
 
  private:
+  /// The way `dir` from `at`, less its parts towards obstacles within obstacle_clearance; of
+  /// the same length.
+  Eigen::Vector2d slide(const Eigen::Vector2d& at, Eigen::Vector2d dir) const;
+
   VoronoiParams p_;
   std::vector<std::optional<Eigen::Vector2d>> goals_;
-  std::vector<bool> fallback_;  ///< its cell has no uncovered mass: goal is the nearest cell
+  /// Its cell has no uncovered region to aim at: its goal is the nearest uncovered cell of D.
+  std::vector<bool> fallback_;
   double next_at_ = 0.0;
   UncoveredSearch search_;
   bool search_sized_ = false;

@@ -1,5 +1,5 @@
 // The Voronoi baseline: the weighted centroids of the robots' cells, the goal projected onto
-// the uncovered set, and the drive that looks at it.
+// the uncovered set, and where the cone sees it from.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -62,24 +62,26 @@ TEST(WeightedCentroids, WeighByTheCoverageStillMissing) {
   EXPECT_TRUE(c[1].has_value());
 }
 
-TEST(LookAt, StopsShortOfTheGoalFacingIt) {
-  const Eigen::Vector2d goal(10.0, 0.0);
-  // Far and ahead: full speed on.
-  Command c = look_at({0.0, 0.0, 0.0}, goal, 3.0, 1.0, 2.0);
-  EXPECT_DOUBLE_EQ(c.u, 1.0);
-  EXPECT_DOUBLE_EQ(c.omega, 0.0);
-  // At the distance: it stays.
-  c = look_at({7.0, 0.0, 0.0}, goal, 3.0, 1.0, 2.0);
-  EXPECT_NEAR(c.u, 0.0, 1e-12);
-  // Too near with the goal ahead: it backs; with the goal behind, it drives away and turns.
-  EXPECT_LT(look_at({9.0, 0.0, 0.0}, goal, 3.0, 1.0, 2.0).u, 0.0);
-  c = look_at({9.0, 0.0, kPi}, goal, 3.0, 1.0, 2.0);
-  EXPECT_GT(c.u, 0.0);
-  EXPECT_NE(c.omega, 0.0);
-  // Far and behind: it turns on the spot.
-  c = look_at({0.0, 0.0, kPi}, goal, 3.0, 1.0, 2.0);
-  EXPECT_EQ(c.u, 0.0);
-  EXPECT_NEAR(std::abs(c.omega), 2.0 * kPi, 1e-12);
+TEST(Viewpoint, SeesTheGoalFromInsideDAndOffTheObstacles) {
+  const Domain d{0, 0, 20, 20};
+  // In the open: the point at the distance on the line to the robot.
+  auto w = viewpoint(d, {}, {10.0, 10.0}, {0.0, 10.0}, 3.0, 1.0, 3.5);
+  ASSERT_TRUE(w.has_value());
+  EXPECT_NEAR((*w - Eigen::Vector2d(7.0, 10.0)).norm(), 0.0, 1e-12);
+  // A goal on D's edge, the robot beside it along the edge: not from outside D nor within the
+  // margin, but from inside, still at the distance.
+  w = viewpoint(d, {}, {0.025, 10.0}, {0.4, 9.0}, 3.0, 1.0, 3.5);
+  ASSERT_TRUE(w.has_value());
+  EXPECT_GE(w->x(), 1.0);
+  EXPECT_NEAR((*w - Eigen::Vector2d(0.025, 10.0)).norm(), 3.0, 1e-12);
+  // A goal on an obstacle's surface: nothing at 3 m keeps 3.5 m off it, so from 4.5 m.
+  const std::vector<Obstacle> o{{{10.0, 10.0}, 1.0, 1.0}};
+  w = viewpoint(d, o, {11.0, 10.0}, {18.0, 10.0}, 3.0, 1.0, 3.5);
+  ASSERT_TRUE(w.has_value());
+  EXPECT_NEAR((*w - Eigen::Vector2d(11.0, 10.0)).norm(), 4.5, 1e-12);
+  EXPECT_GE((*w - o[0].centre).norm() - 1.0, 3.5);
+  // Nowhere in a D too small for the margin.
+  EXPECT_FALSE(viewpoint(Domain{0, 0, 1.5, 1.5}, {}, {0.7, 0.7}, {0.2, 0.2}, 3.0, 1.0, 3.5));
 }
 
 // What the controller aims at after its first computation on `m`.
