@@ -72,8 +72,17 @@ Command IsotropicController::coverage_command_of(const RobotView& v) {
     if (stuck) given_up_[v.id].push_back(*e.target);
     if (covered || stuck || dist < 0.5 * rho0_) e.target.reset();
   }
+  // A robot whose law pulls it at an obstacle's barrier, towards cells at its disk's rim that
+  // the stand-off keeps there, has a gradient but no motion: it counts as stopped once it has
+  // kept within half a metre for the supervisor's window.
+  if (!e.anchor || (at - *e.anchor).norm() > 0.5 || e.target) {
+    e.anchor = at;
+    e.anchor_time = v.t;
+  }
+  const bool wedged = v.t - e.anchor_time >= p_.supervisor.window;
   const bool vanished = p_.coverage.k_u * std::hypot(v.sums->a1, v.sums->a2) < kVanishingSpeed;
-  if (!e.target && vanished && global_ != nullptr) {
+  if (!e.target && (vanished || wedged) && global_ != nullptr) {
+    e.anchor_time = v.t;
     const Grid& g = global_->grid();
     const std::vector<Eigen::Vector2d>& skip = given_up_[v.id];
     search_.begin(*global_);

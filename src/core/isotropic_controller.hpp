@@ -48,15 +48,19 @@ class IsotropicController : public PaperController {
 
  private:
   /// H&S's rule for a vanishing gradient: a robot whose law would move it slower than
-  /// kVanishingSpeed is driven to the nearest uncovered cell of the global map that lies
-  /// outside its disk and that a disk held r from the obstacles can reach, until that cell is
-  /// within half the disk's radius (where S is over half its peak) or covered; then the law.
+  /// kVanishingSpeed, or that has not moved for the supervisor's window, is driven to the
+  /// nearest uncovered cell of the global map that lies outside its disk and that a disk held
+  /// r from the obstacles can bring within half its radius, until that cell is within half
+  /// the disk's radius (where S is over half its peak) or covered, or it gives up as the
+  /// supervisor's legs do; then the law.
   Command coverage_command_of(const RobotView& v) override;
 
   struct Escape {
     std::optional<Eigen::Vector2d> target;
-    double best_distance = 0.0;  ///< m, the nearest it came
-    double best_time = 0.0;      ///< s, when it came nearer by give_up_progress last
+    double best_distance = 0.0;             ///< m, the nearest it came
+    double best_time = 0.0;                 ///< s, when it came nearer by give_up_progress last
+    std::optional<Eigen::Vector2d> anchor;  ///< where it was when it last moved 0.5 m
+    double anchor_time = 0.0;               ///< s, when it was there
   };
 
   PaperControllerParams p_;

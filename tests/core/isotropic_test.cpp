@@ -374,6 +374,57 @@ TEST(IsotropicController, LeavesAZeroGradientForTheNearestUncoveredCell) {
   EXPECT_GT((poses[0].position() - Eigen::Vector2d(10.0, 10.0)).norm(), 0.8);
 }
 
+TEST(IsotropicController, ARobotHeldInPlaceEscapesAfterTheWindow) {
+  // Its gradient pulls it on (uncovered area ahead) but it does not move, as at an obstacle's
+  // barrier: for the supervisor's window it keeps to the law, then it escapes.
+  const Grid g = make_grid(Domain{0, 0, 20, 20}, 0.05);
+  const CoverageMap map = covered_where(g, [](double x, double) { return x < 10.5; });
+  PaperControllerParams p;
+  p.coverage = kCoverage;
+  p.sensing = kDisk;
+  p.domain = Domain{0, 0, 20, 20};
+  p.supervisor.enabled = false;  // E stands still too: its stall test would send the robot on
+  IsotropicController c(p, 1);
+  const Pose q{10.0, 10.0, 0.0};
+  CoverageMap own = map;
+  FootprintPatch patch;
+  const FootprintSums sums = footprint_pass(kDisk, kCoverage, q, 0.1, own, &map, patch);
+  const std::vector<Pose> poses{q};
+  const std::vector<bool> touches{true};
+  const std::vector<Obstacle> obstacles;
+  const std::vector<Neighbour> neighbours;
+  const std::vector<RearReading> rear;
+  const Command law = isotropic_command(kCoverage, sums, disk_radius(kDisk));
+  ASSERT_GT(law.u, 0.05);
+  for (int step = 0; step <= 101; ++step) {
+    TeamView tv;
+    tv.t = step * 0.1;
+    tv.dt = 0.1;
+    tv.poses = &poses;
+    tv.global = &map;
+    tv.obstacles = &obstacles;
+    tv.touches = &touches;
+    tv.progressing = &touches;
+    c.begin_step(tv);
+    RobotView v;
+    v.t = tv.t;
+    v.dt = 0.1;
+    v.pose = q;
+    v.own_map = &map;
+    v.sums = &sums;
+    v.footprint = &patch;
+    v.neighbours = &neighbours;
+    v.rear = &rear;
+    const ControlOutput out = c.command(v);
+    if (tv.t < p.supervisor.window - 1e-9) {
+      EXPECT_EQ(out.cmd.u, law.u) << tv.t;
+      EXPECT_FALSE(c.escape_target(0).has_value()) << tv.t;
+    }
+  }
+  ASSERT_TRUE(c.escape_target(0).has_value());
+  EXPECT_GE((*c.escape_target(0) - q.position()).norm(), disk_radius(kDisk));
+}
+
 TEST(IsotropicRun, UncoveredFractionNeverIncreases) {
   const Domain d{0, 0, 20, 16};
   const Grid g = make_grid(d, 0.1);
