@@ -47,7 +47,10 @@ class IsotropicController : public PaperController {
   std::optional<Eigen::Vector2d> escape_target(std::size_t i) const { return escape_[i].target; }
 
  private:
-  /// H&S's rule for a vanishing gradient: a robot whose law would move it slower than
+  /// The way off a vanishing gradient. H&S, as their follow-ups describe it, switch an agent
+  /// whose coverage law has come to rest before D is covered to a linear feedback towards a
+  /// point with Q < C*; which point is left open (the paper's text was not at hand here), and
+  /// the standard choice is taken, the nearest. Here: a robot whose law would move it slower than
   /// kVanishingSpeed, or that has not moved for the supervisor's window, is driven to the
   /// nearest uncovered cell of the global map that lies outside its disk and that a disk held
   /// r from the obstacles can bring within half its radius, until that cell is within half
