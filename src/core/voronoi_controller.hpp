@@ -1,0 +1,80 @@
+// The Voronoi baseline: coverage inside each robot's Voronoi cell as in J. Cortes, S. Martinez,
+// T. Karatas and F. Bullo, "Coverage control for mobile sensing networks", IEEE Trans. Robotics
+// and Automation 20(2), 2004: each robot moves to the centroid of its cell (Lloyd's step),
+// here weighted by the density still to cover, phi = max(0, C* - Q) of the global map, so the
+// centroids follow the uncovered area as it shrinks. The robots keep the scene's cone and
+// avoid each other and the obstacles by the paper's switching strategy with its rear rule.
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <vector>
+
+#include "core/avoidance.hpp"
+#include "core/controller.hpp"
+#include "core/rear_turn.hpp"
+#include "core/sensing.hpp"
+#include "core/uncovered_search.hpp"
+
+namespace covsim {
+
+struct VoronoiParams {
+  Domain domain;
+  SensingParams sensing;
+  std::vector<Obstacle> obstacles;
+  AvoidanceParams avoidance;
+  bool safe_mode = false;
+  double cruise_speed = 1.0;        ///< m/s
+  double heading_gain = 2.0;        ///< 1/s
+  double turn_rate = 1.0;           ///< rad/s, the rear rule's turn
+  double obstacle_clearance = 3.5;  ///< m from an obstacle's surface: viewpoints, detours
+  double edge_clearance = 1.0;      ///< m: viewpoints at least this far inside D
+  double arrive_tolerance = 0.25;   ///< m: at its viewpoint, it turns to face the goal
+  double min_region_area = 0.05;    ///< m^2; smaller uncovered patches are not aimed at
+  /// s between two computations of the cells and their centroids (Lloyd's step is a discrete
+  /// one; a pass over D every step would cost more than the rest of the step).
+  double period = 0.1;
+};
+
+/// The centroid of each robot's Voronoi cell (the cells of D nearest to it, ties to the lower
+/// index) weighted by phi = max(0, C* - Q) of `map`; none for a cell without uncovered mass.
+std::vector<std::optional<Eigen::Vector2d>> weighted_centroids(const CoverageMap& map,
+                                                               const std::vector<Pose>& poses);
+
+/// Where a forward cone sees `goal` from: the point at `distance` from it nearest to `from`
+/// (24 directions, nearest first) that lies at least `margin` inside D and `clearance` off every
+/// obstacle surface; then the same at 1.5 `distance` (one at the edge of D or next to an
+/// obstacle may have none nearer); none if neither has one.
+std::optional<Eigen::Vector2d> viewpoint(const Domain& d, const std::vector<Obstacle>& obstacles,
+                                         const Eigen::Vector2d& goal, const Eigen::Vector2d& from,
+                                         double distance, double margin, double clearance);
+
+class VoronoiController : public Controller {
+ public:
+  VoronoiController(const VoronoiParams& p, std::size_t robots);
+
+  std::string name() const override { return "voronoi"; }
+  void begin_step(const TeamView& team) override;
+  ControlOutput command(const RobotView& view) override;
+
+  /// Robot i's goal as of the last computation: the uncovered cell of its Voronoi cell nearest
+  /// to the cell's weighted centroid (the centroid itself when that is uncovered), or the
+  /// nearest uncovered cell of D when its cell has none.
+  std::optional<Eigen::Vector2d> goal(std::size_t i) const { return goals_[i]; }
+
+ private:
+  /// The way `dir` from `at`, less its parts towards obstacles within obstacle_clearance; of
+  /// the same length.
+  Eigen::Vector2d slide(const Eigen::Vector2d& at, Eigen::Vector2d dir) const;
+
+  VoronoiParams p_;
+  std::vector<std::optional<Eigen::Vector2d>> goals_;
+  /// Its cell has no uncovered region to aim at: its goal is the nearest uncovered cell of D.
+  std::vector<bool> fallback_;
+  double next_at_ = 0.0;
+  UncoveredSearch search_;
+  bool search_sized_ = false;
+  RearTurnMemory rear_turns_;
+};
+
+}  // namespace covsim
