@@ -246,6 +246,7 @@ JsonObject summary_of(const Scene& s, const StepRecord& rec, double wall_s,
   safety.add("avoidance_steps", c.avoid_steps);
   safety.add("rear_blocks", c.rear_blocks);
   safety.add("infeasible_steps", c.safety_infeasible);
+  safety.add("capped_steps", c.safety_capped);
   JsonObject unmet;
   unmet.add("robot", c.infeasible_robot);
   unmet.add("obstacle", c.infeasible_obstacle);

@@ -462,6 +462,7 @@ void Simulation::actuate(std::size_t i, const Pose& q, const ControlOutput& out)
     c = f.cmd;
     rs.safety_modified = f.modified;
     if (f.modified) ++counters_.safety_interventions;
+    if (f.capped) ++counters_.safety_capped;
     if (!f.feasible) {
       ++counters_.safety_infeasible;
       counters_.infeasible_robot += f.infeasible_robot ? 1 : 0;

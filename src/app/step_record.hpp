@@ -40,6 +40,8 @@ struct RunCounters {
   std::int64_t speed_binds = 0;        ///< steps x robots where a wheel's top speed bound
   std::int64_t accel_binds = 0;        ///< steps x robots where an acceleration limit bound
   std::int64_t safety_infeasible = 0;  ///< steps x robots where no command met every barrier
+  /// Steps x robots where a barrier asked for more than the drive could give on its own.
+  std::int64_t safety_capped = 0;
   /// Of those, the steps where robot-pair, obstacle and arena barriers were among the unmet.
   std::int64_t infeasible_robot = 0, infeasible_obstacle = 0, infeasible_arena = 0;
   std::int64_t deadlocks = 0;      ///< times the safety layer's deadlock rule started

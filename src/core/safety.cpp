@@ -217,34 +217,41 @@ SafetyResult safety_filter(const SafetyParams& sp, const RobotProfile& profile,
   const BrakingBudget budget = braking_budget(profile, l);
   const HeadingArc turn = heading_arc(profile, in.q.theta, in.previous.omega, in.dt);
   std::vector<HalfPlane> cs = limits;
-  // Obstacles and the arena act on the axle, whose speed along any line is u times the
-  // cosine of the heading against it: a turn moves nothing, so turning in place beside them
-  // is always allowed (a barrier on a look-ahead point there would forbid the turn that
-  // takes a robot away), and the heading arc accounts for what the turn will do. Robot
-  // pairs act through the look-ahead points, so that two robots steer round each other (on
-  // the axles, a pair that meets head-on or side-on can only brake, and holds itself still):
-  // there the arc turns the point's whole velocity. Each robot of a pair takes half of the
-  // closing speed (both brake, so twice the deceleration).
+  // Every barrier that keeps the distances acts on the axle, whose speed along any line is u
+  // times the cosine of the heading against it: a turn moves nothing, so turning in place is
+  // always allowed, and the heading arc accounts for what the turn will do. Robot pairs
+  // share the closing speed: each takes half (both brake, so twice the deceleration).
+  // Pairs also get a steering barrier on their look-ahead points, l ahead of the axles and
+  // 2 l wider, which lets the filter steer two robots round each other (on the axles alone a
+  // pair that meets head-on or side-on can only brake, and holds itself still). It is not
+  // what keeps them apart: a robot that spins moves its point faster than the angular
+  // acceleration limit lets the filter undo, so where the steering barriers cannot be met
+  // with the others they are dropped for the step and the axles' barriers hold alone.
   const Eigen::Vector2d x = in.q.position();
   const Eigen::Vector2d p = x + l * Eigen::Vector2d(std::cos(in.q.theta), std::sin(in.q.theta));
+  std::vector<HalfPlane> steer;
   for (const Neighbour& nb : neighbours) {
+    const Eigen::Vector2d delta = nb.position - x;
+    const double dist = delta.norm();
+    if (!(dist > 0.0)) continue;
     if (nb.is_obstacle) {
-      const Eigen::Vector2d delta = nb.position - x;
-      const double dist = delta.norm();
-      if (!(dist > 0.0)) continue;
       const double g = dist - (sp.r + sp.margin + nb.radius);
       add_axle_barrier(cs, delta / dist, turn, closing_speed_bound(g, sp.gamma, budget.axle, in.dt),
                        HalfPlane::Kind::obstacle);
       continue;
     }
+    add_axle_barrier(
+        cs, delta / dist, turn,
+        0.5 * closing_speed_bound(dist - (sp.r + sp.margin), sp.gamma, 2.0 * budget.axle, in.dt),
+        HalfPlane::Kind::robot);
     const Eigen::Vector2d other =
         nb.position + l * Eigen::Vector2d(std::cos(nb.heading), std::sin(nb.heading));
-    const Eigen::Vector2d delta = other - p;
-    const double dist = delta.norm();
-    if (!(dist > 0.0)) continue;
-    const double g = dist - (sp.r + sp.margin + 2.0 * l);
-    add_point_barrier(cs, delta / dist, turn,
-                      0.5 * closing_speed_bound(g, sp.gamma, 2.0 * budget.point, in.dt));
+    const Eigen::Vector2d ahead = other - p;
+    const double apart = ahead.norm();
+    if (!(apart > 0.0)) continue;
+    add_point_barrier(steer, ahead / apart, turn,
+                      0.5 * closing_speed_bound(apart - (sp.r + sp.margin + 2.0 * l), sp.gamma,
+                                                2.0 * budget.point, in.dt));
   }
   if (in.arena) {
     const Domain& d = *in.arena;
@@ -261,22 +268,34 @@ SafetyResult safety_filter(const SafetyParams& sp, const RobotProfile& profile,
     }
   }
 
-  // Inside a barrier (it asks the gap opened), ask at most for what the limits can give: the
-  // drive opens the gap as fast as it can, and the barrier alone never makes the step
-  // infeasible (two barriers that squeeze the robot still can).
+  // A barrier that asks for more than the limits can give (inside it, the gap to open; or
+  // a turn or a slip the arc did not foresee, on its edge) asks for what they can give: the
+  // drive closes the gap as slowly, or opens it as fast, as it can, and one barrier alone
+  // never makes the step infeasible (two that squeeze the robot still can). The steering
+  // barriers are not cut: where the limits cannot meet them, they are dropped.
+  SafetyResult out;
   if (!profile.ideal) {
     const std::vector<std::pair<double, double>> box = corners(limits);
-    for (std::size_t k = limits.size(); k < cs.size() && !box.empty(); ++k) {
-      if (!(cs[k].b > 0.0)) continue;
+    auto cap = [&](HalfPlane& c) {
       double most = -std::numeric_limits<double>::infinity();
-      for (const auto& [u, s] : box) most = std::max(most, cs[k].gu * u + cs[k].gs * s);
-      cs[k].b = std::min(cs[k].b, most);
-    }
+      for (const auto& [u, s] : box) most = std::max(most, c.gu * u + c.gs * s);
+      if (c.b <= most) return false;
+      c.b = most;
+      return true;
+    };
+    for (std::size_t k = limits.size(); k < cs.size() && !box.empty(); ++k)
+      out.capped |= cap(cs[k]);
   }
 
   const Command wish = in.escape ? turned_right(in.nominal, l, in.escape_angle) : in.nominal;
-  SafetyResult out;
-  std::optional<std::pair<double, double>> y = nearest_feasible(cs, wish.u, l * wish.omega);
+  std::vector<HalfPlane> steered = cs;
+  steered.insert(steered.end(), steer.begin(), steer.end());
+  std::optional<std::pair<double, double>> y = nearest_feasible(steered, wish.u, l * wish.omega);
+  if (y) {
+    cs = std::move(steered);
+  } else {
+    y = nearest_feasible(cs, wish.u, l * wish.omega);
+  }
   if (!y) {
     // No command meets every barrier within the limits (a pair already inside its barrier,
     // squeezed from both sides, or closing faster than the motors can brake). Degrade: relax

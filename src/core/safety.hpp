@@ -63,6 +63,9 @@ struct SafetyResult {
   bool modified = false;  ///< the layer changed the command
   bool binding = false;   ///< a barrier is active at the command
   bool feasible = true;   ///< false: no command met every barrier within the limits
+  /// A barrier asked for more than the limits could give on its own, and was cut to what
+  /// they can give (the drive brakes, or opens the gap, as hard as it can).
+  bool capped = false;
   /// When infeasible, which kinds of barrier could not be met together (robot pairs,
   /// obstacles, the arena); the command then relaxes all barriers by the least common slack
   /// that the limits can meet: it restores separation as fast as the robot can.

@@ -67,8 +67,24 @@ std::pair<double, double> pair_rate(const Pose& q, const Command& c, const Neigh
   return {d.normalized().dot(c.u * e + l * c.omega * nn), d.norm() - (kSp.r + kSp.margin + 2 * l)};
 }
 
-// The pair barrier as the header states it, for robot `in` of profile p against robot n: the
-// look-ahead point closes at most half of closing_speed_bound, at the heading now and, while
+// The axle's pair barrier, which keeps the distance: the axle closes on n at most half of
+// closing_speed_bound, at the heading now and, while outside, over the turn's whole arc.
+bool meets_axle_pair_barrier(const RobotProfile& p, const SafetyInput& in, const Command& c,
+                             const Neighbour& n) {
+  const Eigen::Vector2d towards = (n.position - in.q.position()).normalized();
+  const double g = (n.position - in.q.position()).norm() - (kSp.r + kSp.margin);
+  const double bound =
+      0.5 * closing_speed_bound(g, kSp.gamma, 2.0 * braking_budget(p, kSp.lookahead).axle, in.dt);
+  const Eigen::Vector2d e(std::cos(in.q.theta), std::sin(in.q.theta));
+  if (e.dot(towards) * c.u > bound + 1e-9) return false;
+  if (!(bound > 0.0)) return true;
+  const auto [lo, hi] =
+      closing_range(heading_arc(p, in.q.theta, in.previous.omega, in.dt), towards);
+  return lo * c.u <= bound + 1e-9 && hi * c.u <= bound + 1e-9;
+}
+
+// The steering barrier as the header states it, for robot `in` of profile p against robot n:
+// the look-ahead point closes at most half of closing_speed_bound, at the heading now and, while
 // outside, at the turn's arc's ends and middle.
 bool meets_pair_barrier(const RobotProfile& p, const SafetyInput& in, const Command& c,
                         const Neighbour& n) {
@@ -184,7 +200,7 @@ TEST(Safety, BrakingTheTurnKeepsTheArcsEnd) {
 
 TEST(Safety, ResultMeetsEveryBarrierAndLimitAndIsTheNearestSuchCommand) {
   std::mt19937 rng(17);
-  int modified = 0, feasible = 0;
+  int modified = 0, feasible = 0, steering = 0;
   for (int n = 0; n < 400; ++n) {
     const Pose q{uniform(rng, -5, 5), uniform(rng, -5, 5), uniform(rng, -kPi, kPi)};
     std::vector<Neighbour> nbs;
@@ -200,21 +216,34 @@ TEST(Safety, ResultMeetsEveryBarrierAndLimitAndIsTheNearestSuchCommand) {
     in.previous = {uniform(rng, -1, 1), uniform(rng, -1, 1)};
     const RobotProfile& p = jackal();
     const SafetyResult r = safety_filter(kSp, p, in, nbs);
-    // Neighbours outside the barrier (the points are at most 2 l nearer than the centres):
-    // inside, the filter asks what the limits can give, the infeasible test's case.
-    if (!r.feasible) continue;
+    // Neighbours outside the barriers (the points are at most 2 l nearer than the centres);
+    // a barrier cut to what the limits can give is the infeasible test's case.
+    if (!r.feasible || r.capped) continue;
     ++feasible;
-    auto ok = [&](const Command& c) {
-      for (const Neighbour& nb : nbs) {
-        if (!meets_pair_barrier(p, in, c, nb)) return false;
-      }
+    auto within_limits = [&](const Command& c) {
       const DriveCommand d = drive_command(p, in.previous, c, in.dt);
       return std::abs(d.cmd.u - c.u) < 1e-9 && std::abs(d.cmd.omega - c.omega) < 1e-9;
     };
-    ASSERT_TRUE(ok(r.cmd)) << n << " u " << r.cmd.u << " w " << r.cmd.omega << " prev "
-                           << in.previous.u << " " << in.previous.omega << " nominal "
-                           << in.nominal.u << " " << in.nominal.omega;
-    // No command on a fine grid around it that is allowed is nearer to the wish.
+    auto hard = [&](const Command& c) {
+      for (const Neighbour& nb : nbs) {
+        if (!meets_axle_pair_barrier(p, in, c, nb)) return false;
+      }
+      return within_limits(c);
+    };
+    auto steered = [&](const Command& c) {
+      for (const Neighbour& nb : nbs) {
+        if (!meets_pair_barrier(p, in, c, nb)) return false;
+      }
+      return hard(c);
+    };
+    ASSERT_TRUE(hard(r.cmd)) << n << " u " << r.cmd.u << " w " << r.cmd.omega << " prev "
+                             << in.previous.u << " " << in.previous.omega << " nominal "
+                             << in.nominal.u << " " << in.nominal.omega;
+    // The steering barriers are kept where they can be met with the others.
+    const bool kept = steered(r.cmd);
+    steering += kept ? 1 : 0;
+    // No command on a fine grid around it that is allowed is nearer to the wish; none meets
+    // the steering barriers too where they were dropped.
     const double l = kSp.lookahead;
     auto cost = [&](const Command& c) {
       return std::pow(c.u - in.nominal.u, 2) + std::pow(l * (c.omega - in.nominal.omega), 2);
@@ -223,13 +252,17 @@ TEST(Safety, ResultMeetsEveryBarrierAndLimitAndIsTheNearestSuchCommand) {
     for (int a = -20; a <= 20; ++a) {
       for (int b = -20; b <= 20; ++b) {
         const Command c{in.previous.u + a * 0.01, in.previous.omega + b * 0.0125};
-        if (ok(c)) {
+        if (kept ? steered(c) : hard(c)) {
           ASSERT_GE(cost(c), best - 1e-9) << n;
+        }
+        if (!kept) {
+          ASSERT_FALSE(steered(c)) << n;
         }
       }
     }
     if (r.modified) ++modified;
   }
+  EXPECT_GT(steering, 300);
   EXPECT_GT(feasible, 300);
   EXPECT_GT(modified, 100);
 }
@@ -252,18 +285,33 @@ TEST(Safety, TheArenaKeepsTheBodyInsideD) {
   EXPECT_LT(closest, 2 * kSp.lookahead + kSp.margin + 0.05);
 }
 
-TEST(Safety, InfeasibleBarriersDegradeWithinTheLimitsAndSaySo) {
-  // Squeezed between two robots 3 m apart (inside both barriers) at full speed forward.
+TEST(Safety, ABarrierAsksAtMostWhatTheLimitsCanGive) {
+  // Between two robots 3 m apart (inside both barriers) at full speed forward: the one ahead
+  // asks for braking harder than the motors can, so it gets full braking; the one behind is
+  // left as the robot moves away from it.
   SafetyInput in = input({0, 0, 0}, {2.0, 0.0});
   in.previous = {2.0, 0.0};
   const SafetyResult r =
       safety_filter(kSp, jackal(), in, {robot_at({1.5, 0.0}), robot_at({-1.5, 0.0})});
+  EXPECT_TRUE(r.feasible);
+  EXPECT_TRUE(r.capped);
+  EXPECT_NEAR(r.cmd.u, 2.0 - jackal().max_linear_deceleration * 0.01, 1e-9);
+  // With the ideal profile nothing is cut: it has no limits.
+  EXPECT_FALSE(safety_filter(kSp, ideal(), in, {robot_at({1.5, 0.0})}).capped);
+}
+
+TEST(Safety, InfeasibleBarriersDegradeWithinTheLimitsAndSaySo) {
+  // Squeezed: the robot behind is so near that opening from it asks for more than the top
+  // speed, the one ahead for more than full braking. Both are cut to what the limits give,
+  // which no one command meets; they are relaxed by one common slack, which lands half way
+  // between full braking and the top speed of 2 m/s.
+  SafetyInput in = input({0, 0, 0}, {2.0, 0.0});
+  in.previous = {2.0, 0.0};
+  const SafetyResult r =
+      safety_filter(kSp, jackal(), in, {robot_at({1.5, 0.0}), robot_at({-0.9, 0.0})});
   EXPECT_FALSE(r.feasible);
   EXPECT_TRUE(r.infeasible_robot);
   EXPECT_FALSE(r.infeasible_obstacle);
-  // Each barrier alone asks for what the drive can give (braking fully, for the one ahead;
-  // the top speed of 2 m/s, for the one behind); together they are relaxed by one common
-  // slack, which lands half way between: u = 2 - 0.04 / 2.
   EXPECT_NEAR(r.cmd.u, 2.0 - 0.5 * jackal().max_linear_deceleration * 0.01, 1e-6);
   EXPECT_NEAR(r.cmd.omega, 0.0, 1e-9);
 }
