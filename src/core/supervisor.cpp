@@ -221,12 +221,12 @@ std::optional<Eigen::Vector2d> Supervisor::waypoint_for(
 }
 
 std::optional<Supervisor::Pick> Supervisor::pick_closest(
-    const CoverageMap& global, const Eigen::Vector2d& from, const std::vector<Obstacle>& obstacles,
-    const std::vector<Eigen::Vector2d>& taken) {
+    UncoveredSearch& search, const CoverageMap& global, const Eigen::Vector2d& from,
+    const std::vector<Obstacle>& obstacles, const std::vector<Eigen::Vector2d>& taken) {
   const Grid& g = global.grid();
   // Candidate cells nearest first (ties by index: deterministic); the first with a waypoint.
   std::optional<Pick> pick;
-  search_->nearest(from, [&](std::size_t k) {
+  search.nearest(from, [&](std::size_t k) {
     const int ix = static_cast<int>(k % static_cast<std::size_t>(g.nx));
     const int iy = static_cast<int>(k / static_cast<std::size_t>(g.nx));
     const Eigen::Vector2d p(g.centre_x(ix), g.centre_y(iy));
@@ -278,8 +278,10 @@ void Supervisor::activate(double t, const CoverageMap& global, const std::vector
   if (!search_) {
     search_.emplace(
         static_cast<std::size_t>(std::ceil(p_.min_region_area / global.grid().cell_area())));
+    specks_.emplace(1);
   }
   search_->begin(global);
+  bool specks_begun = false;
   // Waypoints of agents already on a leg are taken; with stand-offs, so are the places of
   // the agents that stay (a waypoint inside another robot's barrier cannot be reached).
   const bool team = who.size() == agents_.size();
@@ -296,7 +298,7 @@ void Supervisor::activate(double t, const CoverageMap& global, const std::vector
   for (std::size_t i : who) {
     Agent& a = agents_[i];
     const Eigen::Vector2d from = poses[i].position();
-    std::optional<Pick> pick = pick_closest(global, from, obstacles, taken);
+    std::optional<Pick> pick = pick_closest(*search_, global, from, obstacles, taken);
     // The closest point is no news when it is where this agent was already sent.
     bool random_pick = false;
     if (!pick ||
@@ -305,6 +307,15 @@ void Supervisor::activate(double t, const CoverageMap& global, const std::vector
         pick = r;
         random_pick = true;
       }
+    }
+    if (!pick) {
+      // Nothing worth a trip is left but specks below min_region_area: they are visited last,
+      // so that the team reaches E = 0 instead of leaving them for good.
+      if (!specks_begun) {
+        specks_->begin(global);
+        specks_begun = true;
+      }
+      pick = pick_closest(*specks_, global, from, obstacles, taken);
     }
     if (!pick) continue;
     a.mode = AgentMode::to_waypoint;
@@ -326,8 +337,7 @@ void Supervisor::activate(double t, const CoverageMap& global, const std::vector
     return;
   }
   if (sent.empty()) {
-    // Nothing left worth a trip (only specks below min_region_area, or nothing feasible):
-    // not an activation; the stall test starts afresh.
+    // Nothing left that has a waypoint: not an activation; the stall test starts afresh.
     if (team) idle_since_ = t;
     return;
   }

@@ -29,7 +29,8 @@ struct SupervisorParams {
   double turn_rate = 1.0;            ///< in-place turn, rad/s
   double give_up_progress = 1.0;     ///< m of progress expected within give_up_time
   double give_up_time = 15.0;        ///< s
-  double min_region_area = 0.05;     ///< m^2; smaller uncovered patches are not sent to
+  /// m^2: smaller uncovered patches are sent to only once no larger one is left.
+  double min_region_area = 0.05;
   /// 0: an agent is sent to the uncovered point itself (the paper). > 0: to a point this far
   /// short of it, from where it turns to face it: the point is then inside its cone (at
   /// R / 2 for the default), and a point next to an obstacle, too close to it for a
@@ -119,7 +120,8 @@ class Supervisor {
   struct Pick {
     Eigen::Vector2d waypoint, target;
   };
-  std::optional<Pick> pick_closest(const CoverageMap& global, const Eigen::Vector2d& from,
+  std::optional<Pick> pick_closest(UncoveredSearch& search, const CoverageMap& global,
+                                   const Eigen::Vector2d& from,
                                    const std::vector<Obstacle>& obstacles,
                                    const std::vector<Eigen::Vector2d>& taken);
   std::optional<Pick> pick_random_interior(const CoverageMap& global, const Eigen::Vector2d& from,
@@ -143,6 +145,8 @@ class Supervisor {
   std::vector<Eigen::Vector2d> abandoned_;
   /// Where uncovered points are: cells of uncovered regions of at least min_region_area.
   std::optional<UncoveredSearch> search_;
+  /// Every uncovered cell, specks too: where robots go once no region is left.
+  std::optional<UncoveredSearch> specks_;
   std::vector<SupervisorEvent> events_;
   int activations_ = 0;
   int sends_alone_ = 0;
