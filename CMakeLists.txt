@@ -60,6 +60,7 @@ add_library(covsim_core STATIC
   src/core/avoidance.cpp
   src/core/strategy.cpp
   src/core/safety.cpp
+  src/core/boustrophedon.cpp
   src/core/lawnmower.cpp
   src/core/supervisor.cpp
   src/core/paper_controller.cpp

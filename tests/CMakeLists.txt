@@ -31,6 +31,7 @@ add_executable(covsim_unit_tests
   core/work_pool_test.cpp
   core/avoidance_test.cpp
   core/strategy_test.cpp
+  core/boustrophedon_test.cpp
   core/lawnmower_test.cpp
   core/safety_test.cpp
   core/supervisor_test.cpp

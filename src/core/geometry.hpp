@@ -38,6 +38,13 @@ struct Obstacle {
   double height = 1.0;  ///< metres, used by the physical and rendered worlds only
 };
 
+/// A disc, metres: what blocks a view (an obstacle, a robot's body), or an obstacle inflated
+/// by the clearance the robots keep from it.
+struct Disc {
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  double radius = 0.0;
+};
+
 /// What a ray or a contact touched.
 enum class HitKind { none, robot, obstacle, wall };
 

@@ -8,14 +8,9 @@
 #include <vector>
 
 #include "core/coverage_map.hpp"
+#include "core/geometry.hpp"
 
 namespace covsim {
-
-/// A disc that blocks the view: an obstacle or a robot's body, metres.
-struct Disc {
-  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
-  double radius = 0.0;
-};
 
 /// The definition: does the segment from the camera e to p pass through the open disc d (some
 /// point of it strictly closer to the centre than the radius)? A segment that only grazes the
