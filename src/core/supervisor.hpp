@@ -82,8 +82,20 @@ class Supervisor {
               const std::vector<Obstacle>& obstacles, const std::vector<bool>& touches_uncovered,
               const std::vector<bool>& progressing = {});
 
+  /// Sends the agents `who` to waypoints now, as the idle test does: for a controller that
+  /// knows itself when a robot is free (with `enabled` false, update then only follows legs).
+  void send(double t, const CoverageMap& global, const std::vector<Pose>& poses,
+            const std::vector<Obstacle>& obstacles, const std::vector<std::size_t>& who) {
+    activate(t, global, poses, obstacles, who);
+  }
+
   AgentMode mode(std::size_t i) const { return agents_[i].mode; }
   std::optional<Eigen::Vector2d> waypoint(std::size_t i) const;
+  /// The uncovered point agent i was last sent to see (none before its first waypoint).
+  std::optional<Eigen::Vector2d> target(std::size_t i) const {
+    if (!agents_[i].last_waypoint) return std::nullopt;
+    return agents_[i].target;
+  }
   /// Nominal command of an agent that is not in coverage mode. A leg aims at via_point's
   /// detour around the obstacles in its way.
   Command leg_command(std::size_t i, const Pose& q,
