@@ -79,6 +79,8 @@ std::unique_ptr<Controller> make_controller(const Scene& s) {
     p.arrive_tolerance = s.supervisor.arrive_tolerance;
     p.body_radius = s.profile.body_radius;
     p.obstacle_clearance = s.supervisor.obstacle_clearance;
+    p.completion = s.supervisor;
+    p.seed = s.seed;
     p.avoidance = s.avoidance;
     p.safe_mode = s.mode == ControlMode::safe;
     return std::make_unique<LawnmowerController>(p, s.robots.size());

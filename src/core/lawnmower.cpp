@@ -17,36 +17,31 @@ namespace {
 // Room between the body and D's edge at a lane's ends and beside the outer lanes, m: the robot
 // turns in place there, and the wheel-speed limits of a real profile overshoot a little.
 constexpr double kWallMargin = 0.25;
-// The angle between consecutive points of an obstacle's detour arc, rad (15 degrees).
+// The angle between consecutive points of an obstacle's headland, rad (15 degrees).
 constexpr double kArcStep = kPi / 12.0;
+// The longest step between the points of D's headland, m: fine enough to cut it where an
+// obstacle's inflated circle crosses it.
+constexpr double kEdgeStep = 0.5;
 // Slack of the geometric tests against rounding, m.
 constexpr double kSlack = 1e-9;
 // A sweep point where the path turns by more than this is a corner to reach, rad (80 degrees:
 // past 90 the carrot folds back onto the robot; just under it the robot would crawl).
 constexpr double kCornerTurn = 4.0 * kPi / 9.0;
+// Pieces of a pass shorter than this are left out, m (they sweep nothing a neighbour does not).
+constexpr double kShortestPass = 0.05;
 
 double edge_clearance(const LawnmowerParams& p) { return p.body_radius + kWallMargin; }
 
-// The across extent of D [lo, hi] and the along extent, for lanes along x or along y.
-struct Extent {
-  double lo, hi;
-};
-Extent across_extent(const Domain& d, bool along_x) {
-  return along_x ? Extent{d.ymin, d.ymax} : Extent{d.xmin, d.xmax};
+// The sweep frame (the slice sweeps along its x) from the world and back: a swap of x and y
+// when the lanes run along the world's x.
+Eigen::Vector2d swap_if(bool swap, const Eigen::Vector2d& p) {
+  return swap ? Eigen::Vector2d(p.y(), p.x()) : p;
 }
-Extent along_extent(const Domain& d, bool along_x) {
-  return along_x ? Extent{d.xmin, d.xmax} : Extent{d.ymin, d.ymax};
+Domain swap_if(bool swap, const Domain& d) {
+  return swap ? Domain{d.ymin, d.xmin, d.ymax, d.xmax} : d;
 }
 
-// World point of the lane frame's (along, across) coordinates.
-Eigen::Vector2d world(bool along_x, double s, double c) {
-  return along_x ? Eigen::Vector2d(s, c) : Eigen::Vector2d(c, s);
-}
-Eigen::Vector2d local(bool along_x, const Eigen::Vector2d& p) {
-  return along_x ? p : Eigen::Vector2d(p.y(), p.x());
-}
-
-// Whether the robot must reach path[k], a sweep point, before it heads on: the lane's end, or a
+// Whether robot i must reach path[k], a sweep point, before it heads on: the pass's end, or a
 // corner sharper than kCornerTurn.
 bool must_reach(const std::vector<PathPoint>& path, std::size_t k) {
   if (k + 1 == path.size() || !path[k + 1].sweep) return true;
@@ -55,11 +50,114 @@ bool must_reach(const std::vector<PathPoint>& path, std::size_t k) {
   return in.dot(out) < std::cos(kCornerTurn) * in.norm() * out.norm();
 }
 
-// A lane's points in the other direction: the old end is the new start (the transit's goal).
-std::vector<PathPoint> reversed(std::vector<PathPoint> pts) {
-  std::reverse(pts.begin(), pts.end());
-  for (std::size_t k = 0; k < pts.size(); ++k) pts[k].sweep = k > 0;
-  return pts;
+double segment_distance(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                        const Eigen::Vector2d& c) {
+  const Eigen::Vector2d ab = b - a;
+  const double t = std::clamp((c - a).dot(ab) / std::max(ab.squaredNorm(), kSlack), 0.0, 1.0);
+  return (a + t * ab - c).norm();
+}
+
+// Where passes may run: D less its wall clearance, outside every inflated obstacle.
+struct Allowed {
+  Domain inner;
+  const std::vector<Disc>* discs;
+
+  bool point(const Eigen::Vector2d& q) const {
+    return q.x() >= inner.xmin - kSlack && q.x() <= inner.xmax + kSlack &&
+           q.y() >= inner.ymin - kSlack && q.y() <= inner.ymax + kSlack;
+  }
+  bool segment(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const {
+    if (!point(a) || !point(b)) return false;
+    for (const Disc& c : *discs)
+      if (segment_distance(a, b, c.centre) < c.radius - 1e-6) return false;
+    return true;
+  }
+};
+
+double polyline_length(const std::vector<Eigen::Vector2d>& pts) {
+  double len = 0.0;
+  for (std::size_t k = 1; k < pts.size(); ++k) len += (pts[k] - pts[k - 1]).norm();
+  return len;
+}
+
+// A closed loop (first point = last) cut into the runs of its segments that stay allowed,
+// starting from its first point when it is whole (so that its end sees its start).
+std::vector<std::vector<Eigen::Vector2d>> clip_loop(const std::vector<Eigen::Vector2d>& loop,
+                                                    const Allowed& allowed) {
+  const std::size_t n = loop.size() - 1;  // segments
+  std::vector<bool> ok(n);
+  std::size_t first_cut = n;
+  for (std::size_t k = 0; k < n; ++k) {
+    ok[k] = allowed.segment(loop[k], loop[k + 1]);
+    if (!ok[k] && first_cut == n) first_cut = k;
+  }
+  if (first_cut == n) return {loop};
+  std::vector<std::vector<Eigen::Vector2d>> runs;
+  std::vector<Eigen::Vector2d> run;
+  for (std::size_t j = 1; j <= n; ++j) {
+    const std::size_t k = (first_cut + j) % n;
+    if (ok[k]) {
+      if (run.empty()) run.push_back(loop[k]);
+      run.push_back(loop[k + 1]);
+    } else if (!run.empty()) {
+      runs.push_back(run);
+      run.clear();
+    }
+  }
+  if (!run.empty()) runs.push_back(run);
+  return runs;
+}
+
+// The loop from its point nearest `from` on, once round (first point = last).
+std::vector<Eigen::Vector2d> rotate_to(std::vector<Eigen::Vector2d> loop,
+                                       const Eigen::Vector2d& from) {
+  loop.pop_back();
+  std::size_t best = 0;
+  for (std::size_t k = 1; k < loop.size(); ++k)
+    if ((loop[k] - from).squaredNorm() < (loop[best] - from).squaredNorm()) best = k;
+  std::rotate(loop.begin(), loop.begin() + static_cast<std::ptrdiff_t>(best), loop.end());
+  loop.push_back(loop.front());
+  return loop;
+}
+
+// D's headland: the rectangle inset by `inset`, anticlockwise from its lower left corner,
+// with points at most kEdgeStep apart.
+std::vector<Eigen::Vector2d> edge_loop(const Domain& d, double inset) {
+  const Eigen::Vector2d corners[5] = {{d.xmin + inset, d.ymin + inset},
+                                      {d.xmax - inset, d.ymin + inset},
+                                      {d.xmax - inset, d.ymax - inset},
+                                      {d.xmin + inset, d.ymax - inset},
+                                      {d.xmin + inset, d.ymin + inset}};
+  std::vector<Eigen::Vector2d> loop = {corners[0]};
+  for (int k = 0; k < 4; ++k) {
+    const Eigen::Vector2d a = corners[k], b = corners[k + 1];
+    const int steps = std::max(1, static_cast<int>(std::ceil((b - a).norm() / kEdgeStep)));
+    for (int j = 1; j < steps; ++j) loop.push_back(a + (b - a) * (static_cast<double>(j) / steps));
+    loop.push_back(b);
+  }
+  return loop;
+}
+
+// An obstacle's headland: anticlockwise on a circle just outside its inflated one, so that the
+// chords between the points stay outside it.
+std::vector<Eigen::Vector2d> disc_loop(const Disc& c) {
+  const double r = c.radius / std::cos(0.5 * kArcStep);
+  const int steps = static_cast<int>(std::lround(2.0 * kPi / kArcStep));
+  std::vector<Eigen::Vector2d> loop;
+  for (int k = 0; k <= steps; ++k) {
+    const double a = 2.0 * kPi * (k % steps) / steps;
+    loop.push_back(c.centre + r * Eigen::Vector2d(std::cos(a), std::sin(a)));
+  }
+  return loop;
+}
+
+// A pass of points: the first is its start (sweep = false); consecutive points that coincide
+// are one.
+std::vector<PathPoint> as_pass(const std::vector<Eigen::Vector2d>& pts) {
+  std::vector<PathPoint> pass;
+  for (const Eigen::Vector2d& q : pts)
+    if (pass.empty() || (q - pass.back().p).norm() > 1e-6) pass.push_back({q, !pass.empty()});
+  return pass;
 }
 
 }  // namespace
@@ -97,179 +195,244 @@ SweepDesign sweep_design(const SensingParams& sp, double c_star, double margin, 
   return best;
 }
 
-LaneLayout lay_out_lanes(const LawnmowerParams& p, std::size_t robots) {
-  LaneLayout lay;
+SweepPlan plan_sweep(const LawnmowerParams& p) {
+  SweepPlan plan;
   const Domain& d = p.domain;
-  lay.along_x = d.width() >= d.height();
-  const Extent across = across_extent(d, lay.along_x);
-  const Extent along = along_extent(d, lay.along_x);
   const double clear = edge_clearance(p);
-  lay.start = along.lo + clear;
-  lay.end = along.hi - clear;
-  if (!(lay.end > lay.start))
-    throw std::invalid_argument("lawnmower: the domain's side along the lanes (" +
-                                std::to_string(along.hi - along.lo) +
-                                " m) leaves no room for a lane beside the body's clearance");
-
-  const SweepDesign designed = sweep_design(p.sensing, p.c_star, p.margin, p.cruise_speed);
-  if (!(designed.sweep_speed > 0.0))
+  if (!(d.width() > 2.0 * clear && d.height() > 2.0 * clear))
+    throw std::invalid_argument("lawnmower: the domain (" + std::to_string(d.width()) + " x " +
+                                std::to_string(d.height()) +
+                                " m) leaves no room for a pass beside the body's clearance (" +
+                                std::to_string(clear) + " m from each edge)");
+  plan.design = sweep_design(p.sensing, p.c_star, p.margin, p.cruise_speed);
+  if (!(plan.design.sweep_speed > 0.0))
     throw std::invalid_argument("lawnmower: the sensing cone gives no sweep speed");
-  const double extent = across.hi - across.lo;
-  const std::size_t n = std::max<std::size_t>(
-      {std::size_t{1}, robots,
-       static_cast<std::size_t>(std::ceil(extent / designed.lane_spacing - 1e-9))});
-  const double inset = std::max(0.5 * extent / static_cast<double>(n), clear);
-  double first = across.lo + inset;
-  double last = across.hi - inset;
-  if (n == 1 || last < first) first = last = 0.5 * (across.lo + across.hi);
-  for (std::size_t k = 0; k < n; ++k)
-    lay.lanes.push_back(n == 1 ? first
-                               : first + (last - first) * static_cast<double>(k) /
-                                             static_cast<double>(n - 1));
+  const double w = plan.design.lane_spacing;
+  // Lanes along D's longer side: fewer turns. In the sweep frame they run along y.
+  plan.lanes_along_x = d.width() >= d.height();
+  const bool swap = plan.lanes_along_x;
+  for (const Obstacle& o : p.obstacles)
+    plan.discs.push_back({o.centre, o.radius + p.obstacle_clearance});
+  const Allowed allowed{Domain{d.xmin + clear, d.ymin + clear, d.xmax - clear, d.ymax - clear},
+                        &plan.discs};
 
-  // The largest distance from any cell to its nearest lane sets the sweep speed.
-  double half_gap = std::max(first - across.lo, across.hi - last);
-  if (n > 1) half_gap = std::max(half_gap, 0.5 * (last - first) / static_cast<double>(n - 1));
-  lay.design = {2.0 * half_gap,
-                sweep_speed(p.sensing, half_gap, p.c_star, p.margin, p.cruise_speed)};
-  if (!(lay.design.sweep_speed > 0.0))
-    throw std::invalid_argument("lawnmower: body_radius " + std::to_string(p.body_radius) +
-                                " m keeps the outer lanes beyond the cone's reach of D's edge");
-
-  const std::size_t k = std::max<std::size_t>(robots, 1);
-  std::size_t lane = 0;
-  for (std::size_t i = 0; i < robots; ++i) {
-    Strip s;
-    s.first = lane;
-    s.count = n / k + (i < n % k ? 1 : 0);
-    lane += s.count;
-    s.lo = s.first == 0 ? across.lo : 0.5 * (lay.lanes[s.first - 1] + lay.lanes[s.first]);
-    s.hi = lane == n ? across.hi : 0.5 * (lay.lanes[lane - 1] + lay.lanes[lane]);
-    lay.strips.push_back(s);
-  }
-  return lay;
-}
-
-std::vector<PathPoint> lane_path(const LawnmowerParams& p, const LaneLayout& lay, std::size_t lane,
-                                 int prefer_side) {
-  const double c = lay.lanes.at(lane);
-  const Extent across = across_extent(p.domain, lay.along_x);
-  const double clear = edge_clearance(p);
-  const double c_lo = across.lo + clear;
-  const double c_hi = across.hi - clear;
-
-  // The obstacles the lane passes within radius + clearance of, in the order it meets them.
-  struct Near {
-    double s, c, reach;
+  Eigen::Vector2d at(d.xmin + clear, d.ymin + clear);
+  auto add = [&](const std::vector<Eigen::Vector2d>& pts) {
+    if (pts.size() < 2 || polyline_length(pts) < kShortestPass) return;
+    plan.passes.push_back(as_pass(pts));
+    at = pts.back();
   };
-  std::vector<Near> near;
-  for (const Obstacle& o : p.obstacles) {
-    const Eigen::Vector2d l = local(lay.along_x, o.centre);
-    const double reach = o.radius + p.obstacle_clearance;
-    const double dc = c - l.y();
-    if (std::abs(dc) >= reach) continue;
-    const double half = std::sqrt(reach * reach - dc * dc);
-    if (l.x() + half < lay.start || l.x() - half > lay.end) continue;
-    near.push_back({l.x(), l.y(), reach});
-  }
-  std::stable_sort(near.begin(), near.end(),
-                   [](const Near& a, const Near& b) { return a.s < b.s; });
+  // Half a spacing in, the headland sees D's edge and the cells beside the lanes' starts.
+  const double inset = std::min(std::max(clear, 0.5 * w), 0.5 * std::min(d.width(), d.height()));
+  for (const auto& run : clip_loop(edge_loop(d, inset), allowed)) add(run);
 
-  std::vector<PathPoint> pts;
-  pts.push_back({world(lay.along_x, lay.start, c), false});
-  for (const Near& o : near) {
-    // Points on a circle of radius reach / cos(step / 2): the chords between them stay at
-    // least `reach` from the centre.
-    const double r = o.reach / std::cos(0.5 * kArcStep);
-    const double dc = c - o.c;
-    const double half = std::sqrt(r * r - dc * dc);
-    int side = prefer_side != 0 ? prefer_side : (dc >= 0.0 ? 1 : -1);
-    auto fits = [&](int sd) {
-      const double top = o.c + sd * r;
-      return top >= c_lo - kSlack && top <= c_hi + kSlack;
+  std::vector<Disc> local;
+  for (const Disc& c : plan.discs) local.push_back({swap_if(swap, c.centre), c.radius});
+  const Domain ld = swap_if(swap, d);
+  const Decomposition dec = decompose(ld, local);
+  std::vector<bool> rounded(plan.discs.size(), false);
+  for (const std::size_t c : depth_first_order(dec)) {
+    const Cell& cell = dec.cells[c];
+    for (const CellPiece& piece : cell.pieces) {
+      for (const CellBound* b : {&piece.floor, &piece.ceiling}) {
+        if (b->disc < 0 || rounded[static_cast<std::size_t>(b->disc)]) continue;
+        rounded[static_cast<std::size_t>(b->disc)] = true;
+        const Disc& disc = plan.discs[static_cast<std::size_t>(b->disc)];
+        for (const auto& run : clip_loop(rotate_to(disc_loop(disc), at), allowed)) add(run);
+      }
+    }
+    std::vector<Lane> lanes = cell_lanes(cell, local, ld, w, clear);
+    if (lanes.empty()) continue;
+    auto end = [&](const Lane& l, bool top) {
+      return swap_if(swap, Eigen::Vector2d(l.x, top ? l.y1 : l.y0));
     };
-    if (!fits(side) && fits(-side)) side = -side;
-    // From the entry angle round the side's pole (+pi/2 or -pi/2) to the exit angle.
-    double a0 = std::atan2(dc, -half);
-    const double a1 = std::atan2(dc, half);
-    if (side > 0 && a0 < 0.0) a0 += 2.0 * kPi;
-    if (side < 0 && a0 > 0.0) a0 -= 2.0 * kPi;
-    const int steps = std::max(1, static_cast<int>(std::ceil(std::abs(a1 - a0) / kArcStep)));
-    for (int k = 0; k <= steps; ++k) {
-      const double a = a0 + (a1 - a0) * k / steps;
-      pts.push_back({world(lay.along_x, o.s + r * std::cos(a), o.c + r * std::sin(a)), true});
+    auto nearest_end = [&](const Lane& l) {
+      return std::min((end(l, false) - at).norm(), (end(l, true) - at).norm());
+    };
+    // From the side of the cell and the end of its first lane nearer to the previous pass.
+    if (nearest_end(lanes.back()) < nearest_end(lanes.front()))
+      std::reverse(lanes.begin(), lanes.end());
+    bool up = (end(lanes.front(), false) - at).norm() <= (end(lanes.front(), true) - at).norm();
+    for (const Lane& l : lanes) {
+      add({end(l, !up), end(l, up)});
+      up = !up;
     }
   }
-  pts.push_back({world(lay.along_x, lay.end, c), true});
-
-  // Leave out what an arc could not avoid: points beyond the lanes' bounds, or inside another
-  // obstacle's inflated disc where two of them overlap.
-  std::vector<PathPoint> kept;
-  for (const PathPoint& q : pts) {
-    const Eigen::Vector2d l = local(lay.along_x, q.p);
-    bool ok = l.x() >= lay.start - kSlack && l.x() <= lay.end + kSlack && l.y() >= c_lo - kSlack &&
-              l.y() <= c_hi + kSlack;
-    for (const Obstacle& o : p.obstacles)
-      ok = ok && (q.p - o.centre).norm() >= o.radius + p.obstacle_clearance - kSlack;
-    if (ok) kept.push_back(q);
-  }
-  if (!kept.empty()) kept.front().sweep = false;
-  return kept;
+  return plan;
 }
 
-std::vector<PathPoint> strip_path(const LawnmowerParams& p, const LaneLayout& lay,
-                                  const Strip& strip) {
-  if (strip.count == 0) return {};
-  const std::size_t first = strip.first;
-  const std::size_t last = strip.first + strip.count - 1;
-  std::vector<std::vector<PathPoint>> lanes;
-  for (std::size_t j = first; j <= last; ++j) {
-    // The detour goes towards the lane's one neighbour in the strip, so it stays in the strip.
-    const bool lower = j > first;
-    const bool upper = j < last;
-    lanes.push_back(lane_path(p, lay, j, lower == upper ? 0 : (upper ? 1 : -1)));
+std::vector<std::vector<PathPoint>> split_passes(const std::vector<std::vector<PathPoint>>& passes,
+                                                 std::size_t robots) {
+  const std::size_t k = std::max<std::size_t>(robots, 1);
+  double total = 0.0;
+  for (const auto& pass : passes)
+    for (std::size_t j = 1; j < pass.size(); ++j) total += (pass[j].p - pass[j - 1].p).norm();
+  const double quota = total / static_cast<double>(k);
+  std::vector<std::vector<PathPoint>> shares(k);
+  std::size_t r = 0;
+  double left = quota;  // of share r's quota
+  auto push = [&](const PathPoint& q) {
+    std::vector<PathPoint>& s = shares[r];
+    if (q.sweep && !s.empty() && (q.p - s.back().p).norm() <= 1e-9) return;
+    if (!q.sweep && !s.empty() && !s.back().sweep) s.pop_back();  // a start with no sweep
+    s.push_back(q);
+  };
+  for (const auto& pass : passes) {
+    if (pass.empty()) continue;
+    Eigen::Vector2d from = pass.front().p;
+    push({from, false});
+    for (std::size_t j = 1; j < pass.size(); ++j) {
+      const Eigen::Vector2d to = pass[j].p;
+      double len = (to - from).norm();
+      while (r + 1 < k && len > left) {
+        const Eigen::Vector2d cut = from + (to - from) * (left / len);
+        push({cut, true});
+        ++r;
+        left = quota;
+        push({cut, false});
+        len = (to - cut).norm();
+        from = cut;
+      }
+      push({to, true});
+      left -= len;
+      from = to;
+    }
   }
-
-  // Every robot starts at the same end of its strip's first lane, so the team sweeps in step:
-  // neighbours in adjacent strips run the same way, a strip apart, and never meet head-on
-  // (from the end nearest each robot, the robots of adjacent strips met at their strips'
-  // common edge and stood off in the switching strategy for good).
-  bool forward = true;
-  std::vector<PathPoint> path;
-  for (std::size_t k = 0; k < lanes.size(); ++k) {
-    const std::vector<PathPoint>& l = lanes[k];
-    if (l.empty()) continue;
-    const std::vector<PathPoint> pts = forward ? l : reversed(l);
-    path.insert(path.end(), pts.begin(), pts.end());
-    forward = !forward;
-  }
-  return path;
+  for (auto& s : shares)
+    if (!s.empty() && !s.back().sweep) s.pop_back();
+  return shares;
 }
+
+namespace {
+
+SupervisorParams completion_params(const LawnmowerParams& p) {
+  SupervisorParams s = p.completion;
+  s.enabled = false;  // the controller says when a robot is free
+  return s;
+}
+
+// Where the grid cell of p lies in the map.
+bool covered_at(const CoverageMap& m, const Eigen::Vector2d& p) {
+  const Grid& g = m.grid();
+  const int ix = std::clamp(static_cast<int>(std::floor((p.x() - g.xmin) / g.h)), 0, g.nx - 1);
+  const int iy = std::clamp(static_cast<int>(std::floor((p.y() - g.ymin) / g.h)), 0, g.ny - 1);
+  return m.at(ix, iy) >= m.c_star();
+}
+
+// The least (longest transit, total transit) over the assignments of shares to robots:
+// share[i] is robot i's. Every permutation up to kExhaustive robots, greedily beyond.
+constexpr std::size_t kExhaustive = 8;
+std::vector<std::size_t> assign_shares(const std::vector<Pose>& poses,
+                                       const std::vector<std::vector<PathPoint>>& shares) {
+  const std::size_t n = poses.size();
+  auto cost = [&](std::size_t i, std::size_t j) {
+    return shares[j].empty() ? 0.0 : (shares[j].front().p - poses[i].position()).norm();
+  };
+  std::vector<std::size_t> share(n);
+  std::iota(share.begin(), share.end(), std::size_t{0});
+  if (n > kExhaustive) {
+    std::vector<bool> taken(n, false);
+    for (std::size_t j = 0; j < n; ++j) {
+      std::size_t best = n;
+      for (std::size_t i = 0; i < n; ++i)
+        if (!taken[i] && (best == n || cost(i, j) < cost(best, j))) best = i;
+      taken[best] = true;
+      share[best] = j;
+    }
+    return share;
+  }
+  std::vector<std::size_t> best = share;
+  double best_max = std::numeric_limits<double>::infinity(), best_sum = best_max;
+  do {
+    double mx = 0.0, sum = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      mx = std::max(mx, cost(i, share[i]));
+      sum += cost(i, share[i]);
+    }
+    if (mx < best_max - kSlack || (mx <= best_max + kSlack && sum < best_sum - kSlack)) {
+      best_max = mx;
+      best_sum = sum;
+      best = share;
+    }
+  } while (std::next_permutation(share.begin(), share.end()));
+  return best;
+}
+
+}  // namespace
 
 LawnmowerController::LawnmowerController(const LawnmowerParams& p, std::size_t robots)
     : p_(p),
-      layout_(lay_out_lanes(p, robots)),
+      plan_(plan_sweep(p)),
+      shares_(split_passes(plan_.passes, robots)),
       paths_(robots),
       next_(robots, 0),
-      rear_turns_(robots) {}
+      rear_turns_(robots),
+      completion_(completion_params(p), robots, p.seed),
+      look_from_(robots, -1.0),
+      on_leg_(robots, false),
+      last_send_(robots, -std::numeric_limits<double>::infinity()) {
+  // Long enough for twice one pass's dose at the cell it looks at from the stand-off.
+  const double range = p.completion.standoff > 0.0 ? p.completion.standoff : 0.5 * p.sensing.R;
+  const double s =
+      sensing(p.sensing, Pose{}, Eigen::Vector2d(std::min(range, 0.5 * p.sensing.R), 0.0));
+  look_limit_ = s > 0.0 ? 2.0 * p.margin * p.c_star / s : p.completion.window;
+}
 
 void LawnmowerController::begin_step(const TeamView& team) {
-  if (planned_) return;
   const std::vector<Pose>& poses = *team.poses;
-  if (poses.size() != paths_.size())
-    throw std::invalid_argument("lawnmower: " + std::to_string(poses.size()) +
-                                " poses for a controller of " + std::to_string(paths_.size()) +
-                                " robots");
-  // Strips in across order go to the robots in the same order, so no transit crosses another.
-  std::vector<std::size_t> order(poses.size());
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  const bool along_x = layout_.along_x;
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return local(along_x, poses[a].position()).y() < local(along_x, poses[b].position()).y();
-  });
-  for (std::size_t k = 0; k < order.size(); ++k)
-    paths_[order[k]] = strip_path(p_, layout_, layout_.strips[k]);
-  planned_ = true;
+  if (!planned_) {
+    if (poses.size() != paths_.size())
+      throw std::invalid_argument("lawnmower: " + std::to_string(poses.size()) +
+                                  " poses for a controller of " + std::to_string(paths_.size()) +
+                                  " robots");
+    const std::vector<std::size_t> share = assign_shares(poses, shares_);
+    for (std::size_t i = 0; i < poses.size(); ++i) paths_[i] = shares_[share[i]];
+    planned_ = true;
+  }
+  // Without a map (core's tests drive the plan alone) there is nothing to complete.
+  if (team.global == nullptr) return;
+  completion_.update(team.t, *team.global, poses, *team.obstacles, *team.touches,
+                     *team.progressing);
+  const std::vector<std::size_t> free = free_robots(team);
+  if (free.empty()) return;
+  completion_.send(team.t, *team.global, poses, *team.obstacles, free);
+  for (const std::size_t i : free) {
+    last_send_[i] = team.t;
+    on_leg_[i] = completion_.mode(i) == AgentMode::to_waypoint;
+  }
+}
+
+std::vector<std::size_t> LawnmowerController::free_robots(const TeamView& team) {
+  const std::vector<Pose>& poses = *team.poses;
+  // A robot that found nothing to go to asks again after this long, s.
+  const double retry = 0.1 * p_.completion.window;
+  std::vector<std::size_t> free;
+  for (std::size_t i = 0; i < poses.size(); ++i) {
+    if (next_[i] < paths_[i].size()) continue;
+    if (completion_.mode(i) == AgentMode::to_waypoint) {
+      on_leg_[i] = true;
+      look_from_[i] = -1.0;
+      continue;
+    }
+    const std::optional<Eigen::Vector2d> target = completion_.target(i);
+    if (on_leg_[i]) {
+      // The leg is over: arrived, or given up. From within the cone's reach it looks.
+      on_leg_[i] = false;
+      if (target && (*target - poses[i].position()).norm() <= p_.sensing.R) {
+        look_from_[i] = team.t;
+        continue;
+      }
+    }
+    if (look_from_[i] >= 0.0) {
+      const bool seen = covered_at(*team.global, *target) && !(*team.progressing)[i];
+      if (!seen && team.t - look_from_[i] < look_limit_) continue;
+      look_from_[i] = -1.0;
+    } else if (team.t - last_send_[i] < retry) {
+      continue;
+    }
+    free.push_back(i);
+  }
+  return free;
 }
 
 Command LawnmowerController::track(std::size_t i, const Pose& q, Eigen::Vector2d& target) {
@@ -299,7 +462,7 @@ Command LawnmowerController::track(std::size_t i, const Pose& q, Eigen::Vector2d
     }
     // The carrot: from the projection, at least a second of travel ahead along the path but not
     // past a point to reach, so that go_to's slow-down on arrival binds only there.
-    const double speed = layout_.design.sweep_speed;
+    const double speed = plan_.design.sweep_speed;
     double ahead = std::max(p_.lookahead, speed * 1.0);
     Eigen::Vector2d from = a + std::clamp(t, 0.0, 1.0) * seg;
     Eigen::Vector2d carrot = pt.p;
@@ -328,22 +491,36 @@ ControlOutput LawnmowerController::command(const RobotView& v) {
   const Pose& q = v.pose;
   ControlOutput out;
   Eigen::Vector2d target;
-  const Command nominal = track(i, q, target);
-  if (next_[i] >= paths_[i].size()) {
-    // Done: it stays where it is, and does not back away from robots that come near.
+  Command nominal = track(i, q, target);
+  bool transit = false;
+  if (next_[i] < paths_[i].size()) {
+    out.waypoint = target;
+    transit = !paths_[i][next_[i]].sweep;
+    out.mode = transit ? AgentMode::to_waypoint : AgentMode::coverage;
+  } else if (completion_.mode(i) == AgentMode::to_waypoint) {
+    nominal = completion_.leg_command(i, q, p_.obstacles);
+    out.waypoint = completion_.waypoint(i);
+    out.mode = AgentMode::to_waypoint;
+    transit = true;
+  } else if (look_from_[i] >= 0.0) {
+    // It faces the uncovered point it was sent to see, in place, and holds still.
+    const Eigen::Vector2d to = *completion_.target(i) - q.position();
+    const double err = wrap_angle(std::atan2(to.y(), to.x()) - q.theta);
+    nominal = {0.0, std::clamp(p_.heading_gain * err, -p_.turn_rate, p_.turn_rate)};
+    out.waypoint = completion_.target(i);
+    out.mode = AgentMode::turning;
+    transit = true;
+  } else {
+    // Nothing left to go to: it stays where it is, and does not back away from robots.
     out.cmd = {};
     out.label = "done";
     return out;
   }
-  out.waypoint = target;
-  const bool transit = !paths_[i][next_[i]].sweep;
-  out.mode = transit ? AgentMode::to_waypoint : AgentMode::coverage;
 
-  // Obstacles are the plan's business (its detours keep obstacle_clearance); only robots met
-  // in the cone call for the switching strategy, and only those of lower id (fixed priorities,
-  // as in prioritised multi-robot planning): where a detour round an obstacle takes a robot
-  // onto the next strip's lane, two robots that both gave way backed off and came back for
-  // good; the one of lower id now keeps to its plan and the other gives way.
+  // Obstacles are the plan's business (its passes keep obstacle_clearance); only robots met in
+  // the cone call for the switching strategy, and only those of lower id (fixed priorities, as
+  // in prioritised multi-robot planning): two robots whose passes cross and who both gave way
+  // backed off and came back for good; the one of lower id keeps to its plan.
   robots_in_view_.clear();
   for (const Neighbour& n : *v.neighbours)
     if (!n.is_obstacle && n.id < static_cast<int>(i)) robots_in_view_.push_back(n);

@@ -1,24 +1,30 @@
-// The planned-sweep baseline: a boustrophedon (lawnmower) plan over D (Choset 2000), its lanes
-// split among the robots in contiguous strips (as in Rekleitis et al. 2008), and a controller
-// that tracks each robot's plan. The lane spacing and the sweep speed come from the sensing
+// The planned-sweep baseline: Choset's boustrophedon cellular decomposition of D less the
+// obstacles inflated by the robots' clearance (core/boustrophedon.hpp), lanes in each cell that
+// end at the inflated obstacles instead of going round them, headland passes along D's edges
+// and round each obstacle, the plan split among the robots in equal lengths of sweep, and a
+// completion phase: a robot whose share is done is sent by the supervisor's waypoints to what
+// is left uncovered and looks at it. The lane spacing and the sweep speed come from the sensing
 // function itself, so that one pass along a lane covers every cell up to half a spacing away.
-// The cone points forward, so a pass sees the cells beside its start only in part (those
-// within |y| cot(alpha) ahead of it not at all): there the plan relies on the neighbour lanes
-// and on the transits along D's edge that look ahead at later lanes' starts. On 20 x 20 m with
-// the default cone that leaves E = 4.1 % (one robot) and 6.4 % (two) when the plan is done,
-// all of it near the first lanes' starts of each strip and the outer side of its last lane.
+// The cone points forward, so a pass sees the cells beside and behind its start only in part;
+// the end of a pass sees those beside and ahead of it in full. So the headlands are closed
+// loops (their end sees their start), run along the lanes' ends, where half the lanes start,
+// and the completion phase sees what the plan still misses (the ring between an obstacle's
+// surface and its inflated circle, which only lanes ending there face).
 #pragma once
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <vector>
 
 #include "core/avoidance.hpp"
+#include "core/boustrophedon.hpp"
 #include "core/controller.hpp"
 #include "core/geometry.hpp"
 #include "core/rear_turn.hpp"
 #include "core/sensing.hpp"
+#include "core/supervisor.hpp"
 
 namespace covsim {
 
@@ -34,8 +40,10 @@ struct LawnmowerParams {
   double turn_rate = 1.0;           ///< the rear rule's in-place turn, rad/s
   double arrive_tolerance = 0.25;   ///< m: a lane's end or start counts as reached this near
   double lookahead = 1.0;           ///< m, the carrot's least distance ahead along the path
-  double body_radius = 0.4;         ///< m: lanes keep this plus a quarter metre from D's edges
-  double obstacle_clearance = 3.5;  ///< m from an obstacle's surface to the paths round it
+  double body_radius = 0.4;         ///< m: passes keep this plus a quarter metre from D's edges
+  double obstacle_clearance = 3.5;  ///< m from an obstacle's surface to the inflated circle
+  SupervisorParams completion;      ///< the completion phase's waypoints (scene: supervisor.*)
+  std::uint64_t seed = 0;           ///< the completion's random picks
   AvoidanceParams avoidance;        ///< the switching strategy against robots in the cone
   /// The scene's safe mode: transit legs are guarded by the barrier alone, and the rear rule's
   /// refusal keeps the plan's command under the barrier (as the paper's controller does).
@@ -66,64 +74,51 @@ double sweep_speed(const SensingParams& sp, double half_width, double c_star, do
 SweepDesign sweep_design(const SensingParams& sp, double c_star, double margin, double cruise_speed,
                          int offsets = 300);
 
-/// One robot's share of the lanes: lanes [first, first + count), and the band of D's across
-/// extent [lo, hi] (m) that they cover.
-struct Strip {
-  std::size_t first = 0;
-  std::size_t count = 0;
-  double lo = 0.0;
-  double hi = 0.0;
-};
-
-/// The lanes over D, independent of where the robots start.
-struct LaneLayout {
-  bool along_x = true;  ///< lanes run along x (D's longer side), spaced in y; else the converse
-  SweepDesign design;   ///< the actual spacing (<= the designed w) and the sweep speed for it
-  double start = 0.0;   ///< lanes' along-coordinate span [start, end], m (D's edges less
-  double end = 0.0;     ///< body_radius plus a quarter metre)
-  std::vector<double> lanes;  ///< each lane's across coordinate, increasing, m
-  std::vector<Strip> strips;  ///< one per robot, in increasing across order
-};
-
-/// Lanes along D's longer side, as many as the designed spacing needs (and at least one per
-/// robot), evenly spaced with the outer ones half a spacing inside D's edges (or the body's
-/// clearance from them, if that is more); strips of contiguous lanes whose counts differ by
-/// at most one.
-LaneLayout lay_out_lanes(const LawnmowerParams& p, std::size_t robots);
-
 /// A point of a robot's path. `sweep`: the segment that ends here is swept at the sweep speed
-/// (false: a transit leg at the cruise speed, to a lane's start).
+/// (false: a transit leg at the cruise speed, to a pass's start).
 struct PathPoint {
   Eigen::Vector2d p = Eigen::Vector2d::Zero();
   bool sweep = false;
 };
 
-/// One lane as a polyline in the direction of increasing along-coordinate (the first point is
-/// its start, with sweep = false). Where the lane passes within radius + obstacle_clearance of
-/// an obstacle's centre it goes round on that circle's arc (points on a circle just outside
-/// it, so that the chords between them stay outside), on the side of `prefer_side` (+1: the
-/// larger across coordinate, -1: the smaller, 0: the lane's own side) if that arc stays in D.
-/// Points outside D's lane bounds or inside another inflated obstacle are left out.
-std::vector<PathPoint> lane_path(const LawnmowerParams& p, const LaneLayout& lay, std::size_t lane,
-                                 int prefer_side);
+/// The team's plan, independent of where the robots start.
+struct SweepPlan {
+  bool lanes_along_x = true;  ///< lanes run along x (D's longer side); the slice sweeps along y
+  SweepDesign design;         ///< the designed spacing (each cell's lanes are no farther apart)
+  std::vector<Disc> discs;    ///< the obstacles inflated by obstacle_clearance, world frame
+  /// Every pass in order, world frame: the headland along D's edges (inset by the larger of
+  /// the body's clearance and half a spacing, so that it sees D's edge and the lanes' ends), then
+  /// the cells in depth-first order, each one's lanes boustrophedon (alternate directions) and
+  /// before them the headland round each obstacle the cell borders, not yet rounded. Each pass
+  /// starts with sweep = false. Passes leave out what lies outside D's clearance or inside
+  /// another inflated obstacle.
+  std::vector<std::vector<PathPoint>> passes;
+};
 
-/// The path of the robot given `strip`: its strip's lanes boustrophedon (alternate
-/// directions) from the start (lowest along-coordinate) of its first lane, as every robot of
-/// the team does; detours on the side of the lane's neighbour in the same strip when it has
-/// only one.
-std::vector<PathPoint> strip_path(const LawnmowerParams& p, const LaneLayout& lay,
-                                  const Strip& strip);
+/// The plan for p, its decomposition done in the frame where the slice sweeps along x.
+SweepPlan plan_sweep(const LawnmowerParams& p);
 
-/// Tracks each robot's path: a carrot `lookahead` ahead along the sweep (go-to-goal onto it at
+/// The passes cut into `robots` consecutive shares of equal swept length (equal area, at the
+/// lanes' spacing), each a path that starts with sweep = false. A pass cut in two is seen in
+/// full: the first share's end sees the cells beside the second one's start.
+std::vector<std::vector<PathPoint>> split_passes(const std::vector<std::vector<PathPoint>>& passes,
+                                                 std::size_t robots);
+
+/// Tracks each robot's share: a carrot `lookahead` ahead along the sweep (go-to-goal onto it at
 /// the sweep speed), transit legs at the cruise speed round obstacles (via_point), the
-/// switching strategy against robots (not obstacles) in its cone; stops for good at the end,
-/// with the label "done" (mode coverage). A lane's end, and a sweep point where the path turns
-/// by more than 80 degrees (a detour round an obstacle's far side enters and leaves its arc
-/// turning back), must be reached within arrive_tolerance, and the carrot does not look past
-/// them: past a right angle, the point a fixed length of path ahead folds back onto the robot
-/// and holds it still.
-/// Strips go to robots in the order of their initial across coordinates (ties by id), from the
-/// poses of the first begin_step.
+/// switching strategy against robots (not obstacles) in its cone. A pass's end, and a sweep
+/// point where the path turns by more than 80 degrees (a headland's corner), must be reached
+/// within arrive_tolerance, and the carrot does not look past them: past a right angle, the
+/// point a fixed length of path ahead folds back onto the robot and holds it still.
+/// Shares go to the robots that start nearest them (the least total distance to the shares'
+/// starts, over every assignment for up to 8 robots, greedily beyond), from the poses of the
+/// first begin_step.
+/// Done with its share, a robot completes: the supervisor (its `completion` parameters; it
+/// only follows the legs, the controller says when a robot is free) sends it to a waypoint
+/// from which to see the nearest uncovered point; there it turns to face the point and holds
+/// still until the point is covered and its footprint no longer progresses (or for the time
+/// one pass's dose takes at that range, twice over), then it is sent on. With nothing left it
+/// stays, labelled "done".
 class LawnmowerController : public Controller {
  public:
   LawnmowerController(const LawnmowerParams& p, std::size_t robots);
@@ -131,9 +126,10 @@ class LawnmowerController : public Controller {
   std::string name() const override { return "lawnmower"; }
   void begin_step(const TeamView& team) override;
   ControlOutput command(const RobotView& view) override;
+  const Supervisor* supervisor() const override { return &completion_; }
 
-  const LaneLayout& layout() const { return layout_; }
-  /// Robot i's path (empty before the first begin_step).
+  const SweepPlan& plan() const { return plan_; }
+  /// Robot i's share of the plan (empty before the first begin_step).
   const std::vector<PathPoint>& path(std::size_t i) const { return paths_[i]; }
   /// The index in path(i) of the point robot i heads for; path(i).size() once it is done.
   std::size_t next_point(std::size_t i) const { return next_[i]; }
@@ -141,13 +137,22 @@ class LawnmowerController : public Controller {
  private:
   /// The nominal command along robot i's path, advancing its next point as it passes them.
   Command track(std::size_t i, const Pose& q, Eigen::Vector2d& target);
+  /// Which robots done with their share are free for a new waypoint at t.
+  std::vector<std::size_t> free_robots(const TeamView& team);
 
   LawnmowerParams p_;
-  LaneLayout layout_;
+  SweepPlan plan_;
+  std::vector<std::vector<PathPoint>> shares_;
   std::vector<std::vector<PathPoint>> paths_;
   std::vector<std::size_t> next_;
   std::vector<Neighbour> robots_in_view_;
   RearTurnMemory rear_turns_;
+  Supervisor completion_;
+  /// Completion: robot i looks at its target since look_from_[i] (s); < 0: it does not.
+  std::vector<double> look_from_;
+  std::vector<bool> on_leg_;
+  std::vector<double> last_send_;  ///< when robot i was last free and sent (s)
+  double look_limit_ = 0.0;        ///< s
   bool planned_ = false;
 };
 

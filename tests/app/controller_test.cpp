@@ -38,13 +38,13 @@ class Fixed : public ExternalController {
   bool scene_;
 };
 
-// Every controller covers: E never rises and falls on the small scene, and the baselines run
-// without a supervisor (lawnmower) or with the paper's (isotropic).
+// Every controller covers: E never rises and falls on the small scene, and each has a
+// supervisor (the lawnmower's only sends robots done with their share).
 TEST(Controllers, EveryControllerRunsAndCovers) {
   for (const char* name : {"paper", "isotropic", "lawnmower"}) {
     Simulation sim(small({{"controller", name}, {"time.duration", "20"}}), 1);
     EXPECT_EQ(sim.controller().name(), name);
-    EXPECT_EQ(sim.supervisor() == nullptr, std::string(name) == "lawnmower") << name;
+    EXPECT_NE(sim.supervisor(), nullptr) << name;
     double previous = sim.global_error();
     for (int k = 0; k < 2000; ++k) {
       sim.step();

@@ -1,11 +1,14 @@
-// The lawnmower baseline: the sweep's spacing and speed against the sensing function, the
-// lanes and strips, the detours round obstacles, and the controller tracking its plan.
+// The lawnmower baseline: the sweep's spacing and speed against the sensing function, the plan
+// over the boustrophedon cells and its headlands, the shares, and the controller tracking them.
 #include "core/lawnmower.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "core/team.hpp"
@@ -95,110 +98,154 @@ TEST(Lawnmower, TheDesignMaximisesTheSweptAreaRate) {
   EXPECT_GT(slow.lane_spacing, d.lane_spacing);  // slower, so it can afford wider lanes
 }
 
-// The strips tile D's across extent; the lanes are no further apart than the design and the
-// outer ones no further than half of it from D's edges; counts differ by at most one.
-TEST(Lawnmower, StripsTileTheDomainAndShareTheLanesEvenly) {
-  for (const Domain& d : {Domain{0.0, 0.0, 30.0, 20.0}, Domain{-5.0, 2.0, 7.0, 40.0}}) {
-    const LawnmowerParams p = params(d);
-    const SweepDesign designed = sweep_design(p.sensing, p.c_star, p.margin, p.cruise_speed);
-    for (std::size_t n = 1; n <= 7; ++n) {
-      const LaneLayout lay = lay_out_lanes(p, n);
-      EXPECT_EQ(lay.along_x, d.width() >= d.height());
-      const double lo = lay.along_x ? d.ymin : d.xmin;
-      const double hi = lay.along_x ? d.ymax : d.xmax;
-      ASSERT_EQ(lay.strips.size(), n);
-      EXPECT_DOUBLE_EQ(lay.strips.front().lo, lo);
-      EXPECT_DOUBLE_EQ(lay.strips.back().hi, hi);
-      std::size_t most = 0, least = lay.lanes.size(), lane = 0;
-      for (std::size_t k = 0; k < n; ++k) {
-        const Strip& s = lay.strips[k];
-        EXPECT_EQ(s.first, lane);
-        lane += s.count;
-        if (k + 1 < n) {
-          EXPECT_DOUBLE_EQ(s.hi, lay.strips[k + 1].lo);
-        }
-        for (std::size_t j = s.first; j < s.first + s.count; ++j) {
-          EXPECT_GT(lay.lanes[j], s.lo);
-          EXPECT_LT(lay.lanes[j], s.hi);
-        }
-        most = std::max(most, s.count);
-        least = std::min(least, s.count);
-      }
-      EXPECT_EQ(lane, lay.lanes.size());
-      EXPECT_LE(most - least, 1u) << n << " robots";
-      EXPECT_GE(least, 1u);
-      EXPECT_LE(lay.lanes.front() - lo, 0.5 * designed.lane_spacing + 1e-9);
-      EXPECT_LE(hi - lay.lanes.back(), 0.5 * designed.lane_spacing + 1e-9);
-      for (std::size_t j = 1; j < lay.lanes.size(); ++j)
-        EXPECT_LE(lay.lanes[j] - lay.lanes[j - 1], designed.lane_spacing + 1e-9);
-      EXPECT_LE(lay.design.lane_spacing, designed.lane_spacing + 1e-9);
-      EXPECT_GE(lay.design.sweep_speed, designed.sweep_speed - 1e-9);
-    }
-  }
+// The lanes' passes (two points) and the headlands of a plan, by their shape.
+struct Passes {
+  std::vector<std::vector<PathPoint>> lanes, loops;
+};
+Passes by_shape(const SweepPlan& plan) {
+  Passes out;
+  for (const auto& pass : plan.passes) (pass.size() == 2 ? out.lanes : out.loops).push_back(pass);
+  return out;
 }
 
-// Paths round obstacles: no point and no segment comes within radius + clearance of any
-// obstacle, every point stays in D, and each lane's detour bulges towards its one neighbour in
-// the strip.
-TEST(Lawnmower, DetoursKeepTheClearanceAndStayInTheStrip) {
-  const Domain d{0.0, 0.0, 40.0, 24.0};
-  const LawnmowerParams p0 = params(d);
-  const LaneLayout plain = lay_out_lanes(p0, 2);
-  // One obstacle on strip 0's top lane, one on strip 1's bottom lane, one in open ground.
-  const double top0 = plain.lanes[plain.strips[0].first + plain.strips[0].count - 1];
-  const double bottom1 = plain.lanes[plain.strips[1].first];
-  const std::vector<Obstacle> obstacles = {{Eigen::Vector2d(10.0, top0 - 0.3), 0.8, 1.0},
-                                           {Eigen::Vector2d(28.0, bottom1 + 0.2), 1.0, 1.0},
-                                           {Eigen::Vector2d(20.0, 5.0), 0.5, 1.0}};
-  const LawnmowerParams p = params(d, obstacles);
-  const LaneLayout lay = lay_out_lanes(p, 2);
-  for (std::size_t k = 0; k < 2; ++k) {
-    const Strip& s = lay.strips[k];
-    const std::vector<PathPoint> path = strip_path(p, lay, s);
-    ASSERT_GE(path.size(), 2 * s.count);
-    EXPECT_GT(path.size(), 2 * s.count);  // some lane went round something
-    for (std::size_t j = 0; j < path.size(); ++j) {
-      EXPECT_TRUE(d.contains(path[j].p));
-      for (const Obstacle& o : obstacles) {
-        EXPECT_GE((path[j].p - o.centre).norm(), o.radius + p.obstacle_clearance);
-        if (j > 0 && path[j].sweep) {
-          EXPECT_GE(segment_distance(path[j - 1].p, path[j].p, o.centre),
-                    o.radius + p.obstacle_clearance - 1e-9)
-              << "strip " << k << " segment " << j;
-        }
+double swept_length(const std::vector<PathPoint>& path) {
+  double len = 0.0;
+  for (std::size_t k = 1; k < path.size(); ++k)
+    if (path[k].sweep) len += (path[k].p - path[k - 1].p).norm();
+  return len;
+}
+
+// The paper's scene (25 x 25 m, obstacles at (11, 15) and (15, 5), clearance 3.5 m, 5 robots).
+LawnmowerParams paper_scene() {
+  LawnmowerParams p =
+      params(Domain{0.0, 0.0, 25.0, 25.0},
+             {{Eigen::Vector2d(11.0, 15.0), 1.0, 1.0}, {Eigen::Vector2d(15.0, 5.0), 1.0, 1.0}});
+  p.body_radius = 0.4;
+  p.obstacle_clearance = 3.5;
+  return p;
+}
+
+// No pass enters an inflated obstacle or comes nearer D's edge than the body's clearance, on
+// the paper's scene and on one where obstacles overlap and cross D's edge.
+TEST(Lawnmower, PassesNeverEnterAnInflatedObstacle) {
+  LawnmowerParams crowded =
+      params(Domain{0.0, 0.0, 30.0, 18.0}, {{Eigen::Vector2d(9.0, 9.0), 1.0, 1.0},
+                                            {Eigen::Vector2d(12.0, 10.0), 0.8, 1.0},
+                                            {Eigen::Vector2d(24.0, 1.0), 1.5, 1.0}});
+  crowded.obstacle_clearance = 2.0;
+  for (const LawnmowerParams& p : {paper_scene(), crowded}) {
+    const SweepPlan plan = plan_sweep(p);
+    ASSERT_FALSE(plan.passes.empty());
+    const double wall = p.body_radius + 0.25;
+    for (const auto& pass : plan.passes) {
+      ASSERT_GE(pass.size(), 2u);
+      EXPECT_FALSE(pass.front().sweep);
+      for (std::size_t k = 0; k < pass.size(); ++k) {
+        const Eigen::Vector2d q = pass[k].p;
+        EXPECT_GE(q.x(), p.domain.xmin + wall - 1e-9);
+        EXPECT_LE(q.x(), p.domain.xmax - wall + 1e-9);
+        EXPECT_GE(q.y(), p.domain.ymin + wall - 1e-9);
+        EXPECT_LE(q.y(), p.domain.ymax - wall + 1e-9);
+        if (k == 0) continue;
+        EXPECT_TRUE(pass[k].sweep);
+        for (const Obstacle& o : p.obstacles)
+          EXPECT_GE(segment_distance(pass[k - 1].p, q, o.centre),
+                    o.radius + p.obstacle_clearance - 1e-6)
+              << "segment to " << q.transpose();
       }
     }
   }
-  const std::vector<PathPoint> top = lane_path(p, lay, lay.strips[0].count - 1, -1);
-  const std::vector<PathPoint> bottom = lane_path(p, lay, lay.strips[1].first, 1);
-  EXPECT_GT(top.size(), 2u);
-  EXPECT_GT(bottom.size(), 2u);
-  for (const PathPoint& q : top) EXPECT_LE(q.p.y(), top0 + 1e-9);
-  for (const PathPoint& q : bottom) EXPECT_GE(q.p.y(), bottom1 - 1e-9);
 }
 
-// The robot starts at the low end of its strip's first lane and sweeps boustrophedon: lanes in
-// across order, alternating directions, each joined by a transit to the next one's start.
-TEST(Lawnmower, StripPathStartsAtTheFirstLanesStartAndAlternates) {
-  const LawnmowerParams p = params(Domain{0.0, 0.0, 20.0, 12.0});
-  const LaneLayout lay = lay_out_lanes(p, 1);
-  const std::vector<PathPoint> path = strip_path(p, lay, lay.strips[0]);
-  ASSERT_EQ(path.size(), 2 * lay.lanes.size());
-  for (std::size_t k = 0; k < lay.lanes.size(); ++k) {
-    const PathPoint& a = path[2 * k];
-    const PathPoint& b = path[2 * k + 1];
-    EXPECT_FALSE(a.sweep);
-    EXPECT_TRUE(b.sweep);
-    EXPECT_DOUBLE_EQ(a.p.y(), lay.lanes[k]);
-    EXPECT_DOUBLE_EQ(b.p.y(), a.p.y());
-    // The first lane runs from its low end at x = 0, the next one back.
-    EXPECT_EQ(a.p.x() < b.p.x(), k % 2 == 0) << "lane " << k;
+// On the paper's scene the lanes run along x (the slice sweeps along y, over square D), and
+// those that meet an obstacle end on its inflated circle instead of going round it: the lanes
+// at the obstacles' heights come in two pieces, one either side.
+TEST(Lawnmower, LanesEndAtTheInflatedObstacles) {
+  const LawnmowerParams p = paper_scene();
+  const SweepPlan plan = plan_sweep(p);
+  ASSERT_TRUE(plan.lanes_along_x);
+  const Passes passes = by_shape(plan);
+  int ends_on_a_circle = 0;
+  for (const auto& lane : passes.lanes) {
+    EXPECT_DOUBLE_EQ(lane[0].p.y(), lane[1].p.y());
+    for (const PathPoint& q : lane)
+      for (const Obstacle& o : p.obstacles)
+        if (std::abs((q.p - o.centre).norm() - o.radius - p.obstacle_clearance) < 1e-9)
+          ++ends_on_a_circle;
+  }
+  EXPECT_GE(ends_on_a_circle, 16);
+  for (const Obstacle& o : p.obstacles) {
+    std::vector<double> at_height;  // the lanes' x extents at about the obstacle's y
+    for (const auto& lane : passes.lanes)
+      if (std::abs(lane[0].p.y() - o.centre.y()) < 0.5 * plan.design.lane_spacing)
+        at_height.push_back(std::min(lane[0].p.x(), lane[1].p.x()));
+    EXPECT_EQ(at_height.size(), 2u) << "obstacle at " << o.centre.transpose();
+  }
+  // Lanes no farther apart than the design, which makes one pass cover half a spacing aside.
+  std::vector<double> ys;
+  for (const auto& lane : passes.lanes) ys.push_back(lane[0].p.y());
+  std::sort(ys.begin(), ys.end());
+  ys.erase(std::unique(ys.begin(), ys.end()), ys.end());
+  for (std::size_t k = 1; k < ys.size(); ++k)
+    EXPECT_LE(ys[k] - ys[k - 1], plan.design.lane_spacing + 1e-9);
+}
+
+// With one obstacle in the open: a headland along D's edges, half a spacing in (it sees D's
+// edge and the lanes' starts), and one round the obstacle on its inflated circle, both closed
+// (their end sees their start); the first before every lane, the second before the lanes of the
+// cells beside the obstacle.
+TEST(Lawnmower, HeadlandsCloseAlongTheEdgesAndRoundEachObstacle) {
+  const LawnmowerParams p =
+      params(Domain{0.0, 0.0, 30.0, 20.0}, {{Eigen::Vector2d(15.0, 10.0), 1.0, 1.0}});
+  const SweepPlan plan = plan_sweep(p);
+  const Passes passes = by_shape(plan);
+  ASSERT_EQ(passes.loops.size(), 2u);
+  const auto& edge = plan.passes.front();
+  ASSERT_EQ(edge.size(), passes.loops[0].size());
+  EXPECT_EQ(edge.front().p, edge.back().p);
+  const double inset = std::max(p.body_radius + 0.25, 0.5 * plan.design.lane_spacing);
+  for (const PathPoint& q : edge) {
+    const double to_edge = std::min({q.p.x(), 30.0 - q.p.x(), q.p.y(), 20.0 - q.p.y()});
+    EXPECT_NEAR(to_edge, inset, 1e-9);
+  }
+  const auto& round = passes.loops[1];
+  EXPECT_EQ(round.front().p, round.back().p);
+  const double reach = 1.0 + p.obstacle_clearance;
+  for (const PathPoint& q : round) {
+    EXPECT_GE((q.p - p.obstacles[0].centre).norm(), reach);
+    EXPECT_LE((q.p - p.obstacles[0].centre).norm(), reach * 1.01);
+  }
+  EXPECT_EQ(plan.passes.size(), 2 + passes.lanes.size());
+}
+
+// The shares have equal swept lengths that add up to the plan's, each starts with a transit,
+// and they follow one another along the plan: each share ends where the next one starts.
+TEST(Lawnmower, SharesSplitThePlanInEqualLengths) {
+  const SweepPlan plan = plan_sweep(paper_scene());
+  double total = 0.0;
+  for (const auto& pass : plan.passes) total += swept_length(pass);
+  for (std::size_t n : {1u, 2u, 5u, 7u}) {
+    const auto shares = split_passes(plan.passes, n);
+    ASSERT_EQ(shares.size(), n);
+    double sum = 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+      ASSERT_GE(shares[k].size(), 2u);
+      EXPECT_FALSE(shares[k].front().sweep);
+      EXPECT_NEAR(swept_length(shares[k]), total / static_cast<double>(n), 1e-6)
+          << n << " robots, share " << k;
+      sum += swept_length(shares[k]);
+      if (k + 1 < n) {
+        EXPECT_LT((shares[k].back().p - shares[k + 1].front().p).norm(), 1e-9);
+      }
+    }
+    EXPECT_NEAR(sum, total, 1e-6);
   }
 }
 
-// A kinematic unicycle under the controller reaches every point of its path in order (lane
-// ends within the arrival tolerance, arc points within 0.75 m: the carrot cuts the arc's chords),
-// transits at the cruise speed and sweeps no faster than the sweep speed; done, it stops and stays.
+// A kinematic unicycle under the controller reaches every point of its path in order (a pass's
+// ends and corners within the arrival tolerance, the headland's points within 0.75 m: the
+// carrot cuts its chords), transits at the cruise speed and sweeps no faster than the sweep
+// speed; done, with no map to complete against, it stops and stays.
 TEST(Lawnmower, ControllerVisitsEveryPointInOrderAndStops) {
   const std::vector<Obstacle> obstacles = {{Eigen::Vector2d(12.0, 7.0), 0.6, 1.0}};
   LawnmowerParams p = params(Domain{0.0, 0.0, 24.0, 16.0}, obstacles);
@@ -212,7 +259,7 @@ TEST(Lawnmower, ControllerVisitsEveryPointInOrderAndStops) {
   bool done = false;
   double done_at = -1.0;
   Pose done_pose;
-  for (double t = 0.0; t < 600.0 && (done_at < 0.0 || t < done_at + 5.0); t += dt) {
+  for (double t = 0.0; t < 900.0 && (done_at < 0.0 || t < done_at + 5.0); t += dt) {
     TeamView team;
     team.poses = &poses;
     c.begin_step(team);
@@ -224,11 +271,10 @@ TEST(Lawnmower, ControllerVisitsEveryPointInOrderAndStops) {
     v.rear = &rear;
     const ControlOutput out = c.command(v);
     const std::vector<PathPoint>& path = c.path(0);
-    ASSERT_GT(path.size(), 2 * c.layout().lanes.size());  // it goes round the obstacle
     // Every point passed since the last step was passed here, in order.
     for (; seen < c.next_point(0); ++seen) {
-      const bool lane_end = seen + 1 == path.size() || !path[seen + 1].sweep || !path[seen].sweep;
-      EXPECT_LE((path[seen].p - poses[0].position()).norm(), lane_end ? p.arrive_tolerance : 0.75)
+      const bool to_reach = seen + 1 == path.size() || !path[seen + 1].sweep || !path[seen].sweep;
+      EXPECT_LE((path[seen].p - poses[0].position()).norm(), to_reach ? p.arrive_tolerance : 0.75)
           << "point " << seen << " at t " << t;
     }
     if (c.next_point(0) < path.size()) {
@@ -236,7 +282,7 @@ TEST(Lawnmower, ControllerVisitsEveryPointInOrderAndStops) {
       EXPECT_EQ(*out.waypoint, path[c.next_point(0)].p);
       const bool sweeping = path[c.next_point(0)].sweep;
       EXPECT_EQ(out.mode, sweeping ? AgentMode::coverage : AgentMode::to_waypoint);
-      EXPECT_LE(out.cmd.u, (sweeping ? c.layout().design.sweep_speed : p.cruise_speed) + 1e-12);
+      EXPECT_LE(out.cmd.u, (sweeping ? c.plan().design.sweep_speed : p.cruise_speed) + 1e-12);
       EXPECT_GE(out.cmd.u, 0.0);
     } else {
       if (!done) done_pose = poses[0];
@@ -245,6 +291,8 @@ TEST(Lawnmower, ControllerVisitsEveryPointInOrderAndStops) {
       EXPECT_EQ(out.cmd.u, 0.0);
       EXPECT_EQ(out.cmd.omega, 0.0);
       EXPECT_FALSE(out.waypoint);
+      ASSERT_NE(out.label, nullptr);
+      EXPECT_STREQ(out.label, "done");
     }
     poses[0] = integrate_unicycle(poses[0], out.cmd, dt);
   }
@@ -255,135 +303,80 @@ TEST(Lawnmower, ControllerVisitsEveryPointInOrderAndStops) {
 }
 
 // A robot in the cone within R_d makes it back away (the switching strategy); an obstacle
-// there does not (the plan's detour keeps its clearance), nor does anything once it is done.
-TEST(Lawnmower, OnlyRobotsInTheConeCallForTheStrategy) {
+// there does not (the plan keeps its clearance), nor a robot of higher id.
+TEST(Lawnmower, OnlyRobotsOfLowerIdInTheConeCallForTheStrategy) {
   LawnmowerParams p = params(Domain{0.0, 0.0, 20.0, 20.0});
-  // Robot 1 of two: it gives way to robot 0 (fixed priorities), not to robots of higher id.
   LawnmowerController c(p, 2);
   const std::vector<Pose> starts = {{1.0, 1.0, 0.0}, {1.0, 15.0, 0.0}};
-  const std::vector<PathPoint> path = [&] {
-    std::vector<Pose> poses = starts;
-    TeamView team;
-    team.poses = &poses;
-    c.begin_step(team);
-    return c.path(1);
-  }();
-  // On the first lane, past its start, heading along it.
-  const Eigen::Vector2d a = path[0].p, b = path[1].p;
-  const Eigen::Vector2d dir = (b - a).normalized();
-  const Pose q{a.x() + 2.0 * dir.x(), a.y() + 2.0 * dir.y(), std::atan2(dir.y(), dir.x())};
   const std::vector<RearReading> rear;
+  // Robot 1 on its path, on a sweep segment's first half, heading along it.
   auto run = [&](const std::vector<Neighbour>& n) {
     LawnmowerController fresh(p, 2);
     std::vector<Pose> poses = starts;
     TeamView team;
     team.poses = &poses;
     fresh.begin_step(team);
+    const std::vector<PathPoint>& path = fresh.path(1);
+    const Eigen::Vector2d a = path[0].p, b = path[1].p;
+    const Eigen::Vector2d dir = (b - a).normalized();
     RobotView v;
     v.id = 1;
     v.pose = poses[1];
     v.neighbours = &n;
     v.rear = &rear;
-    for (int k = 0; k < 2000 && fresh.next_point(1) == 0; ++k) {
+    for (int k = 0; k < 4000 && fresh.next_point(1) == 0; ++k) {
       const ControlOutput o = fresh.command(v);
       v.pose = integrate_unicycle(v.pose, o.cmd, 0.01);
     }
-    v.pose = q;
-    return fresh.command(v);
+    v.pose = {a.x() + 0.3 * dir.x(), a.y() + 0.3 * dir.y(), std::atan2(dir.y(), dir.x())};
+    return std::make_pair(fresh.command(v), v.pose);
   };
+  const auto [free, q] = run({});
+  EXPECT_EQ(free.strategy, StrategyCase::coverage);
+  EXPECT_GT(free.cmd.u, 0.0);
   Neighbour robot;
-  robot.position = q.position() + 4.0 * dir;
+  robot.position = q.position() + 2.0 * Eigen::Vector2d(std::cos(q.theta), std::sin(q.theta));
   robot.id = 0;
   Neighbour obstacle = robot;
   obstacle.is_obstacle = true;
   obstacle.radius = 0.5;
-  const ControlOutput free = run({});
-  EXPECT_EQ(free.strategy, StrategyCase::coverage);
-  EXPECT_GT(free.cmd.u, 0.0);
-  const ControlOutput met = run({robot});
-  EXPECT_NE(met.strategy, StrategyCase::coverage);
-  EXPECT_LT(met.cmd.u, 0.0);
-  const ControlOutput ignored = run({obstacle});
-  EXPECT_EQ(ignored.strategy, StrategyCase::coverage);
-  EXPECT_EQ(ignored.cmd.u, free.cmd.u);
-  EXPECT_EQ(ignored.cmd.omega, free.cmd.omega);
   Neighbour junior = robot;
   junior.id = 2;
-  const ControlOutput kept = run({junior});
-  EXPECT_EQ(kept.strategy, StrategyCase::coverage);
-  EXPECT_EQ(kept.cmd.u, free.cmd.u);
+  const ControlOutput met = run({robot}).first;
+  EXPECT_NE(met.strategy, StrategyCase::coverage);
+  EXPECT_LT(met.cmd.u, 0.0);
+  for (const Neighbour& n : {obstacle, junior}) {
+    const ControlOutput ignored = run({n}).first;
+    EXPECT_EQ(ignored.strategy, StrategyCase::coverage);
+    EXPECT_EQ(ignored.cmd.u, free.cmd.u);
+    EXPECT_EQ(ignored.cmd.omega, free.cmd.omega);
+  }
 }
 
-// Strips go to the robots in the order of their across coordinates, and the same inputs give
-// the same paths.
-TEST(Lawnmower, StripsFollowTheRobotsAcrossOrderDeterministically) {
+// Each share goes to a robot that starts near it (the least longest transit), and the same
+// inputs give the same paths.
+TEST(Lawnmower, SharesGoToTheNearestRobotsDeterministically) {
   const LawnmowerParams p = params(Domain{0.0, 0.0, 30.0, 20.0});
-  std::vector<Pose> poses = {{5.0, 18.0, 0.0}, {25.0, 2.0, 0.0}, {15.0, 10.0, 0.0}};
+  const SweepPlan plan = plan_sweep(p);
+  const auto shares = split_passes(plan.passes, 3);
+  // Each robot starts on another share's start, in an order the shares do not follow.
+  std::vector<Pose> poses;
+  for (std::size_t k : {2u, 0u, 1u}) poses.push_back({shares[k][0].p.x(), shares[k][0].p.y(), 0.0});
   LawnmowerController a(p, 3), b(p, 3);
   TeamView team;
   team.poses = &poses;
   a.begin_step(team);
   b.begin_step(team);
-  const LaneLayout& lay = a.layout();
-  const std::size_t strip_of[3] = {2, 0, 1};
   for (std::size_t i = 0; i < 3; ++i) {
-    const Strip& s = lay.strips[strip_of[i]];
-    for (const PathPoint& q : a.path(i)) {
-      EXPECT_GT(q.p.y(), s.lo);
-      EXPECT_LT(q.p.y(), s.hi);
-    }
+    EXPECT_EQ(a.path(i).front().p, poses[i].position()) << "robot " << i;
     ASSERT_EQ(a.path(i).size(), b.path(i).size());
     for (std::size_t k = 0; k < a.path(i).size(); ++k) EXPECT_EQ(a.path(i)[k].p, b.path(i)[k].p);
   }
 }
 
-// The paper's scene (25 x 25 m, obstacles at (11, 15) and (15, 5), clearance 3.5 m, 5 robots):
-// the bottom lane can only go round (15, 5) on its far side, and strip 2's lanes all pass
-// (11, 15). No lane is lost or cut short: each strip's path holds each of its lanes from the
-// lanes' start to their end, with every gap along a lane inside an obstacle's inflated circle.
-LawnmowerParams paper_scene() {
-  LawnmowerParams p =
-      params(Domain{0.0, 0.0, 25.0, 25.0},
-             {{Eigen::Vector2d(11.0, 15.0), 1.0, 1.0}, {Eigen::Vector2d(15.0, 5.0), 1.0, 1.0}});
-  p.body_radius = 0.4;
-  p.obstacle_clearance = 3.5;
-  return p;
-}
-
-TEST(Lawnmower, PaperSceneEveryLaneSpansTheAlongExtent) {
-  const LawnmowerParams p = paper_scene();
-  const LaneLayout lay = lay_out_lanes(p, 5);
-  ASSERT_TRUE(lay.along_x);
-  for (const Strip& s : lay.strips) {
-    const std::vector<PathPoint> path = strip_path(p, lay, s);
-    std::size_t lanes_started = 0;
-    for (const PathPoint& q : path) lanes_started += q.sweep ? 0 : 1;
-    EXPECT_EQ(lanes_started, s.count) << "strip " << s.first;
-    for (std::size_t j = s.first; j < s.first + s.count; ++j) {
-      std::vector<double> xs;  // the lane's own points, on its line
-      for (const PathPoint& q : path)
-        if (std::abs(q.p.y() - lay.lanes[j]) < 1e-9) xs.push_back(q.p.x());
-      ASSERT_GE(xs.size(), 2u) << "lane " << j;
-      std::sort(xs.begin(), xs.end());
-      EXPECT_NEAR(xs.front(), lay.start, 1e-9) << "lane " << j;
-      EXPECT_NEAR(xs.back(), lay.end, 1e-9) << "lane " << j;
-      // Pairs of consecutive points are straight runs or detours; a detour's ends straddle an
-      // inflated circle.
-      for (std::size_t k = 1; k + 1 < xs.size(); k += 2) {
-        const Eigen::Vector2d mid(0.5 * (xs[k] + xs[k + 1]), lay.lanes[j]);
-        bool inside = false;
-        for (const Obstacle& o : p.obstacles)
-          inside = inside || (mid - o.centre).norm() < o.radius + p.obstacle_clearance;
-        EXPECT_TRUE(inside) << "lane " << j << " gap from x " << xs[k] << " to " << xs[k + 1];
-      }
-    }
-  }
-}
-
-// On that scene every robot's path is done (each point passed in order, as exact unicycles
-// with no neighbours), and a robot done reports the label "done". The detours round a far side
-// turn back where they meet the lane, which held robots still before such corners were reached.
-TEST(Lawnmower, PaperSceneEveryRobotFinishesItsPath) {
+// On the paper's scene every robot's share is done (each point passed in order, as exact
+// unicycles with no neighbours), in well under the run's 600 s.
+TEST(Lawnmower, PaperSceneEveryRobotFinishesItsShare) {
   const LawnmowerParams p = paper_scene();
   LawnmowerController c(p, 5);
   const std::vector<Pose> start = {{4.08, 4.14, 0.31},
@@ -402,59 +395,77 @@ TEST(Lawnmower, PaperSceneEveryRobotFinishesItsPath) {
   for (std::size_t i = 0; i < start.size(); ++i)
     EXPECT_EQ(c.next_point(i), c.path(i).size()) << "robot " << i << " at t " << t;
   EXPECT_LT(t, 200.0);
-  const std::vector<Neighbour> none;
-  const std::vector<RearReading> rear;
-  RobotView v;
-  v.pose = start[0];
-  v.neighbours = &none;
-  v.rear = &rear;
-  const ControlOutput done = c.command(v);
-  ASSERT_NE(done.label, nullptr);
-  EXPECT_STREQ(done.label, "done");
-  EXPECT_EQ(done.mode, AgentMode::coverage);
-  EXPECT_EQ(done.cmd.u, 0.0);
+  RecordProperty("paper_scene_plan_done_s", std::to_string(t));
 }
 
-// End to end in core: the team's coverage maps under the plan of one and of two robots on a
-// 20 x 20 m domain: by the end of the plan every cell away from the lanes' ends is covered.
-TEST(Lawnmower, ThePlanCoversASmallDomain) {
+// End to end in core, the completion phase included: the team's maps under the controller of
+// one and of two robots on a 20 x 20 m domain with an obstacle, the supervisor's waypoints
+// fed from the global map as the simulation feeds them. By the end of the plan most is covered;
+// the completion phase brings E to 0.1 %.
+TEST(Lawnmower, ThePlanAndItsCompletionCoverASmallDomain) {
   const Domain d{0.0, 0.0, 20.0, 20.0};
-  const LawnmowerParams p = params(d);
+  const std::vector<Obstacle> obstacles = {{Eigen::Vector2d(9.0, 11.0), 0.8, 1.0}};
+  LawnmowerParams p = params(d, obstacles);
+  p.obstacle_clearance = 2.0;
+  p.completion.obstacle_clearance = 2.0;
   const Grid g = make_grid(d, 0.1);
   for (const std::vector<Pose>& start : {std::vector<Pose>{{2.0, 2.0, 0.0}},
                                          std::vector<Pose>{{2.0, 3.0, 0.0}, {18.0, 17.0, 3.0}}}) {
     LawnmowerController c(p, start.size());
     CoverageParams cp;
     cp.c_star = p.c_star;
-    CoverageTeam team(g, {}, start.size(), p.sensing, cp, LawMap::own);
+    CoverageTeam team(g, obstacles, start.size(), p.sensing, cp, LawMap::own);
+    std::vector<Pose> poses = start;
+    const std::vector<Neighbour> none;
+    const std::vector<RearReading> rear;
     const double dt = 0.02;
-    double t_done = -1.0;
-    double t = 0.0;
-    drive(c, start, dt, 1000.0, [&](const std::vector<Pose>& poses) {
+    double t_plan = -1.0, t_done = -1.0, e_plan = 1.0;
+    std::vector<std::int64_t> before(start.size(), 0);
+    for (double t = 0.0; t < 1200.0 && t_done < 0.0; t += dt) {
+      // In the simulation's order: coverage over the step, then the team's view, then commands.
       team.step(poses, dt, 1);
-      t += dt;
+      std::vector<bool> touches(poses.size()), progressing(poses.size());
+      for (std::size_t i = 0; i < poses.size(); ++i) {
+        const std::int64_t count = team.uncovered_in_footprint(i);
+        touches[i] = count > 0;
+        progressing[i] = count < before[i];
+        before[i] = count;
+      }
+      TeamView view;
+      view.t = t;
+      view.dt = dt;
+      view.poses = &poses;
+      view.global = &team.global_map();
+      view.obstacles = &obstacles;
+      view.touches = &touches;
+      view.progressing = &progressing;
+      c.begin_step(view);
+      for (std::size_t i = 0; i < poses.size(); ++i) {
+        RobotView v;
+        v.id = i;
+        v.t = t;
+        v.dt = dt;
+        v.pose = poses[i];
+        v.neighbours = &none;
+        v.rear = &rear;
+        poses[i] = integrate_unicycle(poses[i], c.command(v).cmd, dt);
+      }
       bool all = true;
       for (std::size_t i = 0; i < poses.size(); ++i)
         all = all && c.next_point(i) == c.path(i).size();
-      if (all && t_done < 0.0) t_done = t;
-      return t_done > 0.0 && t > t_done + 2.0;
-    });
-    ASSERT_GT(t_done, 0.0) << start.size() << " robots did not finish";
-    // Away from the lanes' ends every cell is a straight pass's: all of them covered.
-    const CoverageMap& q = team.global_map();
-    int interior_uncovered = 0;
-    for (int iy = 0; iy < g.ny; ++iy)
-      for (int ix = 0; ix < g.nx; ++ix)
-        if (std::abs(g.centre_x(ix) - 10.0) < 10.0 - p.sensing.R - 1.0 && q.at(ix, iy) < p.c_star)
-          ++interior_uncovered;
-    EXPECT_EQ(interior_uncovered, 0) << start.size() << " robots";
-    // Beside each lane's start the forward cone sees the cells only partly (module header):
-    // measured E = 4.1 % for one robot, 6.4 % for two, with the brief's target of 2 % unmet.
-    EXPECT_LT(q.uncovered_fraction(), 0.02 + 0.025 * static_cast<double>(start.size()))
-        << start.size() << " robots, done at " << t_done << " s";
-    RecordProperty("robots_" + std::to_string(start.size()) + "_done_s", std::to_string(t_done));
-    RecordProperty("robots_" + std::to_string(start.size()) + "_E",
-                   std::to_string(team.global_map().uncovered_fraction()));
+      if (all && t_plan < 0.0) {
+        t_plan = t;
+        e_plan = team.global_map().uncovered_fraction();
+      }
+      if (team.global_map().uncovered_fraction() <= 0.001) t_done = t;
+    }
+    // The completion may finish a share before its own robot does.
+    EXPECT_TRUE(t_plan < 0.0 || e_plan < 0.05) << start.size() << " robots, E " << e_plan;
+    EXPECT_GT(t_done, 0.0) << start.size() << " robots, E "
+                           << team.global_map().uncovered_fraction();
+    RecordProperty("robots_" + std::to_string(start.size()) + "_plan_s", std::to_string(t_plan));
+    RecordProperty("robots_" + std::to_string(start.size()) + "_plan_E", std::to_string(e_plan));
+    RecordProperty("robots_" + std::to_string(start.size()) + "_E_0.1%_s", std::to_string(t_done));
   }
 }
 
