@@ -85,8 +85,7 @@ std::vector<double> events(const Domain& d, const std::vector<Disc>& discs) {
       const Disc& e = discs[b];
       const Eigen::Vector2d v = e.centre - c.centre;
       const double dist = v.norm();
-      if (!(dist > 0.0) || dist >= c.radius + e.radius ||
-          dist <= std::abs(c.radius - e.radius))
+      if (!(dist > 0.0) || dist >= c.radius + e.radius || dist <= std::abs(c.radius - e.radius))
         continue;
       const double along = (dist * dist + c.radius * c.radius - e.radius * e.radius) / (2 * dist);
       const double h = std::sqrt(std::max(0.0, c.radius * c.radius - along * along));
@@ -243,14 +242,13 @@ std::vector<Lane> cell_lanes(const Cell& c, const std::vector<Disc>& discs, cons
   for (int k = 0; k < n; ++k) {
     double x = a + (k + 0.5) * (b - a) / n;
     x = std::clamp(x, d.xmin + wall, d.xmax - wall);
-    const auto piece = std::find_if(c.pieces.begin(), c.pieces.end(), [&](const CellPiece& p) {
-      return x >= p.x0 && x <= p.x1;
-    });
+    const auto piece = std::find_if(c.pieces.begin(), c.pieces.end(),
+                                    [&](const CellPiece& p) { return x >= p.x0 && x <= p.x1; });
     if (piece == c.pieces.end()) continue;
-    const double y0 = piece->floor.disc < 0 ? piece->floor.edge + wall
-                                            : bound_y(piece->floor, discs, x);
-    const double y1 = piece->ceiling.disc < 0 ? piece->ceiling.edge - wall
-                                              : bound_y(piece->ceiling, discs, x);
+    const double y0 =
+        piece->floor.disc < 0 ? piece->floor.edge + wall : bound_y(piece->floor, discs, x);
+    const double y1 =
+        piece->ceiling.disc < 0 ? piece->ceiling.edge - wall : bound_y(piece->ceiling, discs, x);
     // A disc that reaches past D's edge leaves its arc outside the wall's bound there.
     const double lo = std::max(y0, d.ymin + wall), hi = std::min(y1, d.ymax - wall);
     if (hi > lo) lanes.push_back({x, lo, hi});

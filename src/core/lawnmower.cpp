@@ -27,10 +27,18 @@ constexpr double kSlack = 1e-9;
 // A sweep point where the path turns by more than this is a corner to reach, rad (80 degrees:
 // past 90 the carrot folds back onto the robot; just under it the robot would crawl).
 constexpr double kCornerTurn = 4.0 * kPi / 9.0;
+// A transit goes round an obstacle when its straight line passes this far inside the inflated
+// circle, m: lanes end on the circle, and the chord to the next lane's end dips a little.
+constexpr double kTransitInside = 0.15;
+// How far ahead round the circle a transit on it aims, rad: the chord dips 1 - cos(0.15), half a
+// percent of the radius, inside.
+constexpr double kRoundStep = 0.3;
 // Pieces of a pass shorter than this are left out, m (they sweep nothing a neighbour does not).
 constexpr double kShortestPass = 0.05;
 
 double edge_clearance(const LawnmowerParams& p) { return p.body_radius + kWallMargin; }
+
+Domain inset(const Domain& d, double m) { return {d.xmin + m, d.ymin + m, d.xmax - m, d.ymax - m}; }
 
 // The sweep frame (the slice sweeps along its x) from the world and back: a swap of x and y
 // when the lanes run along the world's x.
@@ -73,6 +81,48 @@ struct Allowed {
     return true;
   }
 };
+
+// Where a transit from `from` to `to` aims now: `to`, or round the first obstacle whose inflated
+// circle its line cuts, the shorter way that stays clear of D's edges: the tangent point and a
+// little past it, or a step ahead along the circle once on it. (via_point's aim beside the
+// obstacle, half a radius on, cuts the circle's chord from a robot already near it.)
+Eigen::Vector2d round_obstacles(const Eigen::Vector2d& from, const Eigen::Vector2d& to,
+                                const std::vector<Disc>& discs, const Domain& inner) {
+  const Disc* first = nullptr;
+  double first_s = std::numeric_limits<double>::infinity();
+  const Eigen::Vector2d seg = to - from;
+  for (const Disc& c : discs) {
+    if (segment_distance(from, to, c.centre) >= c.radius - kTransitInside) continue;
+    const double s = (c.centre - from).dot(seg);
+    if (s < first_s) {
+      first_s = s;
+      first = &c;
+    }
+  }
+  if (first == nullptr) return to;
+  const Disc& c = *first;
+  const Eigen::Vector2d u = from - c.centre;
+  const double d = u.norm();
+  const double a_from = std::atan2(u.y(), u.x());
+  const Eigen::Vector2d g = to - c.centre;
+  const double turn = wrap_angle(std::atan2(g.y(), g.x()) - a_from);  // anticlockwise > 0
+  auto clear = [&](double sign) {
+    const double span = sign * turn >= 0.0 ? std::abs(turn) : 2.0 * kPi - std::abs(turn);
+    for (int k = 1; k <= 12; ++k) {
+      const double a = a_from + sign * span * k / 12.0;
+      const Eigen::Vector2d q = c.centre + c.radius * Eigen::Vector2d(std::cos(a), std::sin(a));
+      if (q.x() < inner.xmin || q.x() > inner.xmax || q.y() < inner.ymin || q.y() > inner.ymax)
+        return false;
+    }
+    return true;
+  };
+  double sign = turn >= 0.0 ? 1.0 : -1.0;
+  if (!clear(sign) && clear(-sign)) sign = -sign;
+  const double tangent = d > c.radius ? std::acos(c.radius / d) : 0.0;
+  const double a = a_from + sign * (tangent + kRoundStep);
+  return c.centre +
+         c.radius / std::cos(0.5 * kRoundStep) * Eigen::Vector2d(std::cos(a), std::sin(a));
+}
 
 double polyline_length(const std::vector<Eigen::Vector2d>& pts) {
   double len = 0.0;
@@ -213,8 +263,7 @@ SweepPlan plan_sweep(const LawnmowerParams& p) {
   const bool swap = plan.lanes_along_x;
   for (const Obstacle& o : p.obstacles)
     plan.discs.push_back({o.centre, o.radius + p.obstacle_clearance});
-  const Allowed allowed{Domain{d.xmin + clear, d.ymin + clear, d.xmax - clear, d.ymax - clear},
-                        &plan.discs};
+  const Allowed allowed{inset(d, clear), &plan.discs};
 
   Eigen::Vector2d at(d.xmin + clear, d.ymin + clear);
   auto add = [&](const std::vector<Eigen::Vector2d>& pts) {
@@ -448,7 +497,8 @@ Command LawnmowerController::track(std::size_t i, const Pose& q, Eigen::Vector2d
         continue;
       }
       target = pt.p;
-      const Eigen::Vector2d aim = via_point(at, pt.p, p_.obstacles, p_.obstacle_clearance);
+      const Eigen::Vector2d aim =
+          round_obstacles(at, pt.p, plan_.discs, inset(p_.domain, p_.body_radius));
       return go_to(q, aim, p_.cruise_speed, p_.heading_gain);
     }
     // A sweep point: a lane's end or a corner must be reached; a point on a detour arc is passed
@@ -498,7 +548,10 @@ ControlOutput LawnmowerController::command(const RobotView& v) {
     transit = !paths_[i][next_[i]].sweep;
     out.mode = transit ? AgentMode::to_waypoint : AgentMode::coverage;
   } else if (completion_.mode(i) == AgentMode::to_waypoint) {
-    nominal = completion_.leg_command(i, q, p_.obstacles);
+    nominal = go_to(q,
+                    round_obstacles(q.position(), *completion_.waypoint(i), plan_.discs,
+                                    inset(p_.domain, p_.body_radius)),
+                    p_.cruise_speed, p_.heading_gain);
     out.waypoint = completion_.waypoint(i);
     out.mode = AgentMode::to_waypoint;
     transit = true;

@@ -70,7 +70,8 @@ TEST(Boustrophedon, CellsTileTheFreeSpaceExactly) {
   }
   const Case paper = cases()[1];
   double area = 0.0;
-  for (const Cell& cell : decompose(paper.d, paper.discs).cells) area += cell_area(cell, paper.discs);
+  for (const Cell& cell : decompose(paper.d, paper.discs).cells)
+    area += cell_area(cell, paper.discs);
   EXPECT_NEAR(area, 25.0 * 25.0 - 2.0 * kPi * 4.5 * 4.5, 1e-9);
 }
 
@@ -104,8 +105,7 @@ TEST(Boustrophedon, OneDiscInTheMiddleGivesFourCells) {
   EXPECT_EQ(dec.adjacent[2], (std::vector<std::size_t>{0, 3}));
   EXPECT_EQ(dec.adjacent[3], (std::vector<std::size_t>{1, 2}));
   EXPECT_EQ(depth_first_order(dec), (std::vector<std::size_t>{0, 1, 3, 2}));
-  EXPECT_NEAR(cell_area(below, c.discs) + cell_area(above, c.discs), 4.0 * 10.0 - kPi * 4.0,
-              1e-9);
+  EXPECT_NEAR(cell_area(below, c.discs) + cell_area(above, c.discs), 4.0 * 10.0 - kPi * 4.0, 1e-9);
 }
 
 // Cells end only where the slice's connectivity changes. Two staggered discs (x in [4, 8] and
@@ -163,10 +163,9 @@ TEST(Boustrophedon, LanesEndAtTheDiscsAndNeverEnterThem) {
         }
         for (const double y : {l.y0, l.y1})
           for (const Disc& disc : c.discs)
-            on_a_circle += std::abs((Eigen::Vector2d(l.x, y) - disc.centre).norm() - disc.radius) <
-                                   1e-9
-                               ? 1
-                               : 0;
+            on_a_circle +=
+                std::abs((Eigen::Vector2d(l.x, y) - disc.centre).norm() - disc.radius) < 1e-9 ? 1
+                                                                                              : 0;
       }
       for (std::size_t k = 1; k < lanes.size(); ++k)
         EXPECT_LE(lanes[k].x - lanes[k - 1].x, spacing + 1e-12) << c.name;
