@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "app/simulation.hpp"
 #include "io/scene.hpp"
@@ -53,6 +54,27 @@ TEST(Controllers, EveryControllerRunsAndCovers) {
     }
     EXPECT_LT(sim.global_error(), 0.97) << name;  // at least 3 % of D covered in 20 s
   }
+}
+
+// The lawnmower finishes: on the small scene with an obstacle (three robots, safe mode, the
+// supervisor's clearance brought to the scene's r), its plan and then the completion phase on
+// the supervisor's waypoints bring E to 1 % well within 300 s, with no contact and every robot
+// inside D. Measured: 1 % at 171 s (kinematic world).
+TEST(Controllers, TheLawnmowerWithItsCompletionCoversTheSmallObstacleScene) {
+  const Scene scene = load_scene(std::string(COVSIM_TEST_DIR) + "/scenes/small_obstacle.yaml",
+                                 {{"controller", "lawnmower"},
+                                  {"world", "kinematic"},
+                                  {"supervisor.obstacle_clearance", "2"},
+                                  {"time.duration", "300"}});
+  Simulation sim(scene, 1);
+  while (sim.time() < 300.0 - 1e-9 && sim.global_error() > 0.01) {
+    sim.step();
+    for (const Pose& q : sim.record().poses) ASSERT_TRUE(scene.domain.contains(q.position()));
+    ASSERT_TRUE(sim.contacts().empty()) << "at t " << sim.time();
+  }
+  EXPECT_LE(sim.global_error(), 0.01) << "at t " << sim.time();
+  EXPECT_LT(sim.time(), 250.0);
+  RecordProperty("time_to_E_1%_s", std::to_string(sim.time()));
 }
 
 // Handing back the scene's commands changes nothing, bit for bit; the labels stay the scene
