@@ -105,9 +105,9 @@ std::vector<std::vector<PathPoint>> split_passes(const std::vector<std::vector<P
                                                  std::size_t robots);
 
 /// Tracks each robot's share: a carrot `lookahead` ahead along the sweep (go-to-goal onto it at
-/// the sweep speed), transit legs at the cruise speed round obstacles (via_point), the
-/// switching strategy against robots (not obstacles) in its cone. A pass's end, and a sweep
-/// point where the path turns by more than 80 degrees (a headland's corner), must be reached
+/// the sweep speed), transit legs at the cruise speed round obstacles (along their inflated
+/// circles), the switching strategy against robots (not obstacles) in its cone. A pass's end, and a
+/// sweep point where the path turns by more than 80 degrees (a headland's corner), must be reached
 /// within arrive_tolerance, and the carrot does not look past them: past a right angle, the
 /// point a fixed length of path ahead folds back onto the robot and holds it still.
 /// Shares go to the robots that start nearest them (the least total distance to the shares'

@@ -123,8 +123,9 @@ std::vector<Key> make_keys() {
        kNone,
        "",
        "paper: law (11), the switching strategy and the supervisor; isotropic: the same on a "
-       "disk footprint of the cone's area (baseline); lawnmower: boustrophedon lanes split "
-       "among the robots (baseline)",
+       "disk footprint of the cone's area (baseline); lawnmower: lanes over the boustrophedon "
+       "cells, headlands, equal shares among the robots, then the supervisor's waypoints to "
+       "what is left (baseline)",
        {"paper", "isotropic", "lawnmower"},
        COVSIM_ENUM(controller, ControllerKind)},
       {"world",
