@@ -33,6 +33,8 @@ constexpr double kTransitInside = 0.15;
 // How far ahead round the circle a transit on it aims, rad: the chord dips 1 - cos(0.15), half a
 // percent of the radius, inside.
 constexpr double kRoundStep = 0.3;
+// The headland along D's edges runs this many lane spacings in from them.
+constexpr double kHeadlandInset = 0.45;
 // Pieces of a pass shorter than this are left out, m (they sweep nothing a neighbour does not).
 constexpr double kShortestPass = 0.05;
 
@@ -271,13 +273,24 @@ SweepPlan plan_sweep(const LawnmowerParams& p) {
     plan.passes.push_back(as_pass(pts));
     at = pts.back();
   };
-  // Half a spacing in, the headland sees D's edge and the cells beside the lanes' starts.
-  const double inset = std::min(std::max(clear, 0.5 * w), 0.5 * std::min(d.width(), d.height()));
+  // Nearly half a spacing in, the headland sees D's edge (with room for the robot's wander off
+  // its line: exactly half a spacing in left specks of the edge's row) and the cells beside the
+  // lanes' starts.
+  const double inset =
+      std::min(std::max(clear, kHeadlandInset * w), 0.5 * std::min(d.width(), d.height()));
   for (const auto& run : clip_loop(edge_loop(d, inset), allowed)) add(run);
 
   std::vector<Disc> local;
   for (const Disc& c : plan.discs) local.push_back({swap_if(swap, c.centre), c.radius});
-  const Domain ld = swap_if(swap, d);
+  // The headland's band along the two edges parallel to the lanes is swept already: the cells
+  // start beyond it, so that no lane runs beside the headland (twice the work, and two robots
+  // meeting head-on there).
+  Domain ld = swap_if(swap, d);
+  const double band = inset + 0.5 * w;
+  if (ld.width() > 2.0 * band + w) {
+    ld.xmin += band;
+    ld.xmax -= band;
+  }
   const Decomposition dec = decompose(ld, local);
   std::vector<bool> rounded(plan.discs.size(), false);
   for (const std::size_t c : depth_first_order(dec)) {
@@ -451,6 +464,11 @@ void LawnmowerController::begin_step(const TeamView& team) {
   }
 }
 
+bool LawnmowerController::idle(std::size_t i) const {
+  return i < paths_.size() && next_[i] >= paths_[i].size() &&
+         completion_.mode(i) != AgentMode::to_waypoint && look_from_[i] < 0.0;
+}
+
 std::vector<std::size_t> LawnmowerController::free_robots(const TeamView& team) {
   const std::vector<Pose>& poses = *team.poses;
   // A robot that found nothing to go to asks again after this long, s.
@@ -564,19 +582,23 @@ ControlOutput LawnmowerController::command(const RobotView& v) {
     out.mode = AgentMode::turning;
     transit = true;
   } else {
-    // Nothing left to go to: it stays where it is, and does not back away from robots.
-    out.cmd = {};
+    // Nothing left to go to: it stays where it is, backing away only from busy robots.
+    nominal = {};
     out.label = "done";
-    return out;
   }
 
   // Obstacles are the plan's business (its passes keep obstacle_clearance); only robots met in
   // the cone call for the switching strategy, and only those of lower id (fixed priorities, as
   // in prioritised multi-robot planning): two robots whose passes cross and who both gave way
-  // backed off and came back for good; the one of lower id keeps to its plan.
+  // backed off and came back for good; the one of lower id keeps to its plan. No busy robot
+  // gives way to an idle one, which gives way to every busy one: a busy robot held off by an
+  // idle one on its lane, with a wall behind it, turned in place for the rest of the run.
+  const bool is_idle = idle(i);
   robots_in_view_.clear();
-  for (const Neighbour& n : *v.neighbours)
-    if (!n.is_obstacle && n.id < static_cast<int>(i)) robots_in_view_.push_back(n);
+  for (const Neighbour& n : *v.neighbours) {
+    if (n.is_obstacle || n.id < 0 || idle(static_cast<std::size_t>(n.id))) continue;
+    if (is_idle || n.id < static_cast<int>(i)) robots_in_view_.push_back(n);
+  }
   StrategyResult sr;
   if (transit && p_.safe_mode) {
     sr.cmd = nominal;

@@ -87,9 +87,10 @@ struct SweepPlan {
   SweepDesign design;         ///< the designed spacing (each cell's lanes are no farther apart)
   std::vector<Disc> discs;    ///< the obstacles inflated by obstacle_clearance, world frame
   /// Every pass in order, world frame: the headland along D's edges (inset by the larger of
-  /// the body's clearance and half a spacing, so that it sees D's edge and the lanes' ends), then
+  /// the body's clearance and 0.45 spacings, so that it sees D's edge and the lanes' ends), then
   /// the cells in depth-first order, each one's lanes boustrophedon (alternate directions) and
-  /// before them the headland round each obstacle the cell borders, not yet rounded. Each pass
+  /// before them the headland round each obstacle the cell borders, not yet rounded. The cells
+  /// leave out the headland's band along the two edges parallel to the lanes. Each pass
   /// starts with sweep = false. Passes leave out what lies outside D's clearance or inside
   /// another inflated obstacle.
   std::vector<std::vector<PathPoint>> passes;
@@ -137,6 +138,8 @@ class LawnmowerController : public Controller {
  private:
   /// The nominal command along robot i's path, advancing its next point as it passes them.
   Command track(std::size_t i, const Pose& q, Eigen::Vector2d& target);
+  /// Robot i is done with its share and has nowhere to go.
+  bool idle(std::size_t i) const;
   /// Which robots done with their share are free for a new waypoint at t.
   std::vector<std::size_t> free_robots(const TeamView& team);
 

@@ -59,7 +59,7 @@ TEST(Controllers, EveryControllerRunsAndCovers) {
 // The lawnmower finishes: on the small scene with an obstacle (three robots, safe mode, the
 // supervisor's clearance brought to the scene's r), its plan and then the completion phase on
 // the supervisor's waypoints bring E to 1 % well within 300 s, with no contact and every robot
-// inside D. Measured: 1 % at 171 s (kinematic world).
+// inside D. Measured: 1 % at 161 s (kinematic world).
 TEST(Controllers, TheLawnmowerWithItsCompletionCoversTheSmallObstacleScene) {
   const Scene scene = load_scene(std::string(COVSIM_TEST_DIR) + "/scenes/small_obstacle.yaml",
                                  {{"controller", "lawnmower"},

@@ -190,7 +190,7 @@ TEST(Lawnmower, LanesEndAtTheInflatedObstacles) {
     EXPECT_LE(ys[k] - ys[k - 1], plan.design.lane_spacing + 1e-9);
 }
 
-// With one obstacle in the open: a headland along D's edges, half a spacing in (it sees D's
+// With one obstacle in the open: a headland along D's edges, 0.45 spacings in (it sees D's
 // edge and the lanes' starts), and one round the obstacle on its inflated circle, both closed
 // (their end sees their start); the first before every lane, the second before the lanes of the
 // cells beside the obstacle.
@@ -203,7 +203,7 @@ TEST(Lawnmower, HeadlandsCloseAlongTheEdgesAndRoundEachObstacle) {
   const auto& edge = plan.passes.front();
   ASSERT_EQ(edge.size(), passes.loops[0].size());
   EXPECT_EQ(edge.front().p, edge.back().p);
-  const double inset = std::max(p.body_radius + 0.25, 0.5 * plan.design.lane_spacing);
+  const double inset = std::max(p.body_radius + 0.25, 0.45 * plan.design.lane_spacing);
   for (const PathPoint& q : edge) {
     const double to_edge = std::min({q.p.x(), 30.0 - q.p.x(), q.p.y(), 20.0 - q.p.y()});
     EXPECT_NEAR(to_edge, inset, 1e-9);
