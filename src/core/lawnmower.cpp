@@ -247,8 +247,8 @@ SweepDesign sweep_design(const SensingParams& sp, double c_star, double margin, 
   return best;
 }
 
-SweepPlan plan_sweep(const LawnmowerParams& p) {
-  SweepPlan plan;
+LawnmowerPlan plan_lawnmower(const LawnmowerParams& p) {
+  LawnmowerPlan plan;
   const Domain& d = p.domain;
   const double clear = edge_clearance(p);
   if (!(d.width() > 2.0 * clear && d.height() > 2.0 * clear))
@@ -424,7 +424,7 @@ std::vector<std::size_t> assign_shares(const std::vector<Pose>& poses,
 
 LawnmowerController::LawnmowerController(const LawnmowerParams& p, std::size_t robots)
     : p_(p),
-      plan_(plan_sweep(p)),
+      plan_(plan_lawnmower(p)),
       shares_(split_passes(plan_.passes, robots)),
       paths_(robots),
       next_(robots, 0),

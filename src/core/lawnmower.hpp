@@ -82,7 +82,7 @@ struct PathPoint {
 };
 
 /// The team's plan, independent of where the robots start.
-struct SweepPlan {
+struct LawnmowerPlan {
   bool lanes_along_x = true;  ///< lanes run along x (D's longer side); the slice sweeps along y
   SweepDesign design;         ///< the designed spacing (each cell's lanes are no farther apart)
   std::vector<Disc> discs;    ///< the obstacles inflated by obstacle_clearance, world frame
@@ -97,7 +97,7 @@ struct SweepPlan {
 };
 
 /// The plan for p, its decomposition done in the frame where the slice sweeps along x.
-SweepPlan plan_sweep(const LawnmowerParams& p);
+LawnmowerPlan plan_lawnmower(const LawnmowerParams& p);
 
 /// The passes cut into `robots` consecutive shares of equal swept length (equal area, at the
 /// lanes' spacing), each a path that starts with sweep = false. A pass cut in two is seen in
@@ -129,7 +129,7 @@ class LawnmowerController : public Controller {
   ControlOutput command(const RobotView& view) override;
   const Supervisor* supervisor() const override { return &completion_; }
 
-  const SweepPlan& plan() const { return plan_; }
+  const LawnmowerPlan& plan() const { return plan_; }
   /// Robot i's share of the plan (empty before the first begin_step).
   const std::vector<PathPoint>& path(std::size_t i) const { return paths_[i]; }
   /// The index in path(i) of the point robot i heads for; path(i).size() once it is done.
@@ -144,7 +144,7 @@ class LawnmowerController : public Controller {
   std::vector<std::size_t> free_robots(const TeamView& team);
 
   LawnmowerParams p_;
-  SweepPlan plan_;
+  LawnmowerPlan plan_;
   std::vector<std::vector<PathPoint>> shares_;
   std::vector<std::vector<PathPoint>> paths_;
   std::vector<std::size_t> next_;

@@ -102,7 +102,7 @@ TEST(Lawnmower, TheDesignMaximisesTheSweptAreaRate) {
 struct Passes {
   std::vector<std::vector<PathPoint>> lanes, loops;
 };
-Passes by_shape(const SweepPlan& plan) {
+Passes by_shape(const LawnmowerPlan& plan) {
   Passes out;
   for (const auto& pass : plan.passes) (pass.size() == 2 ? out.lanes : out.loops).push_back(pass);
   return out;
@@ -134,7 +134,7 @@ TEST(Lawnmower, PassesNeverEnterAnInflatedObstacle) {
                                             {Eigen::Vector2d(24.0, 1.0), 1.5, 1.0}});
   crowded.obstacle_clearance = 2.0;
   for (const LawnmowerParams& p : {paper_scene(), crowded}) {
-    const SweepPlan plan = plan_sweep(p);
+    const LawnmowerPlan plan = plan_lawnmower(p);
     ASSERT_FALSE(plan.passes.empty());
     const double wall = p.body_radius + 0.25;
     for (const auto& pass : plan.passes) {
@@ -162,7 +162,7 @@ TEST(Lawnmower, PassesNeverEnterAnInflatedObstacle) {
 // at the obstacles' heights come in two pieces, one either side.
 TEST(Lawnmower, LanesEndAtTheInflatedObstacles) {
   const LawnmowerParams p = paper_scene();
-  const SweepPlan plan = plan_sweep(p);
+  const LawnmowerPlan plan = plan_lawnmower(p);
   ASSERT_TRUE(plan.lanes_along_x);
   const Passes passes = by_shape(plan);
   int ends_on_a_circle = 0;
@@ -197,7 +197,7 @@ TEST(Lawnmower, LanesEndAtTheInflatedObstacles) {
 TEST(Lawnmower, HeadlandsCloseAlongTheEdgesAndRoundEachObstacle) {
   const LawnmowerParams p =
       params(Domain{0.0, 0.0, 30.0, 20.0}, {{Eigen::Vector2d(15.0, 10.0), 1.0, 1.0}});
-  const SweepPlan plan = plan_sweep(p);
+  const LawnmowerPlan plan = plan_lawnmower(p);
   const Passes passes = by_shape(plan);
   ASSERT_EQ(passes.loops.size(), 2u);
   const auto& edge = plan.passes.front();
@@ -221,7 +221,7 @@ TEST(Lawnmower, HeadlandsCloseAlongTheEdgesAndRoundEachObstacle) {
 // The shares have equal swept lengths that add up to the plan's, each starts with a transit,
 // and they follow one another along the plan: each share ends where the next one starts.
 TEST(Lawnmower, SharesSplitThePlanInEqualLengths) {
-  const SweepPlan plan = plan_sweep(paper_scene());
+  const LawnmowerPlan plan = plan_lawnmower(paper_scene());
   double total = 0.0;
   for (const auto& pass : plan.passes) total += swept_length(pass);
   for (std::size_t n : {1u, 2u, 5u, 7u}) {
@@ -357,7 +357,7 @@ TEST(Lawnmower, OnlyRobotsOfLowerIdInTheConeCallForTheStrategy) {
 // inputs give the same paths.
 TEST(Lawnmower, SharesGoToTheNearestRobotsDeterministically) {
   const LawnmowerParams p = params(Domain{0.0, 0.0, 30.0, 20.0});
-  const SweepPlan plan = plan_sweep(p);
+  const LawnmowerPlan plan = plan_lawnmower(p);
   const auto shares = split_passes(plan.passes, 3);
   // Each robot starts on another share's start, in an order the shares do not follow.
   std::vector<Pose> poses;
