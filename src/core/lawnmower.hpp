@@ -107,13 +107,14 @@ std::vector<std::vector<PathPoint>> split_passes(const std::vector<std::vector<P
 
 /// Tracks each robot's share: a carrot `lookahead` ahead along the sweep (go-to-goal onto it at
 /// the sweep speed), transit legs at the cruise speed round obstacles (along their inflated
-/// circles), the switching strategy against robots (not obstacles) in its cone. A pass's end, and a
-/// sweep point where the path turns by more than 80 degrees (a headland's corner), must be reached
+/// circles), the switching strategy against the robots (not obstacles) in its cone of lower id
+/// that are not idle (an idle robot gives way to every busy one). A pass's end, and a sweep
+/// point where the path turns by more than 80 degrees (a headland's corner), must be reached
 /// within arrive_tolerance, and the carrot does not look past them: past a right angle, the
 /// point a fixed length of path ahead folds back onto the robot and holds it still.
-/// Shares go to the robots that start nearest them (the least total distance to the shares'
-/// starts, over every assignment for up to 8 robots, greedily beyond), from the poses of the
-/// first begin_step.
+/// Shares go to the robots that start near them (the least longest transit to the shares'
+/// starts, then the least total, over every assignment for up to 8 robots; greedily beyond),
+/// from the poses of the first begin_step.
 /// Done with its share, a robot completes: the supervisor (its `completion` parameters; it
 /// only follows the legs, the controller says when a robot is free) sends it to a waypoint
 /// from which to see the nearest uncovered point; there it turns to face the point and holds
