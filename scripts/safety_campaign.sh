@@ -1,39 +1,36 @@
 #!/usr/bin/env bash
-# The safety campaign: the paper scene and the crowded scene in safe mode over N seeds
-# (default 50), no rendering; prints contacts and violations of r summed over the runs.
-#   scripts/safety_campaign.sh [N] [JOBS]
-# Runs go to output/safety_campaign/<scene>/<seed>/ (replaced on a re-run).
+# The safety campaign: 1,000 safe-mode runs with the default profile (jackal), through
+# `covsim sweep`: the paper scene (seeds 1-400, until E <= 0.1 % or 600 s), `crowded` (seeds
+# 1-400, 120 s) and `obstacle_course` (seeds 1-200, 300 s); then the README's table, one row a
+# scene, summed over its runs.
+#   scripts/safety_campaign.sh [JOBS]
+# Runs go to output/sweeps/safety_<scene>/ (a re-run skips the complete ones).
+# COVSIM_BIN picks the binary (default build/release/covsim).
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
-seeds="${1:-50}"
-jobs="${2:-$(nproc)}"
-[[ -x build/release/covsim ]] || { echo "safety_campaign.sh: build first (cmake --preset release && cmake --build --preset release)" >&2; exit 1; }
+jobs="${1:-$(nproc)}"
+bin="${COVSIM_BIN:-build/release/covsim}"
+[[ -x "$bin" ]] || { echo "safety_campaign.sh: $bin: build first (cmake --preset release && cmake --build --preset release)" >&2; exit 1; }
+command -v jq >/dev/null || { echo "safety_campaign.sh: needs jq (apt-get install jq)" >&2; exit 1; }
 # A copy, so that a rebuild during the campaign does not change the binary under it; the copy
 # finds the assets through COVSIM_ASSET_PATH, as it is no longer in the build tree.
 export COVSIM_ASSET_PATH="$PWD/assets"
 bin_dir=$(mktemp -d)
 trap 'rm -rf "$bin_dir"' EXIT
-cp build/release/covsim "$bin_dir/covsim"
-covsim="$bin_dir/covsim"
-command -v jq >/dev/null || { echo "safety_campaign.sh: needs jq (apt-get install jq)" >&2; exit 1; }
-root=output/safety_campaign
-
-for scene in panagou2015 crowded; do
-  for seed in $(seq 1 "$seeds"); do
-    echo "$scene $seed"
-  done
-done | xargs -P "$jobs" -n 2 sh -c '
-  "$0" run "scenes/$1.yaml" --seed "$2" --set mode=safe --no-render --quiet --overwrite \
-    --set outputs.plots=false --set outputs.robot_heatmaps=false --set "outputs.heatmap_times=[]" \
-    --out "'"$root"'/$1/$2" > /dev/null || echo "safety_campaign.sh: $1 seed $2 failed" >&2' "$covsim"
-
-for scene in panagou2015 crowded; do
-  jq -s --arg scene "$scene" '{
-      scene: $scene, runs: length,
-      complete: (map(select(.status == "complete")) | length),
-      contacts: (map(.safety.contacts) | add),
-      violations: (map(.safety.violations) | add),
-      min_pair_distance: (map(.safety.min_pair_distance) | min),
-      min_obstacle_clearance: (map(.safety.min_obstacle_clearance // empty) | min),
-      sim_time: (map(.sim_time) | add)}' "$root/$scene"/*/summary.json
+cp "$bin" "$bin_dir/covsim"
+scenes=(panagou2015 crowded obstacle_course)
+status=0
+for scene in "${scenes[@]}"; do
+  "$bin_dir/covsim" sweep "scenes/sweeps/safety_$scene.yaml" --jobs "$jobs" || status=1
 done
+
+echo "| scene (safe mode, jackal, Bullet) | runs | complete | infeasible steps | runs with infeasible steps | capped steps | runs with capped steps | contacts | below r + margin | min pair distance [m] | min obstacle clearance [m] | simulated time [s] |"
+echo "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
+for scene in "${scenes[@]}"; do
+  jq -rs --arg scene "$scene" '
+    def fmt: if . == null then "none" else (. * 1e6 | round / 1e6 | tostring) end;
+    (.[0].safety.r + 0.05) as $keep |
+    "| `\($scene)` | \(length) | \(map(select(.status == "complete")) | length) | \(map(.safety.infeasible_steps) | add) | \(map(select(.safety.infeasible_steps > 0)) | length) | \(map(.safety.capped_steps) | add) | \(map(select(.safety.capped_steps > 0)) | length) | \(map(.safety.contacts) | add) | \(map(select(.safety.min_pair_distance < $keep or ((.safety.min_obstacle_clearance // 1e9) < $keep))) | length) | \(map(.safety.min_pair_distance) | min | fmt) | \(map(.safety.min_obstacle_clearance // empty) | min | fmt) | \(map(.sim_time) | add | round) |"' \
+    output/sweeps/safety_"$scene"/seed-*/summary.json
+done
+exit "$status"

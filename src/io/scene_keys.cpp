@@ -123,8 +123,9 @@ std::vector<Key> make_keys() {
        kNone,
        "",
        "paper: law (11), the switching strategy and the supervisor; isotropic: the same on a "
-       "disk footprint of the cone's area (baseline); lawnmower: boustrophedon lanes split "
-       "among the robots (baseline); voronoi: each robot to the centroid of its Voronoi cell "
+       "disk footprint of the cone's area (baseline); lawnmower: lanes over the boustrophedon "
+       "cells, headlands, equal shares among the robots, then the supervisor's waypoints to "
+       "what is left (baseline); voronoi: each robot to the centroid of its Voronoi cell "
        "weighted by the coverage still missing, max(0, C* - Q) (baseline)",
        {"paper", "isotropic", "lawnmower", "voronoi"},
        COVSIM_ENUM(controller, ControllerKind)},
