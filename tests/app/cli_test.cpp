@@ -87,9 +87,9 @@ TEST(Cli, BinaryWritesACompleteRunFolder) {
   std::ifstream in(out / "summary.json");
   std::stringstream s;
   s << in.rdbuf();
-  for (const char* key :
-       {"\"scene\"", "\"seed\": 3", "\"sim_time\": 2", "\"real_time_factor\"",
-        "\"final_uncovered_fraction\"", "\"time_to_covered\"", "\"violations\""}) {
+  for (const char* key : {"\"scene\"", "\"seed\": 3", "\"sim_time\": 2", "\"real_time_factor\"",
+                          "\"final_uncovered_fraction\"", "\"time_to_covered\"", "\"violations\"",
+                          "\"reachable\": {"}) {
     EXPECT_NE(s.str().find(key), std::string::npos) << key << " in\n" << s.str();
   }
   EXPECT_NE(s.str().find("\"status\": \"complete\""), std::string::npos) << s.str();
