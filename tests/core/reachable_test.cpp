@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 namespace covsim {
 namespace {
@@ -58,6 +59,46 @@ TEST(ReachableCells, AnObstacleAtDsEdgeIsSeenOnlyFromWhereRobotsMayBe) {
   EXPECT_EQ(in[g.index(4, 100)], 0);
   // (1.5, 7.4): 2.4 m above the centre, 1.6 m below the free circle.
   EXPECT_EQ(in[g.index(30, 148)], 1);
+}
+
+TEST(ReachableCells, MatchABruteForceSearchWhereStandOffsOverlapAndMeetDsEdge) {
+  // Two obstacles whose stand-offs overlap, and one whose stand-off crosses D's side: the
+  // distance from each cell to the nearest free position, by a search over positions 2 cm apart.
+  const Grid g = make_grid(Domain{0, 0, 12, 10}, 0.2);
+  const std::vector<Obstacle> obstacles{
+      {{4.0, 5.0}, 1.0, 1.0}, {{7.5, 5.5}, 0.8, 1.0}, {{10.8, 2.0}, 0.5, 1.0}};
+  const double standoff = 2.0, reach = 1.5, step = 0.02;
+  const std::vector<std::uint8_t> mask = domain_mask(g, obstacles);
+  const std::vector<std::uint8_t> in = reachable_cells(g, mask, obstacles, standoff, reach);
+  auto free = [&](double x, double y) {
+    for (const Obstacle& o : obstacles)
+      if (std::hypot(x - o.centre.x(), y - o.centre.y()) < o.radius + standoff) return false;
+    return true;
+  };
+  int checked = 0, hidden = 0;
+  for (int iy = 0; iy < g.ny; ++iy) {
+    for (int ix = 0; ix < g.nx; ++ix) {
+      const std::size_t k = g.index(ix, iy);
+      if (!mask[k]) continue;
+      const double cx = g.centre_x(ix), cy = g.centre_y(iy);
+      if (free(cx, cy)) {
+        EXPECT_EQ(in[k], 1);
+        continue;
+      }
+      double best = std::numeric_limits<double>::infinity();
+      for (double x = std::max(0.0, cx - reach - step); x <= std::min(12.0, cx + reach + step);
+           x += step)
+        for (double y = std::max(0.0, cy - reach - step); y <= std::min(10.0, cy + reach + step);
+             y += step)
+          if (free(x, y)) best = std::min(best, std::hypot(x - cx, y - cy));
+      if (std::abs(best - reach) < 2.0 * step) continue;  // the search's own error
+      EXPECT_EQ(in[k], best < reach ? 1 : 0) << "cell (" << cx << ", " << cy << ") " << best;
+      ++checked;
+      hidden += in[k] ? 0 : 1;
+    }
+  }
+  EXPECT_GT(checked, 300);
+  EXPECT_GT(hidden, 30);
 }
 
 }  // namespace
