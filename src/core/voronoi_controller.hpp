@@ -2,7 +2,10 @@
 // T. Karatas and F. Bullo, "Coverage control for mobile sensing networks", IEEE Trans. Robotics
 // and Automation 20(2), 2004: each robot moves to the centroid of its cell (Lloyd's step),
 // here weighted by the density still to cover, phi = max(0, C* - Q) of the global map, so the
-// centroids follow the uncovered area as it shrinks. The robots keep the scene's cone and
+// centroids follow the uncovered area as it shrinks. A centroid on covered ground is projected
+// onto the uncovered cells of the cell, as A. Breitenmoser et al., "Voronoi coverage of
+// non-convex environments with a group of networked robots", ICRA 2010, project one that leaves
+// a non-convex cell. The robots keep the scene's cone, look at their goal from a viewpoint, and
 // avoid each other and the obstacles by the paper's switching strategy with its rear rule.
 #pragma once
 
