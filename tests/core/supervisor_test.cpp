@@ -158,8 +158,10 @@ TEST(SupervisorStall, NoActivationWhenEverythingIsCovered) {
 
 // Only a speck below min_region_area is left: E > 0 stalls, but no trip is worth it, so the
 // supervisor sends nobody and does not count an activation.
-TEST(SupervisorStall, SpecksAloneAreNoActivation) {
-  Rig speck(std::vector<std::pair<int, int>>{});  // all covered but a 2 x 2-cell speck (0.04 m^2)
+TEST(SupervisorStall, SpecksAreVisitedLast) {
+  // All covered but a 2 x 2-cell speck (0.04 m^2, below min_region_area) at (7.1, 5.1): with
+  // nothing larger left, the stall sends a robot to it, so that E reaches 0.
+  Rig speck(std::vector<std::pair<int, int>>{});
   speck.cover_rect(0, 100, 0, 50);
   speck.cover_rect(0, 100, 52, 100);
   speck.cover_rect(0, 70, 50, 52);
@@ -167,12 +169,30 @@ TEST(SupervisorStall, SpecksAloneAreNoActivation) {
   ASSERT_GT(speck.map.uncovered_fraction(), 0.0);
   Supervisor s(params(1.0), kPoses.size(), 1);
   const std::vector<bool> touches(kPoses.size(), false);
-  for (int k = 0; k * kDt <= 5.0; ++k)
-    s.update(k * kDt, speck.map, kPoses, speck.obstacles, touches);
-  EXPECT_EQ(s.activations(), 0);
-  EXPECT_TRUE(s.events().empty());
-  for (std::size_t i = 0; i < kPoses.size(); ++i) EXPECT_EQ(s.mode(i), AgentMode::coverage);
-  EXPECT_TRUE(s.first_stall_time().has_value());
+  int k = 0;
+  run_until(s, speck, kPoses, touches, k, 5.0, [&] { return s.activations() > 0; });
+  ASSERT_EQ(s.activations(), 1);
+  int sent = 0;
+  for (std::size_t i = 0; i < kPoses.size(); ++i) {
+    if (s.mode(i) != AgentMode::to_waypoint) continue;
+    ++sent;
+    EXPECT_NEAR((*s.waypoint(i) - Eigen::Vector2d(7.1, 5.1)).norm(), 0.0, 0.15) << i;
+  }
+  EXPECT_GE(sent, 1);
+
+  // A region of min_region_area or more is served first, though the speck is nearer.
+  Rig both(std::vector<std::pair<int, int>>{});
+  both.cover_rect(0, 100, 0, 50);
+  both.cover_rect(0, 100, 52, 90);
+  both.cover_rect(0, 20, 50, 52);
+  both.cover_rect(22, 100, 50, 52);
+  both.cover_rect(0, 40, 90, 100);  // left uncovered: [4, 10] x [9, 10], 6 m^2
+  Supervisor t(params(1.0), 1, 1);
+  const std::vector<Pose> one = {{1.0, 5.0, 0.0}};
+  int j = 0;
+  run_until(t, both, one, {false}, j, 5.0, [&] { return t.activations() > 0; });
+  ASSERT_EQ(t.mode(0), AgentMode::to_waypoint);
+  EXPECT_GT(t.waypoint(0)->y(), 9.0);
 }
 
 TEST(SupervisorStall, DisabledOnlyWatches) {
