@@ -127,11 +127,22 @@ class Progress {
 
 // When E first fell to 1 %, 0.1 % and 0.
 struct CoverageTimes {
+  /// The time at which coverage comparisons read E (the paper's figures end at 180 s).
+  static constexpr double kHorizon = 180.0;
   std::optional<double> one_percent, tenth_percent, zero;
+  std::optional<double> E_at_horizon;
   void update(const StepRecord& rec) {
     if (!one_percent && rec.E <= 0.01) one_percent = rec.t_end;
     if (!tenth_percent && rec.E <= 0.001) tenth_percent = rec.t_end;
     if (!zero && rec.E <= 0.0) zero = rec.t_end;
+    if (!E_at_horizon && rec.t_end >= kHorizon - 1e-9) E_at_horizon = rec.E;
+  }
+  /// E at the horizon; a run that stopped covered before it holds its final E (E never
+  /// rises); a run cut short otherwise has none.
+  std::optional<double> E_180(const StepRecord& rec, bool covered) const {
+    if (E_at_horizon) return E_at_horizon;
+    if (covered) return rec.E;
+    return std::nullopt;
   }
 };
 
@@ -226,6 +237,10 @@ JsonObject summary_of(const Scene& s, const StepRecord& rec, double wall_s,
       reached.add_null(name);
   }
   coverage.add("time_to_E", reached);
+  if (const std::optional<double> e = times.E_180(rec, time_to_covered.has_value()))
+    coverage.add("E_180", *e);
+  else
+    coverage.add_null("E_180");
   // A controller without a supervisor never activates one.
   coverage.add("supervisor_activations",
                static_cast<std::int64_t>(rec.supervisor ? rec.supervisor->activations() : 0));
@@ -262,6 +277,7 @@ JsonObject summary_of(const Scene& s, const StepRecord& rec, double wall_s,
 
   JsonObject motion;
   motion.add("distance_travelled", c.distance);
+  motion.add("control_energy", c.control_energy);
   motion.add("mean_distance_per_robot",
              s.robots.empty() ? 0.0 : c.distance / static_cast<double>(s.robots.size()));
 

@@ -487,6 +487,7 @@ void Simulation::actuate(std::size_t i, const Pose& q, const ControlOutput& out)
   if (drive.accel_bound) ++counters_.accel_binds;
   rs.cmd = drive.cmd;
   counters_.max_abs_u = std::max(counters_.max_abs_u, std::abs(rs.cmd.u));
+  counters_.control_energy += (rs.cmd.u * rs.cmd.u + rs.cmd.omega * rs.cmd.omega) * scene_.dt;
   world_->set_command(i, rs.cmd);
   RobotStep& r = record_.robots[i];
   r.cmd = rs.cmd;

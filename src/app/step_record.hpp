@@ -44,12 +44,14 @@ struct RunCounters {
   std::int64_t safety_capped = 0;
   /// Of those, the steps where robot-pair, obstacle and arena barriers were among the unmet.
   std::int64_t infeasible_robot = 0, infeasible_obstacle = 0, infeasible_arena = 0;
-  std::int64_t deadlocks = 0;      ///< times the safety layer's deadlock rule started
-  std::int64_t returns = 0;        ///< steps x robots sent back into D (footprint outside)
-  double time_outside = 0.0;       ///< robot-seconds with the centre outside D
-  double max_excursion = 0.0;      ///< farthest any centre was outside D, m
-  double max_abs_u = 0.0;          ///< fastest applied |u|, m/s
-  double distance = 0.0;           ///< path length of all robots together, m
+  std::int64_t deadlocks = 0;  ///< times the safety layer's deadlock rule started
+  std::int64_t returns = 0;    ///< steps x robots sent back into D (footprint outside)
+  double time_outside = 0.0;   ///< robot-seconds with the centre outside D
+  double max_excursion = 0.0;  ///< farthest any centre was outside D, m
+  double max_abs_u = 0.0;      ///< fastest applied |u|, m/s
+  double distance = 0.0;       ///< path length of all robots together, m
+  /// The integral of u^2 + omega^2 of the applied commands over time, all robots together.
+  double control_energy = 0.0;
   double min_pair_distance = 0.0;  ///< over the whole run
   double min_obstacle_clearance = 0.0;
 };

@@ -56,6 +56,15 @@ class Fields {
     if (!j.is_number()) fail(path, "is not a number or null");
     return j.get<double>();
   }
+  /// A field later versions of schema 2 added: null where an earlier run did not write it.
+  std::optional<double> number_if_written(const Path& path) const {
+    const json* j = &root_;
+    for (const std::string& key : path) {
+      if (!j->is_object() || !j->contains(key)) return std::nullopt;
+      j = &(*j)[key];
+    }
+    return number(path);
+  }
   std::int64_t integer(const Path& path) const {
     const json& j = at(path);
     if (!j.is_number_integer()) fail(path, "is not an integer");
@@ -177,12 +186,16 @@ RunResult read_run_result(const fs::path& dir) {
   r.time_to_covered = f.number({"coverage", "time_to_covered"});
   r.time_to_E_1pct = f.number({"coverage", "time_to_E", "1%"});
   r.time_to_E_tenth_pct = f.number({"coverage", "time_to_E", "0.1%"});
+  r.time_to_E_zero = f.number({"coverage", "time_to_E", "0"});
+  r.E_180 = f.number_if_written({"coverage", "E_180"});
   r.final_E = f.number({"coverage", "final_uncovered_fraction"});
   r.min_pair_distance = f.number({"safety", "min_pair_distance"});
   r.min_obstacle_clearance = f.number({"safety", "min_obstacle_clearance"});
   r.r = f.number({"safety", "r"});
   r.contacts = f.number({"safety", "contacts"});
   r.violations = f.number({"safety", "violations"});
+  r.distance = f.number_if_written({"motion", "distance_travelled"});
+  r.control_energy = f.number_if_written({"motion", "control_energy"});
   r.sim_time = f.number({"sim_time"});
   r.wall_s = f.number({"wall_s"});
   return r;

@@ -52,13 +52,17 @@ struct RunResult {
   std::optional<double> time_to_covered;         ///< s, first E <= covered_threshold
   std::optional<double> time_to_E_1pct;          ///< s, first E <= 1 %
   std::optional<double> time_to_E_tenth_pct;     ///< s, first E <= 0.1 %
+  std::optional<double> time_to_E_zero;          ///< s, first E = 0
+  std::optional<double> E_180;                   ///< coverage.E_180, E at t = 180 s
   std::optional<double> final_E;                 ///< coverage.final_uncovered_fraction
   std::optional<double> min_pair_distance;       ///< m
   std::optional<double> min_obstacle_clearance;  ///< m
   std::optional<double> r;                       ///< the avoidance radius, m
   std::optional<double> contacts;
   std::optional<double> violations;
-  std::optional<double> sim_time;  ///< s
+  std::optional<double> distance;        ///< m, all robots' paths together
+  std::optional<double> control_energy;  ///< integral of u^2 + omega^2, all robots together
+  std::optional<double> sim_time;        ///< s
   std::optional<double> wall_s;
 };
 

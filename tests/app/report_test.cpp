@@ -37,6 +37,8 @@ struct FakeRun {
   std::optional<double> time_to_E_1pct;
   std::optional<double> time_to_E_tenth_pct;
   double final_E = 0.0;
+  std::optional<double> E_180;
+  std::optional<double> distance;  ///< written with control_energy = 2 x distance
   std::optional<double> min_pair_distance = 2.0;
   std::optional<double> min_obstacle_clearance;
   std::int64_t contacts = 0;
@@ -145,6 +147,7 @@ class ReportCommand : public ::testing::Test {
       coverage.add_null("time_to_covered");
     coverage.add("covered_threshold", r.covered_threshold);
     coverage.add("time_to_E", reached);
+    if (r.E_180) coverage.add("E_180", *r.E_180);
     JsonObject safety;
     safety.add("r", 1.5);
     safety.add("min_pair_distance", r.min_pair_distance.value_or(NAN));
@@ -170,6 +173,11 @@ class ReportCommand : public ::testing::Test {
     s.add("started_at", "2025-01-02T03:04:05Z").add("ended_at", "2025-01-02T03:05:00Z");
     s.add("seed", r.seed).add("sim_time", r.sim_time).add("wall_s", r.wall_s);
     s.add("coverage", coverage).add("safety", safety);
+    if (r.distance) {
+      JsonObject motion;
+      motion.add("distance_travelled", *r.distance).add("control_energy", 2.0 * *r.distance);
+      s.add("motion", motion);
+    }
     write(dir / "summary.json", s.dump() + "\n");
     std::string global = std::string(kGlobalHeader) + "\n";
     for (const auto& [t, e] : r.E)
@@ -203,7 +211,10 @@ FakeRun run_of(const std::string& k_u, std::int64_t seed, std::optional<double> 
 TEST_F(ReportCommand, ResultsRowsAndGroupStatistics) {
   const fs::path sweep = root_ / "sweep";
   // k_u = 10 and k_u = 2: the groups order by value, 2 first.
-  make_run(sweep / "k-10_seed-1", run_of("10", 1, 15.0, 0.001, 1.0));
+  FakeRun with_motion = run_of("10", 1, 15.0, 0.001, 1.0);
+  with_motion.E_180 = 0.002;
+  with_motion.distance = 40.0;
+  make_run(sweep / "k-10_seed-1", with_motion);
   make_run(sweep / "k-10_seed-2", run_of("10", 2, std::nullopt, 0.25, 3.0));
   make_run(sweep / "k-2_seed-1", run_of("2", 1, 10.0, 0.0, 2.0));
   make_run(sweep / "k-2_seed-2", run_of("2", 2, 20.0, 0.0, 2.5));
@@ -220,15 +231,17 @@ TEST_F(ReportCommand, ResultsRowsAndGroupStatistics) {
   ASSERT_EQ(rows.size(), 6u);
   EXPECT_EQ(rows[0],
             "folder,status,scene,seed,scene_hash,coverage.k_u,covered_threshold,time_to_covered,"
-            "time_to_E_1pct,time_to_E_0.1pct,final_E,min_pair_distance,min_obstacle_clearance,"
-            "contacts,violations,sim_time,wall_s,group");
+            "time_to_E_1pct,time_to_E_0.1pct,time_to_E_0,E_180,final_E,min_pair_distance,"
+            "min_obstacle_clearance,contacts,violations,distance,control_energy,sim_time,wall_s,"
+            "group");
   EXPECT_EQ(rows[1], (sweep / "k-10_seed-1").string() +
-                         ",complete,small,1,small-1-coverage.k_u=10-seed=1,10,0.01,15,15,,0.001,1,,"
-                         "0,0,10,1,g2");
-  // Never covered: empty cells, not 0 or null.
+                         ",complete,small,1,small-1-coverage.k_u=10-seed=1,10,0.01,15,15,,,0.002,"
+                         "0.001,1,,0,0,40,80,10,1,g2");
+  // Never covered, and a summary of schema 2 written before E_180 and motion: empty cells,
+  // not 0 or null.
   EXPECT_EQ(rows[2], (sweep / "k-10_seed-2").string() +
-                         ",complete,small,2,small-2-coverage.k_u=10-seed=2,10,0.01,,,,0.25,3,,0,0,"
-                         "10,1,g2");
+                         ",complete,small,2,small-2-coverage.k_u=10-seed=2,10,0.01,,,,,,0.25,3,,0,"
+                         "0,,,10,1,g2");
   EXPECT_EQ(fields(rows[5])[0], (sweep / "nested" / "k-2_seed-3").string());
   EXPECT_EQ(fields(rows[5]).back(), "g1");
 
@@ -404,7 +417,7 @@ TEST_F(ReportCommand, InterruptedAndFailedRunsAreListedNotAveraged) {
   ASSERT_EQ(report({sweep.string()}), 0) << err_.str();
   const fs::path out = sweep / "report";
   auto g = groups_table(out / "groups.csv");
-  EXPECT_EQ(g.size(), 10u);  // one group, ten metrics
+  EXPECT_EQ(g.size(), 14u);  // one group, fourteen metrics
   EXPECT_EQ(cell(g, "g1", "time_to_covered", "runs"), "2");
   EXPECT_EQ(cell(g, "g1", "time_to_covered", "mean"), "15");
   EXPECT_EQ(cell(g, "g1", "min_pair_distance", "min"), "2");
