@@ -329,9 +329,12 @@ void Supervisor::activate(double t, const CoverageMap& global, const std::vector
         {t, SupervisorEvent::Kind::activated, static_cast<int>(i), pick->waypoint, random_pick});
   }
   if (team) history_.clear();
-  if (sent.empty() && abandoned_before > 0 && p_.standoff > 0.0) {
+  const double E = global.uncovered_fraction();
+  if (sent.empty() && abandoned_before > 0 && p_.standoff > 0.0 && E < E_when_forgiven_) {
     // Every point left was given up once: the trips failed for reasons that pass (other
-    // robots in the way), so forget them and try again rather than stall for good.
+    // robots in the way), so forget them and try again rather than stall for good. Only
+    // once for each fall of E, so that trips that keep failing do not loop.
+    E_when_forgiven_ = E;
     abandoned_.clear();
     activate(t, global, poses, obstacles, who);
     return;

@@ -36,7 +36,8 @@ struct SupervisorParams {
   /// R / 2 for the default), and a point next to an obstacle, too close to it for a
   /// waypoint, can still be seen from one. It arrives anywhere within the stand-off of the
   /// point; waypoints keep waypoint_separation from the robots that stay; when every point
-  /// left was given up once, the given-up list is forgotten rather than the team stalling.
+  /// left was given up once, the given-up list is forgotten rather than the team stalling
+  /// (once for each fall of E: trips that keep failing without progress do not loop).
   double standoff = 3.0;        ///< m
   double edge_clearance = 1.0;  ///< m: waypoints at least this far inside D
   /// Also send a robot alone once its footprint has met no uncovered cell for `window`
@@ -155,6 +156,7 @@ class Supervisor {
   double idle_since_ = 0.0;                        ///< when all agents were last in coverage
   double last_t_ = 0.0;
   std::vector<Eigen::Vector2d> abandoned_;
+  double E_when_forgiven_ = 2.0;  ///< E when the given-up points were last forgotten
   /// Where uncovered points are: cells of uncovered regions of at least min_region_area.
   std::optional<UncoveredSearch> search_;
   /// Every uncovered cell, specks too: where robots go once no region is left.

@@ -420,6 +420,32 @@ TEST(SupervisorLeg, GivesUpWithoutProgressAndAvoidsThatWaypointNextTime) {
   EXPECT_GE((*s.waypoint(0) - first).norm(), p.give_up_progress);
 }
 
+TEST(SupervisorLeg, GiveUpsDoNotLoopWithoutProgress) {
+  // One robot that never moves, one uncovered square metre: every trip is given up; once all
+  // were, they are forgotten and tried again, once, and then no more while E does not fall.
+  Rig rig(std::vector<std::pair<int, int>>{});
+  rig.cover_rect(0, 100, 0, 50);
+  rig.cover_rect(0, 100, 60, 100);
+  rig.cover_rect(0, 70, 50, 60);
+  rig.cover_rect(80, 100, 50, 60);
+  SupervisorParams p = params(2.0);
+  p.standoff = 1.0;
+  Supervisor s(p, 1, 1);
+  const std::vector<Pose> poses = {{1.0, 2.0, 0.0}};
+  auto give_ups = [&] {
+    int n = 0;
+    for (const SupervisorEvent& e : s.events()) n += e.kind == SupervisorEvent::Kind::gave_up;
+    return n;
+  };
+  int k = 0;
+  run_until(s, rig, poses, {false}, k, 3000.0, [] { return false; });
+  const int first = give_ups();
+  EXPECT_GE(first, 2);
+  run_until(s, rig, poses, {false}, k, 6000.0, [] { return false; });
+  EXPECT_EQ(give_ups(), first);
+  EXPECT_EQ(s.mode(0), AgentMode::coverage);
+}
+
 TEST(SupervisorLeg, ProgressResetsTheGiveUpClock) {
   const Rig rig;
   const SupervisorParams p = params(2.0);
