@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The safety campaign: 1,000 safe-mode runs with the default profile (jackal), through
-# `covsim sweep`: the paper scene (seeds 1-400, until E <= 0.1 % or 600 s), `crowded` (seeds
-# 1-400, 120 s) and `obstacle_course` (seeds 1-200, 300 s); then the README's table, one row a
-# scene, summed over its runs.
+# `covsim sweep`: the paper scene (seeds 1-400), `crowded` (seeds 1-400) and
+# `obstacle_course` (seeds 1-200), each to 180 s (crowded: its 120 s); then the README's
+# table, one row a scene, summed over its runs.
 #   scripts/safety_campaign.sh [JOBS]
 # Runs go to output/sweeps/safety_<scene>/ (a re-run skips the complete ones).
 # COVSIM_BIN picks the binary (default build/release/covsim).

@@ -9,7 +9,7 @@ set:
   render.enabled: false
   outputs.plots: false
   outputs.robot_heatmaps: false
-  time.duration: 300
+  time.duration: 180
 axes:
   seed: {from: 1, to: 200}
 slurm:

@@ -24,6 +24,11 @@ struct AvoidanceParams {
   /// an obstacle and cover the ground beside it, and never comes nearer than r.
   bool obstacles_as_neighbours = false;
   double obstacle_gain = 1.0;  ///< 1/s
+  /// Safe mode: the switching strategy and the rear rule guard a covering robot too, under the
+  /// safety layer. false: the layer alone, as on supervisor legs. Measured: the strategy's
+  /// cases switch a robot at a barrier's edge a few times a second for up to minutes, and
+  /// the layer alone covers as fast without it (README).
+  bool strategy_in_safe_mode = false;
   /// m, safe mode only: a robot that backs away goes on backing until its neighbours are
   /// this much beyond R_d, instead of turning back to the law the moment one crosses R_d
   /// (0: off). Measured: less chatter, slower coverage of crowded scenes (README).

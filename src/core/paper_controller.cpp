@@ -61,14 +61,15 @@ ControlOutput PaperController::command(const RobotView& v) {
   }
   // In safe mode a supervisor leg is guarded by the barrier alone: the paper's backing away
   // from every neighbour within R_d turns a leg towards one into a stand-off at the cone's
-  // edge. Coverage keeps the paper's strategy in both modes.
+  // edge. Coverage is too, unless avoidance.safe_guard asks for the paper's strategy under it:
+  // its cases switch a robot held at a barrier's edge back and forth.
   const bool leg = out.mode != AgentMode::coverage || out.returning;
   // A wedged robot (safe mode refused its backing: something is behind it) may stay on the law
   // under the barrier for avoidance.wedge_hold instead of trying to back away again the next
   // step, which has it switch between the two a few times a second while it hardly moves.
   const bool wedged = p_.safe_mode && v.t < wedged_until_[i];
   StrategyResult sr;
-  if ((leg || wedged) && p_.safe_mode) {
+  if (p_.safe_mode && (leg || wedged || !p_.avoidance.strategy_in_safe_mode)) {
     sr.cmd = nominal;
   } else {
     AvoidanceParams ap = p_.avoidance;

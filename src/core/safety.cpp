@@ -162,9 +162,10 @@ Command turned_right(const Command& nominal, double lookahead, double angle) {
 
 bool update_deadlock(const SafetyParams& sp, DeadlockState& d, const SafetyResult& r,
                      const Command& wanted, double t, double dt) {
-  const double l = sp.lookahead;
-  const bool held = r.binding && std::hypot(r.cmd.u, l * r.cmd.omega) < sp.deadlock_speed &&
-                    std::hypot(wanted.u, l * wanted.omega) > 2.0 * sp.deadlock_speed;
+  // Held: the axle hardly moves while the wish is to drive. A robot that only turns in place
+  // is held too (the barriers never stop a turn, so a jam shows as turning on the spot).
+  const bool held = r.binding && std::abs(r.cmd.u) < sp.deadlock_speed &&
+                    std::abs(wanted.u) > 2.0 * sp.deadlock_speed;
   d.held_for = held && !escaping(d, t) ? d.held_for + dt : 0.0;
   if (d.held_for < sp.deadlock_time) return false;
   // Held again within a moment of the last escape's end: that escape did not free it.

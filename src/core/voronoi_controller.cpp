@@ -159,8 +159,15 @@ ControlOutput VoronoiController::command(const RobotView& v) {
       nominal = go_to(q, at + slide(at, aim - at), p_.cruise_speed, p_.heading_gain);
     }
   }
-  StrategyResult sr = switching_strategy(p_.avoidance, q, nominal, *v.neighbours, *v.rear,
-                                         p_.turn_rate, rear_turns_.committed(i));
+  // In safe mode the safety layer alone guards it, as the paper's controller (unless
+  // avoidance.safe_guard asks for the strategy under it).
+  StrategyResult sr;
+  if (p_.safe_mode && !p_.avoidance.strategy_in_safe_mode) {
+    sr.cmd = nominal;
+  } else {
+    sr = switching_strategy(p_.avoidance, q, nominal, *v.neighbours, *v.rear, p_.turn_rate,
+                            rear_turns_.committed(i));
+  }
   sr = rear_turns_.settle(i, sr, nominal, p_.safe_mode, v.t, out.rear_refused);
   out.strategy = sr.which;
   out.cmd = sr.cmd;

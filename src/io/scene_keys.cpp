@@ -336,6 +336,20 @@ std::vector<Key> make_keys() {
          return v;
        },
        [](Scene& s, const Value& v) { s.avoidance.obstacles_as_neighbours = v.choice == 1; }},
+      {"avoidance.safe_guard",
+       Kind::choice,
+       kNone,
+       "",
+       "safe mode: what guards a covering robot besides the safety layer; barrier: nothing (the "
+       "layer alone, as on supervisor legs); strategy: the paper's switching strategy and rear "
+       "rule too, under the layer (its cases chatter at a barrier's edge)",
+       {"barrier", "strategy"},
+       [](const Scene& s) {
+         Value v;
+         v.choice = s.avoidance.strategy_in_safe_mode ? 1 : 0;
+         return v;
+       },
+       [](Scene& s, const Value& v) { s.avoidance.strategy_in_safe_mode = v.choice == 1; }},
       {"avoidance.perception",
        Kind::choice,
        kNone,
@@ -355,16 +369,17 @@ std::vector<Key> make_keys() {
        Kind::number,
        closed(0.0, kMaxLength),
        "m",
-       "safe mode: a robot backing away keeps backing until its neighbours are this much beyond "
-       "detection_radius (0: none, as in paper mode, which never has any)",
+       "safe mode with safe_guard: strategy: a robot backing away keeps backing until its "
+       "neighbours are this much beyond detection_radius (0: none, as in paper mode, which never "
+       "has any)",
        {},
        COVSIM_NUMBER(avoidance.hysteresis)},
       {"avoidance.wedge_hold",
        Kind::number,
        closed(0.0, 60.0),
        "s",
-       "safe mode: a robot whose backing was refused (something behind it) stays on the law "
-       "under the barrier this long before it backs away again (0: none)",
+       "safe mode with safe_guard: strategy: a robot whose backing was refused (something behind "
+       "it) stays on the law under the barrier this long before it backs away again (0: none)",
        {},
        COVSIM_NUMBER(avoidance.wedge_hold)},
       {"avoidance.obstacle_gain",
