@@ -23,7 +23,8 @@ namespace {
 namespace fs = std::filesystem;
 
 // The obstacle course's sensing and avoidance (R = R_d = 6, r = 3, alpha = pi/6) and five of
-// its cylinders in a 14 x 14 m domain, so that robots placed at random see each other.
+// its cylinders in a 14 x 14 m domain, so that robots placed at random see each other; the
+// paper's switching strategy under the safety layer, so that what a robot perceives decides.
 std::string scene_text(const std::vector<Pose>& robots, double side = 14.0, bool obstacles = true) {
   std::ostringstream y;
   y.precision(17);
@@ -31,7 +32,8 @@ std::string scene_text(const std::vector<Pose>& robots, double side = 14.0, bool
     << "domain: {min: [0, 0], max: [" << side << ", 14]}\ngrid: {resolution: 0.05}\n"
     << "time: {dt: 0.01, duration: 1}\nstop_when_covered: false\n"
     << "sensing: {range: 6, half_angle: 0.5235987755982988}\n"
-    << "avoidance: {r: 3, detection_radius: 6, beta: 0.2617993877991494, perception: camera}\n"
+    << "avoidance: {r: 3, detection_radius: 6, beta: 0.2617993877991494, perception: camera,\n"
+       "            safe_guard: strategy}\n"
     << "supervisor: {enabled: false}\n"
     << "robots:\n  body_radius: 0.4\n  poses:\n";
   for (const Pose& p : robots) y << "    - [" << p.x << ", " << p.y << ", " << p.theta << "]\n";
@@ -143,8 +145,10 @@ TEST(CameraPerception, HeadOnRobotsBackAwayAsWithPoses) {
   const Neighbour& seen = a.perception()->neighbours(0)[0];
   EXPECT_EQ(seen.id, 1);
   EXPECT_NEAR(seen.position.x(), x1[10], 0.01);
-  // Tracked from frame to frame: robot 1 backs away along +x, as it moved between the frames.
-  EXPECT_GT(x1[10] - x1[5], 0.02);
+  // Tracked from frame to frame: robot 1 backs away along +x, as it moved between the frames
+  // (from rest, at least half as far as the drive's full acceleration takes it).
+  const double accel = cam.profile.max_linear_acceleration;
+  EXPECT_GT(x1[10] - x1[5], 0.5 * 0.5 * accel * (0.10 * 0.10 - 0.05 * 0.05));
   EXPECT_NEAR(seen.velocity.x(), (x1[10] - x1[5]) / 0.05, 0.2);
   EXPECT_NEAR(seen.velocity.y(), 0.0, 0.1);
 }
