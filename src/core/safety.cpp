@@ -27,6 +27,21 @@ bool meets_all(const std::vector<HalfPlane>& cs, double u, double s) {
   return true;
 }
 
+// The corners of the polygon {G y >= b}: where any two of its lines meet within all.
+std::vector<std::pair<double, double>> corners(const std::vector<HalfPlane>& cs) {
+  std::vector<std::pair<double, double>> out;
+  for (std::size_t a = 0; a < cs.size(); ++a) {
+    for (std::size_t b = a + 1; b < cs.size(); ++b) {
+      const double det = cs[a].gu * cs[b].gs - cs[a].gs * cs[b].gu;
+      if (std::abs(det) < 1e-14) continue;
+      const double u = (cs[a].b * cs[b].gs - cs[a].gs * cs[b].b) / det;
+      const double s = (cs[a].gu * cs[b].b - cs[a].b * cs[b].gu) / det;
+      if (std::isfinite(u) && std::isfinite(s) && meets_all(cs, u, s)) out.emplace_back(u, s);
+    }
+  }
+  return out;
+}
+
 // The point of {G y >= b} nearest to t: the optimum of a convex QP lies at t, on one edge
 // (the projection of t) or at a vertex, so the feasible candidate nearest to t is it.
 std::optional<std::pair<double, double>> nearest_feasible(const std::vector<HalfPlane>& cs,
@@ -49,15 +64,7 @@ std::optional<std::pair<double, double>> nearest_feasible(const std::vector<Half
     const double k = (c.b - c.gu * tu - c.gs * ts) / nn;
     consider(tu + k * c.gu, ts + k * c.gs);
   }
-  for (std::size_t a = 0; a < cs.size(); ++a) {
-    for (std::size_t b = a + 1; b < cs.size(); ++b) {
-      const double det = cs[a].gu * cs[b].gs - cs[a].gs * cs[b].gu;
-      if (std::abs(det) < 1e-14) continue;
-      const double u = (cs[a].b * cs[b].gs - cs[a].gs * cs[b].b) / det;
-      const double s = (cs[a].gu * cs[b].b - cs[a].b * cs[b].gu) / det;
-      consider(u, s);
-    }
-  }
+  for (const auto& [u, s] : corners(cs)) consider(u, s);
   return best;
 }
 
@@ -88,21 +95,6 @@ void add_point_barrier(std::vector<HalfPlane>& cs, const Eigen::Vector2d& toward
   at(arc.theta);
   if (!(bound > 0.0) || (arc.lo == 0.0 && arc.hi == 0.0)) return;
   for (const double f : {arc.lo, 0.5 * (arc.lo + arc.hi), arc.hi}) at(arc.theta + f);
-}
-
-// The corners of the polygon {G y >= b}: where any two of its lines meet within all.
-std::vector<std::pair<double, double>> corners(const std::vector<HalfPlane>& cs) {
-  std::vector<std::pair<double, double>> out;
-  for (std::size_t a = 0; a < cs.size(); ++a) {
-    for (std::size_t b = a + 1; b < cs.size(); ++b) {
-      const double det = cs[a].gu * cs[b].gs - cs[a].gs * cs[b].gu;
-      if (std::abs(det) < 1e-14) continue;
-      const double u = (cs[a].b * cs[b].gs - cs[a].gs * cs[b].b) / det;
-      const double s = (cs[a].gu * cs[b].b - cs[a].b * cs[b].gu) / det;
-      if (meets_all(cs, u, s)) out.emplace_back(u, s);
-    }
-  }
-  return out;
 }
 
 void add_box(std::vector<HalfPlane>& cs, double gu, double gs, double lo, double hi) {
