@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
-"""The paper scene over a few seeds for each controller (paper, isotropic, lawnmower): one
-run folder each, then E(t) of every run in output/compare_seeds.png, the seeds' median bold,
-and a Markdown table of the outcomes (the README's comparison is this with --seeds 6
---duration 600).
+"""The paper scene over a few seeds for each controller (paper, isotropic, lawnmower, voronoi):
+one run folder each, then E(t) of every run in output/compare_seeds.png, the seeds' median
+bold, and a Markdown table of the outcomes, from Python (the README's comparison is the sweep
+scenes/sweeps/compare_panagou2015.yaml, its report and scripts/comparison_table.py).
 
     PYTHONPATH=build/release/python python3 examples/python/compare_seeds.py --duration 200
 
@@ -23,7 +23,7 @@ import numpy as np  # noqa: E402
 import covsim  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-CONTROLLERS = ("paper", "isotropic", "lawnmower")
+CONTROLLERS = ("paper", "isotropic", "lawnmower", "voronoi")
 
 try:
     import pandas
