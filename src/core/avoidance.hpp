@@ -29,14 +29,14 @@ struct AvoidanceParams {
   /// cases switch a robot at a barrier's edge a few times a second for up to minutes, and
   /// the layer alone covers as fast without it (README).
   bool strategy_in_safe_mode = false;
-  /// m, safe mode only: a robot that backs away goes on backing until its neighbours are
-  /// this much beyond R_d, instead of turning back to the law the moment one crosses R_d
-  /// (0: off). Measured: less chatter, slower coverage of crowded scenes (README).
+  /// m, safe mode with the strategy only: a robot that backs away goes on backing until its
+  /// neighbours are this much beyond R_d, instead of turning back to the law the moment one
+  /// crosses R_d (0: off). Measured: less chatter, slower coverage of crowded scenes (README).
   double hysteresis = 0.0;
-  /// s, safe mode only: a wedged robot (its backing refused: something is behind it) stays
-  /// on the law under the barrier this long before it tries to back away again, instead of
-  /// switching between the two a few times a second (0: off). Measured: no chattering
-  /// stretch over 10 s in any scene, and slower coverage of the obstacle course (README).
+  /// s, safe mode with the strategy only: a wedged robot (its backing refused: something is
+  /// behind it) stays on the law under the barrier this long before it tries to back away
+  /// again, instead of switching between the two a few times a second (0: off). Measured: no
+  /// chattering stretch over 10 s in any scene, and slower coverage of the obstacle course.
   double wedge_hold = 0.0;
 };
 
