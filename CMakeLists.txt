@@ -146,6 +146,7 @@ add_library(covsim_app STATIC
   src/app/render_options.cpp
   src/app/camera_perception.cpp
   src/app/run.cpp
+  src/app/scene_check.cpp
   src/app/resources.cpp
   src/app/state_check.cpp
   src/app/stretches.cpp

@@ -22,15 +22,6 @@ RenderOptions sensor_options(const Scene& s, std::optional<int> device) {
 
 }  // namespace
 
-void check_perception(const Scene& s, bool render) {
-  if (s.perception != PerceptionSource::camera || (render && s.render.enabled)) return;
-  throw SceneError(s.source_path +
-                   ": avoidance.perception: camera reads each robot's rendered depth and "
-                   "body-id images, but rendering is off (" +
-                   (render ? "render.enabled is false" : "--no-render was given") +
-                   "); turn rendering on or set avoidance.perception: poses");
-}
-
 struct CameraPerception::Impl {
   const Scene& scene;
   Renderer renderer;

@@ -19,10 +19,6 @@
 
 namespace covsim {
 
-/// Refuses, before anything is written, camera perception without rendering (render.enabled
-/// false, or `render` false: --no-render). Throws SceneError naming avoidance.perception.
-void check_perception(const Scene& scene, bool render);
-
 class CameraPerception {
  public:
   /// Starts the renderer (throws RenderError with what was tried when EGL cannot start).

@@ -146,7 +146,7 @@ int cli_main(const std::vector<std::string>& raw_args, std::ostream& out, std::o
     // folder marked interrupted rather than in nothing.
     InterruptGuard guard;
     const Scene scene = load_scene(*scene_path, overrides);
-    check_memory(scene, opt.render, memory_limit, limit_source);
+    opt.memory = MemoryLimit{memory_limit, limit_source};
     opt.command_line.push_back("covsim");
     opt.command_line.insert(opt.command_line.end(), raw_args.begin(), raw_args.end());
     opt.overrides = overrides;

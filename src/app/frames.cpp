@@ -24,23 +24,6 @@ std::string time_caption(const StepRecord& rec) {
 
 }  // namespace
 
-void check_frame_outputs(const Scene& s, bool render) {
-  if (!render || !s.render.enabled || !s.render.video || !s.render.robots) return;
-  // The depth mosaic's tiles carry their legend strip: it is the taller of the two.
-  const int tile_h = s.render.camera.height + (s.render.depth ? kDepthLegendHeight : 0);
-  const MosaicLayout l = mosaic_layout(s.robots.size(), s.render.camera.width, tile_h);
-  constexpr double kMaxSide = 8192, kMaxPixels = 139264.0 * 256.0;
-  if (l.width > kMaxSide || l.height > kMaxSide ||
-      static_cast<double>(l.width) * l.height > kMaxPixels) {
-    throw SceneError(s.source_path + ": render.robots: the mosaic of " +
-                     std::to_string(s.robots.size()) + " cameras of " +
-                     std::to_string(s.render.camera.width) + " x " + std::to_string(tile_h) +
-                     " px is " + std::to_string(l.width) + " x " + std::to_string(l.height) +
-                     " px, more than a video frame may be (8192 px a side, 35.7 Mpx); lower "
-                     "render.camera.width and height, or set render.robots or render.video false");
-  }
-}
-
 struct FrameRecorder::Impl {
   const Scene& scene;
   Renderer renderer;

@@ -14,11 +14,6 @@
 
 namespace covsim {
 
-/// Refuses, before anything is written, frames the encoder cannot take: a robot mosaic larger
-/// than 8192 px a side or than H.264's largest frame (level 6.2, 139,264 macroblocks). Throws
-/// SceneError naming the keys to change. Nothing is checked when no video is asked for.
-void check_frame_outputs(const Scene& scene, bool render);
-
 class FrameRecorder {
  public:
   /// Starts the renderer (throws RenderError with what was tried when EGL cannot start) and

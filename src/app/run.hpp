@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "app/scene_check.hpp"
 #include "io/output_dir.hpp"
 #include "io/scene.hpp"
 
@@ -29,6 +30,9 @@ struct RunOptions {
   /// Provenance for summary.json: the command line as given, and the scene overrides.
   std::vector<std::string> command_line{};
   std::vector<Override> overrides{};
+  /// The memory limit the scene is checked against before anything is allocated; none: not
+  /// checked.
+  std::optional<MemoryLimit> memory{};
   /// Every Q_i as one dense array (what zero-copy views of it need); results do not change.
   bool dense_own_maps = false;
 };
@@ -76,6 +80,8 @@ class Run {
   RunOutcome finish();
   Simulation& simulation();
   const std::filesystem::path& folder() const;
+  /// What the run warns of: the scene's checks (validate) and, once finished, the outputs'.
+  const std::vector<std::string>& warnings() const;
 
  private:
   struct Impl;

@@ -20,6 +20,7 @@
 #include "app/cli_args.hpp"
 #include "app/interrupt.hpp"
 #include "app/resources.hpp"
+#include "app/scene_check.hpp"
 #include "io/output_dir.hpp"
 
 namespace fs = std::filesystem;
@@ -195,7 +196,8 @@ SweepPlan plan_sweep(const fs::path& file, const std::optional<fs::path>& out) {
                        "'.', '+', '-' and '_'); make the values distinct in those");
     try {
       const Scene scene = load_scene(base.string(), run.overrides);
-      check_memory(scene, true, limit, "half of physical memory or COVSIM_MAX_MEMORY");
+      // Every check a run makes before it starts, so that no run of the sweep fails on one.
+      validate(scene, {true, MemoryLimit{limit, "half of physical memory or COVSIM_MAX_MEMORY"}});
       run.scene_hash = scene_hash(scene);
     } catch (const SceneError& e) {
       throw SceneError(at(s.axes_line) + "axes: the run " + point +

@@ -10,7 +10,9 @@
 #include <string>
 
 #include "app/render_options.hpp"
+#include "app/resources.hpp"
 #include "app/run.hpp"
+#include "app/scene_check.hpp"
 #include "app/simulation.hpp"
 #include "arrays.hpp"
 #include "bindings.hpp"
@@ -105,12 +107,17 @@ class PySimulation {
       opt.dense_own_maps = a.dense_own_maps;
       opt.command_line = a.command_line;
       opt.overrides = scene_->overrides;
+      opt.memory = MemoryLimit{default_memory_limit(), "half of physical memory"};
       {
         Silence quiet(quiet_);
         run_ = std::make_unique<Run>(scene_->scene, opt);
       }
       folder_ = run_->folder().string();
+      warnings_ = run_->warnings();
     } else {
+      warnings_ =
+          validate(scene_->scene,
+                   {a.render, MemoryLimit{default_memory_limit(), "half of physical memory"}});
       SimulationOptions opt;
       opt.threads = a.threads;
       opt.device = a.device;
@@ -213,6 +220,7 @@ class PySimulation {
     return folder_.empty() ? std::nullopt : std::optional(folder_);
   }
   bool closed() const { return finished_; }
+  const std::vector<std::string>& warnings() const { return warnings_; }
   bool dense_own_maps() const { return dense_own_maps_; }
   const Scene& scene() const { return scene_->scene; }
   std::shared_ptr<LoadedScene> loaded_scene() const { return scene_; }
@@ -326,6 +334,7 @@ class PySimulation {
   std::unique_ptr<Run> run_;
   bool finished_ = false;
   std::string folder_;
+  std::vector<std::string> warnings_;
   std::shared_ptr<PythonController> controller_;
   std::unique_ptr<Renderer> renderer_;
 };
@@ -406,6 +415,9 @@ summary.json; False: what `covsim run` prints), command_line (for summary.json).
       .def_property_readonly("closed", &PySimulation::closed,
                              "True once the run's folder is written (always False when bare).")
       .def_property_readonly("scene", &PySimulation::loaded_scene)
+      .def_property_readonly("warnings", &PySimulation::warnings,
+                             "What covsim run would warn of for this scene and run (a list of "
+                             "str; with `out` also in summary.json).")
       .def_property_readonly("out", &PySimulation::out,
                              "The run's folder (None for a bare simulation).")
       .def_property_readonly(
@@ -502,7 +514,7 @@ summary.json; False: what `covsim run` prints), command_line (for summary.json).
             const CoverageMap& g = s.sim().team().global_map();
             return grid_dict(g.grid(), g.c_star());
           },
-          "The maps' grid: xmin, ymin, xmax, ymax, h (cell size, m), nx, ny, c_star.")
+          "The maps' grid: xmin, ymin, xmax, ymax, cell_size (m), nx, ny, c_star.")
       .def(
           "render_camera",
           [](PySimulation& s, std::size_t i) {

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "app/run.hpp"
+#include "app/scene_check.hpp"
 #include "io/depth_preview.hpp"
 #include "io/frame_panels.hpp"
 #include "io/heatmap.hpp"
