@@ -15,6 +15,7 @@
 #include "app/chatter.hpp"
 #include "app/frames.hpp"
 #include "app/interrupt.hpp"
+#include "app/scene_check.hpp"
 #include "app/simulation.hpp"
 #include "app/state_check.hpp"
 #include "app/stretches.hpp"
@@ -90,7 +91,34 @@ void write_global_heatmap(const Scene& scene, const StepRecord& rec,
   write_coverage_npy(std::filesystem::path(file).replace_extension(".npy"), m.grid(), m.values());
 }
 
-// Progress on stderr: a bar on a terminal, a plain line every few seconds otherwise.
+// What a run ends with, for people: E and its times, the closest approaches, the violations
+// of r and the contacts (the numbers summary.json holds in full).
+std::string end_of_run_line(const Scene& scene, const StepRecord& last) {
+  const RunCounters& c = *last.totals;
+  char buf[320];
+  std::snprintf(buf, sizeof buf,
+                "%s: t = %.1f s, E = %.3g %%, min pair distance %.3g m, min obstacle clearance "
+                "%.3g m (r = %.3g m), %lld violation%s of r, %lld contact%s",
+                scene.name.c_str(), last.t_end, 100.0 * last.E, c.min_pair_distance,
+                c.min_obstacle_clearance, scene.avoidance.r, static_cast<long long>(c.violations),
+                c.violations == 1 ? "" : "s", static_cast<long long>(c.contact_onsets),
+                c.contact_onsets == 1 ? "" : "s");
+  return buf;
+}
+
+std::string clock_text(double seconds) {
+  const long s = std::lround(std::max(0.0, seconds));
+  char buf[32];
+  if (s >= 3600)
+    std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", s / 3600, s / 60 % 60, s % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%ld:%02ld", s / 60, s % 60);
+  return buf;
+}
+
+// Progress on stderr: a bar on a terminal, a plain line every few seconds otherwise. The time
+// left is what the pace so far gives for the rest of the duration: a run that stops once D is
+// covered may end sooner.
 class Progress {
  public:
   Progress(bool quiet, double duration)
@@ -104,15 +132,19 @@ class Progress {
     const double wall = std::chrono::duration<double>(now - start_).count();
     const double speed = wall > 0.0 ? rec.t_end / wall : 0.0;
     const double frac = duration_ > 0.0 ? std::min(1.0, rec.t_end / duration_) : 1.0;
+    const std::string left = force         ? "done in " + clock_text(wall)
+                             : speed > 0.0 ? clock_text((duration_ - rec.t_end) / speed) + " left"
+                                           : "";
     if (tty_) {
       const int width = 30;
       const int filled = static_cast<int>(frac * width);
-      std::fprintf(stderr, "\r[%.*s%*s] t=%7.2f s  E=%6.4f  %6.1fx real time", filled,
-                   "##############################", width - filled, "", rec.t_end, rec.E, speed);
+      std::fprintf(stderr, "\r[%.*s%*s] %3.0f %%  t = %.1f s  E = %.3g  %.3gx real time  %s   ",
+                   filled, "##############################", width - filled, "", 100.0 * frac,
+                   rec.t_end, rec.E, speed, left.c_str());
       if (force) std::fputc('\n', stderr);
     } else {
-      std::fprintf(stderr, "t=%.2f s of %.2f  E=%.4f  %.1fx real time\n", rec.t_end, duration_,
-                   rec.E, speed);
+      std::fprintf(stderr, "%3.0f %%  t = %.1f of %.1f s  E = %.3g  %.3gx real time  %s\n",
+                   100.0 * frac, rec.t_end, duration_, rec.E, speed, left.c_str());
     }
     std::fflush(stderr);
   }
@@ -428,8 +460,7 @@ struct Run::Impl {
 
 Run::Run(const Scene& scene, const RunOptions& opt) : impl_(std::make_unique<Impl>(scene, opt)) {
   Impl& r = *impl_;
-  check_frame_outputs(scene, opt.render);
-  check_perception(scene, opt.render);
+  const std::vector<std::string> warnings = validate(scene, {opt.render, opt.memory});
   r.id = RunIdentity{opt.command_line, opt.overrides, host_name(), utc_now(), {}, 0};
   // The default folder is named by the resolved scene and seed, so what it holds is this
   // very run (deterministic): replacing it loses nothing. An explicit folder is the user's.
@@ -457,20 +488,7 @@ Run::Run(const Scene& scene, const RunOptions& opt) : impl_(std::make_unique<Imp
               << r.out.string() << '\n';
   }
   r.dir = r.staged->path();
-  r.warnings = scene.warnings;
-  if (!scene.profile.ideal && max_speed(scene.profile) < scene.avoidance.k_i) {
-    r.warnings.push_back("robots.profile " + scene.profile.name + " backs away at most " +
-                         format_double(max_speed(scene.profile)) +
-                         " m/s, below k_i = " + format_double(scene.avoidance.k_i) +
-                         " m/s: the guarantee of bound (27a) does not hold (steps where the "
-                         "drive's limits bind are counted in summary.json, limits)");
-  }
-  if (scene.limits.u_max && *scene.limits.u_max < scene.avoidance.k_i) {
-    r.warnings.push_back(
-        "limits.u_max = " + std::to_string(*scene.limits.u_max) +
-        " is below k_i = " + std::to_string(scene.avoidance.k_i) +
-        ": backing away is clipped and the guarantee of bound (27a) does not hold");
-  }
+  r.warnings = warnings;
   for (const std::string& w : r.warnings) std::cerr << "covsim: warning: " << w << '\n';
 
   write_file_atomic(r.dir / "scene.yaml", scene_to_yaml(scene));
@@ -494,21 +512,8 @@ Run::Run(const Scene& scene, const RunOptions& opt) : impl_(std::make_unique<Imp
 
   r.record_stride = std::max<std::int64_t>(1, std::llround(scene.outputs.record_every / scene.dt));
   r.total_steps = std::llround(scene.duration / scene.dt);
-  std::vector<std::string> late;
   for (double t : scene.outputs.heatmap_times) {
-    if (t <= scene.duration + 1e-9) {
-      r.heat_times.push_back(t);
-    } else {
-      late.push_back(format_double(t) + " s");
-    }
-  }
-  if (!late.empty()) {
-    std::string list;
-    for (const std::string& t : late) list += (list.empty() ? "" : ", ") + t;
-    r.warnings.push_back("outputs.heatmap_times: " + list + (late.size() == 1 ? " is" : " are") +
-                         " after the end of the run (" + format_double(scene.duration) +
-                         " s): no heatmap for " + (late.size() == 1 ? "it" : "them"));
-    std::cerr << "covsim: warning: " << r.warnings.back() << '\n';
+    if (t <= scene.duration + 1e-9) r.heat_times.push_back(t);
   }
   std::sort(r.heat_times.begin(), r.heat_times.end());
   r.progress.emplace(opt.quiet, scene.duration);
@@ -524,6 +529,7 @@ Run::~Run() = default;
 bool Run::skipped() const { return impl_->skipped; }
 bool Run::over() const { return impl_->over; }
 const std::filesystem::path& Run::folder() const { return impl_->out; }
+const std::vector<std::string>& Run::warnings() const { return impl_->warnings; }
 
 Simulation& Run::simulation() {
   if (!impl_->sim) throw std::logic_error("a skipped run has no simulation");
@@ -571,7 +577,7 @@ bool Run::step() {
   r.chatter->feed(rec);
   if (r.frames) r.frames->maybe_capture(rec);
   for (const Contact& c : *rec.contacts) {
-    r.contacts->row(format_double(rec.t_end) + "," + body_name(c.kind_a, c.a) + "," +
+    r.contacts->row(format_time(rec.t_end) + "," + body_name(c.kind_a, c.a) + "," +
                     body_name(c.kind_b, c.b) + "," + format_double(c.depth));
   }
   if ((rec.step - 1) % r.record_stride == 0) r.robot_rows(rec);
@@ -698,12 +704,7 @@ RunOutcome Run::Impl::write_outputs() {
     }
     throw std::runtime_error(scene.source_path + ": " + failure_sentence + where);
   }
-  if (!opt.quiet) {
-    std::cerr << "covsim: " << scene.name << ": t = " << format_double(last.t_end)
-              << " s, E = " << format_double(last.E) << ", min pair distance "
-              << format_double(last.totals->min_pair_distance) << ", min obstacle clearance "
-              << format_double(last.totals->min_obstacle_clearance) << '\n';
-  }
+  if (!opt.quiet) std::cerr << "covsim: " << end_of_run_line(scene, last) << '\n';
   if (status == RunStatus::interrupted) {
     std::cerr << "covsim: interrupted by " << id.interrupted_by
               << " at t = " << format_double(last.t_end) << " s; the outputs so far are in "
