@@ -85,7 +85,7 @@ std::string format_stretch_row(const Stretch& s) {
   out += to_string(s.state);
   for (double v : {s.start, s.end, s.duration()}) {
     out += ',';
-    out += format_double(v);
+    out += format_time(v);
   }
   out += ',';
   out += std::to_string(s.steps);

@@ -325,8 +325,8 @@ void Supervisor::activate(double t, const CoverageMap& global, const std::vector
     a.best_distance = (pick->waypoint - from).norm();
     a.best_time = t;
     taken.push_back(pick->waypoint);
-    sent.push_back(
-        {t, SupervisorEvent::Kind::activated, static_cast<int>(i), pick->waypoint, random_pick});
+    sent.push_back({t, team ? SupervisorEvent::Kind::sent : SupervisorEvent::Kind::sent_alone,
+                    static_cast<int>(i), pick->waypoint, random_pick});
   }
   if (team) history_.clear();
   const double E = global.uncovered_fraction();

@@ -53,11 +53,21 @@ enum class AgentMode : std::uint8_t {
 };
 const char* to_string(AgentMode m);
 
-/// A supervisor decision, for logs and plots.
+/// A supervisor decision, for logs and plots. An activation of the team is one `activated`
+/// event (agent -1) followed by a `sent` event for each robot it sends; a robot sent alone
+/// (its footprint idle for a window) is one `sent_alone` event. So the events count what
+/// summary.json counts: activations and robots sent alone.
 struct SupervisorEvent {
   double t = 0.0;
-  enum class Kind : std::uint8_t { activated, arrived, resumed, gave_up } kind = Kind::activated;
-  int agent = -1;  ///< -1 for activation (all agents)
+  enum class Kind : std::uint8_t {
+    activated,
+    sent,
+    sent_alone,
+    arrived,
+    resumed,
+    gave_up
+  } kind = Kind::activated;
+  int agent = -1;  ///< -1 for an activation (all agents)
   Eigen::Vector2d waypoint = Eigen::Vector2d::Zero();
   bool random_pick = false;  ///< the closest-point search found nothing new
 };

@@ -17,7 +17,7 @@ std::string numbered(const std::string& folder, std::int64_t frame) {
 }  // namespace
 
 std::string format_frame_index_row(const FrameIndexRow& r) {
-  return std::to_string(r.frame) + ',' + format_double(r.t) + ',' + std::to_string(r.robot) + ',' +
+  return std::to_string(r.frame) + ',' + format_time(r.t) + ',' + std::to_string(r.robot) + ',' +
          format_double(r.pose.x) + ',' + format_double(r.pose.y) + ',' +
          format_double(r.pose.theta) + ',' + r.file + ',' + r.depth;
 }

@@ -27,7 +27,8 @@ struct FrameIndexRow {
   std::string depth;       ///< the depth PNG, relative to frames/; empty without depth
 };
 
-/// kFrameIndexHeader's columns: numbers lossless (format_double), files as given (no commas).
+/// kFrameIndexHeader's columns: t as format_time, the pose lossless (format_double), files as
+/// given (no commas).
 std::string format_frame_index_row(const FrameIndexRow& r);
 
 /// The colour frame's `file`: "robot_<i>/<frame, 6 digits>.png" when PNG sequences are

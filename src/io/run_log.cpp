@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <stdexcept>
@@ -37,10 +38,20 @@ std::string format_double(double v) {
   return std::string(buf, r.ptr);
 }
 
+std::string format_time(double t) {
+  if (!std::isfinite(t)) return format_double(t);
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.9f", t);
+  std::string s = buf;
+  s.erase(s.find_last_not_of('0') + 1);
+  if (s.back() == '.') s.pop_back();
+  return s == "-0" ? "0" : s;
+}
+
 std::string format_robot_row(const RobotRow& r) {
   std::string s;
   s.reserve(96);
-  s += format_double(r.t);
+  s += format_time(r.t);
   s += ',';
   s += std::to_string(r.robot);
   for (double v : {r.pose.x, r.pose.y, r.pose.theta, r.u, r.omega}) {
@@ -61,13 +72,13 @@ std::string format_robot_row(const RobotRow& r) {
 }
 
 std::string format_final_robot_row(double t, int robot, const Pose& pose, double e) {
-  std::string s = format_double(t) + ',' + std::to_string(robot);
+  std::string s = format_time(t) + ',' + std::to_string(robot);
   for (double v : {pose.x, pose.y, pose.theta}) s += ',' + format_double(v);
   return s + ",,,end," + format_double(e) + ",,,";
 }
 
 std::string format_global_row(const GlobalRow& r) {
-  return format_double(r.t) + ',' + format_double(r.E) + ',' + format_double(r.min_pair_distance) +
+  return format_time(r.t) + ',' + format_double(r.E) + ',' + format_double(r.min_pair_distance) +
          ',' + format_double(r.min_obstacle_clearance) + ',' + std::to_string(r.contacts);
 }
 
@@ -76,6 +87,10 @@ const char* kind_name(SupervisorEvent::Kind k) {
   switch (k) {
     case SupervisorEvent::Kind::activated:
       return "activated";
+    case SupervisorEvent::Kind::sent:
+      return "sent";
+    case SupervisorEvent::Kind::sent_alone:
+      return "sent_alone";
     case SupervisorEvent::Kind::arrived:
       return "arrived";
     case SupervisorEvent::Kind::resumed:
@@ -88,7 +103,7 @@ const char* kind_name(SupervisorEvent::Kind k) {
 }  // namespace
 
 std::string format_event_row(const SupervisorEvent& e) {
-  return format_double(e.t) + ',' + kind_name(e.kind) + ',' + std::to_string(e.agent) + ',' +
+  return format_time(e.t) + ',' + kind_name(e.kind) + ',' + std::to_string(e.agent) + ',' +
          format_double(e.waypoint.x()) + ',' + format_double(e.waypoint.y()) + ',' +
          (e.random_pick ? "1" : "0");
 }

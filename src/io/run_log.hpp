@@ -39,13 +39,18 @@ struct GlobalRow {
 
 inline constexpr char kTimeseriesHeader[] = "t,robot,x,y,theta,u,omega,mode,e,law_u,law_omega,cuts";
 inline constexpr char kGlobalHeader[] = "t,E,min_pair_distance,min_obstacle_clearance,contacts";
-inline constexpr char kEventsHeader[] = "t,kind,agent,x,y,random";
+inline constexpr char kEventsHeader[] = "t,kind,robot,x,y,random";
 
 /// A double as the shortest text that reads back (strtod, std::from_chars) to the same
 /// double: std::to_chars without precision, fixed or scientific ("1", "0.1", "1e-300",
 /// "-0"), so logged numbers round-trip exactly. "nan", "inf", "-inf" for the non-finite.
 /// Locale-free.
 std::string format_double(double v);
+
+/// A simulated time for the logs' t columns, to the nanosecond with trailing zeros dropped:
+/// "5.1", not format_double's "5.1000000000000005" for 510 steps of 0.01 s. A time is a whole
+/// number of steps, so round(t / dt) reads the step back; "nan", "inf" for the non-finite.
+std::string format_time(double t);
 
 /// A body's name in contacts.csv: robot_<i>, obstacle_<i>, wall_<i>.
 std::string body_name(HitKind kind, int id);
@@ -54,7 +59,8 @@ std::string format_robot_row(const RobotRow& r);  ///< kTimeseriesHeader's colum
 /// The row at the end of a run: the last pose and e_i, no command (u, omega empty), mode `end`.
 std::string format_final_robot_row(double t, int robot, const Pose& pose, double e);
 std::string format_global_row(const GlobalRow& r);  ///< kGlobalHeader's columns
-/// kEventsHeader's columns; kind is activated|arrived|resumed|gave_up, random is 0 or 1.
+/// kEventsHeader's columns; kind is activated|sent|sent_alone|arrived|resumed|gave_up (robot
+/// -1 for activated), random is 0 or 1.
 std::string format_event_row(const SupervisorEvent& e);
 
 /// A CSV file written row by row: the header line on open, then one line per row() ("\n"

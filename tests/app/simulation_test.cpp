@@ -93,6 +93,15 @@ TEST(PaperScenario, SupervisorDrivesTheErrorToOnePercent) {
   EXPECT_LE(sim.global_error(), 0.01) << "at t = " << sim.time();
   // The team's stall test or the idle test sent someone somewhere.
   EXPECT_GE(sim.supervisor()->activations() + sim.supervisor()->sends_alone(), 1);
+  // events.csv counts what summary.json counts: one `activated` row an activation of the
+  // team, one `sent_alone` row a robot sent alone.
+  int activated = 0, alone = 0;
+  for (const SupervisorEvent& e : sim.supervisor()->events()) {
+    activated += e.kind == SupervisorEvent::Kind::activated ? 1 : 0;
+    alone += e.kind == SupervisorEvent::Kind::sent_alone ? 1 : 0;
+  }
+  EXPECT_EQ(activated, sim.supervisor()->activations());
+  EXPECT_EQ(alone, sim.supervisor()->sends_alone());
 }
 
 // In safe mode no distance falls below r, in any shipped scene.

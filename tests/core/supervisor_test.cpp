@@ -276,7 +276,7 @@ TEST(SupervisorWaypoints, ClosestFeasibleUncoveredCellCentres) {
   // Each agent's activation event names its waypoint.
   int named = 0;
   for (const SupervisorEvent& e : s.events()) {
-    if (e.kind != SupervisorEvent::Kind::activated || e.agent < 0) continue;
+    if (e.kind != SupervisorEvent::Kind::sent) continue;
     EXPECT_NEAR((e.waypoint - wps[static_cast<std::size_t>(e.agent)]).norm(), 0.0, 1e-12);
     EXPECT_FALSE(e.random_pick);
     ++named;

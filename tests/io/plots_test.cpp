@@ -117,8 +117,8 @@ class PlotsWriter : public ::testing::Test {
     write(in_.dir / "global.csv", gl);
     write(in_.dir / "events.csv", std::string(kEventsHeader) + "\n" +
                                       "5,activated,-1,,,0\n"
-                                      "5,activated,0,3,4,0\n"
-                                      "5,activated,1,6,2,1\n"
+                                      "5,sent,0,3,4,0\n"
+                                      "5,sent,1,6,2,1\n"
                                       "6.25,arrived,0,3,4,0\n"
                                       "7.5,activated,-1,,,0\n");
   }

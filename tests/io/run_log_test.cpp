@@ -101,6 +101,22 @@ TEST(RunLog, RobotRow) {
   EXPECT_EQ(format_final_robot_row(20.0, 1, Pose{1.0, 2.0, 0.5}, 3.0), "20,1,1,2,0.5,,,end,3,,,");
 }
 
+// A log's time is a whole number of steps: 510 steps of 0.01 s read 5.1, not the double's
+// shortest text 5.1000000000000005; round(t / dt) gives the step back.
+TEST(RunLog, TimesReadAsPeopleWriteThem) {
+  EXPECT_EQ(format_time(510 * 0.01), "5.1");
+  EXPECT_EQ(format_time(7 * 0.1), "0.7");
+  EXPECT_EQ(format_time(0.0), "0");
+  EXPECT_EQ(format_time(-0.0), "0");
+  EXPECT_EQ(format_time(600.0), "600");
+  EXPECT_EQ(format_time(1.0e-9), "0.000000001");
+  EXPECT_EQ(format_time(std::numeric_limits<double>::infinity()), "inf");
+  for (long steps : {1L, 7L, 510L, 123457L, 10000000L}) {
+    const double t = static_cast<double>(steps) * 0.01;
+    EXPECT_EQ(std::lround(std::stod(format_time(t)) / 0.01), steps);
+  }
+}
+
 TEST(RunLog, GlobalRow) {
   const GlobalRow r{0.1, 0.987654321012, 3.5, std::numeric_limits<double>::infinity(), 2};
   EXPECT_EQ(format_global_row(r), "0.1,0.987654321012,3.5,inf,2");
@@ -122,7 +138,11 @@ TEST(RunLog, EventRow) {
   EXPECT_EQ(format_event_row(e).substr(0, 12), "180,arrived,");
   e.kind = SupervisorEvent::Kind::resumed;
   EXPECT_EQ(format_event_row(e).substr(0, 12), "180,resumed,");
-  EXPECT_EQ(std::string(kEventsHeader), "t,kind,agent,x,y,random");
+  e.kind = SupervisorEvent::Kind::sent;
+  EXPECT_EQ(format_event_row(e).substr(0, 9), "180,sent,");
+  e.kind = SupervisorEvent::Kind::sent_alone;
+  EXPECT_EQ(format_event_row(e).substr(0, 15), "180,sent_alone,");
+  EXPECT_EQ(std::string(kEventsHeader), "t,kind,robot,x,y,random");
 }
 
 TEST(RunLog, CsvLogWritesHeaderAndRowsDeterministically) {
