@@ -3,7 +3,7 @@
 # two cylinder obstacles, local coverage law (11) plus the stall supervisor of section 3.
 # The paper gives neither initial poses, beta, k_u, k_omega nor dt: the poses are placed from
 # the seed, the other values are the ones that reproduced the paper in the numpy reference
-# (spec/coverage-math.md sections 3-5). Runs until E <= 0.1 % or t = 600 s.
+# (docs/coverage-math.md sections 3-5). Runs until E <= 0.1 % or t = 600 s.
 name: panagou2015
 seed: 1
 mode: paper

@@ -27,8 +27,8 @@ class NearestUncovered:
     def __init__(self, grid, mask, speed=1.0, turn_gain=2.0, replan=1.0):
         self.grid, self.speed, self.turn_gain, self.replan = grid, speed, turn_gain, replan
         iy, ix = np.nonzero(mask)
-        self.cells = np.column_stack((grid["xmin"] + (ix + 0.5) * grid["h"],
-                                      grid["ymin"] + (iy + 0.5) * grid["h"]))
+        self.cells = np.column_stack((grid["xmin"] + (ix + 0.5) * grid["cell_size"],
+                                      grid["ymin"] + (iy + 0.5) * grid["cell_size"]))
         self.flat = iy * grid["nx"] + ix  # where each cell of D sits in the flat map
         self.targets = None
         self.next_plan = 0.0

@@ -59,7 +59,7 @@ py::dict grid_dict(const Grid& g, double c_star) {
   d["ymin"] = g.ymin;
   d["xmax"] = g.xmin + g.nx * g.h;
   d["ymax"] = g.ymin + g.ny * g.h;
-  d["h"] = g.h;
+  d["cell_size"] = g.h;
   d["nx"] = g.nx;
   d["ny"] = g.ny;
   d["c_star"] = c_star;

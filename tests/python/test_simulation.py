@@ -54,7 +54,7 @@ def test_run_until(small):
 def test_maps_are_read_only_zero_copy_views(small):
     sim = covsim.Simulation(small)
     g = sim.grid
-    assert (g["nx"], g["ny"], g["h"]) == (100, 100, 0.1)
+    assert (g["nx"], g["ny"], g["cell_size"]) == (100, 100, 0.1)
     q = sim.global_map
     q_again = sim.global_map
     own = sim.own_map(1)
