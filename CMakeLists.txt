@@ -142,6 +142,7 @@ target_include_directories(covsim_io SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 # app: the run loop and the command line.
 add_library(covsim_app STATIC
   src/app/simulation.cpp
+  src/app/external_controller.cpp
   src/app/frames.cpp
   src/app/render_options.cpp
   src/app/camera_perception.cpp

@@ -45,8 +45,8 @@ void warn_backing_speed(const Scene& s, std::vector<std::string>& warnings) {
                        ways_out(max_speed(s.profile)));
   }
   if (s.limits.u_max && *s.limits.u_max < k_i) {
-    warnings.push_back("avoidance.k_i = " + speed(k_i) + " is above limits.u_max = " +
-                       speed(*s.limits.u_max) +
+    warnings.push_back("avoidance.k_i = " + speed(k_i) +
+                       " is above limits.u_max = " + speed(*s.limits.u_max) +
                        ": backing away is clipped and the guarantee (27a) does not hold" +
                        ways_out(*s.limits.u_max));
   }

@@ -130,9 +130,7 @@ Simulation::Simulation(const Scene& scene, const SimulationOptions& opt)
             scene.sensing, scene.coverage, scene.law_map,
             opt.dense_own_maps ? CoverageMap::Layout::dense : CoverageMap::Layout::tiled),
       controller_(make_controller(scene)),
-      external_drives_(scene.robots.size(), false),
       waypoints_(scene.robots.size()),
-      robots_(scene.robots.size()),
       grid_(neighbour_radius(scene)),
       neighbours_(scene.robots.size()),
       rear_(scene.robots.size()),
@@ -147,7 +145,6 @@ Simulation::Simulation(const Scene& scene, const SimulationOptions& opt)
     team_.set_occlusion(scene.obstacles, occlusion_params(scene), OcclusionUse::footprint);
   counters_.min_pair_distance = std::numeric_limits<double>::infinity();
   counters_.min_obstacle_clearance = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < n; ++i) robots_[i].pose = scene.robots[i];
   if (scene.perception == PerceptionSource::camera)
     perception_ = std::make_unique<CameraPerception>(scene_, opt.device);
   measure();
@@ -275,7 +272,7 @@ void Simulation::step() {
   team.obstacles = &scene_.obstacles;
   team.touches = &touches;
   team.progressing = &progressing;
-  controller_->begin_step(team);
+  active().begin_step(team);
   lap(phases_.supervisor);
 
   // Every output is checked before any robot acts: a failing controller leaves the world and
@@ -322,11 +319,13 @@ void Simulation::drive(std::shared_ptr<ExternalController> c, std::vector<std::s
                                   " is named twice: each robot is driven by one controller");
     named[i] = true;
   }
-  external_ = std::move(c);
-  std::fill(external_drives_.begin(), external_drives_.end(), external_ && robots.empty());
-  if (external_) {
-    for (std::size_t i : robots) external_drives_[i] = true;
+  if (!c) {
+    driven_.reset();
+    return;
   }
+  std::vector<bool> drives(n, robots.empty());
+  for (std::size_t i : robots) drives[i] = true;
+  driven_ = std::make_unique<ExternallyDriven>(*controller_, std::move(c), std::move(drives));
 }
 
 void Simulation::decide(const std::vector<Pose>& poses, const TeamView& team) {
@@ -337,7 +336,6 @@ void Simulation::decide(const std::vector<Pose>& poses, const TeamView& team) {
            " (t = " + format_double(t_) + " s)";
   };
   views_.resize(n);
-  outputs_.assign(n, ControlOutput{});
   for (std::size_t i = 0; i < n; ++i) {
     RobotView& v = views_[i];
     v.id = i;
@@ -350,105 +348,51 @@ void Simulation::decide(const std::vector<Pose>& poses, const TeamView& team) {
     v.neighbours = perception_ ? &strategy_neighbours_[i] : &neighbours_[i];
     v.rear = &rear_[i];
   }
-  auto scene_command = [&](std::size_t i) {
-    try {
-      return controller_->command(views_[i]);
-    } catch (const std::exception& e) {
-      throw ControllerError(
-          "controller " + controller_->name() + " failed for " + where(i) + ": " + e.what(), i,
-          step);
-    }
-  };
-  // The scene's controller is asked in id order, as it may keep state per robot; the
-  // external controller's robots only when it asks.
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!external_drives_[i]) outputs_[i] = scene_command(i);
-  }
-  if (external_) {
-    external_views_.clear();
-    for (std::size_t i = 0; i < n; ++i) {
-      if (external_drives_[i]) external_views_.push_back(views_[i]);
-    }
-    external_outputs_.assign(external_views_.size(), ControlOutput{});
-    std::vector<bool> asked(external_views_.size(), false);
-    std::vector<ControlOutput> answered(external_views_.size());
-    const std::function<ControlOutput(std::size_t)> ask = [&](std::size_t k) {
-      if (k >= external_views_.size())
-        throw std::out_of_range("scene_command(" + std::to_string(k) +
-                                "): the external controller drives " +
-                                std::to_string(external_views_.size()) + " robots");
-      answered[k] = scene_command(external_views_[k].id);
-      asked[k] = true;
-      return answered[k];
-    };
-    // ControllerError names the robot already and ControllerStop is no failure; anything else
-    // is the external controller's.
-    try {
-      external_->command(team, external_views_, ask, external_outputs_);
-    } catch (const ControllerError&) {
-      throw;
-    } catch (const ControllerStop&) {
-      throw;
-    } catch (const std::exception& e) {
-      std::string ids;
-      for (const RobotView& v : external_views_)
-        ids += (ids.empty() ? "" : ", ") + std::to_string(v.id);
-      throw ControllerError("the external controller failed for robots [" + ids + "] at step " +
-                                std::to_string(step) + " (t = " + format_double(t_) +
-                                " s): " + e.what(),
-                            external_views_.empty() ? 0 : external_views_.front().id, step);
-    }
-    if (external_outputs_.size() != external_views_.size())
-      throw ControllerError("the external controller gave " +
-                                std::to_string(external_outputs_.size()) + " commands for " +
-                                std::to_string(external_views_.size()) + " robots at step " +
-                                std::to_string(step),
-                            external_views_.empty() ? 0 : external_views_.front().id, step);
-    for (std::size_t k = 0; k < external_views_.size(); ++k) {
-      ControlOutput out = external_outputs_[k];
-      const bool same =
-          asked[k] && out.cmd.u == answered[k].cmd.u && out.cmd.omega == answered[k].cmd.omega;
-      if (same) {
-        out = answered[k];
-      } else {
-        out.label = "external";
-      }
-      outputs_[external_views_[k].id] = out;
-    }
+  Controller& c = active();
+  try {
+    c.command_all(team, views_, outputs_);
+  } catch (const RobotCommandError& e) {
+    throw ControllerError(
+        "controller " + c.name() + " failed for " + where(e.robot) + ": " + e.what(), e.robot,
+        step);
   }
   for (std::size_t i = 0; i < n; ++i) {
-    const Command& c = outputs_[i].cmd;
-    if (!finite(c)) {
+    const Command& cmd = outputs_[i].cmd;
+    if (!finite(cmd)) {
       throw ControllerError(
-          std::string("controller ") + (external_drives_[i] ? "external" : controller_->name()) +
-              " asked a non-finite command of " + where(i) + ": u = " + format_double(c.u) +
-              ", omega = " + format_double(c.omega),
+          std::string("controller ") + (driven_ && driven_->drives(i) ? "external" : c.name()) +
+              " asked a non-finite command of " + where(i) + ": u = " + format_double(cmd.u) +
+              ", omega = " + format_double(cmd.omega),
           i, step);
     }
   }
 }
 
 void Simulation::actuate(std::size_t i, const Pose& q, const ControlOutput& out) {
-  RobotState& rs = robots_[i];
-  const Command previous = rs.cmd;
-  rs.pose = q;
-  rs.mode = out.mode;
-  rs.strategy = out.strategy;
-  rs.returning = out.returning;
-  rs.label = out.label;
+  // The robot's row of the step record is the one place a step's data goes: what the
+  // controller asked, every rule that changed it, what the world was given.
+  RobotStep& r = record_.robots[i];
+  const Command previous = r.cmd;
+  r.mode = out.mode;
+  r.strategy = out.strategy;
+  r.label = out.label;
+  r.law = out.law.value_or(out.cmd);
+  r.obstacle_bound = out.obstacle_bound;
+  r.rear_refused = out.rear_refused;
+  r.excursion = excursion(scene_.domain, q);
   waypoints_[i] = out.waypoint;
   if (out.returning) ++counters_.returns;
   if (out.rear_refused || out.strategy == StrategyCase::rear_blocked) ++counters_.rear_blocks;
   if (out.strategy == StrategyCase::avoid || out.strategy == StrategyCase::avoid_ahead)
     ++counters_.avoid_steps;
   Command c = out.cmd;
-  bool limited = false;
-  rs.wanted = c;
-  rs.safety_modified = false;
-  rs.deadlock = false;
+  r.wanted = c;
+  r.limited = false;
+  r.safety_modified = false;
+  r.deadlock = false;
   if (scene_.mode == ControlMode::safe) {
     const SafetyParams& sp = scene_.safety;
-    rs.deadlock = escaping(deadlock_[i], t_);
+    r.deadlock = escaping(deadlock_[i], t_);
     SafetyInput in;
     in.q = q;
     in.nominal = c;
@@ -458,11 +402,11 @@ void Simulation::actuate(std::size_t i, const Pose& q, const ControlOutput& out)
     in.arena = scene_.domain;
     in.u_max = scene_.limits.u_max;
     in.omega_max = scene_.limits.omega_max;
-    in.escape = rs.deadlock;
+    in.escape = r.deadlock;
     in.escape_angle = escape_angle(sp, deadlock_[i]);
     const SafetyResult f = safety_filter(sp, scene_.profile, in, neighbours_[i]);
     c = f.cmd;
-    rs.safety_modified = f.modified;
+    r.safety_modified = f.modified;
     if (f.modified) ++counters_.safety_interventions;
     if (f.capped) ++counters_.safety_capped;
     if (!f.feasible) {
@@ -471,38 +415,24 @@ void Simulation::actuate(std::size_t i, const Pose& q, const ControlOutput& out)
       counters_.infeasible_obstacle += f.infeasible_obstacle ? 1 : 0;
       counters_.infeasible_arena += f.infeasible_arena ? 1 : 0;
     }
-    if (update_deadlock(sp, deadlock_[i], f, rs.wanted, t_, scene_.dt)) ++counters_.deadlocks;
+    if (update_deadlock(sp, deadlock_[i], f, r.wanted, t_, scene_.dt)) ++counters_.deadlocks;
   } else {
     const Command asked = c;
     if (scene_.limits.u_max) c.u = clamp_abs(c.u, *scene_.limits.u_max, counters_.u_limit_binds);
     if (scene_.limits.omega_max)
       c.omega = clamp_abs(c.omega, *scene_.limits.omega_max, counters_.omega_limit_binds);
-    limited = c.u != asked.u || c.omega != asked.omega;
+    r.limited = c.u != asked.u || c.omega != asked.omega;
   }
   // The profile's drive last: in safe mode the filter already kept its limits, so this binds
   // only by rounding; in paper mode it is what the robot can do with the paper's command.
   const DriveCommand drive = drive_command(scene_.profile, previous, c, scene_.dt);
-  rs.drive_limited = drive.speed_bound || drive.accel_bound;
+  r.drive_limited = drive.speed_bound || drive.accel_bound;
   if (drive.speed_bound) ++counters_.speed_binds;
   if (drive.accel_bound) ++counters_.accel_binds;
-  rs.cmd = drive.cmd;
-  counters_.max_abs_u = std::max(counters_.max_abs_u, std::abs(rs.cmd.u));
-  counters_.control_energy += (rs.cmd.u * rs.cmd.u + rs.cmd.omega * rs.cmd.omega) * scene_.dt;
-  world_->set_command(i, rs.cmd);
-  RobotStep& r = record_.robots[i];
-  r.cmd = rs.cmd;
-  r.wanted = rs.wanted;
-  r.law = out.law.value_or(out.cmd);
-  r.obstacle_bound = out.obstacle_bound;
-  r.rear_refused = out.rear_refused;
-  r.limited = limited;
-  r.mode = rs.mode;
-  r.strategy = rs.strategy;
-  r.safety_modified = rs.safety_modified;
-  r.drive_limited = rs.drive_limited;
-  r.deadlock = rs.deadlock;
-  r.label = rs.label;
-  r.excursion = excursion(scene_.domain, q);
+  r.cmd = drive.cmd;
+  counters_.max_abs_u = std::max(counters_.max_abs_u, std::abs(r.cmd.u));
+  counters_.control_energy += (r.cmd.u * r.cmd.u + r.cmd.omega * r.cmd.omega) * scene_.dt;
+  world_->set_command(i, r.cmd);
 }
 
 void Simulation::finish_record() {

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "app/external_controller.hpp"
 #include "app/step_record.hpp"
 #include "core/controller.hpp"
 #include "core/disc_grid.hpp"
@@ -28,60 +29,12 @@ class CameraPerception;
 /// The controller the scene's `controller:` key names.
 std::unique_ptr<Controller> make_controller(const Scene& scene);
 
-/// Drives some robots from outside the scene (a Python controller): called once a step,
-/// after the scene controller's begin_step, with the views of its robots in id order.
-class ExternalController {
- public:
-  virtual ~ExternalController() = default;
-  /// Fills out[k] for views[k]. scene_command(k) gives what the scene's own controller asks
-  /// of robot views[k].id this step (at most once per k a step: it keeps state); a robot
-  /// whose output is that one keeps its labels in the logs.
-  virtual void command(const TeamView& team, const std::vector<RobotView>& views,
-                       const std::function<ControlOutput(std::size_t)>& scene_command,
-                       std::vector<ControlOutput>& out) = 0;
-};
-
-/// A controller threw or asked for a non-finite command: the step was not taken (the
-/// maps hold its footprints; the world and the record stay as the last step left them).
-class ControllerError : public std::runtime_error {
- public:
-  ControllerError(const std::string& what, std::size_t which_robot, std::int64_t at_step)
-      : std::runtime_error(what), robot(which_robot), step(at_step) {}
-  std::size_t robot;
-  std::int64_t step;
-};
-
-/// An external controller asks the run to stop rather than failing (Python's
-/// KeyboardInterrupt or SystemExit): it passes through the step, which was not taken, as
-/// for ControllerError. `original` is what the controller threw, for its caller to rethrow
-/// as itself.
-class ControllerStop : public std::runtime_error {
- public:
-  ControllerStop(const std::string& what, std::exception_ptr original_exception)
-      : std::runtime_error(what), original(std::move(original_exception)) {}
-  std::exception_ptr original;
-};
-
 struct SimulationOptions {
   int threads = 1;            ///< for the footprint passes; results do not depend on it
   std::optional<int> device;  ///< the EGL device of the camera perception
   /// Keep every Q_i as one dense array (O(D) memory per robot) instead of growing row spans:
   /// what zero-copy views of Q_i need. Results do not depend on it.
   bool dense_own_maps = false;
-};
-
-/// What one robot did in the last step.
-struct RobotState {
-  Pose pose;       ///< at the start of the step
-  Command cmd;     ///< applied over the step
-  Command wanted;  ///< the controller's command, before the safety layer and the drive
-  AgentMode mode = AgentMode::coverage;
-  StrategyCase strategy = StrategyCase::coverage;
-  bool safety_modified = false;
-  bool drive_limited = false;
-  bool deadlock = false;        ///< the deadlock rule steers it
-  bool returning = false;       ///< its footprint left D: it drives back
-  const char* label = nullptr;  ///< the log's label of an external controller's robot
 };
 
 /// Wall seconds spent in each phase of the steps so far (the bench reports them per step).
@@ -122,10 +75,12 @@ class Simulation {
   const Scene& scene() const { return scene_; }
   const World& world() const { return *world_; }
   const CoverageTeam& team() const { return team_; }
-  const Controller& controller() const { return *controller_; }
+  /// What drives the robots: the scene's controller, or it with an external one (drive()).
+  const Controller& controller() const {
+    return driven_ ? static_cast<const Controller&>(*driven_) : *controller_;
+  }
   /// The scene controller's supervisor; null for a controller without one.
   const Supervisor* supervisor() const { return controller_->supervisor(); }
-  const std::vector<RobotState>& robots() const { return robots_; }
   const RunCounters& counters() const { return counters_; }
   const PhaseTimes& phase_times() const { return phases_; }
   /// Global error E: fraction of D with Q < C*.
@@ -147,18 +102,19 @@ class Simulation {
   std::optional<double> distance_to_edge(const Ray& ray) const;
   void measure();
   void finish_record();
+  Controller& active() { return driven_ ? static_cast<Controller&>(*driven_) : *controller_; }
 
   Scene scene_;
   int threads_;
   std::unique_ptr<World> world_;
   CoverageTeam team_;
   std::unique_ptr<Controller> controller_;
-  std::shared_ptr<ExternalController> external_;
-  std::vector<bool> external_drives_;  ///< per robot
-  std::vector<RobotView> views_, external_views_;
-  std::vector<ControlOutput> outputs_, external_outputs_;
+  /// The scene's controller with the robots an external controller drives (drive()); null
+  /// while the scene's controller drives them all.
+  std::unique_ptr<ExternallyDriven> driven_;
+  std::vector<RobotView> views_;
+  std::vector<ControlOutput> outputs_;
   std::vector<std::optional<Eigen::Vector2d>> waypoints_;
-  std::vector<RobotState> robots_;
   StepMetrics metrics_;
   RunCounters counters_;
   NeighbourGrid grid_;

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <cstddef>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -66,6 +67,14 @@ struct ControlOutput {
   const char* label = nullptr;
 };
 
+/// A controller failed for one robot (what command_all throws, so that the run names it).
+class RobotCommandError : public std::runtime_error {
+ public:
+  RobotCommandError(std::size_t which_robot, const std::string& what)
+      : std::runtime_error(what), robot(which_robot) {}
+  std::size_t robot;
+};
+
 class Controller {
  public:
   virtual ~Controller() = default;
@@ -76,6 +85,21 @@ class Controller {
   /// Robot view.id's command for the step; called once per robot per step, in id order
   /// (a controller may keep state per robot).
   virtual ControlOutput command(const RobotView& view) = 0;
+  /// Every robot's command for the step, out[k] for views[k] (views in id order): what a run
+  /// asks. By default command() of each in turn; a controller that plans its robots together
+  /// (one driven from outside, in Python) overrides it. Throws RobotCommandError for a robot
+  /// whose command failed.
+  virtual void command_all(const TeamView& /*team*/, const std::vector<RobotView>& views,
+                           std::vector<ControlOutput>& out) {
+    out.resize(views.size());
+    for (std::size_t k = 0; k < views.size(); ++k) {
+      try {
+        out[k] = command(views[k]);
+      } catch (const std::exception& e) {
+        throw RobotCommandError(views[k].id, e.what());
+      }
+    }
+  }
   /// The supervisor of a controller that has one (its events and stall go to the outputs).
   virtual const Supervisor* supervisor() const { return nullptr; }
 };

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <string>
 
 #include "app/simulation.hpp"
@@ -125,6 +126,43 @@ TEST(Controllers, NonFiniteCommandIsAControllerErrorAndTheWorldStays) {
   EXPECT_EQ(sim.record().poses[1].x, before.x);
   EXPECT_THROW(sim.drive(std::make_shared<Fixed>(Command{}), {0, 0}), std::invalid_argument);
   EXPECT_THROW(sim.drive(std::make_shared<Fixed>(Command{}), {2}), std::invalid_argument);
+}
+
+// An external controller that throws stops the step, naming its robots and the step; while it
+// drives, the run's controller is still the scene's by name and supervisor, and handing the
+// robots back brings the scene's controller alone.
+class Throwing : public ExternalController {
+ public:
+  void command(const TeamView&, const std::vector<RobotView>&,
+               const std::function<ControlOutput(std::size_t)>&,
+               std::vector<ControlOutput>&) override {
+    throw std::runtime_error("no command today");
+  }
+};
+
+TEST(Controllers, AFailingExternalControllerNamesItsRobotsAndTheStep) {
+  Simulation sim(small(), 1);
+  for (int k = 0; k < 4; ++k) sim.step();
+  const std::string scene_name = sim.controller().name();
+  const Supervisor* supervisor = sim.supervisor();
+  sim.drive(std::make_shared<Throwing>(), {1});
+  EXPECT_EQ(sim.controller().name(), scene_name);
+  EXPECT_EQ(sim.controller().supervisor(), supervisor);
+  try {
+    sim.step();
+    FAIL() << "no error";
+  } catch (const ControllerError& e) {
+    EXPECT_EQ(e.robot, 1u);
+    EXPECT_EQ(e.step, 5);
+    EXPECT_NE(std::string(e.what()).find("external controller failed for robots [1] at step 5"),
+              std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("no command today"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(sim.steps(), 4);
+  sim.drive(nullptr);
+  EXPECT_NO_THROW(sim.step());
+  EXPECT_EQ(sim.steps(), 5);
 }
 
 // The kinematic world has D's walls as the Bullet world does: a robot driven at one stops a

@@ -44,8 +44,8 @@ TEST(SceneCheck, SafeModeIsNotWarnedOfTheBackingSpeed) {
   EXPECT_TRUE(mentions(
       validate(load_scene(kPaper, {{"mode", "safe"}, {"avoidance.safe_guard", "strategy"}}), {}),
       "avoidance.k_i"));
-  EXPECT_FALSE(mentions(validate(load_scene(kPaper, {{"robots.profile", "ideal"}}), {}),
-                        "robots.profile"));
+  EXPECT_FALSE(
+      mentions(validate(load_scene(kPaper, {{"robots.profile", "ideal"}}), {}), "robots.profile"));
 }
 
 TEST(SceneCheck, HeatmapsAfterTheEndAreNamed) {

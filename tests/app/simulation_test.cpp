@@ -155,7 +155,7 @@ TEST(RearRule, RobotDoesNotBackIntoWhatItsRearRaysSee) {
     if (r.kind == HitKind::obstacle && r.range) nearest = std::min(nearest, *r.range);
   }
   EXPECT_NEAR(nearest, 0.8, 0.05);
-  int blocked_steps = sim.robots()[0].strategy == StrategyCase::rear_blocked ? 1 : 0;
+  int blocked_steps = sim.record().robots[0].strategy == StrategyCase::rear_blocked ? 1 : 0;
   // The rear fan names what it saw.
   bool saw_cylinder = false;
   auto look = [&] {
@@ -167,10 +167,10 @@ TEST(RearRule, RobotDoesNotBackIntoWhatItsRearRaysSee) {
     const double before = distance();
     sim.step();
     look();
-    if (sim.robots()[0].strategy != StrategyCase::rear_blocked) continue;
+    if (sim.record().robots[0].strategy != StrategyCase::rear_blocked) continue;
     ++blocked_steps;
     // Told to back away, it holds: no reverse command and no step towards the cylinder.
-    EXPECT_GE(sim.robots()[0].cmd.u, 0.0) << "t = " << sim.time();
+    EXPECT_GE(sim.record().robots[0].cmd.u, 0.0) << "t = " << sim.time();
     EXPECT_GE(distance(), before - 1e-6) << "t = " << sim.time();
   }
   EXPECT_GT(blocked_steps, 0);

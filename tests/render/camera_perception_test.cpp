@@ -134,9 +134,9 @@ TEST(CameraPerception, HeadOnRobotsBackAwayAsWithPoses) {
     a.step();
     b.step();
     for (std::size_t i = 0; i < 2; ++i) {
-      EXPECT_EQ(a.robots()[i].strategy, StrategyCase::avoid_ahead) << k;
-      EXPECT_EQ(b.robots()[i].strategy, StrategyCase::avoid_ahead) << k;
-      EXPECT_NEAR(a.robots()[i].wanted.u, b.robots()[i].wanted.u, 1e-9) << k;
+      EXPECT_EQ(a.record().robots[i].strategy, StrategyCase::avoid_ahead) << k;
+      EXPECT_EQ(b.record().robots[i].strategy, StrategyCase::avoid_ahead) << k;
+      EXPECT_NEAR(a.record().robots[i].wanted.u, b.record().robots[i].wanted.u, 1e-9) << k;
     }
   }
   // Steps from t = 0 to 0.14: frames at t = 0, 0.05 and 0.10, each held 0.05 s.
