@@ -147,6 +147,9 @@ add_library(covsim_app STATIC
   src/app/render_options.cpp
   src/app/camera_perception.cpp
   src/app/run.cpp
+  src/app/run_summary.cpp
+  src/app/run_outputs.cpp
+  src/app/progress.cpp
   src/app/scene_check.cpp
   src/app/resources.cpp
   src/app/state_check.cpp
@@ -166,7 +169,7 @@ execute_process(COMMAND git describe --always --dirty --tags WORKING_DIRECTORY $
 if(NOT COVSIM_GIT_DESCRIBE)
   set(COVSIM_GIT_DESCRIBE "unknown")
 endif()
-set_source_files_properties(src/app/cli.cpp src/app/run.cpp PROPERTIES COMPILE_DEFINITIONS
+set_source_files_properties(src/app/cli.cpp src/app/run_summary.cpp PROPERTIES COMPILE_DEFINITIONS
   "COVSIM_VERSION=\"${PROJECT_VERSION}\";COVSIM_GIT_DESCRIBE=\"${COVSIM_GIT_DESCRIBE}\"")
 
 add_executable(covsim src/app/main.cpp)

@@ -45,8 +45,8 @@ void ExternallyDriven::command_all(const TeamView& team, const std::vector<Robot
   const std::function<ControlOutput(std::size_t)> ask = [&](std::size_t k) {
     if (k >= views_.size())
       throw std::out_of_range("scene_command(" + std::to_string(k) +
-                              "): the external controller drives " +
-                              std::to_string(views_.size()) + " robots");
+                              "): the external controller drives " + std::to_string(views_.size()) +
+                              " robots");
     answered_[k] = scene_command(views_[k]);
     asked_[k] = true;
     return answered_[k];

@@ -250,6 +250,11 @@ JsonObject::Entry& JsonObject::slot(const std::string& key) {
   return entries_.back();
 }
 
+JsonObject& JsonObject::merge(const JsonObject& other) {
+  for (const Entry& e : other.entries_) slot(e.key) = e;
+  return *this;
+}
+
 JsonObject& JsonObject::add(const std::string& key, double v) {
   slot(key).scalar = json_number(v);
   return *this;

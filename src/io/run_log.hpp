@@ -112,6 +112,8 @@ class JsonObject {
     }
   }
   JsonObject& add_null(const std::string& key);
+  /// Every key of `other`, in its order, as add() would put it.
+  JsonObject& merge(const JsonObject& other);
 
   bool empty() const { return entries_.empty(); }
   std::size_t size() const { return entries_.size(); }
