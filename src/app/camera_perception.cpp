@@ -52,10 +52,6 @@ struct CameraPerception::Impl {
     const std::size_t n = s.robots.size();
     params.robots = n;
     params.body_radius = s.profile.body_radius;
-    frame.domain = s.domain;
-    frame.obstacles = s.obstacles;
-    frame.sensing = s.sensing;
-    frame.robot_colours.assign(n, Eigen::Vector3f(0.5f, 0.5f, 0.5f));
     neighbours.resize(n);
     last_seen.assign(
         n, std::vector<std::pair<Eigen::Vector2d, std::int64_t>>(n, {Eigen::Vector2d::Zero(), -2}));
@@ -77,7 +73,7 @@ bool CameraPerception::update(double t, const std::vector<Pose>& poses,
   if (t + 1e-9 < static_cast<double>(m.next) * m.period) return false;
   const std::int64_t now = m.next++;
   const std::size_t n = poses.size();
-  m.frame.robots = poses;
+  m.frame = render_scene(m.scene, poses);
   for (std::size_t j = 0; j < n; ++j) m.truth[j].position = poses[j].position();
   for (std::size_t i = 0; i < n; ++i) {
     m.renderer.robot_sensor(m.frame, i, m.depth, m.ids);

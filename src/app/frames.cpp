@@ -51,11 +51,7 @@ struct FrameRecorder::Impl {
   Impl(const Scene& s, const std::filesystem::path& d, std::optional<int> device)
       : scene(s), renderer(render_options(s, device)), period(1.0 / s.render.rate), dir(d) {
     const std::size_t n = s.robots.size();
-    frame.domain = s.domain;
-    frame.obstacles = s.obstacles;
-    frame.sensing = s.sensing;
     for (std::size_t i = 0; i < n; ++i) {
-      frame.robot_colours.push_back(robot_colour(i));
       mosaic_text.labels.push_back("robot " + std::to_string(i));
       mosaic_text.colours.push_back(robot_colour(i));
       overview_text.robot_labels.push_back(std::to_string(i));
@@ -128,11 +124,7 @@ bool FrameRecorder::maybe_capture(const StepRecord& rec) {
 void FrameRecorder::capture(const StepRecord& rec) {
   Impl& m = *impl_;
   const Scene& s = m.scene;
-  m.frame.robots = rec.poses;
-  m.frame.waypoints.clear();
-  for (const auto& w : rec.waypoints) {
-    if (w) m.frame.waypoints.push_back(*w);
-  }
+  m.frame = render_scene(s, rec.poses, rec.waypoints);
   // The cameras see plain ground, or with tint_ground each robot's own coverage map; the
   // overview shows the global map.
   m.frame.overview_ground = nullptr;

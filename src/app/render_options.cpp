@@ -13,6 +13,20 @@ Eigen::Vector3f robot_colour(std::size_t i) {
   return {c[0], c[1], c[2]};
 }
 
+RenderScene render_scene(const Scene& scene, const std::vector<Pose>& poses,
+                         const std::vector<std::optional<Eigen::Vector2d>>& waypoints) {
+  RenderScene f;
+  f.domain = scene.domain;
+  f.robots = poses;
+  for (std::size_t i = 0; i < poses.size(); ++i) f.robot_colours.push_back(robot_colour(i));
+  f.obstacles = scene.obstacles;
+  f.sensing = scene.sensing;
+  for (const auto& w : waypoints) {
+    if (w) f.waypoints.push_back(*w);
+  }
+  return f;
+}
+
 RenderOptions render_options(const Scene& s, std::optional<int> device) {
   RenderOptions o;
   o.device = device;

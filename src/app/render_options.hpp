@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <cstddef>
 #include <optional>
+#include <vector>
 
 #include "io/scene.hpp"
 #include "render/renderer.hpp"
@@ -14,6 +15,12 @@ namespace covsim {
 /// A colour per robot, distinct for the first ten (the tab10 palette), cycling after: every
 /// picture of a run colours robot i so.
 Eigen::Vector3f robot_colour(std::size_t i);
+
+/// The scene at one instant as the renderer draws it: D, the obstacles, the sensing cone,
+/// every robot at `poses` in robot_colour, the waypoints that are set. No ground maps: who
+/// draws them sets them.
+RenderScene render_scene(const Scene& scene, const std::vector<Pose>& poses,
+                         const std::vector<std::optional<Eigen::Vector2d>>& waypoints = {});
 
 /// Loads the scene's meshes (throws naming a file that will not load); `device` as --device.
 RenderOptions render_options(const Scene& s, std::optional<int> device);

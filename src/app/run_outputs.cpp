@@ -37,8 +37,7 @@ class TimeseriesLog final : public Recorder {
   void on_close(const StepRecord& last, bool whole) override {
     if (whole) {
       for (std::size_t i = 0; i < last.poses.size(); ++i) {
-        log_.row(
-            format_final_robot_row(last.t_end, static_cast<int>(i), last.poses[i], last.e[i]));
+        log_.row(format_final_robot_row(last.t_end, static_cast<int>(i), last.poses[i], last.e[i]));
       }
     }
     log_.close();

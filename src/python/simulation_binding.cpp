@@ -231,18 +231,7 @@ class PySimulation {
   }
 
   RenderScene render_scene() const {
-    const Scene& s = scene_->scene;
-    const StepRecord& rec = sim().record();
-    RenderScene f;
-    f.domain = s.domain;
-    f.robots = rec.poses;
-    for (std::size_t i = 0; i < rec.poses.size(); ++i) f.robot_colours.push_back(robot_colour(i));
-    f.obstacles = s.obstacles;
-    f.sensing = s.sensing;
-    for (const auto& w : rec.waypoints) {
-      if (w) f.waypoints.push_back(*w);
-    }
-    return f;
+    return covsim::render_scene(scene_->scene, sim().record().poses, sim().record().waypoints);
   }
 
  private:
