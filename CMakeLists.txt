@@ -125,6 +125,7 @@ add_library(covsim_io STATIC
   src/io/frame_index.cpp
   src/io/depth_preview.cpp
   src/io/run_log.cpp
+  src/io/png.cpp
   src/io/video.cpp
   src/io/run_results.cpp
   src/io/report_plots.cpp)

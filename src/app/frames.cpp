@@ -8,6 +8,7 @@
 #include "io/frame_index.hpp"
 #include "io/frame_panels.hpp"
 #include "io/heatmap.hpp"
+#include "io/png.hpp"
 #include "io/video.hpp"
 #include "render/camera_math.hpp"
 #include "render/renderer.hpp"

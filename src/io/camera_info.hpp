@@ -13,7 +13,7 @@
 
 namespace covsim {
 
-/// What write_depth_png's 16-bit depth PNGs hold (src/io/video.hpp): millimetres along the
+/// What write_depth_png's 16-bit depth PNGs hold (src/io/png.hpp): millimetres along the
 /// optical axis, 0 where nothing was seen, clamped at 65535.
 inline constexpr double kDepthScaleM = 0.001;  ///< metres per depth PNG unit
 inline constexpr int kDepthNoReturn = 0;       ///< the value of pixels that saw nothing

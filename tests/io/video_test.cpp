@@ -18,6 +18,7 @@
 #include <utility>
 
 #include "io/heatmap.hpp"
+#include "io/png.hpp"
 
 namespace fs = std::filesystem;
 using namespace covsim;

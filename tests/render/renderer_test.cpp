@@ -22,7 +22,7 @@
 
 #include "io/heatmap.hpp"
 #include "io/mesh_loader.hpp"
-#include "io/video.hpp"
+#include "io/png.hpp"
 #include "render/camera_math.hpp"
 
 namespace fs = std::filesystem;
