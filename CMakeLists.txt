@@ -46,6 +46,8 @@ pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)
 pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libswscale libavutil)
 set(OpenGL_GL_PREFERENCE GLVND)
 find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
+# The command line (src/app only): Debian's libcli11-dev, header-only.
+find_package(CLI11 CONFIG REQUIRED)
 
 # core: the pure model. Eigen (and threads for the footprint passes) only.
 add_library(covsim_core STATIC
@@ -156,7 +158,10 @@ add_library(covsim_app STATIC
   src/app/sweep.cpp
   src/app/clean.cpp
   src/app/cli.cpp)
-target_link_libraries(covsim_app PUBLIC covsim_core covsim_world covsim_io covsim_render PRIVATE covsim_warnings Threads::Threads)
+# CLI11 is header-only and private to the commands' sources: kept out of the exported link
+# interface, so that a consumer of covsim::app needs no CLI11.
+target_link_libraries(covsim_app PUBLIC covsim_core covsim_world covsim_io covsim_render PRIVATE covsim_warnings Threads::Threads
+  $<BUILD_INTERFACE:CLI11::CLI11>)
 
 # Provenance for --version and summary.json: the version and `git describe` of the source.
 execute_process(COMMAND git describe --always --dirty --tags WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
