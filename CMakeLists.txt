@@ -154,7 +154,8 @@ add_library(covsim_app STATIC
   src/app/chatter.cpp
   src/app/report.cpp
   src/app/interrupt.cpp
-  src/app/cli_args.cpp
+  src/app/command_line.cpp
+  src/app/run_command.cpp
   src/app/sweep.cpp
   src/app/clean.cpp
   src/app/cli.cpp)

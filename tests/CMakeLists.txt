@@ -57,6 +57,7 @@ add_executable(covsim_unit_tests
   io/depth_preview_test.cpp
   io/run_log_test.cpp
   app/resources_test.cpp
+  app/command_line_test.cpp
   app/state_check_test.cpp
   app/stretches_test.cpp
   app/chatter_test.cpp

@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <ostream>
 
-#include "app/cli_args.hpp"
+#include "app/command_options.hpp"
 #include "io/output_dir.hpp"
 
 namespace fs = std::filesystem;
@@ -17,8 +17,8 @@ namespace fs = std::filesystem;
 namespace covsim {
 namespace {
 
-constexpr const char* kUsage =
-    "usage: covsim clean [DIR...] [options]\n"
+constexpr const char* kDescription =
+    "remove what killed runs left behind\n"
     "\n"
     "Looks in each DIR (default: output) and in the folders up to two levels below it (the\n"
     "layouts covsim writes: output/<scene>/<run>, <sweep>/<run>), and removes the leftovers\n"
@@ -27,16 +27,13 @@ constexpr const char* kUsage =
     "(put back under their name when it is free) and stale locks. Folders of live runs and of\n"
     "other hosts are kept, and so is everything that is not covsim's: what looks like a\n"
     "leftover but is not is listed as skipped, with the reason. A run folder is not looked\n"
-    "into, nor is anything deeper; name a deeper folder to clean there.\n"
-    "\n"
-    "options:\n"
-    "  --incomplete   also remove run folders marked interrupted or failed that hold exactly\n"
-    "                 what their marker lists (one with anything else in it is skipped)\n"
-    "  --dry-run      list what would be done, in the same words; touch nothing\n"
-    "  -h, --help     this text\n"
-    "\n"
+    "into, nor is anything deeper; name a deeper folder to clean there.\n";
+
+constexpr const char* kFooter =
     "A file-system root, the home folder itself and /tmp itself are refused: name the\n"
-    "folder of runs inside them.\n";
+    "folder of runs inside them.\n"
+    "\n"
+    "exit status: 0 done, 1 failed (an I/O error), 2 bad input";
 
 // How deep below a named folder clean looks for runs and leftovers.
 constexpr int kDepth = 2;
@@ -128,25 +125,14 @@ std::string too_wide(const fs::path& d) {
   return {};
 }
 
-}  // namespace
-
-int clean_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err) {
-  std::vector<fs::path> dirs;
+struct CleanArgs {
+  std::vector<std::string> dirs;
   bool incomplete = false, dry_run = false;
-  for (const std::string& a : args) {
-    if (a == "-h" || a == "--help") {
-      out << kUsage;
-      return 0;
-    } else if (a == "--incomplete") {
-      incomplete = true;
-    } else if (a == "--dry-run") {
-      dry_run = true;
-    } else if (!a.empty() && a[0] == '-') {
-      throw UsageError("unknown option '" + a + "'");
-    } else {
-      dirs.emplace_back(a);
-    }
-  }
+};
+
+int clean(const CleanArgs& a, std::ostream& out, std::ostream& err) {
+  std::vector<fs::path> dirs(a.dirs.begin(), a.dirs.end());
+  const bool incomplete = a.incomplete, dry_run = a.dry_run;
   if (dirs.empty()) dirs.emplace_back("output");
   for (const fs::path& d : dirs) {
     std::error_code ec;
@@ -167,6 +153,22 @@ int clean_command(const std::vector<std::string>& args, std::ostream& out, std::
   if (t.skipped > 0) err << "; skipped " << t.skipped << " (listed above, with the reason)";
   err << '\n';
   return 0;
+}
+
+}  // namespace
+
+Subcommand add_clean_command(CLI::App& covsim) {
+  CLI::App* app = covsim.add_subcommand("clean", kDescription);
+  app->footer(kFooter);
+  const auto a = std::make_shared<CleanArgs>();
+  app->add_option("DIR", a->dirs, "folders to clean (default: output)");
+  app->add_flag("--incomplete", a->incomplete,
+                "also remove run folders marked interrupted or failed that hold\n"
+                "exactly what their marker lists (one with anything else in it\n"
+                "is skipped)");
+  app->add_flag("--dry-run", a->dry_run,
+                "list what would be done, in the same words; touch nothing");
+  return {app, [a](std::ostream& out, std::ostream& err) { return clean(*a, out, err); }};
 }
 
 }  // namespace covsim

@@ -4,14 +4,13 @@
 // is ever touched.
 #pragma once
 
-#include <iosfwd>
-#include <string>
-#include <vector>
+#include "app/command_line.hpp"
 
 namespace covsim {
 
-/// `covsim clean [DIR...] [--incomplete] [--dry-run]` after the word `clean` (default DIR:
-/// output); returns the exit status. Throws UsageError for bad arguments.
-int clean_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+/// Adds `clean` ([DIR...] [--incomplete] [--dry-run], default DIR: output) to `covsim`. Its
+/// run returns 0, and throws UsageError for a DIR that is not a folder or is too wide to
+/// clean, before anything is removed.
+Subcommand add_clean_command(CLI::App& covsim);
 
 }  // namespace covsim

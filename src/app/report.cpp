@@ -4,16 +4,14 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <exception>
 #include <map>
 #include <optional>
 #include <ostream>
 #include <set>
 #include <sstream>
-#include <stdexcept>
 #include <tuple>
 
-#include "app/cli_args.hpp"
+#include "app/command_options.hpp"
 #include "core/statistics.hpp"
 #include "io/output_dir.hpp"
 #include "io/report_plots.hpp"
@@ -24,25 +22,6 @@ namespace fs = std::filesystem;
 
 namespace covsim {
 namespace {
-
-constexpr const char* kUsage =
-    "usage: covsim report DIR... [--out DIR] [--quiet]\n"
-    "\n"
-    "Merges every covsim run folder below the DIRs (the runs of a sweep, of many seeds) into\n"
-    "one report folder: results.csv (a row per run), groups.csv (per group of runs of one\n"
-    "scene with the same overrides apart from the seed and one covered threshold: n, mean,\n"
-    "std, 95 % confidence interval), plots across the seeds and report.md. Each group says\n"
-    "the E it counts as covered; E <= 1 % and E <= 0.1 % are counted for all alike.\n"
-    "Interrupted and failed runs are listed, never averaged in; summaries of another schema\n"
-    "are skipped and listed.\n"
-    "\n"
-    "options:\n"
-    "  --out DIR     the report folder (default DIR/report with one DIR; required with more);\n"
-    "                it must be new, empty, or an earlier report, which is replaced\n"
-    "  --quiet       no progress output\n"
-    "  -h, --help    this text\n"
-    "\n"
-    "exit status: 0 done, 1 I/O failure, 2 bad input\n";
 
 // The numbers of a run that the report merges: results.csv's columns, in order, and the
 // metrics of groups.csv.
@@ -65,11 +44,6 @@ const Metric kMetrics[] = {
     {"control_energy", &RunResult::control_energy},
     {"sim_time", &RunResult::sim_time},
     {"wall_s", &RunResult::wall_s},
-};
-
-// Input that cannot make a report (exit 2): a folder missing, without runs, nothing readable.
-struct BadInput : std::runtime_error {
-  using std::runtime_error::runtime_error;
 };
 
 // Runs differ in their seed within a group; `seed` is results.csv's own column.
@@ -595,69 +569,70 @@ class Report {
   std::vector<std::string> warnings_;
 };
 
+constexpr const char* kDescription =
+    "merge the runs below DIR...: tables, plots, report.md\n"
+    "\n"
+    "Merges every covsim run folder below the DIRs (the runs of a sweep, of many seeds) into\n"
+    "one report folder: results.csv (a row per run), groups.csv (per group of runs of one\n"
+    "scene with the same overrides apart from the seed and one covered threshold: n, mean,\n"
+    "std, 95 % confidence interval), plots across the seeds and report.md. Each group says\n"
+    "the E it counts as covered; E <= 1 % and E <= 0.1 % are counted for all alike.\n"
+    "Interrupted and failed runs are listed, never averaged in; summaries of another schema\n"
+    "are skipped and listed.\n";
+
+constexpr const char* kFooter = "exit status: 0 done, 1 I/O failure, 2 bad input";
+
+struct ReportArgs {
+  std::vector<std::string> dirs;
+  std::string out;
+  bool quiet = false;
+  CLI::Option* out_option = nullptr;
+};
+
+int report(const ReportArgs& a, std::ostream& out, std::ostream& err) {
+  const std::vector<fs::path> dirs(a.dirs.begin(), a.dirs.end());
+  fs::path out_dir = a.out;
+  if (a.out_option->count() == 0) {
+    if (dirs.size() > 1) throw UsageError("--out DIR is needed with more than one folder");
+    out_dir = dirs.front() / "report";
+  }
+  for (const fs::path& d : dirs) {
+    std::error_code ec;
+    const fs::file_status st = fs::status(d, ec);
+    if (st.type() == fs::file_type::not_found) throw BadInput(quoted(d) + " does not exist");
+    if (st.type() != fs::file_type::directory) throw BadInput(quoted(d) + " is not a folder");
+  }
+  // Refused before any run is read, and checked again when the report is put in place.
+  if (const std::string why = output_refusal(out_dir, true, kReportFolder); !why.empty())
+    throw OutputRefused(why);
+
+  Report report(dirs, a.quiet, err);
+  report.read();
+  StagedDir staged(out_dir, true, kReportFolder);
+  report.write(staged.path());
+  if (const std::string kept = staged.commit(); !kept.empty())
+    err << "covsim report: warning: " << kept << '\n';
+  out << "covsim: report of " << report.complete_runs() << " complete run"
+      << (report.complete_runs() == 1 ? "" : "s") << " in " << report.groups() << " group"
+      << (report.groups() == 1 ? "" : "s") << " in " << out_dir.string() << '\n';
+  return 0;
+}
+
 }  // namespace
 
-int report_command(const std::vector<std::string>& raw_args, std::ostream& out, std::ostream& err) {
-  try {
-    const std::vector<std::string> args = split_equals(raw_args, {"--out"});
-    std::vector<fs::path> dirs;
-    std::optional<fs::path> out_dir;
-    bool quiet = false;
-    for (std::size_t i = 0; i < args.size(); ++i) {
-      const std::string& a = args[i];
-      if (a == "-h" || a == "--help") {
-        out << kUsage;
-        return 0;
-      } else if (a == "--out") {
-        const std::string dir = need_value(args, i);
-        if (dir.empty()) throw UsageError("option --out: the folder name is empty");
-        out_dir = dir;
-      } else if (a == "--quiet") {
-        quiet = true;
-      } else if (!a.empty() && a[0] == '-') {
-        throw UsageError("unknown option '" + a + "'");
-      } else {
-        dirs.emplace_back(a);
-      }
-    }
-    if (dirs.empty()) throw UsageError("no folder of runs given");
-    if (!out_dir) {
-      if (dirs.size() > 1) throw UsageError("--out DIR is needed with more than one folder");
-      out_dir = dirs.front() / "report";
-    }
-    for (const fs::path& d : dirs) {
-      std::error_code ec;
-      const fs::file_status st = fs::status(d, ec);
-      if (st.type() == fs::file_type::not_found) throw BadInput(quoted(d) + " does not exist");
-      if (st.type() != fs::file_type::directory) throw BadInput(quoted(d) + " is not a folder");
-    }
-    // Refused before any run is read, and checked again when the report is put in place.
-    if (const std::string why = output_refusal(*out_dir, true, kReportFolder); !why.empty())
-      throw OutputRefused(why);
-
-    Report report(dirs, quiet, err);
-    report.read();
-    StagedDir staged(*out_dir, true, kReportFolder);
-    report.write(staged.path());
-    if (const std::string kept = staged.commit(); !kept.empty())
-      err << "covsim report: warning: " << kept << '\n';
-    out << "covsim: report of " << report.complete_runs() << " complete run"
-        << (report.complete_runs() == 1 ? "" : "s") << " in " << report.groups() << " group"
-        << (report.groups() == 1 ? "" : "s") << " in " << out_dir->string() << '\n';
-    return 0;
-  } catch (const UsageError& e) {
-    err << "covsim report: " << e.what() << "\ncovsim report: see 'covsim report --help'\n";
-    return 2;
-  } catch (const BadInput& e) {
-    err << "covsim report: " << e.what() << '\n';
-    return 2;
-  } catch (const OutputRefused& e) {
-    err << "covsim report: refusing the output folder: " << e.what() << '\n';
-    return 2;
-  } catch (const std::exception& e) {
-    err << "covsim report: error: " << e.what() << '\n';
-    return 1;
-  }
+Subcommand add_report_command(CLI::App& covsim) {
+  CLI::App* app = covsim.add_subcommand("report", kDescription);
+  app->footer(kFooter);
+  const auto a = std::make_shared<ReportArgs>();
+  app->add_option("DIR", a->dirs, "folders of runs, looked into at any depth")->required();
+  a->out_option = app->add_option("--out", a->out,
+                                  "the report folder (default DIR/report with one DIR;\n"
+                                  "required with more); it must be new, empty, or an\n"
+                                  "earlier report, which is replaced")
+                      ->type_name("DIR")
+                      ->check(folder_name());
+  app->add_flag("--quiet", a->quiet, "no progress output");
+  return {app, [a](std::ostream& out, std::ostream& err) { return report(*a, out, err); }};
 }
 
 }  // namespace covsim

@@ -7,16 +7,14 @@
 // replaces an earlier report and nothing else.
 #pragma once
 
-#include <iosfwd>
-#include <string>
-#include <vector>
+#include "app/command_line.hpp"
 
 namespace covsim {
 
-/// `covsim report ...` after the word `report`: DIR... [--out DIR] [--quiet] [-h|--help].
-/// Returns the exit status: 0 the report is written, 1 an I/O failure (nothing replaced),
-/// 2 bad input (usage, a DIR that is missing or a file or holds no run folder, no run of
-/// summary schema 2, an --out that is not new, empty or an earlier report), said on `err`.
-int report_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+/// Adds `report` (DIR... [--out DIR] [--quiet]) to `covsim`. Its run returns 0 once the report
+/// is written, and throws for an I/O failure (nothing replaced: exit 1) and for bad input
+/// (exit 2: a DIR that is missing or a file or holds no run folder, no run of summary
+/// schema 2, an --out that is not new, empty or an earlier report).
+Subcommand add_report_command(CLI::App& covsim);
 
 }  // namespace covsim

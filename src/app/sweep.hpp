@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "app/command_line.hpp"
 #include "io/sweep_file.hpp"
 
 namespace covsim {
@@ -47,9 +48,9 @@ std::string parallel_job_list(const SweepPlan& plan, const std::filesystem::path
 std::string slurm_script(const SweepPlan& plan, const std::filesystem::path& covsim_binary,
                          bool overwrite);
 
-/// `covsim sweep ...` after the word `sweep`; returns the exit status (0 every run complete,
-/// 1 a run failed, 128 + signal when interrupted). Throws UsageError, SceneError or
-/// OutputRefused for bad input (exit 2).
-int sweep_command(const std::vector<std::string>& args, std::ostream& out, std::ostream& err);
+/// Adds `sweep` to `covsim`. Its run returns the exit status (0 every run complete, 1 a run
+/// failed, 128 + signal when interrupted) and throws UsageError, SceneError or OutputRefused
+/// for bad input, before anything is written.
+Subcommand add_sweep_command(CLI::App& covsim);
 
 }  // namespace covsim

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 namespace covsim {
@@ -33,17 +34,177 @@ fs::path temp_dir(const std::string& name) {
 
 const std::string kSmall = std::string(COVSIM_TEST_DIR) + "/scenes/small.yaml";
 
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Everything in `dir`, recursively, with contents: to show that nothing was touched.
+std::string snapshot(const fs::path& dir) {
+  std::string out;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    out += e.path().string() + "\n";
+    if (e.is_regular_file()) out += read_file(e.path()) + "\n";
+  }
+  return out;
+}
+
+bool has(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
 TEST(Cli, HelpAndUsageErrors) {
   const Result help = run({"--help"});
   EXPECT_EQ(help.code, 0);
-  EXPECT_NE(help.out.find("usage: covsim run SCENE"), std::string::npos);
-  EXPECT_EQ(run({}).code, 2);
+  EXPECT_TRUE(has(help.out, "usage: covsim COMMAND [options]")) << help.out;
+  for (const char* command : {"run", "sweep", "report", "clean", "defaults", "reference"})
+    EXPECT_TRUE(has(help.out, std::string("\n  ") + command + " ")) << command << help.out;
+  const Result none = run({});
+  EXPECT_EQ(none.code, 2);
+  EXPECT_TRUE(has(none.err, "usage: covsim COMMAND")) << none.err;
   const Result bad = run({"run", kSmall, "--bogus"});
   EXPECT_EQ(bad.code, 2);
-  EXPECT_NE(bad.err.find("unknown option '--bogus'"), std::string::npos);
+  EXPECT_TRUE(has(bad.err, "unknown option '--bogus'")) << bad.err;
   EXPECT_EQ(run({"run"}).code, 2);
   EXPECT_EQ(run({"run", kSmall, "--threads", "0"}).code, 2);
-  EXPECT_EQ(run({"fly"}).code, 2);
+  const Result fly = run({"fly"});
+  EXPECT_EQ(fly.code, 2);
+  EXPECT_TRUE(has(fly.err, "unknown command 'fly'\n")) << "nothing is close to it: " << fly.err;
+  const Result version = run({"--version"});
+  EXPECT_EQ(version.code, 0);
+  EXPECT_EQ(version.out.rfind("covsim ", 0), 0u) << version.out;
+}
+
+// Every command's help: exit 0 on stdout, nothing on stderr, and what the hand-written
+// texts said: each option, the defaults, the exit statuses.
+TEST(Cli, EveryCommandHasItsHelp) {
+  const std::map<std::string, std::vector<std::string>> says = {
+      {"run",
+       {"usage: covsim run SCENE [options]",
+        "--out DIR",
+        "--overwrite",
+        "--skip-complete",
+        "--set KEY=VALUE",
+        "--duration T",
+        "--seed N",
+        "--threads N",
+        "1 to 256",
+        "--no-render",
+        "--device N",
+        "0 to 1024",
+        "COVSIM_EGL_DEVICE",
+        "--max-memory SIZE",
+        "COVSIM_MAX_MEMORY",
+        "half of physical memory",
+        "--quiet",
+        "-h, --help",
+        "SIGINT (Ctrl-C) or SIGTERM",
+        "exit status: 0 done, 1 run failed",
+        "2 bad input",
+        "130 / 143"}},
+      {"sweep",
+       {"usage: covsim sweep SWEEP [options]", "--jobs N", "1 to 1024", "--emit ENGINE FILE",
+        "parallel --jobs N < FILE", "sbatch FILE", "--out DIR", "--threads N", "--rerun",
+        "--overwrite", "--dry-run", "--quiet", "exit status: 0 every run complete", "130 / 143"}},
+      {"report",
+       {"usage: covsim report DIR... [options]", "--out DIR", "--quiet", "exit status: 0 done"}},
+      {"clean",
+       {"usage: covsim clean [DIR...] [options]", "--incomplete", "--dry-run", "/tmp itself",
+        "exit status: 0 done"}},
+      {"defaults", {"usage: covsim defaults [options]", "exit status: 0 done"}},
+      {"reference", {"usage: covsim reference [options]", "exit status: 0 done"}}};
+  for (const auto& [command, parts] : says) {
+    for (const char* flag : {"--help", "-h"}) {
+      const Result r = run({command, flag});
+      EXPECT_EQ(r.code, 0) << command << " " << flag;
+      EXPECT_EQ(r.err, "") << command;
+      for (const std::string& part : parts) EXPECT_TRUE(has(r.out, part)) << part << "\n" << r.out;
+    }
+  }
+}
+
+TEST(Cli, AMistypedCommandIsSuggestedWithCovsimsOwnHelp) {
+  const Result r = run({"rn", "x.yaml"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err,
+            "covsim: unknown command 'rn': did you mean 'run'?\n"
+            "covsim: see 'covsim --help'\n");
+  EXPECT_EQ(r.out, "");
+  EXPECT_TRUE(has(run({"swep", "s.yaml"}).err, "did you mean 'sweep'?"));
+  EXPECT_TRUE(has(run({"--quite"}).err, "unknown option '--quite'")) << run({"--quite"}).err;
+}
+
+TEST(Cli, AMistypedOptionIsSuggestedWithTheCommandsHelp) {
+  const Result r = run({"run", kSmall, "--duratoin", "5"});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err,
+            "covsim run: unknown option '--duratoin': did you mean '--duration'?\n"
+            "covsim run: see 'covsim run --help'\n");
+  EXPECT_TRUE(has(run({"run", kSmall, "--dur=5"}).err, "'--dur': did you mean '--duration'?"));
+  const Result c = run({"clean", "--incomplet"});
+  EXPECT_TRUE(has(c.err, "unknown option '--incomplet': did you mean '--incomplete'?")) << c.err;
+  EXPECT_TRUE(has(c.err, "see 'covsim clean --help'")) << c.err;
+  const Result s = run({"sweep", "s.yaml", "--dryrun"});
+  EXPECT_TRUE(has(s.err, "did you mean '--dry-run'?")) << s.err;
+  EXPECT_TRUE(has(s.err, "see 'covsim sweep --help'")) << s.err;
+}
+
+// Every hostile command line exits 2, names what is wrong with its value, points to the
+// right command's help, and touches nothing.
+TEST(Cli, BadCommandLinesAreNamedAndTouchNothing) {
+  const fs::path base = temp_dir("hostile");
+  fs::create_directories(base);
+  const std::string out = (base / "run").string();
+  std::ofstream(base / "sweep.yaml") << "base: " << kSmall << "\naxes:\n  seed: [1, 2]\n";
+  const std::string sweep = (base / "sweep.yaml").string();
+  const std::string sweep_out = (base / "sweep").string();
+  const std::string before = snapshot(base);
+  struct Case {
+    std::vector<std::string> args;
+    std::string says;
+  };
+  const std::vector<Case> cases = {
+      {{"run", kSmall, "--out", out, "--threads"}, "option --threads needs a value"},
+      {{"run", kSmall, "--out"}, "option --out needs a value"},
+      {{"run", kSmall, "--out", out, "--threads", "0"},
+       "option --threads: '0' is not an integer in [1, 256]"},
+      {{"run", kSmall, "--out", out, "--threads=257"}, "'257' is not an integer in [1, 256]"},
+      {{"run", kSmall, "--out", out, "--threads", "2x"}, "'2x' is not an integer"},
+      {{"run", kSmall, "--out", out, "--device", "1025"},
+       "option --device: '1025' is not an integer in [0, 1024]"},
+      {{"run", kSmall, "--out", out, "--device", "-1"}, "'-1' is not an integer in [0, 1024]"},
+      {{"run", kSmall, "--out", out, "--bogus"}, "unknown option '--bogus'"},
+      {{"run", kSmall, "--out", out, "--quiet=yes"}, "option --quiet takes no value"},
+      {{"run", kSmall, kSmall, "--out", out},
+       "more than one SCENE given ('" + kSmall + "' and '" + kSmall + "')"},
+      {{"run", "--out", out}, "no SCENE given"},
+      {{"run", kSmall, "--out", out, "--max-memory", "lots"},
+       "option --max-memory: 'lots' is not a size"},
+      {{"sweep", sweep, "--out", sweep_out, "--jobs", "0"},
+       "option --jobs: '0' is not an integer in [1, 1024]"},
+      {{"sweep", sweep, "--out", sweep_out, "--emit", "parallel"},
+       "option --emit needs 2 values (--emit ENGINE FILE)"},
+      {{"sweep", sweep, "--out", sweep_out, "--emit", "make", out},
+       "option --emit: 'make' is not an engine (parallel or slurm)"},
+      {{"sweep", sweep, sweep, "--out", sweep_out}, "more than one SWEEP given"},
+      {{"sweep", "--out", sweep_out}, "no SWEEP given"},
+      {{"report", "--out", out}, "no DIR given"},
+      {{"report", base.string(), "--out", out, "--bogus"}, "unknown option '--bogus'"},
+      {{"clean", base.string(), "--dry-run=1"}, "option --dry-run takes no value"},
+      {{"defaults", "extra"}, "'covsim defaults' takes no arguments (got 'extra')"},
+      {{"reference", "--bogus"}, "unknown option '--bogus'"},
+  };
+  for (const Case& c : cases) {
+    const Result r = run(c.args);
+    EXPECT_EQ(r.code, 2) << c.args.back() << "\n" << r.err;
+    EXPECT_TRUE(has(r.err, c.says)) << c.says << " in\n" << r.err;
+    EXPECT_TRUE(has(r.err, "see 'covsim " + c.args.front() + " --help'")) << r.err;
+    EXPECT_EQ(r.out, "") << r.out;
+  }
+  EXPECT_EQ(snapshot(base), before);
+  fs::remove_all(base);
 }
 
 TEST(Cli, BadSceneExitsTwoAndWritesNothing) {
@@ -116,23 +277,6 @@ TEST(Cli, BinaryWritesACompleteRunFolder) {
     EXPECT_EQ(e.path().filename().string().find(".partial"), std::string::npos) << e.path();
   }
   fs::remove_all(base);
-}
-
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// Everything in `dir`, recursively, with contents: to show that nothing was touched.
-std::string snapshot(const fs::path& dir) {
-  std::string out;
-  for (const auto& e : fs::recursive_directory_iterator(dir)) {
-    out += e.path().string() + "\n";
-    if (e.is_regular_file()) out += read_file(e.path()) + "\n";
-  }
-  return out;
 }
 
 const std::vector<std::string> kQuick = {"--duration",          "0.2",        "--quiet", "--set",

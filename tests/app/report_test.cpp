@@ -2,8 +2,6 @@
 // groups.csv statistics (Student t intervals, time to covered over the runs that reached
 // it), E(t) bands of runs that end at different times, interrupted and failed runs listed
 // but never averaged in, and every kind of bad input refused with exit 2 and its name.
-#include "app/report.hpp"
-
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -18,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "app/cli.hpp"
 #include "io/output_dir.hpp"
 #include "io/plots.hpp"
 #include "io/run_log.hpp"
@@ -188,7 +187,9 @@ class ReportCommand : public ::testing::Test {
   int report(const std::vector<std::string>& args) {
     out_.str("");
     err_.str("");
-    return report_command(args, out_, err_);
+    std::vector<std::string> a{"report"};
+    a.insert(a.end(), args.begin(), args.end());
+    return cli_main(a, out_, err_);
   }
 
   fs::path root_;

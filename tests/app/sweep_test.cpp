@@ -265,7 +265,7 @@ TEST_F(SweepTest, AValueTheSceneRejectsIsRefusedBeforeAnythingIsWritten) {
     const fs::path out = root_ / ("out_" + f.stem().string());
     EXPECT_EQ(exit_code(covsim({"sweep", f.string(), "--out", out.string(), "--jobs", "2"})), 2)
         << log();
-    EXPECT_NE(log().find("covsim: " + f.string() + ":"), std::string::npos) << log();
+    EXPECT_NE(log().find("covsim sweep: " + f.string() + ":"), std::string::npos) << log();
     EXPECT_NE(log().find(": axes."), std::string::npos) << log();
     EXPECT_FALSE(fs::exists(out));
   }
