@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "app/command_line.hpp"
 #include "core/coverage_map.hpp"
 #include "core/robot_profile.hpp"
 
@@ -97,6 +98,15 @@ std::optional<std::uint64_t> parse_size(const std::string& text) {
   const double bytes = v * scale;
   if (!std::isfinite(bytes) || bytes < 1.0 || bytes > 1.8e19) return std::nullopt;
   return static_cast<std::uint64_t>(bytes);
+}
+
+MemoryLimit memory_limit(const std::string& size, const std::string& source) {
+  if (size.empty()) return {default_memory_limit(), "half of physical memory"};
+  const std::optional<std::uint64_t> bytes = parse_size(size);
+  if (!bytes)
+    throw UsageError((source.rfind("--", 0) == 0 ? "option " : "") + source + ": '" + size +
+                     "' is not a size (e.g. 4G, 512M or a number of bytes)");
+  return {*bytes, source};
 }
 
 std::string format_bytes(double bytes) {

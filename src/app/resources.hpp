@@ -24,6 +24,21 @@ MemoryEstimate estimate_memory(const Scene& scene, bool render);
 /// Half of physical memory: a run leaves room for the system and a second run.
 std::uint64_t default_memory_limit();
 
+/// The variable that holds a run's memory limit when --max-memory is not given: read by
+/// `covsim run` (the option's fallback) and by `covsim sweep`, whose runs inherit it.
+inline constexpr const char* kMaxMemoryEnv = "COVSIM_MAX_MEMORY";
+
+/// A run's memory limit and what set it, for check_memory's message.
+struct MemoryLimit {
+  std::uint64_t bytes = 0;
+  std::string source;
+};
+
+/// The limit `size` that `source` (--max-memory, COVSIM_MAX_MEMORY) gave, or half of physical
+/// memory when `size` is empty. A `size` that is not one throws UsageError naming the source
+/// and the value: a mistyped limit is refused, never replaced by the default.
+MemoryLimit memory_limit(const std::string& size, const std::string& source);
+
 /// Parses a size such as `4G`, `512M`, `2.5GiB` or `1000000` (bytes); nullopt when it is not one.
 std::optional<std::uint64_t> parse_size(const std::string& text);
 

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <map>
 #include <memory>
-#include <optional>
 #include <ostream>
 
 #include "app/command_options.hpp"
@@ -71,7 +70,7 @@ void add_options(CLI::App& run, RunArgs& a) {
                                        "refuse scenes that would need more (e.g. 4G; default\n"
                                        "half of physical memory)")
                             ->type_name("SIZE")
-                            ->envname("COVSIM_MAX_MEMORY");
+                            ->envname(kMaxMemoryEnv);
   run.add_flag("--quiet", a.quiet, "no progress output");
 }
 
@@ -96,18 +95,9 @@ bool given(const CLI::App& run, const CLI::Option* opt) {
 }
 
 int run(const CLI::App& app, const RunArgs& a, const std::vector<std::string>& args) {
-  std::uint64_t limit = default_memory_limit();
-  std::string limit_source = "half of physical memory";
-  if (!a.max_memory.empty()) {
-    // The environment's value is CLI11's too, but not on the command line.
-    const bool typed = given(app, a.max_memory_option);
-    const std::optional<std::uint64_t> bytes = parse_size(a.max_memory);
-    limit_source = typed ? "--max-memory" : "COVSIM_MAX_MEMORY";
-    if (!bytes)
-      throw UsageError((typed ? "option " : "") + limit_source + ": '" + a.max_memory +
-                       "' is not a size (e.g. 4G, 512M or a number of bytes)");
-    limit = *bytes;
-  }
+  // The environment's value is CLI11's too, but not on the command line.
+  const MemoryLimit limit =
+      memory_limit(a.max_memory, given(app, a.max_memory_option) ? "--max-memory" : kMaxMemoryEnv);
   RunOptions opt;
   if (a.out_option->count() > 0) opt.out_dir = a.out;
   opt.overwrite = a.overwrite;
@@ -123,7 +113,7 @@ int run(const CLI::App& app, const RunArgs& a, const std::vector<std::string>& a
   // folder marked interrupted rather than in nothing.
   InterruptGuard guard;
   const Scene scene = load_scene(a.scene, opt.overrides);
-  check_memory(scene, opt.render, limit, limit_source);
+  check_memory(scene, opt.render, limit.bytes, limit.source);
   const RunOutcome done = run_scene(scene, opt);
   return done.status == RunStatus::interrupted ? 128 + done.signal : 0;
 }

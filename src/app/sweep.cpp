@@ -90,16 +90,10 @@ std::vector<std::vector<std::size_t>> points(const SweepSpec& s) {
   }
 }
 
-std::uint64_t run_memory_limit() {
-  if (const char* env = std::getenv("COVSIM_MAX_MEMORY"); env != nullptr && *env != '\0') {
-    if (const auto v = parse_size(env)) return *v;
-  }
-  return default_memory_limit();
-}
-
 }  // namespace
 
-SweepPlan plan_sweep(const fs::path& file, const std::optional<fs::path>& out) {
+SweepPlan plan_sweep(const fs::path& file, const std::optional<fs::path>& out,
+                     const std::optional<MemoryLimit>& limit) {
   SweepPlan plan;
   plan.spec = load_sweep(file);
   const SweepSpec& s = plan.spec;
@@ -151,7 +145,7 @@ SweepPlan plan_sweep(const fs::path& file, const std::optional<fs::path>& out) {
                          a.values[i] + "' is rejected by the base scene: " + *why);
     }
   }
-  const std::uint64_t limit = run_memory_limit();
+  const MemoryLimit run_limit = limit ? *limit : memory_limit("", kMaxMemoryEnv);
   std::set<std::string> names;
   std::map<std::string, std::string> by_hash;  // scene hash -> the run's point
   for (const std::vector<std::size_t>& p : points(s)) {
@@ -170,7 +164,7 @@ SweepPlan plan_sweep(const fs::path& file, const std::optional<fs::path>& out) {
                        "'.', '+', '-' and '_'); make the values distinct in those");
     try {
       const Scene scene = load_scene(base.string(), run.overrides);
-      check_memory(scene, true, limit, "half of physical memory or COVSIM_MAX_MEMORY");
+      check_memory(scene, true, run_limit.bytes, run_limit.source);
       run.scene_hash = scene_hash(scene);
     } catch (const SceneError& e) {
       throw SceneError(at(s.axes_line) + "axes: the run " + point +
@@ -559,10 +553,13 @@ int sweep(const SweepArgs& a, std::ostream& out, std::ostream& err) {
     throw UsageError("--jobs runs the sweep here; --emit writes it for another engine: pick one");
   if (a.overwrite && !emit)
     throw UsageError("--overwrite replaces an --emit FILE; to run complete runs again, --rerun");
+  // The runs inherit the variable: the plan checks them against the limit they will get.
+  const char* env = std::getenv(kMaxMemoryEnv);
+  const MemoryLimit limit = memory_limit(env == nullptr ? "" : env, kMaxMemoryEnv);
   const fs::path emit_file = emit ? a.emit[1] : "";
   if (emit) check_emit_file(emit_file, a.overwrite);
-  const SweepPlan plan =
-      plan_sweep(a.file, a.out_option->count() > 0 ? std::optional<fs::path>(a.out) : std::nullopt);
+  const SweepPlan plan = plan_sweep(
+      a.file, a.out_option->count() > 0 ? std::optional<fs::path>(a.out) : std::nullopt, limit);
   if (a.dry_run) {
     check_folder_free(plan);
     const fs::path binary = self_binary();

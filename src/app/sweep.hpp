@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "app/command_line.hpp"
+#include "app/resources.hpp"
 #include "io/sweep_file.hpp"
 
 namespace covsim {
@@ -31,9 +32,11 @@ struct SweepPlan {
 
 /// The runs of the sweep file, each checked by loading the base scene with its overrides: an
 /// axis value the scene rejects throws SceneError naming the sweep file, the axis, the value
-/// and the scene's reason, before any run starts. `out` overrides the file's `out`.
+/// and the scene's reason, before any run starts; so does a run that would need more memory
+/// than `limit` (default: half of physical memory). `out` overrides the file's `out`.
 SweepPlan plan_sweep(const std::filesystem::path& file,
-                     const std::optional<std::filesystem::path>& out);
+                     const std::optional<std::filesystem::path>& out,
+                     const std::optional<MemoryLimit>& limit = std::nullopt);
 
 /// The command that runs one run of the plan, as argv (absolute paths).
 std::vector<std::string> run_command(const SweepPlan& plan, const SweepRun& run,
@@ -49,8 +52,8 @@ std::string slurm_script(const SweepPlan& plan, const std::filesystem::path& cov
                          bool overwrite);
 
 /// Adds `sweep` to `covsim`. Its run returns the exit status (0 every run complete, 1 a run
-/// failed, 128 + signal when interrupted) and throws UsageError, SceneError or OutputRefused
-/// for bad input, before anything is written.
+/// failed, 128 + signal when interrupted) and throws UsageError (a bad COVSIM_MAX_MEMORY
+/// too), SceneError or OutputRefused for bad input, before anything is written.
 Subcommand add_sweep_command(CLI::App& covsim);
 
 }  // namespace covsim

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 
 namespace covsim {
@@ -202,6 +203,67 @@ TEST(Cli, BadCommandLinesAreNamedAndTouchNothing) {
     EXPECT_TRUE(has(r.err, c.says)) << c.says << " in\n" << r.err;
     EXPECT_TRUE(has(r.err, "see 'covsim " + c.args.front() + " --help'")) << r.err;
     EXPECT_EQ(r.out, "") << r.out;
+  }
+  EXPECT_EQ(snapshot(base), before);
+  fs::remove_all(base);
+}
+
+// Sets an environment variable for its scope, restoring what was there.
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const char* value) : name_(name) {
+    if (const char* old = std::getenv(name)) old_ = old;
+    ::setenv(name, value, 1);
+  }
+  ~ScopedEnv() {
+    if (old_)
+      ::setenv(name_, old_->c_str(), 1);
+    else
+      ::unsetenv(name_);
+  }
+  ScopedEnv(const ScopedEnv&) = delete;
+  ScopedEnv& operator=(const ScopedEnv&) = delete;
+
+ private:
+  const char* name_;
+  std::optional<std::string> old_;
+};
+
+// COVSIM_MAX_MEMORY is --max-memory's fallback: a bad value is refused by run and sweep alike
+// (exit 2, named, nothing touched), never replaced by the default; --max-memory wins over it.
+TEST(Cli, MaxMemoryFallsBackOnTheEnvironmentAndABadValueIsRefused) {
+  const fs::path base = temp_dir("env");
+  fs::create_directories(base);
+  std::ofstream(base / "sweep.yaml") << "base: " << kSmall << "\naxes:\n  seed: [1, 2]\n";
+  const std::string sweep = (base / "sweep.yaml").string();
+  const std::string out = (base / "out").string();
+  const std::string before = snapshot(base);
+  {
+    const ScopedEnv env("COVSIM_MAX_MEMORY", "abc");
+    for (const std::vector<std::string>& args :
+         {std::vector<std::string>{"run", kSmall, "--out", out, "--no-render"},
+          std::vector<std::string>{"sweep", sweep, "--out", out},
+          std::vector<std::string>{"sweep", sweep, "--out", out, "--dry-run"},
+          std::vector<std::string>{"sweep", sweep, "--out", out, "--emit", "parallel",
+                                   (base / "jobs.txt").string()}}) {
+      const Result r = run(args);
+      EXPECT_EQ(r.code, 2) << args.back() << "\n" << r.err;
+      EXPECT_TRUE(has(r.err, "COVSIM_MAX_MEMORY: 'abc' is not a size")) << r.err;
+      EXPECT_TRUE(has(r.err, "see 'covsim " + args.front() + " --help'")) << r.err;
+    }
+    EXPECT_EQ(run({"run", "--help"}).code, 0) << "help needs no valid environment";
+    const Result given = run({"run", kSmall, "--out", out, "--no-render", "--max-memory", "100K"});
+    EXPECT_EQ(given.code, 2);
+    EXPECT_TRUE(has(given.err, "the limit of 102 kB (--max-memory)")) << given.err;
+  }
+  {
+    const ScopedEnv env("COVSIM_MAX_MEMORY", "100K");
+    const Result r = run({"run", kSmall, "--out", out, "--no-render"});
+    EXPECT_EQ(r.code, 2);
+    EXPECT_TRUE(has(r.err, "the limit of 102 kB (COVSIM_MAX_MEMORY)")) << r.err;
+    const Result s = run({"sweep", sweep, "--out", out, "--dry-run"});
+    EXPECT_EQ(s.code, 2);
+    EXPECT_TRUE(has(s.err, "the limit of 102 kB (COVSIM_MAX_MEMORY)")) << s.err;
   }
   EXPECT_EQ(snapshot(base), before);
   fs::remove_all(base);

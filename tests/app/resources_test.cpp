@@ -2,6 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+#include <utility>
+
+#include "app/command_line.hpp"
+
 namespace covsim {
 namespace {
 
@@ -15,6 +20,26 @@ TEST(Resources, ParsesSizesPeopleWrite) {
   EXPECT_EQ(parse_size("8kb"), 8192u);
   for (const char* bad : {"", "G", "lots", "-1G", "0", "0.1", "4X", "1e400", "nan", "inf"}) {
     EXPECT_FALSE(parse_size(bad)) << bad;
+  }
+}
+
+// One rule for --max-memory and COVSIM_MAX_MEMORY: a size, the default only when none is given.
+TEST(Resources, AMemoryLimitIsASizeOrNothingAndABadOneIsNamed) {
+  const MemoryLimit given = memory_limit("4G", "--max-memory");
+  EXPECT_EQ(given.bytes, 4ull << 30);
+  EXPECT_EQ(given.source, "--max-memory");
+  const MemoryLimit none = memory_limit("", kMaxMemoryEnv);
+  EXPECT_EQ(none.bytes, default_memory_limit());
+  EXPECT_EQ(none.source, "half of physical memory");
+  for (const auto& [source, says] :
+       {std::pair<std::string, std::string>{"--max-memory", "option --max-memory: 'abc'"},
+        std::pair<std::string, std::string>{kMaxMemoryEnv, "COVSIM_MAX_MEMORY: 'abc'"}}) {
+    try {
+      (void)memory_limit("abc", source);
+      ADD_FAILURE() << "took 'abc' from " << source;
+    } catch (const UsageError& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(says, 0), 0u) << e.what();
+    }
   }
 }
 
