@@ -9,15 +9,10 @@
 #include <string>
 #include <vector>
 
+#include "app/resources.hpp"
 #include "io/scene.hpp"
 
 namespace covsim {
-
-/// The most memory a run may need, and who set it (for the message that refuses one).
-struct MemoryLimit {
-  std::uint64_t bytes = 0;
-  std::string source;  ///< e.g. "--max-memory", "COVSIM_MAX_MEMORY", "half of physical memory"
-};
 
 /// How the scene is to be run.
 struct RunConditions {
