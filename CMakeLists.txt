@@ -33,6 +33,8 @@ if(COVSIM_FUZZ)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# Boost.Math (header-only): Student t and binomial distributions for core/statistics.
+find_package(Boost 1.71 REQUIRED CONFIG)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
@@ -47,7 +49,9 @@ pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libswsca
 set(OpenGL_GL_PREFERENCE GLVND)
 find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
 
-# core: the pure model. Eigen (and threads for the footprint passes) only.
+# core: the pure model. Eigen (and threads for the footprint passes) only in its interface;
+# Boost.Math is header-only and used inside statistics.cpp, so the installed library does not
+# ask consumers for it.
 add_library(covsim_core STATIC
   src/core/geometry.cpp
   src/core/camera.cpp
@@ -78,7 +82,8 @@ add_library(covsim_core STATIC
   src/core/statistics.cpp)
 target_include_directories(covsim_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
   $<INSTALL_INTERFACE:include/covsim>)
-target_link_libraries(covsim_core PUBLIC Eigen3::Eigen PRIVATE covsim_warnings Threads::Threads)
+target_link_libraries(covsim_core PUBLIC Eigen3::Eigen PRIVATE covsim_warnings Threads::Threads
+  $<BUILD_INTERFACE:Boost::headers>)
 # The per-cell loops (core/lanes.hpp) use GCC vector extensions with AVX2/SSE clones. These
 # flags allow the compiler min/max instructions and no errno; they never reassociate, so the
 # results stay bit-identical for every vector width and thread count.

@@ -10,7 +10,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config
   libgtest-dev libgmock-dev libbenchmark-dev
-  libeigen3-dev libopencv-dev libyaml-cpp-dev nlohmann-json3-dev gnuplot-nox
+  libeigen3-dev libopencv-dev libyaml-cpp-dev nlohmann-json3-dev libboost-math-dev gnuplot-nox
   libbullet-dev libassimp-dev
   libavcodec-dev libavformat-dev libswscale-dev libavutil-dev
   libegl-dev libopengl-dev libgl1-mesa-dri libegl-mesa0

@@ -1,6 +1,7 @@
 #include "core/statistics.hpp"
 
 #include <algorithm>
+#include <boost/math/distributions/students_t.hpp>
 #include <cmath>
 #include <utility>
 
@@ -8,48 +9,6 @@ namespace covsim {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-// The continued fraction of the incomplete beta function (modified Lentz), which converges
-// fast for x < (a + 1) / (a + b + 2); the caller uses the symmetry I_x(a, b) = 1 - I_1-x(b, a)
-// elsewhere.
-double beta_continued_fraction(double a, double b, double x) {
-  constexpr double kTiny = 1e-300;
-  constexpr double kEps = 1e-16;
-  auto not_tiny = [](double v) { return std::abs(v) < kTiny ? kTiny : v; };
-  double c = 1.0;
-  double d = 1.0 / not_tiny(1.0 - (a + b) * x / (a + 1.0));
-  double h = d;
-  for (int m = 1; m <= 500; ++m) {
-    const double two_m = 2.0 * m;
-    const double even = m * (b - m) * x / ((a - 1.0 + two_m) * (a + two_m));
-    d = 1.0 / not_tiny(1.0 + even * d);
-    c = not_tiny(1.0 + even / c);
-    h *= d * c;
-    const double odd = -(a + m) * (a + b + m) * x / ((a + two_m) * (a + 1.0 + two_m));
-    d = 1.0 / not_tiny(1.0 + odd * d);
-    c = not_tiny(1.0 + odd / c);
-    const double step = d * c;
-    h *= step;
-    if (std::abs(step - 1.0) < kEps) break;
-  }
-  return h;
-}
-
-// The regularised incomplete beta function I_x(a, b), x in [0, 1].
-double incomplete_beta(double a, double b, double x) {
-  if (x <= 0.0) return 0.0;
-  if (x >= 1.0) return 1.0;
-  const double front = std::exp(std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) +
-                                a * std::log(x) + b * std::log1p(-x));
-  if (x < (a + 1.0) / (a + b + 2.0)) return front * beta_continued_fraction(a, b, x) / a;
-  return 1.0 - front * beta_continued_fraction(b, a, 1.0 - x) / b;
-}
-
-// P(T > t) for t >= 0, computed directly rather than as 1 - cdf so that small tails keep
-// their digits.
-double upper_tail(double t, double dof) {
-  return 0.5 * incomplete_beta(0.5 * dof, 0.5, dof / (dof + t * t));
-}
 
 // The value at `at` of the series interpolated linearly, held constant outside its span;
 // `k` is a cursor into s.t that only moves forward, for grids walked in increasing order.
@@ -81,29 +40,11 @@ double sample_std(const std::vector<double>& x) {
 }
 
 double student_t_cdf(double t, double dof) {
-  const double tail = upper_tail(std::abs(t), dof);
-  return t >= 0.0 ? 1.0 - tail : tail;
+  return boost::math::cdf(boost::math::students_t(dof), t);
 }
 
 double student_t_quantile(double p, double dof) {
-  if (p < 0.5) return -student_t_quantile(1.0 - p, dof);
-  const double tail = 1.0 - p;
-  if (tail >= 0.5) return 0.0;
-  double lo = 0.0;
-  double hi = 1.0;
-  while (upper_tail(hi, dof) > tail) {
-    lo = hi;
-    hi *= 2.0;
-  }
-  // Bisection: the tail is monotone, and 200 halvings reach the last bit of any start.
-  for (int i = 0; i < 200 && hi - lo > 4.0 * std::numeric_limits<double>::epsilon() * hi; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    if (upper_tail(mid, dof) > tail)
-      lo = mid;
-    else
-      hi = mid;
-  }
-  return 0.5 * (lo + hi);
+  return boost::math::quantile(boost::math::students_t(dof), p);
 }
 
 double quantile(std::vector<double> x, double q) {

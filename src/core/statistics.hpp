@@ -15,11 +15,13 @@ double sample_mean(const std::vector<double>& x);
 /// Standard deviation with n - 1 in the denominator; NaN for fewer than two values.
 double sample_std(const std::vector<double>& x);
 
-/// P(T <= t) for Student's t distribution with dof > 0 degrees of freedom.
+/// P(T <= t) for Student's t distribution with dof > 0 degrees of freedom. Throws
+/// std::domain_error for dof <= 0.
 double student_t_cdf(double t, double dof);
 
 /// The t with P(T <= t) = p, p in (0, 1), for Student's t with dof > 0 degrees of freedom:
-/// (0.975, 1) = 12.706..., (0.975, 4) = 2.776..., (0.975, inf) -> 1.95996...
+/// (0.975, 1) = 12.706..., (0.975, 4) = 2.776..., (0.975, 1e7) = 1.95996... Throws
+/// std::domain_error for dof <= 0 or p outside [0, 1], std::overflow_error for p = 0 or 1.
 double student_t_quantile(double p, double dof);
 
 /// The q-quantile, q in [0, 1], interpolating linearly between order statistics (Hyndman

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
 
 namespace covsim {
 namespace {
@@ -43,6 +44,11 @@ TEST(Statistics, StudentQuantileMatchesClosedFormsAndTables) {
   EXPECT_NEAR(student_t_quantile(0.975, 1e7), 1.959963985, 1e-6);
   EXPECT_NEAR(student_t_quantile(0.025, 4), -2.776445105, 1e-9);
   EXPECT_EQ(student_t_quantile(0.5, 3), 0.0);
+  // Outside the distribution's domain there is no number to give.
+  EXPECT_THROW(student_t_quantile(0.975, 0.0), std::domain_error);
+  EXPECT_THROW(student_t_quantile(1.5, 3.0), std::domain_error);
+  EXPECT_THROW(student_t_quantile(1.0, 3.0), std::overflow_error);
+  EXPECT_THROW(student_t_cdf(1.0, -1.0), std::domain_error);
 }
 
 TEST(Statistics, QuantilesInterpolateBetweenOrderStatistics) {
