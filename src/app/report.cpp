@@ -31,8 +31,9 @@ constexpr const char* kUsage =
     "Merges every covsim run folder below the DIRs (the runs of a sweep, of many seeds) into\n"
     "one report folder: results.csv (a row per run), groups.csv (per group of runs of one\n"
     "scene with the same overrides apart from the seed and one covered threshold: n, mean,\n"
-    "std, 95 % confidence interval), plots across the seeds and report.md. Each group says\n"
-    "the E it counts as covered; E <= 1 % and E <= 0.1 % are counted for all alike.\n"
+    "std, the mean's and the median's 95 % confidence intervals), plots across the seeds\n"
+    "and report.md. Each group says the E it counts as covered; E <= 1 % and E <= 0.1 % are\n"
+    "counted for all alike.\n"
     "Interrupted and failed runs are listed, never averaged in; summaries of another schema\n"
     "are skipped and listed.\n"
     "\n"
@@ -44,28 +45,43 @@ constexpr const char* kUsage =
     "\n"
     "exit status: 0 done, 1 I/O failure, 2 bad input\n";
 
+using Field = std::optional<double> RunResult::*;
+
+constexpr ValueRange kFraction{0.0, 1.0};
+constexpr ValueRange kNonNegative{0.0};
+// A robot's centre inside an obstacle (the kinematic world lets it in) has a negative clearance.
+constexpr ValueRange kSigned{};
+
 // The numbers of a run that the report merges: results.csv's columns, in order, and the
-// metrics of groups.csv.
+// metrics of groups.csv, with the values each can take.
 struct Metric {
   const char* name;
-  std::optional<double> RunResult::*field;
+  Field field;
+  ValueRange range;
 };
 const Metric kMetrics[] = {
-    {"time_to_covered", &RunResult::time_to_covered},
-    {"time_to_E_1pct", &RunResult::time_to_E_1pct},
-    {"time_to_E_0.1pct", &RunResult::time_to_E_tenth_pct},
-    {"time_to_E_0", &RunResult::time_to_E_zero},
-    {"E_180", &RunResult::E_180},
-    {"final_E", &RunResult::final_E},
-    {"min_pair_distance", &RunResult::min_pair_distance},
-    {"min_obstacle_clearance", &RunResult::min_obstacle_clearance},
-    {"contacts", &RunResult::contacts},
-    {"violations", &RunResult::violations},
-    {"distance", &RunResult::distance},
-    {"control_energy", &RunResult::control_energy},
-    {"sim_time", &RunResult::sim_time},
-    {"wall_s", &RunResult::wall_s},
+    {"time_to_covered", &RunResult::time_to_covered, kNonNegative},
+    {"time_to_E_1pct", &RunResult::time_to_E_1pct, kNonNegative},
+    {"time_to_E_0.1pct", &RunResult::time_to_E_tenth_pct, kNonNegative},
+    {"time_to_E_0", &RunResult::time_to_E_zero, kNonNegative},
+    {"E_180", &RunResult::E_180, kFraction},
+    {"final_E", &RunResult::final_E, kFraction},
+    {"min_pair_distance", &RunResult::min_pair_distance, kNonNegative},
+    {"min_obstacle_clearance", &RunResult::min_obstacle_clearance, kSigned},
+    {"contacts", &RunResult::contacts, kNonNegative},
+    {"violations", &RunResult::violations, kNonNegative},
+    {"distance", &RunResult::distance, kNonNegative},
+    {"control_energy", &RunResult::control_energy, kNonNegative},
+    {"sim_time", &RunResult::sim_time, kNonNegative},
+    {"wall_s", &RunResult::wall_s, kNonNegative},
 };
+
+const Metric& metric_of(Field field) {
+  for (const Metric& m : kMetrics) {
+    if (m.field == field) return m;
+  }
+  throw std::logic_error("a run field that is no metric of the report");
+}
 
 // Input that cannot make a report (exit 2): a folder missing, without runs, nothing readable.
 struct BadInput : std::runtime_error {
@@ -182,7 +198,7 @@ bool group_less(const Group& a, const Group& b, const std::vector<std::string>& 
   return a.covered_threshold < b.covered_threshold;
 }
 
-std::vector<double> values_of(const Group& g, std::optional<double> RunResult::*field) {
+std::vector<double> values_of(const Group& g, Field field) {
   std::vector<double> v;
   for (const RunResult* r : g.runs) {
     if (const std::optional<double>& x = r->*field; x && std::isfinite(*x)) v.push_back(*x);
@@ -190,11 +206,15 @@ std::vector<double> values_of(const Group& g, std::optional<double> RunResult::*
   return v;
 }
 
+SampleSummary summary_of(const Group& g, Field field) {
+  return summarise(values_of(g, field), metric_of(field).range);
+}
+
 // "mean [low, high]" for report.md; the interval needs two values.
 std::string mean_ci(const SampleSummary& s) {
   if (s.n == 0) return "-";
   std::string out = short_num(s.mean);
-  if (s.n >= 2) out += " [" + short_num(s.ci95_low) + ", " + short_num(s.ci95_high) + "]";
+  if (s.n >= 2) out += " [" + short_num(s.mean_ci95_low) + ", " + short_num(s.mean_ci95_high) + "]";
   return out;
 }
 
@@ -356,19 +376,22 @@ class Report {
     std::ostringstream s;
     s << "group,scene";
     for (const std::string& k : csv_keys_) s << ',' << csv(k);
-    s << ',' << kThresholdKey << ",runs,metric,n,mean,std,ci95_low,ci95_high,min,median,max\n";
+    s << ',' << kThresholdKey
+      << ",runs,metric,n,mean,std,mean_ci95_low,mean_ci95_high,min,median,median_ci95_low,"
+         "median_ci95_high,median_ci95_level,max\n";
     for (const Group& g : groups_) {
       for (const Metric& m : kMetrics) {
-        const SampleSummary st = summarise(values_of(g, m.field));
+        const SampleSummary st = summarise(values_of(g, m.field), m.range);
         s << g.id << ',' << csv(g.scene);
         for (const std::string& k : csv_keys_) {
           const auto it = g.settings.find(k);
           s << ',' << (it == g.settings.end() ? std::string() : csv(it->second));
         }
         s << ',' << cell(g.covered_threshold) << ',' << g.runs.size() << ',' << m.name << ','
-          << st.n << ',' << cell(st.mean) << ',' << cell(st.stdev) << ',' << cell(st.ci95_low)
-          << ',' << cell(st.ci95_high) << ',' << cell(st.min) << ',' << cell(st.median) << ','
-          << cell(st.max) << '\n';
+          << st.n << ',' << cell(st.mean) << ',' << cell(st.stdev) << ',' << cell(st.mean_ci95_low)
+          << ',' << cell(st.mean_ci95_high) << ',' << cell(st.min) << ',' << cell(st.median) << ','
+          << cell(st.median_ci95.low) << ',' << cell(st.median_ci95.high) << ','
+          << cell(st.median_ci95.level) << ',' << cell(st.max) << '\n';
       }
     }
     return s.str();
@@ -470,11 +493,13 @@ class Report {
       s << " (the settings that differ: " << keys << ")";
     }
     s << ". Each cell is the mean over the group's runs with its 95 % confidence interval "
-         "[low, high] (Student t with n - 1 degrees of freedom; none for a single run); "
-         "times to E <= a level are over the runs that reached it. Covered is E at or below "
-         "the scene's own `covered_threshold`, given per group; E <= 1 % and E <= 0.1 % mean "
-         "the same in every group. "
-         "[groups.csv](groups.csv) has n, std, min, median and max for every metric, "
+         "[low, high] (Student t with n - 1 degrees of freedom; none for a single run), cut to "
+         "the values the metric can take: [0, 1] for a fraction, 0 and above for a time, a "
+         "count or a distance; times to E <= a level are over the runs that reached it. "
+         "Covered is E at or below the scene's own `covered_threshold`, given per group; "
+         "E <= 1 % and E <= 0.1 % mean the same in every group. "
+         "[groups.csv](groups.csv) has n, std, min, median and max for every metric, and the "
+         "median's 95 % interval from order statistics (for 6 runs or more), "
          "[results.csv](results.csv) one row per run.\n\n";
     std::set<std::optional<double>> thresholds;
     for (const Group& g : groups_) thresholds.insert(g.covered_threshold);
@@ -486,34 +511,34 @@ class Report {
         << "): compare them by E <= 1 % or E <= 0.1 %, not by covered.\n\n";
     }
     s << "| group | scene | settings | runs | covered at | covered | time to covered [s] | "
-         "E <= 1 % | time to E <= 1 % [s] | E <= 0.1 % | time to E <= 0.1 % [s] | final E | "
-         "wall time [s] |\n"
+         "E <= 1 % | time to E <= 1 % [s] | E <= 0.1 % | time to E <= 0.1 % [s] | "
+         "final E | wall time [s] |\n"
       << "| --- | --- | --- | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | "
          "---: |\n";
     for (const Group& g : groups_) {
-      const SampleSummary covered = summarise(values_of(g, &RunResult::time_to_covered));
-      const SampleSummary one = summarise(values_of(g, &RunResult::time_to_E_1pct));
-      const SampleSummary tenth = summarise(values_of(g, &RunResult::time_to_E_tenth_pct));
+      const SampleSummary covered = summary_of(g, &RunResult::time_to_covered);
+      const SampleSummary one = summary_of(g, &RunResult::time_to_E_1pct);
+      const SampleSummary tenth = summary_of(g, &RunResult::time_to_E_tenth_pct);
       const std::string runs = "/" + std::to_string(g.runs.size());
       s << "| " << g.id << " | " << md(g.scene) << " | " << md(settings_text(g.settings, varying_))
         << " | " << g.runs.size() << " | " << covered_text(g.covered_threshold) << " | "
         << covered.n << runs << " | " << mean_ci(covered) << " | " << one.n << runs << " | "
         << mean_ci(one) << " | " << tenth.n << runs << " | " << mean_ci(tenth) << " | "
-        << mean_ci(summarise(values_of(g, &RunResult::final_E))) << " | "
-        << mean_ci(summarise(values_of(g, &RunResult::wall_s))) << " |\n";
+        << mean_ci(summary_of(g, &RunResult::final_E)) << " | "
+        << mean_ci(summary_of(g, &RunResult::wall_s)) << " |\n";
     }
     s << "\nSafety: the same means and intervals, and the lowest over the group's runs.\n\n"
       << "| group | min pair distance [m] | lowest | min obstacle clearance [m] | lowest | "
          "contacts | violations of r |\n"
       << "| --- | ---: | ---: | ---: | ---: | ---: | ---: |\n";
     for (const Group& g : groups_) {
-      const SampleSummary pair = summarise(values_of(g, &RunResult::min_pair_distance));
-      const SampleSummary clear = summarise(values_of(g, &RunResult::min_obstacle_clearance));
+      const SampleSummary pair = summary_of(g, &RunResult::min_pair_distance);
+      const SampleSummary clear = summary_of(g, &RunResult::min_obstacle_clearance);
       s << "| " << g.id << " | " << mean_ci(pair) << " | "
         << (pair.n > 0 ? short_num(pair.min) : "-") << " | " << mean_ci(clear) << " | "
         << (clear.n > 0 ? short_num(clear.min) : "-") << " | "
-        << mean_ci(summarise(values_of(g, &RunResult::contacts))) << " | "
-        << mean_ci(summarise(values_of(g, &RunResult::violations))) << " |\n";
+        << mean_ci(summary_of(g, &RunResult::contacts)) << " | "
+        << mean_ci(summary_of(g, &RunResult::violations)) << " |\n";
     }
     s << "\n";
   }

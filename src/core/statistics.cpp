@@ -1,6 +1,7 @@
 #include "core/statistics.hpp"
 
 #include <algorithm>
+#include <boost/math/distributions/binomial.hpp>
 #include <boost/math/distributions/students_t.hpp>
 #include <cmath>
 #include <utility>
@@ -58,7 +59,23 @@ double quantile(std::vector<double> x, double q) {
 
 double median(std::vector<double> x) { return quantile(std::move(x), 0.5); }
 
-SampleSummary summarise(const std::vector<double>& x) {
+MedianInterval median_ci95(std::vector<double> x) {
+  MedianInterval ci;
+  const std::size_t n = x.size();
+  if (n < kMedianIntervalMinN) return ci;
+  const boost::math::binomial below(static_cast<double>(n), 0.5);
+  // The chance that x_(j) lies above the median is P(B <= j - 1), and as much that x_(n+1-j)
+  // lies below it: j grows while both tails together stay within 5 %.
+  std::size_t j = 1;
+  while (2.0 * boost::math::cdf(below, static_cast<double>(j)) <= 0.05) ++j;
+  std::sort(x.begin(), x.end());
+  ci.low = x[j - 1];
+  ci.high = x[n - j];
+  ci.level = 1.0 - 2.0 * boost::math::cdf(below, static_cast<double>(j - 1));
+  return ci;
+}
+
+SampleSummary summarise(const std::vector<double>& x, ValueRange range) {
   SampleSummary s;
   s.n = x.size();
   if (x.empty()) return s;
@@ -72,9 +89,10 @@ SampleSummary summarise(const std::vector<double>& x) {
     s.stdev = sample_std(x);
     const double n = static_cast<double>(x.size());
     const double half = student_t_quantile(0.975, n - 1.0) * s.stdev / std::sqrt(n);
-    s.ci95_low = s.mean - half;
-    s.ci95_high = s.mean + half;
+    s.mean_ci95_low = std::clamp(s.mean - half, range.low, range.high);
+    s.mean_ci95_high = std::clamp(s.mean + half, range.low, range.high);
   }
+  s.median_ci95 = median_ci95(x);
   return s;
 }
 

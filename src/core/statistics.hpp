@@ -1,6 +1,7 @@
 // Descriptive statistics for merging many runs: mean, spread, a 95 % confidence interval of
-// the mean that is right for a handful of seeds (Student t, not 1.96), quantiles, and the
-// quantile band of several time series that end at different times.
+// the mean that is right for a handful of seeds (Student t, not 1.96) and one of the median
+// that assumes no distribution, quantiles, and the quantile band of several time series that
+// end at different times.
 #pragma once
 
 #include <cstddef>
@@ -31,23 +32,52 @@ double quantile(std::vector<double> x, double q);
 
 double median(std::vector<double> x);  ///< quantile(x, 0.5)
 
+/// The values a quantity can take: [0, 1] for a fraction, [0, inf) for a count or a time.
+/// An interval of the mean is cut to it: the true mean of such values lies in it, so the
+/// cut interval holds it whenever the whole one does, and never names an impossible value.
+struct ValueRange {
+  double low = -std::numeric_limits<double>::infinity();
+  double high = std::numeric_limits<double>::infinity();
+};
+
+/// A 95 % confidence interval of the median that assumes only independent draws of one
+/// continuous distribution: [x_(j), x_(n+1-j)], the j-th smallest and j-th largest value,
+/// for the largest j with 2 P(B <= j - 1) <= 0.05 (B binomial, n trials, 1/2). Its exact
+/// confidence `level`, 1 - 2 P(B <= j - 1), is 95 % or more (96.9 % for n = 6); with ties
+/// (counts) it is at least that. All NaN for fewer than 6 values: then even [min, max] holds
+/// the median with less than 95 % (93.75 % for n = 5).
+struct MedianInterval {
+  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  double low = kNaN;
+  double high = kNaN;
+  double level = kNaN;
+};
+
+/// The fewest values that have a 95 % interval of the median.
+inline constexpr std::size_t kMedianIntervalMinN = 6;
+
+MedianInterval median_ci95(std::vector<double> x);
+
 /// One metric over the runs of a group. Fields a sample is too small for are NaN: all of
-/// them for n = 0; stdev and the interval for n = 1.
+/// them for n = 0; stdev and the mean's interval for n = 1; the median's for n < 6.
 struct SampleSummary {
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   std::size_t n = 0;
   double mean = kNaN;
-  double stdev = kNaN;     ///< sample standard deviation (n - 1)
-  double ci95_low = kNaN;  ///< mean -+ t(0.975, n - 1) stdev / sqrt(n)
-  double ci95_high = kNaN;
+  double stdev = kNaN;  ///< sample standard deviation (n - 1)
+  /// mean -+ t(0.975, n - 1) stdev / sqrt(n), cut to the ValueRange of the values
+  double mean_ci95_low = kNaN;
+  double mean_ci95_high = kNaN;
   double min = kNaN;
   double q1 = kNaN;  ///< quantile 0.25 (type 7)
   double median = kNaN;
   double q3 = kNaN;  ///< quantile 0.75 (type 7)
   double max = kNaN;
+  MedianInterval median_ci95;  ///< from order statistics, within [min, max]
 };
 
-SampleSummary summarise(const std::vector<double>& x);
+/// The summary of `x`, whose values lie in `range`.
+SampleSummary summarise(const std::vector<double>& x, ValueRange range = {});
 
 /// A time series: E(t) of one run, t increasing.
 struct Series {

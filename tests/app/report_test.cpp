@@ -1,7 +1,9 @@
 // `covsim report` over synthetic run folders with known numbers: results.csv row by row,
-// groups.csv statistics (Student t intervals, time to covered over the runs that reached
-// it), E(t) bands of runs that end at different times, interrupted and failed runs listed
-// but never averaged in, and every kind of bad input refused with exit 2 and its name.
+// groups.csv statistics (Student t intervals within what each metric can be, the median's
+// from order statistics, time to covered over the runs that reached it), the comparison
+// table drawn from them, E(t) bands of runs that end at different times, interrupted and
+// failed runs listed but never averaged in, and every kind of bad input refused with exit 2
+// and its name.
 #include "app/report.hpp"
 
 #include <gtest/gtest.h>
@@ -254,28 +256,37 @@ TEST_F(ReportCommand, ResultsRowsAndGroupStatistics) {
   EXPECT_EQ(number(t1.at("mean")), 20.0);
   EXPECT_EQ(number(t1.at("std")), 10.0);
   const double half = 4.302652729749464 * 10.0 / std::sqrt(3.0);
-  EXPECT_NEAR(number(t1.at("ci95_low")), 20.0 - half, 1e-9);
-  EXPECT_NEAR(number(t1.at("ci95_high")), 20.0 + half, 1e-9);
+  EXPECT_EQ(t1.at("mean_ci95_low"), "0");  // 20 - half = -4.84 s: no time is negative
+  EXPECT_NEAR(number(t1.at("mean_ci95_high")), 20.0 + half, 1e-9);
   EXPECT_EQ(t1.at("median"), "20");
+  EXPECT_EQ(t1.at("median_ci95_low"), "");  // 3 runs are too few for one
+  EXPECT_EQ(t1.at("median_ci95_level"), "");
   // g2: one of two runs reached covered: n = 1, no spread, no interval.
   const auto& t2 = g[{"g2", "time_to_covered"}];
   EXPECT_EQ(t2.at("runs"), "2");
   EXPECT_EQ(t2.at("n"), "1");
   EXPECT_EQ(t2.at("mean"), "15");
   EXPECT_EQ(t2.at("std"), "");
-  EXPECT_EQ(t2.at("ci95_low"), "");
-  // Final E counts every run: mean of 0.001 and 0.25.
+  EXPECT_EQ(t2.at("mean_ci95_low"), "");
+  // Final E counts every run: mean of 0.001 and 0.25. t(0.975, 1) = 12.7 takes the interval
+  // to -1.46 and 1.71; a fraction's is cut to [0, 1].
   const auto& e2 = g[{"g2", "final_E"}];
   EXPECT_EQ(e2.at("n"), "2");
   EXPECT_DOUBLE_EQ(number(e2.at("mean")), 0.1255);
-  EXPECT_NEAR(number(e2.at("ci95_high")),
-              0.1255 + 12.706204736174698 * std::sqrt(2 * 0.1245 * 0.1245) / std::sqrt(2.0), 1e-9);
+  EXPECT_EQ(e2.at("mean_ci95_low"), "0");
+  EXPECT_EQ(e2.at("mean_ci95_high"), "1");
+  // A distance's is cut at 0 only.
+  const auto& p2 = g[{"g2", "min_pair_distance"}];
+  EXPECT_EQ(p2.at("mean_ci95_low"), "0");
+  EXPECT_NEAR(number(p2.at("mean_ci95_high")),
+              2.0 + 12.706204736174698 * std::sqrt(2.0) / std::sqrt(2.0), 1e-9);
   EXPECT_EQ(number(cell(g, "g1", "min_pair_distance", "min")), 1.5);
   EXPECT_EQ(cell(g, "g1", "min_obstacle_clearance", "n"), "0");  // no obstacles
 
   const std::string md = read(out / "report.md");
   EXPECT_TRUE(has(md, "| g1 | small | coverage.k_u=2 | 3 | E <= 1 % | 3/3 | 20 [")) << md;
   EXPECT_TRUE(has(md, "| g2 | small | coverage.k_u=10 | 2 | E <= 1 % | 1/2 | 15 |")) << md;
+  EXPECT_TRUE(has(md, " | 0.1255 [0, 1] | ")) << md;
 }
 
 // Runs of scenes with different thresholds (crowded covers at 1 %, panagou2015 at 0.1 %) are
@@ -356,6 +367,65 @@ TEST_F(ReportCommand, AnOverriddenThresholdIsOneColumn) {
   const std::string md = read(sweep / "report" / "report.md");
   EXPECT_TRUE(has(md, "| g2 | small | covered_threshold=0.001 | 1 | E <= 0.1 % |")) << md;
   EXPECT_TRUE(has(md, "| g1 | small |  | 1 | E <= 1 % |")) << md;
+}
+
+// Counts, fractions and times are never negative: no interval says they may be. The median
+// has a 95 % interval from order statistics once a group has 6 runs, none before.
+TEST_F(ReportCommand, IntervalsStayWithinWhatEachMetricCanBe) {
+  for (std::int64_t seed = 1; seed <= 6; ++seed) {
+    FakeRun r = run_of("2", seed, 10.0 * static_cast<double>(seed), 0.0, 2.0);
+    r.contacts = seed == 6 ? 16 : 0;
+    make_run(root_ / "sweep" / ("s" + std::to_string(seed)), r);
+  }
+  ASSERT_EQ(report({(root_ / "sweep").string(), "--quiet"}), 0) << err_.str();
+  const GroupsTable g = groups_table(root_ / "sweep" / "report" / "groups.csv");
+  // Contacts 0, 0, 0, 0, 0, 16: mean 2.67, std sqrt(384 / 9), t interval [-4.19, 9.52].
+  EXPECT_NEAR(number(cell(g, "g1", "contacts", "mean")), 16.0 / 6.0, 1e-12);
+  EXPECT_EQ(cell(g, "g1", "contacts", "mean_ci95_low"), "0");
+  EXPECT_NEAR(number(cell(g, "g1", "contacts", "mean_ci95_high")),
+              16.0 / 6.0 + 2.570581835636314 * std::sqrt(384.0 / 9.0) / std::sqrt(6.0), 1e-9);
+  EXPECT_EQ(cell(g, "g1", "contacts", "median"), "0");
+  EXPECT_EQ(cell(g, "g1", "contacts", "median_ci95_low"), "0");
+  EXPECT_EQ(cell(g, "g1", "contacts", "median_ci95_high"), "16");
+  EXPECT_EQ(cell(g, "g1", "contacts", "median_ci95_level"), "0.96875");
+  EXPECT_EQ(cell(g, "g1", "time_to_covered", "median_ci95_low"), "10");
+  EXPECT_EQ(cell(g, "g1", "time_to_covered", "median_ci95_high"), "60");
+  const std::string md = read(root_ / "sweep" / "report" / "report.md");
+  EXPECT_TRUE(has(md, "| 2.667 [0, 9.522] |")) << md;
+  EXPECT_FALSE(has(md, "[-")) << md;
+}
+
+// scripts/comparison_table.py reads the groups.csv that covsim report writes: each cell the
+// median and its interval, and where a group is too small for one, it says so.
+TEST_F(ReportCommand, ComparisonTableShowsMediansWithTheirIntervals) {
+  const std::string python = "/usr/bin/python3";
+  if (!fs::exists(python)) GTEST_SKIP() << python << " not installed";
+  for (const std::string mode : {"paper", "safe"}) {
+    for (std::int64_t seed = 1; seed <= (mode == "paper" ? 6 : 5); ++seed) {
+      FakeRun r;
+      r.overrides = {{"controller", "paper"}, {"mode", mode}, {"seed", std::to_string(seed)}};
+      r.seed = seed;
+      r.time_to_E_1pct = 10.0 * static_cast<double>(seed);
+      r.distance = 100.0 * static_cast<double>(seed);
+      r.contacts = seed == 6 ? 16 : 0;
+      make_run(root_ / "sweep" / (mode + "_" + std::to_string(seed)), r);
+    }
+  }
+  ASSERT_EQ(report({(root_ / "sweep").string(), "--quiet"}), 0) << err_.str();
+  const fs::path table = root_ / "table.md";
+  const std::string command = python + " " + COVSIM_SOURCE_DIR + "/scripts/comparison_table.py " +
+                              (root_ / "sweep" / "report" / "groups.csv").string() + " > " +
+                              table.string() + " 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0) << read(table);
+  const std::vector<std::string> rows = lines(read(table));
+  ASSERT_EQ(rows.size(), 4u) << read(table);
+  EXPECT_EQ(rows[2],
+            "| paper | paper | 6 | 35 [10, 60] (6/6) | never (0/6) | never (0/6) | - | "
+            "350 [100, 600] | 700 [200, 1200] | 0 [0, 0] | 0 [0, 16] |");
+  const std::string none = " [no interval: n < 6]";
+  EXPECT_EQ(rows[3], "| paper | safe | 5 | 30" + none +
+                         " (5/5) | never (0/5) | never (0/5) | - | 300" + none + " | 600" + none +
+                         " | 0" + none + " | 0" + none + " |");
 }
 
 TEST_F(ReportCommand, ErrorBandAlignsRunsThatEndEarly) {

@@ -1,6 +1,7 @@
 // The statistics a report rests on, against values known in closed form or from tables:
 // Student t's CDF and quantiles (not the normal 1.96 for small samples), type-7 quantiles,
-// the sample summary with its interval, and the band of series that end at different times.
+// the sample summary with its intervals (the mean's cut to what the values can be, the
+// median's from order statistics), and the band of series that end at different times.
 #include "core/statistics.hpp"
 
 #include <gtest/gtest.h>
@@ -70,8 +71,8 @@ TEST(Statistics, SummaryIntervalUsesStudentT) {
   EXPECT_DOUBLE_EQ(s.mean, 3.0);
   EXPECT_DOUBLE_EQ(s.stdev, std::sqrt(2.5));
   const double half = 2.776445105197793 * std::sqrt(2.5) / std::sqrt(5.0);
-  EXPECT_NEAR(s.ci95_low, 3.0 - half, 1e-12);
-  EXPECT_NEAR(s.ci95_high, 3.0 + half, 1e-12);
+  EXPECT_NEAR(s.mean_ci95_low, 3.0 - half, 1e-12);
+  EXPECT_NEAR(s.mean_ci95_high, 3.0 + half, 1e-12);
   EXPECT_DOUBLE_EQ(s.min, 1.0);
   EXPECT_DOUBLE_EQ(s.q1, 2.0);
   EXPECT_DOUBLE_EQ(s.median, 3.0);
@@ -85,12 +86,70 @@ TEST(Statistics, SummaryOfTooSmallSamples) {
   EXPECT_DOUBLE_EQ(one.mean, 2.5);
   EXPECT_DOUBLE_EQ(one.median, 2.5);
   EXPECT_TRUE(std::isnan(one.stdev));
-  EXPECT_TRUE(std::isnan(one.ci95_low));
-  EXPECT_TRUE(std::isnan(one.ci95_high));
+  EXPECT_TRUE(std::isnan(one.mean_ci95_low));
+  EXPECT_TRUE(std::isnan(one.mean_ci95_high));
+  EXPECT_TRUE(std::isnan(one.median_ci95.low));
   const SampleSummary none = summarise({});
   EXPECT_EQ(none.n, 0u);
   EXPECT_TRUE(std::isnan(none.mean));
   EXPECT_TRUE(std::isnan(none.max));
+}
+
+TEST(Statistics, MeanIntervalStaysWithinWhatTheValuesCanBe) {
+  // Two runs' final E, 0.018 and 1: t(0.975, 1) = 12.7 makes the interval reach far below 0
+  // and above 1, which no fraction can be.
+  const SampleSummary whole = summarise({0.018, 1.0});
+  ASSERT_LT(whole.mean_ci95_low, 0.0);
+  ASSERT_GT(whole.mean_ci95_high, 1.0);
+  const SampleSummary fraction = summarise({0.018, 1.0}, {0.0, 1.0});
+  EXPECT_DOUBLE_EQ(fraction.mean, 0.509);
+  EXPECT_EQ(fraction.mean_ci95_low, 0.0);
+  EXPECT_EQ(fraction.mean_ci95_high, 1.0);
+  // Contacts in six runs: a count is never negative; the upper end is the t interval's.
+  const SampleSummary counts = summarise({0, 0, 0, 0, 0, 16}, {0.0});
+  const SampleSummary unbounded = summarise({0, 0, 0, 0, 0, 16});
+  EXPECT_LT(unbounded.mean_ci95_low, 0.0);
+  EXPECT_EQ(counts.mean_ci95_low, 0.0);
+  EXPECT_DOUBLE_EQ(counts.mean_ci95_high, unbounded.mean_ci95_high);
+  // An interval inside the range is left as it is.
+  const SampleSummary inside = summarise({1, 2, 3, 4, 5}, {0.0});
+  EXPECT_DOUBLE_EQ(inside.mean_ci95_low, summarise({1, 2, 3, 4, 5}).mean_ci95_low);
+}
+
+TEST(Statistics, MedianIntervalFromOrderStatistics) {
+  // Five values: even [min, max] misses the median with chance 2 / 2^5 = 6.25 %.
+  EXPECT_TRUE(std::isnan(median_ci95({1, 2, 3, 4, 5}).low));
+  EXPECT_TRUE(std::isnan(median_ci95({1, 2, 3, 4, 5}).level));
+  EXPECT_TRUE(std::isnan(summarise({1, 2, 3, 4, 5}).median_ci95.high));
+  // Six: [min, max], missing it with chance 2 / 64.
+  const MedianInterval six = median_ci95({6, 1, 5, 2, 4, 3});
+  EXPECT_EQ(six.low, 1.0);
+  EXPECT_EQ(six.high, 6.0);
+  EXPECT_DOUBLE_EQ(six.level, 1.0 - 2.0 / 64.0);
+  // Ten: the 2nd and 9th values, 1 - 2 (1 + 10) / 1024; the 3rd and 8th would cover only
+  // 1 - 2 (1 + 10 + 45) / 1024 = 89 %.
+  const MedianInterval ten = median_ci95({10, 9, 8, 7, 6, 5, 4, 3, 2, 1});
+  EXPECT_EQ(ten.low, 2.0);
+  EXPECT_EQ(ten.high, 9.0);
+  EXPECT_DOUBLE_EQ(ten.level, 1.0 - 22.0 / 1024.0);
+  // Twenty: the 6th and 15th, as in the tables (Conover, Practical Nonparametric Statistics).
+  std::vector<double> twenty;
+  for (int i = 20; i >= 1; --i) twenty.push_back(i * 0.5);
+  const MedianInterval t = median_ci95(twenty);
+  EXPECT_EQ(t.low, 3.0);
+  EXPECT_EQ(t.high, 7.5);
+  EXPECT_NEAR(t.level, 1.0 - 2.0 * 21700.0 / 1048576.0, 1e-12);
+  // Thirty seeds, the README's full comparison: the 10th and 21st.
+  std::vector<double> thirty;
+  for (int i = 1; i <= 30; ++i) thirty.push_back(i);
+  const MedianInterval th = median_ci95(thirty);
+  EXPECT_EQ(th.low, 10.0);
+  EXPECT_EQ(th.high, 21.0);
+  EXPECT_GE(th.level, 0.95);
+  // Counts with ties stay among the values.
+  const SampleSummary contacts = summarise({0, 0, 0, 0, 1, 7}, {0.0});
+  EXPECT_EQ(contacts.median_ci95.low, 0.0);
+  EXPECT_EQ(contacts.median_ci95.high, 7.0);
 }
 
 TEST(Statistics, BandOfSeriesEndingAtDifferentTimes) {
