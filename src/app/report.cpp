@@ -53,7 +53,7 @@ constexpr ValueRange kNonNegative{0.0};
 constexpr ValueRange kSigned{};
 
 // The numbers of a run that the report merges: results.csv's columns, in order, and the
-// metrics of groups.csv, with the values each can take.
+// metrics of groups.csv, named as in summary.json, with the values each can take.
 struct Metric {
   const char* name;
   Field field;
@@ -65,7 +65,7 @@ const Metric kMetrics[] = {
     {"time_to_E_0.1pct", &RunResult::time_to_E_tenth_pct, kNonNegative},
     {"time_to_E_0", &RunResult::time_to_E_zero, kNonNegative},
     {"E_180", &RunResult::E_180, kFraction},
-    {"final_E", &RunResult::final_E, kFraction},
+    {"final_uncovered_fraction", &RunResult::final_uncovered_fraction, kFraction},
     {"min_pair_distance", &RunResult::min_pair_distance, kNonNegative},
     {"min_obstacle_clearance", &RunResult::min_obstacle_clearance, kSigned},
     {"contacts", &RunResult::contacts, kNonNegative},
@@ -512,7 +512,7 @@ class Report {
     }
     s << "| group | scene | settings | runs | covered at | covered | time to covered [s] | "
          "E <= 1 % | time to E <= 1 % [s] | E <= 0.1 % | time to E <= 0.1 % [s] | "
-         "final E | wall time [s] |\n"
+         "final_uncovered_fraction | wall time [s] |\n"
       << "| --- | --- | --- | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | "
          "---: |\n";
     for (const Group& g : groups_) {
@@ -524,7 +524,7 @@ class Report {
         << " | " << g.runs.size() << " | " << covered_text(g.covered_threshold) << " | "
         << covered.n << runs << " | " << mean_ci(covered) << " | " << one.n << runs << " | "
         << mean_ci(one) << " | " << tenth.n << runs << " | " << mean_ci(tenth) << " | "
-        << mean_ci(summary_of(g, &RunResult::final_E)) << " | "
+        << mean_ci(summary_of(g, &RunResult::final_uncovered_fraction)) << " | "
         << mean_ci(summary_of(g, &RunResult::wall_s)) << " |\n";
     }
     s << "\nSafety: the same means and intervals, and the lowest over the group's runs.\n\n"

@@ -188,7 +188,7 @@ RunResult read_run_result(const fs::path& dir) {
   r.time_to_E_tenth_pct = f.number({"coverage", "time_to_E", "0.1%"});
   r.time_to_E_zero = f.number({"coverage", "time_to_E", "0"});
   r.E_180 = f.number_if_written({"coverage", "E_180"});
-  r.final_E = f.number({"coverage", "final_uncovered_fraction"});
+  r.final_uncovered_fraction = f.number({"coverage", "final_uncovered_fraction"});
   r.min_pair_distance = f.number({"safety", "min_pair_distance"});
   r.min_obstacle_clearance = f.number({"safety", "min_obstacle_clearance"});
   r.r = f.number({"safety", "r"});

@@ -49,12 +49,13 @@ struct RunResult {
   /// E at or below which the run counts as covered: the scene's own, so runs of different
   /// scenes mean different things by covered (crowded 1 %, panagou2015 0.1 %).
   std::optional<double> covered_threshold;
-  std::optional<double> time_to_covered;         ///< s, first E <= covered_threshold
-  std::optional<double> time_to_E_1pct;          ///< s, first E <= 1 %
-  std::optional<double> time_to_E_tenth_pct;     ///< s, first E <= 0.1 %
-  std::optional<double> time_to_E_zero;          ///< s, first E = 0
-  std::optional<double> E_180;                   ///< coverage.E_180, E at t = 180 s
-  std::optional<double> final_E;                 ///< coverage.final_uncovered_fraction
+  std::optional<double> time_to_covered;      ///< s, first E <= covered_threshold
+  std::optional<double> time_to_E_1pct;       ///< s, first E <= 1 %
+  std::optional<double> time_to_E_tenth_pct;  ///< s, first E <= 0.1 %
+  std::optional<double> time_to_E_zero;       ///< s, first E = 0
+  std::optional<double> E_180;                ///< coverage.E_180, E at t = 180 s
+  /// coverage.final_uncovered_fraction: E at the end of the run
+  std::optional<double> final_uncovered_fraction;
   std::optional<double> min_pair_distance;       ///< m
   std::optional<double> min_obstacle_clearance;  ///< m
   std::optional<double> r;                       ///< the avoidance radius, m

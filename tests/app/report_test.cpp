@@ -38,7 +38,7 @@ struct FakeRun {
   std::optional<double> time_to_covered;
   std::optional<double> time_to_E_1pct;
   std::optional<double> time_to_E_tenth_pct;
-  double final_E = 0.0;
+  double final_uncovered_fraction = 0.0;
   std::optional<double> E_180;
   std::optional<double> distance;  ///< written with control_energy = 2 x distance
   std::optional<double> min_pair_distance = 2.0;
@@ -142,7 +142,7 @@ class ReportCommand : public ::testing::Test {
       reached.add_null("0.1%");
     reached.add_null("0");
     JsonObject coverage;
-    coverage.add("final_uncovered_fraction", r.final_E);
+    coverage.add("final_uncovered_fraction", r.final_uncovered_fraction);
     if (r.time_to_covered)
       coverage.add("time_to_covered", *r.time_to_covered);
     else
@@ -199,13 +199,13 @@ class ReportCommand : public ::testing::Test {
 };
 
 FakeRun run_of(const std::string& k_u, std::int64_t seed, std::optional<double> covered,
-               double final_E, double pair) {
+               double final_uncovered_fraction, double pair) {
   FakeRun r;
   r.overrides = {{"coverage.k_u", k_u}, {"seed", std::to_string(seed)}};
   r.seed = seed;
   r.time_to_covered = covered;
   r.time_to_E_1pct = covered;
-  r.final_E = final_E;
+  r.final_uncovered_fraction = final_uncovered_fraction;
   r.min_pair_distance = pair;
   return r;
 }
@@ -233,9 +233,9 @@ TEST_F(ReportCommand, ResultsRowsAndGroupStatistics) {
   ASSERT_EQ(rows.size(), 6u);
   EXPECT_EQ(rows[0],
             "folder,status,scene,seed,scene_hash,coverage.k_u,covered_threshold,time_to_covered,"
-            "time_to_E_1pct,time_to_E_0.1pct,time_to_E_0,E_180,final_E,min_pair_distance,"
-            "min_obstacle_clearance,contacts,violations,distance,control_energy,sim_time,wall_s,"
-            "group");
+            "time_to_E_1pct,time_to_E_0.1pct,time_to_E_0,E_180,final_uncovered_fraction,"
+            "min_pair_distance,min_obstacle_clearance,contacts,violations,distance,"
+            "control_energy,sim_time,wall_s,group");
   EXPECT_EQ(rows[1], (sweep / "k-10_seed-1").string() +
                          ",complete,small,1,small-1-coverage.k_u=10-seed=1,10,0.01,15,15,,,0.002,"
                          "0.001,1,,0,0,40,80,10,1,g2");
@@ -270,7 +270,7 @@ TEST_F(ReportCommand, ResultsRowsAndGroupStatistics) {
   EXPECT_EQ(t2.at("mean_ci95_low"), "");
   // Final E counts every run: mean of 0.001 and 0.25. t(0.975, 1) = 12.7 takes the interval
   // to -1.46 and 1.71; a fraction's is cut to [0, 1].
-  const auto& e2 = g[{"g2", "final_E"}];
+  const auto& e2 = g[{"g2", "final_uncovered_fraction"}];
   EXPECT_EQ(e2.at("n"), "2");
   EXPECT_DOUBLE_EQ(number(e2.at("mean")), 0.1255);
   EXPECT_EQ(e2.at("mean_ci95_low"), "0");
@@ -286,6 +286,7 @@ TEST_F(ReportCommand, ResultsRowsAndGroupStatistics) {
   const std::string md = read(out / "report.md");
   EXPECT_TRUE(has(md, "| g1 | small | coverage.k_u=2 | 3 | E <= 1 % | 3/3 | 20 [")) << md;
   EXPECT_TRUE(has(md, "| g2 | small | coverage.k_u=10 | 2 | E <= 1 % | 1/2 | 15 |")) << md;
+  EXPECT_TRUE(has(md, "| final_uncovered_fraction |")) << md;
   EXPECT_TRUE(has(md, " | 0.1255 [0, 1] | ")) << md;
 }
 
@@ -527,7 +528,7 @@ TEST_F(ReportCommand, OtherSchemasAndBadJsonAreSkippedAndListed) {
   EXPECT_TRUE(has(err_.str(), "'" + broken + "' is not valid JSON")) << err_.str();
   EXPECT_TRUE(has(err_.str(), "schema_version 1")) << err_.str();
   const fs::path out = sweep / "report";
-  EXPECT_EQ(cell(groups_table(out / "groups.csv"), "g1", "final_E", "runs"), "1");
+  EXPECT_EQ(cell(groups_table(out / "groups.csv"), "g1", "final_uncovered_fraction", "runs"), "1");
   EXPECT_EQ(lines(read(out / "results.csv")).size(), 2u);
   const std::string md = read(out / "report.md");
   const std::size_t skipped = md.find("## Skipped folders");
@@ -639,7 +640,8 @@ TEST_F(ReportCommand, ARunWithoutItsLogIsLeftOutOfTheBandOnly) {
   const std::string missing = (root_ / "sweep" / "b" / "global.csv").string();
   EXPECT_TRUE(has(err_.str(), "cannot read '" + missing + "': left out of g1's E(t)"))
       << err_.str();
-  EXPECT_EQ(cell(groups_table(root_ / "sweep" / "report" / "groups.csv"), "g1", "final_E", "n"),
+  EXPECT_EQ(cell(groups_table(root_ / "sweep" / "report" / "groups.csv"), "g1",
+                 "final_uncovered_fraction", "n"),
             "2");
 }
 

@@ -36,7 +36,7 @@ COLUMNS = {
     "time_to_covered": ("coverage", "time_to_covered"),
     "time_to_E_1pct": ("coverage", "time_to_E", "1%"),
     "time_to_E_0.1pct": ("coverage", "time_to_E", "0.1%"),
-    "final_E": ("coverage", "final_uncovered_fraction"),
+    "final_uncovered_fraction": ("coverage", "final_uncovered_fraction"),
     "min_pair_distance": ("safety", "min_pair_distance"),
     "min_obstacle_clearance": ("safety", "min_obstacle_clearance"),
     "contacts": ("safety", "contacts"),
