@@ -33,7 +33,7 @@ constexpr const char* kUsage =
     "scene with the same overrides apart from the seed and one covered threshold: n, mean,\n"
     "std, the mean's and the median's 95 % confidence intervals), plots across the seeds\n"
     "and report.md. Each group says the E it counts as covered; E <= 1 % and E <= 0.1 % are\n"
-    "counted for all alike.\n"
+    "counted for all alike. Run folders are named relative to the report folder.\n"
     "Interrupted and failed runs are listed, never averaged in; summaries of another schema\n"
     "are skipped and listed.\n"
     "\n"
@@ -265,8 +265,11 @@ class Report {
     }
   }
 
-  // Writes the report into `dir` (a staging folder).
-  void write(const fs::path& dir) {
+  // Writes the report into `dir`, a staging folder that becomes `report_dir`.
+  void write(const fs::path& dir, const fs::path& report_dir) {
+    std::error_code ec;
+    report_dir_ = fs::weakly_canonical(fs::absolute(report_dir), ec);
+    if (ec) report_dir_ = fs::absolute(report_dir).lexically_normal();
     group_runs();
     write_file_atomic(dir / "results.csv", results_csv());
     write_file_atomic(dir / "groups.csv", groups_csv());
@@ -287,6 +290,17 @@ class Report {
   std::size_t groups() const { return groups_.size(); }
 
  private:
+  // A run folder as the report names it: relative to the report folder, so that it still
+  // leads to the run from wherever the report is read and after the sweep folder, report and
+  // all, is moved or copied elsewhere.
+  std::string shown(const fs::path& folder) const {
+    std::error_code ec;
+    fs::path f = fs::weakly_canonical(fs::absolute(folder), ec);
+    if (ec) f = fs::absolute(folder).lexically_normal();
+    const fs::path rel = f.lexically_relative(report_dir_);
+    return rel.empty() ? f.string() : rel.string();
+  }
+
   std::string dirs_text() const {
     std::string out;
     for (const fs::path& d : dirs_) out += (out.empty() ? "" : ", ") + quoted(d);
@@ -358,7 +372,7 @@ class Report {
     for (const Metric& m : kMetrics) s << ',' << m.name;
     s << ",group\n";
     for (const RunResult& r : runs_) {
-      s << csv(r.folder.string()) << ',' << to_string(r.status) << ',' << csv(r.scene) << ','
+      s << csv(shown(r.folder)) << ',' << to_string(r.status) << ',' << csv(r.scene) << ','
         << r.seed << ',' << csv(r.scene_hash);
       for (const std::string& k : csv_keys_) {
         const auto it = r.overrides.find(k);
@@ -434,7 +448,7 @@ class Report {
     if (!skipped_.empty()) {
       s << "## Skipped folders\n\n| folder | reason |\n| --- | --- |\n";
       for (const Skipped& k : skipped_) {
-        s << "| " << code(k.where.string()) << " | " << md(k.why) << " |\n";
+        s << "| " << code(shown(k.where)) << " | " << md(k.why) << " |\n";
       }
       s << "\n";
     }
@@ -500,7 +514,7 @@ class Report {
          "E <= 1 % and E <= 0.1 % mean the same in every group. "
          "[groups.csv](groups.csv) has n, std, min, median and max for every metric, and the "
          "median's 95 % interval from order statistics (for 6 runs or more), "
-         "[results.csv](results.csv) one row per run.\n\n";
+         "[results.csv](results.csv) one row per run, its folder relative to this one.\n\n";
     std::set<std::optional<double>> thresholds;
     for (const Group& g : groups_) thresholds.insert(g.covered_threshold);
     if (thresholds.size() > 1) {
@@ -597,7 +611,7 @@ class Report {
       std::set<std::string> given;
       for (const auto& kv : r.overrides) given.insert(kv.first);
       given.erase(kSeedKey);
-      s << "| " << code(r.folder.string()) << " | " << md(r.scene) << " | " << r.seed << " | "
+      s << "| " << code(shown(r.folder)) << " | " << md(r.scene) << " | " << r.seed << " | "
         << md(settings_text(r.overrides, given)) << " | "
         << (r.sim_time ? short_num(*r.sim_time) : "-") << " | " << md(r.stop_reason) << " | "
         << (r.command_line.empty() ? "" : code(command_text(r.command_line))) << " |\n";
@@ -606,6 +620,7 @@ class Report {
   }
 
   std::vector<fs::path> dirs_;
+  fs::path report_dir_;  ///< absolute, symbolic links resolved
   bool quiet_ = false;
   std::ostream& err_;
   std::vector<RunResult> runs_;
@@ -663,7 +678,7 @@ int report_command(const std::vector<std::string>& raw_args, std::ostream& out, 
     Report report(dirs, quiet, err);
     report.read();
     StagedDir staged(*out_dir, true, kReportFolder);
-    report.write(staged.path());
+    report.write(staged.path(), *out_dir);
     if (const std::string kept = staged.commit(); !kept.empty())
       err << "covsim report: warning: " << kept << '\n';
     out << "covsim: report of " << report.complete_runs() << " complete run"

@@ -1,9 +1,9 @@
-// `covsim report` over synthetic run folders with known numbers: results.csv row by row,
-// groups.csv statistics (Student t intervals within what each metric can be, the median's
-// from order statistics, time to covered over the runs that reached it), the comparison
-// table drawn from them, E(t) bands of runs that end at different times, interrupted and
-// failed runs listed but never averaged in, and every kind of bad input refused with exit 2
-// and its name.
+// `covsim report` over synthetic run folders with known numbers: results.csv row by row, its
+// folders relative to the report wherever it was made, groups.csv statistics (Student t
+// intervals within what each metric can be, the median's from order statistics, time to
+// covered over the runs that reached it), the comparison table drawn from them, E(t) bands of
+// runs that end at different times, interrupted and failed runs listed but never averaged
+// in, and every kind of bad input refused with exit 2 and its name.
 #include "app/report.hpp"
 
 #include <gtest/gtest.h>
@@ -234,17 +234,21 @@ TEST_F(ReportCommand, ResultsRowsAndGroupStatistics) {
   EXPECT_EQ(rows[0],
             "folder,status,scene,seed,scene_hash,coverage.k_u,covered_threshold,time_to_covered,"
             "time_to_E_1pct,time_to_E_0.1pct,time_to_E_0,E_180,final_uncovered_fraction,"
-            "min_pair_distance,min_obstacle_clearance,contacts,violations,distance,"
-            "control_energy,sim_time,wall_s,group");
-  EXPECT_EQ(rows[1], (sweep / "k-10_seed-1").string() +
-                         ",complete,small,1,small-1-coverage.k_u=10-seed=1,10,0.01,15,15,,,0.002,"
-                         "0.001,1,,0,0,40,80,10,1,g2");
+            "min_pair_distance,"
+            "min_obstacle_clearance,contacts,violations,distance,control_energy,sim_time,wall_s,"
+            "group");
+  // Folders relative to the report folder, sweep/report.
+  EXPECT_EQ(rows[1],
+            "../k-10_seed-1"
+            ",complete,small,1,small-1-coverage.k_u=10-seed=1,10,0.01,15,15,,,0.002,"
+            "0.001,1,,0,0,40,80,10,1,g2");
   // Never covered, and a summary of schema 2 written before E_180 and motion: empty cells,
   // not 0 or null.
-  EXPECT_EQ(rows[2], (sweep / "k-10_seed-2").string() +
-                         ",complete,small,2,small-2-coverage.k_u=10-seed=2,10,0.01,,,,,,0.25,3,,0,"
-                         "0,,,10,1,g2");
-  EXPECT_EQ(fields(rows[5])[0], (sweep / "nested" / "k-2_seed-3").string());
+  EXPECT_EQ(rows[2],
+            "../k-10_seed-2"
+            ",complete,small,2,small-2-coverage.k_u=10-seed=2,10,0.01,,,,,,0.25,3,,0,"
+            "0,,,10,1,g2");
+  EXPECT_EQ(fields(rows[5])[0], "../nested/k-2_seed-3");
   EXPECT_EQ(fields(rows[5]).back(), "g1");
 
   auto g = groups_table(out / "groups.csv");
@@ -370,6 +374,40 @@ TEST_F(ReportCommand, AnOverriddenThresholdIsOneColumn) {
   EXPECT_TRUE(has(md, "| g1 | small |  | 1 | E <= 1 % |")) << md;
 }
 
+// A report names each run folder relative to itself: the same text wherever covsim report
+// ran and however the folders were given, and it leads to the run from the report folder.
+TEST_F(ReportCommand, FoldersAreRelativeToTheReportFromAnyWorkingFolder) {
+  make_run(root_ / "sweep" / "a", run_of("2", 1, 10.0, 0.0, 2.0));
+  FakeRun stopped = run_of("2", 2, std::nullopt, 0.5, 2.0);
+  stopped.status = "interrupted";
+  stopped.stop_reason = "SIGINT";
+  make_run(root_ / "sweep" / "b", stopped);
+  fs::create_directories(root_ / "elsewhere" / "deeper");
+  const fs::path one = root_ / "elsewhere" / "reports" / "one";
+  const fs::path two = root_ / "elsewhere" / "reports" / "two";
+  const fs::path started_in = fs::current_path();
+  fs::current_path(root_ / "elsewhere" / "deeper");
+  const int relative = report({"../../sweep", "--out", "../reports/one", "--quiet"});
+  fs::current_path(root_);
+  const int absolute = report({(root_ / "sweep").string(), "--out", two.string(), "--quiet"});
+  fs::current_path(started_in);
+  ASSERT_EQ(relative, 0) << err_.str();
+  ASSERT_EQ(absolute, 0) << err_.str();
+  const auto folders = [](const fs::path& report_dir) {
+    std::vector<std::string> out;
+    const std::vector<std::string> rows = lines(read(report_dir / "results.csv"));
+    for (std::size_t i = 1; i < rows.size(); ++i) out.push_back(fields(rows[i])[0]);
+    return out;
+  };
+  EXPECT_EQ(folders(one), (std::vector<std::string>{"../../../sweep/a", "../../../sweep/b"}));
+  EXPECT_EQ(folders(two), folders(one));
+  for (const std::string& f : folders(one)) {
+    EXPECT_TRUE(fs::is_regular_file(one / f / "summary.json")) << f;
+  }
+  EXPECT_TRUE(has(read(one / "report.md"), "| `../../../sweep/b` | small | 2 |"))
+      << read(one / "report.md");
+}
+
 // Counts, fractions and times are never negative: no interval says they may be. The median
 // has a 95 % interval from order statistics once a group has 6 runs, none before.
 TEST_F(ReportCommand, IntervalsStayWithinWhatEachMetricCanBe) {
@@ -493,8 +531,8 @@ TEST_F(ReportCommand, InterruptedAndFailedRunsAreListedNotAveraged) {
   EXPECT_EQ(cell(g, "g1", "time_to_covered", "mean"), "15");
   EXPECT_EQ(cell(g, "g1", "min_pair_distance", "min"), "2");
   const std::string results = read(out / "results.csv");
-  EXPECT_TRUE(has(results, (sweep / "s3").string() + ",interrupted,")) << results;
-  EXPECT_TRUE(has(results, (sweep / "s4").string() + ",failed,")) << results;
+  EXPECT_TRUE(has(results, "\n../s3,interrupted,")) << results;
+  EXPECT_TRUE(has(results, "\n../s4,failed,")) << results;
   EXPECT_EQ(fields(lines(results)[3]).back(), "");  // s3 is in no group
 
   const std::string md = read(out / "report.md");
@@ -503,7 +541,7 @@ TEST_F(ReportCommand, InterruptedAndFailedRunsAreListedNotAveraged) {
   ASSERT_NE(interrupted, std::string::npos) << md;
   ASSERT_NE(failed, std::string::npos) << md;
   const std::string interrupted_part = md.substr(interrupted, failed - interrupted);
-  EXPECT_TRUE(has(interrupted_part, (sweep / "s3").string()));
+  EXPECT_TRUE(has(interrupted_part, "| `../s3` |")) << interrupted_part;
   EXPECT_TRUE(has(interrupted_part, "SIGTERM"));
   // The command to run it again, as it was given.
   EXPECT_TRUE(

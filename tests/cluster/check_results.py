@@ -5,8 +5,9 @@
         [--fixed time.duration=5 ...] [--status complete] [--sim-time 5]
 
 Every run folder under SWEEP_OUT (a folder holding .covsim-run) must be one of the expected
-runs (the product of the axes), each expected run must have exactly one folder and one row,
-and each row's values must be those of its folder's summary.json. Besides, the summaries
+runs (the product of the axes), each expected run must have exactly one folder and one row
+(its folder named relative to RESULTS_CSV's folder), and each row's values must be those of
+its folder's summary.json. Besides, the summaries
 must show that the overrides took effect (seed, safety mode, simulated time).
 Exit status 0 when all holds, 1 with one line per mismatch otherwise.
 """
@@ -190,14 +191,12 @@ def main():
     by_folder = {}
     for i, row in enumerate(rows, start=2):
         cell = row[run_col]
-        cands = [cell, os.path.join(args.sweep_out, cell)]
-        folder = next((os.path.normpath(c) for c in cands if os.path.normpath(c) in summaries), None)
+        # covsim report names run folders relative to the report folder.
+        real = os.path.realpath(os.path.join(os.path.dirname(args.results_csv), cell))
+        folder = next((f for f in summaries if os.path.realpath(f) == real), None)
         if folder is None:
-            base = os.path.basename(os.path.normpath(cell))
-            matches = [f for f in summaries if os.path.basename(f) == base]
-            folder = matches[0] if len(matches) == 1 else None
-        if folder is None:
-            error(f"results.csv line {i}: run '{cell}' is none of the run folders {folders}")
+            error(f"results.csv line {i}: run '{cell}' (from the report folder) is none of the run "
+                  f"folders {folders}")
             continue
         if folder in by_folder:
             error(f"results.csv line {i}: run '{cell}' already on line {by_folder[folder]}")
