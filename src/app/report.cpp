@@ -275,7 +275,10 @@ class Report {
     write_file_atomic(dir / "groups.csv", groups_csv());
     ReportPlotInputs plots;
     plots.dir = dir;
-    for (const Group& g : groups_) plots.groups.push_back(plot_group(g));
+    const auto [names, axis] = box_names();
+    plots.name_axis = axis;
+    for (std::size_t k = 0; k < groups_.size(); ++k)
+      plots.groups.push_back(plot_group(groups_[k], names[k]));
     const ReportPlots drawn = write_report_plots(plots);
     for (const std::string& w : drawn.warnings) warnings_.push_back(w);
     for (const std::string& w : warnings_) err_ << "covsim: warning: " << w << '\n';
@@ -411,9 +414,36 @@ class Report {
     return s.str();
   }
 
-  ReportPlotGroup plot_group(const Group& g) {
+  // The groups' names under their boxes, a line for each thing that tells them apart (the
+  // scene where there are several or nothing else, the value of each setting that differs;
+  // the plots add the covered threshold where groups differ in nothing else), and what the
+  // lines are, for the x axis. Values alone fit under a box, where "controller=isotropic"
+  // would run into the next one.
+  std::pair<std::vector<std::string>, std::string> box_names() const {
+    std::set<std::string> scenes;
+    for (const Group& g : groups_) scenes.insert(g.scene);
+    std::vector<std::string> names(groups_.size());
+    std::string axis;
+    const auto add_line = [&](const std::string& what, const auto& value_of) {
+      axis += (axis.empty() ? "" : " / ") + what;
+      for (std::size_t k = 0; k < groups_.size(); ++k)
+        names[k] += (names[k].empty() ? "" : "\n") + value_of(groups_[k]);
+    };
+    if (scenes.size() > 1 || varying_.empty())
+      add_line("scene", [](const Group& g) { return g.scene; });
+    for (const std::string& key : varying_) {
+      add_line(key, [&key](const Group& g) {
+        const auto it = g.settings.find(key);
+        return it == g.settings.end() ? std::string("(scene's)") : it->second;
+      });
+    }
+    return {names, axis};
+  }
+
+  ReportPlotGroup plot_group(const Group& g, const std::string& name) {
     ReportPlotGroup p;
     p.label = g.id;
+    p.name = name;
     p.settings = settings_text(g.settings, varying_);
     p.runs = g.runs.size();
     p.covered = g.covered_threshold ? covered_text(g.covered_threshold) : std::string();
@@ -578,11 +608,11 @@ class Report {
     }
     const char* const kBoxes =
         "Boxes from quartile 1 to 3 with a black line at the median, whiskers to the "
-        "minimum and maximum, a dot per run";
+        "minimum and maximum, a dot per run, each box named by what sets its group apart";
     if (has("plot_time_to_covered.png")) {
       s << "![time to covered per group](plot_time_to_covered.png)\n\n"
-        << kBoxes << "; only the runs that reached covered (each group's threshold and count "
-        << "under it).\n\n";
+        << kBoxes << "; only the runs that reached covered (under each box how many of the "
+        << "group's runs did, and its threshold where the groups' differ).\n\n";
     }
     if (has("plot_min_pair_distance.png")) {
       s << "![minimum pair distance per group](plot_min_pair_distance.png)\n\n"

@@ -1,6 +1,8 @@
 #include "io/report_plots.hpp"
 
+#include <algorithm>
 #include <cstdio>
+#include <set>
 #include <sstream>
 
 #include "io/gnuplot.hpp"
@@ -41,17 +43,19 @@ int linetype(std::size_t group) { return static_cast<int>(group % kColourCount) 
 
 // One box per group at x = 1, 2, ...: quartile 1 to 3, whiskers to the extremes, a black
 // line at the median, the runs as dots spread across the box so equal values stay visible.
-// `tic` names each group on the x axis. False when no group has a value to draw.
+// `tic` names each group on the x axis, `xlabel` says what its lines are. False when no group
+// has a value to draw.
 template <typename Values, typename Tic>
 bool box_plot(std::ostream& gp, const std::vector<ReportPlotGroup>& groups, const std::string& stem,
-              const std::string& title, const std::string& ylabel, Values values, Tic tic,
-              bool draw_r) {
+              const std::string& title, const std::string& xlabel, const std::string& ylabel,
+              Values values, Tic tic, bool draw_r) {
   std::ostringstream boxes, dots, radii, tics;
-  bool two_line_tics = false;
+  std::size_t tic_lines = 1;
   for (std::size_t k = 0; k < groups.size(); ++k) {
     const double x = static_cast<double>(k + 1);
     const std::string name = tic(groups[k]);
-    two_line_tics = two_line_tics || name.find('\n') != std::string::npos;
+    tic_lines = std::max(tic_lines,
+                         static_cast<std::size_t>(std::count(name.begin(), name.end(), '\n')) + 1);
     // gnuplot reads an explicit tic label as a format: "E <= 1 %" needs its '%' doubled.
     std::string label;
     for (char c : name) label += c == '%' ? std::string("%%") : std::string(1, c);
@@ -70,6 +74,8 @@ bool box_plot(std::ostream& gp, const std::vector<ReportPlotGroup>& groups, cons
     }
   }
   if (boxes.str().empty()) return false;
+  // gnuplot leaves room for one line of tic labels above the axis label.
+  const int xlabel_offset = -static_cast<int>(tic_lines - 1);
   gp << "\n# --- " << title << " ---\n"
      << "$boxes << EOD\n"
      << "# x,min,q1,median,q3,max,linetype\n"
@@ -79,13 +85,14 @@ bool box_plot(std::ostream& gp, const std::vector<ReportPlotGroup>& groups, cons
   if (!radii.str().empty()) gp << "$radii << EOD\n" << radii.str() << "EOD\n";
   gp << gnuplot_output(stem) << "\n"
      << "set title " << gp_quote(title) << " noenhanced\n"
-     << "unset xlabel\n"
+     << "set xlabel " << gp_quote(xlabel) << " offset 0," << xlabel_offset << " noenhanced\n"
      << "set ylabel " << gp_quote(ylabel) << " noenhanced\n"
      << "set xrange [0.4:" << num(static_cast<double>(groups.size()) + 0.6) << "]\n"
      << "set yrange [0:*]\n"
      << "set offsets 0, 0, graph 0.2, 0  # headroom for the key\n"
      << "set xtics (" << tics.str() << ") noenhanced\n"
-     << (two_line_tics ? "set bmargin 4\n" : "") << "set style fill solid 0.35 border\n"
+     << (tic_lines > 1 ? "set bmargin " + std::to_string(tic_lines + 3) + "\n" : "")
+     << "set style fill solid 0.35 border\n"
      << "set boxwidth 0.5\n"
      << "plot $boxes using 1:3:2:6:5:7 with candlesticks whiskerbars 0.5 lc variable notitle, \\\n"
      << "     $boxes using 1:4:4:4:4 with candlesticks lw 3 lc rgb 'black' title 'median', \\\n"
@@ -158,23 +165,47 @@ ReportPlots write_report_plots(const ReportPlotInputs& in) {
     stems.push_back("plot_error_band");
   }
 
-  const auto label = [](const ReportPlotGroup& g) { return g.label; };
+  // Groups of one scene and settings differ in their covered threshold (the scene file was
+  // edited between runs): only that line tells their boxes apart.
+  const auto name = [](const ReportPlotGroup& g) { return g.name.empty() ? g.label : g.name; };
+  std::set<std::string> names, covered;
+  for (const ReportPlotGroup& g : in.groups) {
+    names.insert(name(g));
+    covered.insert(g.covered.empty() ? "-" : g.covered);
+  }
+  const bool names_clash = names.size() < in.groups.size();
+  const auto covered_line = [](const ReportPlotGroup& g) {
+    return "\n" + (g.covered.empty() ? std::string("-") : g.covered);
+  };
+  const std::string axis = in.name_axis.empty() ? std::string("group") : in.name_axis;
+  const std::string covered_axis = " / covered at";
+  const auto label = [&](const ReportPlotGroup& g) {
+    return name(g) + (names_clash ? covered_line(g) : "");
+  };
+  const std::string label_axis = axis + (names_clash ? covered_axis : "");
+  // Groups of different scenes may be covered at different E: then each box says at which.
+  const bool one_covered = covered.size() == 1;
+  const std::string title = "Time to covered" +
+                            (one_covered && !in.groups.empty() && !in.groups.front().covered.empty()
+                                 ? " (" + in.groups.front().covered + ")"
+                                 : std::string()) +
+                            " per group (runs that reached it)";
   if (box_plot(
-          gp, in.groups, "plot_time_to_covered", "Time to covered per group (runs that reached it)",
+          gp, in.groups, "plot_time_to_covered", title,
+          axis + (one_covered ? "" : covered_axis) + " / runs that reached it",
           "time to covered [s]",
           [](const ReportPlotGroup& g) -> const std::vector<double>& { return g.time_to_covered; },
-          [](const ReportPlotGroup& g) {
-            // Groups of different scenes may be covered at different E: each box says at which.
-            return g.label + (g.covered.empty() ? "" : " (" + g.covered + ")") + "\n" +
-                   std::to_string(g.time_to_covered.size()) + "/" + std::to_string(g.runs) +
-                   " reached";
+          [&](const ReportPlotGroup& g) {
+            return name(g) + (one_covered ? "" : covered_line(g)) + "\n" +
+                   std::to_string(g.time_to_covered.size()) + "/" + std::to_string(g.runs);
           },
           false)) {
     stems.push_back("plot_time_to_covered");
   }
   if (box_plot(
           gp, in.groups, "plot_min_pair_distance",
-          "Minimum distance between two robots over each run", "minimum pair distance [m]",
+          "Minimum distance between two robots over each run", label_axis,
+          "minimum pair distance [m]",
           [](const ReportPlotGroup& g) -> const std::vector<double>& {
             return g.min_pair_distance;
           },
@@ -183,7 +214,7 @@ ReportPlots write_report_plots(const ReportPlotInputs& in) {
   }
   if (box_plot(
           gp, in.groups, "plot_min_obstacle_clearance",
-          "Minimum clearance between a robot and an obstacle over each run",
+          "Minimum clearance between a robot and an obstacle over each run", label_axis,
           "minimum obstacle clearance [m]",
           [](const ReportPlotGroup& g) -> const std::vector<double>& {
             return g.min_obstacle_clearance;

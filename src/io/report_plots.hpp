@@ -17,8 +17,11 @@ namespace covsim {
 
 /// One group of runs (the same scene and settings, seeds differing), as the plots see it.
 struct ReportPlotGroup {
-  std::string label;           ///< short name on the axes and in keys, e.g. "g1"
-  std::string settings;        ///< what sets it apart, for the E(t) key, e.g. "mode=safe"
+  std::string label;     ///< its id in the E(t) key and error_band.csv, e.g. "g1"
+  std::string settings;  ///< what sets it apart, for the E(t) key, e.g. "mode=safe"
+  /// Its name under its box, a line for each of ReportPlotInputs::name_axis, e.g.
+  /// "paper\nsafe"; empty: `label`.
+  std::string name;
   std::size_t runs = 0;        ///< complete runs in the group
   SeriesBand error;            ///< E(t) across its runs; empty: none had a readable global.csv
   std::size_t error_runs = 0;  ///< the runs in `error`
@@ -32,6 +35,7 @@ struct ReportPlotGroup {
 struct ReportPlotInputs {
   std::filesystem::path dir;  ///< receives the plots, the script and error_band.csv
   std::vector<ReportPlotGroup> groups;
+  std::string name_axis;  ///< what the lines of the groups' names are, e.g. "controller / mode"
   std::vector<std::string> formats = plot_extensions(PlotFormats::png_svg);  ///< png first
 };
 

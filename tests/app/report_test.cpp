@@ -1,9 +1,10 @@
 // `covsim report` over synthetic run folders with known numbers: results.csv row by row, its
 // folders relative to the report wherever it was made, groups.csv statistics (Student t
 // intervals within what each metric can be, the median's from order statistics, time to
-// covered over the runs that reached it), the comparison table drawn from them, E(t) bands of
-// runs that end at different times, interrupted and failed runs listed but never averaged
-// in, and every kind of bad input refused with exit 2 and its name.
+// covered over the runs that reached it), the comparison table drawn from them, boxes named
+// by their groups' settings, E(t) bands of runs that end at different times, interrupted and
+// failed runs listed but never averaged in, and every kind of bad input refused with exit 2
+// and its name.
 #include "app/report.hpp"
 
 #include <gtest/gtest.h>
@@ -234,9 +235,8 @@ TEST_F(ReportCommand, ResultsRowsAndGroupStatistics) {
   EXPECT_EQ(rows[0],
             "folder,status,scene,seed,scene_hash,coverage.k_u,covered_threshold,time_to_covered,"
             "time_to_E_1pct,time_to_E_0.1pct,time_to_E_0,E_180,final_uncovered_fraction,"
-            "min_pair_distance,"
-            "min_obstacle_clearance,contacts,violations,distance,control_energy,sim_time,wall_s,"
-            "group");
+            "min_pair_distance,min_obstacle_clearance,contacts,violations,distance,"
+            "control_energy,sim_time,wall_s,group");
   // Folders relative to the report folder, sweep/report.
   EXPECT_EQ(rows[1],
             "../k-10_seed-1"
@@ -356,6 +356,16 @@ TEST_F(ReportCommand, GroupsCoveredAtDifferentThresholdsSayWhichAndCountEachLeve
   EXPECT_EQ(cell(g, "g1", "time_to_E_0.1pct", "n"), "0");
   EXPECT_EQ(cell(g, "g2", "time_to_E_0.1pct", "n"), "2");
   EXPECT_EQ(cell(g, "g2", "time_to_E_0.1pct", "mean"), "300");
+
+  if (gnuplot_available()) {
+    // Two boxes of one scene are told apart by what their groups count as covered.
+    const std::string gp = read(out / "report.gp");
+    EXPECT_TRUE(has(gp,
+                    "set xtics (\"crowded\\nE <= 1 %%\" 1, \"panagou2015\\nE <= 0.1 %%\" 2, "
+                    "\"panagou2015\\nE <= 1 %%\" 3) noenhanced"))
+        << gp;
+    EXPECT_TRUE(has(gp, "set xlabel \"scene / covered at\" offset 0,-1 noenhanced")) << gp;
+  }
 }
 
 // A threshold given with --set is the same column as the scene's own, not a second one.
@@ -465,6 +475,33 @@ TEST_F(ReportCommand, ComparisonTableShowsMediansWithTheirIntervals) {
   EXPECT_EQ(rows[3], "| paper | safe | 5 | 30" + none +
                          " (5/5) | never (0/5) | never (0/5) | - | 300" + none + " | 600" + none +
                          " | 0" + none + " | 0" + none + " |");
+}
+
+// Boxes are named by what sets their groups apart (a setting all runs share is not), not by
+// the group ids g1, g2 that only report.md explains.
+TEST_F(ReportCommand, BoxesAreNamedByTheirGroupsSettings) {
+  if (!gnuplot_available()) GTEST_SKIP() << "gnuplot not installed";
+  for (const std::string mode : {"paper", "safe"}) {
+    for (std::int64_t seed : {1, 2}) {
+      FakeRun r = run_of("2", seed,
+                         mode == "safe" && seed == 2 ? std::nullopt : std::optional<double>(10.0),
+                         0.0, 2.0);
+      r.overrides["mode"] = mode;
+      make_run(root_ / "sweep" / (mode + "_" + std::to_string(seed)), r);
+    }
+  }
+  ASSERT_EQ(report({(root_ / "sweep").string(), "--quiet"}), 0) << err_.str();
+  const std::string gp = read(root_ / "sweep" / "report" / "report.gp");
+  EXPECT_TRUE(has(gp, "set xtics (\"paper\" 1, \"safe\" 2) noenhanced")) << gp;
+  EXPECT_TRUE(has(gp, "set xtics (\"paper\\n2/2\" 1, \"safe\\n1/2\" 2) noenhanced")) << gp;
+  EXPECT_TRUE(has(gp, "set xlabel \"mode\" offset 0,0 noenhanced")) << gp;
+  EXPECT_TRUE(has(gp, "set xlabel \"mode / runs that reached it\" offset 0,-1 noenhanced")) << gp;
+  EXPECT_TRUE(has(gp, "set title \"Time to covered (E <= 1 %) per group")) << gp;
+  for (const std::string& line : lines(gp)) {
+    if (line.rfind("set xtics (", 0) == 0) {
+      EXPECT_FALSE(has(line, "g1")) << line;
+    }
+  }
 }
 
 TEST_F(ReportCommand, ErrorBandAlignsRunsThatEndEarly) {
