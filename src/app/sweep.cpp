@@ -236,14 +236,20 @@ fs::path log_of(const SweepPlan& plan, const SweepRun& run) {
   return plan.out / "logs" / (run.name + ".log");
 }
 
+// Each attempt at a run appends to its log: an emitted job that is submitted again would
+// otherwise empty the log of a complete run before covsim run finds it complete and skips it.
+std::string log_redirect(const SweepPlan& plan, const SweepRun& run) {
+  return " >> " + shell_quote(log_of(plan, run).string()) + " 2>&1";
+}
+
 }  // namespace
 
 std::string parallel_job_list(const SweepPlan& plan, const fs::path& covsim_binary,
                               bool overwrite) {
   std::string text;
   for (const SweepRun& r : plan.runs) {
-    text += shell_line(run_command(plan, r, covsim_binary, 1, overwrite)) + " > " +
-            shell_quote(log_of(plan, r).string()) + " 2>&1\n";
+    text += shell_line(run_command(plan, r, covsim_binary, 1, overwrite)) + log_redirect(plan, r) +
+            "\n";
   }
   return text;
 }
@@ -281,8 +287,8 @@ std::string slurm_script(const SweepPlan& plan, const fs::path& covsim_binary, b
   for (std::size_t i = 0; i < plan.runs.size(); ++i) {
     const SweepRun& r = plan.runs[i];
     s << "  " << i << ") exec "
-      << shell_line(run_command(plan, r, covsim_binary, res.cpus_per_task, overwrite)) << " > "
-      << shell_quote(log_of(plan, r).string()) << " 2>&1 ;;\n";
+      << shell_line(run_command(plan, r, covsim_binary, res.cpus_per_task, overwrite))
+      << log_redirect(plan, r) << " ;;\n";
   }
   s << "  *) echo \"no run for array task $SLURM_ARRAY_TASK_ID\" >&2; exit 2 ;;\n"
     << "esac\n";
@@ -353,7 +359,7 @@ struct Child {
   std::size_t run = 0;
 };
 
-// Starts argv with stdout and stderr into `log`, in its own process group (so that Ctrl-C
+// Starts argv with stdout and stderr appended to `log`, in its own process group (so that Ctrl-C
 // reaches the sweep alone, which forwards it once), and stopped by SIGTERM if the sweep dies.
 pid_t spawn(const std::vector<std::string>& argv, const fs::path& log) {
   std::vector<char*> args;
@@ -368,7 +374,7 @@ pid_t spawn(const std::vector<std::string>& argv, const fs::path& log) {
     ::setpgid(0, 0);
     ::prctl(PR_SET_PDEATHSIG, SIGTERM);
     if (::getppid() != parent) ::_exit(143);
-    const int fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    const int fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
     if (fd >= 0) {
       ::dup2(fd, STDOUT_FILENO);
       ::dup2(fd, STDERR_FILENO);

@@ -568,6 +568,51 @@ TEST_F(SweepTest, SlurmOutputInAFolderWithASpaceIsOneWord) {
   EXPECT_EQ(status_of(out / "seed-1"), RunStatus::complete);
 }
 
+// The shell command that runs one line of a job list under bash in root_, as GNU parallel
+// would.
+std::string bash_line(const fs::path& dir, const std::string& line) {
+  std::string q;
+  for (char c : line) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return "cd '" + dir.string() + "' && bash -c '" + q + "'";
+}
+
+// A job submitted again (parallel < jobs.txt, sbatch job.sbatch) reaches runs that completed:
+// they are skipped, and their logs keep what the runs wrote.
+TEST_F(SweepTest, AResubmittedJobKeepsTheLogOfTheRunItSkips) {
+  const fs::path file = small_sweep("again", "  seed: [1, 2]\n", "0.3");
+  const fs::path out = root_ / "out";
+  const fs::path jobs = root_ / "jobs.txt";
+  const fs::path script = root_ / "batch.sh";
+  ASSERT_EQ(exit_code(covsim({"sweep", file.string(), "--out", out.string(), "--emit", "parallel",
+                              jobs.string()})),
+            0)
+      << log();
+  ASSERT_EQ(exit_code(covsim({"sweep", file.string(), "--out", out.string(), "--emit", "slurm",
+                              script.string()})),
+            0)
+      << log();
+  const std::vector<std::string> lines = lines_of(slurp(jobs));
+  ASSERT_EQ(lines.size(), 2u) << slurp(jobs);
+
+  const fs::path first_log = out / "logs" / "seed-1.log";
+  ASSERT_EQ(std::system(bash_line(root_, lines[0]).c_str()), 0) << lines[0];
+  ASSERT_EQ(status_of(out / "seed-1"), RunStatus::complete) << slurp(first_log);
+  const std::string ran = slurp(first_log);
+  ASSERT_NE(ran.find("covsim: outputs in"), std::string::npos) << ran;
+  ASSERT_EQ(std::system(bash_line(root_, lines[0]).c_str()), 0) << lines[0];
+  EXPECT_EQ(slurp(first_log), ran);
+
+  const fs::path second_log = out / "logs" / "seed-2.log";
+  const std::string task = "cd '" + root_.string() + "' && SLURM_ARRAY_TASK_ID=1 bash '" +
+                           script.string() + "' > task.txt 2>&1";
+  ASSERT_EQ(std::system(task.c_str()), 0) << slurp(root_ / "task.txt");
+  ASSERT_EQ(status_of(out / "seed-2"), RunStatus::complete) << slurp(second_log);
+  const std::string task_ran = slurp(second_log);
+  ASSERT_NE(task_ran.find("covsim: outputs in"), std::string::npos) << task_ran;
+  ASSERT_EQ(std::system(task.c_str()), 0) << slurp(root_ / "task.txt");
+  EXPECT_EQ(slurp(second_log), task_ran);
+}
+
 // ---- local runs ----------------------------------------------------------------------------
 
 TEST_F(SweepTest, LocalJobsRunEveryRunThenARerunSkipsThemAll) {
