@@ -281,9 +281,18 @@ std::string slurm_script(const SweepPlan& plan, const fs::path& covsim_binary, b
     << runs_word(plan.runs.size()) << ", one array task each.\n"
     << "# At the time limit Slurm sends SIGTERM: the run stops after its current step and\n"
     << "# writes its folder marked interrupted (exit 143). Submitting again skips the runs that\n"
-    << "# are complete.\n"
-    << "set -eu\n"
-    << "case \"${SLURM_ARRAY_TASK_ID:?not a Slurm array task}\" in\n";
+    << "# are complete.\n";
+  if (res.setup.empty()) {
+    s << "set -eu\n";
+  } else {
+    // Unset variables are an error only after the set-up: module and virtualenv scripts
+    // read some, and a failing set-up line still stops the task.
+    s << "set -e\n"
+      << "# slurm.setup of the sweep file:\n";
+    for (const std::string& line : res.setup) s << line << '\n';
+    s << "set -u\n";
+  }
+  s << "case \"${SLURM_ARRAY_TASK_ID:?not a Slurm array task}\" in\n";
   for (std::size_t i = 0; i < plan.runs.size(); ++i) {
     const SweepRun& r = plan.runs[i];
     s << "  " << i << ") exec "

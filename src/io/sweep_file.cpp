@@ -144,7 +144,7 @@ std::vector<Override> read_set(const Reporter& rep, const Field& f, std::vector<
 
 SlurmResources read_slurm(const Reporter& rep, const Field& f) {
   SlurmResources r;
-  const Map m(rep, f, {"time", "cpus_per_task", "mem", "partition", "sbatch"});
+  const Map m(rep, f, {"time", "cpus_per_task", "mem", "partition", "sbatch", "setup"});
   if (const Field t = m.field("time"); t.present()) {
     r.time = yaml_fields::read_string(rep, t);
     static const std::regex kTime(
@@ -181,6 +181,24 @@ SlurmResources read_slurm(const Reporter& rep, const Field& f) {
         rep.fail(list[i], path,
                  "'" + opt + "' is not one sbatch option (e.g. --qos=low, --account=proj)");
       r.sbatch.push_back(opt);
+    }
+  }
+  if (const Field s = m.field("setup"); s.present()) {
+    if (!s.node.IsSequence())
+      rep.fail(s.node, s.path,
+               "expected a list of shell lines (e.g. [module load gcc, source venv/bin/activate]), "
+               "got " +
+                   describe(s.node));
+    const YAML::Node& list = yaml_fields::bounded_sequence(rep, s, 256);
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const std::string path = s.path + "[" + std::to_string(i) + "]";
+      if (!list[i].IsScalar())
+        rep.fail(list[i], path, "expected a shell line (a string), got " + describe(list[i]));
+      const std::string line = list[i].Scalar();
+      // Each entry is one line of the script: a line break would hide a second command in it.
+      if (line.find_first_of("\n\r") != std::string::npos)
+        rep.fail(list[i], path, "holds a line break: give each shell line as an entry of its own");
+      r.setup.push_back(line);
     }
   }
   return r;

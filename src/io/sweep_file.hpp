@@ -30,6 +30,9 @@ struct SlurmResources {
   std::string mem = "2G";  ///< Slurm's --mem (a number with K, M, G or T)
   std::optional<std::string> partition;
   std::vector<std::string> sbatch;  ///< further `#SBATCH` options, e.g. --qos=low
+  /// Shell lines each task runs before its run, e.g. `module load gcc`,
+  /// `source venv/bin/activate`, `export OMP_NUM_THREADS=1`: one line each, no line break.
+  std::vector<std::string> setup;
 };
 
 struct SweepSpec {
@@ -52,7 +55,8 @@ inline constexpr std::size_t kMaxSweepRuns = 10000;
 /// Reads and checks a sweep file. Throws SceneError as `file:line: field: reason` for an
 /// unreadable file, unknown or duplicate keys, a base that is missing, not a regular file or
 /// the sweep file itself, an empty or duplicate axis, a value that is not a scalar, a bad or
-/// reversed range, zip axes of unequal length, too many runs or bad Slurm resources.
+/// reversed range, zip axes of unequal length, too many runs, bad Slurm resources or a Slurm
+/// set-up that is not a list of single lines.
 /// Whether the base scene accepts the values is checked by plan_sweep (src/app/sweep.hpp).
 SweepSpec load_sweep(const std::filesystem::path& file);
 

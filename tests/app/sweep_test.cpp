@@ -613,6 +613,64 @@ TEST_F(SweepTest, AResubmittedJobKeepsTheLogOfTheRunItSkips) {
   EXPECT_EQ(slurp(second_log), task_ran);
 }
 
+// slurm.setup's lines (modules, a virtualenv, exports) run in each task before its run, after
+// every #SBATCH line; a failing one stops the task, and a bad entry is refused up front.
+TEST_F(SweepTest, SlurmSetupLinesRunBeforeTheRun) {
+  const fs::path seen = root_ / "setup.txt";
+  const auto sweep_with = [&](const std::string& name, const std::string& setup) {
+    return write(name + ".yaml", "name: " + name + "\nbase: " + kSmall +
+                                     "\nset:\n  time.duration: 0.3\n  outputs.plots: false\n"
+                                     "  render.enabled: false\naxes:\n  seed: [1]\nslurm:\n"
+                                     "  sbatch: [--qos=low]\n  setup:\n" +
+                                     setup);
+  };
+  const fs::path file = sweep_with("setup",
+                                   "    - export COVSIM_SETUP_TEST=yes\n"
+                                   "    - test -z \"$COVSIM_NEVER_SET\"\n"
+                                   "    - echo \"$COVSIM_SETUP_TEST\" > " +
+                                       seen.string() + "\n");
+  const fs::path out = root_ / "out";
+  const fs::path script = root_ / "batch.sh";
+  ASSERT_EQ(exit_code(covsim({"sweep", file.string(), "--out", out.string(), "--emit", "slurm",
+                              script.string()})),
+            0)
+      << log();
+  const std::string text = slurp(script);
+  ASSERT_EQ(std::system(("bash -n '" + script.string() + "'").c_str()), 0) << text;
+  const std::vector<std::string> lines = lines_of(text);
+  const auto at = [&lines](const std::string& line) {
+    return static_cast<std::size_t>(std::find(lines.begin(), lines.end(), line) - lines.begin());
+  };
+  const std::size_t first = at("export COVSIM_SETUP_TEST=yes");
+  ASSERT_LT(first, lines.size()) << text;
+  EXPECT_EQ(at("test -z \"$COVSIM_NEVER_SET\""), first + 1) << text;
+  EXPECT_EQ(at("echo \"$COVSIM_SETUP_TEST\" > " + seen.string()), first + 2) << text;
+  EXPECT_LT(at("#SBATCH --qos=low"), first) << text;
+  EXPECT_LT(first + 2, at("case \"${SLURM_ARRAY_TASK_ID:?not a Slurm array task}\" in")) << text;
+
+  const std::string task = "cd '" + root_.string() + "' && SLURM_ARRAY_TASK_ID=0 bash '" +
+                           script.string() + "' > task.txt 2>&1";
+  ASSERT_EQ(std::system(task.c_str()), 0) << slurp(root_ / "task.txt") << text;
+  EXPECT_EQ(slurp(seen), "yes\n");
+  EXPECT_EQ(status_of(out / "seed-1"), RunStatus::complete);
+
+  const fs::path failing = sweep_with("failing", "    - \"false\"\n");
+  const fs::path failing_out = root_ / "failing_out";
+  ASSERT_EQ(exit_code(covsim({"sweep", failing.string(), "--out", failing_out.string(), "--emit",
+                              "slurm", script.string(), "--overwrite"})),
+            0)
+      << log();
+  EXPECT_NE(std::system(task.c_str()), 0) << slurp(root_ / "task.txt");
+  EXPECT_FALSE(fs::exists(failing_out / "seed-1"));
+
+  const fs::path bad = sweep_with("bad", "    - [module, load]\n");
+  EXPECT_EQ(exit_code(covsim({"sweep", bad.string(), "--out", (root_ / "bad_out").string(),
+                              "--emit", "slurm", (root_ / "bad.sh").string()})),
+            2);
+  EXPECT_NE(log().find("slurm.setup[0]: expected a shell line"), std::string::npos) << log();
+  EXPECT_FALSE(fs::exists(root_ / "bad.sh"));
+}
+
 // ---- local runs ----------------------------------------------------------------------------
 
 TEST_F(SweepTest, LocalJobsRunEveryRunThenARerunSkipsThemAll) {

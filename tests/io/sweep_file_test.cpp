@@ -97,6 +97,10 @@ slurm:
   mem: 512M
   partition: short-q.1
   sbatch: [--qos=low, --account=proj]
+  setup:
+    - module load gcc/12
+    - source "$HOME/venvs/covsim/bin/activate"
+    - export OMP_NUM_THREADS=1
 )");
   EXPECT_EQ(s.name, "my.sweep-1");
   EXPECT_TRUE(fs::equivalent(s.base, root_ / "base.yaml"));
@@ -121,6 +125,9 @@ slurm:
   ASSERT_TRUE(s.slurm.partition.has_value());
   EXPECT_EQ(*s.slurm.partition, "short-q.1");
   EXPECT_EQ(s.slurm.sbatch, (std::vector<std::string>{"--qos=low", "--account=proj"}));
+  EXPECT_EQ(s.slurm.setup, (std::vector<std::string>{"module load gcc/12",
+                                                     "source \"$HOME/venvs/covsim/bin/activate\"",
+                                                     "export OMP_NUM_THREADS=1"}));
 }
 
 TEST_F(SweepFileTest, DefaultsNameFromTheFileAndBaseFromTheSweepFilesFolder) {
@@ -137,6 +144,7 @@ TEST_F(SweepFileTest, DefaultsNameFromTheFileAndBaseFromTheSweepFilesFolder) {
   EXPECT_EQ(s.slurm.mem, "2G");
   EXPECT_FALSE(s.slurm.partition.has_value());
   EXPECT_TRUE(s.slurm.sbatch.empty());
+  EXPECT_TRUE(s.slurm.setup.empty());
 }
 
 TEST_F(SweepFileTest, RangesCountUpAndDownByTheirStep) {
@@ -448,6 +456,26 @@ TEST_F(SweepFileTest, BadSbatchOption) {
   // A line break would start a shell line in the script.
   expect_error("base: base.yaml\naxes: {seed: [1]}\nslurm:\n  sbatch: [\"--qos=low\\nrm -rf ~\"]\n",
                4, "slurm.sbatch[0]", "is not one sbatch option");
+}
+
+// slurm.setup is written into the script line by line: a list of one-line strings only.
+TEST_F(SweepFileTest, BadSlurmSetup) {
+  const std::string head = "base: base.yaml\naxes: {seed: [1]}\nslurm:\n";
+  expect_error(head + "  setup: module load gcc\n", 4, "slurm.setup",
+               "expected a list of shell lines");
+  expect_error(head + "  setup: {module: gcc}\n", 4, "slurm.setup",
+               "expected a list of shell lines");
+  expect_error(head + "  setup:\n    - module load gcc\n    - {export: X=1}\n", 6, "slurm.setup[1]",
+               "expected a shell line (a string)");
+  expect_error(head + "  setup:\n    - [module, load]\n", 5, "slurm.setup[0]",
+               "expected a shell line (a string)");
+  expect_error(head + "  setup:\n    - ~\n", 5, "slurm.setup[0]", "expected a shell line");
+  expect_error(head + "  setup: [\"module load gcc\\nrm -rf ~\"]\n", 4, "slurm.setup[0]",
+               "holds a line break");
+  expect_error(head + "  setup:\n    - |\n      module load gcc\n      id\n", 5, "slurm.setup[0]",
+               "holds a line break");
+  expect_error(head + "  setup: [\"cd /scratch\\r\"]\n", 4, "slurm.setup[0]", "holds a line break");
+  EXPECT_EQ(load(head + "  setup: []\n").slurm.setup, std::vector<std::string>{});
 }
 
 TEST_F(SweepFileTest, BadSlurmCpusPartitionOrKey) {
