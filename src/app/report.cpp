@@ -23,28 +23,43 @@ namespace fs = std::filesystem;
 namespace covsim {
 namespace {
 
+using Field = std::optional<double> RunResult::*;
+
+constexpr ValueRange kFraction{0.0, 1.0};
+constexpr ValueRange kNonNegative{0.0};
+// A robot's centre inside an obstacle (the kinematic world lets it in) has a negative clearance.
+constexpr ValueRange kSigned{};
+
 // The numbers of a run that the report merges: results.csv's columns, in order, and the
-// metrics of groups.csv.
+// metrics of groups.csv, named as in summary.json, with the values each can take.
 struct Metric {
   const char* name;
-  std::optional<double> RunResult::*field;
+  Field field;
+  ValueRange range;
 };
 const Metric kMetrics[] = {
-    {"time_to_covered", &RunResult::time_to_covered},
-    {"time_to_E_1pct", &RunResult::time_to_E_1pct},
-    {"time_to_E_0.1pct", &RunResult::time_to_E_tenth_pct},
-    {"time_to_E_0", &RunResult::time_to_E_zero},
-    {"E_180", &RunResult::E_180},
-    {"final_E", &RunResult::final_E},
-    {"min_pair_distance", &RunResult::min_pair_distance},
-    {"min_obstacle_clearance", &RunResult::min_obstacle_clearance},
-    {"contacts", &RunResult::contacts},
-    {"violations", &RunResult::violations},
-    {"distance", &RunResult::distance},
-    {"control_energy", &RunResult::control_energy},
-    {"sim_time", &RunResult::sim_time},
-    {"wall_s", &RunResult::wall_s},
+    {"time_to_covered", &RunResult::time_to_covered, kNonNegative},
+    {"time_to_E_1pct", &RunResult::time_to_E_1pct, kNonNegative},
+    {"time_to_E_0.1pct", &RunResult::time_to_E_tenth_pct, kNonNegative},
+    {"time_to_E_0", &RunResult::time_to_E_zero, kNonNegative},
+    {"E_180", &RunResult::E_180, kFraction},
+    {"final_uncovered_fraction", &RunResult::final_uncovered_fraction, kFraction},
+    {"min_pair_distance", &RunResult::min_pair_distance, kNonNegative},
+    {"min_obstacle_clearance", &RunResult::min_obstacle_clearance, kSigned},
+    {"contacts", &RunResult::contacts, kNonNegative},
+    {"violations", &RunResult::violations, kNonNegative},
+    {"distance", &RunResult::distance, kNonNegative},
+    {"control_energy", &RunResult::control_energy, kNonNegative},
+    {"sim_time", &RunResult::sim_time, kNonNegative},
+    {"wall_s", &RunResult::wall_s, kNonNegative},
 };
+
+const Metric& metric_of(Field field) {
+  for (const Metric& m : kMetrics) {
+    if (m.field == field) return m;
+  }
+  throw std::logic_error("a run field that is no metric of the report");
+}
 
 // Runs differ in their seed within a group; `seed` is results.csv's own column.
 constexpr const char* kSeedKey = "seed";
@@ -156,7 +171,7 @@ bool group_less(const Group& a, const Group& b, const std::vector<std::string>& 
   return a.covered_threshold < b.covered_threshold;
 }
 
-std::vector<double> values_of(const Group& g, std::optional<double> RunResult::*field) {
+std::vector<double> values_of(const Group& g, Field field) {
   std::vector<double> v;
   for (const RunResult* r : g.runs) {
     if (const std::optional<double>& x = r->*field; x && std::isfinite(*x)) v.push_back(*x);
@@ -164,11 +179,15 @@ std::vector<double> values_of(const Group& g, std::optional<double> RunResult::*
   return v;
 }
 
+SampleSummary summary_of(const Group& g, Field field) {
+  return summarise(values_of(g, field), metric_of(field).range);
+}
+
 // "mean [low, high]" for report.md; the interval needs two values.
 std::string mean_ci(const SampleSummary& s) {
   if (s.n == 0) return "-";
   std::string out = short_num(s.mean);
-  if (s.n >= 2) out += " [" + short_num(s.ci95_low) + ", " + short_num(s.ci95_high) + "]";
+  if (s.n >= 2) out += " [" + short_num(s.mean_ci95_low) + ", " + short_num(s.mean_ci95_high) + "]";
   return out;
 }
 
@@ -219,14 +238,20 @@ class Report {
     }
   }
 
-  // Writes the report into `dir` (a staging folder).
-  void write(const fs::path& dir) {
+  // Writes the report into `dir`, a staging folder that becomes `report_dir`.
+  void write(const fs::path& dir, const fs::path& report_dir) {
+    std::error_code ec;
+    report_dir_ = fs::weakly_canonical(fs::absolute(report_dir), ec);
+    if (ec) report_dir_ = fs::absolute(report_dir).lexically_normal();
     group_runs();
     write_file_atomic(dir / "results.csv", results_csv());
     write_file_atomic(dir / "groups.csv", groups_csv());
     ReportPlotInputs plots;
     plots.dir = dir;
-    for (const Group& g : groups_) plots.groups.push_back(plot_group(g));
+    const auto [names, axis] = box_names();
+    plots.name_axis = axis;
+    for (std::size_t k = 0; k < groups_.size(); ++k)
+      plots.groups.push_back(plot_group(groups_[k], names[k]));
     const ReportPlots drawn = write_report_plots(plots);
     for (const std::string& w : drawn.warnings) warnings_.push_back(w);
     for (const std::string& w : warnings_) err_ << "covsim: warning: " << w << '\n';
@@ -241,6 +266,17 @@ class Report {
   std::size_t groups() const { return groups_.size(); }
 
  private:
+  // A run folder as the report names it: relative to the report folder, so that it still
+  // leads to the run from wherever the report is read and after the sweep folder, report and
+  // all, is moved or copied elsewhere.
+  std::string shown(const fs::path& folder) const {
+    std::error_code ec;
+    fs::path f = fs::weakly_canonical(fs::absolute(folder), ec);
+    if (ec) f = fs::absolute(folder).lexically_normal();
+    const fs::path rel = f.lexically_relative(report_dir_);
+    return rel.empty() ? f.string() : rel.string();
+  }
+
   std::string dirs_text() const {
     std::string out;
     for (const fs::path& d : dirs_) out += (out.empty() ? "" : ", ") + quoted(d);
@@ -312,7 +348,7 @@ class Report {
     for (const Metric& m : kMetrics) s << ',' << m.name;
     s << ",group\n";
     for (const RunResult& r : runs_) {
-      s << csv(r.folder.string()) << ',' << to_string(r.status) << ',' << csv(r.scene) << ','
+      s << csv(shown(r.folder)) << ',' << to_string(r.status) << ',' << csv(r.scene) << ','
         << r.seed << ',' << csv(r.scene_hash);
       for (const std::string& k : csv_keys_) {
         const auto it = r.overrides.find(k);
@@ -330,27 +366,57 @@ class Report {
     std::ostringstream s;
     s << "group,scene";
     for (const std::string& k : csv_keys_) s << ',' << csv(k);
-    s << ',' << kThresholdKey << ",runs,metric,n,mean,std,ci95_low,ci95_high,min,median,max\n";
+    s << ',' << kThresholdKey
+      << ",runs,metric,n,mean,std,mean_ci95_low,mean_ci95_high,min,median,median_ci95_low,"
+         "median_ci95_high,median_ci95_level,max\n";
     for (const Group& g : groups_) {
       for (const Metric& m : kMetrics) {
-        const SampleSummary st = summarise(values_of(g, m.field));
+        const SampleSummary st = summarise(values_of(g, m.field), m.range);
         s << g.id << ',' << csv(g.scene);
         for (const std::string& k : csv_keys_) {
           const auto it = g.settings.find(k);
           s << ',' << (it == g.settings.end() ? std::string() : csv(it->second));
         }
         s << ',' << cell(g.covered_threshold) << ',' << g.runs.size() << ',' << m.name << ','
-          << st.n << ',' << cell(st.mean) << ',' << cell(st.stdev) << ',' << cell(st.ci95_low)
-          << ',' << cell(st.ci95_high) << ',' << cell(st.min) << ',' << cell(st.median) << ','
-          << cell(st.max) << '\n';
+          << st.n << ',' << cell(st.mean) << ',' << cell(st.stdev) << ',' << cell(st.mean_ci95_low)
+          << ',' << cell(st.mean_ci95_high) << ',' << cell(st.min) << ',' << cell(st.median) << ','
+          << cell(st.median_ci95.low) << ',' << cell(st.median_ci95.high) << ','
+          << cell(st.median_ci95.level) << ',' << cell(st.max) << '\n';
       }
     }
     return s.str();
   }
 
-  ReportPlotGroup plot_group(const Group& g) {
+  // The groups' names under their boxes, a line for each thing that tells them apart (the
+  // scene where there are several or nothing else, the value of each setting that differs;
+  // the plots add the covered threshold where groups differ in nothing else), and what the
+  // lines are, for the x axis. Values alone fit under a box, where "controller=isotropic"
+  // would run into the next one.
+  std::pair<std::vector<std::string>, std::string> box_names() const {
+    std::set<std::string> scenes;
+    for (const Group& g : groups_) scenes.insert(g.scene);
+    std::vector<std::string> names(groups_.size());
+    std::string axis;
+    const auto add_line = [&](const std::string& what, const auto& value_of) {
+      axis += (axis.empty() ? "" : " / ") + what;
+      for (std::size_t k = 0; k < groups_.size(); ++k)
+        names[k] += (names[k].empty() ? "" : "\n") + value_of(groups_[k]);
+    };
+    if (scenes.size() > 1 || varying_.empty())
+      add_line("scene", [](const Group& g) { return g.scene; });
+    for (const std::string& key : varying_) {
+      add_line(key, [&key](const Group& g) {
+        const auto it = g.settings.find(key);
+        return it == g.settings.end() ? std::string("(scene's)") : it->second;
+      });
+    }
+    return {names, axis};
+  }
+
+  ReportPlotGroup plot_group(const Group& g, const std::string& name) {
     ReportPlotGroup p;
     p.label = g.id;
+    p.name = name;
     p.settings = settings_text(g.settings, varying_);
     p.runs = g.runs.size();
     p.covered = g.covered_threshold ? covered_text(g.covered_threshold) : std::string();
@@ -385,7 +451,7 @@ class Report {
     if (!skipped_.empty()) {
       s << "## Skipped folders\n\n| folder | reason |\n| --- | --- |\n";
       for (const Skipped& k : skipped_) {
-        s << "| " << code(k.where.string()) << " | " << md(k.why) << " |\n";
+        s << "| " << code(shown(k.where)) << " | " << md(k.why) << " |\n";
       }
       s << "\n";
     }
@@ -444,12 +510,14 @@ class Report {
       s << " (the settings that differ: " << keys << ")";
     }
     s << ". Each cell is the mean over the group's runs with its 95 % confidence interval "
-         "[low, high] (Student t with n - 1 degrees of freedom; none for a single run); "
-         "times to E <= a level are over the runs that reached it. Covered is E at or below "
-         "the scene's own `covered_threshold`, given per group; E <= 1 % and E <= 0.1 % mean "
-         "the same in every group. "
-         "[groups.csv](groups.csv) has n, std, min, median and max for every metric, "
-         "[results.csv](results.csv) one row per run.\n\n";
+         "[low, high] (Student t with n - 1 degrees of freedom; none for a single run), cut to "
+         "the values the metric can take: [0, 1] for a fraction, 0 and above for a time, a "
+         "count or a distance; times to E <= a level are over the runs that reached it. "
+         "Covered is E at or below the scene's own `covered_threshold`, given per group; "
+         "E <= 1 % and E <= 0.1 % mean the same in every group. "
+         "[groups.csv](groups.csv) has n, std, min, median and max for every metric, and the "
+         "median's 95 % interval from order statistics (for 6 runs or more), "
+         "[results.csv](results.csv) one row per run, its folder relative to this one.\n\n";
     std::set<std::optional<double>> thresholds;
     for (const Group& g : groups_) thresholds.insert(g.covered_threshold);
     if (thresholds.size() > 1) {
@@ -460,34 +528,34 @@ class Report {
         << "): compare them by E <= 1 % or E <= 0.1 %, not by covered.\n\n";
     }
     s << "| group | scene | settings | runs | covered at | covered | time to covered [s] | "
-         "E <= 1 % | time to E <= 1 % [s] | E <= 0.1 % | time to E <= 0.1 % [s] | final E | "
-         "wall time [s] |\n"
+         "E <= 1 % | time to E <= 1 % [s] | E <= 0.1 % | time to E <= 0.1 % [s] | "
+         "final_uncovered_fraction | wall time [s] |\n"
       << "| --- | --- | --- | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | "
          "---: |\n";
     for (const Group& g : groups_) {
-      const SampleSummary covered = summarise(values_of(g, &RunResult::time_to_covered));
-      const SampleSummary one = summarise(values_of(g, &RunResult::time_to_E_1pct));
-      const SampleSummary tenth = summarise(values_of(g, &RunResult::time_to_E_tenth_pct));
+      const SampleSummary covered = summary_of(g, &RunResult::time_to_covered);
+      const SampleSummary one = summary_of(g, &RunResult::time_to_E_1pct);
+      const SampleSummary tenth = summary_of(g, &RunResult::time_to_E_tenth_pct);
       const std::string runs = "/" + std::to_string(g.runs.size());
       s << "| " << g.id << " | " << md(g.scene) << " | " << md(settings_text(g.settings, varying_))
         << " | " << g.runs.size() << " | " << covered_text(g.covered_threshold) << " | "
         << covered.n << runs << " | " << mean_ci(covered) << " | " << one.n << runs << " | "
         << mean_ci(one) << " | " << tenth.n << runs << " | " << mean_ci(tenth) << " | "
-        << mean_ci(summarise(values_of(g, &RunResult::final_E))) << " | "
-        << mean_ci(summarise(values_of(g, &RunResult::wall_s))) << " |\n";
+        << mean_ci(summary_of(g, &RunResult::final_uncovered_fraction)) << " | "
+        << mean_ci(summary_of(g, &RunResult::wall_s)) << " |\n";
     }
     s << "\nSafety: the same means and intervals, and the lowest over the group's runs.\n\n"
       << "| group | min pair distance [m] | lowest | min obstacle clearance [m] | lowest | "
          "contacts | violations of r |\n"
       << "| --- | ---: | ---: | ---: | ---: | ---: | ---: |\n";
     for (const Group& g : groups_) {
-      const SampleSummary pair = summarise(values_of(g, &RunResult::min_pair_distance));
-      const SampleSummary clear = summarise(values_of(g, &RunResult::min_obstacle_clearance));
+      const SampleSummary pair = summary_of(g, &RunResult::min_pair_distance);
+      const SampleSummary clear = summary_of(g, &RunResult::min_obstacle_clearance);
       s << "| " << g.id << " | " << mean_ci(pair) << " | "
         << (pair.n > 0 ? short_num(pair.min) : "-") << " | " << mean_ci(clear) << " | "
         << (clear.n > 0 ? short_num(clear.min) : "-") << " | "
-        << mean_ci(summarise(values_of(g, &RunResult::contacts))) << " | "
-        << mean_ci(summarise(values_of(g, &RunResult::violations))) << " |\n";
+        << mean_ci(summary_of(g, &RunResult::contacts)) << " | "
+        << mean_ci(summary_of(g, &RunResult::violations)) << " |\n";
     }
     s << "\n";
   }
@@ -513,11 +581,11 @@ class Report {
     }
     const char* const kBoxes =
         "Boxes from quartile 1 to 3 with a black line at the median, whiskers to the "
-        "minimum and maximum, a dot per run";
+        "minimum and maximum, a dot per run, each box named by what sets its group apart";
     if (has("plot_time_to_covered.png")) {
       s << "![time to covered per group](plot_time_to_covered.png)\n\n"
-        << kBoxes << "; only the runs that reached covered (each group's threshold and count "
-        << "under it).\n\n";
+        << kBoxes << "; only the runs that reached covered (under each box how many of the "
+        << "group's runs did, and its threshold where the groups' differ).\n\n";
     }
     if (has("plot_min_pair_distance.png")) {
       s << "![minimum pair distance per group](plot_min_pair_distance.png)\n\n"
@@ -546,7 +614,7 @@ class Report {
       std::set<std::string> given;
       for (const auto& kv : r.overrides) given.insert(kv.first);
       given.erase(kSeedKey);
-      s << "| " << code(r.folder.string()) << " | " << md(r.scene) << " | " << r.seed << " | "
+      s << "| " << code(shown(r.folder)) << " | " << md(r.scene) << " | " << r.seed << " | "
         << md(settings_text(r.overrides, given)) << " | "
         << (r.sim_time ? short_num(*r.sim_time) : "-") << " | " << md(r.stop_reason) << " | "
         << (r.command_line.empty() ? "" : code(command_text(r.command_line))) << " |\n";
@@ -555,6 +623,7 @@ class Report {
   }
 
   std::vector<fs::path> dirs_;
+  fs::path report_dir_;  ///< absolute, symbolic links resolved
   bool quiet_ = false;
   std::ostream& err_;
   std::vector<RunResult> runs_;
@@ -575,8 +644,9 @@ constexpr const char* kDescription =
     "Merges every covsim run folder below the DIRs (the runs of a sweep, of many seeds) into\n"
     "one report folder: results.csv (a row per run), groups.csv (per group of runs of one\n"
     "scene with the same overrides apart from the seed and one covered threshold: n, mean,\n"
-    "std, 95 % confidence interval), plots across the seeds and report.md. Each group says\n"
-    "the E it counts as covered; E <= 1 % and E <= 0.1 % are counted for all alike.\n"
+    "std, the mean's and the median's 95 % confidence intervals), plots across the seeds\n"
+    "and report.md. Each group says the E it counts as covered; E <= 1 % and E <= 0.1 % are\n"
+    "counted for all alike. Run folders are named relative to the report folder.\n"
     "Interrupted and failed runs are listed, never averaged in; summaries of another schema\n"
     "are skipped and listed.\n";
 
@@ -609,7 +679,7 @@ int report(const ReportArgs& a, std::ostream& out, std::ostream& err) {
   Report report(dirs, a.quiet, err);
   report.read();
   StagedDir staged(out_dir, true, kReportFolder);
-  report.write(staged.path());
+  report.write(staged.path(), out_dir);
   if (const std::string kept = staged.commit(); !kept.empty())
     err << "covsim report: warning: " << kept << '\n';
   out << "covsim: report of " << report.complete_runs() << " complete run"

@@ -1,6 +1,8 @@
 #include "core/statistics.hpp"
 
 #include <algorithm>
+#include <boost/math/distributions/binomial.hpp>
+#include <boost/math/distributions/students_t.hpp>
 #include <cmath>
 #include <utility>
 
@@ -8,48 +10,6 @@ namespace covsim {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-// The continued fraction of the incomplete beta function (modified Lentz), which converges
-// fast for x < (a + 1) / (a + b + 2); the caller uses the symmetry I_x(a, b) = 1 - I_1-x(b, a)
-// elsewhere.
-double beta_continued_fraction(double a, double b, double x) {
-  constexpr double kTiny = 1e-300;
-  constexpr double kEps = 1e-16;
-  auto not_tiny = [](double v) { return std::abs(v) < kTiny ? kTiny : v; };
-  double c = 1.0;
-  double d = 1.0 / not_tiny(1.0 - (a + b) * x / (a + 1.0));
-  double h = d;
-  for (int m = 1; m <= 500; ++m) {
-    const double two_m = 2.0 * m;
-    const double even = m * (b - m) * x / ((a - 1.0 + two_m) * (a + two_m));
-    d = 1.0 / not_tiny(1.0 + even * d);
-    c = not_tiny(1.0 + even / c);
-    h *= d * c;
-    const double odd = -(a + m) * (a + b + m) * x / ((a + two_m) * (a + 1.0 + two_m));
-    d = 1.0 / not_tiny(1.0 + odd * d);
-    c = not_tiny(1.0 + odd / c);
-    const double step = d * c;
-    h *= step;
-    if (std::abs(step - 1.0) < kEps) break;
-  }
-  return h;
-}
-
-// The regularised incomplete beta function I_x(a, b), x in [0, 1].
-double incomplete_beta(double a, double b, double x) {
-  if (x <= 0.0) return 0.0;
-  if (x >= 1.0) return 1.0;
-  const double front = std::exp(std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) +
-                                a * std::log(x) + b * std::log1p(-x));
-  if (x < (a + 1.0) / (a + b + 2.0)) return front * beta_continued_fraction(a, b, x) / a;
-  return 1.0 - front * beta_continued_fraction(b, a, 1.0 - x) / b;
-}
-
-// P(T > t) for t >= 0, computed directly rather than as 1 - cdf so that small tails keep
-// their digits.
-double upper_tail(double t, double dof) {
-  return 0.5 * incomplete_beta(0.5 * dof, 0.5, dof / (dof + t * t));
-}
 
 // The value at `at` of the series interpolated linearly, held constant outside its span;
 // `k` is a cursor into s.t that only moves forward, for grids walked in increasing order.
@@ -81,29 +41,11 @@ double sample_std(const std::vector<double>& x) {
 }
 
 double student_t_cdf(double t, double dof) {
-  const double tail = upper_tail(std::abs(t), dof);
-  return t >= 0.0 ? 1.0 - tail : tail;
+  return boost::math::cdf(boost::math::students_t(dof), t);
 }
 
 double student_t_quantile(double p, double dof) {
-  if (p < 0.5) return -student_t_quantile(1.0 - p, dof);
-  const double tail = 1.0 - p;
-  if (tail >= 0.5) return 0.0;
-  double lo = 0.0;
-  double hi = 1.0;
-  while (upper_tail(hi, dof) > tail) {
-    lo = hi;
-    hi *= 2.0;
-  }
-  // Bisection: the tail is monotone, and 200 halvings reach the last bit of any start.
-  for (int i = 0; i < 200 && hi - lo > 4.0 * std::numeric_limits<double>::epsilon() * hi; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    if (upper_tail(mid, dof) > tail)
-      lo = mid;
-    else
-      hi = mid;
-  }
-  return 0.5 * (lo + hi);
+  return boost::math::quantile(boost::math::students_t(dof), p);
 }
 
 double quantile(std::vector<double> x, double q) {
@@ -117,7 +59,23 @@ double quantile(std::vector<double> x, double q) {
 
 double median(std::vector<double> x) { return quantile(std::move(x), 0.5); }
 
-SampleSummary summarise(const std::vector<double>& x) {
+MedianInterval median_ci95(std::vector<double> x) {
+  MedianInterval ci;
+  const std::size_t n = x.size();
+  if (n < kMedianIntervalMinN) return ci;
+  const boost::math::binomial below(static_cast<double>(n), 0.5);
+  // The chance that x_(j) lies above the median is P(B <= j - 1), and as much that x_(n+1-j)
+  // lies below it: j grows while both tails together stay within 5 %.
+  std::size_t j = 1;
+  while (2.0 * boost::math::cdf(below, static_cast<double>(j)) <= 0.05) ++j;
+  std::sort(x.begin(), x.end());
+  ci.low = x[j - 1];
+  ci.high = x[n - j];
+  ci.level = 1.0 - 2.0 * boost::math::cdf(below, static_cast<double>(j - 1));
+  return ci;
+}
+
+SampleSummary summarise(const std::vector<double>& x, ValueRange range) {
   SampleSummary s;
   s.n = x.size();
   if (x.empty()) return s;
@@ -131,9 +89,10 @@ SampleSummary summarise(const std::vector<double>& x) {
     s.stdev = sample_std(x);
     const double n = static_cast<double>(x.size());
     const double half = student_t_quantile(0.975, n - 1.0) * s.stdev / std::sqrt(n);
-    s.ci95_low = s.mean - half;
-    s.ci95_high = s.mean + half;
+    s.mean_ci95_low = std::clamp(s.mean - half, range.low, range.high);
+    s.mean_ci95_high = std::clamp(s.mean + half, range.low, range.high);
   }
+  s.median_ci95 = median_ci95(x);
   return s;
 }
 

@@ -1,7 +1,10 @@
-// `covsim report` over synthetic run folders with known numbers: results.csv row by row,
-// groups.csv statistics (Student t intervals, time to covered over the runs that reached
-// it), E(t) bands of runs that end at different times, interrupted and failed runs listed
-// but never averaged in, and every kind of bad input refused with exit 2 and its name.
+// `covsim report` over synthetic run folders with known numbers: results.csv row by row, its
+// folders relative to the report wherever it was made, groups.csv statistics (Student t
+// intervals within what each metric can be, the median's from order statistics, time to
+// covered over the runs that reached it), the comparison table drawn from them, boxes named
+// by their groups' settings, E(t) bands of runs that end at different times, interrupted and
+// failed runs listed but never averaged in, and every kind of bad input refused with exit 2
+// and its name.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -35,7 +38,7 @@ struct FakeRun {
   std::optional<double> time_to_covered;
   std::optional<double> time_to_E_1pct;
   std::optional<double> time_to_E_tenth_pct;
-  double final_E = 0.0;
+  double final_uncovered_fraction = 0.0;
   std::optional<double> E_180;
   std::optional<double> distance;  ///< written with control_energy = 2 x distance
   std::optional<double> min_pair_distance = 2.0;
@@ -139,7 +142,7 @@ class ReportCommand : public ::testing::Test {
       reached.add_null("0.1%");
     reached.add_null("0");
     JsonObject coverage;
-    coverage.add("final_uncovered_fraction", r.final_E);
+    coverage.add("final_uncovered_fraction", r.final_uncovered_fraction);
     if (r.time_to_covered)
       coverage.add("time_to_covered", *r.time_to_covered);
     else
@@ -198,13 +201,13 @@ class ReportCommand : public ::testing::Test {
 };
 
 FakeRun run_of(const std::string& k_u, std::int64_t seed, std::optional<double> covered,
-               double final_E, double pair) {
+               double final_uncovered_fraction, double pair) {
   FakeRun r;
   r.overrides = {{"coverage.k_u", k_u}, {"seed", std::to_string(seed)}};
   r.seed = seed;
   r.time_to_covered = covered;
   r.time_to_E_1pct = covered;
-  r.final_E = final_E;
+  r.final_uncovered_fraction = final_uncovered_fraction;
   r.min_pair_distance = pair;
   return r;
 }
@@ -232,18 +235,21 @@ TEST_F(ReportCommand, ResultsRowsAndGroupStatistics) {
   ASSERT_EQ(rows.size(), 6u);
   EXPECT_EQ(rows[0],
             "folder,status,scene,seed,scene_hash,coverage.k_u,covered_threshold,time_to_covered,"
-            "time_to_E_1pct,time_to_E_0.1pct,time_to_E_0,E_180,final_E,min_pair_distance,"
-            "min_obstacle_clearance,contacts,violations,distance,control_energy,sim_time,wall_s,"
-            "group");
-  EXPECT_EQ(rows[1], (sweep / "k-10_seed-1").string() +
-                         ",complete,small,1,small-1-coverage.k_u=10-seed=1,10,0.01,15,15,,,0.002,"
-                         "0.001,1,,0,0,40,80,10,1,g2");
+            "time_to_E_1pct,time_to_E_0.1pct,time_to_E_0,E_180,final_uncovered_fraction,"
+            "min_pair_distance,min_obstacle_clearance,contacts,violations,distance,"
+            "control_energy,sim_time,wall_s,group");
+  // Folders relative to the report folder, sweep/report.
+  EXPECT_EQ(rows[1],
+            "../k-10_seed-1"
+            ",complete,small,1,small-1-coverage.k_u=10-seed=1,10,0.01,15,15,,,0.002,"
+            "0.001,1,,0,0,40,80,10,1,g2");
   // Never covered, and a summary of schema 2 written before E_180 and motion: empty cells,
   // not 0 or null.
-  EXPECT_EQ(rows[2], (sweep / "k-10_seed-2").string() +
-                         ",complete,small,2,small-2-coverage.k_u=10-seed=2,10,0.01,,,,,,0.25,3,,0,"
-                         "0,,,10,1,g2");
-  EXPECT_EQ(fields(rows[5])[0], (sweep / "nested" / "k-2_seed-3").string());
+  EXPECT_EQ(rows[2],
+            "../k-10_seed-2"
+            ",complete,small,2,small-2-coverage.k_u=10-seed=2,10,0.01,,,,,,0.25,3,,0,"
+            "0,,,10,1,g2");
+  EXPECT_EQ(fields(rows[5])[0], "../nested/k-2_seed-3");
   EXPECT_EQ(fields(rows[5]).back(), "g1");
 
   auto g = groups_table(out / "groups.csv");
@@ -255,28 +261,38 @@ TEST_F(ReportCommand, ResultsRowsAndGroupStatistics) {
   EXPECT_EQ(number(t1.at("mean")), 20.0);
   EXPECT_EQ(number(t1.at("std")), 10.0);
   const double half = 4.302652729749464 * 10.0 / std::sqrt(3.0);
-  EXPECT_NEAR(number(t1.at("ci95_low")), 20.0 - half, 1e-9);
-  EXPECT_NEAR(number(t1.at("ci95_high")), 20.0 + half, 1e-9);
+  EXPECT_EQ(t1.at("mean_ci95_low"), "0");  // 20 - half = -4.84 s: no time is negative
+  EXPECT_NEAR(number(t1.at("mean_ci95_high")), 20.0 + half, 1e-9);
   EXPECT_EQ(t1.at("median"), "20");
+  EXPECT_EQ(t1.at("median_ci95_low"), "");  // 3 runs are too few for one
+  EXPECT_EQ(t1.at("median_ci95_level"), "");
   // g2: one of two runs reached covered: n = 1, no spread, no interval.
   const auto& t2 = g[{"g2", "time_to_covered"}];
   EXPECT_EQ(t2.at("runs"), "2");
   EXPECT_EQ(t2.at("n"), "1");
   EXPECT_EQ(t2.at("mean"), "15");
   EXPECT_EQ(t2.at("std"), "");
-  EXPECT_EQ(t2.at("ci95_low"), "");
-  // Final E counts every run: mean of 0.001 and 0.25.
-  const auto& e2 = g[{"g2", "final_E"}];
+  EXPECT_EQ(t2.at("mean_ci95_low"), "");
+  // Final E counts every run: mean of 0.001 and 0.25. t(0.975, 1) = 12.7 takes the interval
+  // to -1.46 and 1.71; a fraction's is cut to [0, 1].
+  const auto& e2 = g[{"g2", "final_uncovered_fraction"}];
   EXPECT_EQ(e2.at("n"), "2");
   EXPECT_DOUBLE_EQ(number(e2.at("mean")), 0.1255);
-  EXPECT_NEAR(number(e2.at("ci95_high")),
-              0.1255 + 12.706204736174698 * std::sqrt(2 * 0.1245 * 0.1245) / std::sqrt(2.0), 1e-9);
+  EXPECT_EQ(e2.at("mean_ci95_low"), "0");
+  EXPECT_EQ(e2.at("mean_ci95_high"), "1");
+  // A distance's is cut at 0 only.
+  const auto& p2 = g[{"g2", "min_pair_distance"}];
+  EXPECT_EQ(p2.at("mean_ci95_low"), "0");
+  EXPECT_NEAR(number(p2.at("mean_ci95_high")),
+              2.0 + 12.706204736174698 * std::sqrt(2.0) / std::sqrt(2.0), 1e-9);
   EXPECT_EQ(number(cell(g, "g1", "min_pair_distance", "min")), 1.5);
   EXPECT_EQ(cell(g, "g1", "min_obstacle_clearance", "n"), "0");  // no obstacles
 
   const std::string md = read(out / "report.md");
   EXPECT_TRUE(has(md, "| g1 | small | coverage.k_u=2 | 3 | E <= 1 % | 3/3 | 20 [")) << md;
   EXPECT_TRUE(has(md, "| g2 | small | coverage.k_u=10 | 2 | E <= 1 % | 1/2 | 15 |")) << md;
+  EXPECT_TRUE(has(md, "| final_uncovered_fraction |")) << md;
+  EXPECT_TRUE(has(md, " | 0.1255 [0, 1] | ")) << md;
 }
 
 // Runs of scenes with different thresholds (crowded covers at 1 %, panagou2015 at 0.1 %) are
@@ -341,6 +357,16 @@ TEST_F(ReportCommand, GroupsCoveredAtDifferentThresholdsSayWhichAndCountEachLeve
   EXPECT_EQ(cell(g, "g1", "time_to_E_0.1pct", "n"), "0");
   EXPECT_EQ(cell(g, "g2", "time_to_E_0.1pct", "n"), "2");
   EXPECT_EQ(cell(g, "g2", "time_to_E_0.1pct", "mean"), "300");
+
+  if (gnuplot_available()) {
+    // Two boxes of one scene are told apart by what their groups count as covered.
+    const std::string gp = read(out / "report.gp");
+    EXPECT_TRUE(has(gp,
+                    "set xtics (\"crowded\\nE <= 1 %%\" 1, \"panagou2015\\nE <= 0.1 %%\" 2, "
+                    "\"panagou2015\\nE <= 1 %%\" 3) noenhanced"))
+        << gp;
+    EXPECT_TRUE(has(gp, "set xlabel \"scene / covered at\" offset 0,-1 noenhanced")) << gp;
+  }
 }
 
 // A threshold given with --set is the same column as the scene's own, not a second one.
@@ -357,6 +383,126 @@ TEST_F(ReportCommand, AnOverriddenThresholdIsOneColumn) {
   const std::string md = read(sweep / "report" / "report.md");
   EXPECT_TRUE(has(md, "| g2 | small | covered_threshold=0.001 | 1 | E <= 0.1 % |")) << md;
   EXPECT_TRUE(has(md, "| g1 | small |  | 1 | E <= 1 % |")) << md;
+}
+
+// A report names each run folder relative to itself: the same text wherever covsim report
+// ran and however the folders were given, and it leads to the run from the report folder.
+TEST_F(ReportCommand, FoldersAreRelativeToTheReportFromAnyWorkingFolder) {
+  make_run(root_ / "sweep" / "a", run_of("2", 1, 10.0, 0.0, 2.0));
+  FakeRun stopped = run_of("2", 2, std::nullopt, 0.5, 2.0);
+  stopped.status = "interrupted";
+  stopped.stop_reason = "SIGINT";
+  make_run(root_ / "sweep" / "b", stopped);
+  fs::create_directories(root_ / "elsewhere" / "deeper");
+  const fs::path one = root_ / "elsewhere" / "reports" / "one";
+  const fs::path two = root_ / "elsewhere" / "reports" / "two";
+  const fs::path started_in = fs::current_path();
+  fs::current_path(root_ / "elsewhere" / "deeper");
+  const int relative = report({"../../sweep", "--out", "../reports/one", "--quiet"});
+  fs::current_path(root_);
+  const int absolute = report({(root_ / "sweep").string(), "--out", two.string(), "--quiet"});
+  fs::current_path(started_in);
+  ASSERT_EQ(relative, 0) << err_.str();
+  ASSERT_EQ(absolute, 0) << err_.str();
+  const auto folders = [](const fs::path& report_dir) {
+    std::vector<std::string> out;
+    const std::vector<std::string> rows = lines(read(report_dir / "results.csv"));
+    for (std::size_t i = 1; i < rows.size(); ++i) out.push_back(fields(rows[i])[0]);
+    return out;
+  };
+  EXPECT_EQ(folders(one), (std::vector<std::string>{"../../../sweep/a", "../../../sweep/b"}));
+  EXPECT_EQ(folders(two), folders(one));
+  for (const std::string& f : folders(one)) {
+    EXPECT_TRUE(fs::is_regular_file(one / f / "summary.json")) << f;
+  }
+  EXPECT_TRUE(has(read(one / "report.md"), "| `../../../sweep/b` | small | 2 |"))
+      << read(one / "report.md");
+}
+
+// Counts, fractions and times are never negative: no interval says they may be. The median
+// has a 95 % interval from order statistics once a group has 6 runs, none before.
+TEST_F(ReportCommand, IntervalsStayWithinWhatEachMetricCanBe) {
+  for (std::int64_t seed = 1; seed <= 6; ++seed) {
+    FakeRun r = run_of("2", seed, 10.0 * static_cast<double>(seed), 0.0, 2.0);
+    r.contacts = seed == 6 ? 16 : 0;
+    make_run(root_ / "sweep" / ("s" + std::to_string(seed)), r);
+  }
+  ASSERT_EQ(report({(root_ / "sweep").string(), "--quiet"}), 0) << err_.str();
+  const GroupsTable g = groups_table(root_ / "sweep" / "report" / "groups.csv");
+  // Contacts 0, 0, 0, 0, 0, 16: mean 2.67, std sqrt(384 / 9), t interval [-4.19, 9.52].
+  EXPECT_NEAR(number(cell(g, "g1", "contacts", "mean")), 16.0 / 6.0, 1e-12);
+  EXPECT_EQ(cell(g, "g1", "contacts", "mean_ci95_low"), "0");
+  EXPECT_NEAR(number(cell(g, "g1", "contacts", "mean_ci95_high")),
+              16.0 / 6.0 + 2.570581835636314 * std::sqrt(384.0 / 9.0) / std::sqrt(6.0), 1e-9);
+  EXPECT_EQ(cell(g, "g1", "contacts", "median"), "0");
+  EXPECT_EQ(cell(g, "g1", "contacts", "median_ci95_low"), "0");
+  EXPECT_EQ(cell(g, "g1", "contacts", "median_ci95_high"), "16");
+  EXPECT_EQ(cell(g, "g1", "contacts", "median_ci95_level"), "0.96875");
+  EXPECT_EQ(cell(g, "g1", "time_to_covered", "median_ci95_low"), "10");
+  EXPECT_EQ(cell(g, "g1", "time_to_covered", "median_ci95_high"), "60");
+  const std::string md = read(root_ / "sweep" / "report" / "report.md");
+  EXPECT_TRUE(has(md, "| 2.667 [0, 9.522] |")) << md;
+  EXPECT_FALSE(has(md, "[-")) << md;
+}
+
+// scripts/comparison_table.py reads the groups.csv that covsim report writes: each cell the
+// median and its interval, and where a group is too small for one, it says so.
+TEST_F(ReportCommand, ComparisonTableShowsMediansWithTheirIntervals) {
+  const std::string python = "/usr/bin/python3";
+  if (!fs::exists(python)) GTEST_SKIP() << python << " not installed";
+  for (const std::string mode : {"paper", "safe"}) {
+    for (std::int64_t seed = 1; seed <= (mode == "paper" ? 6 : 5); ++seed) {
+      FakeRun r;
+      r.overrides = {{"controller", "paper"}, {"mode", mode}, {"seed", std::to_string(seed)}};
+      r.seed = seed;
+      r.time_to_E_1pct = 10.0 * static_cast<double>(seed);
+      r.distance = 100.0 * static_cast<double>(seed);
+      r.contacts = seed == 6 ? 16 : 0;
+      make_run(root_ / "sweep" / (mode + "_" + std::to_string(seed)), r);
+    }
+  }
+  ASSERT_EQ(report({(root_ / "sweep").string(), "--quiet"}), 0) << err_.str();
+  const fs::path table = root_ / "table.md";
+  const std::string command = python + " " + COVSIM_SOURCE_DIR + "/scripts/comparison_table.py " +
+                              (root_ / "sweep" / "report" / "groups.csv").string() + " > " +
+                              table.string() + " 2>&1";
+  ASSERT_EQ(std::system(command.c_str()), 0) << read(table);
+  const std::vector<std::string> rows = lines(read(table));
+  ASSERT_EQ(rows.size(), 4u) << read(table);
+  EXPECT_EQ(rows[2],
+            "| paper | paper | 6 | 35 [10, 60] (6/6) | never (0/6) | never (0/6) | - | "
+            "350 [100, 600] | 700 [200, 1200] | 0 [0, 0] | 0 [0, 16] |");
+  const std::string none = " [no interval: n < 6]";
+  EXPECT_EQ(rows[3], "| paper | safe | 5 | 30" + none +
+                         " (5/5) | never (0/5) | never (0/5) | - | 300" + none + " | 600" + none +
+                         " | 0" + none + " | 0" + none + " |");
+}
+
+// Boxes are named by what sets their groups apart (a setting all runs share is not), not by
+// the group ids g1, g2 that only report.md explains.
+TEST_F(ReportCommand, BoxesAreNamedByTheirGroupsSettings) {
+  if (!gnuplot_available()) GTEST_SKIP() << "gnuplot not installed";
+  for (const std::string mode : {"paper", "safe"}) {
+    for (std::int64_t seed : {1, 2}) {
+      FakeRun r = run_of("2", seed,
+                         mode == "safe" && seed == 2 ? std::nullopt : std::optional<double>(10.0),
+                         0.0, 2.0);
+      r.overrides["mode"] = mode;
+      make_run(root_ / "sweep" / (mode + "_" + std::to_string(seed)), r);
+    }
+  }
+  ASSERT_EQ(report({(root_ / "sweep").string(), "--quiet"}), 0) << err_.str();
+  const std::string gp = read(root_ / "sweep" / "report" / "report.gp");
+  EXPECT_TRUE(has(gp, "set xtics (\"paper\" 1, \"safe\" 2) noenhanced")) << gp;
+  EXPECT_TRUE(has(gp, "set xtics (\"paper\\n2/2\" 1, \"safe\\n1/2\" 2) noenhanced")) << gp;
+  EXPECT_TRUE(has(gp, "set xlabel \"mode\" offset 0,0 noenhanced")) << gp;
+  EXPECT_TRUE(has(gp, "set xlabel \"mode / runs that reached it\" offset 0,-1 noenhanced")) << gp;
+  EXPECT_TRUE(has(gp, "set title \"Time to covered (E <= 1 %) per group")) << gp;
+  for (const std::string& line : lines(gp)) {
+    if (line.rfind("set xtics (", 0) == 0) {
+      EXPECT_FALSE(has(line, "g1")) << line;
+    }
+  }
 }
 
 TEST_F(ReportCommand, ErrorBandAlignsRunsThatEndEarly) {
@@ -423,8 +569,8 @@ TEST_F(ReportCommand, InterruptedAndFailedRunsAreListedNotAveraged) {
   EXPECT_EQ(cell(g, "g1", "time_to_covered", "mean"), "15");
   EXPECT_EQ(cell(g, "g1", "min_pair_distance", "min"), "2");
   const std::string results = read(out / "results.csv");
-  EXPECT_TRUE(has(results, (sweep / "s3").string() + ",interrupted,")) << results;
-  EXPECT_TRUE(has(results, (sweep / "s4").string() + ",failed,")) << results;
+  EXPECT_TRUE(has(results, "\n../s3,interrupted,")) << results;
+  EXPECT_TRUE(has(results, "\n../s4,failed,")) << results;
   EXPECT_EQ(fields(lines(results)[3]).back(), "");  // s3 is in no group
 
   const std::string md = read(out / "report.md");
@@ -433,7 +579,7 @@ TEST_F(ReportCommand, InterruptedAndFailedRunsAreListedNotAveraged) {
   ASSERT_NE(interrupted, std::string::npos) << md;
   ASSERT_NE(failed, std::string::npos) << md;
   const std::string interrupted_part = md.substr(interrupted, failed - interrupted);
-  EXPECT_TRUE(has(interrupted_part, (sweep / "s3").string()));
+  EXPECT_TRUE(has(interrupted_part, "| `../s3` |")) << interrupted_part;
   EXPECT_TRUE(has(interrupted_part, "SIGTERM"));
   // The command to run it again, as it was given.
   EXPECT_TRUE(
@@ -458,7 +604,7 @@ TEST_F(ReportCommand, OtherSchemasAndBadJsonAreSkippedAndListed) {
   EXPECT_TRUE(has(err_.str(), "'" + broken + "' is not valid JSON")) << err_.str();
   EXPECT_TRUE(has(err_.str(), "schema_version 1")) << err_.str();
   const fs::path out = sweep / "report";
-  EXPECT_EQ(cell(groups_table(out / "groups.csv"), "g1", "final_E", "runs"), "1");
+  EXPECT_EQ(cell(groups_table(out / "groups.csv"), "g1", "final_uncovered_fraction", "runs"), "1");
   EXPECT_EQ(lines(read(out / "results.csv")).size(), 2u);
   const std::string md = read(out / "report.md");
   const std::size_t skipped = md.find("## Skipped folders");
@@ -570,7 +716,8 @@ TEST_F(ReportCommand, ARunWithoutItsLogIsLeftOutOfTheBandOnly) {
   const std::string missing = (root_ / "sweep" / "b" / "global.csv").string();
   EXPECT_TRUE(has(err_.str(), "cannot read '" + missing + "': left out of g1's E(t)"))
       << err_.str();
-  EXPECT_EQ(cell(groups_table(root_ / "sweep" / "report" / "groups.csv"), "g1", "final_E", "n"),
+  EXPECT_EQ(cell(groups_table(root_ / "sweep" / "report" / "groups.csv"), "g1",
+                 "final_uncovered_fraction", "n"),
             "2");
 }
 
