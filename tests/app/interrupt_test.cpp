@@ -510,13 +510,14 @@ TEST_F(RunBinaryTest, ASecondRunIntoTheSameFolderIsRefusedAtItsStart) {
   Child a(first, root_ / "first.log");
   ASSERT_TRUE(poll_until([&] { return !staging_of(out).empty(); }, 20)) << log("first.log");
   ASSERT_FALSE(fs::exists(out)) << "the first run ended before the second could start";
-  const auto start = Clock::now();
   std::vector<std::string> second(first.begin() + 1, first.end());
   second.push_back("--overwrite");
   const int status = run(second, "second.log");
-  const double took = std::chrono::duration<double>(Clock::now() - start).count();
   EXPECT_EQ(exit_code(status), 2) << log("second.log");
-  EXPECT_LT(took, 2.0);
+  // Refused at its start, not after waiting for the first to finish: the first is still
+  // writing (no wall-clock bound, which a loaded machine would break).
+  EXPECT_FALSE(fs::exists(out)) << "the second run waited for the first to end";
+  EXPECT_FALSE(staging_of(out).empty());
   EXPECT_NE(log("second.log").find("another covsim process"), std::string::npos)
       << log("second.log");
   const std::optional<int> done = a.wait(120);
