@@ -30,9 +30,10 @@ RenderScene render_scene(const Scene& scene, const std::vector<Pose>& poses,
 RenderOptions render_options(const Scene& s, std::optional<int> device) {
   RenderOptions o;
   o.device = device;
-  o.robot_mesh = load_mesh(s.robot_mesh);
+  o.robot_mesh = s.robot_mesh_data ? *s.robot_mesh_data : load_mesh(s.robot_mesh);
   o.robot_radius = s.profile.body_radius;
-  o.obstacle_mesh = load_mesh(s.render.obstacle_mesh);
+  o.obstacle_mesh =
+      s.obstacle_mesh_data ? *s.obstacle_mesh_data : load_mesh(s.render.obstacle_mesh);
   o.camera = s.render.camera;
   o.overview_width = s.render.overview_width;
   o.overview_height = s.render.overview_height;

@@ -29,8 +29,8 @@ std::unique_ptr<World> make_world(const Scene& s) {
           s.robots, s.profile.body_radius, s.obstacles,
           s.physics.walls ? std::optional<Domain>(s.domain) : std::nullopt);
     case WorldKind::bullet: {
-      RobotBody body{load_mesh(s.robot_mesh), s.profile.body_radius, s.profile.mass,
-                     s.robot_friction, std::nullopt};
+      RobotBody body{s.robot_mesh_data ? *s.robot_mesh_data : load_mesh(s.robot_mesh),
+                     s.profile.body_radius, s.profile.mass, s.robot_friction, std::nullopt};
       if (!s.profile.ideal) {
         RobotDrive drive;
         // The motors' peak force serves braking as well as speeding up: the larger limit.

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -12,6 +13,7 @@
 #include "core/camera.hpp"
 #include "core/coverage_law.hpp"
 #include "core/geometry.hpp"
+#include "core/mesh.hpp"
 #include "core/robot_profile.hpp"
 #include "core/safety.hpp"
 #include "core/sensing.hpp"
@@ -122,6 +124,10 @@ struct Scene {
   /// applied; its body_radius and mass are the robots'.
   RobotProfile profile = *find_profile("jackal");
   std::string robot_mesh;  ///< chassis mesh file, absolute (checked to load at scene load)
+  /// The meshes as read when the scene was loaded, shared by its copies, so that the Bullet
+  /// world and the renderer parse no file again; null where not loaded (the obstacle mesh with
+  /// render.enabled false), then the file is read where it is needed.
+  std::shared_ptr<const TriangleMesh> robot_mesh_data, obstacle_mesh_data;
   double robot_friction = 0.5;
   int rear_rays = 16;
   /// rad: a robot whose initial heading lies on one of the grid's mirror axes (a multiple of

@@ -251,10 +251,14 @@ void read_name_and_seed(const Reporter& rep, const Field& root, const std::strin
   }
 }
 
-/// A mesh named relative to the scene file's folder, or found in the asset path; loaded now
-/// so that a bad one is named with the field that named it.
-std::string read_mesh(const Reporter& rep, const Field& root, const Key& k,
-                      const std::string& origin, bool load, bool solid) {
+/// A mesh named relative to the scene file's folder, or found in the asset path: its absolute
+/// file and, with `load`, the mesh, loaded now so that a bad one is named with the field that
+/// named it.
+std::pair<std::string, std::shared_ptr<const TriangleMesh>> read_mesh(const Reporter& rep,
+                                                                      const Field& root,
+                                                                      const Key& k,
+                                                                      const std::string& origin,
+                                                                      bool load, bool solid) {
   const Field f = at(root, k.path);
   const std::string given = f.present() ? read_string(rep, f) : k.default_doc;
   fs::path mesh = given;
@@ -270,10 +274,11 @@ std::string read_mesh(const Reporter& rep, const Field& root, const Key& k,
     }
   }
   const std::string resolved = fs::absolute(mesh).lexically_normal().string();
-  if (!load) return resolved;
+  if (!load) return {resolved, nullptr};
   try {
-    const TriangleMesh loaded = load_mesh(resolved);
-    if (solid) require_solid(loaded, resolved);
+    auto loaded = std::make_shared<const TriangleMesh>(load_mesh(resolved));
+    if (solid) require_solid(*loaded, resolved);
+    return {resolved, loaded};
   } catch (const AssetError& e) {
     if (f.present()) rep.fail(f.node, f.path, e.what());
     rep.fail(f.where(), f.path,
@@ -281,7 +286,7 @@ std::string read_mesh(const Reporter& rep, const Field& root, const Key& k,
                  ", searched in COVSIM_ASSET_PATH, the installed assets and the build tree): " +
                  e.what());
   }
-  return resolved;
+  return {resolved, nullptr};
 }
 
 void read_domain_grid_time(const Reporter& rep, const Field& root, Scene& s) {
@@ -867,9 +872,10 @@ Scene build_scene(const YAML::Node& root_node, const Reporter& rep, const std::s
         k.path == "grid.resolution" || k.path == "time.dt" || k.path == "time.duration";
     if (is_plain(k.kind) && !spanning) read_plain_key(rep, root, k, s);
   }
-  s.render.obstacle_mesh =
+  std::tie(s.render.obstacle_mesh, s.obstacle_mesh_data) =
       read_mesh(rep, root, key("render.obstacle_mesh"), origin, s.render.enabled, false);
-  s.robot_mesh = read_mesh(rep, root, key("robots.mesh"), origin, true, true);
+  std::tie(s.robot_mesh, s.robot_mesh_data) =
+      read_mesh(rep, root, key("robots.mesh"), origin, true, true);
   read_domain_grid_time(rep, root, s);
   check_against_dt(rep, root, s);
   read_overview_size(rep, root, s);
