@@ -2,7 +2,7 @@
 # with the supervisor and the safety layer, in a walled arena. The paper's parameters
 # otherwise (R = 6, r = 3, alpha = pi/6, C* = 0.7); obstacles limit the speed towards their
 # surface (avoidance.obstacles: surface). Covering it to 0.1 % takes 480-600 s in safe mode
-# and longer in paper mode (README), so the run may last 1200 s; it stops once E <= 0.1 %.
+# and longer in paper mode (docs/comparison.md), so the run may last 1200 s; it stops once E <= 0.1 %.
 name: obstacle_course
 seed: 3
 mode: safe

@@ -3,8 +3,8 @@
 # the supervisor, the Bullet world; the paper's sensing, coverage and avoidance parameters;
 # robots placed uncongested from the seed (6 m apart where D holds them).
 # Written by `scripts/swarm_scene.py 1000 --side 250`.
-# Covering it takes far longer than the default duration; runs are about scale (README,
-# Performance, "Swarms").
+# Covering it takes far longer than the default duration; runs are about scale (docs/performance.md,
+# "Swarms").
 name: swarm_1000
 seed: 1
 mode: safe

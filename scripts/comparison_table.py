@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The README's comparison table from a `covsim report` of a compare_* sweep.
+"""The comparison table of docs/comparison.md from a `covsim report` of a compare_* sweep.
 
     /usr/bin/python3 scripts/comparison_table.py output/sweeps/compare_panagou2015/report/groups.csv
 

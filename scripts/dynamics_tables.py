@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Runs the README's robot-dynamics tables and prints them as markdown.
+"""Runs the robot-dynamics tables of docs/comparison.md and prints them as markdown.
 
     python3 scripts/dynamics_tables.py [--covsim build/release/covsim] [--jobs 2]
                                        [--out output/dynamics-tables] [--seeds 6]

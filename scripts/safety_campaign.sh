@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The safety campaign: 1,000 safe-mode runs with the default profile (jackal), through
 # `covsim sweep`: the paper scene (seeds 1-400), `crowded` (seeds 1-400) and
-# `obstacle_course` (seeds 1-200), each to 180 s (crowded: its 120 s); then the README's
+# `obstacle_course` (seeds 1-200), each to 180 s (crowded: its 120 s); then docs/comparison.md's
 # table, one row a scene, summed over its runs.
 #   scripts/safety_campaign.sh [JOBS]
 #   scripts/safety_campaign.sh --table     # the table of the runs done so far, nothing run

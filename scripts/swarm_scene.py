@@ -53,8 +53,8 @@ def main():
 # the supervisor, the Bullet world; the paper's sensing, coverage and avoidance parameters;
 # robots placed uncongested from the seed (6 m apart where D holds them).
 # Written by `{cmd}`.
-# Covering it takes far longer than the default duration; runs are about scale (README,
-# Performance, "Swarms").
+# Covering it takes far longer than the default duration; runs are about scale (docs/performance.md,
+# "Swarms").
 name: swarm_{n}
 seed: 1
 mode: safe

@@ -2,7 +2,7 @@
 #   covsim sweep scenes/sweeps/panagou2015_seeds.yaml --jobs 2
 #   covsim report output/sweeps/panagou2015_seeds
 # The same runs for GNU parallel (--emit parallel FILE) or a Slurm job array
-# (--emit slurm FILE); see the README, Sweeps.
+# (--emit slurm FILE); see docs/sweeps-and-reports.md.
 name: panagou2015_seeds
 base: ../panagou2015.yaml
 combine: product

@@ -1,5 +1,5 @@
 # The safety campaign's crowded part: safe mode, the default profile (jackal), seeds 1-400,
-# no rendering. scripts/safety_campaign.sh runs the three parts and prints the README's table.
+# no rendering. scripts/safety_campaign.sh runs the three parts and prints the table of docs/comparison.md.
 #   covsim sweep scenes/sweeps/safety_crowded.yaml --jobs 2
 name: safety_crowded
 base: ../crowded.yaml

@@ -1,5 +1,5 @@
 # The safety campaign's obstacle_course part: safe mode, the default profile (jackal), seeds 1-200,
-# no rendering. scripts/safety_campaign.sh runs the three parts and prints the README's table.
+# no rendering. scripts/safety_campaign.sh runs the three parts and prints the table of docs/comparison.md.
 #   covsim sweep scenes/sweeps/safety_obstacle_course.yaml --jobs 2
 name: safety_obstacle_course
 base: ../obstacle_course.yaml

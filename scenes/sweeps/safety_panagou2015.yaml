@@ -1,5 +1,5 @@
 # The safety campaign's panagou2015 part: safe mode, the default profile (jackal), seeds 1-400,
-# no rendering. scripts/safety_campaign.sh runs the three parts and prints the README's table.
+# no rendering. scripts/safety_campaign.sh runs the three parts and prints the table of docs/comparison.md.
 #   covsim sweep scenes/sweeps/safety_panagou2015.yaml --jobs 2
 name: safety_panagou2015
 base: ../panagou2015.yaml

@@ -529,8 +529,8 @@ void add_options(CLI::App& sweep, SweepArgs& a) {
                      ->check(folder_name());
   sweep
       .add_option("--threads", a.threads,
-                  "threads within each run, 1 to 256 (default 1: see README,\n"
-                  "Threads)")
+                  "threads within each run, 1 to 256 (default 1: see\n"
+                  "docs/performance.md, Threads)")
       ->type_name("N")
       ->check(integer_in(1, 256));
   sweep.add_flag("--rerun", a.rerun, "run again the runs that are complete");

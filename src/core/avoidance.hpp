@@ -27,11 +27,12 @@ struct AvoidanceParams {
   /// Safe mode: the switching strategy and the rear rule guard a covering robot too, under the
   /// safety layer. false: the layer alone, as on supervisor legs. Measured: the strategy's
   /// cases switch a robot at a barrier's edge a few times a second for up to minutes, and
-  /// the layer alone covers as fast without it (README).
+  /// the layer alone covers as fast without it (docs/comparison.md).
   bool strategy_in_safe_mode = false;
   /// m, safe mode with the strategy only: a robot that backs away goes on backing until its
   /// neighbours are this much beyond R_d, instead of turning back to the law the moment one
-  /// crosses R_d (0: off). Measured: less chatter, slower coverage of crowded scenes (README).
+  /// crosses R_d (0: off). Measured: less chatter, slower coverage of crowded scenes
+  /// (docs/comparison.md).
   double hysteresis = 0.0;
   /// s, safe mode with the strategy only: a wedged robot (its backing refused: something is
   /// behind it) stays on the law under the barrier this long before it tries to back away

@@ -137,10 +137,10 @@ std::string too_large(const Choice& c, int w, int h) {
          ")";
 }
 
-// The H.264 encoder's settings, measured with BM_RobotCameras (README, "Camera frames and
-// video"; CPU per 960 x 480 mosaic beside 11-15 ms of llvmpipe rendering): veryfast 4.8 ms
-// and 39 kB per 10 s of video; superfast 3.6 ms, 85 kB; ultrafast 2.0 ms, 255 kB; tune
-// zerolatency (no B-frames, no lookahead) 3.9 ms, 84 kB; two frame threads 5.4 ms and no
+// The H.264 encoder's settings, measured with BM_RobotCameras (docs/worlds-and-rendering.md,
+// "Camera frames and video"; CPU per 960 x 480 mosaic beside 11-15 ms of llvmpipe rendering):
+// veryfast 4.8 ms and 39 kB per 10 s of video; superfast 3.6 ms, 85 kB; ultrafast 2.0 ms, 255 kB;
+// tune zerolatency (no B-frames, no lookahead) 3.9 ms, 84 kB; two frame threads 5.4 ms and no
 // faster on two cores. veryfast keeps the full path above 70 % of bare rendering with files
 // a sixth of ultrafast's. CRF 23 is x264's default quality; one thread, because a run keeps
 // both cores busy with the simulation, llvmpipe and the other video.
