@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <system_error>
 #include <utility>
@@ -177,208 +178,98 @@ void CsvLog::close() {
 namespace {
 
 // Shortest "%.Ng" (N = 15..17) that reads back to the same double; null for non-finite.
-std::string json_number(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[40];
-  for (int digits = 15; digits <= 17; ++digits) {
-    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-    if (std::strtod(buf, nullptr) == v) break;
-  }
-  return buf;
-}
+}  // namespace
 
-void newline(std::string& out, int indent, int level) {
-  if (indent <= 0) return;
-  out += '\n';
-  out.append(static_cast<std::size_t>(indent) * static_cast<std::size_t>(level), ' ');
+namespace {
+
+using Json = nlohmann::ordered_json;
+
+std::string dump_json(const Json& j, int indent) {
+  return j.dump(indent > 0 ? indent : -1, ' ', false, Json::error_handler_t::replace);
 }
 
 }  // namespace
 
-std::string json_quote(const std::string& s) {
-  std::string out;
-  out.reserve(s.size() + 2);
-  out += '"';
-  for (char ch : s) {
-    const auto c = static_cast<unsigned char>(ch);
-    switch (c) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\b':
-        out += "\\b";
-        break;
-      case '\f':
-        out += "\\f";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\r':
-        out += "\\r";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      default:
-        if (c < 0x20 || c == 0x7f) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(c));
-          out += buf;
-        } else {
-          out += ch;  // UTF-8 passes through
-        }
-    }
-  }
-  out += '"';
-  return out;
-}
+std::string json_quote(const std::string& s) { return dump_json(Json(s), -1); }
 
-JsonObject::Entry& JsonObject::slot(const std::string& key) {
-  for (Entry& e : entries_) {
-    if (e.key == key) {
-      e = Entry{};
-      e.key = key;
-      return e;
-    }
-  }
-  entries_.emplace_back();
-  entries_.back().key = key;
-  return entries_.back();
-}
+struct JsonObject::Value {
+  Json j = Json::object();
+};
 
-JsonObject& JsonObject::merge(const JsonObject& other) {
-  for (const Entry& e : other.entries_) slot(e.key) = e;
+JsonObject::JsonObject() : v_(std::make_unique<Value>()) {}
+JsonObject::~JsonObject() = default;
+JsonObject::JsonObject(const JsonObject& other) : v_(std::make_unique<Value>(*other.v_)) {}
+JsonObject& JsonObject::operator=(const JsonObject& other) {
+  if (this != &other) v_ = std::make_unique<Value>(*other.v_);
+  return *this;
+}
+JsonObject::JsonObject(JsonObject&& other) noexcept : v_(std::move(other.v_)) {
+  other.v_ = std::make_unique<Value>();
+}
+JsonObject& JsonObject::operator=(JsonObject&& other) noexcept {
+  std::swap(v_, other.v_);
   return *this;
 }
 
 JsonObject& JsonObject::add(const std::string& key, double v) {
-  slot(key).scalar = json_number(v);
+  // nlohmann writes a non-finite double as null too; said here because the files rely on it.
+  v_->j[key] = std::isfinite(v) ? Json(v) : Json(nullptr);
   return *this;
 }
-
 JsonObject& JsonObject::add(const std::string& key, bool v) {
-  slot(key).scalar = v ? "true" : "false";
+  v_->j[key] = v;
   return *this;
 }
-
 JsonObject& JsonObject::add(const std::string& key, const std::string& v) {
-  slot(key).scalar = json_quote(v);
+  v_->j[key] = v;
   return *this;
 }
-
 JsonObject& JsonObject::add(const std::string& key, const char* v) {
   if (v == nullptr) return add_null(key);
   return add(key, std::string(v));
 }
-
 JsonObject& JsonObject::add_integer(const std::string& key, std::int64_t v) {
-  slot(key).scalar = std::to_string(v);
+  v_->j[key] = v;
   return *this;
 }
-
 JsonObject& JsonObject::add_unsigned(const std::string& key, std::uint64_t v) {
-  slot(key).scalar = std::to_string(v);
+  v_->j[key] = v;
   return *this;
 }
-
 JsonObject& JsonObject::add_null(const std::string& key) {
-  slot(key).scalar = "null";
+  v_->j[key] = nullptr;
   return *this;
 }
-
 JsonObject& JsonObject::add(const std::string& key, const JsonObject& v) {
-  JsonObject copy = v;  // v may be *this or live inside it
-  Entry& e = slot(key);
-  e.kind = Entry::Kind::object;
-  e.objects.push_back(std::move(copy));
+  Json copy = v.v_->j;  // v may be *this
+  v_->j[key] = std::move(copy);
   return *this;
 }
-
 JsonObject& JsonObject::add(const std::string& key, const std::vector<double>& v) {
-  std::vector<std::string> tokens;
-  tokens.reserve(v.size());
-  for (double x : v) tokens.push_back(json_number(x));
-  Entry& e = slot(key);
-  e.kind = Entry::Kind::array;
-  e.tokens = std::move(tokens);
+  Json a = Json::array();
+  for (double x : v) a.push_back(std::isfinite(x) ? Json(x) : Json(nullptr));
+  v_->j[key] = std::move(a);
   return *this;
 }
-
 JsonObject& JsonObject::add(const std::string& key, const std::vector<std::string>& v) {
-  std::vector<std::string> tokens;
-  tokens.reserve(v.size());
-  for (const std::string& x : v) tokens.push_back(json_quote(x));
-  Entry& e = slot(key);
-  e.kind = Entry::Kind::array;
-  e.tokens = std::move(tokens);
+  v_->j[key] = v;
   return *this;
 }
-
 JsonObject& JsonObject::add(const std::string& key, const std::vector<JsonObject>& v) {
-  std::vector<JsonObject> copy = v;
-  Entry& e = slot(key);
-  e.kind = Entry::Kind::array;
-  e.objects = std::move(copy);
+  Json a = Json::array();
+  for (const JsonObject& o : v) a.push_back(o.v_->j);
+  v_->j[key] = std::move(a);
+  return *this;
+}
+JsonObject& JsonObject::merge(const JsonObject& other) {
+  const Json copy = other.v_->j;  // other may be *this
+  for (const auto& [key, value] : copy.items()) v_->j[key] = value;
   return *this;
 }
 
-void JsonObject::dump_to(std::string& out, int indent, int level) const {
-  if (entries_.empty()) {
-    out += "{}";
-    return;
-  }
-  const char* colon = indent > 0 ? ": " : ":";
-  out += '{';
-  bool first = true;
-  for (const Entry& e : entries_) {
-    if (!first) out += ',';
-    first = false;
-    newline(out, indent, level + 1);
-    out += json_quote(e.key);
-    out += colon;
-    switch (e.kind) {
-      case Entry::Kind::scalar:
-        out += e.scalar;
-        break;
-      case Entry::Kind::object:
-        e.objects.front().dump_to(out, indent, level + 1);
-        break;
-      case Entry::Kind::array:
-        if (e.tokens.empty() && e.objects.empty()) {
-          out += "[]";
-        } else if (!e.tokens.empty()) {
-          // Scalars stay on one line: short arrays of times or values read better that way.
-          out += '[';
-          for (std::size_t i = 0; i < e.tokens.size(); ++i) {
-            if (i > 0) out += indent > 0 ? ", " : ",";
-            out += e.tokens[i];
-          }
-          out += ']';
-        } else {
-          out += '[';
-          for (std::size_t i = 0; i < e.objects.size(); ++i) {
-            if (i > 0) out += ',';
-            newline(out, indent, level + 2);
-            e.objects[i].dump_to(out, indent, level + 2);
-          }
-          newline(out, indent, level + 1);
-          out += ']';
-        }
-        break;
-    }
-  }
-  newline(out, indent, level);
-  out += '}';
-}
+bool JsonObject::empty() const { return v_->j.empty(); }
+std::size_t JsonObject::size() const { return v_->j.size(); }
 
-std::string JsonObject::dump(int indent) const {
-  std::string out;
-  dump_to(out, indent, 0);
-  return out;
-}
+std::string JsonObject::dump(int indent) const { return dump_json(v_->j, indent); }
 
 }  // namespace covsim

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -89,10 +90,18 @@ class CsvLog {
   std::FILE* f_ = nullptr;
 };
 
-/// An ordered JSON object: keys are written in insertion order (adding a key again replaces
-/// its value in place). Non-finite doubles are written as null.
+/// An ordered JSON object, written by nlohmann-json: keys in insertion order (adding a key
+/// again replaces its value in place), doubles as the shortest text that reads back, the
+/// non-finite as null, invalid UTF-8 replaced by U+FFFD.
 class JsonObject {
  public:
+  JsonObject();
+  ~JsonObject();
+  JsonObject(const JsonObject& other);
+  JsonObject& operator=(const JsonObject& other);
+  JsonObject(JsonObject&& other) noexcept;
+  JsonObject& operator=(JsonObject&& other) noexcept;
+
   JsonObject& add(const std::string& key, double v);
   JsonObject& add(const std::string& key, bool v);
   JsonObject& add(const std::string& key, const std::string& v);
@@ -115,27 +124,19 @@ class JsonObject {
   /// Every key of `other`, in its order, as add() would put it.
   JsonObject& merge(const JsonObject& other);
 
-  bool empty() const { return entries_.empty(); }
-  std::size_t size() const { return entries_.size(); }
+  bool empty() const;
+  std::size_t size() const;
 
   /// The object as text; indent > 0 pretty-prints with that many spaces a level, indent <= 0
   /// gives one line. No trailing newline.
   std::string dump(int indent = 2) const;
 
  private:
-  struct Entry {
-    std::string key;
-    enum class Kind { scalar, object, array } kind = Kind::scalar;
-    std::string scalar;               ///< serialised token (scalar)
-    std::vector<std::string> tokens;  ///< serialised elements (array of scalars)
-    std::vector<JsonObject> objects;  ///< one (object) or the elements (array of objects)
-  };
   JsonObject& add_integer(const std::string& key, std::int64_t v);
   JsonObject& add_unsigned(const std::string& key, std::uint64_t v);
-  Entry& slot(const std::string& key);
-  void dump_to(std::string& out, int indent, int level) const;
 
-  std::vector<Entry> entries_;
+  struct Value;  // the document, kept out of this header
+  std::unique_ptr<Value> v_;
 };
 
 /// `s` as a JSON string literal, quotes included.

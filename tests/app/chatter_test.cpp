@@ -55,7 +55,7 @@ TEST(Chatter, SwitchesWhileDrivingOnOrFarApartAreNotChatter) {
 
 TEST(Chatter, SummaryJsonHasTheRuleAndEveryRobot) {
   const std::string j = feed(30.0, 0.01, 0.019, 10).json().dump(-1);
-  EXPECT_NE(j.find("\"rule\":{\"gap_s\":2,\"min_switches\":10,\"max_mean_speed\":0.05}"),
+  EXPECT_NE(j.find("\"rule\":{\"gap_s\":2.0,\"min_switches\":10,\"max_mean_speed\":0.05}"),
             std::string::npos)
       << j;
   EXPECT_NE(j.find("\"switches\":300"), std::string::npos) << j;

@@ -110,8 +110,8 @@ TEST(Stretches, RowsDurationsExtremesAndLongest) {
 
   const std::string json = run.rec.longest_json().dump(0);
   EXPECT_EQ(json,
-            "{\"avoid\":{\"seconds\":0.75,\"robot\":0,\"start\":0},\"avoid_ahead\":null,"
-            "\"rear_blocked\":{\"seconds\":1.75,\"robot\":1,\"start\":0},\"to_waypoint\":null,"
+            "{\"avoid\":{\"seconds\":0.75,\"robot\":0,\"start\":0.0},\"avoid_ahead\":null,"
+            "\"rear_blocked\":{\"seconds\":1.75,\"robot\":1,\"start\":0.0},\"to_waypoint\":null,"
             "\"turning\":null,\"obstacle_bound\":null,\"rear_rule\":null,\"limits\":null,"
             "\"safety\":null,\"drive_limit\":null,\"deadlock\":null,"
             "\"outside\":null}");

@@ -231,10 +231,19 @@ TEST(Json, NonFiniteIsNull) {
   EXPECT_EQ(o.dump(0), "{\"a\":null,\"b\":null,\"c\":null}");
 }
 
+// nlohmann-json writes the shortest text that reads back, a whole double with its ".0".
 TEST(Json, DoublesRoundTripShortest) {
   JsonObject o;
   o.add("a", 0.1).add("b", 1.0 / 3.0).add("c", 1e-300).add("d", 2.0).add("e", -0.0);
-  EXPECT_EQ(o.dump(0), "{\"a\":0.1,\"b\":0.3333333333333333,\"c\":1e-300,\"d\":2,\"e\":-0}");
+  EXPECT_EQ(o.dump(0), "{\"a\":0.1,\"b\":0.3333333333333333,\"c\":1e-300,\"d\":2.0,\"e\":-0.0}");
+}
+
+// A string that is not UTF-8 (a file name from another encoding) is written with U+FFFD,
+// never as bytes that make the file unreadable JSON.
+TEST(Json, InvalidUtf8IsReplaced) {
+  JsonObject o;
+  o.add("path", std::string("run\xff\xfe.yaml"));
+  EXPECT_EQ(o.dump(0), "{\"path\":\"run\xef\xbf\xbd\xef\xbf\xbd.yaml\"}");
 }
 
 TEST(Json, EscapesStrings) {
@@ -263,8 +272,15 @@ TEST(Json, NestingAndArrays) {
             "    \"y\": 2.5\n"
             "  },\n"
             "  \"empty\": {},\n"
-            "  \"times\": [1, 2.5, null],\n"
-            "  \"names\": [\"a\", \"b\\\"c\"],\n"
+            "  \"times\": [\n"
+            "    1.0,\n"
+            "    2.5,\n"
+            "    null\n"
+            "  ],\n"
+            "  \"names\": [\n"
+            "    \"a\",\n"
+            "    \"b\\\"c\"\n"
+            "  ],\n"
             "  \"robots\": [\n"
             "    {\n"
             "      \"id\": 0\n"
@@ -276,7 +292,7 @@ TEST(Json, NestingAndArrays) {
             "  \"none\": []\n"
             "}");
   EXPECT_EQ(o.dump(0),
-            "{\"scene\":\"s\",\"inner\":{\"x\":1,\"y\":2.5},\"empty\":{},\"times\":[1,2.5,null],"
+            "{\"scene\":\"s\",\"inner\":{\"x\":1,\"y\":2.5},\"empty\":{},\"times\":[1.0,2.5,null],"
             "\"names\":[\"a\",\"b\\\"c\"],\"robots\":[{\"id\":0},{\"id\":0}],\"none\":[]}");
 }
 
