@@ -113,6 +113,11 @@ target_link_libraries(covsim_render PUBLIC covsim_core PRIVATE covsim_warnings O
 add_library(covsim_io STATIC
   src/io/yaml_fields.cpp
   src/io/scene_keys.cpp
+  src/io/scene_keys_run.cpp
+  src/io/scene_keys_control.cpp
+  src/io/scene_keys_safety.cpp
+  src/io/scene_keys_robots.cpp
+  src/io/scene_keys_outputs.cpp
   src/io/scene_read.cpp
   src/io/scene_write.cpp
   src/io/scene_overrides.cpp
