@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "io/heatmap.hpp"
+
 namespace covsim {
 namespace {
 
@@ -248,13 +250,30 @@ void decorate_overview(const BgrImage& render, const OverviewText& t, BgrImage& 
     wide.copyTo(m(cv::Rect(w + bar_x, top, bar_w, level.rows)));
     cv::rectangle(m, cv::Rect(w + bar_x, top, bar_w, level.rows), kText, 1);
     cv::putText(m, "Q", {w + bar_x, top - line}, kFont, ls * 1.3, kText, 1, cv::LINE_AA);
-    for (int k = 0; k <= 4; ++k) {
-      const int y = bottom - 1 - (bottom - 1 - top) * k / 4;
+    // 0, the nice values between (colour_bar_ticks, as the heatmaps') and C*; a label that
+    // would crowd its neighbours or C*'s is left out, its tick kept.
+    int base = 0;
+    const int th = cv::getTextSize("0", kFont, ls, 1, &base).height;
+    const auto y_of = [&](double v) {
+      return bottom - 1 - static_cast<int>(std::lround((bottom - 1 - top) * v / t.c_star));
+    };
+    const auto tick = [&](int y, const std::string& label) {
       cv::line(m, {w + bar_x + bar_w, y}, {w + bar_x + bar_w + 4, y}, kText, 1);
-      const std::string label =
-          k == 4 ? format("C*=%g", t.c_star) : format("%.2g", t.c_star * k / 4.0);
-      cv::putText(m, label, {w + bar_x + bar_w + 7, y + 4}, kFont, ls, kText, 1, cv::LINE_AA);
+      if (!label.empty()) {
+        cv::putText(m, label, {w + bar_x + bar_w + 7, y + th / 2}, kFont, ls, kText, 1,
+                    cv::LINE_AA);
+      }
+    };
+    tick(y_of(0.0), "0");
+    int last = y_of(0.0);
+    const int top_y = y_of(t.c_star);
+    for (double v : colour_bar_ticks(t.c_star)) {
+      const int y = y_of(v);
+      const bool clear = last - y > th + 3 && y - top_y > th + 3;
+      tick(y, clear ? colour_bar_label(v) : std::string());
+      if (clear) last = y;
     }
+    tick(top_y, format("C*=%g", t.c_star));
     // The key: the ground outside D, obstacle cells' grey, footprint outlines.
     const int box = std::max(8, line * 2 / 3);
     int ky = bottom + line + 4;

@@ -72,6 +72,22 @@ cv::Mat colour_cells(const Grid& g, const std::vector<float>& q,
   return bgr;
 }
 
+// The ticks of a vertical colour bar `rows` high from `top` (C*) down, top to bottom: put(v, y,
+// labelled), unlabelled where a label would crowd the one above (C*'s ends at row `top_label`)
+// or 0's (from row `bottom_label`).
+template <class Put>
+void label_ticks(const std::vector<double>& ticks, double c_star, int top, int rows, int text_h,
+                 int top_label, int bottom_label, Put&& put) {
+  int last = top_label;
+  for (auto it = ticks.rbegin(); it != ticks.rend(); ++it) {
+    const double v = *it;
+    const int y = top + static_cast<int>(std::lround((rows - 1) * (1.0 - v / c_star)));
+    const bool clear = y - text_h / 2 > last + 3 && y + text_h / 2 < bottom_label - 3;
+    put(v, y, clear);
+    if (clear) last = y + text_h / 2;
+  }
+}
+
 std::string tick_label(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%g", std::abs(v) < 1e-9 ? 0.0 : v);
@@ -213,8 +229,14 @@ void write_heatmap_png(const std::filesystem::path& file, const Grid& g,
   cv::resize(ramp_bgr, bar, cv::Size(bar_w, H), 0, 0, cv::INTER_NEAREST);
   cv::rectangle(canvas, cv::Rect(bx - 1, top - 1, bar_w + 2, H + 2), kBlack, 1);
   const int label_x = bx + bar_w + 6;
-  put_text(canvas, cstar_label, {label_x, top + text_size(cstar_label, kFontScale).height});
+  const int text_h = text_size(cstar_label, kFontScale).height;
+  put_text(canvas, cstar_label, {label_x, top + text_h});
   put_text(canvas, "0", {label_x, top + H});
+  label_ticks(colour_bar_ticks(c_star), c_star, top, H, text_h, top + text_h, top + H - text_h,
+              [&](double v, int y, bool labelled) {
+                cv::line(canvas, {bx + bar_w, y}, {bx + bar_w + 4, y}, kBlack, 1);
+                if (labelled) put_text(canvas, colour_bar_label(v), {label_x, y + text_h / 2});
+              });
   put_text(canvas, "Q", {bx + 3, top - 10});
 
   put_text(canvas, title, {10, 24}, kTitleScale);
@@ -229,6 +251,41 @@ void write_heatmap_png(const std::filesystem::path& file, const Grid& g,
   }
   if (!ok) throw std::runtime_error("cannot write '" + file.string() + "': " + reason);
   write_file_atomic(file, std::string(png.begin(), png.end()));
+}
+
+std::vector<double> colour_bar_ticks(double c_star) {
+  if (!(c_star > 0.0) || !std::isfinite(c_star))
+    throw std::invalid_argument("colour bar: C* must be positive and finite");
+  // Ticks n * step up to a quarter step below C*, so that none crowds C*'s own label.
+  auto count = [&](double step) { return static_cast<int>(std::floor(c_star / step - 0.25)); };
+  const double p = std::pow(10.0, std::floor(std::log10(c_star)));
+  double best = 0.0;
+  int best_n = 0;
+  for (double decade : {p / 10.0, p}) {
+    for (double k : {1.0, 2.0, 2.5, 5.0}) {
+      const double step = k * decade;
+      const int n = count(step);
+      if (n < 3 || n > 6) continue;
+      if (best_n == 0 || std::abs(n - 4) < std::abs(best_n - 4) ||
+          (std::abs(n - 4) == std::abs(best_n - 4) && n < best_n)) {
+        best = step;
+        best_n = n;
+      }
+    }
+  }
+  std::vector<double> ticks;
+  if (best_n == 0) {  // not met for any C* (one of the steps always fits): quarters
+    for (int k = 1; k <= 3; ++k) ticks.push_back(c_star * k / 4.0);
+    return ticks;
+  }
+  for (int n = 1; n <= best_n; ++n) ticks.push_back(n * best);
+  return ticks;
+}
+
+std::string colour_bar_label(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", std::abs(v) < 1e-12 ? 0.0 : v);
+  return buf;
 }
 
 BgrImage read_image_bgr(const std::filesystem::path& file) {

@@ -39,6 +39,16 @@ void write_heatmap_png(const std::filesystem::path& file, const Grid& g,
 BgrImage heatmap_bgr(const Grid& g, const std::vector<float>& q,
                      const std::vector<std::uint8_t>& mask, double c_star);
 
+/// The values a colour bar from 0 to `c_star` labels between its ends (0 and C* are labelled
+/// apart): the multiples of 0.1, 0.2, 0.25 or 0.5 times a power of ten below C* of the step
+/// that gives 3 to 6 of them, nearest 4 (the fewer on a tie), ascending. C* = 0.7 gives 0.2,
+/// 0.4, 0.6; C* = 1 gives 0.2, 0.4, 0.6, 0.8. Throws std::invalid_argument unless C* is
+/// positive and finite.
+std::vector<double> colour_bar_ticks(double c_star);
+
+/// A tick's label: the value to at most four significant digits, no trailing zeros ("0.2").
+std::string colour_bar_label(double v);
+
 /// Reads an image file (PNG, JPEG...) as BGR; throws std::runtime_error naming the file when it
 /// cannot. For tests and golden-image comparisons without OpenCV in their includes.
 BgrImage read_image_bgr(const std::filesystem::path& file);

@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 using namespace covsim;
 
@@ -140,6 +143,44 @@ TEST(DecorateOverview, AddsThePanelAndKeepsTheMapAwayFromTheText) {
     for (int xx = 10; xx < 60; ++xx)
       white |= at(out, xx, y)[0] == 255 && at(out, xx, y)[1] == 255 && at(out, xx, y)[2] == 255;
   EXPECT_TRUE(white);
+}
+
+// The rows of the colour bar's ticks on the panel: the short lines right of the bar.
+std::vector<int> overview_tick_rows(double c_star) {
+  const BgrImage render = solid(400, 600, 90, 90, 90);
+  OverviewText t;
+  t.c_star = c_star;
+  t.metres_per_pixel = 0.05;
+  BgrImage out;
+  decorate_overview(render, t, out);
+  const int pw = overview_panel_width(600), bar_w = std::max(12, pw / 7);
+  const int x = 400 + 10 + bar_w + 2;
+  // Down to the bar's last coloured row: the key below has bright text too.
+  int bar_bottom = 0;
+  for (int y = 0; y < out.height; ++y) {
+    const std::uint8_t* c = at(out, 400 + 10 + bar_w / 2, y);
+    if (c[0] != c[1] || c[1] != c[2]) bar_bottom = y;
+  }
+  std::vector<int> rows;
+  for (int y = 0; y <= bar_bottom + 1; ++y) {
+    if (at(out, x, y)[0] > 200) rows.push_back(y);
+  }
+  return rows;
+}
+
+TEST(DecorateOverview, ColourBarIsTickedAtZeroTheNiceValuesAndCStar) {
+  for (const auto& [c_star, inner] :
+       {std::pair<double, std::vector<double>>{0.7, {0.2, 0.4, 0.6}},
+        std::pair<double, std::vector<double>>{1.0, {0.2, 0.4, 0.6, 0.8}}}) {
+    const std::vector<int> rows = overview_tick_rows(c_star);
+    ASSERT_EQ(rows.size(), inner.size() + 2) << c_star << ": " << ::testing::PrintToString(rows);
+    // Evenly spaced in value from 0 (the lowest row) to C* (the highest).
+    const double bottom = rows.back(), top = rows.front();
+    for (std::size_t k = 0; k < inner.size(); ++k) {
+      const double want = bottom - (bottom - top) * inner[inner.size() - 1 - k] / c_star;
+      EXPECT_NEAR(rows[k + 1], want, 1.0) << c_star << " tick " << k;
+    }
+  }
 }
 
 TEST(DecorateOverview, BadInputsAreErrors) {

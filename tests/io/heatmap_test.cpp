@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <fstream>
 #include <string>
 
@@ -125,6 +126,68 @@ TEST(Heatmap, WritesAPngWithTheMapAndItsDecorations) {
   EXPECT_GT(red_top, 150);
   EXPECT_EQ(red_bottom, 0);
   EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1);
+  fs::remove_all(dir);
+}
+
+void expect_ticks(double c_star, const std::vector<double>& want) {
+  const std::vector<double> got = colour_bar_ticks(c_star);
+  ASSERT_EQ(got.size(), want.size()) << "C* = " << c_star;
+  for (std::size_t k = 0; k < want.size(); ++k) EXPECT_NEAR(got[k], want[k], 1e-12) << c_star;
+}
+
+TEST(ColourBarTicks, NiceValuesBetweenZeroAndCStar) {
+  expect_ticks(0.7, {0.2, 0.4, 0.6});
+  expect_ticks(1.0, {0.2, 0.4, 0.6, 0.8});
+  expect_ticks(50.0, {10, 20, 30, 40});
+  expect_ticks(0.61, {0.1, 0.2, 0.3, 0.4, 0.5});  // 0.6 would sit on C*'s label
+  EXPECT_EQ(colour_bar_label(0.6000000000000001), "0.6");
+  EXPECT_EQ(colour_bar_label(0.25), "0.25");
+  EXPECT_EQ(colour_bar_label(40), "40");
+  EXPECT_THROW(colour_bar_ticks(0.0), std::invalid_argument);
+  EXPECT_THROW(colour_bar_ticks(std::nan("")), std::invalid_argument);
+}
+
+TEST(ColourBarTicks, ThreeToSixMultiplesOfANiceStepForAnyCStar) {
+  for (double c = 0.013; c < 2000.0; c *= 1.07) {
+    const std::vector<double> t = colour_bar_ticks(c);
+    ASSERT_GE(t.size(), 3u) << c;
+    ASSERT_LE(t.size(), 6u) << c;
+    const double step = t[0];
+    const double p = std::pow(10.0, std::floor(std::log10(step) + 1e-9));
+    const double k = step / p;
+    EXPECT_TRUE(std::abs(k - 1) < 1e-9 || std::abs(k - 2) < 1e-9 || std::abs(k - 2.5) < 1e-9 ||
+                std::abs(k - 5) < 1e-9)
+        << c << ": step " << step;
+    for (std::size_t i = 0; i < t.size(); ++i)
+      EXPECT_NEAR(t[i], static_cast<double>(i + 1) * step, 1e-9 * c) << c;
+    EXPECT_LE(t.back(), c - step / 4 + 1e-9 * c) << c;
+  }
+}
+
+TEST(Heatmap, ColourBarIsTickedAtTheNiceValues) {
+  const fs::path dir = temp_dir("ticks");
+  const Grid g = grid(40, 40);  // 20 m x 20 m: 200 x 200 pixels at 10 px/m
+  const fs::path file = dir / "heatmap.png";
+  write_heatmap_png(file, g, std::vector<float>(g.nx * g.ny, 0.0f), {}, 0.7, {}, 10, "t");
+  const BgrImage img = read_image_bgr(file);
+  // The map starts 60 px from the left and 50 from the top; the bar 18 px right of it, 18 wide.
+  const int top = 50, H = 200, x = 60 + 200 + 18 + 18 + 2;
+  std::vector<int> rows;
+  for (int r = 0; r < img.height; ++r) {
+    const Bgr p = pixel(img, r, x);
+    if (p.b < 80 && p.g < 80 && p.r < 80) rows.push_back(r);
+  }
+  const std::vector<double> want = {0.2, 0.4, 0.6};
+  ASSERT_EQ(rows.size(), want.size());
+  for (std::size_t k = 0; k < want.size(); ++k) {
+    EXPECT_NEAR(rows[k], top + (H - 1) * (1.0 - want[want.size() - 1 - k] / 0.7), 1.0) << k;
+    // Each is labelled: dark text just right of the tick, around its row.
+    int ink = 0;
+    for (int r = rows[k] - 5; r <= rows[k] + 5; ++r) {
+      for (int c = x + 6; c < x + 26; ++c) ink += pixel(img, r, c).g < 100;
+    }
+    EXPECT_GT(ink, 5) << "tick " << k << " has no label";
+  }
   fs::remove_all(dir);
 }
 
