@@ -220,10 +220,6 @@ void decorate_overview(const BgrImage& render, const OverviewText& t, BgrImage& 
     text(image, t.robot_labels[i], at, id_scale, kWhite);
   }
 
-  // Time and E, top left.
-  text(image, "t = " + format("%.1f", t.t) + " s   E = " + format("%.1f", 100.0 * t.E) + " %",
-       {8, 8 + static_cast<int>(22 * s)}, s, kWhite);
-
   // Scale bar, bottom left: about a fifth of the width.
   const double metres = nice_length(0.2 * w * t.metres_per_pixel);
   const int bar = static_cast<int>(std::lround(metres / t.metres_per_pixel));
@@ -231,6 +227,21 @@ void decorate_overview(const BgrImage& render, const OverviewText& t, BgrImage& 
   cv::rectangle(image, {bx - 1, by - 5}, {bx + bar + 1, by + 1}, kBlack, cv::FILLED);
   cv::rectangle(image, {bx, by - 4}, {bx + bar, by}, kWhite, cv::FILLED);
   text(image, format("%g m", metres), {bx, by - 10}, s * 0.85, kWhite);
+
+  // Time and E, top left, last and on an opaque box: no footprint, id or other mark drawn over
+  // the map shows through it.
+  const std::string stamp =
+      "t = " + format("%.1f", t.t) + " s   E = " + format("%.1f", 100.0 * t.E) + " %";
+  int base = 0;
+  const int thick = std::max(1, static_cast<int>(std::lround(s * 2)));
+  const cv::Size sz = cv::getTextSize(stamp, kFont, s, thick + 2, &base);
+  // The glyphs (no descenders) and their halo, and a margin: on a square D this stays in the
+  // overview's margin outside D.
+  const int pad = 4;
+  const cv::Rect stamp_box(0, 0, std::min(w, sz.width + 3 * pad),
+                           std::min(h, sz.height + thick + 2 * pad));
+  cv::rectangle(image, stamp_box, kPanel, cv::FILLED);
+  text(image, stamp, {pad + pad / 2, pad + sz.height}, s, kWhite);
 
   // Colour bar of Q on the panel: JET from 0 (bottom) to C* (top), as the heatmaps.
   const double ls = std::clamp(pw / 260.0, 0.35, 0.7);
@@ -252,7 +263,6 @@ void decorate_overview(const BgrImage& render, const OverviewText& t, BgrImage& 
     cv::putText(m, "Q", {w + bar_x, top - line}, kFont, ls * 1.3, kText, 1, cv::LINE_AA);
     // 0, the nice values between (colour_bar_ticks, as the heatmaps') and C*; a label that
     // would crowd its neighbours or C*'s is left out, its tick kept.
-    int base = 0;
     const int th = cv::getTextSize("0", kFont, ls, 1, &base).height;
     const auto y_of = [&](double v) {
       return bottom - 1 - static_cast<int>(std::lround((bottom - 1 - top) * v / t.c_star));

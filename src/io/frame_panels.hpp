@@ -58,7 +58,8 @@ struct OverviewText {
 /// high, so that the video's size is known before the first frame.
 int overview_panel_width(int height);
 
-/// `render` with the time and E in its top-left corner, a scale bar in its bottom-left corner
+/// `render` with the time and E in its top-left corner (drawn last, on an opaque box, so that
+/// whatever crosses the corner leaves it readable), a scale bar in its bottom-left corner
 /// and each robot's label beside it, and a panel on the right with the colour bar of Q from 0 to
 /// C* (the heatmap's colours) and the colours' key. Throws std::invalid_argument on an empty or
 /// malformed image, a non-positive scale, or labels that do not match the robots.

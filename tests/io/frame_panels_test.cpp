@@ -145,6 +145,50 @@ TEST(DecorateOverview, AddsThePanelAndKeepsTheMapAwayFromTheText) {
   EXPECT_TRUE(white);
 }
 
+TEST(DecorateOverview, NothingOnTheMapShowsThroughTheTimeAndELabel) {
+  // The same map bare and crossed all over by white lines (footprint outlines), with a robot
+  // whose id would fall on the label.
+  const BgrImage bare = solid(400, 300, 90, 90, 90);
+  BgrImage crossed = bare;
+  for (int y = 0; y < crossed.height; ++y) {
+    for (int x = 0; x < crossed.width; ++x) {
+      if ((x + y) % 9 < 3 || y % 11 < 2) {
+        std::uint8_t* p = crossed.pixels.data() + (static_cast<std::size_t>(y) * 400 + x) * 3;
+        p[0] = p[1] = p[2] = 255;
+      }
+    }
+  }
+  OverviewText t;
+  t.t = 12.5;
+  t.E = 0.25;
+  t.metres_per_pixel = 0.05;
+  t.robots = {{40.0, 14.0}};
+  t.robot_labels = {"3"};
+  BgrImage a, b;
+  decorate_overview(bare, t, a);
+  decorate_overview(crossed, t, b);
+  // The label's pixels: those of the top-left corner that decorating the bare map changed
+  // (the id's too, where it falls off the label).
+  int label = 0, same = 0, crossed_elsewhere = 0;
+  for (int y = 0; y < 60; ++y) {
+    for (int x = 0; x < 300; ++x) {
+      const std::uint8_t* p = at(a, x, y);
+      const bool changed = p[0] != 90 || p[1] != 90 || p[2] != 90;
+      const std::uint8_t* q = at(b, x, y);
+      const bool equal = p[0] == q[0] && p[1] == q[1] && p[2] == q[2];
+      if (changed) {
+        ++label;
+        same += equal;
+      } else {
+        crossed_elsewhere += !equal;
+      }
+    }
+  }
+  EXPECT_GT(label, 2000);  // a box, not only the glyphs
+  EXPECT_EQ(same, label) << label - same << " of the label's pixels show the lines";
+  EXPECT_GT(crossed_elsewhere, 1000);  // the lines are there around it
+}
+
 // The rows of the colour bar's ticks on the panel: the short lines right of the bar.
 std::vector<int> overview_tick_rows(double c_star) {
   const BgrImage render = solid(400, 600, 90, 90, 90);
