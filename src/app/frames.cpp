@@ -184,6 +184,8 @@ void FrameRecorder::capture(const StepRecord& rec) {
     ot.t = rec.t_end;
     ot.E = rec.E;
     ot.metres_per_pixel = win.metres_per_pixel;
+    ot.footprint_line_width =
+        render::overview_line_width(m.overview_image.width, m.overview_image.height);
     ot.robots.clear();
     for (const Pose& p : rec.poses) {
       ot.robots.emplace_back((p.x - win.left()) / win.metres_per_pixel,

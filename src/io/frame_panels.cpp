@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <utility>
+#include <vector>
 
 #include "io/heatmap.hpp"
 
@@ -284,17 +285,29 @@ void decorate_overview(const BgrImage& render, const OverviewText& t, BgrImage& 
       if (clear) last = y;
     }
     tick(top_y, format("C*=%g", t.c_star));
-    // The key: the ground outside D, obstacle cells' grey, footprint outlines.
+    // The key: the ground outside D as a swatch; a footprint as it is drawn, a sector's white
+    // outline of the render's line width (thinned to stay an outline at the key's size).
     const int box = std::max(8, line * 2 / 3);
+    const int reach = 2 * box;
+    const int key_x = w + bar_x, text_x = key_x + reach + 6;
     int ky = bottom + line + 4;
-    const std::pair<cv::Scalar, const char*> key[] = {{cv::Scalar(56, 56, 56), "outside D"},
-                                                      {cv::Scalar(255, 255, 255), "footprint"}};
-    for (const auto& [colour, name] : key) {
-      cv::rectangle(m, cv::Rect(w + bar_x, ky - box, box, box), colour, cv::FILLED);
-      cv::rectangle(m, cv::Rect(w + bar_x, ky - box, box, box), kText, 1);
-      cv::putText(m, name, {w + bar_x + box + 6, ky}, kFont, ls, kText, 1, cv::LINE_AA);
-      ky += line;
+    cv::rectangle(m, cv::Rect(key_x, ky - box, box, box), cv::Scalar(56, 56, 56), cv::FILLED);
+    cv::rectangle(m, cv::Rect(key_x, ky - box, box, box), kText, 1);
+    cv::putText(m, "outside D", {text_x, ky}, kFont, ls, kText, 1, cv::LINE_AA);
+    ky += line + box / 3;
+    const int lw = std::clamp(t.footprint_line_width, 1, std::max(1, box / 4));
+    const cv::Point apex(key_x + lw / 2, ky - box / 2);
+    std::vector<cv::Point> sector = {apex};
+    constexpr int kArc = 8;
+    constexpr double kHalfAngle = 0.36;
+    for (int k = 0; k <= kArc; ++k) {
+      const double a = -kHalfAngle + 2.0 * kHalfAngle * k / kArc;
+      const double r = reach - 1 - lw / 2.0;
+      sector.emplace_back(apex.x + static_cast<int>(std::lround(r * std::cos(a))),
+                          apex.y + static_cast<int>(std::lround(r * std::sin(a))));
     }
+    cv::polylines(m, sector, true, kWhite, lw, cv::LINE_AA);
+    cv::putText(m, "footprint", {text_x, ky}, kFont, ls, kText, 1, cv::LINE_AA);
   }
   to_image(m, out);
 }

@@ -52,6 +52,7 @@ struct OverviewText {
   double metres_per_pixel = 0.0;          ///< of the rendered image (square pixels)
   std::vector<Eigen::Vector2d> robots;    ///< robots' positions in the image's pixels
   std::vector<std::string> robot_labels;  ///< drawn beside each robot
+  int footprint_line_width = 2;           ///< pixels, of the render's footprint outlines
 };
 
 /// Width of the panel decorate_overview adds on the right for an overview `height` pixels

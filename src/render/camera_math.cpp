@@ -50,6 +50,10 @@ OverviewWindow overview_window(const Domain& d, int width, int height) {
   return w;
 }
 
+int overview_line_width(int width, int height) {
+  return 2 * std::max(1, static_cast<int>(std::lround(std::min(width, height) / 250.0)));
+}
+
 Eigen::Matrix4d overview_projection(const OverviewWindow& w, double zlo, double ztop) {
   Eigen::Matrix4d proj = Eigen::Matrix4d::Identity();
   proj(0, 0) = 1.0 / w.hx;

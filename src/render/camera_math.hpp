@@ -38,6 +38,10 @@ struct OverviewWindow {
 };
 OverviewWindow overview_window(const Domain& d, int width, int height);
 
+/// Width in pixels of the lines the overview draws on the ground (footprint outlines,
+/// waypoints) in an image width x height: 2 per 250 pixels of its shorter side, at least 2.
+int overview_line_width(int width, int height);
+
 /// Orthographic projection of the window, looking straight down: heights zlo..ztop (m) map to
 /// depth 1..-1, so that higher is nearer.
 Eigen::Matrix4d overview_projection(const OverviewWindow& w, double zlo, double ztop);

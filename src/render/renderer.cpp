@@ -836,7 +836,7 @@ void Renderer::overview(const RenderScene& scene, BgrImage& colour) {
 
   // Footprint outlines and waypoints (circle and cross), a few pixels wide.
   const double mpp = win.metres_per_pixel;
-  const double hw = mpp * std::max(1.0, std::round(std::min(tgt.width, tgt.height) / 250.0));
+  const double hw = mpp * render::overview_line_width(tgt.width, tgt.height) / 2.0;
   m.lines.clear();
   const double R = scene.sensing.R, a = scene.sensing.alpha;
   const int arc_segments = std::clamp(static_cast<int>(std::ceil(2 * a * R / (4 * mpp))), 8, 128);

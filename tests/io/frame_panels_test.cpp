@@ -227,6 +227,37 @@ TEST(DecorateOverview, ColourBarIsTickedAtZeroTheNiceValuesAndCStar) {
   }
 }
 
+TEST(DecorateOverview, TheKeysFootprintIsAWhiteOutlineNotASwatch) {
+  const BgrImage render = solid(400, 600, 90, 90, 90);
+  OverviewText t;
+  t.metres_per_pixel = 0.05;
+  t.footprint_line_width = 6;
+  BgrImage out;
+  decorate_overview(render, t, out);
+  // The white pixels of the panel below the colour bar: the footprint's sample alone (the
+  // key's text and the swatch's edge are the panel's light grey).
+  int x0 = out.width, x1 = -1, y0 = out.height, y1 = -1, white = 0;
+  for (int y = out.height / 2; y < out.height; ++y) {
+    for (int x = 400; x < out.width; ++x) {
+      const std::uint8_t* p = at(out, x, y);
+      if (p[0] == 255 && p[1] == 255 && p[2] == 255) {
+        ++white;
+        x0 = std::min(x0, x);
+        x1 = std::max(x1, x);
+        y0 = std::min(y0, y);
+        y1 = std::max(y1, y);
+      }
+    }
+  }
+  ASSERT_GT(white, 20);
+  EXPECT_GT(x1 - x0, 10);  // a sample of some size
+  EXPECT_GT(y1 - y0, 5);
+  // Inside the outline is the panel, not white.
+  const std::uint8_t* inside = at(out, (x0 + x1) / 2, (y0 + y1) / 2);
+  EXPECT_LT(inside[0], 100);
+  EXPECT_LT(white, (x1 - x0 + 1) * (y1 - y0 + 1) * 2 / 3);
+}
+
 TEST(DecorateOverview, BadInputsAreErrors) {
   const BgrImage render = solid(100, 100, 1, 1, 1);
   OverviewText t;
