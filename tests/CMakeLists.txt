@@ -61,7 +61,8 @@ add_executable(covsim_unit_tests
   app/state_check_test.cpp
   app/stretches_test.cpp
   app/chatter_test.cpp
-  app/report_test.cpp)
+  app/report_test.cpp
+  app/render_options_test.cpp)
 target_link_libraries(covsim_unit_tests PRIVATE covsim_app GTest::gtest_main covsim_warnings yaml-cpp)
 target_compile_definitions(covsim_unit_tests PRIVATE
   COVSIM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"

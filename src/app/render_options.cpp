@@ -1,6 +1,9 @@
 #include "app/render_options.hpp"
 
+#include <algorithm>
+
 #include "io/mesh_loader.hpp"
+#include "render/builtin_meshes.hpp"
 
 namespace covsim {
 
@@ -11,6 +14,32 @@ Eigen::Vector3f robot_colour(std::size_t i) {
       {0.74f, 0.74f, 0.13f}, {0.09f, 0.75f, 0.81f}};
   const float* c = kPalette[i % 10];
   return {c[0], c[1], c[2]};
+}
+
+Eigen::Vector3f obstacle_colour(const Scene& scene) {
+  TriangleMesh mesh;
+  try {
+    mesh = load_mesh(scene.render.obstacle_mesh);
+  } catch (const AssetError&) {
+    mesh = render::default_obstacle_mesh();
+  }
+  if (mesh.vertices.empty()) mesh = render::default_obstacle_mesh();
+  if (mesh.colours.size() != mesh.vertices.size()) return {1.0f, 1.0f, 1.0f};
+  float top = mesh.vertices[0].z(), bottom = top;
+  for (const Eigen::Vector3f& v : mesh.vertices) {
+    top = std::max(top, v.z());
+    bottom = std::min(bottom, v.z());
+  }
+  // The mean colour of the vertices at the top.
+  const float near_top = top - 1e-3f * std::max(top - bottom, 1e-6f);
+  Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+  int n = 0;
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    if (mesh.vertices[i].z() < near_top) continue;
+    sum += mesh.colours[i];
+    ++n;
+  }
+  return sum / static_cast<float>(n);
 }
 
 RenderScene render_scene(const Scene& scene, const std::vector<Pose>& poses,

@@ -16,6 +16,12 @@ namespace covsim {
 /// picture of a run colours robot i so.
 Eigen::Vector3f robot_colour(std::size_t i);
 
+/// The colour (RGB in [0, 1]) the overview shows the scene's obstacles in, for the pictures
+/// that draw them flat: the top of render.obstacle_mesh, which the overview sees from straight
+/// above and lights at its albedo; the renderer's built-in cylinder's when the file will not
+/// load (rendering off), white for a mesh without colours (as the renderer draws it).
+Eigen::Vector3f obstacle_colour(const Scene& scene);
+
 /// The scene at one instant as the renderer draws it: D, the obstacles, the sensing cone,
 /// every robot at `poses` in robot_colour, the waypoints that are set. No ground maps: who
 /// draws them sets them.

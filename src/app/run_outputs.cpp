@@ -7,6 +7,7 @@
 
 #include "app/chatter.hpp"
 #include "app/frames.hpp"
+#include "app/render_options.hpp"
 #include "app/stretches.hpp"
 #include "io/heatmap.hpp"
 #include "io/npy.hpp"
@@ -138,11 +139,19 @@ class EventsLog final : public Recorder {
   std::filesystem::path file_;
 };
 
-HeatmapOverlay overlay_of(const Scene& scene, const StepRecord& rec) {
+// What the heatmaps draw over the map at `rec`: the robots with their ids in their colours,
+// and the obstacles in `obstacles`, both as the overview shows them.
+HeatmapOverlay overlay_of(const Scene& scene, const StepRecord& rec,
+                          const Eigen::Vector3f& obstacles) {
   HeatmapOverlay o;
   o.robots = rec.poses;
   o.sensing = scene.sensing;
   o.obstacles = scene.obstacles;
+  o.obstacle_colour = obstacles;
+  for (std::size_t i = 0; i < rec.poses.size(); ++i) {
+    o.robot_labels.push_back(std::to_string(i));
+    o.robot_colours.push_back(robot_colour(i));
+  }
   for (const auto& w : rec.waypoints) {
     if (w) o.waypoints.push_back(*w);
   }
@@ -160,10 +169,12 @@ std::string heatmap_name(double t) {
 }
 
 void write_global_heatmap(const Scene& scene, const StepRecord& rec,
-                          const std::filesystem::path& file, const std::string& title) {
+                          const Eigen::Vector3f& obstacles, const std::filesystem::path& file,
+                          const std::string& title) {
   const CoverageMap& m = rec.team->global_map();
-  write_heatmap_png(file, m.grid(), m.values(), m.mask(), m.c_star(), overlay_of(scene, rec),
-                    scene.outputs.heatmap_pixels_per_metre, title);
+  write_heatmap_png(file, m.grid(), m.values(), m.mask(), m.c_star(),
+                    overlay_of(scene, rec, obstacles), scene.outputs.heatmap_pixels_per_metre,
+                    title);
   write_coverage_npy(std::filesystem::path(file).replace_extension(".npy"), m.grid(), m.values());
 }
 
@@ -172,7 +183,7 @@ void write_global_heatmap(const Scene& scene, const StepRecord& rec,
 class Heatmaps final : public Recorder {
  public:
   Heatmaps(const Scene& s, const std::filesystem::path& dir, const StepRecord& first)
-      : scene_(s), dir_(dir) {
+      : scene_(s), dir_(dir), obstacles_(obstacle_colour(s)) {
     for (double t : s.outputs.heatmap_times) {
       if (t <= s.duration + 1e-9) times_.push_back(t);
     }
@@ -181,21 +192,23 @@ class Heatmaps final : public Recorder {
   }
   void on_step(const StepRecord& rec) override {
     while (next_ < times_.size() && rec.t_end >= times_[next_] - 1e-9) {
-      write_global_heatmap(scene_, rec, dir_ / heatmap_name(times_[next_]),
+      write_global_heatmap(scene_, rec, obstacles_, dir_ / heatmap_name(times_[next_]),
                            scene_.name + "  t = " + format_double(times_[next_]) + " s");
       ++next_;
     }
   }
   void on_close(const StepRecord& last, bool) override {
-    write_global_heatmap(scene_, last, dir_ / "heatmap_final.png",
+    write_global_heatmap(scene_, last, obstacles_, dir_ / "heatmap_final.png",
                          scene_.name + "  final, t = " + format_double(last.t_end) + " s");
     const CoverageMap& global = last.team->global_map();
     write_coverage_grid(dir_, global.grid(), global.mask(), global.c_star());
     if (!scene_.outputs.robot_heatmaps) return;
     for (std::size_t i = 0; i < last.poses.size(); ++i) {
       const CoverageMap& m = last.team->own_map(i);
-      HeatmapOverlay o = overlay_of(scene_, last);
+      HeatmapOverlay o = overlay_of(scene_, last, obstacles_);
       o.robots = {last.poses[i]};
+      o.robot_labels = {o.robot_labels[i]};
+      o.robot_colours = {o.robot_colours[i]};
       o.waypoints.clear();
       const std::vector<float> q = m.to_dense();
       const std::string name = "robot_" + std::to_string(i) + "_final";
@@ -210,6 +223,7 @@ class Heatmaps final : public Recorder {
  private:
   const Scene& scene_;
   std::filesystem::path dir_;
+  Eigen::Vector3f obstacles_;  ///< the obstacles' colour in the overview
   std::vector<double> times_;
   std::size_t next_ = 0;
 };

@@ -16,11 +16,11 @@ namespace {
 
 const cv::Scalar kWhite(255, 255, 255);
 const cv::Scalar kBlack(0, 0, 0);
-const cv::Scalar kObstacleGrey(150, 150, 150);
 const cv::Vec3b kMaskGrey(128, 128, 128);
 constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
 constexpr double kFontScale = 0.45;
 constexpr double kTitleScale = 0.6;
+constexpr double kIdScale = 0.5;
 constexpr int kShift = 4;  // drawing coordinates in 1/16 pixel
 constexpr double kSub = 16.0;
 
@@ -114,13 +114,23 @@ struct MapFrame {
   int len(double metres) const { return static_cast<int>(std::lround(metres * ppm * kSub)); }
 };
 
+cv::Scalar bgr(const Eigen::Vector3f& rgb) {
+  auto c = [](float v) { return std::clamp(static_cast<double>(v), 0.0, 1.0) * 255.0; };
+  return {c(rgb.z()), c(rgb.y()), c(rgb.x())};
+}
+
+void check_overlay(const HeatmapOverlay& o) {
+  const std::size_t n = o.robots.size();
+  if ((!o.robot_labels.empty() && o.robot_labels.size() != n) ||
+      (!o.robot_colours.empty() && o.robot_colours.size() != n)) {
+    throw std::invalid_argument("heatmap: " + std::to_string(o.robot_labels.size()) +
+                                " labels and " + std::to_string(o.robot_colours.size()) +
+                                " colours for " + std::to_string(n) + " robots");
+  }
+}
+
 void draw_overlay(cv::Mat& map, const MapFrame& f, const HeatmapOverlay& o) {
   const int lw = std::max(1, static_cast<int>(std::lround(f.ppm / 12.0)));
-  for (const Obstacle& ob : o.obstacles) {
-    const cv::Point c = f(ob.centre.x(), ob.centre.y());
-    cv::circle(map, c, f.len(ob.radius), kObstacleGrey, cv::FILLED, cv::LINE_AA, kShift);
-    cv::circle(map, c, f.len(ob.radius), kBlack, lw, cv::LINE_AA, kShift);
-  }
   if (o.draw_footprints) {
     constexpr int kArcSegments = 32;
     for (const Pose& p : o.robots) {
@@ -139,14 +149,57 @@ void draw_overlay(cv::Mat& map, const MapFrame& f, const HeatmapOverlay& o) {
   for (const Eigen::Vector2d& w : o.waypoints) {
     cv::circle(map, f(w.x(), w.y()), f.len(wp_r), kBlack, lw + 1, cv::LINE_AA, kShift);
   }
+  // Obstacles as the overview shows them: discs of their colour seen from above, over the
+  // footprints and waypoints on the ground.
+  for (const Obstacle& ob : o.obstacles) {
+    cv::circle(map, f(ob.centre.x(), ob.centre.y()), f.len(ob.radius), bgr(o.obstacle_colour),
+               cv::FILLED, cv::LINE_AA, kShift);
+  }
   const double body = std::max(3.0 / f.ppm, 0.4);  // metres on the image
-  for (const Pose& p : o.robots) {
+  for (std::size_t i = 0; i < o.robots.size(); ++i) {
+    const Pose& p = o.robots[i];
     const cv::Point c = f(p.x, p.y);
     const cv::Point tip =
         f(p.x + 3.5 * body * std::cos(p.theta), p.y + 3.5 * body * std::sin(p.theta));
+    const cv::Scalar fill = o.robot_colours.empty() ? kBlack : bgr(o.robot_colours[i]);
     cv::line(map, c, tip, kWhite, lw + 1, cv::LINE_AA, kShift);
-    cv::circle(map, c, f.len(body), kBlack, cv::FILLED, cv::LINE_AA, kShift);
+    cv::circle(map, c, f.len(body), fill, cv::FILLED, cv::LINE_AA, kShift);
     cv::circle(map, c, f.len(body), kWhite, 1, cv::LINE_AA, kShift);
+  }
+  // The ids last, over the footprints and the other robots: each on a tag of its robot's
+  // colour (white edge, white or black text, whichever reads) off a corner of the body, above
+  // and right unless the heading line points there (then the corner opposite the heading).
+  const double body_px = body * f.ppm;
+  for (std::size_t i = 0; i < o.robot_labels.size(); ++i) {
+    const Pose& p = o.robots[i];
+    const Eigen::Vector3f rgb =
+        o.robot_colours.empty() ? Eigen::Vector3f(0, 0, 0) : o.robot_colours[i];
+    const bool light = 0.299f * rgb.x() + 0.587f * rgb.y() + 0.114f * rgb.z() > 0.6f;
+    const double cx = (p.x - f.xmin) * f.ppm, cy = (f.ymax - p.y) * f.ppm;
+    int base = 0;
+    const cv::Size sz = cv::getTextSize(o.robot_labels[i], kFont, kIdScale, 1, &base);
+    const int tw = sz.width + 6, th = sz.height + 6;
+    const double hx = std::cos(p.theta), hy = -std::sin(p.theta);  // image rows run down
+    bool right = true, up = true;
+    if (hx > 0.0 && hy < 0.0) {  // the heading line crosses the upper right
+      right = false;
+      up = false;
+    }
+    // The other side where the map's edge would cut it.
+    const int left_x = static_cast<int>(std::lround(cx - body_px - 1)) - tw;
+    const int right_x = static_cast<int>(std::lround(cx + body_px + 1));
+    const int up_y = static_cast<int>(std::lround(cy - body_px - 1)) - th;
+    const int down_y = static_cast<int>(std::lround(cy + body_px + 1));
+    if (right && right_x + tw > map.cols) right = false;
+    if (!right && left_x < 0) right = true;
+    if (up && up_y < 0) up = false;
+    if (!up && down_y + th > map.rows) up = true;
+    const int x = right ? right_x : left_x, y = up ? up_y : down_y;
+    const cv::Rect tag(x, y, tw, th);
+    cv::rectangle(map, tag, bgr(rgb), cv::FILLED);
+    cv::rectangle(map, tag, kWhite, 1);
+    cv::putText(map, o.robot_labels[i], {x + 3, y + 3 + sz.height}, kFont, kIdScale,
+                light ? kBlack : kWhite, 1, cv::LINE_AA);
   }
 }
 
@@ -164,6 +217,7 @@ void write_heatmap_png(const std::filesystem::path& file, const Grid& g,
                        double c_star, const HeatmapOverlay& overlay, int pixels_per_metre,
                        const std::string& title) {
   check_sizes(g, q, mask, c_star);
+  check_overlay(overlay);
   if (pixels_per_metre < 1) throw std::invalid_argument("heatmap: pixels_per_metre must be >= 1");
   const double ppm = pixels_per_metre;
   const double width_m = g.nx * g.h;

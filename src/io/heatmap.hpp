@@ -15,20 +15,28 @@
 
 namespace covsim {
 
-/// What is drawn over the map: footprints (white sector outlines), obstacles (grey discs,
-/// black outline), robots (small discs with a heading line) and waypoints (black circles).
+/// What is drawn over the map: footprints (white sector outlines), obstacles (discs of
+/// obstacle_colour), robots (small discs with a heading line, each with its label beside it)
+/// and waypoints (black circles).
 struct HeatmapOverlay {
   std::vector<Pose> robots;
   SensingParams sensing;
   bool draw_footprints = true;
   std::vector<Obstacle> obstacles;
   std::vector<Eigen::Vector2d> waypoints;
+  /// One per robot, drawn beside it (its id), or none.
+  std::vector<std::string> robot_labels;
+  /// RGB in [0, 1], one per robot: its body and label; none: black bodies, white labels.
+  std::vector<Eigen::Vector3f> robot_colours;
+  /// RGB in [0, 1]: as the overview shows obstacles (the default obstacle mesh's tan).
+  Eigen::Vector3f obstacle_colour{0.55f, 0.47f, 0.38f};
 };
 
 /// Writes `file` (PNG) showing values `q` on grid `g` (cells with mask 0 are obstacle cells,
 /// drawn grey), y up, at `pixels_per_metre` (>= 1), with axes ticked every 5 m, a colour bar
 /// from 0 to C*, and `title` above. Throws std::runtime_error naming the file when it cannot
-/// be written, std::invalid_argument on sizes that do not match the grid.
+/// be written, std::invalid_argument on sizes that do not match the grid or labels or colours
+/// that do not match the robots.
 void write_heatmap_png(const std::filesystem::path& file, const Grid& g,
                        const std::vector<float>& q, const std::vector<std::uint8_t>& mask,
                        double c_star, const HeatmapOverlay& overlay, int pixels_per_metre,

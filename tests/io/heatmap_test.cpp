@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <string>
+#include <utility>
 
 namespace fs = std::filesystem;
 using namespace covsim;
@@ -127,6 +128,87 @@ TEST(Heatmap, WritesAPngWithTheMapAndItsDecorations) {
   EXPECT_EQ(red_bottom, 0);
   EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1);
   fs::remove_all(dir);
+}
+
+// A 20 m x 10 m heatmap at 10 px/m of Q = 0 with `o` over it: the map's pixel (left, top) is
+// the image's (60, 50).
+BgrImage overlay_image(const HeatmapOverlay& o, const std::string& name) {
+  const fs::path dir = temp_dir(name);
+  const Grid g = grid(40, 20);
+  const fs::path file = dir / "heatmap.png";
+  write_heatmap_png(file, g, std::vector<float>(g.nx * g.ny, 0.0f), {}, 50.0, o, 10, "t");
+  BgrImage img = read_image_bgr(file);
+  fs::remove_all(dir);
+  return img;
+}
+
+bool is_colour(const Bgr& p, const Eigen::Vector3f& rgb, double tolerance = 1.5) {
+  return std::abs(p.r - 255.0 * rgb.x()) <= tolerance &&
+         std::abs(p.g - 255.0 * rgb.y()) <= tolerance &&
+         std::abs(p.b - 255.0 * rgb.z()) <= tolerance;
+}
+
+// The image pixel of world point (x, y) on overlay_image's map.
+std::pair<int, int> image_px(double x, double y) {
+  return {60 + static_cast<int>(std::lround(x * 10)),
+          50 + static_cast<int>(std::lround((10 - y) * 10))};
+}
+
+TEST(Heatmap, EachRobotsIdIsDrawnBesideItOnATagOfItsColour) {
+  HeatmapOverlay o;
+  o.draw_footprints = false;
+  // Robot 1 heads up and right, and sits by the map's top edge: its tag goes elsewhere.
+  o.robots = {{5.0, 5.0, 0.0}, {15.0, 9.5, 0.7}};
+  o.robot_colours = {{0.84f, 0.15f, 0.16f}, {0.17f, 0.63f, 0.17f}};
+  const BgrImage bare = overlay_image(o, "ids_bare");
+  o.robot_labels = {"0", "1"};
+  const BgrImage labelled = overlay_image(o, "ids");
+  ASSERT_EQ(bare.pixels.size(), labelled.pixels.size());
+  int near[2] = {0, 0}, own_colour[2] = {0, 0}, elsewhere = 0;
+  for (int r = 0; r < bare.height; ++r) {
+    for (int c = 0; c < bare.width; ++c) {
+      const Bgr a = pixel(bare, r, c), b = pixel(labelled, r, c);
+      if (a.b == b.b && a.g == b.g && a.r == b.r) continue;
+      bool found = false;
+      for (int i = 0; i < 2; ++i) {
+        const auto [x, y] = image_px(o.robots[i].x, o.robots[i].y);
+        if (std::abs(c - x) > 30 || std::abs(r - y) > 30) continue;
+        found = true;
+        ++near[i];
+        own_colour[i] += is_colour(b, o.robot_colours[i]);
+      }
+      elsewhere += !found;
+    }
+  }
+  EXPECT_EQ(elsewhere, 0);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_GT(near[i], 40) << "robot " << i << " has no id";
+    EXPECT_GT(own_colour[i], 20) << "robot " << i << "'s id is not on its colour";
+  }
+  // The bodies are filled with their robots' colours.
+  const auto [x0, y0] = image_px(5.0, 5.0);
+  EXPECT_TRUE(is_colour(pixel(labelled, y0, x0), o.robot_colours[0]));
+  // Labels or colours that do not match the robots are refused.
+  o.robot_labels = {"0"};
+  EXPECT_THROW(overlay_image(o, "ids_mismatch"), std::invalid_argument);
+}
+
+TEST(Heatmap, ObstaclesAreDiscsOfTheOverviewsColour) {
+  HeatmapOverlay o;
+  Obstacle ob;
+  ob.centre = {15.0, 5.0};
+  ob.radius = 1.0;
+  o.obstacles = {ob};
+  const auto [x, y] = image_px(15.0, 5.0);
+  const auto [ex, ey] = image_px(15.0, 5.9);  // near the edge: no dark ring
+  for (const Eigen::Vector3f& rgb :
+       {Eigen::Vector3f(0.55f, 0.47f, 0.38f), Eigen::Vector3f(0.2f, 0.9f, 0.4f)}) {
+    o.obstacle_colour = rgb;
+    const BgrImage img = overlay_image(o, "obstacle");
+    EXPECT_TRUE(is_colour(pixel(img, y, x), rgb));
+    EXPECT_TRUE(is_colour(pixel(img, ey, ex), rgb));
+  }
+  EXPECT_NEAR(HeatmapOverlay{}.obstacle_colour.x(), 0.55f, 1e-6);  // the default cylinder's
 }
 
 void expect_ticks(double c_star, const std::vector<double>& want) {
