@@ -7,6 +7,9 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <utility>
+#include <vector>
+
+#include "io/heatmap.hpp"
 
 namespace covsim {
 namespace {
@@ -218,10 +221,6 @@ void decorate_overview(const BgrImage& render, const OverviewText& t, BgrImage& 
     text(image, t.robot_labels[i], at, id_scale, kWhite);
   }
 
-  // Time and E, top left.
-  text(image, "t = " + format("%.1f", t.t) + " s   E = " + format("%.1f", 100.0 * t.E) + " %",
-       {8, 8 + static_cast<int>(22 * s)}, s, kWhite);
-
   // Scale bar, bottom left: about a fifth of the width.
   const double metres = nice_length(0.2 * w * t.metres_per_pixel);
   const int bar = static_cast<int>(std::lround(metres / t.metres_per_pixel));
@@ -229,6 +228,21 @@ void decorate_overview(const BgrImage& render, const OverviewText& t, BgrImage& 
   cv::rectangle(image, {bx - 1, by - 5}, {bx + bar + 1, by + 1}, kBlack, cv::FILLED);
   cv::rectangle(image, {bx, by - 4}, {bx + bar, by}, kWhite, cv::FILLED);
   text(image, format("%g m", metres), {bx, by - 10}, s * 0.85, kWhite);
+
+  // Time and E, top left, last and on an opaque box: no footprint, id or other mark drawn over
+  // the map shows through it.
+  const std::string stamp =
+      "t = " + format("%.1f", t.t) + " s   E = " + format("%.1f", 100.0 * t.E) + " %";
+  int base = 0;
+  const int thick = std::max(1, static_cast<int>(std::lround(s * 2)));
+  const cv::Size sz = cv::getTextSize(stamp, kFont, s, thick + 2, &base);
+  // The glyphs (no descenders) and their halo, and a margin: on a square D this stays in the
+  // overview's margin outside D.
+  const int pad = 4;
+  const cv::Rect stamp_box(0, 0, std::min(w, sz.width + 3 * pad),
+                           std::min(h, sz.height + thick + 2 * pad));
+  cv::rectangle(image, stamp_box, kPanel, cv::FILLED);
+  text(image, stamp, {pad + pad / 2, pad + sz.height}, s, kWhite);
 
   // Colour bar of Q on the panel: JET from 0 (bottom) to C* (top), as the heatmaps.
   const double ls = std::clamp(pw / 260.0, 0.35, 0.7);
@@ -248,24 +262,52 @@ void decorate_overview(const BgrImage& render, const OverviewText& t, BgrImage& 
     wide.copyTo(m(cv::Rect(w + bar_x, top, bar_w, level.rows)));
     cv::rectangle(m, cv::Rect(w + bar_x, top, bar_w, level.rows), kText, 1);
     cv::putText(m, "Q", {w + bar_x, top - line}, kFont, ls * 1.3, kText, 1, cv::LINE_AA);
-    for (int k = 0; k <= 4; ++k) {
-      const int y = bottom - 1 - (bottom - 1 - top) * k / 4;
+    // 0, the nice values between (colour_bar_ticks, as the heatmaps') and C*; a label that
+    // would crowd its neighbours or C*'s is left out, its tick kept.
+    const int th = cv::getTextSize("0", kFont, ls, 1, &base).height;
+    const auto y_of = [&](double v) {
+      return bottom - 1 - static_cast<int>(std::lround((bottom - 1 - top) * v / t.c_star));
+    };
+    const auto tick = [&](int y, const std::string& label) {
       cv::line(m, {w + bar_x + bar_w, y}, {w + bar_x + bar_w + 4, y}, kText, 1);
-      const std::string label =
-          k == 4 ? format("C*=%g", t.c_star) : format("%.2g", t.c_star * k / 4.0);
-      cv::putText(m, label, {w + bar_x + bar_w + 7, y + 4}, kFont, ls, kText, 1, cv::LINE_AA);
+      if (!label.empty()) {
+        cv::putText(m, label, {w + bar_x + bar_w + 7, y + th / 2}, kFont, ls, kText, 1,
+                    cv::LINE_AA);
+      }
+    };
+    tick(y_of(0.0), "0");
+    int last = y_of(0.0);
+    const int top_y = y_of(t.c_star);
+    for (double v : colour_bar_ticks(t.c_star)) {
+      const int y = y_of(v);
+      const bool clear = last - y > th + 3 && y - top_y > th + 3;
+      tick(y, clear ? colour_bar_label(v) : std::string());
+      if (clear) last = y;
     }
-    // The key: the ground outside D, obstacle cells' grey, footprint outlines.
+    tick(top_y, format("C*=%g", t.c_star));
+    // The key: the ground outside D as a swatch; a footprint as it is drawn, a sector's white
+    // outline of the render's line width (thinned to stay an outline at the key's size).
     const int box = std::max(8, line * 2 / 3);
+    const int reach = 2 * box;
+    const int key_x = w + bar_x, text_x = key_x + reach + 6;
     int ky = bottom + line + 4;
-    const std::pair<cv::Scalar, const char*> key[] = {{cv::Scalar(56, 56, 56), "outside D"},
-                                                      {cv::Scalar(255, 255, 255), "footprint"}};
-    for (const auto& [colour, name] : key) {
-      cv::rectangle(m, cv::Rect(w + bar_x, ky - box, box, box), colour, cv::FILLED);
-      cv::rectangle(m, cv::Rect(w + bar_x, ky - box, box, box), kText, 1);
-      cv::putText(m, name, {w + bar_x + box + 6, ky}, kFont, ls, kText, 1, cv::LINE_AA);
-      ky += line;
+    cv::rectangle(m, cv::Rect(key_x, ky - box, box, box), cv::Scalar(56, 56, 56), cv::FILLED);
+    cv::rectangle(m, cv::Rect(key_x, ky - box, box, box), kText, 1);
+    cv::putText(m, "outside D", {text_x, ky}, kFont, ls, kText, 1, cv::LINE_AA);
+    ky += line + box / 3;
+    const int lw = std::clamp(t.footprint_line_width, 1, std::max(1, box / 4));
+    const cv::Point apex(key_x + lw / 2, ky - box / 2);
+    std::vector<cv::Point> sector = {apex};
+    constexpr int kArc = 8;
+    constexpr double kHalfAngle = 0.36;
+    for (int k = 0; k <= kArc; ++k) {
+      const double a = -kHalfAngle + 2.0 * kHalfAngle * k / kArc;
+      const double r = reach - 1 - lw / 2.0;
+      sector.emplace_back(apex.x + static_cast<int>(std::lround(r * std::cos(a))),
+                          apex.y + static_cast<int>(std::lround(r * std::sin(a))));
     }
+    cv::polylines(m, sector, true, kWhite, lw, cv::LINE_AA);
+    cv::putText(m, "footprint", {text_x, ky}, kFont, ls, kText, 1, cv::LINE_AA);
   }
   to_image(m, out);
 }

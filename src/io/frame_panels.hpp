@@ -52,13 +52,15 @@ struct OverviewText {
   double metres_per_pixel = 0.0;          ///< of the rendered image (square pixels)
   std::vector<Eigen::Vector2d> robots;    ///< robots' positions in the image's pixels
   std::vector<std::string> robot_labels;  ///< drawn beside each robot
+  int footprint_line_width = 2;           ///< pixels, of the render's footprint outlines
 };
 
 /// Width of the panel decorate_overview adds on the right for an overview `height` pixels
 /// high, so that the video's size is known before the first frame.
 int overview_panel_width(int height);
 
-/// `render` with the time and E in its top-left corner, a scale bar in its bottom-left corner
+/// `render` with the time and E in its top-left corner (drawn last, on an opaque box, so that
+/// whatever crosses the corner leaves it readable), a scale bar in its bottom-left corner
 /// and each robot's label beside it, and a panel on the right with the colour bar of Q from 0 to
 /// C* (the heatmap's colours) and the colours' key. Throws std::invalid_argument on an empty or
 /// malformed image, a non-positive scale, or labels that do not match the robots.

@@ -16,11 +16,11 @@ namespace {
 
 const cv::Scalar kWhite(255, 255, 255);
 const cv::Scalar kBlack(0, 0, 0);
-const cv::Scalar kObstacleGrey(150, 150, 150);
 const cv::Vec3b kMaskGrey(128, 128, 128);
 constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
 constexpr double kFontScale = 0.45;
 constexpr double kTitleScale = 0.6;
+constexpr double kIdScale = 0.5;
 constexpr int kShift = 4;  // drawing coordinates in 1/16 pixel
 constexpr double kSub = 16.0;
 
@@ -72,6 +72,22 @@ cv::Mat colour_cells(const Grid& g, const std::vector<float>& q,
   return bgr;
 }
 
+// The ticks of a vertical colour bar `rows` high from `top` (C*) down, top to bottom: put(v, y,
+// labelled), unlabelled where a label would crowd the one above (C*'s ends at row `top_label`)
+// or 0's (from row `bottom_label`).
+template <class Put>
+void label_ticks(const std::vector<double>& ticks, double c_star, int top, int rows, int text_h,
+                 int top_label, int bottom_label, Put&& put) {
+  int last = top_label;
+  for (auto it = ticks.rbegin(); it != ticks.rend(); ++it) {
+    const double v = *it;
+    const int y = top + static_cast<int>(std::lround((rows - 1) * (1.0 - v / c_star)));
+    const bool clear = y - text_h / 2 > last + 3 && y + text_h / 2 < bottom_label - 3;
+    put(v, y, clear);
+    if (clear) last = y + text_h / 2;
+  }
+}
+
 std::string tick_label(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%g", std::abs(v) < 1e-9 ? 0.0 : v);
@@ -98,13 +114,23 @@ struct MapFrame {
   int len(double metres) const { return static_cast<int>(std::lround(metres * ppm * kSub)); }
 };
 
+cv::Scalar bgr(const Eigen::Vector3f& rgb) {
+  auto c = [](float v) { return std::clamp(static_cast<double>(v), 0.0, 1.0) * 255.0; };
+  return {c(rgb.z()), c(rgb.y()), c(rgb.x())};
+}
+
+void check_overlay(const HeatmapOverlay& o) {
+  const std::size_t n = o.robots.size();
+  if ((!o.robot_labels.empty() && o.robot_labels.size() != n) ||
+      (!o.robot_colours.empty() && o.robot_colours.size() != n)) {
+    throw std::invalid_argument("heatmap: " + std::to_string(o.robot_labels.size()) +
+                                " labels and " + std::to_string(o.robot_colours.size()) +
+                                " colours for " + std::to_string(n) + " robots");
+  }
+}
+
 void draw_overlay(cv::Mat& map, const MapFrame& f, const HeatmapOverlay& o) {
   const int lw = std::max(1, static_cast<int>(std::lround(f.ppm / 12.0)));
-  for (const Obstacle& ob : o.obstacles) {
-    const cv::Point c = f(ob.centre.x(), ob.centre.y());
-    cv::circle(map, c, f.len(ob.radius), kObstacleGrey, cv::FILLED, cv::LINE_AA, kShift);
-    cv::circle(map, c, f.len(ob.radius), kBlack, lw, cv::LINE_AA, kShift);
-  }
   if (o.draw_footprints) {
     constexpr int kArcSegments = 32;
     for (const Pose& p : o.robots) {
@@ -123,14 +149,57 @@ void draw_overlay(cv::Mat& map, const MapFrame& f, const HeatmapOverlay& o) {
   for (const Eigen::Vector2d& w : o.waypoints) {
     cv::circle(map, f(w.x(), w.y()), f.len(wp_r), kBlack, lw + 1, cv::LINE_AA, kShift);
   }
+  // Obstacles as the overview shows them: discs of their colour seen from above, over the
+  // footprints and waypoints on the ground.
+  for (const Obstacle& ob : o.obstacles) {
+    cv::circle(map, f(ob.centre.x(), ob.centre.y()), f.len(ob.radius), bgr(o.obstacle_colour),
+               cv::FILLED, cv::LINE_AA, kShift);
+  }
   const double body = std::max(3.0 / f.ppm, 0.4);  // metres on the image
-  for (const Pose& p : o.robots) {
+  for (std::size_t i = 0; i < o.robots.size(); ++i) {
+    const Pose& p = o.robots[i];
     const cv::Point c = f(p.x, p.y);
     const cv::Point tip =
         f(p.x + 3.5 * body * std::cos(p.theta), p.y + 3.5 * body * std::sin(p.theta));
+    const cv::Scalar fill = o.robot_colours.empty() ? kBlack : bgr(o.robot_colours[i]);
     cv::line(map, c, tip, kWhite, lw + 1, cv::LINE_AA, kShift);
-    cv::circle(map, c, f.len(body), kBlack, cv::FILLED, cv::LINE_AA, kShift);
+    cv::circle(map, c, f.len(body), fill, cv::FILLED, cv::LINE_AA, kShift);
     cv::circle(map, c, f.len(body), kWhite, 1, cv::LINE_AA, kShift);
+  }
+  // The ids last, over the footprints and the other robots: each on a tag of its robot's
+  // colour (white edge, white or black text, whichever reads) off a corner of the body, above
+  // and right unless the heading line points there (then the corner opposite the heading).
+  const double body_px = body * f.ppm;
+  for (std::size_t i = 0; i < o.robot_labels.size(); ++i) {
+    const Pose& p = o.robots[i];
+    const Eigen::Vector3f rgb =
+        o.robot_colours.empty() ? Eigen::Vector3f(0, 0, 0) : o.robot_colours[i];
+    const bool light = 0.299f * rgb.x() + 0.587f * rgb.y() + 0.114f * rgb.z() > 0.6f;
+    const double cx = (p.x - f.xmin) * f.ppm, cy = (f.ymax - p.y) * f.ppm;
+    int base = 0;
+    const cv::Size sz = cv::getTextSize(o.robot_labels[i], kFont, kIdScale, 1, &base);
+    const int tw = sz.width + 6, th = sz.height + 6;
+    const double hx = std::cos(p.theta), hy = -std::sin(p.theta);  // image rows run down
+    bool right = true, up = true;
+    if (hx > 0.0 && hy < 0.0) {  // the heading line crosses the upper right
+      right = false;
+      up = false;
+    }
+    // The other side where the map's edge would cut it.
+    const int left_x = static_cast<int>(std::lround(cx - body_px - 1)) - tw;
+    const int right_x = static_cast<int>(std::lround(cx + body_px + 1));
+    const int up_y = static_cast<int>(std::lround(cy - body_px - 1)) - th;
+    const int down_y = static_cast<int>(std::lround(cy + body_px + 1));
+    if (right && right_x + tw > map.cols) right = false;
+    if (!right && left_x < 0) right = true;
+    if (up && up_y < 0) up = false;
+    if (!up && down_y + th > map.rows) up = true;
+    const int x = right ? right_x : left_x, y = up ? up_y : down_y;
+    const cv::Rect tag(x, y, tw, th);
+    cv::rectangle(map, tag, bgr(rgb), cv::FILLED);
+    cv::rectangle(map, tag, kWhite, 1);
+    cv::putText(map, o.robot_labels[i], {x + 3, y + 3 + sz.height}, kFont, kIdScale,
+                light ? kBlack : kWhite, 1, cv::LINE_AA);
   }
 }
 
@@ -148,6 +217,7 @@ void write_heatmap_png(const std::filesystem::path& file, const Grid& g,
                        double c_star, const HeatmapOverlay& overlay, int pixels_per_metre,
                        const std::string& title) {
   check_sizes(g, q, mask, c_star);
+  check_overlay(overlay);
   if (pixels_per_metre < 1) throw std::invalid_argument("heatmap: pixels_per_metre must be >= 1");
   const double ppm = pixels_per_metre;
   const double width_m = g.nx * g.h;
@@ -213,8 +283,14 @@ void write_heatmap_png(const std::filesystem::path& file, const Grid& g,
   cv::resize(ramp_bgr, bar, cv::Size(bar_w, H), 0, 0, cv::INTER_NEAREST);
   cv::rectangle(canvas, cv::Rect(bx - 1, top - 1, bar_w + 2, H + 2), kBlack, 1);
   const int label_x = bx + bar_w + 6;
-  put_text(canvas, cstar_label, {label_x, top + text_size(cstar_label, kFontScale).height});
+  const int text_h = text_size(cstar_label, kFontScale).height;
+  put_text(canvas, cstar_label, {label_x, top + text_h});
   put_text(canvas, "0", {label_x, top + H});
+  label_ticks(colour_bar_ticks(c_star), c_star, top, H, text_h, top + text_h, top + H - text_h,
+              [&](double v, int y, bool labelled) {
+                cv::line(canvas, {bx + bar_w, y}, {bx + bar_w + 4, y}, kBlack, 1);
+                if (labelled) put_text(canvas, colour_bar_label(v), {label_x, y + text_h / 2});
+              });
   put_text(canvas, "Q", {bx + 3, top - 10});
 
   put_text(canvas, title, {10, 24}, kTitleScale);
@@ -229,6 +305,41 @@ void write_heatmap_png(const std::filesystem::path& file, const Grid& g,
   }
   if (!ok) throw std::runtime_error("cannot write '" + file.string() + "': " + reason);
   write_file_atomic(file, std::string(png.begin(), png.end()));
+}
+
+std::vector<double> colour_bar_ticks(double c_star) {
+  if (!(c_star > 0.0) || !std::isfinite(c_star))
+    throw std::invalid_argument("colour bar: C* must be positive and finite");
+  // Ticks n * step up to a quarter step below C*, so that none crowds C*'s own label.
+  auto count = [&](double step) { return static_cast<int>(std::floor(c_star / step - 0.25)); };
+  const double p = std::pow(10.0, std::floor(std::log10(c_star)));
+  double best = 0.0;
+  int best_n = 0;
+  for (double decade : {p / 10.0, p}) {
+    for (double k : {1.0, 2.0, 2.5, 5.0}) {
+      const double step = k * decade;
+      const int n = count(step);
+      if (n < 3 || n > 6) continue;
+      if (best_n == 0 || std::abs(n - 4) < std::abs(best_n - 4) ||
+          (std::abs(n - 4) == std::abs(best_n - 4) && n < best_n)) {
+        best = step;
+        best_n = n;
+      }
+    }
+  }
+  std::vector<double> ticks;
+  if (best_n == 0) {  // not met for any C* (one of the steps always fits): quarters
+    for (int k = 1; k <= 3; ++k) ticks.push_back(c_star * k / 4.0);
+    return ticks;
+  }
+  for (int n = 1; n <= best_n; ++n) ticks.push_back(n * best);
+  return ticks;
+}
+
+std::string colour_bar_label(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", std::abs(v) < 1e-12 ? 0.0 : v);
+  return buf;
 }
 
 BgrImage read_image_bgr(const std::filesystem::path& file) {

@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 using namespace covsim;
 
@@ -140,6 +143,119 @@ TEST(DecorateOverview, AddsThePanelAndKeepsTheMapAwayFromTheText) {
     for (int xx = 10; xx < 60; ++xx)
       white |= at(out, xx, y)[0] == 255 && at(out, xx, y)[1] == 255 && at(out, xx, y)[2] == 255;
   EXPECT_TRUE(white);
+}
+
+TEST(DecorateOverview, NothingOnTheMapShowsThroughTheTimeAndELabel) {
+  // The same map bare and crossed all over by white lines (footprint outlines), with a robot
+  // whose id would fall on the label.
+  const BgrImage bare = solid(400, 300, 90, 90, 90);
+  BgrImage crossed = bare;
+  for (int y = 0; y < crossed.height; ++y) {
+    for (int x = 0; x < crossed.width; ++x) {
+      if ((x + y) % 9 < 3 || y % 11 < 2) {
+        std::uint8_t* p = crossed.pixels.data() + (static_cast<std::size_t>(y) * 400 + x) * 3;
+        p[0] = p[1] = p[2] = 255;
+      }
+    }
+  }
+  OverviewText t;
+  t.t = 12.5;
+  t.E = 0.25;
+  t.metres_per_pixel = 0.05;
+  t.robots = {{40.0, 14.0}};
+  t.robot_labels = {"3"};
+  BgrImage a, b;
+  decorate_overview(bare, t, a);
+  decorate_overview(crossed, t, b);
+  // The label's pixels: those of the top-left corner that decorating the bare map changed
+  // (the id's too, where it falls off the label).
+  int label = 0, same = 0, crossed_elsewhere = 0;
+  for (int y = 0; y < 60; ++y) {
+    for (int x = 0; x < 300; ++x) {
+      const std::uint8_t* p = at(a, x, y);
+      const bool changed = p[0] != 90 || p[1] != 90 || p[2] != 90;
+      const std::uint8_t* q = at(b, x, y);
+      const bool equal = p[0] == q[0] && p[1] == q[1] && p[2] == q[2];
+      if (changed) {
+        ++label;
+        same += equal;
+      } else {
+        crossed_elsewhere += !equal;
+      }
+    }
+  }
+  EXPECT_GT(label, 2000);  // a box, not only the glyphs
+  EXPECT_EQ(same, label) << label - same << " of the label's pixels show the lines";
+  EXPECT_GT(crossed_elsewhere, 1000);  // the lines are there around it
+}
+
+// The rows of the colour bar's ticks on the panel: the short lines right of the bar.
+std::vector<int> overview_tick_rows(double c_star) {
+  const BgrImage render = solid(400, 600, 90, 90, 90);
+  OverviewText t;
+  t.c_star = c_star;
+  t.metres_per_pixel = 0.05;
+  BgrImage out;
+  decorate_overview(render, t, out);
+  const int pw = overview_panel_width(600), bar_w = std::max(12, pw / 7);
+  const int x = 400 + 10 + bar_w + 2;
+  // Down to the bar's last coloured row: the key below has bright text too.
+  int bar_bottom = 0;
+  for (int y = 0; y < out.height; ++y) {
+    const std::uint8_t* c = at(out, 400 + 10 + bar_w / 2, y);
+    if (c[0] != c[1] || c[1] != c[2]) bar_bottom = y;
+  }
+  std::vector<int> rows;
+  for (int y = 0; y <= bar_bottom + 1; ++y) {
+    if (at(out, x, y)[0] > 200) rows.push_back(y);
+  }
+  return rows;
+}
+
+TEST(DecorateOverview, ColourBarIsTickedAtZeroTheNiceValuesAndCStar) {
+  for (const auto& [c_star, inner] :
+       {std::pair<double, std::vector<double>>{0.7, {0.2, 0.4, 0.6}},
+        std::pair<double, std::vector<double>>{1.0, {0.2, 0.4, 0.6, 0.8}}}) {
+    const std::vector<int> rows = overview_tick_rows(c_star);
+    ASSERT_EQ(rows.size(), inner.size() + 2) << c_star << ": " << ::testing::PrintToString(rows);
+    // Evenly spaced in value from 0 (the lowest row) to C* (the highest).
+    const double bottom = rows.back(), top = rows.front();
+    for (std::size_t k = 0; k < inner.size(); ++k) {
+      const double want = bottom - (bottom - top) * inner[inner.size() - 1 - k] / c_star;
+      EXPECT_NEAR(rows[k + 1], want, 1.0) << c_star << " tick " << k;
+    }
+  }
+}
+
+TEST(DecorateOverview, TheKeysFootprintIsAWhiteOutlineNotASwatch) {
+  const BgrImage render = solid(400, 600, 90, 90, 90);
+  OverviewText t;
+  t.metres_per_pixel = 0.05;
+  t.footprint_line_width = 6;
+  BgrImage out;
+  decorate_overview(render, t, out);
+  // The white pixels of the panel below the colour bar: the footprint's sample alone (the
+  // key's text and the swatch's edge are the panel's light grey).
+  int x0 = out.width, x1 = -1, y0 = out.height, y1 = -1, white = 0;
+  for (int y = out.height / 2; y < out.height; ++y) {
+    for (int x = 400; x < out.width; ++x) {
+      const std::uint8_t* p = at(out, x, y);
+      if (p[0] == 255 && p[1] == 255 && p[2] == 255) {
+        ++white;
+        x0 = std::min(x0, x);
+        x1 = std::max(x1, x);
+        y0 = std::min(y0, y);
+        y1 = std::max(y1, y);
+      }
+    }
+  }
+  ASSERT_GT(white, 20);
+  EXPECT_GT(x1 - x0, 10);  // a sample of some size
+  EXPECT_GT(y1 - y0, 5);
+  // Inside the outline is the panel, not white.
+  const std::uint8_t* inside = at(out, (x0 + x1) / 2, (y0 + y1) / 2);
+  EXPECT_LT(inside[0], 100);
+  EXPECT_LT(white, (x1 - x0 + 1) * (y1 - y0 + 1) * 2 / 3);
 }
 
 TEST(DecorateOverview, BadInputsAreErrors) {
