@@ -14,6 +14,11 @@ if(COVSIM_SANITIZE)
     "ASAN_OPTIONS=verify_asan_link_order=0")
 endif()
 
+# What many test files need (support/): a file's bytes, temporary folders, child processes.
+add_library(covsim_test_support STATIC support/files.cpp support/child_process.cpp)
+target_include_directories(covsim_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(covsim_test_support PUBLIC GTest::gtest PRIVATE covsim_warnings)
+
 # Fast tests of the model and of the file layer: label `unit`.
 add_executable(covsim_unit_tests
   core/geometry_test.cpp
@@ -63,7 +68,8 @@ add_executable(covsim_unit_tests
   app/stretches_test.cpp
   app/chatter_test.cpp
   app/report_test.cpp)
-target_link_libraries(covsim_unit_tests PRIVATE covsim_app GTest::gtest_main covsim_warnings yaml-cpp)
+target_link_libraries(covsim_unit_tests PRIVATE covsim_app covsim_test_support GTest::gtest_main
+  covsim_warnings yaml-cpp)
 target_compile_definitions(covsim_unit_tests PRIVATE
   COVSIM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   COVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -76,7 +82,8 @@ add_executable(covsim_render_tests
   render/frames_test.cpp
   render/camera_perception_test.cpp
   render/visibility_render_test.cpp)
-target_link_libraries(covsim_render_tests PRIVATE covsim_app GTest::gtest_main covsim_warnings)
+target_link_libraries(covsim_render_tests PRIVATE covsim_app covsim_test_support GTest::gtest_main
+  covsim_warnings)
 target_compile_definitions(covsim_render_tests PRIVATE
   COVSIM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   COVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -95,7 +102,8 @@ add_executable(covsim_scenario_tests
   app/sweep_test.cpp
   app/clean_test.cpp
   app/logged_cuts_test.cpp)
-target_link_libraries(covsim_scenario_tests PRIVATE covsim_app GTest::gtest_main covsim_warnings)
+target_link_libraries(covsim_scenario_tests PRIVATE covsim_app covsim_test_support GTest::gtest_main
+  covsim_warnings)
 target_compile_definitions(covsim_scenario_tests PRIVATE
   COVSIM_TEST_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   COVSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -4,11 +4,9 @@
 // --dry-run lists the same and removes nothing.
 #include "app/clean.hpp"
 
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -22,6 +20,8 @@
 #include "app/cli.hpp"
 #include "io/output_dir.hpp"
 #include "io/target_lock.hpp"
+#include "support/child_process.hpp"
+#include "support/files.hpp"
 
 namespace covsim {
 namespace {
@@ -41,25 +41,12 @@ Result clean(const std::vector<std::string>& args) {
   return {code, out.str(), err.str()};
 }
 
-// A pid that no process has: a child that has exited and been reaped.
-pid_t dead_pid() {
-  const pid_t child = ::fork();
-  if (child == 0) ::_exit(0);
-  ::waitpid(child, nullptr, 0);
-  return child;
-}
-
 // Every path below `dir`, with its contents: to show that nothing was touched.
 std::string snapshot(const fs::path& dir) {
   std::vector<std::string> lines;
   for (const auto& e : fs::recursive_directory_iterator(dir)) {
     std::string line = e.path().string();
-    if (e.is_regular_file() && !e.is_symlink()) {
-      std::ifstream in(e.path(), std::ios::binary);
-      std::stringstream s;
-      s << in.rdbuf();
-      line += " = " + s.str();
-    }
+    if (e.is_regular_file() && !e.is_symlink()) line += " = " + read_file(e.path());
     lines.push_back(line);
   }
   std::sort(lines.begin(), lines.end());
@@ -71,11 +58,6 @@ std::string snapshot(const fs::path& dir) {
 class CleanTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    root_ = fs::temp_directory_path() /
-            ("covsim_clean_test_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(root_);
-    fs::create_directories(root_);
     // This host as staging folders spell it: `.probe.partial-<host>-<pid>-<n>`.
     {
       StagedDir probe(root_ / "probe");
@@ -86,7 +68,6 @@ class CleanTest : public ::testing::Test {
     }
     dead_ = std::to_string(dead_pid());
   }
-  void TearDown() override { fs::remove_all(root_); }
 
   // A folder with one file in it.
   static fs::path folder(const fs::path& p) {
@@ -126,7 +107,8 @@ class CleanTest : public ::testing::Test {
     return p;
   }
 
-  fs::path root_;
+  const TempDir temp_{"clean_test_" + test_name()};
+  const fs::path root_ = temp_.path();
   std::string host_, dead_;
 };
 
@@ -319,41 +301,32 @@ TEST_F(CleanTest, SeveralFoldersAndBadArguments) {
 // left is what clean removes, and the default folder is ./output.
 TEST_F(CleanTest, BinaryRemovesWhatAKilledRunLeftInOutput) {
   const fs::path out = root_ / "output" / "small" / "run";
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    const int fd = ::open("/dev/null", O_WRONLY);
-    ::dup2(fd, STDOUT_FILENO);
-    ::dup2(fd, STDERR_FILENO);
-    ::execl(COVSIM_BINARY, COVSIM_BINARY, "run", COVSIM_TEST_DIR "/scenes/small.yaml", "--out",
-            out.c_str(), "--duration", "2000", "--no-render", "--quiet",
-            static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  const std::string prefix = ".run.partial-" + host_ + "-" + std::to_string(pid) + "-";
+  Child child({COVSIM_BINARY, "run", COVSIM_TEST_DIR "/scenes/small.yaml", "--out", out.string(),
+               "--duration", "2000", "--no-render", "--quiet"},
+              "/dev/null");
+  const std::string prefix = ".run.partial-" + host_ + "-" + std::to_string(child.pid()) + "-";
   fs::path staged;
-  for (int i = 0; i < 5000 && staged.empty(); ++i) {
-    std::error_code ec;
-    for (const auto& e : fs::directory_iterator(out.parent_path(), ec)) {
-      if (e.path().filename().string().rfind(prefix, 0) == 0 &&
-          fs::exists(e.path() / "timeseries.csv"))
-        staged = e.path();
-    }
-    ::usleep(2000);
-  }
-  ::kill(pid, SIGKILL);
-  ::waitpid(pid, nullptr, 0);
+  poll_until(
+      [&] {
+        for (const fs::path& s : staging_of(out)) {
+          if (s.filename().string().rfind(prefix, 0) == 0 && fs::exists(s / "timeseries.csv"))
+            staged = s;
+        }
+        return !staged.empty();
+      },
+      10);
+  ::kill(child.pid(), SIGKILL);
+  ASSERT_TRUE(child.wait(10).has_value());
   ASSERT_FALSE(staged.empty()) << "the run never staged its folder";
   ASSERT_TRUE(fs::exists(staged));
   const std::string cmd =
       "cd " + root_.string() + " && " + COVSIM_BINARY + " clean > clean.txt 2>&1";
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   EXPECT_FALSE(fs::exists(staged));
-  std::ifstream in(root_ / "clean.txt");
-  std::stringstream s;
-  s << in.rdbuf();
-  EXPECT_NE(s.str().find(staged.filename().string() + " (staging folder of a dead run)"),
+  const std::string said = read_file(root_ / "clean.txt");
+  EXPECT_NE(said.find(staged.filename().string() + " (staging folder of a dead run)"),
             std::string::npos)
-      << s.str();
+      << said;
   // The killed run's lock went too: a new run into the folder is not refused.
   EXPECT_FALSE(fs::exists(lock_path_of(out)));
 }

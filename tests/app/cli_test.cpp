@@ -10,6 +10,8 @@
 #include <optional>
 #include <sstream>
 
+#include "support/files.hpp"
+
 namespace covsim {
 namespace {
 
@@ -26,21 +28,7 @@ Result run(const std::vector<std::string>& args) {
   return {code, out.str(), err.str()};
 }
 
-fs::path temp_dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("covsim_cli_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  return d;
-}
-
 const std::string kSmall = std::string(COVSIM_TEST_DIR) + "/scenes/small.yaml";
-
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // Everything in `dir`, recursively, with contents: to show that nothing was touched.
 std::string snapshot(const fs::path& dir) {
@@ -155,7 +143,7 @@ TEST(Cli, AMistypedOptionIsSuggestedWithTheCommandsHelp) {
 // Every hostile command line exits 2, names what is wrong with its value, points to the
 // right command's help, and touches nothing.
 TEST(Cli, BadCommandLinesAreNamedAndTouchNothing) {
-  const fs::path base = temp_dir("hostile");
+  const fs::path base = fresh_temp_dir("cli_test_hostile");
   fs::create_directories(base);
   const std::string out = (base / "run").string();
   std::ofstream(base / "sweep.yaml") << "base: " << kSmall << "\naxes:\n  seed: [1, 2]\n";
@@ -232,7 +220,7 @@ class ScopedEnv {
 // COVSIM_MAX_MEMORY is --max-memory's fallback: a bad value is refused by run and sweep alike
 // (exit 2, named, nothing touched), never replaced by the default; --max-memory wins over it.
 TEST(Cli, MaxMemoryFallsBackOnTheEnvironmentAndABadValueIsRefused) {
-  const fs::path base = temp_dir("env");
+  const fs::path base = fresh_temp_dir("cli_test_env");
   fs::create_directories(base);
   std::ofstream(base / "sweep.yaml") << "base: " << kSmall << "\naxes:\n  seed: [1, 2]\n";
   const std::string sweep = (base / "sweep.yaml").string();
@@ -270,7 +258,7 @@ TEST(Cli, MaxMemoryFallsBackOnTheEnvironmentAndABadValueIsRefused) {
 }
 
 TEST(Cli, BadSceneExitsTwoAndWritesNothing) {
-  const fs::path out = temp_dir("bad_scene");
+  const fs::path out = fresh_temp_dir("cli_test_bad_scene");
   const Result r =
       run({"run", kSmall, "--out", out.string(), "--set", "sensing.range=-1", "--quiet"});
   EXPECT_EQ(r.code, 2);
@@ -283,7 +271,7 @@ TEST(Cli, BadSceneExitsTwoAndWritesNothing) {
 }
 
 TEST(Cli, UnwritableOutputFailsCleanly) {
-  const fs::path base = temp_dir("unwritable");
+  const fs::path base = fresh_temp_dir("cli_test_unwritable");
   fs::create_directories(base);
   std::ofstream(base / "a_file") << "x";
   const fs::path out = base / "a_file" / "run";
@@ -296,7 +284,7 @@ TEST(Cli, UnwritableOutputFailsCleanly) {
 
 // Through the real binary: the outputs appear complete under their final name.
 TEST(Cli, BinaryWritesACompleteRunFolder) {
-  const fs::path base = temp_dir("binary");
+  const fs::path base = fresh_temp_dir("cli_test_binary");
   fs::create_directories(base);
   const fs::path out = base / "run";
   const std::string cmd = std::string(COVSIM_BINARY) + " run " + kSmall + " --out " + out.string() +
@@ -307,23 +295,21 @@ TEST(Cli, BinaryWritesACompleteRunFolder) {
         "heatmap_final.png", "heatmap_t0001.png", "robot_0_final.png", "robot_1_final.png"}) {
     EXPECT_TRUE(fs::exists(out / f)) << f;
   }
-  std::ifstream in(out / "summary.json");
-  std::stringstream s;
-  s << in.rdbuf();
+  const std::string summary = read_file(out / "summary.json");
   for (const char* key : {"\"scene\"", "\"seed\": 3", "\"sim_time\": 2", "\"real_time_factor\"",
                           "\"final_uncovered_fraction\"", "\"time_to_covered\"", "\"violations\"",
                           "\"reachable\": {"}) {
-    EXPECT_NE(s.str().find(key), std::string::npos) << key << " in\n" << s.str();
+    EXPECT_NE(summary.find(key), std::string::npos) << key << " in\n" << summary;
   }
-  EXPECT_NE(s.str().find("\"status\": \"complete\""), std::string::npos) << s.str();
+  EXPECT_NE(summary.find("\"status\": \"complete\""), std::string::npos) << summary;
   // Every non-coverage state has its longest stretch (an object, or null if it never happened).
-  const std::size_t longest = s.str().find("\"longest_stretch\": {");
-  ASSERT_NE(longest, std::string::npos) << s.str();
+  const std::size_t longest = summary.find("\"longest_stretch\": {");
+  ASSERT_NE(longest, std::string::npos) << summary;
   for (const char* state : {"avoid", "avoid_ahead", "rear_blocked", "to_waypoint", "turning",
                             "safety", "drive_limit", "deadlock", "outside"}) {
-    EXPECT_NE(s.str().find("\"" + std::string(state) + "\": ", longest), std::string::npos)
+    EXPECT_NE(summary.find("\"" + std::string(state) + "\": ", longest), std::string::npos)
         << state << " in\n"
-        << s.str();
+        << summary;
   }
   std::ifstream modes(out / "modes.csv");
   std::string header;
@@ -351,7 +337,7 @@ std::vector<std::string> run_args(const fs::path& out) {
 }
 
 TEST(Cli, OutRefusesWhatIsNotACovsimRunAndTouchesNothing) {
-  const fs::path base = temp_dir("refuse");
+  const fs::path base = fresh_temp_dir("cli_test_refuse");
   fs::create_directories(base / "thesis");
   std::ofstream(base / "thesis" / "thesis.tex") << "\\chapter{One}";
   std::ofstream(base / "notes.txt") << "keep me";
@@ -382,7 +368,7 @@ TEST(Cli, EmptyOutIsAUsageError) {
 }
 
 TEST(Cli, AnEarlierRunIsReplacedOnlyWithOverwrite) {
-  const fs::path base = temp_dir("overwrite");
+  const fs::path base = fresh_temp_dir("cli_test_overwrite");
   const fs::path out = base / "run";
   ASSERT_EQ(run(run_args(out)).code, 0);
   const std::string first = read_file(out / "timeseries.csv");
@@ -399,7 +385,7 @@ TEST(Cli, AnEarlierRunIsReplacedOnlyWithOverwrite) {
 }
 
 TEST(Cli, DefaultFolderIsNamedBySceneSeedAndHash) {
-  const fs::path base = temp_dir("default");
+  const fs::path base = fresh_temp_dir("cli_test_default");
   fs::create_directories(base);
   const std::string cmd =
       "cd " + base.string() + " && " + COVSIM_BINARY + " run " + kSmall +
@@ -426,7 +412,7 @@ TEST(Cli, DefaultFolderIsNamedBySceneSeedAndHash) {
 }
 
 TEST(Cli, ScenesThatWouldNotFitInMemoryAreRefusedAtOnce) {
-  const fs::path out = temp_dir("memory");
+  const fs::path out = fresh_temp_dir("cli_test_memory");
   std::vector<std::string> a = run_args(out);
   a.insert(a.end(), {"--set", "grid.resolution=0.0001"});
   const Result r = run(a);

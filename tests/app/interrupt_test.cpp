@@ -3,170 +3,53 @@
 // only the staging folder, which the next run into the same parent removes. Also the run's
 // identity in summary.json (schema 2) and --skip-complete on complete, interrupted, failed and
 // foreign runs.
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <chrono>
 #include <csignal>
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
-#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <regex>
-#include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "io/video.hpp"
+#include "support/child_process.hpp"
+#include "support/files.hpp"
 
 namespace covsim {
 namespace {
 
 namespace fs = std::filesystem;
 using Json = nlohmann::ordered_json;
-using Clock = std::chrono::steady_clock;
 
 const std::string kSmall = std::string(COVSIM_TEST_DIR) + "/scenes/small.yaml";
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-Json summary_of(const fs::path& run) { return Json::parse(slurp(run / "summary.json")); }
-
-// A child process started by fork and exec with stdout and stderr into a log and default
-// signal handling (whatever this process inherited); killed at the end of its scope unless
-// it was waited for, so that a failed test leaves no run behind.
-class Child {
- public:
-  Child(const std::vector<std::string>& argv, const fs::path& log, const fs::path& cwd = {}) {
-    std::vector<char*> args;
-    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    const std::string log_path = log.string(), dir = cwd.string();
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      sigset_t none;
-      sigemptyset(&none);
-      ::sigprocmask(SIG_SETMASK, &none, nullptr);
-      ::signal(SIGINT, SIG_DFL);
-      ::signal(SIGTERM, SIG_DFL);
-      if (!dir.empty() && ::chdir(dir.c_str()) != 0) ::_exit(126);
-      const int fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      if (fd >= 0) {
-        ::dup2(fd, STDOUT_FILENO);
-        ::dup2(fd, STDERR_FILENO);
-      }
-      ::execv(args[0], args.data());
-      ::_exit(127);
-    }
-  }
-  ~Child() {
-    if (pid_ > 0) {
-      ::kill(pid_, SIGKILL);
-      ::waitpid(pid_, nullptr, 0);
-    }
-  }
-  Child(const Child&) = delete;
-  Child& operator=(const Child&) = delete;
-
-  pid_t pid() const { return pid_; }
-  // Whether it has ended; its wait status then.
-  std::optional<int> ended() {
-    int status = 0;
-    if (pid_ <= 0 || ::waitpid(pid_, &status, WNOHANG) != pid_) return std::nullopt;
-    pid_ = -1;
-    return status;
-  }
-  // Its wait status, or nothing (after killing it) when it runs past `timeout_s`.
-  std::optional<int> wait(double timeout_s) {
-    const auto end = Clock::now() + std::chrono::duration<double>(timeout_s);
-    while (Clock::now() < end) {
-      if (const std::optional<int> s = ended()) return s;
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    return std::nullopt;  // the destructor kills it
-  }
-
- private:
-  pid_t pid_ = -1;
-};
-
-// Polls `done` every 2 ms for at most `timeout_s`.
-bool poll_until(const std::function<bool()>& done, double timeout_s) {
-  const auto end = Clock::now() + std::chrono::duration<double>(timeout_s);
-  while (Clock::now() < end) {
-    if (done()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  }
-  return done();
-}
-
-// The hidden staging folders `.<name>.partial-...` of the run folder `out`.
-std::vector<fs::path> staging_of(const fs::path& out) {
-  std::vector<fs::path> found;
-  std::error_code ec;
-  const std::string prefix = "." + out.filename().string() + ".partial-";
-  for (const auto& e : fs::directory_iterator(out.parent_path(), ec)) {
-    if (e.path().filename().string().rfind(prefix, 0) == 0) found.push_back(e.path());
-  }
-  return found;
-}
-
-// True once the run into `out` has stepped long enough to push a full stdio buffer of
-// timeseries rows to its staging folder.
-bool stepping(const fs::path& out) {
-  for (const fs::path& s : staging_of(out)) {
-    std::error_code ec;
-    const auto size = fs::file_size(s / "timeseries.csv", ec);
-    if (!ec && size >= 8192) return true;
-  }
-  return false;
-}
+Json summary_of(const fs::path& run) { return Json::parse(read_file(run / "summary.json")); }
 
 // A fresh folder per test, removed afterwards.
 class RunBinaryTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = std::string(info->test_suite_name()) + "_" + info->name();
-    for (char& c : name) {
-      if (c == '/') c = '_';
-    }
-    root_ = fs::temp_directory_path() /
-            ("covsim_interrupt_test_" + name + "_" + std::to_string(::getpid()));
-    fs::remove_all(root_);
-    fs::create_directories(root_);
-  }
-  void TearDown() override { fs::remove_all(root_); }
-
   // `covsim run SCENE --out OUT args...` to completion: the wait status.
   int run(const std::vector<std::string>& args, const std::string& log_name = "run.log") const {
     std::vector<std::string> argv{COVSIM_BINARY};
     argv.insert(argv.end(), args.begin(), args.end());
-    Child child(argv, root_ / log_name);
-    const std::optional<int> status = child.wait(60);
-    EXPECT_TRUE(status.has_value()) << "covsim did not finish:\n" << slurp(root_ / log_name);
-    return status.value_or(-1);
+    return run_to_end(argv, root_ / log_name);
   }
-  std::string log(const std::string& log_name = "run.log") const { return slurp(root_ / log_name); }
+  std::string log(const std::string& log_name = "run.log") const {
+    return read_file(root_ / log_name);
+  }
 
-  fs::path root_;
+  const TempDir temp_{"interrupt_test_" + test_name()};
+  const fs::path root_ = temp_.path();
 };
-
-int exit_code(int status) { return WIFEXITED(status) ? WEXITSTATUS(status) : -1; }
 
 // A run long enough to be stopped while it steps; plots on so that writing the outputs takes
 // a while after the stop.
@@ -213,7 +96,7 @@ TEST_P(InterruptTest, OneSignalStopsAfterTheStepAndSavesEverythingMarkedInterrup
   while (std::getline(global, line)) last = line;
   EXPECT_NEAR(std::stod(last.substr(0, last.find(','))), sim_time, 1e-9) << last;
 
-  const std::string marker = slurp(out / ".covsim-run");
+  const std::string marker = read_file(out / ".covsim-run");
   EXPECT_EQ(marker.rfind("covsim run\nstatus: interrupted\n", 0), 0u) << marker;
   EXPECT_NE(marker.find("scene_hash: " + s["scene_hash"].get<std::string>() + "\n"),
             std::string::npos)
@@ -228,7 +111,7 @@ TEST_P(InterruptTest, OneSignalStopsAfterTheStepAndSavesEverythingMarkedInterrup
                         "again.log");
   EXPECT_EQ(exit_code(again), 0) << log("again.log");
   EXPECT_EQ(summary_of(out)["status"], "complete");
-  EXPECT_EQ(slurp(out / ".covsim-run").rfind("covsim run\nstatus: complete\n", 0), 0u);
+  EXPECT_EQ(read_file(out / ".covsim-run").rfind("covsim run\nstatus: complete\n", 0), 0u);
 }
 
 INSTANTIATE_TEST_SUITE_P(Signals, InterruptTest, ::testing::Values(SIGINT, SIGTERM),
@@ -412,8 +295,9 @@ TEST_F(RunBinaryTest, SummaryRecordsCommandLineOverridesHostAndTimes) {
   EXPECT_LE(started, ended);
   EXPECT_LE(ended, after);
   // The marker carries the same scene hash.
-  EXPECT_NE(slurp(out / ".covsim-run").find("scene_hash: " + s["scene_hash"].get<std::string>()),
-            std::string::npos);
+  EXPECT_NE(
+      read_file(out / ".covsim-run").find("scene_hash: " + s["scene_hash"].get<std::string>()),
+      std::string::npos);
 }
 
 // ---- --skip-complete -----------------------------------------------------------------------
@@ -426,7 +310,7 @@ std::string snapshot(const fs::path& dir) {
     ::lstat(e.path().c_str(), &st);
     out += e.path().string() + " " + std::to_string(st.st_mtim.tv_sec) + "." +
            std::to_string(st.st_mtim.tv_nsec) + "\n";
-    if (e.is_regular_file()) out += slurp(e.path()) + "\n";
+    if (e.is_regular_file()) out += read_file(e.path()) + "\n";
   }
   return out;
 }
@@ -463,7 +347,7 @@ TEST_F(RunBinaryTest, SkipCompleteReplacesAnInterruptedOrFailedRun) {
   for (const char* status : {"interrupted", "failed"}) {
     SCOPED_TRACE(status);
     ASSERT_EQ(exit_code(run(quick(out, "3"))), 0) << log();
-    const std::string marker = slurp(out / ".covsim-run");
+    const std::string marker = read_file(out / ".covsim-run");
     std::string earlier = marker;
     earlier.replace(earlier.find("status: complete"), 16, std::string("status: ") + status);
     std::ofstream(out / ".covsim-run") << earlier;
@@ -477,7 +361,7 @@ TEST_F(RunBinaryTest, SkipCompleteReplacesAnInterruptedOrFailedRun) {
     fs::remove(out / "thesis.tex");
     ASSERT_EQ(exit_code(run(quick(out, "3"))), 0) << log();
     const std::string head = marker.substr(0, marker.find("files: "));
-    EXPECT_EQ(slurp(out / ".covsim-run").substr(0, head.size()), head);
+    EXPECT_EQ(read_file(out / ".covsim-run").substr(0, head.size()), head);
     EXPECT_EQ(summary_of(out)["status"], "complete");
     EXPECT_TRUE(staging_of(out).empty());
   }

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "app/cli.hpp"
+#include "support/files.hpp"
 
 namespace covsim {
 namespace {
@@ -67,9 +68,7 @@ bool has_cut(const Row& r, const std::string& cut) {
 // The paper's scene with the obstacles' surface rule, every step logged: the rows of the run
 // that hid the cut (robot 3 near 55.7 s of seed 1) are among them.
 TEST(LoggedCuts, EveryDifferenceBetweenLawAndCommandIsNamedInTheRow) {
-  const fs::path out =
-      fs::temp_directory_path() / ("covsim_logged_cuts_" + std::to_string(::getpid()));
-  fs::remove_all(out);
+  const fs::path out = fresh_temp_dir("logged_cuts");
   std::ostringstream o, e;
   ASSERT_EQ(
       cli_main({"run", std::string(COVSIM_SOURCE_DIR) + "/scenes/panagou2015_local.yaml", "--seed",

@@ -6,7 +6,6 @@
 // failed runs listed but never averaged in, and every kind of bad input refused with exit 2
 // and its name.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -23,6 +22,7 @@
 #include "io/output_dir.hpp"
 #include "io/plots.hpp"
 #include "io/run_log.hpp"
+#include "support/files.hpp"
 
 namespace covsim {
 namespace {
@@ -52,13 +52,6 @@ struct FakeRun {
   std::string hash;  ///< default: from scene, seed and overrides
 };
 
-std::string read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
 
 bool has(const std::string& s, const std::string& part) {
@@ -87,7 +80,7 @@ using GroupsTable =
 
 // groups.csv as (group, metric) -> column name -> cell.
 GroupsTable groups_table(const fs::path& file) {
-  const std::vector<std::string> rows = lines(read(file));
+  const std::vector<std::string> rows = lines(read_file(file));
   GroupsTable out;
   if (rows.empty()) return out;
   const std::vector<std::string> header = fields(rows[0]);
@@ -112,14 +105,7 @@ double number(const std::string& s) { return std::stod(s); }
 
 class ReportCommand : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    root_ = fs::temp_directory_path() /
-            ("covsim_report_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(root_);
-    fs::create_directories(root_ / "sweep");
-  }
-  void TearDown() override { fs::remove_all(root_); }
+  void SetUp() override { fs::create_directories(root_ / "sweep"); }
 
   // A run folder as covsim run writes it: marker, summary.json (schema 2), global.csv.
   static void make_run(const fs::path& dir, const FakeRun& r, std::int64_t schema = 2) {
@@ -195,7 +181,8 @@ class ReportCommand : public ::testing::Test {
     return cli_main(a, out_, err_);
   }
 
-  fs::path root_;
+  const TempDir temp_{"report_" + test_name()};
+  const fs::path root_ = temp_.path();
   std::ostringstream out_;
   std::ostringstream err_;
 };
@@ -231,7 +218,7 @@ TEST_F(ReportCommand, ResultsRowsAndGroupStatistics) {
   EXPECT_TRUE(has(out_.str(), "5 complete runs in 2 groups")) << out_.str();
   EXPECT_TRUE(fs::is_regular_file(out / ".covsim-report"));
 
-  const std::vector<std::string> rows = lines(read(out / "results.csv"));
+  const std::vector<std::string> rows = lines(read_file(out / "results.csv"));
   ASSERT_EQ(rows.size(), 6u);
   EXPECT_EQ(rows[0],
             "folder,status,scene,seed,scene_hash,coverage.k_u,covered_threshold,time_to_covered,"
@@ -288,7 +275,7 @@ TEST_F(ReportCommand, ResultsRowsAndGroupStatistics) {
   EXPECT_EQ(number(cell(g, "g1", "min_pair_distance", "min")), 1.5);
   EXPECT_EQ(cell(g, "g1", "min_obstacle_clearance", "n"), "0");  // no obstacles
 
-  const std::string md = read(out / "report.md");
+  const std::string md = read_file(out / "report.md");
   EXPECT_TRUE(has(md, "| g1 | small | coverage.k_u=2 | 3 | E <= 1 % | 3/3 | 20 [")) << md;
   EXPECT_TRUE(has(md, "| g2 | small | coverage.k_u=10 | 2 | E <= 1 % | 1/2 | 15 |")) << md;
   EXPECT_TRUE(has(md, "| final_uncovered_fraction |")) << md;
@@ -321,7 +308,7 @@ TEST_F(ReportCommand, GroupsCoveredAtDifferentThresholdsSayWhichAndCountEachLeve
   ASSERT_EQ(report({sweep.string()}), 0) << err_.str();
   const fs::path out = sweep / "report";
   EXPECT_TRUE(has(out_.str(), "5 complete runs in 3 groups")) << out_.str();
-  const std::string md = read(out / "report.md");
+  const std::string md = read_file(out / "report.md");
   EXPECT_TRUE(has(md, "| g1 | crowded |  | 2 | E <= 1 % | 2/2 | 30 [")) << md;
   EXPECT_TRUE(has(md, "| E <= 1 % | 2/2 | 30 [")) << md;
   // crowded: covered in both runs, E <= 0.1 % in neither.
@@ -333,7 +320,7 @@ TEST_F(ReportCommand, GroupsCoveredAtDifferentThresholdsSayWhichAndCountEachLeve
   EXPECT_TRUE(has(md, "| g3 | panagou2015 |  | 1 | E <= 1 % | 1/1 | 250 |")) << md;
   EXPECT_TRUE(has(md, "The groups are covered at different E (E <= 0.1 %, E <= 1 %)")) << md;
 
-  const std::vector<std::string> rows = lines(read(out / "results.csv"));
+  const std::vector<std::string> rows = lines(read_file(out / "results.csv"));
   ASSERT_EQ(rows.size(), 6u);
   const std::vector<std::string> header = fields(rows[0]);
   const auto column = [&header](const std::string& name) {
@@ -360,7 +347,7 @@ TEST_F(ReportCommand, GroupsCoveredAtDifferentThresholdsSayWhichAndCountEachLeve
 
   if (gnuplot_available()) {
     // Two boxes of one scene are told apart by what their groups count as covered.
-    const std::string gp = read(out / "report.gp");
+    const std::string gp = read_file(out / "report.gp");
     EXPECT_TRUE(has(gp,
                     "set xtics (\"crowded\\nE <= 1 %%\" 1, \"panagou2015\\nE <= 0.1 %%\" 2, "
                     "\"panagou2015\\nE <= 1 %%\" 3) noenhanced"))
@@ -378,9 +365,10 @@ TEST_F(ReportCommand, AnOverriddenThresholdIsOneColumn) {
   make_run(sweep / "a", a);
   make_run(sweep / "b", run_of("2", 2, 20.0, 0.0, 2.0));
   ASSERT_EQ(report({sweep.string()}), 0) << err_.str();
-  const std::vector<std::string> header = fields(lines(read(sweep / "report" / "results.csv"))[0]);
+  const std::vector<std::string> header =
+      fields(lines(read_file(sweep / "report" / "results.csv"))[0]);
   EXPECT_EQ(std::count(header.begin(), header.end(), "covered_threshold"), 1);
-  const std::string md = read(sweep / "report" / "report.md");
+  const std::string md = read_file(sweep / "report" / "report.md");
   EXPECT_TRUE(has(md, "| g2 | small | covered_threshold=0.001 | 1 | E <= 0.1 % |")) << md;
   EXPECT_TRUE(has(md, "| g1 | small |  | 1 | E <= 1 % |")) << md;
 }
@@ -406,7 +394,7 @@ TEST_F(ReportCommand, FoldersAreRelativeToTheReportFromAnyWorkingFolder) {
   ASSERT_EQ(absolute, 0) << err_.str();
   const auto folders = [](const fs::path& report_dir) {
     std::vector<std::string> out;
-    const std::vector<std::string> rows = lines(read(report_dir / "results.csv"));
+    const std::vector<std::string> rows = lines(read_file(report_dir / "results.csv"));
     for (std::size_t i = 1; i < rows.size(); ++i) out.push_back(fields(rows[i])[0]);
     return out;
   };
@@ -415,8 +403,8 @@ TEST_F(ReportCommand, FoldersAreRelativeToTheReportFromAnyWorkingFolder) {
   for (const std::string& f : folders(one)) {
     EXPECT_TRUE(fs::is_regular_file(one / f / "summary.json")) << f;
   }
-  EXPECT_TRUE(has(read(one / "report.md"), "| `../../../sweep/b` | small | 2 |"))
-      << read(one / "report.md");
+  EXPECT_TRUE(has(read_file(one / "report.md"), "| `../../../sweep/b` | small | 2 |"))
+      << read_file(one / "report.md");
 }
 
 // Counts, fractions and times are never negative: no interval says they may be. The median
@@ -440,7 +428,7 @@ TEST_F(ReportCommand, IntervalsStayWithinWhatEachMetricCanBe) {
   EXPECT_EQ(cell(g, "g1", "contacts", "median_ci95_level"), "0.96875");
   EXPECT_EQ(cell(g, "g1", "time_to_covered", "median_ci95_low"), "10");
   EXPECT_EQ(cell(g, "g1", "time_to_covered", "median_ci95_high"), "60");
-  const std::string md = read(root_ / "sweep" / "report" / "report.md");
+  const std::string md = read_file(root_ / "sweep" / "report" / "report.md");
   EXPECT_TRUE(has(md, "| 2.667 [0, 9.522] |")) << md;
   EXPECT_FALSE(has(md, "[-")) << md;
 }
@@ -466,9 +454,9 @@ TEST_F(ReportCommand, ComparisonTableShowsMediansWithTheirIntervals) {
   const std::string command = python + " " + COVSIM_SOURCE_DIR + "/scripts/comparison_table.py " +
                               (root_ / "sweep" / "report" / "groups.csv").string() + " > " +
                               table.string() + " 2>&1";
-  ASSERT_EQ(std::system(command.c_str()), 0) << read(table);
-  const std::vector<std::string> rows = lines(read(table));
-  ASSERT_EQ(rows.size(), 4u) << read(table);
+  ASSERT_EQ(std::system(command.c_str()), 0) << read_file(table);
+  const std::vector<std::string> rows = lines(read_file(table));
+  ASSERT_EQ(rows.size(), 4u) << read_file(table);
   EXPECT_EQ(rows[2],
             "| paper | paper | 6 | 35 [10, 60] (6/6) | never (0/6) | never (0/6) | - | "
             "350 [100, 600] | 700 [200, 1200] | 0 [0, 0] | 0 [0, 16] |");
@@ -492,7 +480,7 @@ TEST_F(ReportCommand, BoxesAreNamedByTheirGroupsSettings) {
     }
   }
   ASSERT_EQ(report({(root_ / "sweep").string(), "--quiet"}), 0) << err_.str();
-  const std::string gp = read(root_ / "sweep" / "report" / "report.gp");
+  const std::string gp = read_file(root_ / "sweep" / "report" / "report.gp");
   EXPECT_TRUE(has(gp, "set xtics (\"paper\" 1, \"safe\" 2) noenhanced")) << gp;
   EXPECT_TRUE(has(gp, "set xtics (\"paper\\n2/2\" 1, \"safe\\n1/2\" 2) noenhanced")) << gp;
   EXPECT_TRUE(has(gp, "set xlabel \"mode\" offset 0,0 noenhanced")) << gp;
@@ -519,7 +507,7 @@ TEST_F(ReportCommand, ErrorBandAlignsRunsThatEndEarly) {
   make_run(sweep / "c", c);
   ASSERT_EQ(report({sweep.string(), "--quiet"}), 0) << err_.str();
   const fs::path out = sweep / "report";
-  const std::vector<std::string> rows = lines(read(out / "error_band.csv"));
+  const std::vector<std::string> rows = lines(read_file(out / "error_band.csv"));
   ASSERT_EQ(rows.size(), 5u);  // header, t = 0, 0.5, 1, 2
   EXPECT_EQ(rows[0], "group,t,runs,min,q1,median,q3,max");
   // t = 0.5: a and b halfway (0.75, 0.85), c at its row (0.8).
@@ -542,7 +530,7 @@ TEST_F(ReportCommand, ErrorBandAlignsRunsThatEndEarly) {
   }
   // No run has an obstacle: no clearance plot, and report.md shows only what exists.
   EXPECT_FALSE(fs::exists(out / "plot_min_obstacle_clearance.png"));
-  const std::string md = read(out / "report.md");
+  const std::string md = read_file(out / "report.md");
   EXPECT_TRUE(has(md, "](plot_error_band.png)"));
   EXPECT_FALSE(has(md, "plot_min_obstacle_clearance.png"));
   EXPECT_EQ(err_.str(), "");
@@ -568,12 +556,12 @@ TEST_F(ReportCommand, InterruptedAndFailedRunsAreListedNotAveraged) {
   EXPECT_EQ(cell(g, "g1", "time_to_covered", "runs"), "2");
   EXPECT_EQ(cell(g, "g1", "time_to_covered", "mean"), "15");
   EXPECT_EQ(cell(g, "g1", "min_pair_distance", "min"), "2");
-  const std::string results = read(out / "results.csv");
+  const std::string results = read_file(out / "results.csv");
   EXPECT_TRUE(has(results, "\n../s3,interrupted,")) << results;
   EXPECT_TRUE(has(results, "\n../s4,failed,")) << results;
   EXPECT_EQ(fields(lines(results)[3]).back(), "");  // s3 is in no group
 
-  const std::string md = read(out / "report.md");
+  const std::string md = read_file(out / "report.md");
   const std::size_t interrupted = md.find("## Interrupted runs");
   const std::size_t failed = md.find("## Failed runs");
   ASSERT_NE(interrupted, std::string::npos) << md;
@@ -605,8 +593,8 @@ TEST_F(ReportCommand, OtherSchemasAndBadJsonAreSkippedAndListed) {
   EXPECT_TRUE(has(err_.str(), "schema_version 1")) << err_.str();
   const fs::path out = sweep / "report";
   EXPECT_EQ(cell(groups_table(out / "groups.csv"), "g1", "final_uncovered_fraction", "runs"), "1");
-  EXPECT_EQ(lines(read(out / "results.csv")).size(), 2u);
-  const std::string md = read(out / "report.md");
+  EXPECT_EQ(lines(read_file(out / "results.csv")).size(), 2u);
+  const std::string md = read_file(out / "report.md");
   const std::size_t skipped = md.find("## Skipped folders");
   ASSERT_NE(skipped, std::string::npos) << md;
   EXPECT_TRUE(has(md.substr(skipped), broken));
@@ -661,10 +649,10 @@ TEST_F(ReportCommand, ReplacesAnEarlierReportAndNothingElse) {
   make_run(sweep / "b", run_of("2", 2, 20.0, 0.0, 2.0));
   EXPECT_EQ(report({sweep.string()}), 2);
   EXPECT_TRUE(has(err_.str(), "'notes.txt' (a file), which covsim did not write")) << err_.str();
-  EXPECT_EQ(read(sweep / "report" / "notes.txt"), "mine");
+  EXPECT_EQ(read_file(sweep / "report" / "notes.txt"), "mine");
   fs::remove(sweep / "report" / "notes.txt");
   ASSERT_EQ(report({sweep.string()}), 0) << err_.str();
-  EXPECT_EQ(lines(read(sweep / "report" / "results.csv")).size(), 3u);
+  EXPECT_EQ(lines(read_file(sweep / "report" / "results.csv")).size(), 3u);
 
   // A forged report marker beside the user's file.
   const fs::path forged = root_ / "U";
@@ -673,7 +661,7 @@ TEST_F(ReportCommand, ReplacesAnEarlierReportAndNothingElse) {
   write(forged / "keep.txt", "keep");
   EXPECT_EQ(report({sweep.string(), "--out", forged.string()}), 2);
   EXPECT_TRUE(has(err_.str(), "no manifest")) << err_.str();
-  EXPECT_EQ(read(forged / "keep.txt"), "keep");
+  EXPECT_EQ(read_file(forged / "keep.txt"), "keep");
 
   // A folder of the user's, and a run folder, are never replaced.
   const fs::path mine = root_ / "mine";
@@ -681,7 +669,7 @@ TEST_F(ReportCommand, ReplacesAnEarlierReportAndNothingElse) {
   write(mine / "thesis.tex", "precious");
   EXPECT_EQ(report({sweep.string(), "--out", mine.string()}), 2);
   EXPECT_TRUE(has(err_.str(), "refusing the output folder: '" + mine.string() + "'")) << err_.str();
-  EXPECT_EQ(read(mine / "thesis.tex"), "precious");
+  EXPECT_EQ(read_file(mine / "thesis.tex"), "precious");
   EXPECT_EQ(std::distance(fs::directory_iterator(mine), fs::directory_iterator()), 1);
   EXPECT_EQ(report({sweep.string(), "--out=" + (sweep / "a").string()}), 2);
   EXPECT_TRUE(fs::exists(sweep / "a" / "summary.json"));
@@ -699,13 +687,13 @@ TEST_F(ReportCommand, SameRunTwiceIsWarnedAbout) {
             0)
       << err_.str();
   EXPECT_TRUE(has(err_.str(), "g1 holds the same run twice")) << err_.str();
-  EXPECT_TRUE(has(read(root_ / "r" / "report.md"), "same run twice"));
+  EXPECT_TRUE(has(read_file(root_ / "r" / "report.md"), "same run twice"));
   // One folder given twice is read once.
   ASSERT_EQ(report({(root_ / "sweep").string(), (root_ / "sweep" / "a").string(), "--out",
                     (root_ / "r").string()}),
             0)
       << err_.str();
-  EXPECT_EQ(lines(read(root_ / "r" / "results.csv")).size(), 2u);
+  EXPECT_EQ(lines(read_file(root_ / "r" / "results.csv")).size(), 2u);
 }
 
 TEST_F(ReportCommand, ARunWithoutItsLogIsLeftOutOfTheBandOnly) {
@@ -727,7 +715,7 @@ TEST_F(ReportCommand, MarkerAndSummaryDisagreeingIsSkipped) {
   write(root_ / "sweep" / "b" / kRunMarker, "covsim run\nstatus: failed\n");
   ASSERT_EQ(report({(root_ / "sweep").string()}), 0) << err_.str();
   EXPECT_TRUE(has(err_.str(), "says status complete but")) << err_.str();
-  EXPECT_EQ(lines(read(root_ / "sweep" / "report" / "results.csv")).size(), 2u);
+  EXPECT_EQ(lines(read_file(root_ / "sweep" / "report" / "results.csv")).size(), 2u);
 }
 
 }  // namespace

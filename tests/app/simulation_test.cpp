@@ -3,11 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "app/run.hpp"
 #include "io/scene.hpp"
+#include "support/files.hpp"
 
 namespace covsim {
 namespace {
@@ -21,33 +20,20 @@ std::string test_scene(const std::string& name) {
   return std::string(COVSIM_TEST_DIR) + "/scenes/" + name;
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-fs::path temp_dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("covsim_sim_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  return d;
-}
-
 // A run is a pure function of its scene file: same scene, byte-identical log; the thread
 // count changes nothing.
 TEST(Simulation, RunsAreDeterministic) {
   const Scene s = load_scene(test_scene("small_obstacle.yaml"), {{"outputs.plots", "false"}});
-  const fs::path a = temp_dir("det_a"), b = temp_dir("det_b"), c = temp_dir("det_c");
+  const fs::path a = fresh_temp_dir("sim_test_det_a"), b = fresh_temp_dir("sim_test_det_b"),
+                 c = fresh_temp_dir("sim_test_det_c");
   run_scene(s, {a, 1, true, false, std::nullopt});
   run_scene(s, {b, 1, true, false, std::nullopt});
   run_scene(s, {c, 2, true, false, std::nullopt});
-  const std::string ta = slurp(a / "timeseries.csv");
+  const std::string ta = read_file(a / "timeseries.csv");
   EXPECT_GT(ta.size(), 1000u);
-  EXPECT_EQ(ta, slurp(b / "timeseries.csv"));
-  EXPECT_EQ(ta, slurp(c / "timeseries.csv"));
-  EXPECT_EQ(slurp(a / "global.csv"), slurp(c / "global.csv"));
+  EXPECT_EQ(ta, read_file(b / "timeseries.csv"));
+  EXPECT_EQ(ta, read_file(c / "timeseries.csv"));
+  EXPECT_EQ(read_file(a / "global.csv"), read_file(c / "global.csv"));
   for (const fs::path& d : {a, b, c}) fs::remove_all(d);
 }
 

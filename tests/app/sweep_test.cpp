@@ -5,12 +5,10 @@
 // marked interrupted and complete on the next invocation.
 #include "app/sweep.hpp"
 
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
@@ -18,16 +16,16 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "io/output_dir.hpp"
+#include "support/child_process.hpp"
+#include "support/files.hpp"
 
 namespace covsim {
 namespace {
@@ -39,108 +37,11 @@ using Clock = std::chrono::steady_clock;
 const std::string kSmall = std::string(COVSIM_TEST_DIR) + "/scenes/small.yaml";
 const std::string kPaper = std::string(COVSIM_SOURCE_DIR) + "/scenes/panagou2015.yaml";
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> lines;
   std::istringstream in(text);
   for (std::string l; std::getline(in, l);) lines.push_back(l);
   return lines;
-}
-
-// A child process started by fork and exec with stdout and stderr into a log and default
-// signal handling (whatever this process inherited); killed at the end of its scope unless
-// it was waited for, so that a failed test leaves no run behind.
-class Child {
- public:
-  Child(const std::vector<std::string>& argv, const fs::path& log, const fs::path& cwd = {}) {
-    std::vector<char*> args;
-    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    const std::string log_path = log.string(), dir = cwd.string();
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      sigset_t none;
-      sigemptyset(&none);
-      ::sigprocmask(SIG_SETMASK, &none, nullptr);
-      ::signal(SIGINT, SIG_DFL);
-      ::signal(SIGTERM, SIG_DFL);
-      if (!dir.empty() && ::chdir(dir.c_str()) != 0) ::_exit(126);
-      const int fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      if (fd >= 0) {
-        ::dup2(fd, STDOUT_FILENO);
-        ::dup2(fd, STDERR_FILENO);
-      }
-      ::execv(args[0], args.data());
-      ::_exit(127);
-    }
-  }
-  ~Child() {
-    if (pid_ > 0) {
-      ::kill(pid_, SIGKILL);
-      ::waitpid(pid_, nullptr, 0);
-    }
-  }
-  Child(const Child&) = delete;
-  Child& operator=(const Child&) = delete;
-
-  pid_t pid() const { return pid_; }
-  // Whether it has ended; its wait status then.
-  std::optional<int> ended() {
-    int status = 0;
-    if (pid_ <= 0 || ::waitpid(pid_, &status, WNOHANG) != pid_) return std::nullopt;
-    pid_ = -1;
-    return status;
-  }
-  // Its wait status, or nothing (after killing it) when it runs past `timeout_s`.
-  std::optional<int> wait(double timeout_s) {
-    const auto end = Clock::now() + std::chrono::duration<double>(timeout_s);
-    while (Clock::now() < end) {
-      if (const std::optional<int> s = ended()) return s;
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    return std::nullopt;  // the destructor kills it
-  }
-
- private:
-  pid_t pid_ = -1;
-};
-
-bool poll_until(const std::function<bool()>& done, double timeout_s) {
-  const auto end = Clock::now() + std::chrono::duration<double>(timeout_s);
-  while (Clock::now() < end) {
-    if (done()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return done();
-}
-
-int exit_code(int status) { return WIFEXITED(status) ? WEXITSTATUS(status) : -1; }
-
-// The hidden staging folders `.<name>.partial-...` of the run folder `run`.
-std::vector<fs::path> staging_of(const fs::path& run) {
-  std::vector<fs::path> found;
-  std::error_code ec;
-  const std::string prefix = "." + run.filename().string() + ".partial-";
-  for (const auto& e : fs::directory_iterator(run.parent_path(), ec)) {
-    if (e.path().filename().string().rfind(prefix, 0) == 0) found.push_back(e.path());
-  }
-  return found;
-}
-
-// Whether the run into `run` has pushed a full stdio buffer of rows to its staging folder.
-bool stepping(const fs::path& run) {
-  for (const fs::path& s : staging_of(run)) {
-    std::error_code ec;
-    const auto size = fs::file_size(s / "timeseries.csv", ec);
-    if (!ec && size >= 8192) return true;
-  }
-  return false;
 }
 
 std::optional<RunStatus> status_of(const fs::path& run) {
@@ -164,15 +65,6 @@ std::map<std::string, std::int64_t> mtimes(const fs::path& dir) {
 // A fresh folder per test, removed afterwards; sweeps run in it as their current folder.
 class SweepTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    root_ = fs::temp_directory_path() /
-            ("covsim_sweep_test_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(root_);
-    fs::create_directories(root_);
-  }
-  void TearDown() override { fs::remove_all(root_); }
-
   fs::path write(const std::string& name, const std::string& text) const {
     const fs::path p = root_ / name;
     std::ofstream(p, std::ios::binary) << text;
@@ -192,16 +84,14 @@ class SweepTest : public ::testing::Test {
              double timeout_s = 60) const {
     std::vector<std::string> argv{COVSIM_BINARY};
     argv.insert(argv.end(), args.begin(), args.end());
-    Child child(argv, root_ / log_name, root_);
-    const std::optional<int> status = child.wait(timeout_s);
-    EXPECT_TRUE(status.has_value()) << "covsim did not finish:\n" << log(log_name);
-    return status.value_or(-1);
+    return run_to_end(argv, root_ / log_name, root_, timeout_s);
   }
   std::string log(const std::string& log_name = "covsim.log") const {
-    return slurp(root_ / log_name);
+    return read_file(root_ / log_name);
   }
 
-  fs::path root_;
+  const TempDir temp_{"sweep_test_" + test_name()};
+  const fs::path root_ = temp_.path();
 };
 
 // ---- the plan ------------------------------------------------------------------------------
@@ -225,7 +115,7 @@ TEST_F(SweepTest, PlanNamesRunsByTheirValuesInAxisOrder) {
   // The file's `out`, else output/sweeps/<name>, relative to the current folder.
   const fs::path cwd = fs::current_path();
   EXPECT_EQ(plan_sweep(file, std::nullopt).out, cwd / "output" / "sweeps" / "names");
-  const fs::path with_out = write("with_out.yaml", slurp(file) + "out: elsewhere/x\n");
+  const fs::path with_out = write("with_out.yaml", read_file(file) + "out: elsewhere/x\n");
   EXPECT_EQ(plan_sweep(with_out, std::nullopt).out, cwd / "elsewhere" / "x");
   EXPECT_EQ(plan_sweep(with_out, root_ / "y").out, root_ / "y");
   // A value's characters that are not safe in a folder name become '_'.
@@ -355,8 +245,8 @@ TEST_F(SweepTest, ParallelListHasOneLinePerRunThatRunsUnderBash) {
             0)
       << log();
   EXPECT_NE(log().find("3 runs written to " + jobs.string()), std::string::npos) << log();
-  const std::vector<std::string> lines = lines_of(slurp(jobs));
-  ASSERT_EQ(lines.size(), 3u) << slurp(jobs);
+  const std::vector<std::string> lines = lines_of(read_file(jobs));
+  ASSERT_EQ(lines.size(), 3u) << read_file(jobs);
   const SweepPlan plan = plan_sweep(file, out);
   for (std::size_t i = 0; i < lines.size(); ++i) {
     EXPECT_EQ(lines[i].rfind(std::string(COVSIM_BINARY) + " run ", 0), 0u) << lines[i];
@@ -367,9 +257,9 @@ TEST_F(SweepTest, ParallelListHasOneLinePerRunThatRunsUnderBash) {
   }
   // The sweep's folder is ready for them: marker, the file as it was, the run list, logs/.
   EXPECT_TRUE(fs::is_directory(out / "logs"));
-  EXPECT_EQ(slurp(out / "sweep.yaml"), slurp(file));
-  EXPECT_EQ(slurp(out / ".covsim-sweep"), "covsim sweep\nname: par\n");
-  const std::vector<std::string> csv = lines_of(slurp(out / "runs.csv"));
+  EXPECT_EQ(read_file(out / "sweep.yaml"), read_file(file));
+  EXPECT_EQ(read_file(out / ".covsim-sweep"), "covsim sweep\nname: par\n");
+  const std::vector<std::string> csv = lines_of(read_file(out / "runs.csv"));
   ASSERT_EQ(csv.size(), 4u);
   EXPECT_EQ(csv[0], "run,folder,scene_hash,seed");
   EXPECT_EQ(csv[2],
@@ -408,13 +298,13 @@ TEST_F(SweepTest, EmitRefusesToReplaceAFileWithoutOverwriteAndChecksItsOptions) 
                               jobs.string()})),
             2);
   EXPECT_NE(log().find("--overwrite"), std::string::npos) << log();
-  EXPECT_EQ(slurp(jobs), "mine\n");
+  EXPECT_EQ(read_file(jobs), "mine\n");
   EXPECT_FALSE(fs::exists(out));
   EXPECT_EQ(exit_code(covsim({"sweep", file.string(), "--out", out.string(), "--emit", "parallel",
                               jobs.string(), "--overwrite"})),
             0)
       << log();
-  EXPECT_EQ(lines_of(slurp(jobs)).size(), 2u);
+  EXPECT_EQ(lines_of(read_file(jobs)).size(), 2u);
   // A folder is never replaced, nor are --jobs and --emit both taken, nor --overwrite alone.
   fs::create_directories(root_ / "dir");
   EXPECT_EQ(exit_code(covsim({"sweep", file.string(), "--out", out.string(), "--emit", "slurm",
@@ -434,7 +324,7 @@ TEST_F(SweepTest, EmitRefusesToReplaceAFileWithoutOverwriteAndChecksItsOptions) 
   EXPECT_TRUE(fs::is_fifo(root_ / "fifo"));
   EXPECT_TRUE(fs::is_character_file("/dev/null"));
   EXPECT_TRUE(fs::is_symlink(root_ / "link"));
-  EXPECT_EQ(lines_of(slurp(jobs)).size(), 2u);
+  EXPECT_EQ(lines_of(read_file(jobs)).size(), 2u);
   EXPECT_EQ(exit_code(covsim({"sweep", file.string(), "--out", out.string(), "--emit", "slurm",
                               (root_ / "s.sh").string(), "--jobs", "2"})),
             2);
@@ -457,7 +347,7 @@ TEST_F(SweepTest, SlurmScriptPassesBashNAndHasTheArrayAndResources) {
                               script.string()})),
             0)
       << log();
-  const std::string text = slurp(script);
+  const std::string text = read_file(script);
   EXPECT_EQ(text.rfind("#!/bin/bash\n", 0), 0u) << text;
   EXPECT_TRUE((fs::status(script).permissions() & fs::perms::owner_exec) != fs::perms::none);
   ASSERT_EQ(std::system(("bash -n " + script.string()).c_str()), 0) << text;
@@ -485,20 +375,20 @@ TEST_F(SweepTest, SlurmScriptPassesBashNAndHasTheArrayAndResources) {
                          script.string() + " > task.txt 2>&1")
                             .c_str()),
             0)
-      << slurp(root_ / "task.txt");
+      << read_file(root_ / "task.txt");
   const fs::path run = plan.runs[2].folder;
   EXPECT_EQ(run.filename(), "seed-2_mode-paper");
   const std::optional<RunMarker> m = read_run_marker(run);
-  ASSERT_TRUE(m.has_value()) << slurp(out / "logs" / "seed-2_mode-paper.log");
+  ASSERT_TRUE(m.has_value()) << read_file(out / "logs" / "seed-2_mode-paper.log");
   EXPECT_EQ(m->status, RunStatus::complete);
   EXPECT_EQ(m->scene_hash, plan.runs[2].scene_hash);
-  EXPECT_EQ(Json::parse(slurp(run / "summary.json"))["threads"], 2);  // cpus_per_task
+  EXPECT_EQ(Json::parse(read_file(run / "summary.json"))["threads"], 2);  // cpus_per_task
   for (std::size_t i : {0u, 1u, 3u}) EXPECT_FALSE(fs::exists(plan.runs[i].folder)) << i;
   // A task with no run, or no task at all, fails.
   const int none = std::system(("cd " + root_.string() + " && SLURM_ARRAY_TASK_ID=4 bash " +
                                 script.string() + " > task.txt 2>&1")
                                    .c_str());
-  EXPECT_TRUE(WIFEXITED(none) && WEXITSTATUS(none) == 2) << slurp(root_ / "task.txt");
+  EXPECT_TRUE(WIFEXITED(none) && WEXITSTATUS(none) == 2) << read_file(root_ / "task.txt");
   const int unset = std::system(("cd " + root_.string() + " && env -u SLURM_ARRAY_TASK_ID bash " +
                                  script.string() + " > task.txt 2>&1")
                                     .c_str());
@@ -551,20 +441,20 @@ TEST_F(SweepTest, SlurmOutputInAFolderWithASpaceIsOneWord) {
       << log();
   const std::string want = "--output=" + (out / "slurm" / "%A_%a.out").string();
   bool found = false;
-  for (const std::string& line : lines_of(slurp(script))) {
+  for (const std::string& line : lines_of(read_file(script))) {
     if (line.rfind("#SBATCH", 0) != 0) continue;
     const std::vector<std::string> words = sbatch_words(line.substr(7));
     if (words.empty() || words[0].rfind("--output", 0) != 0) continue;
     found = true;
     EXPECT_EQ(words, std::vector<std::string>{want}) << line;
   }
-  EXPECT_TRUE(found) << slurp(script);
+  EXPECT_TRUE(found) << read_file(script);
   // The run itself is quoted for the shell: a task runs.
   ASSERT_EQ(std::system(("cd " + root_.string() + " && SLURM_ARRAY_TASK_ID=0 bash " +
                          script.string() + " > task.txt 2>&1")
                             .c_str()),
             0)
-      << slurp(root_ / "task.txt");
+      << read_file(root_ / "task.txt");
   EXPECT_EQ(status_of(out / "seed-1"), RunStatus::complete);
 }
 
@@ -591,26 +481,26 @@ TEST_F(SweepTest, AResubmittedJobKeepsTheLogOfTheRunItSkips) {
                               script.string()})),
             0)
       << log();
-  const std::vector<std::string> lines = lines_of(slurp(jobs));
-  ASSERT_EQ(lines.size(), 2u) << slurp(jobs);
+  const std::vector<std::string> lines = lines_of(read_file(jobs));
+  ASSERT_EQ(lines.size(), 2u) << read_file(jobs);
 
   const fs::path first_log = out / "logs" / "seed-1.log";
   ASSERT_EQ(std::system(bash_line(root_, lines[0]).c_str()), 0) << lines[0];
-  ASSERT_EQ(status_of(out / "seed-1"), RunStatus::complete) << slurp(first_log);
-  const std::string ran = slurp(first_log);
+  ASSERT_EQ(status_of(out / "seed-1"), RunStatus::complete) << read_file(first_log);
+  const std::string ran = read_file(first_log);
   ASSERT_NE(ran.find("covsim: outputs in"), std::string::npos) << ran;
   ASSERT_EQ(std::system(bash_line(root_, lines[0]).c_str()), 0) << lines[0];
-  EXPECT_EQ(slurp(first_log), ran);
+  EXPECT_EQ(read_file(first_log), ran);
 
   const fs::path second_log = out / "logs" / "seed-2.log";
   const std::string task = "cd '" + root_.string() + "' && SLURM_ARRAY_TASK_ID=1 bash '" +
                            script.string() + "' > task.txt 2>&1";
-  ASSERT_EQ(std::system(task.c_str()), 0) << slurp(root_ / "task.txt");
-  ASSERT_EQ(status_of(out / "seed-2"), RunStatus::complete) << slurp(second_log);
-  const std::string task_ran = slurp(second_log);
+  ASSERT_EQ(std::system(task.c_str()), 0) << read_file(root_ / "task.txt");
+  ASSERT_EQ(status_of(out / "seed-2"), RunStatus::complete) << read_file(second_log);
+  const std::string task_ran = read_file(second_log);
   ASSERT_NE(task_ran.find("covsim: outputs in"), std::string::npos) << task_ran;
-  ASSERT_EQ(std::system(task.c_str()), 0) << slurp(root_ / "task.txt");
-  EXPECT_EQ(slurp(second_log), task_ran);
+  ASSERT_EQ(std::system(task.c_str()), 0) << read_file(root_ / "task.txt");
+  EXPECT_EQ(read_file(second_log), task_ran);
 }
 
 // slurm.setup's lines (modules, a virtualenv, exports) run in each task before its run, after
@@ -635,7 +525,7 @@ TEST_F(SweepTest, SlurmSetupLinesRunBeforeTheRun) {
                               script.string()})),
             0)
       << log();
-  const std::string text = slurp(script);
+  const std::string text = read_file(script);
   ASSERT_EQ(std::system(("bash -n '" + script.string() + "'").c_str()), 0) << text;
   const std::vector<std::string> lines = lines_of(text);
   const auto at = [&lines](const std::string& line) {
@@ -650,8 +540,8 @@ TEST_F(SweepTest, SlurmSetupLinesRunBeforeTheRun) {
 
   const std::string task = "cd '" + root_.string() + "' && SLURM_ARRAY_TASK_ID=0 bash '" +
                            script.string() + "' > task.txt 2>&1";
-  ASSERT_EQ(std::system(task.c_str()), 0) << slurp(root_ / "task.txt") << text;
-  EXPECT_EQ(slurp(seen), "yes\n");
+  ASSERT_EQ(std::system(task.c_str()), 0) << read_file(root_ / "task.txt") << text;
+  EXPECT_EQ(read_file(seen), "yes\n");
   EXPECT_EQ(status_of(out / "seed-1"), RunStatus::complete);
 
   const fs::path failing = sweep_with("failing", "    - \"false\"\n");
@@ -660,7 +550,7 @@ TEST_F(SweepTest, SlurmSetupLinesRunBeforeTheRun) {
                               "slurm", script.string(), "--overwrite"})),
             0)
       << log();
-  EXPECT_NE(std::system(task.c_str()), 0) << slurp(root_ / "task.txt");
+  EXPECT_NE(std::system(task.c_str()), 0) << read_file(root_ / "task.txt");
   EXPECT_FALSE(fs::exists(failing_out / "seed-1"));
 
   const fs::path bad = sweep_with("bad", "    - [module, load]\n");
@@ -689,17 +579,17 @@ TEST_F(SweepTest, LocalJobsRunEveryRunThenARerunSkipsThemAll) {
     ASSERT_TRUE(m.has_value()) << r.name;
     EXPECT_EQ(m->status, RunStatus::complete) << r.name;
     EXPECT_EQ(m->scene_hash, r.scene_hash) << r.name;
-    const Json s = Json::parse(slurp(r.folder / "summary.json"));
+    const Json s = Json::parse(read_file(r.folder / "summary.json"));
     EXPECT_NEAR(s["sim_time"].get<double>(), 2.0, 1e-9) << r.name;
     EXPECT_TRUE(fs::is_regular_file(out / "logs" / (r.name + ".log"))) << r.name;
     EXPECT_TRUE(staging_of(r.folder).empty()) << r.name;
   }
   // The last run is seed 2 in safe mode, and says how it was run.
-  const Json last = Json::parse(slurp(plan.runs[3].folder / "summary.json"));
+  const Json last = Json::parse(read_file(plan.runs[3].folder / "summary.json"));
   EXPECT_EQ(last["seed"], 2);
   EXPECT_EQ(last["overrides"]["mode"], "safe");
   EXPECT_EQ(last["overrides"]["time.duration"], "2");
-  EXPECT_NE(slurp(plan.runs[3].folder / "scene.yaml").find("mode: safe"), std::string::npos);
+  EXPECT_NE(read_file(plan.runs[3].folder / "scene.yaml").find("mode: safe"), std::string::npos);
   EXPECT_EQ(last["command_line"][1], "run");
 
   std::map<std::string, std::int64_t> before;
@@ -756,10 +646,10 @@ TEST_F(SweepTest, AFailedRunIsReportedWhileTheOthersComplete) {
             std::string::npos)
       << text;
   EXPECT_NE(text.find("run seed-2 failed (exit 2)"), std::string::npos) << text;
-  EXPECT_NE(slurp(out / "logs" / "seed-2.log").find(taken.string()), std::string::npos)
-      << slurp(out / "logs" / "seed-2.log");
+  EXPECT_NE(read_file(out / "logs" / "seed-2.log").find(taken.string()), std::string::npos)
+      << read_file(out / "logs" / "seed-2.log");
   EXPECT_EQ(mtimes(taken), before);  // the other scene's run is untouched
-  EXPECT_EQ(Json::parse(slurp(taken / "summary.json"))["seed"], 99);
+  EXPECT_EQ(Json::parse(read_file(taken / "summary.json"))["seed"], 99);
   EXPECT_EQ(status_of(out / "seed-1"), RunStatus::complete);
   EXPECT_EQ(status_of(out / "seed-3"), RunStatus::complete);
 }
@@ -776,19 +666,19 @@ TEST_F(SweepTest, SigintStopsTheStartedRunsAndARerunCompletesThem) {
   Child sweep({COVSIM_BINARY, "sweep", file.string(), "--out", out.string(), "--jobs", "2"},
               root_ / "sweep.log", root_);
   ASSERT_TRUE(poll_until([&] { return stepping(out / "seed-1") && stepping(out / "seed-2"); }, 30))
-      << slurp(root_ / "sweep.log");
+      << read_file(root_ / "sweep.log");
   ASSERT_EQ(::kill(sweep.pid(), SIGINT), 0);
   const std::optional<int> status = sweep.wait(30);
-  ASSERT_TRUE(status.has_value()) << slurp(root_ / "sweep.log");
-  EXPECT_EQ(exit_code(*status), 130) << slurp(root_ / "sweep.log");
-  const std::string text = slurp(root_ / "sweep.log");
+  ASSERT_TRUE(status.has_value()) << read_file(root_ / "sweep.log");
+  EXPECT_EQ(exit_code(*status), 130) << read_file(root_ / "sweep.log");
+  const std::string text = read_file(root_ / "sweep.log");
   EXPECT_NE(text.find("3 runs: 0 complete (0 skipped as complete before), 0 failed, 2 "
                       "interrupted, 1 not started"),
             std::string::npos)
       << text;
   for (const char* run : {"seed-1", "seed-2"}) {
     EXPECT_EQ(status_of(out / run), RunStatus::interrupted) << run;
-    const Json s = Json::parse(slurp(out / run / "summary.json"));
+    const Json s = Json::parse(read_file(out / run / "summary.json"));
     EXPECT_EQ(s["interrupted_by"], "SIGINT") << run;
     EXPECT_LT(s["sim_time"].get<double>(), 60.0) << run;
     EXPECT_TRUE(staging_of(out / run).empty()) << run;
@@ -805,7 +695,8 @@ TEST_F(SweepTest, SigintStopsTheStartedRunsAndARerunCompletesThem) {
       << log("again.log");
   for (const char* run : {"seed-1", "seed-2", "seed-3"}) {
     EXPECT_EQ(status_of(out / run), RunStatus::complete) << run;
-    EXPECT_TRUE(Json::parse(slurp(out / run / "summary.json"))["interrupted_by"].is_null()) << run;
+    EXPECT_TRUE(Json::parse(read_file(out / run / "summary.json"))["interrupted_by"].is_null())
+        << run;
   }
 }
 
@@ -817,7 +708,7 @@ TEST_F(SweepTest, RunsOfASweepKilledOutrightStopAndSave) {
   Child sweep({COVSIM_BINARY, "sweep", file.string(), "--out", out.string(), "--jobs", "2"},
               root_ / "sweep.log", root_);
   ASSERT_TRUE(poll_until([&] { return stepping(out / "seed-1") && stepping(out / "seed-2"); }, 30))
-      << slurp(root_ / "sweep.log");
+      << read_file(root_ / "sweep.log");
   // The runs' pids, from their staging folders `.<run>.partial-<host>-<pid>-<n>`: if they
   // outlive this test, they are killed at its end.
   std::vector<pid_t> runs;
@@ -835,7 +726,7 @@ TEST_F(SweepTest, RunsOfASweepKilledOutrightStopAndSave) {
     ~KillAtEnd() {
       for (pid_t p : pids) {
         // Only if that pid is still one of these runs, not a process that reused it.
-        if (slurp("/proc/" + std::to_string(p) + "/cmdline").find(out) != std::string::npos)
+        if (read_file("/proc/" + std::to_string(p) + "/cmdline").find(out) != std::string::npos)
           ::kill(p, SIGKILL);
       }
     }
@@ -848,7 +739,8 @@ TEST_F(SweepTest, RunsOfASweepKilledOutrightStopAndSave) {
   for (const char* run : {"seed-1", "seed-2"}) {
     // The marker is written last but one (before the rename): the folder is complete now.
     EXPECT_EQ(status_of(out / run), RunStatus::interrupted) << run;
-    EXPECT_EQ(Json::parse(slurp(out / run / "summary.json"))["interrupted_by"], "SIGTERM") << run;
+    EXPECT_EQ(Json::parse(read_file(out / run / "summary.json"))["interrupted_by"], "SIGTERM")
+        << run;
   }
 }
 
@@ -870,7 +762,7 @@ TEST_F(SweepTest, AFolderThatIsNotThisSweepsIsRefused) {
       << log();
   EXPECT_EQ(exit_code(covsim({"sweep", file.string(), "--out", out.string(), "--jobs", "1"})), 2);
   EXPECT_NE(log().find("holds another sweep"), std::string::npos) << log();
-  EXPECT_EQ(slurp(out / ".covsim-sweep"), "covsim sweep\nname: other\n");
+  EXPECT_EQ(read_file(out / ".covsim-sweep"), "covsim sweep\nname: other\n");
 }
 
 }  // namespace
