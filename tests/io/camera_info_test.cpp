@@ -4,7 +4,6 @@
 #include "io/camera_info.hpp"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Geometry>
@@ -14,6 +13,7 @@
 #include <vector>
 
 #include "render/camera_math.hpp"
+#include "support/files.hpp"
 
 namespace covsim {
 namespace {
@@ -125,9 +125,7 @@ TEST(CameraInfo, KProjectsWorldPointsWhereTheRendererDoes) {
 }
 
 TEST(CameraInfo, WriteCreatesTheFolderAndTheFile) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("covsim_camera_info_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
+  const fs::path dir = fresh_temp_dir("camera_info");
   const fs::path file = dir / "robot_1" / "camera_info.yaml";
   write_camera_info(file, "robot_1", tilted_camera(), 0.6, 80.0);
   const YAML::Node y = YAML::LoadFile(file.string());

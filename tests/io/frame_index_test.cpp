@@ -2,39 +2,24 @@
 #include "io/frame_index.hpp"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
+
+#include "support/files.hpp"
 
 namespace covsim {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 class FrameIndexFile : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("covsim_frame_index_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  fs::path dir_;
+  const TempDir temp_{"frame_index_" + test_name()};
+  // Not created: the tests see what FrameIndex creates.
+  const fs::path dir_ = temp_.path() / "index";
 };
 
 TEST(FrameIndexNames, PointAtThePngsTheVideoOrNothing) {
@@ -74,7 +59,7 @@ TEST_F(FrameIndexFile, AppearsWholeAtClose) {
     index.close();  // a no-op
     EXPECT_THROW(index.row({}), std::runtime_error);
   }
-  const std::string text = read(file);
+  const std::string text = read_file(file);
   EXPECT_EQ(text.rfind(std::string(kFrameIndexHeader) + "\n0,0,0,0,2,0,robot_0/000000.png,\n", 0),
             0u)
       << text;

@@ -1,6 +1,5 @@
 // Heatmap overlays of the isotropic baseline: a disk footprint is drawn as its circle.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
@@ -8,6 +7,7 @@
 #include <vector>
 
 #include "io/heatmap.hpp"
+#include "support/files.hpp"
 
 namespace fs = std::filesystem;
 
@@ -20,9 +20,7 @@ struct Box {
 
 // The pixels the footprint outline adds to a heatmap of a robot at (10, 10) heading +x.
 Box outline_box(const SensingParams& sp) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("covsim_heatmap_disk_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const TempDir dir("heatmap_disk");
   Grid g;
   g.h = 0.5;
   g.nx = 40;
@@ -34,11 +32,10 @@ Box outline_box(const SensingParams& sp) {
   std::vector<BgrImage> img;
   for (const bool draw : {false, true}) {
     o.draw_footprints = draw;
-    const fs::path file = dir / (draw ? "with.png" : "without.png");
+    const fs::path file = dir.path() / (draw ? "with.png" : "without.png");
     write_heatmap_png(file, g, q, {}, 0.7, o, 10, "t");
     img.push_back(read_image_bgr(file));
   }
-  fs::remove_all(dir);
   Box b{img[0].width, -1, img[0].height, -1};
   for (int r = 0; r < img[0].height; ++r) {
     for (int c = 0; c < img[0].width; ++c) {

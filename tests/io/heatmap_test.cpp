@@ -1,10 +1,11 @@
 #include "io/heatmap.hpp"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <fstream>
 #include <string>
+
+#include "support/files.hpp"
 
 namespace fs = std::filesystem;
 using namespace covsim;
@@ -27,14 +28,6 @@ struct Bgr {
 Bgr pixel(const BgrImage& img, int row, int col) {
   const std::size_t i = (static_cast<std::size_t>(row) * img.width + col) * 3;
   return {img.pixels[i], img.pixels[i + 1], img.pixels[i + 2]};
-}
-
-fs::path temp_dir(const std::string& name) {
-  fs::path d =
-      fs::temp_directory_path() / ("covsim_heatmap_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
 }
 
 TEST(Heatmap, ZeroIsDarkBlueAndCStarOrMoreIsDarkRed) {
@@ -94,7 +87,8 @@ TEST(Heatmap, RejectsMismatchedSizes) {
 }
 
 TEST(Heatmap, WritesAPngWithTheMapAndItsDecorations) {
-  const fs::path dir = temp_dir("png");
+  const TempDir temp("heatmap_png");
+  const fs::path& dir = temp.path();
   const Grid g = grid(40, 20);  // 20 m x 10 m
   std::vector<float> q(g.nx * g.ny, 0.0f);
   for (int ix = 0; ix < g.nx; ++ix) q[g.index(ix, g.ny - 1)] = 100.0f;  // top row saturated
@@ -125,7 +119,6 @@ TEST(Heatmap, WritesAPngWithTheMapAndItsDecorations) {
   EXPECT_GT(red_top, 150);
   EXPECT_EQ(red_bottom, 0);
   EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1);
-  fs::remove_all(dir);
 }
 
 TEST(Heatmap, ReadImageOfAMissingFileThrowsNamingIt) {
@@ -139,7 +132,8 @@ TEST(Heatmap, ReadImageOfAMissingFileThrowsNamingIt) {
 }
 
 TEST(Heatmap, UnwritablePathThrowsNamingTheFile) {
-  const fs::path dir = temp_dir("unwritable");
+  const TempDir temp("heatmap_unwritable");
+  const fs::path& dir = temp.path();
   std::ofstream(dir / "file") << "x";
   const fs::path file = dir / "file" / "heatmap.png";
   const Grid g = grid(4, 4);
@@ -149,7 +143,6 @@ TEST(Heatmap, UnwritablePathThrowsNamingTheFile) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
   }
-  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -3,28 +3,21 @@
 #include "io/npy.hpp"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
+
+#include "support/files.hpp"
 
 namespace covsim {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string read_bytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // A .npy file as the format defines it: the dict text and the data after the header.
 struct Npy {
@@ -61,18 +54,8 @@ std::string python_with_numpy() {
 
 class NpyFiles : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("covsim_npy_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  fs::path dir_;
+  const TempDir temp_{"npy_" + test_name()};
+  const fs::path dir_ = temp_.path();
 };
 
 TEST(NpyHeader, IsVersionOnePaddedToSixtyFourBytes) {
@@ -101,7 +84,7 @@ TEST(NpyHeader, GrowsByWholeBlocksForLongShapes) {
 TEST_F(NpyFiles, DoublesRoundTrip) {
   const std::vector<double> v = {0.0, -1.5, 1e-300, 3.141592653589793, 1e300, -0.0};
   write_npy(dir_ / "a.npy", v, 2, 3);
-  const Npy n = parse(read_bytes(dir_ / "a.npy"));
+  const Npy n = parse(read_file(dir_ / "a.npy"));
   EXPECT_NE(n.dict.find("'descr': '<f8'"), std::string::npos) << n.dict;
   EXPECT_NE(n.dict.find("'shape': (2, 3)"), std::string::npos) << n.dict;
   ASSERT_EQ(n.data.size(), v.size() * sizeof(double));
@@ -114,13 +97,13 @@ TEST_F(NpyFiles, DoublesRoundTrip) {
 TEST_F(NpyFiles, FloatsAndBytesRoundTrip) {
   const std::vector<float> f = {1.0f, 0.25f, -7.5f, 1e-20f};
   write_npy(dir_ / "f.npy", f, 4, 1);
-  const Npy nf = parse(read_bytes(dir_ / "f.npy"));
+  const Npy nf = parse(read_file(dir_ / "f.npy"));
   EXPECT_NE(nf.dict.find("'descr': '<f4'"), std::string::npos) << nf.dict;
   EXPECT_NE(nf.dict.find("'shape': (4, 1)"), std::string::npos) << nf.dict;
   EXPECT_EQ(values_of<float>(nf.data), f);
   const std::vector<std::uint8_t> b = {0, 1, 255, 7, 8, 9};
   write_npy(dir_ / "b.npy", b, 3, 2);
-  const Npy nb = parse(read_bytes(dir_ / "b.npy"));
+  const Npy nb = parse(read_file(dir_ / "b.npy"));
   EXPECT_NE(nb.dict.find("'descr': '|u1'"), std::string::npos) << nb.dict;
   EXPECT_EQ(values_of<std::uint8_t>(nb.data), b);
 }
@@ -145,7 +128,7 @@ TEST_F(NpyFiles, CoverageMapRowZeroIsTheBottomRow) {
   g.ny = 2;
   const std::vector<float> q = {0, 1, 2, 10, 11, 12};  // cell (ix, iy) holds 10 iy + ix
   write_coverage_npy(dir_ / "q.npy", g, q);
-  const Npy n = parse(read_bytes(dir_ / "q.npy"));
+  const Npy n = parse(read_file(dir_ / "q.npy"));
   EXPECT_NE(n.dict.find("'shape': (2, 3)"), std::string::npos) << "(ny, nx): " << n.dict;
   const std::vector<float> back = values_of<float>(n.data);
   ASSERT_EQ(back.size(), 6u);
@@ -162,13 +145,13 @@ TEST_F(NpyFiles, CoverageGridDescribesTheArrays) {
   g.nx = 3;
   g.ny = 2;
   write_coverage_grid(dir_, g, {1, 1, 0, 1, 0, 1}, 3.5);
-  const std::string j = read_bytes(dir_ / kCoverageGridFile);
+  const std::string j = read_file(dir_ / kCoverageGridFile);
   for (const char* part :
        {"\"xmin\": -1", "\"ymin\": 2", "\"xmax\": 0.5", "\"ymax\": 3", "\"cell_size\": 0.5",
         "\"nx\": 3", "\"ny\": 2", "\"c_star\": 3.5", "row 0 is y = ymin"}) {
     EXPECT_NE(j.find(part), std::string::npos) << part << " in " << j;
   }
-  const Npy m = parse(read_bytes(dir_ / kCoverageMaskFile));
+  const Npy m = parse(read_file(dir_ / kCoverageMaskFile));
   EXPECT_NE(m.dict.find("'descr': '|u1'"), std::string::npos) << m.dict;
   EXPECT_NE(m.dict.find("'shape': (2, 3)"), std::string::npos) << m.dict;
   EXPECT_EQ(values_of<std::uint8_t>(m.data), (std::vector<std::uint8_t>{1, 1, 0, 1, 0, 1}));

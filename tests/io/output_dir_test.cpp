@@ -2,7 +2,6 @@
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -14,8 +13,12 @@
 #include <vector>
 
 #include "io/target_lock.hpp"
+#include "support/child_process.hpp"
+#include "support/files.hpp"
 
 namespace fs = std::filesystem;
+using covsim::dead_pid;
+using covsim::read_file;
 using covsim::StagedDir;
 using covsim::write_file_atomic;
 
@@ -24,19 +27,6 @@ namespace {
 // A fresh empty folder per test, removed afterwards.
 class OutputDirTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    root_ = fs::temp_directory_path() /
-            ("covsim_output_dir_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(root_);
-    fs::create_directories(root_);
-  }
-  void TearDown() override { fs::remove_all(root_); }
-
-  static std::string read(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-  }
   static void write(const fs::path& p, const std::string& s) { std::ofstream(p) << s; }
   // A run folder as covsim writes it, marker and manifest included, holding `files`.
   static void make_run(const fs::path& dir,
@@ -70,7 +60,7 @@ class OutputDirTest : public ::testing::Test {
       } else if (it->is_directory()) {
         s[rel] = "folder";
       } else {
-        s[rel] = "file " + read(it->path());
+        s[rel] = "file " + read_file(it->path());
       }
     }
     return s;
@@ -91,7 +81,8 @@ class OutputDirTest : public ::testing::Test {
         std::distance(fs::directory_iterator(root_), fs::directory_iterator()));
   }
 
-  fs::path root_;
+  const covsim::TempDir temp_{"output_dir_" + covsim::test_name()};
+  const fs::path root_ = temp_.path();
 };
 
 TEST_F(OutputDirTest, StagesInAHiddenSiblingAndCommitCreatesTheFolder) {
@@ -104,7 +95,7 @@ TEST_F(OutputDirTest, StagesInAHiddenSiblingAndCommitCreatesTheFolder) {
   write(staged.path() / "a.txt", "new");
   staged.commit();
   EXPECT_TRUE(staged.committed());
-  EXPECT_EQ(read(final_dir / "a.txt"), "new");
+  EXPECT_EQ(read_file(final_dir / "a.txt"), "new");
   EXPECT_EQ(entries(), 1u);  // no temporary or old folder left beside it
 }
 
@@ -114,10 +105,10 @@ TEST_F(OutputDirTest, CommitReplacesAnEarlierRunWhole) {
   {
     StagedDir staged(final_dir, true);
     write(staged.path() / "a.txt", "new");
-    EXPECT_EQ(read(final_dir / "a.txt"), "old");  // untouched until commit
+    EXPECT_EQ(read_file(final_dir / "a.txt"), "old");  // untouched until commit
     staged.commit();
   }
-  EXPECT_EQ(read(final_dir / "a.txt"), "new");
+  EXPECT_EQ(read_file(final_dir / "a.txt"), "new");
   EXPECT_FALSE(fs::exists(final_dir / "stale.txt"));
   EXPECT_FALSE(fs::exists(final_dir / "sub"));
   EXPECT_EQ(entries(), 1u);
@@ -141,7 +132,7 @@ TEST_F(OutputDirTest, UncommittedStagedDirKeepsThePreviousFolder) {
   const fs::path final_dir = root_ / "run";
   make_run(final_dir, {{"a.txt", "old"}});
   { StagedDir staged(final_dir, true); }
-  EXPECT_EQ(read(final_dir / "a.txt"), "old");
+  EXPECT_EQ(read_file(final_dir / "a.txt"), "old");
   EXPECT_EQ(entries(), 1u);
 }
 
@@ -174,11 +165,11 @@ TEST_F(OutputDirTest, ParentUnderARegularFileThrowsNamingThePath) {
 TEST_F(OutputDirTest, WriteFileAtomicWritesAndReplaces) {
   const fs::path f = root_ / "summary.json";
   write_file_atomic(f, "first");
-  EXPECT_EQ(read(f), "first");
+  EXPECT_EQ(read_file(f), "first");
   write_file_atomic(f, std::string("se\0cond", 7));
-  EXPECT_EQ(read(f), std::string("se\0cond", 7));
+  EXPECT_EQ(read_file(f), std::string("se\0cond", 7));
   write_file_atomic(f, "");
-  EXPECT_EQ(read(f), "");
+  EXPECT_EQ(read_file(f), "");
   EXPECT_EQ(entries(), 1u);
 }
 
@@ -193,18 +184,18 @@ TEST_F(OutputDirTest, WriteFileAtomicThrowsNamingTheFile) {
     EXPECT_NE(msg.find(f.string()), std::string::npos) << msg;
     EXPECT_NE(msg.find("Not a directory"), std::string::npos) << msg;
   }
-  EXPECT_EQ(read(root_ / "file"), "x");
+  EXPECT_EQ(read_file(root_ / "file"), "x");
 }
 
 TEST_F(OutputDirTest, RefusesWhatIsNotACovsimRunAndTouchesNothing) {
   write(root_ / "thesis.tex", "chapter 1");
   expect_refused(root_ / "thesis.tex", true, "is a file");
-  EXPECT_EQ(read(root_ / "thesis.tex"), "chapter 1");
+  EXPECT_EQ(read_file(root_ / "thesis.tex"), "chapter 1");
 
   fs::create_directories(root_ / "papers");
   write(root_ / "papers" / "thesis.tex", "chapter 2");
   expect_refused(root_ / "papers", true, "not a covsim run");
-  EXPECT_EQ(read(root_ / "papers" / "thesis.tex"), "chapter 2");
+  EXPECT_EQ(read_file(root_ / "papers" / "thesis.tex"), "chapter 2");
 
   fs::create_symlink(root_ / "papers", root_ / "link");
   expect_refused(root_ / "link", true, "symbolic link");
@@ -227,7 +218,7 @@ TEST_F(OutputDirTest, AnEarlierRunIsReplacedOnlyWhenAllowed) {
   const fs::path final_dir = root_ / "run";
   make_run(final_dir, {{"a.txt", "old"}});
   expect_refused(final_dir, false, "--overwrite");
-  EXPECT_EQ(read(final_dir / "a.txt"), "old");
+  EXPECT_EQ(read_file(final_dir / "a.txt"), "old");
   EXPECT_TRUE(covsim::output_refusal(final_dir, true).empty());
 }
 
@@ -237,14 +228,15 @@ TEST_F(OutputDirTest, AnEmptyFolderIsUsed) {
   StagedDir staged(final_dir);
   write(staged.path() / "a.txt", "new");
   staged.commit();
-  EXPECT_EQ(read(final_dir / "a.txt"), "new");
+  EXPECT_EQ(read_file(final_dir / "a.txt"), "new");
 }
 
 TEST_F(OutputDirTest, CommitWritesTheMarkerWithTheStatus) {
   StagedDir staged(root_ / "run");
   staged.commit(covsim::RunStatus::failed);
   EXPECT_TRUE(covsim::is_run_folder(root_ / "run"));
-  EXPECT_EQ(read(root_ / "run" / covsim::kRunMarker), "covsim run\nstatus: failed\nfiles: 0\n");
+  EXPECT_EQ(read_file(root_ / "run" / covsim::kRunMarker),
+            "covsim run\nstatus: failed\nfiles: 0\n");
 }
 
 TEST_F(OutputDirTest, AFolderOfAnotherKindReplacesOnlyItsOwnKind) {
@@ -254,14 +246,14 @@ TEST_F(OutputDirTest, AFolderOfAnotherKindReplacesOnlyItsOwnKind) {
     write(staged.path() / "report.md", "old");
     staged.commit();
   }
-  EXPECT_EQ(read(report / ".covsim-report"),
+  EXPECT_EQ(read_file(report / ".covsim-report"),
             "covsim report\nstatus: complete\nfiles: 1\nf 3 report.md\n");
   EXPECT_FALSE(covsim::is_run_folder(report));
   expect_refused(report, true, "not a covsim run");  // a run never replaces a report
   StagedDir again(report, true, covsim::kReportFolder);
   write(again.path() / "report.md", "new");
   again.commit();
-  EXPECT_EQ(read(report / "report.md"), "new");
+  EXPECT_EQ(read_file(report / "report.md"), "new");
 
   const fs::path run = root_ / "run";
   make_run(run, {});
@@ -278,15 +270,7 @@ TEST_F(OutputDirTest, SomethingThatAppearsBeforeCommitIsNotRemoved) {
   fs::create_directories(final_dir);
   write(final_dir / "notes.txt", "mine");
   EXPECT_THROW(staged.commit(), covsim::OutputRefused);
-  EXPECT_EQ(read(final_dir / "notes.txt"), "mine");
-}
-
-// A pid that no process has: a child's, after it was reaped.
-pid_t dead_pid() {
-  const pid_t child = ::fork();
-  if (child == 0) ::_exit(0);
-  ::waitpid(child, nullptr, 0);
-  return child;
+  EXPECT_EQ(read_file(final_dir / "notes.txt"), "mine");
 }
 
 // This host as staging folders spell it: `.probe.partial-<host>-<pid>-<n>`.
@@ -437,8 +421,8 @@ TEST_F(OutputDirTest, StaleLeftoversAreCovsimsOnlyAndTheDryRunSaysTheSame) {
   EXPECT_TRUE(fs::exists(live));
   EXPECT_TRUE(fs::exists(other_host));
   EXPECT_FALSE(fs::exists(aside_free));
-  EXPECT_EQ(read(root_ / "f" / "timeseries.csv"), "t\n");
-  EXPECT_EQ(read(root_ / "g" / "new.txt"), "new");
+  EXPECT_EQ(read_file(root_ / "f" / "timeseries.csv"), "t\n");
+  EXPECT_EQ(read_file(root_ / "g" / "new.txt"), "new");
   for (const fs::path& u : {user_plain, user_copied, user_backup, user_run_aside}) {
     const std::string rel = u.filename().string();
     for (const auto& [path, what] : mine) {
@@ -474,11 +458,11 @@ TEST_F(OutputDirTest, OverwriteRemovesExactlyWhatTheManifestLists) {
     fs::remove_all(run / name);
     EXPECT_FALSE(fs::exists(run / name));
   }
-  EXPECT_EQ(read(root_ / "target"), "the link's target");
+  EXPECT_EQ(read_file(root_ / "target"), "the link's target");
   StagedDir again(run, true);
   write(again.path() / "summary.json", "{\"new\": 1}");
   again.commit();
-  EXPECT_EQ(read(run / "summary.json"), "{\"new\": 1}");
+  EXPECT_EQ(read_file(run / "summary.json"), "{\"new\": 1}");
   EXPECT_FALSE(fs::exists(run / "frames"));
 }
 
@@ -517,7 +501,7 @@ TEST_F(OutputDirTest, AForgedDamagedOrCopiedMarkerIsNotCovsims) {
   expect_refused(forged, true, "no manifest");
   write(forged / covsim::kRunMarker, "covsim run\nstatus: weird\n");
   expect_refused(forged, true, "which covsim never writes");
-  EXPECT_EQ(read(forged / "thesis.tex"), "t");
+  EXPECT_EQ(read_file(forged / "thesis.tex"), "t");
 }
 
 TEST_F(OutputDirTest, ASecondWriterOfOneTargetIsRefusedAtTheStart) {
@@ -550,7 +534,7 @@ TEST_F(OutputDirTest, AStaleLockIsTakenOverAndAnotherHostsIsReported) {
   EXPECT_FALSE(covsim::is_stale_lock(covsim::lock_path_of(run)));
   write(covsim::lock_path_of(run), "my own file");
   expect_refused(run, false, "not a covsim lock");
-  EXPECT_EQ(read(covsim::lock_path_of(run)), "my own file");
+  EXPECT_EQ(read_file(covsim::lock_path_of(run)), "my own file");
 }
 
 }  // namespace

@@ -6,30 +6,22 @@
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>
-#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "io/heatmap.hpp"
 #include "io/run_log.hpp"
+#include "support/files.hpp"
 
 namespace covsim {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
 
@@ -69,10 +61,6 @@ exit "${COVSIM_FAKE_GNUPLOT_EXIT:-0}"
 class PlotsWriter : public ::testing::Test {
  protected:
   void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    root_ = fs::temp_directory_path() /
-            ("covsim_plots_writer_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(root_);
     fs::create_directories(root_ / "run");
     fs::create_directories(root_ / "bin");
     const char* path = std::getenv("PATH");
@@ -89,8 +77,6 @@ class PlotsWriter : public ::testing::Test {
                           "COVSIM_FAKE_GNUPLOT_LAZY", "COVSIM_FAKE_GNUPLOT_FAIL_FMT"}) {
       ::unsetenv(v);
     }
-    std::error_code ec;
-    fs::remove_all(root_, ec);
   }
 
   // The stand-in first on PATH; the shell's own tools after it.
@@ -123,9 +109,10 @@ class PlotsWriter : public ::testing::Test {
                                       "7.5,activated,-1,,,0\n");
   }
 
-  std::string script() const { return read(in_.dir / "plots.gp"); }
+  std::string script() const { return read_file(in_.dir / "plots.gp"); }
 
-  fs::path root_;
+  const TempDir temp_{"plots_writer_" + test_name()};
+  const fs::path root_ = temp_.path();
   std::string saved_path_;
   PlotInputs in_;
 };
@@ -339,7 +326,7 @@ TEST_F(PlotsWriter, EachFormatIsDrawnBesideThePngs) {
   for (const char* stem : {"plot_error", "plot_distances", "plot_paths"}) {
     for (const char* ext : {"png", "svg", "pdf"}) {
       const fs::path f = in_.dir / (std::string(stem) + "." + ext);
-      EXPECT_EQ(read(f), ext) << f << ": drawn by the run in its own format";
+      EXPECT_EQ(read_file(f), ext) << f << ": drawn by the run in its own format";
     }
   }
   // The logs, the script and nine plots: the temporary folder is gone.
@@ -376,16 +363,16 @@ TEST_F(PlotsWriter, RealGnuplotWritesSvgAndPdf) {
   const auto warnings = write_plots(in_);
   for (const auto& w : warnings) ADD_FAILURE() << "unexpected warning: " << w;
   for (const char* stem : {"plot_error", "plot_distances", "plot_paths"}) {
-    const std::string svg = read(in_.dir / (std::string(stem) + ".svg"));
+    const std::string svg = read_file(in_.dir / (std::string(stem) + ".svg"));
     EXPECT_EQ(svg.rfind("<?xml", 0), 0u) << stem;
     EXPECT_TRUE(has(svg, "<svg")) << stem;
     EXPECT_TRUE(has(svg, "viewBox=\"0 0 1000 700\"")) << stem;
     EXPECT_TRUE(has(svg, "</svg>")) << stem << ": complete";
-    const std::string pdf = read(in_.dir / (std::string(stem) + ".pdf"));
+    const std::string pdf = read_file(in_.dir / (std::string(stem) + ".pdf"));
     EXPECT_EQ(pdf.rfind("%PDF-", 0), 0u) << stem;
     EXPECT_TRUE(has(pdf, "%%EOF")) << stem << ": complete";
   }
-  EXPECT_TRUE(has(read(in_.dir / "plot_paths.svg"), "robot 2")) << "the key's text is text";
+  EXPECT_TRUE(has(read_file(in_.dir / "plot_paths.svg"), "robot 2")) << "the key's text is text";
 }
 
 }  // namespace

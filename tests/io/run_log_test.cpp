@@ -8,14 +8,13 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
-#include <iterator>
 #include <limits>
 #include <random>
 #include <string>
 #include <system_error>
 
 #include "io/plots.hpp"
+#include "support/files.hpp"
 
 namespace fs = std::filesystem;
 using namespace covsim;
@@ -32,11 +31,6 @@ std::uint64_t bits_of(double v) {
   std::uint64_t b = 0;
   std::memcpy(&b, &v, sizeof b);
   return b;
-}
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 TEST(RunLog, FormatsDoublesAsTheShortestRoundTrip) {
@@ -146,9 +140,8 @@ TEST(RunLog, EventRow) {
 }
 
 TEST(RunLog, CsvLogWritesHeaderAndRowsDeterministically) {
-  const fs::path dir = fs::temp_directory_path() / ("covsim_run_log_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const TempDir temp("run_log");
+  const fs::path& dir = temp.path();
   auto write = [&](const fs::path& f) {
     CsvLog log(f, kGlobalHeader);
     for (int k = 0; k < 3; ++k) log.row(format_global_row({0.1 * k, 1.0 / (k + 1), 2.0, 3.0, k}));
@@ -157,14 +150,13 @@ TEST(RunLog, CsvLogWritesHeaderAndRowsDeterministically) {
   };
   write(dir / "a.csv");
   write(dir / "b.csv");
-  const std::string a = read(dir / "a.csv");
+  const std::string a = read_file(dir / "a.csv");
   EXPECT_EQ(a,
             "t,E,min_pair_distance,min_obstacle_clearance,contacts\n"
             "0,1,2,3,0\n"
             "0.1,0.5,2,3,1\n"
             "0.2,0.3333333333333333,2,3,2\n");
-  EXPECT_EQ(a, read(dir / "b.csv"));
-  fs::remove_all(dir);
+  EXPECT_EQ(a, read_file(dir / "b.csv"));
 }
 
 TEST(RunLog, CsvLogThrowsNamingTheFile) {
@@ -302,9 +294,6 @@ TEST(Json, Deterministic) {
 class PlotsTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("covsim_plots_" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
     CsvLog ts(dir_ / "timeseries.csv", kTimeseriesHeader);
     CsvLog gl(dir_ / "global.csv", kGlobalHeader);
     CsvLog ev(dir_ / "events.csv", kEventsHeader);
@@ -329,9 +318,8 @@ class PlotsTest : public ::testing::Test {
     in_.scene_name = "unit_test";
     in_.obstacles = {Obstacle{{5.0, 5.0}, 1.0, 1.0}};
   }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  fs::path dir_;
+  const TempDir temp_{"plots_" + test_name()};
+  const fs::path dir_ = temp_.path();
   PlotInputs in_;
 };
 
@@ -342,7 +330,7 @@ TEST_F(PlotsTest, WritesThreePlotsAndTheScript) {
   for (const char* f : {"plot_error.png", "plot_distances.png", "plot_paths.png", "plots.gp"}) {
     EXPECT_GT(fs::file_size(dir_ / f), 0u) << f;
   }
-  const std::string gp = read(dir_ / "plots.gp");
+  const std::string gp = read_file(dir_ / "plots.gp");
   EXPECT_NE(gp.find("set arrow from 5, graph 0"), std::string::npos);  // the activation
 }
 

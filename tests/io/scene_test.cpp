@@ -11,12 +11,12 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "io/assets.hpp"
 #include "io/scene_keys.hpp"
+#include "support/files.hpp"
 
 namespace covsim {
 namespace {
@@ -1401,15 +1401,8 @@ TEST(SceneHostile, ImpossiblyDenseGridNamesTheField) {
 namespace covsim {
 namespace {
 
-std::string read_text(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 TEST(SceneKeys, TheReferenceDocumentIsTheTable) {
-  const std::string doc = read_text(std::string(COVSIM_SOURCE_DIR) + "/docs/scene-reference.md");
+  const std::string doc = read_file(std::string(COVSIM_SOURCE_DIR) + "/docs/scene-reference.md");
   EXPECT_EQ(doc, scene_reference_markdown())
       << "docs/scene-reference.md is stale: build/release/covsim reference > "
          "docs/scene-reference.md";

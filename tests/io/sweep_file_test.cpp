@@ -13,12 +13,12 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <new>
 #include <string>
 #include <vector>
 
 #include "app/sweep.hpp"
+#include "support/files.hpp"
 
 namespace covsim {
 namespace {
@@ -30,15 +30,7 @@ const fs::path kSmall = fs::path(COVSIM_TEST_DIR) / "scenes" / "small.yaml";
 // A fresh folder per test holding base.yaml (the small test scene), removed afterwards.
 class SweepFileTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    root_ = fs::temp_directory_path() /
-            ("covsim_sweep_file_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(root_);
-    fs::create_directories(root_);
-    fs::copy_file(kSmall, root_ / "base.yaml");
-  }
-  void TearDown() override { fs::remove_all(root_); }
+  void SetUp() override { fs::copy_file(kSmall, root_ / "base.yaml"); }
 
   fs::path write(const std::string& text, const std::string& name = "sweep.yaml") const {
     const fs::path p = root_ / name;
@@ -68,7 +60,8 @@ class SweepFileTest : public ::testing::Test {
     EXPECT_NE(msg.find(reason), std::string::npos) << "expected '" << reason << "' in:\n" << msg;
   }
 
-  fs::path root_;
+  const TempDir temp_{"sweep_file_" + test_name()};
+  const fs::path root_ = temp_.path();
 };
 
 std::vector<std::string> names_of(const SweepPlan& plan) {
@@ -377,8 +370,7 @@ TEST_F(SweepFileTest, RangeLongerThanALongLongIsRefused) {
     ::kill(child, SIGKILL);
     ::waitpid(child, &status, 0);
   }
-  std::ifstream in(result);
-  std::string what((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string what = read_file(result);
   if (what.empty()) what = "nothing within 20 s";
   const std::string head = "SceneError: " + file.string() + ":3: axes.seed: ";
   EXPECT_EQ(what.rfind(head, 0), 0u) << what;

@@ -19,6 +19,7 @@
 
 #include "io/heatmap.hpp"
 #include "io/png.hpp"
+#include "support/files.hpp"
 
 namespace fs = std::filesystem;
 using namespace covsim;
@@ -27,18 +28,8 @@ namespace {
 
 class VideoIoTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    root_ = fs::temp_directory_path() / ("covsim_video_" + std::string(info->test_suite_name()) +
-                                         "_" + info->name() + "_" + std::to_string(::getpid()));
-    fs::remove_all(root_);
-    fs::create_directories(root_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(root_, ec);
-  }
-  fs::path root_;
+  const TempDir temp_{"video_" + test_name()};
+  const fs::path root_ = temp_.path();
 };
 
 class PngSequenceTest : public VideoIoTest {};
@@ -183,11 +174,6 @@ std::vector<Box> boxes(const std::string& d, std::size_t begin, std::size_t end)
   return out;
 }
 
-std::string read_all(const fs::path& f) {
-  std::ifstream in(f, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
 std::optional<Box> child(const std::string& d, const Box& parent, const std::string& type) {
   for (const Box& b : boxes(d, parent.begin, parent.end)) {
     if (b.type == type) return b;
@@ -204,7 +190,7 @@ struct Mp4Facts {
 };
 
 Mp4Facts mp4_facts(const fs::path& f) {
-  const std::string d = read_all(f);
+  const std::string d = read_file(f);
   Mp4Facts r;
   const std::vector<Box> top = boxes(d, 0, d.size());
   const Box* moov = nullptr;
