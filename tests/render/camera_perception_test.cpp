@@ -4,7 +4,6 @@
 #include "app/camera_perception.hpp"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -16,6 +15,7 @@
 #include "app/run.hpp"
 #include "app/simulation.hpp"
 #include "core/statistics.hpp"
+#include "support/files.hpp"
 
 namespace covsim {
 namespace {
@@ -153,15 +153,8 @@ TEST(CameraPerception, HeadOnRobotsBackAwayAsWithPoses) {
   EXPECT_NEAR(seen.velocity.y(), 0.0, 0.1);
 }
 
-fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() /
-                     ("covsim_perception_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  return d;
-}
-
 TEST(CameraPerception, WithoutRenderingIsRefusedBeforeAnythingIsWritten) {
-  const fs::path dir = temp_dir("refused");
+  const fs::path dir = fresh_temp_dir("perception_test_refused");
   fs::create_directories(dir);
   const fs::path scene = dir / "scene.yaml";
   { std::ofstream(scene) << scene_text({{4, 7, 0}, {9, 7, kPi}}); }

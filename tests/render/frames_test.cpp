@@ -3,13 +3,11 @@
 #include "app/frames.hpp"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include "app/run.hpp"
 #include "app/scene_check.hpp"
@@ -18,25 +16,12 @@
 #include "io/heatmap.hpp"
 #include "io/scene.hpp"
 #include "io/video.hpp"
+#include "support/files.hpp"
 
 namespace covsim {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path temp_dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("covsim_frames_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  return d;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 const std::string kPaper = std::string(COVSIM_SOURCE_DIR) + "/scenes/panagou2015.yaml";
 
@@ -46,7 +31,7 @@ TEST(Frames, PaperSceneWritesFramesAndVideosThatReopen) {
                                       {"render.depth", "true"},
                                       {"outputs.plots", "false"},
                                       {"outputs.robot_heatmaps", "false"}});
-  const fs::path out = temp_dir("paper");
+  const fs::path out = fresh_temp_dir("frames_test_paper");
   run_scene(s, {out, 1, true, true, std::nullopt});
   // t = 0, 0.1, ..., 3.0: 31 frames of each stream.
   for (const std::string stream :
@@ -76,14 +61,14 @@ TEST(Frames, PaperSceneWritesFramesAndVideosThatReopen) {
   const MosaicLayout l = mosaic_layout(5, s.render.camera.width, s.render.camera.height);
   EXPECT_EQ(l.cols, 3);
   EXPECT_EQ(l.rows, 2);
-  const std::string index = slurp(out / "frames" / "index.csv");
+  const std::string index = read_file(out / "frames" / "index.csv");
   EXPECT_EQ(std::count(index.begin(), index.end(), '\n'), 1 + 31 * 5);
   EXPECT_NE(index.find("\n30,3,4,"), std::string::npos) << index.substr(index.size() - 300);
   for (int i = 0; i < 5; ++i) {
     EXPECT_TRUE(fs::exists(out / "frames" / ("robot_" + std::to_string(i)) / "camera_info.yaml"))
         << i;
   }
-  const std::string summary = slurp(out / "summary.json");
+  const std::string summary = read_file(out / "summary.json");
   for (const char* key : {"\"render\"", "\"device\"", "\"gl_renderer\"", "\"frames\": 31"}) {
     EXPECT_NE(summary.find(key), std::string::npos) << key << " in\n" << summary;
   }
@@ -92,11 +77,11 @@ TEST(Frames, PaperSceneWritesFramesAndVideosThatReopen) {
 
 TEST(Frames, NoRenderWritesNoFrames) {
   const Scene s = load_scene(kPaper, {{"time.duration", "1"}, {"outputs.plots", "false"}});
-  const fs::path out = temp_dir("norender");
+  const fs::path out = fresh_temp_dir("frames_test_norender");
   run_scene(s, {out, 1, true, false, std::nullopt});
   EXPECT_FALSE(fs::exists(out / "video"));
   EXPECT_FALSE(fs::exists(out / "frames"));
-  EXPECT_NE(slurp(out / "summary.json").find("\"enabled\": false"), std::string::npos);
+  EXPECT_NE(read_file(out / "summary.json").find("\"enabled\": false"), std::string::npos);
   fs::remove_all(out);
 }
 
@@ -108,7 +93,7 @@ TEST(Frames, MosaicTooLargeForAVideoIsRefusedBeforeAnythingIsWritten) {
                                       {"robots.placement.clearance", "0.5"},
                                       {"render.camera.width", "2000"},
                                       {"render.camera.height", "1500"}});
-  const fs::path out = temp_dir("mosaic_too_large");
+  const fs::path out = fresh_temp_dir("frames_test_mosaic_too_large");
   fs::remove_all(out);
   try {
     run_scene(s, {out, 1, true, true, std::nullopt});
@@ -128,7 +113,7 @@ TEST(Frames, MosaicTooLargeForAVideoIsRefusedBeforeAnythingIsWritten) {
 // Without EGL vendor files GLVND finds no implementation: the run fails with what was tried
 // and the way out, exit status 1, and leaves no output folder.
 TEST(Frames, NoEglDeviceFailsCleanly) {
-  const fs::path out = temp_dir("noegl");
+  const fs::path out = fresh_temp_dir("frames_test_noegl");
   const fs::path log = out.string() + ".log";
   const std::string cmd =
       "__EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent.json __EGL_VENDOR_LIBRARY_DIRS=/nonexistent " +
@@ -137,14 +122,14 @@ TEST(Frames, NoEglDeviceFailsCleanly) {
   const int status = std::system(cmd.c_str());
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 1);
-  const std::string msg = slurp(log);
+  const std::string msg = read_file(log);
   EXPECT_NE(msg.find("--no-render"), std::string::npos) << msg;
   EXPECT_FALSE(fs::exists(out));
   fs::remove(log);
 }
 
 TEST(Frames, UnwritableOutputFolderFailsCleanly) {
-  const fs::path base = temp_dir("unwritable");
+  const fs::path base = fresh_temp_dir("frames_test_unwritable");
   fs::create_directories(base);
   std::ofstream(base / "file") << "x";
   const Scene s = load_scene(kPaper, {{"time.duration", "1"}});

@@ -24,6 +24,7 @@
 #include "io/mesh_loader.hpp"
 #include "io/png.hpp"
 #include "render/camera_math.hpp"
+#include "support/files.hpp"
 
 namespace fs = std::filesystem;
 using namespace covsim;
@@ -457,8 +458,7 @@ fs::path golden_path(const std::string& name) {
 }
 
 void write_png(const fs::path& file, const BgrImage& img) {
-  const fs::path dir = fs::temp_directory_path() / ("covsim_golden_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
+  const fs::path dir = fresh_temp_dir("golden");
   {
     PngSequence seq(dir);
     seq.write(img);
