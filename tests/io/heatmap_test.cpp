@@ -126,13 +126,11 @@ TEST(Heatmap, WritesAPngWithTheMapAndItsDecorations) {
 // A 20 m x 10 m heatmap at 10 px/m of Q = 0 with `o` over it: the map's pixel (left, top) is
 // the image's (60, 50).
 BgrImage overlay_image(const HeatmapOverlay& o, const std::string& name) {
-  const fs::path dir = temp_dir(name);
+  const TempDir temp("heatmap_" + name);
   const Grid g = grid(40, 20);
-  const fs::path file = dir / "heatmap.png";
+  const fs::path file = temp.path() / "heatmap.png";
   write_heatmap_png(file, g, std::vector<float>(g.nx * g.ny, 0.0f), {}, 50.0, o, 10, "t");
-  BgrImage img = read_image_bgr(file);
-  fs::remove_all(dir);
-  return img;
+  return read_image_bgr(file);
 }
 
 bool is_colour(const Bgr& p, const Eigen::Vector3f& rgb, double tolerance = 1.5) {
@@ -240,7 +238,8 @@ TEST(ColourBarTicks, ThreeToSixMultiplesOfANiceStepForAnyCStar) {
 }
 
 TEST(Heatmap, ColourBarIsTickedAtTheNiceValues) {
-  const fs::path dir = temp_dir("ticks");
+  const TempDir temp("heatmap_ticks");
+  const fs::path& dir = temp.path();
   const Grid g = grid(40, 40);  // 20 m x 20 m: 200 x 200 pixels at 10 px/m
   const fs::path file = dir / "heatmap.png";
   write_heatmap_png(file, g, std::vector<float>(g.nx * g.ny, 0.0f), {}, 0.7, {}, 10, "t");
@@ -263,7 +262,6 @@ TEST(Heatmap, ColourBarIsTickedAtTheNiceValues) {
     }
     EXPECT_GT(ink, 5) << "tick " << k << " has no label";
   }
-  fs::remove_all(dir);
 }
 
 TEST(Heatmap, ReadImageOfAMissingFileThrowsNamingIt) {
