@@ -203,7 +203,7 @@ JsonObject& JsonObject::operator=(const JsonObject& other) {
   if (this != &other) v_ = std::make_unique<Value>(*other.v_);
   return *this;
 }
-JsonObject::JsonObject(JsonObject&& other) noexcept : v_(std::move(other.v_)) {
+JsonObject::JsonObject(JsonObject&& other) : v_(std::move(other.v_)) {
   other.v_ = std::make_unique<Value>();
 }
 JsonObject& JsonObject::operator=(JsonObject&& other) noexcept {

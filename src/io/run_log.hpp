@@ -99,7 +99,8 @@ class JsonObject {
   ~JsonObject();
   JsonObject(const JsonObject& other);
   JsonObject& operator=(const JsonObject& other);
-  JsonObject(JsonObject&& other) noexcept;
+  /// Leaves `other` an empty object (which allocates, so not noexcept).
+  JsonObject(JsonObject&& other);
   JsonObject& operator=(JsonObject&& other) noexcept;
 
   JsonObject& add(const std::string& key, double v);
