@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "app/render_options.hpp"
 #include "core/robot_profile.hpp"
@@ -11,20 +12,9 @@
 
 namespace covsim {
 
-namespace {
-
-RenderOptions sensor_options(const Scene& s, std::optional<int> device) {
-  RenderOptions o = render_options(s, device);
-  // The sensor's depth and ids are single-sampled whatever this says; colour is never read.
-  o.samples = 1;
-  return o;
-}
-
-}  // namespace
-
 struct CameraPerception::Impl {
   const Scene& scene;
-  Renderer renderer;
+  std::shared_ptr<Renderer> renderer;
   CameraIntrinsics k;
   PerceptionParams params;
   double period;
@@ -40,9 +30,9 @@ struct CameraPerception::Impl {
   PerceptionScore score;
   std::vector<double> velocity_error;
 
-  Impl(const Scene& s, std::optional<int> device)
+  Impl(const Scene& s, std::shared_ptr<Renderer> r)
       : scene(s),
-        renderer(sensor_options(s, device)),
+        renderer(std::move(r)),
         k(camera_intrinsics(s.render.camera, s.sensing.alpha,
                             camera_far_plane(s.domain, s.sensing.R))),
         period(1.0 / s.perception_rate),
@@ -62,8 +52,10 @@ struct CameraPerception::Impl {
   }
 };
 
-CameraPerception::CameraPerception(const Scene& scene, std::optional<int> device)
-    : impl_(std::make_unique<Impl>(scene, device)) {}
+CameraPerception::CameraPerception(const Scene& scene, std::shared_ptr<Renderer> renderer)
+    : impl_(std::make_unique<Impl>(scene, std::move(renderer))) {
+  if (!impl_->renderer) throw std::logic_error("camera perception without a renderer");
+}
 
 CameraPerception::~CameraPerception() = default;
 
@@ -76,7 +68,7 @@ bool CameraPerception::update(double t, const std::vector<Pose>& poses,
   m.frame = render_scene(m.scene, poses);
   for (std::size_t j = 0; j < n; ++j) m.truth[j].position = poses[j].position();
   for (std::size_t i = 0; i < n; ++i) {
-    m.renderer.robot_sensor(m.frame, i, m.depth, m.ids);
+    m.renderer->robot_sensor(m.frame, i, m.depth, m.ids);
     const std::vector<Detection> seen =
         detect_bodies(m.depth, m.ids, m.scene.render.camera, m.k, poses[i], i,
                       m.scene.obstacles.size(), m.params);
@@ -120,7 +112,7 @@ const std::vector<double>& CameraPerception::velocity_error() const {
 }
 
 std::string CameraPerception::device_line() const {
-  return impl_->renderer.device() + ", GL_RENDERER " + impl_->renderer.gl_renderer();
+  return impl_->renderer->device() + ", GL_RENDERER " + impl_->renderer->gl_renderer();
 }
 
 JsonObject perception_summary(const Scene& scene, const CameraPerception* perception) {

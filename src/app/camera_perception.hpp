@@ -1,7 +1,7 @@
 // Camera perception in the run loop (avoidance.perception: camera): every 1 / perception_rate
-// simulated seconds each robot's depth and body-id images are rendered off screen (a renderer
-// of its own, beside the frame recorder's) and read back into detections; between frames the
-// last detections hold, as a real camera at that rate gives them. Each frame's detections are
+// simulated seconds each robot's depth and body-id images are rendered off screen (on the
+// run's renderer, which the frame recorder shares) and read back into detections; between frames
+// the last detections hold, as a real camera at that rate gives them. Each frame's detections are
 // scored against the poses.
 #pragma once
 
@@ -19,10 +19,12 @@
 
 namespace covsim {
 
+class Renderer;
+
 class CameraPerception {
  public:
-  /// Starts the renderer (throws RenderError with what was tried when EGL cannot start).
-  CameraPerception(const Scene& scene, std::optional<int> device);
+  /// Renders on `renderer` (open_renderer's; not null).
+  CameraPerception(const Scene& scene, std::shared_ptr<Renderer> renderer);
   ~CameraPerception();
   CameraPerception(const CameraPerception&) = delete;
   CameraPerception& operator=(const CameraPerception&) = delete;

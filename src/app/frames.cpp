@@ -1,6 +1,7 @@
 #include "app/frames.hpp"
 
 #include <cstdio>
+#include <stdexcept>
 
 #include "app/render_options.hpp"
 #include "io/camera_info.hpp"
@@ -27,7 +28,7 @@ std::string time_caption(const StepRecord& rec) {
 
 struct FrameRecorder::Impl {
   const Scene& scene;
-  Renderer renderer;
+  std::shared_ptr<Renderer> renderer;
   double period;
   std::int64_t next = 0;  ///< index of the next frame; its time is next * period
   RenderScene frame;
@@ -49,8 +50,8 @@ struct FrameRecorder::Impl {
   std::optional<FrameIndex> index;
   std::filesystem::path dir;
 
-  Impl(const Scene& s, const std::filesystem::path& d, std::optional<int> device)
-      : scene(s), renderer(render_options(s, device)), period(1.0 / s.render.rate), dir(d) {
+  Impl(const Scene& s, const std::filesystem::path& d, std::shared_ptr<Renderer> r)
+      : scene(s), renderer(std::move(r)), period(1.0 / s.render.rate), dir(d) {
     const std::size_t n = s.robots.size();
     for (std::size_t i = 0; i < n; ++i) {
       mosaic_text.labels.push_back("robot " + std::to_string(i));
@@ -110,8 +111,10 @@ struct FrameRecorder::Impl {
 };
 
 FrameRecorder::FrameRecorder(const Scene& scene, const std::filesystem::path& dir,
-                             std::optional<int> device)
-    : impl_(std::make_unique<Impl>(scene, dir, device)) {}
+                             std::shared_ptr<Renderer> renderer)
+    : impl_(std::make_unique<Impl>(scene, dir, std::move(renderer))) {
+  if (!impl_->renderer) throw std::logic_error("frames without a renderer");
+}
 
 FrameRecorder::~FrameRecorder() = default;
 
@@ -143,7 +146,7 @@ void FrameRecorder::capture(const StepRecord& rec) {
     std::vector<const BgrImage*> tiles;
     const bool depth = !m.depth_views.empty();
     for (std::size_t i = 0; i < m.cameras.size(); ++i) {
-      m.renderer.robot_camera(m.frame, i, m.cameras[i], depth ? &m.depth : nullptr);
+      m.renderer->robot_camera(m.frame, i, m.cameras[i], depth ? &m.depth : nullptr);
       if (!m.camera_png.empty()) m.camera_png[i].write(m.cameras[i]);
       if (depth) {
         const std::filesystem::path file = m.dir / "frames" / robot_depth_file(i, m.next);
@@ -178,7 +181,7 @@ void FrameRecorder::capture(const StepRecord& rec) {
     const CoverageMap& g = rec.team->global_map();
     m.global_map = heatmap_bgr(g.grid(), g.values(), g.mask(), g.c_star());
     m.frame.overview_ground = &m.global_map;
-    m.renderer.overview(m.frame, m.overview_image);
+    m.renderer->overview(m.frame, m.overview_image);
     const render::OverviewWindow win =
         render::overview_window(s.domain, m.overview_image.width, m.overview_image.height);
     OverviewText& ot = m.overview_text;
@@ -212,15 +215,15 @@ void FrameRecorder::close() {
 }
 
 std::string FrameRecorder::device_line() const {
-  return impl_->renderer.device() + ", GL_RENDERER " + impl_->renderer.gl_renderer();
+  return impl_->renderer->device() + ", GL_RENDERER " + impl_->renderer->gl_renderer();
 }
 
 JsonObject FrameRecorder::summary() const {
   const Impl& m = *impl_;
   JsonObject r;
-  r.add("device", m.renderer.device());
-  r.add("gl_renderer", m.renderer.gl_renderer());
-  r.add("samples", m.renderer.samples());
+  r.add("device", m.renderer->device());
+  r.add("gl_renderer", m.renderer->gl_renderer());
+  r.add("samples", m.renderer->samples());
   r.add("rate", m.scene.render.rate);
   r.add("frames", m.next);
   if (m.overview_video) {

@@ -14,11 +14,14 @@
 
 namespace covsim {
 
+class Renderer;
+
 class FrameRecorder {
  public:
-  /// Starts the renderer (throws RenderError with what was tried when EGL cannot start) and
-  /// opens the outputs under dir.
-  FrameRecorder(const Scene& scene, const std::filesystem::path& dir, std::optional<int> device);
+  /// Renders on `renderer` (open_renderer's with frames; not null) and opens the outputs
+  /// under dir.
+  FrameRecorder(const Scene& scene, const std::filesystem::path& dir,
+                std::shared_ptr<Renderer> renderer);
   ~FrameRecorder();
   FrameRecorder(const FrameRecorder&) = delete;
   FrameRecorder& operator=(const FrameRecorder&) = delete;

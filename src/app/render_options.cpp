@@ -70,4 +70,13 @@ RenderOptions render_options(const Scene& s, std::optional<int> device) {
   return o;
 }
 
+std::shared_ptr<Renderer> open_renderer(const Scene& s, bool frames, std::optional<int> device) {
+  const bool perception = s.perception == PerceptionSource::camera;
+  if (!frames && !perception) return nullptr;
+  RenderOptions o = render_options(s, device);
+  // The sensor's depth and ids are single-sampled whatever this says.
+  if (!frames) o.samples = 1;
+  return std::make_shared<Renderer>(o);
+}
+
 }  // namespace covsim

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -30,5 +31,11 @@ RenderScene render_scene(const Scene& scene, const std::vector<Pose>& poses,
 
 /// Loads the scene's meshes (throws naming a file that will not load); `device` as --device.
 RenderOptions render_options(const Scene& s, std::optional<int> device);
+
+/// What a run renders with: `frames` (render.* on) and the camera perception share one
+/// renderer, so one EGL context and one upload of the meshes serve both. The perception alone
+/// gets a single-sampled one: it never reads colour. Null when neither needs one. Throws
+/// RenderError with what was tried when EGL cannot start.
+std::shared_ptr<Renderer> open_renderer(const Scene& s, bool frames, std::optional<int> device);
 
 }  // namespace covsim

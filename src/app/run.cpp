@@ -9,6 +9,7 @@
 #include "app/interrupt.hpp"
 #include "app/progress.hpp"
 #include "app/recorder.hpp"
+#include "app/render_options.hpp"
 #include "app/run_outputs.hpp"
 #include "app/run_summary.hpp"
 #include "app/scene_check.hpp"
@@ -108,17 +109,19 @@ Run::Run(const Scene& scene, const RunOptions& opt) : impl_(std::make_unique<Imp
   for (const std::string& w : r.warnings) std::cerr << "covsim: warning: " << w << '\n';
 
   write_file_atomic(r.dir / "scene.yaml", scene_to_yaml(scene));
+  const bool frames = scene.render.enabled && opt.render;
+  std::shared_ptr<Renderer> renderer = open_renderer(scene, frames, opt.device);
   r.sim = std::make_unique<Simulation>(
-      scene, SimulationOptions{opt.threads, opt.device, opt.dense_own_maps});
+      scene, SimulationOptions{opt.threads, opt.device, opt.dense_own_maps, renderer});
   r.reachable.init(scene, r.sim->team().global_map());
   if (r.sim->perception() && !opt.quiet)
     std::cerr << "covsim: camera perception on " << r.sim->perception()->device_line() << '\n';
   const StepRecord& first = r.sim->record();
-  if (scene.render.enabled && opt.render) {
-    auto frames = std::make_unique<FramesOutput>(scene, r.dir, opt.device, first);
-    if (!opt.quiet) std::cerr << "covsim: rendering on " << frames->device_line() << '\n';
-    r.frames = frames.get();
-    r.outputs.push_back(std::move(frames));
+  if (frames) {
+    auto out = std::make_unique<FramesOutput>(scene, r.dir, renderer, first);
+    if (!opt.quiet) std::cerr << "covsim: rendering on " << out->device_line() << '\n';
+    r.frames = out.get();
+    r.outputs.push_back(std::move(out));
   }
   for (std::unique_ptr<Recorder>& o : make_run_outputs(scene, r.dir, first))
     r.outputs.push_back(std::move(o));

@@ -245,8 +245,8 @@ std::vector<std::unique_ptr<Recorder>> make_run_outputs(const Scene& scene,
 }
 
 FramesOutput::FramesOutput(const Scene& scene, const std::filesystem::path& dir,
-                           std::optional<int> device, const StepRecord& first)
-    : frames_(std::make_unique<FrameRecorder>(scene, dir, device)) {
+                           std::shared_ptr<Renderer> renderer, const StepRecord& first)
+    : frames_(std::make_unique<FrameRecorder>(scene, dir, std::move(renderer))) {
   frames_->maybe_capture(first);
 }
 FramesOutput::~FramesOutput() = default;

@@ -14,6 +14,8 @@
 
 namespace covsim {
 
+class Renderer;
+
 class FrameRecorder;
 
 /// The logs and the heatmaps every run writes into `dir`, in the order they are fed. `first`
@@ -27,8 +29,8 @@ std::vector<std::unique_ptr<Recorder>> make_run_outputs(const Scene& scene,
 /// summary.json's render object.
 class FramesOutput final : public Recorder {
  public:
-  FramesOutput(const Scene& scene, const std::filesystem::path& dir, std::optional<int> device,
-               const StepRecord& first);
+  FramesOutput(const Scene& scene, const std::filesystem::path& dir,
+               std::shared_ptr<Renderer> renderer, const StepRecord& first);
   ~FramesOutput() override;
   void on_step(const StepRecord& rec) override;
   void on_close(const StepRecord& last, bool whole) override;

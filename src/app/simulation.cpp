@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "app/camera_perception.hpp"
+#include "app/render_options.hpp"
 #include "core/isotropic_controller.hpp"
 #include "core/lawnmower.hpp"
 #include "core/paper_controller.hpp"
@@ -120,7 +121,7 @@ std::unique_ptr<Controller> make_controller(const Scene& s) {
 }
 
 Simulation::Simulation(const Scene& scene, int threads, std::optional<int> device)
-    : Simulation(scene, SimulationOptions{threads, device, false}) {}
+    : Simulation(scene, SimulationOptions{threads, device, false, nullptr}) {}
 
 Simulation::Simulation(const Scene& scene, const SimulationOptions& opt)
     : scene_(scene),
@@ -146,7 +147,8 @@ Simulation::Simulation(const Scene& scene, const SimulationOptions& opt)
   counters_.min_pair_distance = std::numeric_limits<double>::infinity();
   counters_.min_obstacle_clearance = std::numeric_limits<double>::infinity();
   if (scene.perception == PerceptionSource::camera)
-    perception_ = std::make_unique<CameraPerception>(scene_, opt.device);
+    perception_ = std::make_unique<CameraPerception>(
+        scene_, opt.renderer ? opt.renderer : open_renderer(scene_, false, opt.device));
   measure();
   record_.robots.resize(n);
   for (std::size_t i = 0; i < n; ++i) {

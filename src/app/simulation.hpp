@@ -24,6 +24,8 @@
 
 namespace covsim {
 
+class Renderer;
+
 class CameraPerception;
 
 /// The controller the scene's `controller:` key names.
@@ -35,6 +37,9 @@ struct SimulationOptions {
   /// Keep every Q_i as one dense array (O(D) memory per robot) instead of growing row spans:
   /// what zero-copy views of Q_i need. Results do not depend on it.
   bool dense_own_maps = false;
+  /// The camera perception's renderer when the run shares one with its frames (open_renderer);
+  /// null: the simulation opens its own on `device` if the perception needs one.
+  std::shared_ptr<Renderer> renderer;
 };
 
 /// Wall seconds spent in each phase of the steps so far (the bench reports them per step).

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "app/cli.hpp"
+#include "app/render_options.hpp"
 #include "app/run.hpp"
 #include "app/simulation.hpp"
 #include "core/statistics.hpp"
@@ -72,7 +73,7 @@ TEST(CameraPerception, DetectionsMatchThePosesTheyWereRenderedFrom) {
   std::int64_t frames = 0;
   for (int trial = 0; trial < 12; ++trial) {
     const Scene s = load_scene_text(scene_text(random_poses(rng, 8)), "perception_test");
-    CameraPerception cam(s, std::nullopt);
+    CameraPerception cam(s, open_renderer(s, false, std::nullopt));
     const std::vector<Eigen::Vector2d> still(s.robots.size(), Eigen::Vector2d::Zero());
     ASSERT_TRUE(cam.update(0.0, s.robots, still));
     // Held until the next frame, 1 / perception_rate later.
