@@ -1,5 +1,6 @@
 #include "core/isotropic_controller.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -84,16 +85,31 @@ Command IsotropicController::coverage_command_of(const RobotView& v) {
   if (!e.target && (vanished || wedged) && global_ != nullptr) {
     e.anchor_time = v.t;
     const Grid& g = global_->grid();
+    auto centre = [&](std::size_t c) {
+      return Eigen::Vector2d(g.centre_x(static_cast<int>(c % static_cast<std::size_t>(g.nx))),
+                             g.centre_y(static_cast<int>(c / static_cast<std::size_t>(g.nx))));
+    };
+    const bool worth = !e.searched_out ||
+                       std::any_of(e.near_only.begin(), e.near_only.end(),
+                                   [&](std::size_t c) { return (centre(c) - at).norm() >= rho0_; });
     const std::vector<Eigen::Vector2d>& skip = given_up_[v.id];
-    search_.begin(*global_);
-    const std::optional<std::size_t> k = search_.nearest(at, [&](std::size_t c) {
-      const Eigen::Vector2d p(g.centre_x(static_cast<int>(c % static_cast<std::size_t>(g.nx))),
-                              g.centre_y(static_cast<int>(c / static_cast<std::size_t>(g.nx))));
-      if (!aims_[c] || (p - at).norm() < rho0_) return false;
-      for (const Eigen::Vector2d& s : skip)
-        if ((p - s).norm() < p_.supervisor.give_up_progress) return false;
-      return true;
-    });
+    std::optional<std::size_t> k;
+    if (worth) {
+      e.near_only.clear();
+      search_.begin(*global_);
+      k = search_.nearest(at, [&](std::size_t c) {
+        if (!aims_[c]) return false;
+        const Eigen::Vector2d p = centre(c);
+        for (const Eigen::Vector2d& s : skip)
+          if ((p - s).norm() < p_.supervisor.give_up_progress) return false;
+        if ((p - at).norm() < rho0_) {
+          e.near_only.push_back(c);
+          return false;
+        }
+        return true;
+      });
+      e.searched_out = !k;
+    }
     if (k) {
       e.target = Eigen::Vector2d(g.centre_x(static_cast<int>(*k % static_cast<std::size_t>(g.nx))),
                                  g.centre_y(static_cast<int>(*k / static_cast<std::size_t>(g.nx))));

@@ -64,6 +64,12 @@ class IsotropicController : public PaperController {
     double best_time = 0.0;                 ///< s, when it came nearer by give_up_progress last
     std::optional<Eigen::Vector2d> anchor;  ///< where it was when it last moved 0.5 m
     double anchor_time = 0.0;               ///< s, when it was there
+    /// The last search found nothing; it turned down `near_only` only for lying within the
+    /// disk. Q only grows and given-up points only add up, so no other cell can be taken
+    /// until a search succeeds: while all of them stay within the disk, another search would
+    /// find nothing (and on a map whose rest is out of reach it scans D every step).
+    bool searched_out = false;
+    std::vector<std::size_t> near_only;
   };
 
   PaperControllerParams p_;
