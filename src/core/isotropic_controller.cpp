@@ -111,8 +111,7 @@ Command IsotropicController::coverage_command_of(const RobotView& v) {
       e.searched_out = !k;
     }
     if (k) {
-      e.target = Eigen::Vector2d(g.centre_x(static_cast<int>(*k % static_cast<std::size_t>(g.nx))),
-                                 g.centre_y(static_cast<int>(*k / static_cast<std::size_t>(g.nx))));
+      e.target = centre(*k);
       e.best_distance = (*e.target - at).norm();
       e.best_time = v.t;
     }
