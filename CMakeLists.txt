@@ -140,6 +140,7 @@ add_library(covsim_io STATIC
   src/io/png.cpp
   src/io/video.cpp
   src/io/run_results.cpp
+  src/io/summary_fields.cpp
   src/io/report_plots.cpp)
 target_link_libraries(covsim_io PUBLIC covsim_core PRIVATE covsim_warnings yaml-cpp assimp::assimp
   $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>

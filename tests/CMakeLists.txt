@@ -61,6 +61,7 @@ add_executable(covsim_unit_tests
   io/frame_index_test.cpp
   io/depth_preview_test.cpp
   io/run_log_test.cpp
+  io/summary_fields_test.cpp
   app/resources_test.cpp
   app/scene_check_test.cpp
   app/command_line_test.cpp

@@ -8,6 +8,7 @@
 #include "app/run_command.hpp"
 #include "app/sweep.hpp"
 #include "io/scene_keys.hpp"
+#include "io/summary_fields.hpp"
 
 namespace covsim {
 
@@ -53,7 +54,10 @@ std::vector<Subcommand> add_commands(CLI::App& covsim, const std::vector<std::st
       printing(covsim, "defaults", "print a scene file with every key at its default",
                default_scene_yaml),
       printing(covsim, "reference", "print the scene key reference (Markdown)",
-               scene_reference_markdown)};
+               scene_reference_markdown),
+      printing(covsim, "summary-reference",
+               "print the reference of summary.json's fields that reports read (Markdown)",
+               summary_reference_markdown)};
   for (const Subcommand& c : commands) {
     c.app->group("commands");
     // A command copies the help flag before the option defaults: made again, it is under

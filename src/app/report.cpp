@@ -17,6 +17,7 @@
 #include "io/report_plots.hpp"
 #include "io/run_log.hpp"
 #include "io/run_results.hpp"
+#include "io/summary_fields.hpp"
 
 namespace fs = std::filesystem;
 
@@ -25,40 +26,20 @@ namespace {
 
 using Field = std::optional<double> RunResult::*;
 
-constexpr ValueRange kFraction{0.0, 1.0};
-constexpr ValueRange kNonNegative{0.0};
-// A robot's centre inside an obstacle (the kinematic world lets it in) has a negative clearance.
-constexpr ValueRange kSigned{};
-
-// The numbers of a run that the report merges: results.csv's columns, in order, and the
-// metrics of groups.csv, named as in summary.json, with the values each can take.
-struct Metric {
-  const char* name;
-  Field field;
-  ValueRange range;
-};
-const Metric kMetrics[] = {
-    {"time_to_covered", &RunResult::time_to_covered, kNonNegative},
-    {"time_to_E_1pct", &RunResult::time_to_E_1pct, kNonNegative},
-    {"time_to_E_0.1pct", &RunResult::time_to_E_tenth_pct, kNonNegative},
-    {"time_to_E_0", &RunResult::time_to_E_zero, kNonNegative},
-    {"E_180", &RunResult::E_180, kFraction},
-    {"final_uncovered_fraction", &RunResult::final_uncovered_fraction, kFraction},
-    {"min_pair_distance", &RunResult::min_pair_distance, kNonNegative},
-    {"min_obstacle_clearance", &RunResult::min_obstacle_clearance, kSigned},
-    {"contacts", &RunResult::contacts, kNonNegative},
-    {"violations", &RunResult::violations, kNonNegative},
-    {"distance", &RunResult::distance, kNonNegative},
-    {"control_energy", &RunResult::control_energy, kNonNegative},
-    {"sim_time", &RunResult::sim_time, kNonNegative},
-    {"wall_s", &RunResult::wall_s, kNonNegative},
-};
-
-const Metric& metric_of(Field field) {
-  for (const Metric& m : kMetrics) {
-    if (m.field == field) return m;
+// The summary field, metric or setting, that `field` holds.
+const SummaryField& field_of(Field field) {
+  for (const std::vector<SummaryField>* table : {&summary_metrics(), &summary_settings()}) {
+    for (const SummaryField& m : *table) {
+      if (m.value == field) return m;
+    }
   }
-  throw std::logic_error("a run field that is no metric of the report");
+  throw std::logic_error("a run field that is no summary field of the report");
+}
+
+// A field's column heading in report.md: its label and unit, "time to covered [s]".
+std::string heading(Field field) {
+  const SummaryField& m = field_of(field);
+  return std::string(m.label) + (*m.unit == '\0' ? "" : " [" + std::string(m.unit) + "]");
 }
 
 // Runs differ in their seed within a group; `seed` is results.csv's own column.
@@ -180,7 +161,7 @@ std::vector<double> values_of(const Group& g, Field field) {
 }
 
 SampleSummary summary_of(const Group& g, Field field) {
-  return summarise(values_of(g, field), metric_of(field).range);
+  return summarise(values_of(g, field), value_range(field_of(field).kind));
 }
 
 // "mean [low, high]" for report.md; the interval needs two values.
@@ -345,7 +326,7 @@ class Report {
     s << "folder,status,scene,seed,scene_hash";
     for (const std::string& k : csv_keys_) s << ',' << csv(k);
     s << ',' << kThresholdKey;
-    for (const Metric& m : kMetrics) s << ',' << m.name;
+    for (const SummaryField& m : summary_metrics()) s << ',' << m.name;
     s << ",group\n";
     for (const RunResult& r : runs_) {
       s << csv(shown(r.folder)) << ',' << to_string(r.status) << ',' << csv(r.scene) << ','
@@ -355,7 +336,7 @@ class Report {
         s << ',' << (it == r.overrides.end() ? std::string() : csv(it->second));
       }
       s << ',' << cell(r.covered_threshold);
-      for (const Metric& m : kMetrics) s << ',' << cell(r.*m.field);
+      for (const SummaryField& m : summary_metrics()) s << ',' << cell(r.*m.value);
       const auto g = group_of_.find(&r);
       s << ',' << (g == group_of_.end() ? std::string() : g->second) << '\n';
     }
@@ -370,8 +351,8 @@ class Report {
       << ",runs,metric,n,mean,std,mean_ci95_low,mean_ci95_high,min,median,median_ci95_low,"
          "median_ci95_high,median_ci95_level,max\n";
     for (const Group& g : groups_) {
-      for (const Metric& m : kMetrics) {
-        const SampleSummary st = summarise(values_of(g, m.field), m.range);
+      for (const SummaryField& m : summary_metrics()) {
+        const SampleSummary st = summarise(values_of(g, m.value), value_range(m.kind));
         s << g.id << ',' << csv(g.scene);
         for (const std::string& k : csv_keys_) {
           const auto it = g.settings.find(k);
@@ -527,9 +508,13 @@ class Report {
       s << "The groups are covered at different E (" << list
         << "): compare them by E <= 1 % or E <= 0.1 %, not by covered.\n\n";
     }
-    s << "| group | scene | settings | runs | covered at | covered | time to covered [s] | "
-         "E <= 1 % | time to E <= 1 % [s] | E <= 0.1 % | time to E <= 0.1 % [s] | "
-         "final_uncovered_fraction | wall time [s] |\n"
+    // Before each time, how many of the group's runs got there.
+    s << "| group | scene | settings | runs | " << heading(&RunResult::covered_threshold)
+      << " | covered | " << heading(&RunResult::time_to_covered) << " | E <= 1 % | "
+      << heading(&RunResult::time_to_E_1pct) << " | E <= 0.1 % | "
+      << heading(&RunResult::time_to_E_tenth_pct) << " | "
+      << field_of(&RunResult::final_uncovered_fraction).name << " | " << heading(&RunResult::wall_s)
+      << " |\n"
       << "| --- | --- | --- | ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | "
          "---: |\n";
     for (const Group& g : groups_) {
@@ -545,8 +530,9 @@ class Report {
         << mean_ci(summary_of(g, &RunResult::wall_s)) << " |\n";
     }
     s << "\nSafety: the same means and intervals, and the lowest over the group's runs.\n\n"
-      << "| group | min pair distance [m] | lowest | min obstacle clearance [m] | lowest | "
-         "contacts | violations of r |\n"
+      << "| group | " << heading(&RunResult::min_pair_distance) << " | lowest | "
+      << heading(&RunResult::min_obstacle_clearance) << " | lowest | "
+      << heading(&RunResult::contacts) << " | " << heading(&RunResult::violations) << " |\n"
       << "| --- | ---: | ---: | ---: | ---: | ---: | ---: |\n";
     for (const Group& g : groups_) {
       const SampleSummary pair = summary_of(g, &RunResult::min_pair_distance);

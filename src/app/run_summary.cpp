@@ -34,6 +34,8 @@ JsonObject summary_of(const Scene& s, const StepRecord& rec, double wall_s,
                       int threads, const JsonObject& render,
                       const std::vector<std::string>& warnings, RunStatus status,
                       const std::optional<std::string>& failure, const RunIdentity& id) {
+  // The numbers `covsim report` reads are declared in io/summary_fields.cpp, by their paths
+  // here; a test fails when a run's summary lacks one of them.
   const RunCounters& c = *rec.totals;
   auto finite_or_nan = [](double v) {
     return std::isfinite(v) ? v : std::numeric_limits<double>::quiet_NaN();

@@ -8,6 +8,7 @@
 #include <system_error>
 
 #include "io/run_log.hpp"
+#include "io/summary_fields.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -182,22 +183,12 @@ RunResult read_run_result(const fs::path& dir) {
   r.host = f.text({"host"});
   r.started_at = f.text({"started_at"});
   r.ended_at = f.text({"ended_at"});
-  r.covered_threshold = f.number({"coverage", "covered_threshold"});
-  r.time_to_covered = f.number({"coverage", "time_to_covered"});
-  r.time_to_E_1pct = f.number({"coverage", "time_to_E", "1%"});
-  r.time_to_E_tenth_pct = f.number({"coverage", "time_to_E", "0.1%"});
-  r.time_to_E_zero = f.number({"coverage", "time_to_E", "0"});
-  r.E_180 = f.number_if_written({"coverage", "E_180"});
-  r.final_uncovered_fraction = f.number({"coverage", "final_uncovered_fraction"});
-  r.min_pair_distance = f.number({"safety", "min_pair_distance"});
-  r.min_obstacle_clearance = f.number({"safety", "min_obstacle_clearance"});
-  r.r = f.number({"safety", "r"});
-  r.contacts = f.number({"safety", "contacts"});
-  r.violations = f.number({"safety", "violations"});
-  r.distance = f.number_if_written({"motion", "distance_travelled"});
-  r.control_energy = f.number_if_written({"motion", "control_energy"});
-  r.sim_time = f.number({"sim_time"});
-  r.wall_s = f.number({"wall_s"});
+  for (const std::vector<SummaryField>* table : {&summary_settings(), &summary_metrics()}) {
+    for (const SummaryField& field : *table) {
+      r.*field.value =
+          field.always_written ? f.number(field.path) : f.number_if_written(field.path);
+    }
+  }
   return r;
 }
 

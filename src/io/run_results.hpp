@@ -33,6 +33,7 @@ class OtherSchemaError : public RunReadError {
 
 /// What a run's summary.json says about it. Optional numbers are null in the summary: a
 /// time never reached, a distance without a second robot or an obstacle, a diverged value.
+/// Where each number is in the summary, and what it means: io/summary_fields.hpp.
 struct RunResult {
   std::filesystem::path folder;
   RunStatus status = RunStatus::failed;

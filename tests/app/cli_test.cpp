@@ -48,7 +48,8 @@ TEST(Cli, HelpAndUsageErrors) {
   const Result help = run({"--help"});
   EXPECT_EQ(help.code, 0);
   EXPECT_TRUE(has(help.out, "usage: covsim COMMAND [options]")) << help.out;
-  for (const char* command : {"run", "sweep", "report", "clean", "defaults", "reference"})
+  for (const char* command :
+       {"run", "sweep", "report", "clean", "defaults", "reference", "summary-reference"})
     EXPECT_TRUE(has(help.out, std::string("\n  ") + command + " ")) << command << help.out;
   const Result none = run({});
   EXPECT_EQ(none.code, 2);
@@ -103,7 +104,8 @@ TEST(Cli, EveryCommandHasItsHelp) {
        {"usage: covsim clean [DIR...] [options]", "--incomplete", "--dry-run", "/tmp itself",
         "exit status: 0 done"}},
       {"defaults", {"usage: covsim defaults [options]", "exit status: 0 done"}},
-      {"reference", {"usage: covsim reference [options]", "exit status: 0 done"}}};
+      {"reference", {"usage: covsim reference [options]", "exit status: 0 done"}},
+      {"summary-reference", {"usage: covsim summary-reference [options]", "exit status: 0 done"}}};
   for (const auto& [command, parts] : says) {
     for (const char* flag : {"--help", "-h"}) {
       const Result r = run({command, flag});

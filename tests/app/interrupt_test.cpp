@@ -1,8 +1,8 @@
 // `covsim run` through the binary, stopped by SIGINT or SIGTERM while it steps: it writes every
 // output marked interrupted and exits 128 + signal; a second signal ends it at once, leaving
 // only the staging folder, which the next run into the same parent removes. Also the run's
-// identity in summary.json (schema 2) and --skip-complete on complete, interrupted, failed and
-// foreign runs.
+// identity in summary.json (schema 2), the fields a report reads from it, and --skip-complete
+// on complete, interrupted, failed and foreign runs.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/stat.h>
@@ -20,6 +20,8 @@
 #include <string>
 #include <vector>
 
+#include "io/run_results.hpp"
+#include "io/summary_fields.hpp"
 #include "io/video.hpp"
 #include "support/child_process.hpp"
 #include "support/files.hpp"
@@ -298,6 +300,31 @@ TEST_F(RunBinaryTest, SummaryRecordsCommandLineOverridesHostAndTimes) {
   EXPECT_NE(
       read_file(out / ".covsim-run").find("scene_hash: " + s["scene_hash"].get<std::string>()),
       std::string::npos);
+}
+
+// The writer spells every path of the report's field table as the table does: each is in a
+// real run's summary.json, a count as an integer, the others as a number or null.
+TEST_F(RunBinaryTest, SummaryHoldsEveryFieldTheReportReads) {
+  const fs::path out = root_ / "run";
+  ASSERT_EQ(exit_code(run({"run", kSmall, "--out", out.string(), "--duration", "0.3", "--no-render",
+                           "--quiet", "--set", "outputs.plots=false"})),
+            0)
+      << log();
+  const Json s = summary_of(out);
+  for (const std::vector<SummaryField>* table : {&summary_metrics(), &summary_settings()}) {
+    for (const SummaryField& f : *table) {
+      const Json* j = &s;
+      for (const std::string& key : f.path) {
+        ASSERT_TRUE(j->is_object() && j->contains(key)) << dotted(f) << " is missing";
+        j = &(*j)[key];
+      }
+      if (f.kind == SummaryKind::count)
+        EXPECT_TRUE(j->is_number_integer()) << dotted(f) << ": " << j->dump();
+      else
+        EXPECT_TRUE(j->is_number() || j->is_null()) << dotted(f) << ": " << j->dump();
+    }
+  }
+  EXPECT_NEAR(read_run_result(out).sim_time.value_or(0.0), 0.3, 1e-9);
 }
 
 // ---- --skip-complete -----------------------------------------------------------------------
