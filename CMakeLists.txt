@@ -172,6 +172,10 @@ add_library(covsim_app STATIC
   src/app/interrupt.cpp
   src/app/command_line.cpp
   src/app/run_command.cpp
+  src/app/sweep_plan.cpp
+  src/app/sweep_folder.cpp
+  src/app/sweep_emit.cpp
+  src/app/sweep_runner.cpp
   src/app/sweep.cpp
   src/app/clean.cpp
   src/app/cli.cpp)

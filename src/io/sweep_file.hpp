@@ -1,6 +1,6 @@
 // Sweep files: a base scene, axes of scene keys with their values, how the axes combine, and
-// the resources of a batch job. Parsed here (yaml-cpp stays in io); src/app/sweep.hpp turns
-// a spec into runs and runs them.
+// the resources of a batch job. Parsed here (yaml-cpp stays in io); src/app/sweep_plan.hpp
+// turns a spec into runs, and `covsim sweep` (src/app/sweep.hpp) runs them.
 #pragma once
 
 #include <filesystem>
@@ -57,7 +57,7 @@ inline constexpr std::size_t kMaxSweepRuns = 10000;
 /// the sweep file itself, an empty or duplicate axis, a value that is not a scalar, a bad or
 /// reversed range, zip axes of unequal length, too many runs, bad Slurm resources or a Slurm
 /// set-up that is not a list of single lines.
-/// Whether the base scene accepts the values is checked by plan_sweep (src/app/sweep.hpp).
+/// Whether the base scene accepts the values is checked by plan_sweep (src/app/sweep_plan.hpp).
 SweepSpec load_sweep(const std::filesystem::path& file);
 
 }  // namespace covsim

@@ -3,7 +3,7 @@
 // hold one working command per run; local --jobs runs every run, skips complete ones on a
 // re-run, reports a failed one, and on SIGINT (or its own death) stops its runs, which save
 // marked interrupted and complete on the next invocation.
-#include "app/sweep.hpp"
+#include "app/sweep_plan.hpp"
 
 #include <gtest/gtest.h>
 #include <signal.h>

@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "app/sweep.hpp"
+#include "app/sweep_plan.hpp"
 #include "support/files.hpp"
 
 namespace covsim {
