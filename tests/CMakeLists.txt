@@ -100,6 +100,9 @@ add_executable(covsim_scenario_tests
   app/simulation_occlusion_test.cpp
   app/cli_test.cpp
   app/interrupt_test.cpp
+  app/sweep_plan_test.cpp
+  app/sweep_emit_test.cpp
+  app/sweep_runner_test.cpp
   app/sweep_test.cpp
   app/clean_test.cpp
   app/logged_cuts_test.cpp)
