@@ -78,6 +78,7 @@ add_library(covsim_core STATIC
   src/core/team.cpp
   src/core/visibility.cpp
   src/core/work_pool.cpp
+  src/core/placement.cpp
   src/core/disc_grid.cpp
   src/core/neighbour_grid.cpp
   src/core/perception.cpp

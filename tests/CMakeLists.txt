@@ -36,6 +36,7 @@ add_executable(covsim_unit_tests
   core/voronoi_test.cpp
   core/visibility_test.cpp
   core/work_pool_test.cpp
+  core/placement_test.cpp
   core/avoidance_test.cpp
   core/strategy_test.cpp
   core/boustrophedon_test.cpp

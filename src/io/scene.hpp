@@ -44,7 +44,7 @@ enum class PerceptionSource { poses, camera };
 /// `clearance` from obstacle surfaces, uniform headings; seeded by the scene. Robots are placed
 /// at least max(clearance, avoidance.detection_radius) apart, so that none starts inside
 /// another's avoidance zone; where D cannot hold that, at least `clearance` apart, with a
-/// warning.
+/// warning. The poses are drawn by core/placement.hpp.
 struct Placement {
   int count = 0;
   double clearance = 3.5;

@@ -13,6 +13,7 @@
 #include <random>
 #include <sstream>
 
+#include "core/placement.hpp"
 #include "io/assets.hpp"
 #include "io/mesh_loader.hpp"
 #include "io/scene.hpp"
@@ -27,7 +28,6 @@ using namespace yaml_fields;
 using namespace scene_table;
 namespace fs = std::filesystem;
 
-constexpr int kPlacementAttempts = 100000;  // per robot
 constexpr double kMaxHeatmapPixels = 1e8;
 constexpr std::uintmax_t kMaxSceneBytes = 4u << 20;
 // yaml-cpp spends about 3 us and 500 bytes a node: bounding the separators (every node
@@ -555,54 +555,6 @@ void read_obstacles(const Reporter& rep, const Field& root, Scene& s) {
   }
 }
 
-/// Uniform double in [0, 1) from the top 53 bits: portable, unlike uniform_real_distribution.
-double unit(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
-
-/// Robots at least `between` apart, or the index of the first robot that found no room.
-struct Attempt {
-  std::vector<Pose> poses;
-  int failed = -1;
-};
-
-Attempt try_placement(int count, double between, double from_surface, double margin,
-                      std::uint64_t seed, const Domain& d, const std::vector<Obstacle>& obstacles) {
-  const double w = d.width() - 2.0 * margin;
-  const double h = d.height() - 2.0 * margin;
-  std::mt19937_64 rng(seed);
-  Attempt out;
-  for (int k = 0; k < count; ++k) {
-    bool placed = false;
-    for (int attempt = 0; attempt < kPlacementAttempts && !placed; ++attempt) {
-      Pose p;
-      p.x = d.xmin + margin + unit(rng) * w;
-      p.y = d.ymin + margin + unit(rng) * h;
-      p.theta = kPi - unit(rng) * 2.0 * kPi;  // (-pi, pi]
-      const Eigen::Vector2d c = p.position();
-      const bool ok =
-          std::none_of(out.poses.begin(), out.poses.end(),
-                       [&](const Pose& q) { return (c - q.position()).norm() < between; }) &&
-          std::none_of(obstacles.begin(), obstacles.end(), [&](const Obstacle& o) {
-            return (c - o.centre).norm() - o.radius < from_surface;
-          });
-      if (ok) {
-        out.poses.push_back(p);
-        placed = true;
-      }
-    }
-    if (!placed) {
-      out.failed = k;
-      return out;
-    }
-  }
-  return out;
-}
-
-/// Discs of diameter `between` pack no denser than pi / (2 sqrt 3): more would search for ever.
-bool could_pack(int count, double between, double w, double h) {
-  const double area = (w + between) * (h + between);
-  return count * kPi * 0.25 * between * between <= 0.9069 * area;
-}
-
 /// robots.body_radius where the file or an override gives it, else the key that chose the
 /// profile it comes from: a message about the body's size points there.
 Field body_radius_field(const Field& root) {
@@ -619,19 +571,25 @@ std::string body_radius_text(const Field& f, double body_radius) {
              : "robots.body_radius " + fmt(body_radius) + " m (the profile's)";
 }
 
-/// Robots placed from the seed, at least max(clearance, detection radius) apart where D holds
-/// them; else at least the clearance apart, with a warning in `warnings`.
-std::vector<Pose> place_robots(const Reporter& rep, const Field& root, const Field& where,
-                               const Placement& pl, std::uint64_t seed, const Domain& d,
-                               double body_radius, double detection_radius,
-                               const std::vector<Obstacle>& obstacles,
-                               std::vector<std::string>& warnings) {
+/// Robots placed from the seed (core/placement.hpp), at least max(clearance, detection radius)
+/// apart where D holds them; else at least the clearance apart, with a warning in `warnings`.
+/// A placement that fails is reported on the key to change.
+std::vector<Pose> placed_robots(const Reporter& rep, const Field& root, const Field& where,
+                                const Placement& pl, std::uint64_t seed, const Domain& d,
+                                double body_radius, double detection_radius,
+                                const std::vector<Obstacle>& obstacles,
+                                std::vector<std::string>& warnings) {
   // Never closer than the overlap and inside-D checks allow, whatever the file says.
-  const double margin = std::max(pl.margin, body_radius);
-  const double between = std::max(pl.clearance, 2.0 * body_radius);
-  const double from_surface = std::max(pl.clearance, body_radius);
-  const double w = d.width() - 2.0 * margin;
-  const double h = d.height() - 2.0 * margin;
+  PlacementRequest request;
+  request.count = pl.count;
+  request.margin = std::max(pl.margin, body_radius);
+  request.between = std::max(pl.clearance, 2.0 * body_radius);
+  request.spread = detection_radius;
+  request.from_surface = std::max(pl.clearance, body_radius);
+  request.seed = seed;
+  const double margin = request.margin, between = request.between;
+  const PlacementResult placed = place_robots(request, d, obstacles);
+  const double w = placed.width, h = placed.height;
   // Which key sets each distance: the one to name, and the one to lower.
   const bool body_sets_margin = body_radius > pl.margin;
   const bool body_sets_between = 2.0 * body_radius > pl.clearance;
@@ -642,56 +600,50 @@ std::vector<Pose> place_robots(const Reporter& rep, const Field& root, const Fie
   if (!body_sets_between) lower += ", clearance (" + fmt(pl.clearance) + ")";
   if (!body_sets_margin) lower += ", margin (" + fmt(pl.margin) + ")";
   const double shorter = std::min(d.width(), d.height());
-  if (w <= 0.0 || h <= 0.0) {
-    if (body_sets_margin) {
-      const Field body = body_radius_field(root);
-      rep.fail(body.where(), body.path,
-               body_radius_text(body, body_radius) +
-                   " leaves no room to place robots: their centres keep body_radius from every "
-                   "edge, so it must be less than half the domain's shorter side (" +
+  switch (placed.outcome) {
+    case PlacementOutcome::no_room: {
+      if (body_sets_margin) {
+        const Field body = body_radius_field(root);
+        rep.fail(body.where(), body.path,
+                 body_radius_text(body, body_radius) +
+                     " leaves no room to place robots: their centres keep body_radius from "
+                     "every edge, so it must be less than half the domain's shorter side (" +
+                     fmt(0.5 * shorter) + " m)");
+      }
+      const Field m = at(root, "robots.placement.margin");
+      rep.fail(m.where(), m.path,
+               fmt(margin) + " m leaves no room inside the " + fmt(d.width()) + " x " +
+                   fmt(d.height()) +
+                   " m domain: placed robots keep it from every edge, so it must be less than "
+                   "half the domain's shorter side (" +
                    fmt(0.5 * shorter) + " m)");
     }
-    const Field m = at(root, "robots.placement.margin");
-    rep.fail(m.where(), m.path,
-             fmt(margin) + " m leaves no room inside the " + fmt(d.width()) + " x " +
-                 fmt(d.height()) +
-                 " m domain: placed robots keep it from every edge, so it must be less than "
-                 "half the domain's shorter side (" +
-                 fmt(0.5 * shorter) + " m)");
+    case PlacementOutcome::cannot_pack:
+      rep.fail(where.where(), where.path,
+               std::to_string(pl.count) + " robots at least " + fmt(between) + " m (" +
+                   between_key + ") apart cannot fit in the " + fmt(w) + " x " + fmt(h) +
+                   " m left inside the " + fmt(margin) + " m " + margin_key + lower);
+    case PlacementOutcome::no_spot:
+      rep.fail(where.where(), where.path,
+               "could not place robot " + std::to_string(placed.failed) + " of " +
+                   std::to_string(pl.count) + " at least " + fmt(between) + " m (" + between_key +
+                   ") apart after " + std::to_string(kPlacementAttempts) + " attempts" + lower);
+    case PlacementOutcome::close: {
+      std::ostringstream os;
+      os.precision(3);
+      os << where.path << ": " << pl.count << " robots do not fit " << fmt(detection_radius)
+         << " m (avoidance.detection_radius) apart in the " << fmt(w) << " x " << fmt(h)
+         << " m inside the margin; placed at least " << fmt(between) << " m apart ("
+         << (body_sets_between ? "2 x robots.body_radius" : "robots.placement.clearance")
+         << "), the closest two " << placed.closest
+         << " m apart, so some start inside each other's avoidance zone";
+      warnings.push_back(os.str());
+      break;
+    }
+    case PlacementOutcome::spread:
+      break;
   }
-  if (!could_pack(pl.count, between, w, h))
-    rep.fail(where.where(), where.path,
-             std::to_string(pl.count) + " robots at least " + fmt(between) + " m (" + between_key +
-                 ") apart cannot fit in the " + fmt(w) + " x " + fmt(h) + " m left inside the " +
-                 fmt(margin) + " m " + margin_key + lower);
-  // Uncongested first: no robot starts inside another's avoidance zone.
-  const double wanted = std::max(between, detection_radius);
-  if (wanted > between && could_pack(pl.count, wanted, w, h)) {
-    Attempt apart = try_placement(pl.count, wanted, from_surface, margin, seed, d, obstacles);
-    if (apart.failed < 0) return apart.poses;
-  }
-  Attempt close = try_placement(pl.count, between, from_surface, margin, seed, d, obstacles);
-  if (close.failed >= 0)
-    rep.fail(where.where(), where.path,
-             "could not place robot " + std::to_string(close.failed) + " of " +
-                 std::to_string(pl.count) + " at least " + fmt(between) + " m (" + between_key +
-                 ") apart after " + std::to_string(kPlacementAttempts) + " attempts" + lower);
-  if (wanted > between && pl.count > 1) {
-    double closest = std::numeric_limits<double>::infinity();
-    for (std::size_t i = 0; i < close.poses.size(); ++i)
-      for (std::size_t j = 0; j < i; ++j)
-        closest = std::min(closest, (close.poses[i].position() - close.poses[j].position()).norm());
-    std::ostringstream os;
-    os.precision(3);
-    os << where.path << ": " << pl.count << " robots do not fit " << fmt(wanted)
-       << " m (avoidance.detection_radius) apart in the " << fmt(w) << " x " << fmt(h)
-       << " m inside the margin; placed at least " << fmt(between) << " m apart ("
-       << (body_sets_between ? "2 x robots.body_radius" : "robots.placement.clearance")
-       << "), the closest two " << closest
-       << " m apart, so some start inside each other's avoidance zone";
-    warnings.push_back(os.str());
-  }
-  return close.poses;
+  return placed.poses;
 }
 
 /// A robot whose heading lies on a mirror axis of the grid (a multiple of pi/4, to 1e-9 rad)
@@ -765,8 +717,8 @@ void read_robots(const Reporter& rep, const Field& root, Scene& s) {
       *value = read_number(rep, f);
       check_range(rep, f, *value, key(std::string("robots.placement.") + name));
     }
-    s.robots = place_robots(rep, root, placement, pl, s.seed, s.domain, br, s.avoidance.R_d,
-                            s.obstacles, s.warnings);
+    s.robots = placed_robots(rep, root, placement, pl, s.seed, s.domain, br, s.avoidance.R_d,
+                             s.obstacles, s.warnings);
     s.placement = pl;
     where.assign(s.robots.size(), placement);
   }
