@@ -78,6 +78,7 @@ add_library(covsim_core STATIC
   src/core/team.cpp
   src/core/visibility.cpp
   src/core/work_pool.cpp
+  src/core/placement.cpp
   src/core/disc_grid.cpp
   src/core/neighbour_grid.cpp
   src/core/perception.cpp
@@ -173,6 +174,10 @@ add_library(covsim_app STATIC
   src/app/interrupt.cpp
   src/app/command_line.cpp
   src/app/run_command.cpp
+  src/app/sweep_plan.cpp
+  src/app/sweep_folder.cpp
+  src/app/sweep_emit.cpp
+  src/app/sweep_runner.cpp
   src/app/sweep.cpp
   src/app/clean.cpp
   src/app/cli.cpp)

@@ -36,6 +36,7 @@ add_executable(covsim_unit_tests
   core/voronoi_test.cpp
   core/visibility_test.cpp
   core/work_pool_test.cpp
+  core/placement_test.cpp
   core/avoidance_test.cpp
   core/strategy_test.cpp
   core/boustrophedon_test.cpp
@@ -101,6 +102,9 @@ add_executable(covsim_scenario_tests
   app/simulation_occlusion_test.cpp
   app/cli_test.cpp
   app/interrupt_test.cpp
+  app/sweep_plan_test.cpp
+  app/sweep_emit_test.cpp
+  app/sweep_runner_test.cpp
   app/sweep_test.cpp
   app/clean_test.cpp
   app/logged_cuts_test.cpp)
