@@ -44,7 +44,9 @@ struct LawnmowerParams {
   double obstacle_clearance = 3.5;  ///< m from an obstacle's surface to the inflated circle
   SupervisorParams completion;      ///< the completion phase's waypoints (scene: supervisor.*)
   std::uint64_t seed = 0;           ///< the completion's random picks
-  AvoidanceParams avoidance;        ///< the switching strategy against robots in the cone
+  /// The switching strategy against robots in the cone, with its hysteresis and wedge hold
+  /// in safe mode.
+  AvoidanceParams avoidance;
   /// The scene's safe mode: transit legs are guarded by the barrier alone, and the rear rule's
   /// refusal keeps the plan's command under the barrier (as the paper's controller does).
   bool safe_mode = false;
@@ -154,6 +156,8 @@ class LawnmowerController : public Controller {
   Supervisor completion_;
   /// Completion: robot i looks at its target since look_from_[i] (s); < 0: it does not.
   std::vector<double> look_from_;
+  std::vector<bool> backing_;         ///< it gave way last step (avoidance.hysteresis)
+  std::vector<double> wedged_until_;  ///< s: its backing was refused (avoidance.wedge_hold)
   std::vector<bool> on_leg_;
   std::vector<double> last_send_;  ///< when robot i was last free and sent (s)
   double look_limit_ = 0.0;        ///< s

@@ -165,17 +165,20 @@ std::vector<Key> avoidance_keys() {
        Kind::number,
        closed(0.0, kMaxLength),
        "m",
-       "safe mode with safe_guard: strategy: a robot backing away keeps backing until its "
-       "neighbours are this much beyond detection_radius (0: none, as in paper mode, which never "
-       "has any)",
+       "safe mode, where the strategy acts under the safety layer (safe_guard: strategy, or the "
+       "lawnmower's give-way): a robot backing away keeps backing until its neighbours are this "
+       "much beyond detection_radius; default 0.5 there, 0 (none) elsewhere, as in paper mode, "
+       "which never has any",
        {},
        COVSIM_NUMBER(avoidance.hysteresis)},
       {"avoidance.wedge_hold",
        Kind::number,
        closed(0.0, 60.0),
        "s",
-       "safe mode with safe_guard: strategy: a robot whose backing was refused (something behind "
-       "it) stays on the law under the barrier this long before it backs away again (0: none)",
+       "safe mode, where the strategy acts under the safety layer (safe_guard: strategy, or the "
+       "lawnmower's give-way): a robot whose backing was refused (something behind it) keeps to "
+       "its law or plan under the barrier this long before it backs away again; default 3 "
+       "there, 0 (none) elsewhere",
        {},
        COVSIM_NUMBER(avoidance.wedge_hold)},
       {"avoidance.obstacle_gain",

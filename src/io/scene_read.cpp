@@ -443,6 +443,13 @@ void read_avoidance(const Reporter& rep, const Field& root, Scene& s) {
               " m/s; lower those or give k_i as a number");
   }
   s.safety.r = a.r;
+  // Where the strategy acts under the safety layer (the lawnmower's give-way, or safe_guard:
+  // strategy) its guards against chatter default on, at the values that ended it in every
+  // scene (docs/comparison.md, Chatter); elsewhere they have nothing to act on.
+  const bool under_layer = s.mode == ControlMode::safe &&
+                           (s.controller == ControllerKind::lawnmower || a.strategy_in_safe_mode);
+  if (under_layer && !at(root, "avoidance.hysteresis").present()) a.hysteresis = 0.5;
+  if (under_layer && !at(root, "avoidance.wedge_hold").present()) a.wedge_hold = 3.0;
 }
 
 /// The profile's fields after the scene's overrides: none of the drive's on the ideal

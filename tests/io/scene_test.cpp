@@ -375,6 +375,27 @@ TEST(SceneLoad, IsotropicControllerTakesTheDiskAndAShortStandoff) {
   EXPECT_EQ(again.supervisor.standoff, iso.supervisor.standoff);
 }
 
+TEST(SceneLoad, ChatterGuardsDefaultOnWhereTheStrategyActsUnderTheLayer) {
+  auto guards = [](const std::string& extra) {
+    const Scene s = load_scene_text(kMinimal + extra, kOrigin);
+    return std::make_pair(s.avoidance.hysteresis, s.avoidance.wedge_hold);
+  };
+  // The barrier alone guards the paper's controller in safe mode: nothing to act on.
+  EXPECT_EQ(guards("mode: safe\n"), std::make_pair(0.0, 0.0));
+  EXPECT_EQ(guards("controller: lawnmower\n"), std::make_pair(0.0, 0.0));  // paper mode
+  EXPECT_EQ(guards("mode: safe\ncontroller: lawnmower\n"), std::make_pair(0.5, 3.0));
+  EXPECT_EQ(guards("mode: safe\navoidance: {safe_guard: strategy}\n"), std::make_pair(0.5, 3.0));
+  // A value given is kept, 0 included.
+  EXPECT_EQ(
+      guards("mode: safe\ncontroller: lawnmower\navoidance: {hysteresis: 0, wedge_hold: 1}\n"),
+      std::make_pair(0.0, 1.0));
+  // The resolved scene reads back to the same.
+  const Scene s = load_scene_text(kMinimal + "mode: safe\ncontroller: lawnmower\n", kOrigin);
+  const Scene again = load_scene_text(scene_to_yaml(s), kOrigin);
+  EXPECT_EQ(again.avoidance.hysteresis, 0.5);
+  EXPECT_EQ(again.avoidance.wedge_hold, 3.0);
+}
+
 // ---- bad input: one test per case -------------------------------------------------------
 
 TEST(SceneError, IsotropicControllerWithOcclusion) {
