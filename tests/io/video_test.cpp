@@ -388,6 +388,9 @@ void write_until_the_disk_is_full(const fs::path& file) {
                      (from_write.empty() || contains(from_write, file.string()));
   const bool said = contains(from_close, "encoder failed at frame");
   const bool gone = !fs::exists(file) && !fs::exists(partial_of(file));
+  // _Exit runs no destructor: the child's own temporary folder (its pid's) goes here.
+  std::error_code ec;
+  fs::remove_all(file.parent_path(), ec);
   std::_Exit(named && said && gone ? 0 : 1);
 }
 
