@@ -269,8 +269,16 @@ std::pair<std::string, std::shared_ptr<const TriangleMesh>> read_mesh(const Repo
       mesh = beside;
     } else if (auto found = find_asset(given)) {
       mesh = *found;
+    } else if (f.present()) {
+      std::string path;
+      for (const fs::path& dir : asset_search_path())
+        path += (path.empty() ? "" : ", ") + dir.string();
+      rep.fail(f.node, f.path,
+               given + ": no such file beside the scene file (" + beside.string() +
+                   ") nor in the asset path (" + (path.empty() ? "empty" : path) +
+                   "; COVSIM_ASSET_PATH adds folders to it)");
     } else {
-      mesh = f.present() ? beside : fs::path(given);
+      mesh = fs::path(given);
     }
   }
   const std::string resolved = fs::absolute(mesh).lexically_normal().string();

@@ -600,7 +600,8 @@ std::string mesh_error(const std::string& mesh) {
 
 TEST(SceneError, MissingMesh) {
   EXPECT_TRUE(Mentions(mesh_error("../io/assets/nothing_here.obj"),
-                       {"mesh.yaml:", "robots.mesh", "nothing_here.obj", "no such file"}));
+                       {"mesh.yaml:", "robots.mesh", "nothing_here.obj", "no such file",
+                        "beside the scene file", "asset path", "COVSIM_ASSET_PATH"}));
 }
 
 TEST(SceneError, CorruptMesh) {
