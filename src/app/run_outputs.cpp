@@ -8,6 +8,7 @@
 #include "app/chatter.hpp"
 #include "app/frames.hpp"
 #include "app/render_options.hpp"
+#include "app/scene_check.hpp"
 #include "app/stretches.hpp"
 #include "io/heatmap.hpp"
 #include "io/npy.hpp"
@@ -183,11 +184,7 @@ void write_global_heatmap(const Scene& scene, const StepRecord& rec,
 class Heatmaps final : public Recorder {
  public:
   Heatmaps(const Scene& s, const std::filesystem::path& dir, const StepRecord& first)
-      : scene_(s), dir_(dir), obstacles_(obstacle_colour(s)) {
-    for (double t : s.outputs.heatmap_times) {
-      if (t <= s.duration + 1e-9) times_.push_back(t);
-    }
-    std::sort(times_.begin(), times_.end());
+      : scene_(s), dir_(dir), obstacles_(obstacle_colour(s)), times_(heatmap_times_within(s)) {
     on_step(first);
   }
   void on_step(const StepRecord& rec) override {

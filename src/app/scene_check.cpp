@@ -1,5 +1,6 @@
 #include "app/scene_check.hpp"
 
+#include <algorithm>
 #include <cstdio>
 
 #include "app/resources.hpp"
@@ -52,11 +53,13 @@ void warn_backing_speed(const Scene& s, std::vector<std::string>& warnings) {
   }
 }
 
+bool within_run(const Scene& s, double t) { return t <= s.duration + 1e-9; }
+
 void warn_late_heatmaps(const Scene& s, std::vector<std::string>& warnings) {
   std::string list;
   int late = 0;
   for (double t : s.outputs.heatmap_times) {
-    if (t <= s.duration + 1e-9) continue;
+    if (within_run(s, t)) continue;
     list += (list.empty() ? "" : ", ") + seconds(t);
     ++late;
   }
@@ -102,6 +105,15 @@ std::vector<std::string> validate(const Scene& scene, const RunConditions& run) 
   warn_backing_speed(scene, warnings);
   warn_late_heatmaps(scene, warnings);
   return warnings;
+}
+
+std::vector<double> heatmap_times_within(const Scene& scene) {
+  std::vector<double> times;
+  for (double t : scene.outputs.heatmap_times) {
+    if (within_run(scene, t)) times.push_back(t);
+  }
+  std::sort(times.begin(), times.end());
+  return times;
 }
 
 }  // namespace covsim

@@ -32,4 +32,8 @@ void check_frame_outputs(const Scene& scene, bool render);
 /// Refuses camera perception without rendering (render.enabled false, or --no-render).
 void check_perception(const Scene& scene, bool render);
 
+/// outputs.heatmap_times within the run (at or before time.duration, to a nanosecond), in
+/// increasing order: the heatmaps it writes; the others are warned of.
+std::vector<double> heatmap_times_within(const Scene& scene);
+
 }  // namespace covsim
