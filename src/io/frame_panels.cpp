@@ -231,8 +231,7 @@ void decorate_overview(const BgrImage& render, const OverviewText& t, BgrImage& 
 
   // Time and E, top left, last and on an opaque box: no footprint, id or other mark drawn over
   // the map shows through it.
-  const std::string stamp =
-      "t = " + format("%.1f", t.t) + " s   E = " + format("%.1f", 100.0 * t.E) + " %";
+  const std::string stamp = "t = " + format("%.1f", t.t) + " s   E = " + coverage_percent(t.E);
   int base = 0;
   const int thick = std::max(1, static_cast<int>(std::lround(s * 2)));
   const cv::Size sz = cv::getTextSize(stamp, kFont, s, thick + 2, &base);
@@ -310,6 +309,12 @@ void decorate_overview(const BgrImage& render, const OverviewText& t, BgrImage& 
     cv::putText(m, "footprint", {text_x, ky}, kFont, ls, kText, 1, cv::LINE_AA);
   }
   to_image(m, out);
+}
+
+std::string coverage_percent(double E) {
+  const double pct = 100.0 * E;
+  if (!(pct > 0.0)) return "0 %";
+  return format(pct >= 0.1 ? "%.1f" : "%.2g", pct) + " %";
 }
 
 }  // namespace covsim

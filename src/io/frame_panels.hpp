@@ -66,4 +66,8 @@ int overview_panel_width(int height);
 /// malformed image, a non-positive scale, or labels that do not match the robots.
 void decorate_overview(const BgrImage& render, const OverviewText& text, BgrImage& out);
 
+/// E as the overview's label gives it, in percent: one decimal down to 0.1 %, two significant
+/// digits below ("0.00087 %": a few cells left must not read as "0.0 %"), "0 %" only at 0.
+std::string coverage_percent(double E);
+
 }  // namespace covsim

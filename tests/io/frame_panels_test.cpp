@@ -272,3 +272,11 @@ TEST(DecorateOverview, BadInputsAreErrors) {
   t.robots.clear();
   EXPECT_THROW(decorate_overview(BgrImage{}, t, out), std::invalid_argument);
 }
+
+TEST(CoveragePercent, AFewCellsLeftNeverReadAsNothingLeft) {
+  EXPECT_EQ(coverage_percent(1.0), "100.0 %");
+  EXPECT_EQ(coverage_percent(0.001), "0.1 %");
+  // 8.7e-6 of D: "0.0 %" with one decimal, which a reader takes for E = 0.
+  EXPECT_EQ(coverage_percent(8.7e-6), "0.00087 %");
+  EXPECT_EQ(coverage_percent(0.0), "0 %");
+}
