@@ -29,17 +29,23 @@ std::string host_name() {
   return buf;
 }
 
-JsonObject summary_of(const Scene& s, const StepRecord& rec, double wall_s,
-                      std::optional<double> time_to_covered, const CoverageTimes& times,
-                      int threads, const JsonObject& render,
-                      const std::vector<std::string>& warnings, RunStatus status,
-                      const std::optional<std::string>& failure, const RunIdentity& id) {
-  // The numbers `covsim report` reads are declared in io/summary_fields.cpp, by their paths
-  // here; a test fails when a run's summary lacks one of them.
-  const RunCounters& c = *rec.totals;
-  auto finite_or_nan = [](double v) {
-    return std::isfinite(v) ? v : std::numeric_limits<double>::quiet_NaN();
-  };
+namespace {
+
+double finite_or_nan(double v) {
+  return std::isfinite(v) ? v : std::numeric_limits<double>::quiet_NaN();
+}
+
+// The value, or null where there is none: "not reached" reads as null, never as a number.
+void add_or_null(JsonObject& o, const std::string& key, const std::optional<double>& v) {
+  if (v)
+    o.add(key, *v);
+  else
+    o.add_null(key);
+}
+
+// "coverage": how far E fell and when, and what the supervisor did about stalls.
+JsonObject coverage_json(const Scene& s, const StepRecord& rec,
+                         std::optional<double> time_to_covered, const CoverageTimes& times) {
   JsonObject coverage;
   coverage.add("final_uncovered_fraction", rec.E);
   const std::optional<double> stall =
@@ -51,31 +57,24 @@ JsonObject summary_of(const Scene& s, const StepRecord& rec, double wall_s,
     coverage.add_null("first_stall_time");
     coverage.add_null("uncovered_at_first_stall");
   }
-  if (time_to_covered) {
-    coverage.add("time_to_covered", *time_to_covered);
-  } else {
-    coverage.add_null("time_to_covered");
-  }
+  add_or_null(coverage, "time_to_covered", time_to_covered);
   coverage.add("covered_threshold", s.covered_threshold);
   JsonObject reached;
-  for (const auto& [name, t] : std::vector<std::pair<std::string, std::optional<double>>>{
-           {"1%", times.one_percent}, {"0.1%", times.tenth_percent}, {"0", times.zero}}) {
-    if (t)
-      reached.add(name, *t);
-    else
-      reached.add_null(name);
-  }
+  add_or_null(reached, "1%", times.one_percent);
+  add_or_null(reached, "0.1%", times.tenth_percent);
+  add_or_null(reached, "0", times.zero);
   coverage.add("time_to_E", reached);
-  if (const std::optional<double> e = times.E_180(rec, time_to_covered.has_value()))
-    coverage.add("E_180", *e);
-  else
-    coverage.add_null("E_180");
+  add_or_null(coverage, "E_180", times.E_180(rec, time_to_covered.has_value()));
   // A controller without a supervisor never activates one.
   coverage.add("supervisor_activations",
                static_cast<std::int64_t>(rec.supervisor ? rec.supervisor->activations() : 0));
   coverage.add("robots_sent_alone",
                static_cast<std::int64_t>(rec.supervisor ? rec.supervisor->sends_alone() : 0));
+  return coverage;
+}
 
+// "safety": the closest approaches, the contacts and what the safety layer had to do.
+JsonObject safety_json(const Scene& s, const RunCounters& c) {
   JsonObject safety;
   safety.add("mode", s.mode == ControlMode::safe ? std::string("safe") : std::string("paper"));
   safety.add("r", s.avoidance.r);
@@ -97,19 +96,31 @@ JsonObject summary_of(const Scene& s, const StepRecord& rec, double wall_s,
   unmet.add("arena", c.infeasible_arena);
   safety.add("infeasible_unmet", unmet);
   safety.add("deadlocks_resolved", c.deadlocks);
+  return safety;
+}
 
+// "arena": whether D is walled and how long and how far the robots strayed outside it.
+JsonObject arena_json(const Scene& s, const RunCounters& c) {
   JsonObject arena;
   arena.add("walls", s.physics.walls);  // both worlds wall D in when it is set
   arena.add("time_outside", c.time_outside);
   arena.add("max_excursion", c.max_excursion);
   arena.add("return_steps", c.returns);
+  return arena;
+}
 
+// "motion": how far the team drove and at what control effort.
+JsonObject motion_json(const Scene& s, const RunCounters& c) {
   JsonObject motion;
   motion.add("distance_travelled", c.distance);
   motion.add("control_energy", c.control_energy);
   motion.add("mean_distance_per_robot",
              s.robots.empty() ? 0.0 : c.distance / static_cast<double>(s.robots.size()));
+  return motion;
+}
 
+// "limits": the robot profile's and the scene's velocity limits, and how often they bound.
+JsonObject limits_json(const Scene& s, const RunCounters& c) {
   JsonObject limits;
   limits.add("profile", s.profile.name);
   limits.add("k_i", s.avoidance.k_i);
@@ -126,17 +137,23 @@ JsonObject summary_of(const Scene& s, const StepRecord& rec, double wall_s,
   limits.add("max_abs_u", c.max_abs_u);
   limits.add("speed_binds", c.speed_binds);
   limits.add("acceleration_binds", c.accel_binds);
-  if (s.limits.u_max)
-    limits.add("u_max", *s.limits.u_max);
-  else
-    limits.add_null("u_max");
-  if (s.limits.omega_max)
-    limits.add("omega_max", *s.limits.omega_max);
-  else
-    limits.add_null("omega_max");
+  add_or_null(limits, "u_max", s.limits.u_max);
+  add_or_null(limits, "omega_max", s.limits.omega_max);
   limits.add("u_binds", c.u_limit_binds);
   limits.add("omega_binds", c.omega_limit_binds);
+  return limits;
+}
 
+}  // namespace
+
+JsonObject summary_of(const Scene& s, const StepRecord& rec, double wall_s,
+                      std::optional<double> time_to_covered, const CoverageTimes& times,
+                      int threads, const JsonObject& render,
+                      const std::vector<std::string>& warnings, RunStatus status,
+                      const std::optional<std::string>& failure, const RunIdentity& id) {
+  // The numbers `covsim report` reads are declared in io/summary_fields.cpp, by their paths
+  // here; a test fails when a run's summary lacks one of them.
+  const RunCounters& c = *rec.totals;
   JsonObject overrides;
   for (const Override& o : id.overrides) overrides.add(o.path, o.value);
 
@@ -172,11 +189,11 @@ JsonObject summary_of(const Scene& s, const StepRecord& rec, double wall_s,
   out.add("wall_s", wall_s);
   out.add("real_time_factor",
           wall_s > 0.0 ? rec.t_end / wall_s : std::numeric_limits<double>::quiet_NaN());
-  out.add("coverage", coverage);
-  out.add("safety", safety);
-  out.add("limits", limits);
-  out.add("arena", arena);
-  out.add("motion", motion);
+  out.add("coverage", coverage_json(s, rec, time_to_covered, times));
+  out.add("safety", safety_json(s, c));
+  out.add("limits", limits_json(s, c));
+  out.add("arena", arena_json(s, c));
+  out.add("motion", motion_json(s, c));
   out.add("render", render);
   out.add("warnings", warnings);
   return out;
