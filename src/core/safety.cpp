@@ -172,12 +172,12 @@ double escape_angle(const SafetyParams& sp, const DeadlockState& d) {
   return sp.escape_angle * static_cast<double>(1 + d.streak % 3);
 }
 
-SafetyResult safety_filter(const SafetyParams& sp, const RobotProfile& profile,
-                           const SafetyInput& in, const std::vector<Neighbour>& neighbours) {
-  const double l = sp.lookahead;
+namespace {
 
-  // The limits: the scene's, the wheels' (|u +- omega L / 2| <= v_wheel over the effective
-  // track L), the profile's velocity limits and the change the motors can make in one step.
+// The limits: the scene's, the wheels' (|u +- omega L / 2| <= v_wheel over the effective
+// track L), the profile's velocity limits and the change the motors can make in one step;
+// l is the look-ahead that scales omega into y.
+std::vector<HalfPlane> limit_planes(const RobotProfile& profile, const SafetyInput& in, double l) {
   std::vector<HalfPlane> limits;
   if (in.u_max) add_box(limits, 1, 0, -*in.u_max, *in.u_max);
   if (in.omega_max) add_box(limits, 0, 1, -l * *in.omega_max, l * *in.omega_max);
@@ -200,29 +200,27 @@ SafetyResult safety_filter(const SafetyParams& sp, const RobotProfile& profile,
     add_box(limits, 1, 0, in.previous.u - down, in.previous.u + up);
     add_box(limits, 0, 1, l * (in.previous.omega - dw), l * (in.previous.omega + dw));
   }
+  return limits;
+}
 
-  // Each barrier bounds the speed at which the robot closes a gap g (metres beyond r +
-  // margin): closing(y) <= share x kappa(g), linear in y, with kappa the braking-distance
-  // bound of closing_speed_bound. Riding it never takes more deceleration than the drive
-  // has, so a command that met this step's bounds leaves one that meets the next step's
-  // within the acceleration box: the filter stays feasible by construction where the
-  // heading does not turn the robot onto the gap faster than braking_budget's reserve.
-  const BrakingBudget budget = braking_budget(profile, l);
-  const HeadingArc turn = heading_arc(profile, in.q.theta, in.previous.omega, in.dt);
-  std::vector<HalfPlane> cs = limits;
-  // Every barrier that keeps the distances acts on the axle, whose speed along any line is u
-  // times the cosine of the heading against it: a turn moves nothing, so turning in place is
-  // always allowed, and the heading arc accounts for what the turn will do. Robot pairs
-  // share the closing speed: each takes half (both brake, so twice the deceleration).
-  // Pairs also get a steering barrier on their look-ahead points, l ahead of the axles and
-  // 2 l wider, which lets the filter steer two robots round each other (on the axles alone a
-  // pair that meets head-on or side-on can only brake, and holds itself still). It is not
-  // what keeps them apart: a robot that spins moves its point faster than the angular
-  // acceleration limit lets the filter undo, so where the steering barriers cannot be met
-  // with the others they are dropped for the step and the axles' barriers hold alone.
+// Every barrier that keeps the distances acts on the axle, whose speed along any line is u
+// times the cosine of the heading against it: a turn moves nothing, so turning in place is
+// always allowed, and the heading arc accounts for what the turn will do. Robot pairs
+// share the closing speed: each takes half (both brake, so twice the deceleration).
+// Pairs also get a steering barrier on their look-ahead points, l ahead of the axles and
+// 2 l wider, which lets the filter steer two robots round each other (on the axles alone a
+// pair that meets head-on or side-on can only brake, and holds itself still). It is not
+// what keeps them apart: a robot that spins moves its point faster than the angular
+// acceleration limit lets the filter undo, so where the steering barriers cannot be met
+// with the others they are dropped for the step and the axles' barriers hold alone. The
+// axles' barriers go to `cs`, the steering ones to `steer`.
+void add_neighbour_barriers(std::vector<HalfPlane>& cs, std::vector<HalfPlane>& steer,
+                            const SafetyParams& sp, const SafetyInput& in,
+                            const std::vector<Neighbour>& neighbours, const HeadingArc& turn,
+                            const BrakingBudget& budget) {
+  const double l = sp.lookahead;
   const Eigen::Vector2d x = in.q.position();
   const Eigen::Vector2d p = x + l * Eigen::Vector2d(std::cos(in.q.theta), std::sin(in.q.theta));
-  std::vector<HalfPlane> steer;
   for (const Neighbour& nb : neighbours) {
     const Eigen::Vector2d delta = nb.position - x;
     const double dist = delta.norm();
@@ -246,39 +244,119 @@ SafetyResult safety_filter(const SafetyParams& sp, const RobotProfile& profile,
                       0.5 * closing_speed_bound(apart - (sp.r + sp.margin + 2.0 * l), sp.gamma,
                                                 2.0 * budget.point, in.dt));
   }
-  if (in.arena) {
-    const Domain& d = *in.arena;
-    const double keep = in.body_radius + sp.margin;
-    // g = distance of the axle inside the edge minus `keep` (the margin keeps the body off a
-    // wall on D's edge); the axle closes it at -+u cos(th) or -+u sin(th).
-    const double gs[4] = {x.x() - d.xmin - keep, d.xmax - x.x() - keep, x.y() - d.ymin - keep,
-                          d.ymax - x.y() - keep};
-    const Eigen::Vector2d towards[4] = {{-1, 0}, {1, 0}, {0, -1}, {0, 1}};
-    for (int k = 0; k < 4; ++k) {
-      add_axle_barrier(cs, towards[k], turn,
-                       closing_speed_bound(gs[k], sp.gamma, budget.axle, in.dt),
-                       HalfPlane::Kind::arena);
+}
+
+// The arena's four edges, on the axle.
+void add_arena_barriers(std::vector<HalfPlane>& cs, const SafetyParams& sp, const SafetyInput& in,
+                        const Domain& d, const HeadingArc& turn, const BrakingBudget& budget) {
+  const Eigen::Vector2d x = in.q.position();
+  const double keep = in.body_radius + sp.margin;
+  // g = distance of the axle inside the edge minus `keep` (the margin keeps the body off a
+  // wall on D's edge); the axle closes it at -+u cos(th) or -+u sin(th).
+  const double gs[4] = {x.x() - d.xmin - keep, d.xmax - x.x() - keep, x.y() - d.ymin - keep,
+                        d.ymax - x.y() - keep};
+  const Eigen::Vector2d towards[4] = {{-1, 0}, {1, 0}, {0, -1}, {0, 1}};
+  for (int k = 0; k < 4; ++k) {
+    add_axle_barrier(cs, towards[k], turn, closing_speed_bound(gs[k], sp.gamma, budget.axle, in.dt),
+                     HalfPlane::Kind::arena);
+  }
+}
+
+// A barrier that asks for more than the limits can give (inside it, the gap to open; or
+// a turn or a slip the arc did not foresee, on its edge) asks for what they can give: the
+// drive closes the gap as slowly, or opens it as fast, as it can, and one barrier alone
+// never makes the step infeasible (two that squeeze the robot still can). `cs` holds the
+// limits first, then the barriers; true when one was cut.
+bool cap_barriers(std::vector<HalfPlane>& cs, const std::vector<HalfPlane>& limits) {
+  const std::vector<std::pair<double, double>> box = corners(limits);
+  auto cap = [&](HalfPlane& c) {
+    double most = -std::numeric_limits<double>::infinity();
+    for (const auto& [u, s] : box) most = std::max(most, c.gu * u + c.gs * s);
+    if (c.b <= most) return false;
+    c.b = most;
+    return true;
+  };
+  bool capped = false;
+  for (std::size_t k = limits.size(); k < cs.size() && !box.empty(); ++k) capped |= cap(cs[k]);
+  return capped;
+}
+
+// No command meets every barrier within the limits (a pair already inside its barrier,
+// squeezed from both sides, or closing faster than the motors can brake). Degrade: relax
+// every barrier by the least common slack that makes them feasible together (bisection),
+// which is the command that restores separation as fast as the limits allow; say in `out`
+// which kinds could not be met. (tu, ts) is the wished y.
+std::pair<double, double> relaxed_command(const std::vector<HalfPlane>& limits,
+                                          const std::vector<HalfPlane>& cs, double tu, double ts,
+                                          double previous_u, SafetyResult& out) {
+  out.feasible = false;
+  const std::optional<std::pair<double, double>> rest = nearest_feasible(limits, 0.0, 0.0);
+  const std::pair<double, double> y0 = rest ? *rest : std::make_pair(previous_u, 0.0);
+  double hi = 0.0;
+  for (std::size_t k = limits.size(); k < cs.size(); ++k) {
+    hi = std::max(hi, cs[k].b - (cs[k].gu * y0.first + cs[k].gs * y0.second));
+    const bool broken = !meets(cs[k], y0.first, y0.second);
+    out.infeasible_robot |= broken && cs[k].kind == HalfPlane::Kind::robot;
+    out.infeasible_obstacle |= broken && cs[k].kind == HalfPlane::Kind::obstacle;
+    out.infeasible_arena |= broken && cs[k].kind == HalfPlane::Kind::arena;
+  }
+  std::vector<HalfPlane> relaxed = cs;
+  auto relax = [&](double slack) {
+    for (std::size_t k = limits.size(); k < cs.size(); ++k) relaxed[k].b = cs[k].b - slack;
+    return nearest_feasible(relaxed, tu, ts);
+  };
+  std::optional<std::pair<double, double>> y = relax(hi);
+  double lo = 0.0;
+  for (int it = 0; it < 40 && rest; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    if (auto ym = relax(mid)) {
+      hi = mid;
+      y = ym;
+    } else {
+      lo = mid;
     }
   }
+  return y ? *y : y0;
+}
 
-  // A barrier that asks for more than the limits can give (inside it, the gap to open; or
-  // a turn or a slip the arc did not foresee, on its edge) asks for what they can give: the
-  // drive closes the gap as slowly, or opens it as fast, as it can, and one barrier alone
-  // never makes the step infeasible (two that squeeze the robot still can). The steering
-  // barriers are not cut: where the limits cannot meet them, they are dropped.
-  SafetyResult out;
-  if (!profile.ideal) {
-    const std::vector<std::pair<double, double>> box = corners(limits);
-    auto cap = [&](HalfPlane& c) {
-      double most = -std::numeric_limits<double>::infinity();
-      for (const auto& [u, s] : box) most = std::max(most, c.gu * u + c.gs * s);
-      if (c.b <= most) return false;
-      c.b = most;
-      return true;
-    };
-    for (std::size_t k = limits.size(); k < cs.size() && !box.empty(); ++k)
-      out.capped |= cap(cs[k]);
+// Whether a barrier (the entries of `cs` after its first `limits` ones) is active at y;
+// every one counts as active when the step was infeasible.
+bool any_binding(const std::vector<HalfPlane>& cs, std::size_t limits,
+                 const std::pair<double, double>& y, bool feasible) {
+  bool binding = false;
+  for (std::size_t k = limits; k < cs.size(); ++k) {
+    const HalfPlane& c = cs[k];
+    const double scale = std::abs(c.gu) + std::abs(c.gs) + std::abs(c.b) + 1.0;
+    const bool active = !feasible || c.gu * y.first + c.gs * y.second <= c.b + 1e-9 * scale;
+    binding |= active;
   }
+  return binding;
+}
+
+}  // namespace
+
+SafetyResult safety_filter(const SafetyParams& sp, const RobotProfile& profile,
+                           const SafetyInput& in, const std::vector<Neighbour>& neighbours) {
+  const double l = sp.lookahead;
+  const std::vector<HalfPlane> limits = limit_planes(profile, in, l);
+
+  // Each barrier bounds the speed at which the robot closes a gap g (metres beyond r +
+  // margin): closing(y) <= share x kappa(g), linear in y, with kappa the braking-distance
+  // bound of closing_speed_bound. Riding it never takes more deceleration than the drive
+  // has, so a command that met this step's bounds leaves one that meets the next step's
+  // within the acceleration box: the filter stays feasible by construction where the
+  // heading does not turn the robot onto the gap faster than braking_budget's reserve.
+  const BrakingBudget budget = braking_budget(profile, l);
+  const HeadingArc turn = heading_arc(profile, in.q.theta, in.previous.omega, in.dt);
+  std::vector<HalfPlane> cs = limits;
+  std::vector<HalfPlane> steer;
+  add_neighbour_barriers(cs, steer, sp, in, neighbours, turn, budget);
+  if (in.arena) add_arena_barriers(cs, sp, in, *in.arena, turn, budget);
+
+  // The steering barriers are not capped: where the limits cannot meet them, they are
+  // dropped.
+  SafetyResult out;
+  if (!profile.ideal) out.capped = cap_barriers(cs, limits);
 
   const Command wish = in.escape ? turned_right(in.nominal, l, in.escape_angle) : in.nominal;
   std::vector<HalfPlane> steered = cs;
@@ -289,48 +367,9 @@ SafetyResult safety_filter(const SafetyParams& sp, const RobotProfile& profile,
   } else {
     y = nearest_feasible(cs, wish.u, l * wish.omega);
   }
-  if (!y) {
-    // No command meets every barrier within the limits (a pair already inside its barrier,
-    // squeezed from both sides, or closing faster than the motors can brake). Degrade: relax
-    // every barrier by the least common slack that makes them feasible together (bisection),
-    // which is the command that restores separation as fast as the limits allow; say which
-    // kinds could not be met.
-    out.feasible = false;
-    const std::optional<std::pair<double, double>> rest = nearest_feasible(limits, 0.0, 0.0);
-    const std::pair<double, double> y0 = rest ? *rest : std::make_pair(in.previous.u, 0.0);
-    double hi = 0.0;
-    for (std::size_t k = limits.size(); k < cs.size(); ++k) {
-      hi = std::max(hi, cs[k].b - (cs[k].gu * y0.first + cs[k].gs * y0.second));
-      const bool broken = !meets(cs[k], y0.first, y0.second);
-      out.infeasible_robot |= broken && cs[k].kind == HalfPlane::Kind::robot;
-      out.infeasible_obstacle |= broken && cs[k].kind == HalfPlane::Kind::obstacle;
-      out.infeasible_arena |= broken && cs[k].kind == HalfPlane::Kind::arena;
-    }
-    std::vector<HalfPlane> relaxed = cs;
-    auto relax = [&](double slack) {
-      for (std::size_t k = limits.size(); k < cs.size(); ++k) relaxed[k].b = cs[k].b - slack;
-      return nearest_feasible(relaxed, wish.u, l * wish.omega);
-    };
-    y = relax(hi);
-    double lo = 0.0;
-    for (int it = 0; it < 40 && rest; ++it) {
-      const double mid = 0.5 * (lo + hi);
-      if (auto ym = relax(mid)) {
-        hi = mid;
-        y = ym;
-      } else {
-        lo = mid;
-      }
-    }
-    if (!y) y = y0;
-  }
+  if (!y) y = relaxed_command(limits, cs, wish.u, l * wish.omega, in.previous.u, out);
   out.cmd = {y->first, y->second / l};
-  for (std::size_t k = limits.size(); k < cs.size(); ++k) {
-    const HalfPlane& c = cs[k];
-    const double scale = std::abs(c.gu) + std::abs(c.gs) + std::abs(c.b) + 1.0;
-    const bool active = !out.feasible || c.gu * y->first + c.gs * y->second <= c.b + 1e-9 * scale;
-    out.binding |= active;
-  }
+  out.binding = any_binding(cs, limits.size(), *y, out.feasible);
   out.modified = out.cmd.u != in.nominal.u || out.cmd.omega != in.nominal.omega;
   return out;
 }
