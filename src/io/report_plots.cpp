@@ -105,15 +105,8 @@ bool box_plot(std::ostream& gp, const std::vector<ReportPlotGroup>& groups, cons
   return true;
 }
 
-}  // namespace
-
-ReportPlots write_report_plots(const ReportPlotInputs& in) {
-  ReportPlots out;
-  if (!gnuplot_available()) {
-    out.warnings.push_back(kGnuplotMissing);
-    return out;
-  }
-  std::ostringstream gp;
+// The script's preamble: terminal, CSV input, the groups' line colours.
+void write_preamble(std::ostream& gp) {
   gp << "# covsim report plots.\n"
      << gnuplot_terminal("report.gp", 1000, 700) << "set datafile separator comma\n"
      << "set grid\n"
@@ -122,23 +115,26 @@ ReportPlots write_report_plots(const ReportPlotInputs& in) {
     gp << "set linetype " << (k + 1) << " lc rgb '" << kColours[k] << "' lw 2\n";
   }
   gp << "set linetype cycle " << kColourCount << "\n";
+}
 
-  // E(t): rows of all groups in one file, each group's rows picked by their range (`every`).
-  std::ostringstream band_csv;
-  band_csv << "group,t,runs,min,q1,median,q3,max\n";
+// E(t): rows of all groups in one file, `band_csv` (error_band.csv's text), each group's rows
+// picked by their range (`every`). False when no group has an E(t) band to draw.
+bool error_band_plot(std::ostream& gp, const std::vector<ReportPlotGroup>& groups,
+                     std::string& band_csv) {
+  std::ostringstream csv;
+  csv << "group,t,runs,min,q1,median,q3,max\n";
   std::vector<std::string> curves;
-  std::vector<std::string> stems;
   std::size_t row = 0;
-  for (std::size_t k = 0; k < in.groups.size(); ++k) {
-    const ReportPlotGroup& g = in.groups[k];
+  for (std::size_t k = 0; k < groups.size(); ++k) {
+    const ReportPlotGroup& g = groups[k];
     const SeriesBand& b = g.error;
     if (b.t.empty()) continue;
     const std::size_t first = row;
     for (std::size_t i = 0; i < b.t.size(); ++i, ++row) {
-      band_csv << g.label << ',' << format_double(b.t[i]) << ',' << g.error_runs << ','
-               << format_double(b.min[i]) << ',' << format_double(b.q1[i]) << ','
-               << format_double(b.median[i]) << ',' << format_double(b.q3[i]) << ','
-               << format_double(b.max[i]) << '\n';
+      csv << g.label << ',' << format_double(b.t[i]) << ',' << g.error_runs << ','
+          << format_double(b.min[i]) << ',' << format_double(b.q1[i]) << ','
+          << format_double(b.median[i]) << ',' << format_double(b.q3[i]) << ','
+          << format_double(b.max[i]) << '\n';
     }
     const std::string rows = "every ::" + std::to_string(first) + "::" + std::to_string(row - 1);
     const std::string lt = std::to_string(linetype(k));
@@ -150,21 +146,26 @@ ReportPlots write_report_plots(const ReportPlotInputs& in) {
                               std::to_string(g.error_runs) + " runs)") +
                      " noenhanced");
   }
-  if (!curves.empty()) {
-    gp << "\n# --- E(t) across the runs of each group ---\n"
-       << gnuplot_output("plot_error_band") << "\n"
-       << "set title 'Global coverage error E(t): median over the runs of each group, band "
-          "from quartile 1 to 3'\n"
-       << "set xlabel 't [s]'\n"
-       << "set ylabel 'E(t): fraction of D with Q < C* [-]'\n"
-       << "set xrange [*:*]\n"
-       << "set yrange [0:1.05]\n"
-       << "plot ";
-    for (std::size_t i = 0; i < curves.size(); ++i) gp << (i > 0 ? ", \\\n     " : "") << curves[i];
-    gp << "\n";
-    stems.push_back("plot_error_band");
-  }
+  band_csv = csv.str();
+  if (curves.empty()) return false;
+  gp << "\n# --- E(t) across the runs of each group ---\n"
+     << gnuplot_output("plot_error_band") << "\n"
+     << "set title 'Global coverage error E(t): median over the runs of each group, band "
+        "from quartile 1 to 3'\n"
+     << "set xlabel 't [s]'\n"
+     << "set ylabel 'E(t): fraction of D with Q < C* [-]'\n"
+     << "set xrange [*:*]\n"
+     << "set yrange [0:1.05]\n"
+     << "plot ";
+  for (std::size_t i = 0; i < curves.size(); ++i) gp << (i > 0 ? ", \\\n     " : "") << curves[i];
+  gp << "\n";
+  return true;
+}
 
+// The per-group box plots (time to covered, minimum pair distance, minimum obstacle
+// clearance); appends the stem of each one drawn to `stems`.
+void group_box_plots(std::ostream& gp, const ReportPlotInputs& in,
+                     std::vector<std::string>& stems) {
   // Groups of one scene and settings differ in their covered threshold (the scene file was
   // edited between runs): only that line tells their boxes apart.
   const auto name = [](const ReportPlotGroup& g) { return g.name.empty() ? g.label : g.name; };
@@ -222,10 +223,27 @@ ReportPlots write_report_plots(const ReportPlotInputs& in) {
           label, false)) {
     stems.push_back("plot_min_obstacle_clearance");
   }
+}
+
+}  // namespace
+
+ReportPlots write_report_plots(const ReportPlotInputs& in) {
+  ReportPlots out;
+  if (!gnuplot_available()) {
+    out.warnings.push_back(kGnuplotMissing);
+    return out;
+  }
+  std::ostringstream gp;
+  write_preamble(gp);
+  std::vector<std::string> stems;
+  std::string band_csv;
+  const bool band = error_band_plot(gp, in.groups, band_csv);
+  if (band) stems.push_back("plot_error_band");
+  group_box_plots(gp, in, stems);
   if (stems.empty()) return out;
   gp << "\nunset output\n";
 
-  if (row > 0) write_file_atomic(in.dir / "error_band.csv", band_csv.str());
+  if (band) write_file_atomic(in.dir / "error_band.csv", band_csv);
   write_file_atomic(in.dir / "report.gp", gp.str());
   out.warnings = run_gnuplot(in.dir, "report.gp", stems, in.formats);
   for (const std::string& stem : stems) out.files.push_back(stem + ".png");
