@@ -339,38 +339,26 @@ py::array_t<double> command_array(const StepRecord& rec, bool wanted) {
   return a;
 }
 
-}  // namespace
-
-void bind_simulation(py::module_& m) {
-  bind_observation(m);
-  py::class_<PySimulation>(m, "Simulation", R"doc(
-A run of a scene, step by step. Without `out` a bare simulation; with `out` (a folder) the
-run writes every output as `covsim run --out OUT` does, put in place by close(), by leaving a
-`with` block, or by run() reaching the end of the scene.
-
-Arguments: scene (covsim.Scene), threads (footprint passes; results do not depend on it),
-out, overwrite (out may hold an earlier run), render (frames and videos in out; off like
---no-render by default), device (EGL device), dense_own_maps (keep every Q_i as one array,
-so own_map() is a view), quiet (True: nothing printed, errors raise and warnings are in
-summary.json; False: what `covsim run` prints), command_line (for summary.json).)doc")
-      .def(py::init([](std::shared_ptr<LoadedScene> scene, int threads,
-                       std::optional<std::string> out, bool overwrite, bool render,
-                       std::optional<int> device, bool dense_own_maps, bool quiet,
-                       std::vector<std::string> command_line) {
-             // As covsim run --threads takes them.
-             if (threads < 1 || threads > 256)
-               throw py::value_error("threads = " + std::to_string(threads) +
-                                     " is outside 1 to 256 (threads of the footprint passes)");
-             SimulationArgs a{threads,   out,
-                              overwrite, render,
-                              device,    dense_own_maps,
-                              quiet,     std::move(command_line)};
-             return std::make_unique<PySimulation>(std::move(scene), a);
-           }),
-           py::arg("scene"), py::kw_only(), py::arg("threads") = 1, py::arg("out") = py::none(),
-           py::arg("overwrite") = false, py::arg("render") = false, py::arg("device") = py::none(),
-           py::arg("dense_own_maps") = true, py::arg("quiet") = true,
-           py::arg("command_line") = std::vector<std::string>{})
+// Construction, stepping, the controllers and closing: the run as a whole.
+void bind_lifecycle(py::class_<PySimulation>& cls) {
+  cls.def(py::init([](std::shared_ptr<LoadedScene> scene, int threads,
+                      std::optional<std::string> out, bool overwrite, bool render,
+                      std::optional<int> device, bool dense_own_maps, bool quiet,
+                      std::vector<std::string> command_line) {
+            // As covsim run --threads takes them.
+            if (threads < 1 || threads > 256)
+              throw py::value_error("threads = " + std::to_string(threads) +
+                                    " is outside 1 to 256 (threads of the footprint passes)");
+            SimulationArgs a{threads,   out,
+                             overwrite, render,
+                             device,    dense_own_maps,
+                             quiet,     std::move(command_line)};
+            return std::make_unique<PySimulation>(std::move(scene), a);
+          }),
+          py::arg("scene"), py::kw_only(), py::arg("threads") = 1, py::arg("out") = py::none(),
+          py::arg("overwrite") = false, py::arg("render") = false, py::arg("device") = py::none(),
+          py::arg("dense_own_maps") = true, py::arg("quiet") = true,
+          py::arg("command_line") = std::vector<std::string>{})
       .def("step", &PySimulation::step, py::arg("n") = 1,
            "Takes n steps (fewer if the run ends). Returns False once the run is over: t "
            "reached the scene's duration, or E <= covered_threshold with stop_when_covered. "
@@ -408,9 +396,13 @@ summary.json; False: what `covsim run` prints), command_line (for summary.json).
                              "What covsim run would warn of for this scene and run (a list of "
                              "str; with `out` also in summary.json).")
       .def_property_readonly("out", &PySimulation::out,
-                             "The run's folder (None for a bare simulation).")
-      .def_property_readonly(
-          "t", [](const PySimulation& s) { return s.sim().time(); }, "Simulated time, s.")
+                             "The run's folder (None for a bare simulation).");
+}
+
+// The robots now: time, poses, commands, modes, e_i, rear fans and contacts.
+void bind_state(py::class_<PySimulation>& cls) {
+  cls.def_property_readonly(
+         "t", [](const PySimulation& s) { return s.sim().time(); }, "Simulated time, s.")
       .def_property_readonly(
           "steps", [](const PySimulation& s) { return s.sim().steps(); }, "Steps taken.")
       .def_property_readonly(
@@ -469,16 +461,20 @@ summary.json; False: what `covsim run` prints), command_line (for summary.json).
             return out;
           },
           "Bodies interpenetrating after the last step: (body_a, body_b, depth in m), named "
-          "as in contacts.csv.")
-      .def_property_readonly(
-          "global_map",
-          [](py::object self) {
-            const CoverageMap& g = self.cast<const PySimulation&>().sim().team().global_map();
-            return map_view(g.grid(), g.values().data(), self);
-          },
-          "(ny, nx) float32 read-only view of the global map Q (element [iy, ix] is the cell "
-          "centred at (xmin + (ix + 0.5) h, ymin + (iy + 0.5) h)); it follows the simulation "
-          "and keeps it alive.")
+          "as in contacts.csv.");
+}
+
+// The coverage maps: the global map, each Q_i, the mask of D and the grid.
+void bind_maps(py::class_<PySimulation>& cls) {
+  cls.def_property_readonly(
+         "global_map",
+         [](py::object self) {
+           const CoverageMap& g = self.cast<const PySimulation&>().sim().team().global_map();
+           return map_view(g.grid(), g.values().data(), self);
+         },
+         "(ny, nx) float32 read-only view of the global map Q (element [iy, ix] is the cell "
+         "centred at (xmin + (ix + 0.5) h, ymin + (iy + 0.5) h)); it follows the simulation "
+         "and keeps it alive.")
       .def(
           "own_map",
           [](py::object self, std::size_t i) {
@@ -503,20 +499,23 @@ summary.json; False: what `covsim run` prints), command_line (for summary.json).
             const CoverageMap& g = s.sim().team().global_map();
             return grid_dict(g.grid(), g.c_star());
           },
-          "The maps' grid: xmin, ymin, xmax, ymax, cell_size (m), nx, ny, c_star.")
-      .def(
-          "render_camera",
-          [](PySimulation& s, std::size_t i) {
-            if (i >= s.scene().robots.size())
-              throw py::index_error("no robot " + std::to_string(i));
-            Renderer& r = s.renderer();
-            BgrImage img;
-            r.robot_camera(s.render_scene(), i, img, nullptr);
-            return rgb_array(img);
-          },
-          py::arg("i"),
-          "(H, W, 3) uint8 RGB: what robot i's forward camera sees now (render.camera's size). "
-          "The renderer starts on the first call; an EGL failure raises RuntimeError.")
+          "The maps' grid: xmin, ymin, xmax, ymax, cell_size (m), nx, ny, c_star.");
+}
+
+// Camera and overview frames on demand.
+void bind_rendering(py::class_<PySimulation>& cls) {
+  cls.def(
+         "render_camera",
+         [](PySimulation& s, std::size_t i) {
+           if (i >= s.scene().robots.size()) throw py::index_error("no robot " + std::to_string(i));
+           Renderer& r = s.renderer();
+           BgrImage img;
+           r.robot_camera(s.render_scene(), i, img, nullptr);
+           return rgb_array(img);
+         },
+         py::arg("i"),
+         "(H, W, 3) uint8 RGB: what robot i's forward camera sees now (render.camera's size). "
+         "The renderer starts on the first call; an EGL failure raises RuntimeError.")
       .def(
           "render_overview",
           [](PySimulation& s) {
@@ -531,6 +530,26 @@ summary.json; False: what `covsim run` prints), command_line (for summary.json).
           },
           "(H, W, 3) uint8 RGB: the top-down view of D with the global map on the ground "
           "(render.overview_width x height).");
+}
+
+}  // namespace
+
+void bind_simulation(py::module_& m) {
+  bind_observation(m);
+  py::class_<PySimulation> cls(m, "Simulation", R"doc(
+A run of a scene, step by step. Without `out` a bare simulation; with `out` (a folder) the
+run writes every output as `covsim run --out OUT` does, put in place by close(), by leaving a
+`with` block, or by run() reaching the end of the scene.
+
+Arguments: scene (covsim.Scene), threads (footprint passes; results do not depend on it),
+out, overwrite (out may hold an earlier run), render (frames and videos in out; off like
+--no-render by default), device (EGL device), dense_own_maps (keep every Q_i as one array,
+so own_map() is a view), quiet (True: nothing printed, errors raise and warnings are in
+summary.json; False: what `covsim run` prints), command_line (for summary.json).)doc");
+  bind_lifecycle(cls);
+  bind_state(cls);
+  bind_maps(cls);
+  bind_rendering(cls);
 }
 
 }  // namespace covsim::python
