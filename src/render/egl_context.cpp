@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <vector>
 
@@ -193,19 +194,17 @@ std::optional<int> requested_device(std::optional<int> arg, std::string& source)
   return static_cast<int>(v);
 }
 
-}  // namespace
-
-EglContext::EglContext(std::optional<int> device_arg) {
-  const DeviceApi api;
-  std::string source;
-  const std::optional<int> wanted = requested_device(device_arg, source);
-  const std::vector<EGLDeviceEXT> devices = api.devices();
+// The devices to try, in order: the one asked for (`source` says by what), else every GPU,
+// then every software device, then the surfaceless platform. Throws when the one asked for
+// does not exist.
+std::vector<Candidate> device_candidates(const DeviceApi& api,
+                                         const std::vector<EGLDeviceEXT>& devices,
+                                         std::optional<int> wanted, const std::string& source) {
   const std::size_t n_dev = devices.size();
   auto device_name = [&](std::size_t i) {
     return "EGL device " + std::to_string(i) + " of " + std::to_string(n_dev) + " (" +
            api.describe(devices[i]) + ")";
   };
-
   std::vector<Candidate> candidates;
   if (wanted) {
     const int w = *wanted;
@@ -232,120 +231,150 @@ EglContext::EglContext(std::optional<int> device_arg) {
     }
     candidates.push_back({"surfaceless platform", nullptr});
   }
+  return candidates;
+}
+
+// The candidate's display, initialised and counted as used (release_display gives it back);
+// EGL_NO_DISPLAY with `why` set when it cannot be had.
+EGLDisplay open_display(const DeviceApi& api, const Candidate& c, std::string& why) {
+  EGLDisplay dpy = EGL_NO_DISPLAY;
+  if (c.device != nullptr) {
+    if (!api.get_platform_display || !has_token(api.client_ext, "EGL_EXT_platform_device")) {
+      why = "EGL_EXT_platform_device not offered";
+      return EGL_NO_DISPLAY;
+    }
+    dpy = api.get_platform_display(EGL_PLATFORM_DEVICE_EXT, c.device, nullptr);
+  } else {
+    if (!api.get_platform_display || !has_token(api.client_ext, "EGL_MESA_platform_surfaceless")) {
+      why = "EGL_MESA_platform_surfaceless not offered";
+      return EGL_NO_DISPLAY;
+    }
+    dpy = api.get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+  }
+  if (dpy == EGL_NO_DISPLAY) {
+    why = "eglGetPlatformDisplayEXT failed (" + last_error() + ")";
+    return EGL_NO_DISPLAY;
+  }
+  EGLint major = 0, minor = 0;
+  if (!eglInitialize(dpy, &major, &minor)) {
+    why = "eglInitialize failed (" + last_error() + ")";
+    return EGL_NO_DISPLAY;
+  }
+  acquire_display(dpy);
+  return dpy;
+}
+
+// An OpenGL 3.3 core context, current on this thread, with what it says it is.
+struct CurrentContext {
+  EGLContext ctx = EGL_NO_CONTEXT;
+  EGLSurface surface = EGL_NO_SURFACE;  ///< a tiny pbuffer, only without surfaceless contexts
+  std::string renderer, version;        ///< GL_RENDERER, GL_VERSION
+};
+
+// Makes the context on an open display; without one, sets `why`, undoes what it made and
+// releases the display.
+std::optional<CurrentContext> make_context(EGLDisplay dpy, std::string& why) {
+  EGLSurface surface = EGL_NO_SURFACE;
+  EGLContext ctx = EGL_NO_CONTEXT;
+  auto give_up = [&](const std::string& what) {
+    why = what;
+    if (ctx != EGL_NO_CONTEXT) {
+      eglMakeCurrent(dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+      eglDestroyContext(dpy, ctx);
+    }
+    if (surface != EGL_NO_SURFACE) eglDestroySurface(dpy, surface);
+    release_display(dpy);
+    return std::nullopt;
+  };
+
+  const EGLint config_attribs[] = {EGL_SURFACE_TYPE,
+                                   EGL_PBUFFER_BIT,
+                                   EGL_RENDERABLE_TYPE,
+                                   EGL_OPENGL_BIT,
+                                   EGL_RED_SIZE,
+                                   8,
+                                   EGL_GREEN_SIZE,
+                                   8,
+                                   EGL_BLUE_SIZE,
+                                   8,
+                                   EGL_DEPTH_SIZE,
+                                   24,
+                                   EGL_NONE};
+  EGLConfig config = nullptr;
+  EGLint n_config = 0;
+  if (!eglChooseConfig(dpy, config_attribs, &config, 1, &n_config) || n_config < 1)
+    return give_up("eglChooseConfig found no pbuffer OpenGL RGB8/depth24 config (" + last_error() +
+                   ")");
+  if (!eglBindAPI(EGL_OPENGL_API))
+    return give_up("eglBindAPI(EGL_OPENGL_API) failed (" + last_error() + ")");
+  const EGLint context_attribs[] = {EGL_CONTEXT_MAJOR_VERSION,
+                                    3,
+                                    EGL_CONTEXT_MINOR_VERSION,
+                                    3,
+                                    EGL_CONTEXT_OPENGL_PROFILE_MASK,
+                                    EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
+                                    EGL_NONE};
+  ctx = eglCreateContext(dpy, config, EGL_NO_CONTEXT, context_attribs);
+  if (ctx == EGL_NO_CONTEXT)
+    return give_up("eglCreateContext (OpenGL 3.3 core) failed (" + last_error() + ")");
+  if (!has_token(eglQueryString(dpy, EGL_EXTENSIONS), "EGL_KHR_surfaceless_context")) {
+    const EGLint pbuffer_attribs[] = {EGL_WIDTH, 16, EGL_HEIGHT, 16, EGL_NONE};
+    surface = eglCreatePbufferSurface(dpy, config, pbuffer_attribs);
+    if (surface == EGL_NO_SURFACE)
+      return give_up("no EGL_KHR_surfaceless_context and eglCreatePbufferSurface failed (" +
+                     last_error() + ")");
+  }
+  if (!eglMakeCurrent(dpy, surface, surface, ctx))
+    return give_up("eglMakeCurrent failed (" + last_error() + ")");
+  const auto* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+  const auto* version = reinterpret_cast<const char*>(glGetString(GL_VERSION));
+  if (renderer == nullptr || version == nullptr)
+    return give_up("the context answers no GL_RENDERER (GL error " + std::to_string(glGetError()) +
+                   ")");
+  return CurrentContext{ctx, surface, renderer, version};
+}
+
+// Mesa's devices answer no name: "software" alone reads better with the renderer's name.
+std::string device_label(std::string name, const std::string& gl_renderer) {
+  const std::string soft = "(software)";
+  if (name.size() >= soft.size() &&
+      name.compare(name.size() - soft.size(), soft.size(), soft) == 0) {
+    name.replace(name.size() - soft.size(), soft.size(),
+                 "(software: " + gl_renderer.substr(0, gl_renderer.find(' ')) + ")");
+  }
+  return name;
+}
+
+}  // namespace
+
+EglContext::EglContext(std::optional<int> device_arg) {
+  const DeviceApi api;
+  std::string source;
+  const std::optional<int> wanted = requested_device(device_arg, source);
+  const std::vector<EGLDeviceEXT> devices = api.devices();
+  const std::vector<Candidate> candidates = device_candidates(api, devices, wanted, source);
 
   std::vector<std::string> attempts;
   if (!api.can_enumerate() && !wanted)
     attempts.push_back("device enumeration: EGL_EXT_device_enumeration not offered");
-  else if (n_dev == 0 && !wanted)
+  else if (devices.empty() && !wanted)
     attempts.push_back("device enumeration: no EGL devices");
 
   for (const Candidate& c : candidates) {
-    auto fail = [&](const std::string& what) { attempts.push_back(c.name + ": " + what); };
-    EGLDisplay dpy = EGL_NO_DISPLAY;
-    if (c.device != nullptr) {
-      if (!api.get_platform_display || !has_token(api.client_ext, "EGL_EXT_platform_device")) {
-        fail("EGL_EXT_platform_device not offered");
-        continue;
-      }
-      dpy = api.get_platform_display(EGL_PLATFORM_DEVICE_EXT, c.device, nullptr);
-    } else {
-      if (!api.get_platform_display ||
-          !has_token(api.client_ext, "EGL_MESA_platform_surfaceless")) {
-        fail("EGL_MESA_platform_surfaceless not offered");
-        continue;
-      }
-      dpy = api.get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
-    }
-    if (dpy == EGL_NO_DISPLAY) {
-      fail("eglGetPlatformDisplayEXT failed (" + last_error() + ")");
-      continue;
-    }
-    EGLint major = 0, minor = 0;
-    if (!eglInitialize(dpy, &major, &minor)) {
-      fail("eglInitialize failed (" + last_error() + ")");
-      continue;
-    }
-    acquire_display(dpy);
-
-    EGLSurface surface = EGL_NO_SURFACE;
-    EGLContext ctx = EGL_NO_CONTEXT;
-    auto give_up = [&](const std::string& what) {
-      fail(what);
-      if (ctx != EGL_NO_CONTEXT) {
-        eglMakeCurrent(dpy, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
-        eglDestroyContext(dpy, ctx);
-      }
-      if (surface != EGL_NO_SURFACE) eglDestroySurface(dpy, surface);
-      release_display(dpy);
-    };
-
-    const EGLint config_attribs[] = {EGL_SURFACE_TYPE,
-                                     EGL_PBUFFER_BIT,
-                                     EGL_RENDERABLE_TYPE,
-                                     EGL_OPENGL_BIT,
-                                     EGL_RED_SIZE,
-                                     8,
-                                     EGL_GREEN_SIZE,
-                                     8,
-                                     EGL_BLUE_SIZE,
-                                     8,
-                                     EGL_DEPTH_SIZE,
-                                     24,
-                                     EGL_NONE};
-    EGLConfig config = nullptr;
-    EGLint n_config = 0;
-    if (!eglChooseConfig(dpy, config_attribs, &config, 1, &n_config) || n_config < 1) {
-      give_up("eglChooseConfig found no pbuffer OpenGL RGB8/depth24 config (" + last_error() + ")");
-      continue;
-    }
-    if (!eglBindAPI(EGL_OPENGL_API)) {
-      give_up("eglBindAPI(EGL_OPENGL_API) failed (" + last_error() + ")");
-      continue;
-    }
-    const EGLint context_attribs[] = {EGL_CONTEXT_MAJOR_VERSION,
-                                      3,
-                                      EGL_CONTEXT_MINOR_VERSION,
-                                      3,
-                                      EGL_CONTEXT_OPENGL_PROFILE_MASK,
-                                      EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
-                                      EGL_NONE};
-    ctx = eglCreateContext(dpy, config, EGL_NO_CONTEXT, context_attribs);
-    if (ctx == EGL_NO_CONTEXT) {
-      give_up("eglCreateContext (OpenGL 3.3 core) failed (" + last_error() + ")");
-      continue;
-    }
-    if (!has_token(eglQueryString(dpy, EGL_EXTENSIONS), "EGL_KHR_surfaceless_context")) {
-      const EGLint pbuffer_attribs[] = {EGL_WIDTH, 16, EGL_HEIGHT, 16, EGL_NONE};
-      surface = eglCreatePbufferSurface(dpy, config, pbuffer_attribs);
-      if (surface == EGL_NO_SURFACE) {
-        give_up("no EGL_KHR_surfaceless_context and eglCreatePbufferSurface failed (" +
-                last_error() + ")");
-        continue;
-      }
-    }
-    if (!eglMakeCurrent(dpy, surface, surface, ctx)) {
-      give_up("eglMakeCurrent failed (" + last_error() + ")");
-      continue;
-    }
-    const auto* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
-    const auto* version = reinterpret_cast<const char*>(glGetString(GL_VERSION));
-    if (renderer == nullptr || version == nullptr) {
-      give_up("the context answers no GL_RENDERER (GL error " + std::to_string(glGetError()) + ")");
+    std::string why;
+    const EGLDisplay dpy = open_display(api, c, why);
+    std::optional<CurrentContext> made;
+    if (dpy != EGL_NO_DISPLAY) made = make_context(dpy, why);
+    if (!made) {
+      attempts.push_back(c.name + ": " + why);
       continue;
     }
     display_ = dpy;
-    context_ = ctx;
-    surface_ = surface;
-    gl_renderer_ = renderer;
-    gl_version_ = version;
-    device_ = c.name;
-    // Mesa's devices answer no name: "software" alone reads better with the renderer's name.
-    const std::string soft = "(software)";
-    if (device_.size() >= soft.size() &&
-        device_.compare(device_.size() - soft.size(), soft.size(), soft) == 0) {
-      device_.replace(device_.size() - soft.size(), soft.size(),
-                      "(software: " + gl_renderer_.substr(0, gl_renderer_.find(' ')) + ")");
-    }
+    context_ = made->ctx;
+    surface_ = made->surface;
+    gl_renderer_ = made->renderer;
+    gl_version_ = made->version;
+    device_ = device_label(c.name, gl_renderer_);
     return;
   }
 
