@@ -70,6 +70,7 @@ std::vector<Key> coverage_keys() {
   };
 }
 
+// A data table, one entry per avoidance.* key: its length is the keys' count, not logic.
 std::vector<Key> avoidance_keys() {
   return {
       {"avoidance.r",
