@@ -83,8 +83,13 @@ add_library(covsim_core STATIC
   src/core/neighbour_grid.cpp
   src/core/perception.cpp
   src/core/statistics.cpp)
-target_include_directories(covsim_core PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/src>
-  $<INSTALL_INTERFACE:include/covsim>)
+# Headers are included as "covsim/core/sensing.hpp" here and as <covsim/core/sensing.hpp> by a
+# project built against the install (include/covsim/...): a bare "core/" would collide with
+# any other project's. In the build tree include/covsim is a link to src/.
+file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/include)
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/src ${PROJECT_BINARY_DIR}/include/covsim SYMBOLIC)
+target_include_directories(covsim_core PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
 target_link_libraries(covsim_core PUBLIC Eigen3::Eigen PRIVATE covsim_warnings Threads::Threads
   $<BUILD_INTERFACE:Boost::headers>)
 # The per-cell loops (core/lanes.hpp) use GCC vector extensions with AVX2/SSE clones. These

@@ -17,16 +17,16 @@
 #include <stdexcept>
 #include <string>
 
-#include "app/run.hpp"
-#include "app/simulation.hpp"
-#include "core/team.hpp"
-#include "io/frame_panels.hpp"
-#include "io/mesh_loader.hpp"
-#include "io/scene.hpp"
-#include "io/video.hpp"
-#include "render/renderer.hpp"
-#include "world/bullet_world.hpp"
-#include "world/kinematic_world.hpp"
+#include "covsim/app/run.hpp"
+#include "covsim/app/simulation.hpp"
+#include "covsim/core/team.hpp"
+#include "covsim/io/frame_panels.hpp"
+#include "covsim/io/mesh_loader.hpp"
+#include "covsim/io/scene.hpp"
+#include "covsim/io/video.hpp"
+#include "covsim/render/renderer.hpp"
+#include "covsim/world/bullet_world.hpp"
+#include "covsim/world/kinematic_world.hpp"
 
 namespace covsim {
 namespace {

@@ -1,14 +1,14 @@
-#include "app/camera_perception.hpp"
+#include "covsim/app/camera_perception.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
-#include "app/render_options.hpp"
-#include "core/robot_profile.hpp"
-#include "core/statistics.hpp"
-#include "render/renderer.hpp"
+#include "covsim/app/render_options.hpp"
+#include "covsim/core/robot_profile.hpp"
+#include "covsim/core/statistics.hpp"
+#include "covsim/render/renderer.hpp"
 
 namespace covsim {
 

@@ -12,10 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "core/perception.hpp"
-#include "core/strategy.hpp"
-#include "io/run_log.hpp"
-#include "io/scene.hpp"
+#include "covsim/core/perception.hpp"
+#include "covsim/core/strategy.hpp"
+#include "covsim/io/run_log.hpp"
+#include "covsim/io/scene.hpp"
 
 namespace covsim {
 

@@ -1,4 +1,4 @@
-#include "app/chatter.hpp"
+#include "covsim/app/chatter.hpp"
 
 #include <cstring>
 

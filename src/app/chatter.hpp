@@ -7,8 +7,8 @@
 #include <optional>
 #include <vector>
 
-#include "app/step_record.hpp"
-#include "io/run_log.hpp"
+#include "covsim/app/step_record.hpp"
+#include "covsim/io/run_log.hpp"
 
 namespace covsim {
 

@@ -1,4 +1,4 @@
-#include "app/clean.hpp"
+#include "covsim/app/clean.hpp"
 
 #include <pwd.h>
 #include <sys/stat.h>
@@ -9,8 +9,8 @@
 #include <filesystem>
 #include <ostream>
 
-#include "app/command_options.hpp"
-#include "io/output_dir.hpp"
+#include "covsim/app/command_options.hpp"
+#include "covsim/io/output_dir.hpp"
 
 namespace fs = std::filesystem;
 

@@ -4,7 +4,7 @@
 // is ever touched.
 #pragma once
 
-#include "app/command_line.hpp"
+#include "covsim/app/command_line.hpp"
 
 namespace covsim {
 

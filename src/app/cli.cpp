@@ -1,14 +1,14 @@
-#include "app/cli.hpp"
+#include "covsim/app/cli.hpp"
 
 #include <ostream>
 
-#include "app/clean.hpp"
-#include "app/command_options.hpp"
-#include "app/report.hpp"
-#include "app/run_command.hpp"
-#include "app/sweep.hpp"
-#include "io/scene_keys.hpp"
-#include "io/summary_fields.hpp"
+#include "covsim/app/clean.hpp"
+#include "covsim/app/command_options.hpp"
+#include "covsim/app/report.hpp"
+#include "covsim/app/run_command.hpp"
+#include "covsim/app/sweep.hpp"
+#include "covsim/io/scene_keys.hpp"
+#include "covsim/io/summary_fields.hpp"
 
 namespace covsim {
 

@@ -1,13 +1,13 @@
-#include "app/command_line.hpp"
+#include "covsim/app/command_line.hpp"
 
 #include <algorithm>
 #include <charconv>
 #include <ostream>
 #include <sstream>
 
-#include "app/command_options.hpp"
-#include "io/output_dir.hpp"
-#include "io/scene.hpp"
+#include "covsim/app/command_options.hpp"
+#include "covsim/io/output_dir.hpp"
+#include "covsim/io/scene.hpp"
 
 namespace covsim {
 

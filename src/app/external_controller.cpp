@@ -1,8 +1,8 @@
-#include "app/external_controller.hpp"
+#include "covsim/app/external_controller.hpp"
 
 #include <cmath>
 
-#include "io/run_log.hpp"
+#include "covsim/io/run_log.hpp"
 
 namespace covsim {
 

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "core/controller.hpp"
+#include "covsim/core/controller.hpp"
 
 namespace covsim {
 

@@ -1,18 +1,18 @@
-#include "app/frames.hpp"
+#include "covsim/app/frames.hpp"
 
 #include <cstdio>
 #include <stdexcept>
 
-#include "app/render_options.hpp"
-#include "io/camera_info.hpp"
-#include "io/depth_preview.hpp"
-#include "io/frame_index.hpp"
-#include "io/frame_panels.hpp"
-#include "io/heatmap.hpp"
-#include "io/png.hpp"
-#include "io/video.hpp"
-#include "render/camera_math.hpp"
-#include "render/renderer.hpp"
+#include "covsim/app/render_options.hpp"
+#include "covsim/io/camera_info.hpp"
+#include "covsim/io/depth_preview.hpp"
+#include "covsim/io/frame_index.hpp"
+#include "covsim/io/frame_panels.hpp"
+#include "covsim/io/heatmap.hpp"
+#include "covsim/io/png.hpp"
+#include "covsim/io/video.hpp"
+#include "covsim/render/camera_math.hpp"
+#include "covsim/render/renderer.hpp"
 
 namespace covsim {
 

@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "app/step_record.hpp"
-#include "io/run_log.hpp"
-#include "io/scene.hpp"
+#include "covsim/app/step_record.hpp"
+#include "covsim/io/run_log.hpp"
+#include "covsim/io/scene.hpp"
 
 namespace covsim {
 

@@ -1,11 +1,11 @@
-#include "app/interrupt.hpp"
+#include "covsim/app/interrupt.hpp"
 
 #include <signal.h>
 
 #include <atomic>
 #include <stdexcept>
 
-#include "io/target_lock.hpp"
+#include "covsim/io/target_lock.hpp"
 
 namespace covsim {
 namespace {

@@ -2,7 +2,7 @@
 #include <string>
 #include <vector>
 
-#include "app/cli.hpp"
+#include "covsim/app/cli.hpp"
 
 int main(int argc, char** argv) {
   return covsim::cli_main(std::vector<std::string>(argv + 1, argv + argc), std::cout, std::cerr);

@@ -1,4 +1,4 @@
-#include "app/progress.hpp"
+#include "covsim/app/progress.hpp"
 
 #include <unistd.h>
 

@@ -5,8 +5,8 @@
 #include <chrono>
 #include <string>
 
-#include "app/recorder.hpp"
-#include "io/scene.hpp"
+#include "covsim/app/recorder.hpp"
+#include "covsim/io/scene.hpp"
 
 namespace covsim {
 

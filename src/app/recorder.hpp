@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "app/step_record.hpp"
-#include "io/run_log.hpp"
+#include "covsim/app/step_record.hpp"
+#include "covsim/io/run_log.hpp"
 
 namespace covsim {
 

@@ -1,9 +1,9 @@
-#include "app/render_options.hpp"
+#include "covsim/app/render_options.hpp"
 
 #include <algorithm>
 
-#include "io/mesh_loader.hpp"
-#include "render/builtin_meshes.hpp"
+#include "covsim/io/mesh_loader.hpp"
+#include "covsim/render/builtin_meshes.hpp"
 
 namespace covsim {
 

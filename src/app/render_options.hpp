@@ -8,8 +8,8 @@
 #include <optional>
 #include <vector>
 
-#include "io/scene.hpp"
-#include "render/renderer.hpp"
+#include "covsim/io/scene.hpp"
+#include "covsim/render/renderer.hpp"
 
 namespace covsim {
 

@@ -1,4 +1,4 @@
-#include "app/report.hpp"
+#include "covsim/app/report.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -11,13 +11,13 @@
 #include <sstream>
 #include <tuple>
 
-#include "app/command_options.hpp"
-#include "core/statistics.hpp"
-#include "io/output_dir.hpp"
-#include "io/report_plots.hpp"
-#include "io/run_log.hpp"
-#include "io/run_results.hpp"
-#include "io/summary_fields.hpp"
+#include "covsim/app/command_options.hpp"
+#include "covsim/core/statistics.hpp"
+#include "covsim/io/output_dir.hpp"
+#include "covsim/io/report_plots.hpp"
+#include "covsim/io/run_log.hpp"
+#include "covsim/io/run_results.hpp"
+#include "covsim/io/summary_fields.hpp"
 
 namespace fs = std::filesystem;
 

@@ -7,7 +7,7 @@
 // replaces an earlier report and nothing else.
 #pragma once
 
-#include "app/command_line.hpp"
+#include "covsim/app/command_line.hpp"
 
 namespace covsim {
 

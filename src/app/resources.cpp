@@ -1,4 +1,4 @@
-#include "app/resources.hpp"
+#include "covsim/app/resources.hpp"
 
 #include <unistd.h>
 
@@ -8,9 +8,9 @@
 #include <cstdio>
 #include <limits>
 
-#include "app/command_line.hpp"
-#include "core/coverage_map.hpp"
-#include "core/robot_profile.hpp"
+#include "covsim/app/command_line.hpp"
+#include "covsim/core/coverage_map.hpp"
+#include "covsim/core/robot_profile.hpp"
 
 namespace covsim {
 

@@ -6,7 +6,7 @@
 #include <optional>
 #include <string>
 
-#include "io/scene.hpp"
+#include "covsim/io/scene.hpp"
 
 namespace covsim {
 

@@ -1,23 +1,23 @@
-#include "app/run.hpp"
+#include "covsim/app/run.hpp"
 
 #include <chrono>
 #include <cmath>
 #include <iostream>
 #include <optional>
 
-#include "app/camera_perception.hpp"
-#include "app/interrupt.hpp"
-#include "app/progress.hpp"
-#include "app/recorder.hpp"
-#include "app/render_options.hpp"
-#include "app/run_outputs.hpp"
-#include "app/run_summary.hpp"
-#include "app/scene_check.hpp"
-#include "app/simulation.hpp"
-#include "app/state_check.hpp"
-#include "io/output_dir.hpp"
-#include "io/plots.hpp"
-#include "io/run_log.hpp"
+#include "covsim/app/camera_perception.hpp"
+#include "covsim/app/interrupt.hpp"
+#include "covsim/app/progress.hpp"
+#include "covsim/app/recorder.hpp"
+#include "covsim/app/render_options.hpp"
+#include "covsim/app/run_outputs.hpp"
+#include "covsim/app/run_summary.hpp"
+#include "covsim/app/scene_check.hpp"
+#include "covsim/app/simulation.hpp"
+#include "covsim/app/state_check.hpp"
+#include "covsim/io/output_dir.hpp"
+#include "covsim/io/plots.hpp"
+#include "covsim/io/run_log.hpp"
 
 namespace covsim {
 

@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "app/scene_check.hpp"
-#include "io/output_dir.hpp"
-#include "io/scene.hpp"
+#include "covsim/app/scene_check.hpp"
+#include "covsim/io/output_dir.hpp"
+#include "covsim/io/scene.hpp"
 
 namespace covsim {
 

@@ -1,15 +1,15 @@
-#include "app/run_command.hpp"
+#include "covsim/app/run_command.hpp"
 
 #include <algorithm>
 #include <map>
 #include <memory>
 #include <ostream>
 
-#include "app/command_options.hpp"
-#include "app/interrupt.hpp"
-#include "app/resources.hpp"
-#include "app/run.hpp"
-#include "io/scene.hpp"
+#include "covsim/app/command_options.hpp"
+#include "covsim/app/interrupt.hpp"
+#include "covsim/app/resources.hpp"
+#include "covsim/app/run.hpp"
+#include "covsim/io/scene.hpp"
 
 namespace covsim {
 namespace {

@@ -1,17 +1,17 @@
-#include "app/run_outputs.hpp"
+#include "covsim/app/run_outputs.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
 
-#include "app/chatter.hpp"
-#include "app/frames.hpp"
-#include "app/render_options.hpp"
-#include "app/scene_check.hpp"
-#include "app/stretches.hpp"
-#include "io/heatmap.hpp"
-#include "io/npy.hpp"
+#include "covsim/app/chatter.hpp"
+#include "covsim/app/frames.hpp"
+#include "covsim/app/render_options.hpp"
+#include "covsim/app/scene_check.hpp"
+#include "covsim/app/stretches.hpp"
+#include "covsim/io/heatmap.hpp"
+#include "covsim/io/npy.hpp"
 
 namespace covsim {
 

@@ -9,8 +9,8 @@
 #include <optional>
 #include <vector>
 
-#include "app/recorder.hpp"
-#include "io/scene.hpp"
+#include "covsim/app/recorder.hpp"
+#include "covsim/io/scene.hpp"
 
 namespace covsim {
 

@@ -1,4 +1,4 @@
-#include "app/run_summary.hpp"
+#include "covsim/app/run_summary.hpp"
 
 #include <unistd.h>
 
@@ -7,10 +7,10 @@
 #include <ctime>
 #include <limits>
 
-#include "core/reachable.hpp"
-#include "core/robot_profile.hpp"
-#include "core/sensing.hpp"
-#include "io/run_results.hpp"
+#include "covsim/core/reachable.hpp"
+#include "covsim/core/robot_profile.hpp"
+#include "covsim/core/sensing.hpp"
+#include "covsim/io/run_results.hpp"
 
 namespace covsim {
 

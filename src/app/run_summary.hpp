@@ -9,10 +9,10 @@
 #include <string>
 #include <vector>
 
-#include "app/step_record.hpp"
-#include "io/output_dir.hpp"
-#include "io/run_log.hpp"
-#include "io/scene.hpp"
+#include "covsim/app/step_record.hpp"
+#include "covsim/io/output_dir.hpp"
+#include "covsim/io/run_log.hpp"
+#include "covsim/io/scene.hpp"
 
 namespace covsim {
 

@@ -1,13 +1,13 @@
-#include "app/scene_check.hpp"
+#include "covsim/app/scene_check.hpp"
 
 #include <algorithm>
 #include <cstdio>
 
-#include "app/resources.hpp"
-#include "core/avoidance.hpp"
-#include "core/robot_profile.hpp"
-#include "io/depth_preview.hpp"
-#include "io/frame_panels.hpp"
+#include "covsim/app/resources.hpp"
+#include "covsim/core/avoidance.hpp"
+#include "covsim/core/robot_profile.hpp"
+#include "covsim/io/depth_preview.hpp"
+#include "covsim/io/frame_panels.hpp"
 
 namespace covsim {
 

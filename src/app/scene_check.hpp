@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "app/resources.hpp"
-#include "io/scene.hpp"
+#include "covsim/app/resources.hpp"
+#include "covsim/io/scene.hpp"
 
 namespace covsim {
 

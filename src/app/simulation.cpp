@@ -1,23 +1,23 @@
-#include "app/simulation.hpp"
+#include "covsim/app/simulation.hpp"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
 
-#include "app/camera_perception.hpp"
-#include "app/render_options.hpp"
-#include "core/isotropic_controller.hpp"
-#include "core/lawnmower.hpp"
-#include "core/paper_controller.hpp"
-#include "core/safety.hpp"
-#include "core/sector.hpp"
-#include "core/unicycle.hpp"
-#include "core/voronoi_controller.hpp"
-#include "io/mesh_loader.hpp"
-#include "io/run_log.hpp"
-#include "world/bullet_world.hpp"
-#include "world/kinematic_world.hpp"
+#include "covsim/app/camera_perception.hpp"
+#include "covsim/app/render_options.hpp"
+#include "covsim/core/isotropic_controller.hpp"
+#include "covsim/core/lawnmower.hpp"
+#include "covsim/core/paper_controller.hpp"
+#include "covsim/core/safety.hpp"
+#include "covsim/core/sector.hpp"
+#include "covsim/core/unicycle.hpp"
+#include "covsim/core/voronoi_controller.hpp"
+#include "covsim/io/mesh_loader.hpp"
+#include "covsim/io/run_log.hpp"
+#include "covsim/world/bullet_world.hpp"
+#include "covsim/world/kinematic_world.hpp"
 
 namespace covsim {
 

@@ -11,16 +11,16 @@
 #include <string>
 #include <vector>
 
-#include "app/external_controller.hpp"
-#include "app/step_record.hpp"
-#include "core/controller.hpp"
-#include "core/disc_grid.hpp"
-#include "core/neighbour_grid.hpp"
-#include "core/safety.hpp"
-#include "core/strategy.hpp"
-#include "core/team.hpp"
-#include "io/scene.hpp"
-#include "world/world.hpp"
+#include "covsim/app/external_controller.hpp"
+#include "covsim/app/step_record.hpp"
+#include "covsim/core/controller.hpp"
+#include "covsim/core/disc_grid.hpp"
+#include "covsim/core/neighbour_grid.hpp"
+#include "covsim/core/safety.hpp"
+#include "covsim/core/strategy.hpp"
+#include "covsim/core/team.hpp"
+#include "covsim/io/scene.hpp"
+#include "covsim/world/world.hpp"
 
 namespace covsim {
 

@@ -1,9 +1,9 @@
-#include "app/state_check.hpp"
+#include "covsim/app/state_check.hpp"
 
 #include <cmath>
 #include <utility>
 
-#include "io/run_log.hpp"
+#include "covsim/io/run_log.hpp"
 
 namespace covsim {
 

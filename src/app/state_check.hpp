@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "core/command.hpp"
-#include "core/geometry.hpp"
+#include "covsim/core/command.hpp"
+#include "covsim/core/geometry.hpp"
 
 namespace covsim {
 

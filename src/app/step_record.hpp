@@ -8,12 +8,12 @@
 #include <string>
 #include <vector>
 
-#include "core/command.hpp"
-#include "core/geometry.hpp"
-#include "core/strategy.hpp"
-#include "core/supervisor.hpp"
-#include "core/team.hpp"
-#include "world/world.hpp"
+#include "covsim/core/command.hpp"
+#include "covsim/core/geometry.hpp"
+#include "covsim/core/strategy.hpp"
+#include "covsim/core/supervisor.hpp"
+#include "covsim/core/team.hpp"
+#include "covsim/world/world.hpp"
 
 namespace covsim {
 

@@ -1,4 +1,4 @@
-#include "app/sweep.hpp"
+#include "covsim/app/sweep.hpp"
 
 #include <algorithm>
 #include <cstdlib>
@@ -11,13 +11,13 @@
 #include <thread>
 #include <vector>
 
-#include "app/command_options.hpp"
-#include "app/resources.hpp"
-#include "app/sweep_emit.hpp"
-#include "app/sweep_folder.hpp"
-#include "app/sweep_plan.hpp"
-#include "app/sweep_runner.hpp"
-#include "io/output_dir.hpp"
+#include "covsim/app/command_options.hpp"
+#include "covsim/app/resources.hpp"
+#include "covsim/app/sweep_emit.hpp"
+#include "covsim/app/sweep_folder.hpp"
+#include "covsim/app/sweep_plan.hpp"
+#include "covsim/app/sweep_runner.hpp"
+#include "covsim/io/output_dir.hpp"
 
 namespace fs = std::filesystem;
 

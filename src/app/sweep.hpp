@@ -4,7 +4,7 @@
 // (app/sweep_folder.hpp).
 #pragma once
 
-#include "app/command_line.hpp"
+#include "covsim/app/command_line.hpp"
 
 namespace covsim {
 

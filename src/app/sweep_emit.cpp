@@ -1,12 +1,12 @@
-#include "app/sweep_emit.hpp"
+#include "covsim/app/sweep_emit.hpp"
 
 #include <algorithm>
 #include <cctype>
 #include <cstring>
 #include <sstream>
 
-#include "app/sweep_folder.hpp"
-#include "io/output_dir.hpp"
+#include "covsim/app/sweep_folder.hpp"
+#include "covsim/io/output_dir.hpp"
 
 namespace fs = std::filesystem;
 

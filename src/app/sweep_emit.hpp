@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "app/sweep_plan.hpp"
+#include "covsim/app/sweep_plan.hpp"
 
 namespace covsim {
 

@@ -1,4 +1,4 @@
-#include "app/sweep_folder.hpp"
+#include "covsim/app/sweep_folder.hpp"
 
 #include <fstream>
 #include <sstream>
@@ -6,7 +6,7 @@
 #include <string>
 #include <system_error>
 
-#include "io/output_dir.hpp"
+#include "covsim/io/output_dir.hpp"
 
 namespace fs = std::filesystem;
 

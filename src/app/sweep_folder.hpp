@@ -5,7 +5,7 @@
 
 #include <filesystem>
 
-#include "app/sweep_plan.hpp"
+#include "covsim/app/sweep_plan.hpp"
 
 namespace covsim {
 

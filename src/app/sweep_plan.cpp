@@ -1,11 +1,11 @@
-#include "app/sweep_plan.hpp"
+#include "covsim/app/sweep_plan.hpp"
 
 #include <cctype>
 #include <map>
 #include <set>
 #include <utility>
 
-#include "app/scene_check.hpp"
+#include "covsim/app/scene_check.hpp"
 
 namespace fs = std::filesystem;
 

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "app/resources.hpp"
-#include "io/sweep_file.hpp"
+#include "covsim/app/resources.hpp"
+#include "covsim/io/sweep_file.hpp"
 
 namespace covsim {
 

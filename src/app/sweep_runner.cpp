@@ -1,4 +1,4 @@
-#include "app/sweep_runner.hpp"
+#include "covsim/app/sweep_runner.hpp"
 
 #include <fcntl.h>
 #include <sys/prctl.h>
@@ -18,8 +18,8 @@
 #include <utility>
 #include <vector>
 
-#include "app/interrupt.hpp"
-#include "app/sweep_folder.hpp"
+#include "covsim/app/interrupt.hpp"
+#include "covsim/app/sweep_folder.hpp"
 
 namespace fs = std::filesystem;
 

@@ -1,4 +1,4 @@
-#include "core/avoidance.hpp"
+#include "covsim/core/avoidance.hpp"
 
 #include <cmath>
 #include <limits>

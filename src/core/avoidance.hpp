@@ -3,8 +3,8 @@
 
 #include <Eigen/Core>
 
-#include "core/geometry.hpp"
-#include "core/sensing.hpp"
+#include "covsim/core/geometry.hpp"
+#include "covsim/core/sensing.hpp"
 
 namespace covsim {
 

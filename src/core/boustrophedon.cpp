@@ -1,4 +1,4 @@
-#include "core/boustrophedon.hpp"
+#include "covsim/core/boustrophedon.hpp"
 
 #include <algorithm>
 #include <cmath>

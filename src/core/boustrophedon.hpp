@@ -13,7 +13,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "core/geometry.hpp"
+#include "covsim/core/geometry.hpp"
 
 namespace covsim {
 

@@ -1,4 +1,4 @@
-#include "core/camera.hpp"
+#include "covsim/core/camera.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -5,7 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "core/geometry.hpp"
+#include "covsim/core/geometry.hpp"
 
 namespace covsim {
 

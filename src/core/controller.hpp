@@ -11,12 +11,12 @@
 #include <string>
 #include <vector>
 
-#include "core/command.hpp"
-#include "core/coverage_law.hpp"
-#include "core/coverage_map.hpp"
-#include "core/geometry.hpp"
-#include "core/strategy.hpp"
-#include "core/supervisor.hpp"
+#include "covsim/core/command.hpp"
+#include "covsim/core/coverage_law.hpp"
+#include "covsim/core/coverage_map.hpp"
+#include "covsim/core/geometry.hpp"
+#include "covsim/core/strategy.hpp"
+#include "covsim/core/supervisor.hpp"
 
 namespace covsim {
 

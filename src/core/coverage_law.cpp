@@ -7,7 +7,7 @@
 #pragma GCC optimize("fp-contract=off")
 #endif
 
-#include "core/coverage_law.hpp"
+#include "covsim/core/coverage_law.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -16,7 +16,7 @@
 #include <utility>
 #include <vector>
 
-#include "core/lanes.hpp"
+#include "covsim/core/lanes.hpp"
 
 namespace covsim {
 
@@ -36,14 +36,14 @@ struct Lanes {
 
 // The row loop twice: for the eight-lane builds, and compiled as AVX-512 code.
 namespace narrow {
-#include "core/coverage_law.inc"
+#include "covsim/core/coverage_law.inc"
 }  // namespace narrow
 #if !defined(__clang__)
 #pragma GCC push_options
 #pragma GCC target("arch=x86-64-v4")
 #endif
 namespace wide {
-#include "core/coverage_law.inc"
+#include "covsim/core/coverage_law.inc"
 }  // namespace wide
 #if !defined(__clang__)
 #pragma GCC pop_options

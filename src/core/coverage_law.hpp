@@ -3,11 +3,11 @@
 
 #include <cstdint>
 
-#include "core/command.hpp"
-#include "core/coverage_map.hpp"
-#include "core/geometry.hpp"
-#include "core/sensing.hpp"
-#include "core/visibility.hpp"
+#include "covsim/core/command.hpp"
+#include "covsim/core/coverage_map.hpp"
+#include "covsim/core/geometry.hpp"
+#include "covsim/core/sensing.hpp"
+#include "covsim/core/visibility.hpp"
 
 namespace covsim {
 

@@ -1,4 +1,4 @@
-#include "core/coverage_map.hpp"
+#include "covsim/core/coverage_map.hpp"
 
 #include <sys/mman.h>
 
@@ -8,8 +8,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "core/lanes.hpp"
-#include "core/work_pool.hpp"
+#include "covsim/core/lanes.hpp"
+#include "covsim/core/work_pool.hpp"
 
 namespace covsim {
 

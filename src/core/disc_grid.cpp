@@ -1,4 +1,4 @@
-#include "core/disc_grid.hpp"
+#include "covsim/core/disc_grid.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "core/geometry.hpp"
+#include "covsim/core/geometry.hpp"
 
 #include <cmath>
 

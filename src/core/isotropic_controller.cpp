@@ -1,10 +1,10 @@
-#include "core/isotropic_controller.hpp"
+#include "covsim/core/isotropic_controller.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
-#include "core/reachable.hpp"
+#include "covsim/core/reachable.hpp"
 
 namespace covsim {
 

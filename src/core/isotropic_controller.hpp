@@ -9,9 +9,9 @@
 #include <optional>
 #include <vector>
 
-#include "core/coverage_law.hpp"
-#include "core/paper_controller.hpp"
-#include "core/uncovered_search.hpp"
+#include "covsim/core/coverage_law.hpp"
+#include "covsim/core/paper_controller.hpp"
+#include "covsim/core/uncovered_search.hpp"
 
 namespace covsim {
 

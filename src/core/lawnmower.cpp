@@ -1,4 +1,4 @@
-#include "core/lawnmower.hpp"
+#include "covsim/core/lawnmower.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,9 +6,9 @@
 #include <numeric>
 #include <stdexcept>
 
-#include "core/strategy.hpp"
-#include "core/supervisor.hpp"
-#include "core/unicycle.hpp"
+#include "covsim/core/strategy.hpp"
+#include "covsim/core/supervisor.hpp"
+#include "covsim/core/unicycle.hpp"
 
 namespace covsim {
 

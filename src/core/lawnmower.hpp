@@ -18,13 +18,13 @@
 #include <string>
 #include <vector>
 
-#include "core/avoidance.hpp"
-#include "core/boustrophedon.hpp"
-#include "core/controller.hpp"
-#include "core/geometry.hpp"
-#include "core/rear_turn.hpp"
-#include "core/sensing.hpp"
-#include "core/supervisor.hpp"
+#include "covsim/core/avoidance.hpp"
+#include "covsim/core/boustrophedon.hpp"
+#include "covsim/core/controller.hpp"
+#include "covsim/core/geometry.hpp"
+#include "covsim/core/rear_turn.hpp"
+#include "covsim/core/sensing.hpp"
+#include "covsim/core/supervisor.hpp"
 
 namespace covsim {
 

@@ -1,4 +1,4 @@
-#include "core/neighbour_grid.hpp"
+#include "covsim/core/neighbour_grid.hpp"
 
 #include <algorithm>
 #include <cmath>

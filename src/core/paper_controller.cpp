@@ -1,8 +1,8 @@
-#include "core/paper_controller.hpp"
+#include "covsim/core/paper_controller.hpp"
 
 #include <algorithm>
 
-#include "core/unicycle.hpp"
+#include "covsim/core/unicycle.hpp"
 
 namespace covsim {
 

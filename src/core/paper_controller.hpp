@@ -6,12 +6,12 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/avoidance.hpp"
-#include "core/controller.hpp"
-#include "core/disc_grid.hpp"
-#include "core/rear_turn.hpp"
-#include "core/sensing.hpp"
-#include "core/supervisor.hpp"
+#include "covsim/core/avoidance.hpp"
+#include "covsim/core/controller.hpp"
+#include "covsim/core/disc_grid.hpp"
+#include "covsim/core/rear_turn.hpp"
+#include "covsim/core/sensing.hpp"
+#include "covsim/core/supervisor.hpp"
 
 namespace covsim {
 

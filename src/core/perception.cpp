@@ -1,4 +1,4 @@
-#include "core/perception.hpp"
+#include "covsim/core/perception.hpp"
 
 #include <Eigen/Dense>
 #include <algorithm>

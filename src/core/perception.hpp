@@ -9,11 +9,11 @@
 #include <optional>
 #include <vector>
 
-#include "core/avoidance.hpp"
-#include "core/camera.hpp"
-#include "core/geometry.hpp"
-#include "core/image.hpp"
-#include "core/strategy.hpp"
+#include "covsim/core/avoidance.hpp"
+#include "covsim/core/camera.hpp"
+#include "covsim/core/geometry.hpp"
+#include "covsim/core/image.hpp"
+#include "covsim/core/strategy.hpp"
 
 namespace covsim {
 

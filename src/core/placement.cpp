@@ -1,4 +1,4 @@
-#include "core/placement.hpp"
+#include "covsim/core/placement.hpp"
 
 #include <algorithm>
 #include <random>

@@ -7,7 +7,7 @@
 #include <limits>
 #include <vector>
 
-#include "core/geometry.hpp"
+#include "covsim/core/geometry.hpp"
 
 namespace covsim {
 

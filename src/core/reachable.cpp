@@ -1,4 +1,4 @@
-#include "core/reachable.hpp"
+#include "covsim/core/reachable.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -8,8 +8,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/coverage_map.hpp"
-#include "core/geometry.hpp"
+#include "covsim/core/coverage_map.hpp"
+#include "covsim/core/geometry.hpp"
 
 namespace covsim {
 

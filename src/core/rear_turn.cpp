@@ -1,4 +1,4 @@
-#include "core/rear_turn.hpp"
+#include "covsim/core/rear_turn.hpp"
 
 namespace covsim {
 

@@ -6,7 +6,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "core/strategy.hpp"
+#include "covsim/core/strategy.hpp"
 
 namespace covsim {
 

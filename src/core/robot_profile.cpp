@@ -1,4 +1,4 @@
-#include "core/robot_profile.hpp"
+#include "covsim/core/robot_profile.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "core/command.hpp"
+#include "covsim/core/command.hpp"
 
 namespace covsim {
 

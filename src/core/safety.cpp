@@ -1,4 +1,4 @@
-#include "core/safety.hpp"
+#include "covsim/core/safety.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -14,10 +14,10 @@
 #include <utility>
 #include <vector>
 
-#include "core/coverage_law.hpp"
-#include "core/geometry.hpp"
-#include "core/robot_profile.hpp"
-#include "core/strategy.hpp"
+#include "covsim/core/coverage_law.hpp"
+#include "covsim/core/geometry.hpp"
+#include "covsim/core/robot_profile.hpp"
+#include "covsim/core/strategy.hpp"
 
 namespace covsim {
 

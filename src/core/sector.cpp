@@ -1,4 +1,4 @@
-#include "core/sector.hpp"
+#include "covsim/core/sector.hpp"
 
 #include <cmath>
 #include <stdexcept>

@@ -6,8 +6,8 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "core/geometry.hpp"
-#include "core/sensing.hpp"
+#include "covsim/core/geometry.hpp"
+#include "covsim/core/sensing.hpp"
 
 namespace covsim {
 

@@ -1,4 +1,4 @@
-#include "core/sensing.hpp"
+#include "covsim/core/sensing.hpp"
 
 #include <algorithm>
 #include <cmath>

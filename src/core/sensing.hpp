@@ -4,7 +4,7 @@
 
 #include <Eigen/Core>
 
-#include "core/geometry.hpp"
+#include "covsim/core/geometry.hpp"
 
 namespace covsim {
 

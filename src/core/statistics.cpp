@@ -1,4 +1,4 @@
-#include "core/statistics.hpp"
+#include "covsim/core/statistics.hpp"
 
 #include <algorithm>
 #include <boost/math/distributions/binomial.hpp>

@@ -1,4 +1,4 @@
-#include "core/strategy.hpp"
+#include "covsim/core/strategy.hpp"
 
 #include <algorithm>
 #include <cmath>

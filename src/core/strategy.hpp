@@ -6,9 +6,9 @@
 #include <optional>
 #include <vector>
 
-#include "core/avoidance.hpp"
-#include "core/coverage_law.hpp"
-#include "core/geometry.hpp"
+#include "covsim/core/avoidance.hpp"
+#include "covsim/core/coverage_law.hpp"
+#include "covsim/core/geometry.hpp"
 
 namespace covsim {
 

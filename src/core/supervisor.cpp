@@ -1,11 +1,11 @@
-#include "core/supervisor.hpp"
+#include "covsim/core/supervisor.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
 
-#include "core/unicycle.hpp"
+#include "covsim/core/unicycle.hpp"
 
 namespace covsim {
 

@@ -10,10 +10,10 @@
 #include <random>
 #include <vector>
 
-#include "core/coverage_law.hpp"
-#include "core/coverage_map.hpp"
-#include "core/geometry.hpp"
-#include "core/uncovered_search.hpp"
+#include "covsim/core/coverage_law.hpp"
+#include "covsim/core/coverage_map.hpp"
+#include "covsim/core/geometry.hpp"
+#include "covsim/core/uncovered_search.hpp"
 
 namespace covsim {
 

@@ -1,4 +1,4 @@
-#include "core/team.hpp"
+#include "covsim/core/team.hpp"
 
 #include <algorithm>
 #include <array>

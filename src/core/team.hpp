@@ -6,12 +6,12 @@
 #include <memory>
 #include <vector>
 
-#include "core/coverage_law.hpp"
-#include "core/coverage_map.hpp"
-#include "core/disc_grid.hpp"
-#include "core/sensing.hpp"
-#include "core/visibility.hpp"
-#include "core/work_pool.hpp"
+#include "covsim/core/coverage_law.hpp"
+#include "covsim/core/coverage_map.hpp"
+#include "covsim/core/disc_grid.hpp"
+#include "covsim/core/sensing.hpp"
+#include "covsim/core/visibility.hpp"
+#include "covsim/core/work_pool.hpp"
 
 namespace covsim {
 

@@ -1,4 +1,4 @@
-#include "core/uncovered_search.hpp"
+#include "covsim/core/uncovered_search.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -9,7 +9,7 @@
 #include <optional>
 #include <vector>
 
-#include "core/coverage_map.hpp"
+#include "covsim/core/coverage_map.hpp"
 
 namespace covsim {
 

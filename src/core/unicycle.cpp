@@ -1,4 +1,4 @@
-#include "core/unicycle.hpp"
+#include "covsim/core/unicycle.hpp"
 
 #include <algorithm>
 #include <cmath>

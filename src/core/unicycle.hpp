@@ -2,8 +2,8 @@
 // against.
 #pragma once
 
-#include "core/command.hpp"
-#include "core/geometry.hpp"
+#include "covsim/core/command.hpp"
+#include "covsim/core/geometry.hpp"
 
 namespace covsim {
 

@@ -1,4 +1,4 @@
-#include "core/visibility.hpp"
+#include "covsim/core/visibility.hpp"
 
 #include <algorithm>
 #include <cmath>

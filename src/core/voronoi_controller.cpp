@@ -1,11 +1,11 @@
-#include "core/voronoi_controller.hpp"
+#include "covsim/core/voronoi_controller.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-#include "core/supervisor.hpp"
-#include "core/unicycle.hpp"
+#include "covsim/core/supervisor.hpp"
+#include "covsim/core/unicycle.hpp"
 
 namespace covsim {
 

@@ -13,11 +13,11 @@
 #include <optional>
 #include <vector>
 
-#include "core/avoidance.hpp"
-#include "core/controller.hpp"
-#include "core/rear_turn.hpp"
-#include "core/sensing.hpp"
-#include "core/uncovered_search.hpp"
+#include "covsim/core/avoidance.hpp"
+#include "covsim/core/controller.hpp"
+#include "covsim/core/rear_turn.hpp"
+#include "covsim/core/sensing.hpp"
+#include "covsim/core/uncovered_search.hpp"
 
 namespace covsim {
 

@@ -1,4 +1,4 @@
-#include "core/work_pool.hpp"
+#include "covsim/core/work_pool.hpp"
 
 #include <chrono>
 #include <stdexcept>

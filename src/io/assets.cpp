@@ -1,4 +1,4 @@
-#include "io/assets.hpp"
+#include "covsim/io/assets.hpp"
 
 #include <algorithm>
 #include <cstdlib>

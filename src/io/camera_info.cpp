@@ -1,4 +1,4 @@
-#include "io/camera_info.hpp"
+#include "covsim/io/camera_info.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -7,8 +7,8 @@
 #include <system_error>
 #include <vector>
 
-#include "io/output_dir.hpp"
-#include "io/run_log.hpp"
+#include "covsim/io/output_dir.hpp"
+#include "covsim/io/run_log.hpp"
 
 namespace covsim {
 namespace {

@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <string>
 
-#include "core/camera.hpp"
+#include "covsim/core/camera.hpp"
 
 namespace covsim {
 

@@ -1,4 +1,4 @@
-#include "io/depth_preview.hpp"
+#include "covsim/io/depth_preview.hpp"
 
 #include <algorithm>
 #include <array>

@@ -3,7 +3,7 @@
 // depth_preview.cpp.
 #pragma once
 
-#include "core/image.hpp"
+#include "covsim/core/image.hpp"
 
 namespace covsim {
 

@@ -1,4 +1,4 @@
-#include "io/folder_manifest.hpp"
+#include "covsim/io/folder_manifest.hpp"
 
 #include <algorithm>
 #include <charconv>

@@ -1,4 +1,4 @@
-#include "io/frame_index.hpp"
+#include "covsim/io/frame_index.hpp"
 
 #include <cstdio>
 #include <stdexcept>

@@ -10,8 +10,8 @@
 #include <optional>
 #include <string>
 
-#include "core/geometry.hpp"
-#include "io/run_log.hpp"
+#include "covsim/core/geometry.hpp"
+#include "covsim/io/run_log.hpp"
 
 namespace covsim {
 

@@ -1,4 +1,4 @@
-#include "io/frame_panels.hpp"
+#include "covsim/io/frame_panels.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 #include <utility>
 #include <vector>
 
-#include "io/heatmap.hpp"
+#include "covsim/io/heatmap.hpp"
 
 namespace covsim {
 namespace {

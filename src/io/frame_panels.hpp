@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "core/image.hpp"
+#include "covsim/core/image.hpp"
 
 namespace covsim {
 

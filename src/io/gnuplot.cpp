@@ -1,4 +1,4 @@
-#include "io/gnuplot.hpp"
+#include "covsim/io/gnuplot.hpp"
 
 #include <sys/wait.h>
 #include <unistd.h>

@@ -1,4 +1,4 @@
-#include "io/heatmap.hpp"
+#include "covsim/io/heatmap.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -8,8 +8,8 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
-#include "core/sector.hpp"
-#include "io/output_dir.hpp"
+#include "covsim/core/sector.hpp"
+#include "covsim/io/output_dir.hpp"
 
 namespace covsim {
 namespace {

@@ -8,10 +8,10 @@
 #include <string>
 #include <vector>
 
-#include "core/coverage_map.hpp"
-#include "core/geometry.hpp"
-#include "core/image.hpp"
-#include "core/sensing.hpp"
+#include "covsim/core/coverage_map.hpp"
+#include "covsim/core/geometry.hpp"
+#include "covsim/core/image.hpp"
+#include "covsim/core/sensing.hpp"
 
 namespace covsim {
 

@@ -1,5 +1,5 @@
 // Mesh files to TriangleMesh through assimp: read, check, post-process, merge with colours.
-#include "io/mesh_loader.hpp"
+#include "covsim/io/mesh_loader.hpp"
 
 #include <assimp/config.h>
 #include <assimp/material.h>

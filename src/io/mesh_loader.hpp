@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "core/mesh.hpp"
+#include "covsim/core/mesh.hpp"
 
 namespace covsim {
 

@@ -1,11 +1,11 @@
-#include "io/npy.hpp"
+#include "covsim/io/npy.hpp"
 
 #include <cstring>
 #include <stdexcept>
 #include <utility>
 
-#include "io/output_dir.hpp"
-#include "io/run_log.hpp"
+#include "covsim/io/output_dir.hpp"
+#include "covsim/io/run_log.hpp"
 
 namespace covsim {
 namespace {

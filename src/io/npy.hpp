@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "core/coverage_map.hpp"
+#include "covsim/core/coverage_map.hpp"
 
 namespace covsim {
 

@@ -1,4 +1,4 @@
-#include "io/output_dir.hpp"
+#include "covsim/io/output_dir.hpp"
 
 #include <signal.h>
 #include <unistd.h>
@@ -13,9 +13,9 @@
 #include <stdexcept>
 #include <system_error>
 
-#include "io/folder_manifest.hpp"
-#include "io/process_identity.hpp"
-#include "io/target_lock.hpp"
+#include "covsim/io/folder_manifest.hpp"
+#include "covsim/io/process_identity.hpp"
+#include "covsim/io/target_lock.hpp"
 
 namespace fs = std::filesystem;
 

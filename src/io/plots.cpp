@@ -1,4 +1,4 @@
-#include "io/plots.hpp"
+#include "covsim/io/plots.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,8 +10,8 @@
 #include <stdexcept>
 #include <utility>
 
-#include "io/gnuplot.hpp"
-#include "io/output_dir.hpp"
+#include "covsim/io/gnuplot.hpp"
+#include "covsim/io/output_dir.hpp"
 
 namespace fs = std::filesystem;
 

@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "core/geometry.hpp"
-#include "io/gnuplot.hpp"
+#include "covsim/core/geometry.hpp"
+#include "covsim/io/gnuplot.hpp"
 
 namespace covsim {
 

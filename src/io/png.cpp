@@ -1,4 +1,4 @@
-#include "io/png.hpp"
+#include "covsim/io/png.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 #include <system_error>
 #include <vector>
 
-#include "io/output_dir.hpp"
+#include "covsim/io/output_dir.hpp"
 
 namespace fs = std::filesystem;
 

@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <string>
 
-#include "core/image.hpp"
+#include "covsim/core/image.hpp"
 
 namespace covsim {
 

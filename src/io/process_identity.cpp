@@ -1,4 +1,4 @@
-#include "io/process_identity.hpp"
+#include "covsim/io/process_identity.hpp"
 
 #include <signal.h>
 #include <unistd.h>

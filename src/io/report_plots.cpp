@@ -1,13 +1,13 @@
-#include "io/report_plots.hpp"
+#include "covsim/io/report_plots.hpp"
 
 #include <algorithm>
 #include <cstdio>
 #include <set>
 #include <sstream>
 
-#include "io/gnuplot.hpp"
-#include "io/output_dir.hpp"
-#include "io/run_log.hpp"
+#include "covsim/io/gnuplot.hpp"
+#include "covsim/io/output_dir.hpp"
+#include "covsim/io/run_log.hpp"
 
 namespace fs = std::filesystem;
 

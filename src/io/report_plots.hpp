@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "core/statistics.hpp"
-#include "io/gnuplot.hpp"
+#include "covsim/core/statistics.hpp"
+#include "covsim/io/gnuplot.hpp"
 
 namespace covsim {
 

@@ -1,4 +1,4 @@
-#include "io/run_log.hpp"
+#include "covsim/io/run_log.hpp"
 
 #include <cerrno>
 #include <charconv>

@@ -10,8 +10,8 @@
 #include <type_traits>
 #include <vector>
 
-#include "core/geometry.hpp"
-#include "core/supervisor.hpp"
+#include "covsim/core/geometry.hpp"
+#include "covsim/core/supervisor.hpp"
 
 namespace covsim {
 

@@ -1,4 +1,4 @@
-#include "io/run_results.hpp"
+#include "covsim/io/run_results.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -7,8 +7,8 @@
 #include <sstream>
 #include <system_error>
 
-#include "io/run_log.hpp"
-#include "io/summary_fields.hpp"
+#include "covsim/io/run_log.hpp"
+#include "covsim/io/summary_fields.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;

@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "core/statistics.hpp"
-#include "io/output_dir.hpp"
+#include "covsim/core/statistics.hpp"
+#include "covsim/io/output_dir.hpp"
 
 namespace covsim {
 

@@ -9,17 +9,17 @@
 #include <string>
 #include <vector>
 
-#include "core/avoidance.hpp"
-#include "core/camera.hpp"
-#include "core/coverage_law.hpp"
-#include "core/geometry.hpp"
-#include "core/mesh.hpp"
-#include "core/robot_profile.hpp"
-#include "core/safety.hpp"
-#include "core/sensing.hpp"
-#include "core/supervisor.hpp"
-#include "core/team.hpp"
-#include "io/gnuplot.hpp"
+#include "covsim/core/avoidance.hpp"
+#include "covsim/core/camera.hpp"
+#include "covsim/core/coverage_law.hpp"
+#include "covsim/core/geometry.hpp"
+#include "covsim/core/mesh.hpp"
+#include "covsim/core/robot_profile.hpp"
+#include "covsim/core/safety.hpp"
+#include "covsim/core/sensing.hpp"
+#include "covsim/core/supervisor.hpp"
+#include "covsim/core/team.hpp"
+#include "covsim/io/gnuplot.hpp"
 
 namespace covsim {
 

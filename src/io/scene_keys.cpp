@@ -1,13 +1,13 @@
 // The table of scene keys, joined from its sections (scene_keys_sections.hpp), and the
 // look-ups the reader and writer make in it.
-#include "io/scene_keys.hpp"
+#include "covsim/io/scene_keys.hpp"
 
 #include <algorithm>
 #include <iterator>
 #include <stdexcept>
 
-#include "io/scene_keys_sections.hpp"
-#include "io/scene_table.hpp"
+#include "covsim/io/scene_keys_sections.hpp"
+#include "covsim/io/scene_table.hpp"
 
 namespace covsim {
 namespace scene_table {

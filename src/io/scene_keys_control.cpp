@@ -1,5 +1,5 @@
 // The keys of what drives a covering robot: its sensing, the coverage law and avoidance.
-#include "io/scene_keys_sections.hpp"
+#include "covsim/io/scene_keys_sections.hpp"
 
 namespace covsim::scene_table {
 

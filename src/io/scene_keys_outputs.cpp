@@ -1,5 +1,5 @@
 // The keys of what a run writes: logs, heatmaps and plots, then the rendered frames and videos.
-#include "io/scene_keys_sections.hpp"
+#include "covsim/io/scene_keys_sections.hpp"
 
 namespace covsim::scene_table {
 

@@ -2,7 +2,7 @@
 // obstacles and the physics.
 #include <limits>
 
-#include "io/scene_keys_sections.hpp"
+#include "covsim/io/scene_keys_sections.hpp"
 
 namespace covsim::scene_table {
 namespace {

@@ -1,5 +1,5 @@
 // The run's own keys: the top-level ones, then the domain, its grid and time.
-#include "io/scene_keys_sections.hpp"
+#include "covsim/io/scene_keys_sections.hpp"
 
 namespace covsim::scene_table {
 

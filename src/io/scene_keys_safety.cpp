@@ -1,6 +1,6 @@
 // The keys of what acts on a robot's command after its law: the safety layer, the supervisor
 // and the speed limits.
-#include "io/scene_keys_sections.hpp"
+#include "covsim/io/scene_keys_sections.hpp"
 
 namespace covsim::scene_table {
 

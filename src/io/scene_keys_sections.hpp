@@ -5,7 +5,7 @@
 
 #include <vector>
 
-#include "io/scene_table.hpp"
+#include "covsim/io/scene_table.hpp"
 
 namespace covsim::scene_table {
 

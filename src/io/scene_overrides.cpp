@@ -1,11 +1,11 @@
 // Overrides: `key.path=value` text, parsed once, applied to the YAML tree of a scene.
-#include "io/scene_overrides.hpp"
+#include "covsim/io/scene_overrides.hpp"
 
 #include <algorithm>
 #include <charconv>
 #include <vector>
 
-#include "io/yaml_fields.hpp"
+#include "covsim/io/yaml_fields.hpp"
 
 namespace covsim {
 namespace {

@@ -13,13 +13,13 @@
 #include <random>
 #include <sstream>
 
-#include "core/placement.hpp"
-#include "io/assets.hpp"
-#include "io/mesh_loader.hpp"
-#include "io/scene.hpp"
-#include "io/scene_overrides.hpp"
-#include "io/scene_table.hpp"
-#include "io/yaml_fields.hpp"
+#include "covsim/core/placement.hpp"
+#include "covsim/io/assets.hpp"
+#include "covsim/io/mesh_loader.hpp"
+#include "covsim/io/scene.hpp"
+#include "covsim/io/scene_overrides.hpp"
+#include "covsim/io/scene_table.hpp"
+#include "covsim/io/yaml_fields.hpp"
 
 namespace covsim {
 namespace {

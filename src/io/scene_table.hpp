@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "io/scene.hpp"
+#include "covsim/io/scene.hpp"
 
 namespace covsim::scene_table {
 

@@ -2,11 +2,11 @@
 #include <cstdio>
 #include <sstream>
 
-#include "io/assets.hpp"
-#include "io/scene.hpp"
-#include "io/scene_keys.hpp"
-#include "io/scene_table.hpp"
-#include "io/yaml_fields.hpp"
+#include "covsim/io/assets.hpp"
+#include "covsim/io/scene.hpp"
+#include "covsim/io/scene_keys.hpp"
+#include "covsim/io/scene_table.hpp"
+#include "covsim/io/yaml_fields.hpp"
 
 namespace covsim {
 namespace {

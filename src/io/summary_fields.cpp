@@ -1,4 +1,4 @@
-#include "io/summary_fields.hpp"
+#include "covsim/io/summary_fields.hpp"
 
 #include <sstream>
 

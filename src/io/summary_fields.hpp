@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "core/statistics.hpp"
-#include "io/run_results.hpp"
+#include "covsim/core/statistics.hpp"
+#include "covsim/io/run_results.hpp"
 
 namespace covsim {
 

@@ -1,4 +1,4 @@
-#include "io/sweep_file.hpp"
+#include "covsim/io/sweep_file.hpp"
 
 #include <yaml-cpp/yaml.h>
 
@@ -10,7 +10,7 @@
 #include <set>
 #include <sstream>
 
-#include "io/yaml_fields.hpp"
+#include "covsim/io/yaml_fields.hpp"
 
 namespace fs = std::filesystem;
 

@@ -1,4 +1,4 @@
-#include "io/target_lock.hpp"
+#include "covsim/io/target_lock.hpp"
 
 #include <fcntl.h>
 #include <signal.h>
@@ -12,8 +12,8 @@
 #include <stdexcept>
 #include <system_error>
 
-#include "io/output_dir.hpp"
-#include "io/process_identity.hpp"
+#include "covsim/io/output_dir.hpp"
+#include "covsim/io/process_identity.hpp"
 
 namespace fs = std::filesystem;
 

@@ -1,4 +1,4 @@
-#include "io/video.hpp"
+#include "covsim/io/video.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -21,8 +21,8 @@ extern "C" {
 #include <libswscale/swscale.h>
 }
 
-#include "io/output_dir.hpp"
-#include "io/png.hpp"
+#include "covsim/io/output_dir.hpp"
+#include "covsim/io/png.hpp"
 
 namespace fs = std::filesystem;
 

@@ -1,4 +1,4 @@
-#include "io/yaml_fields.hpp"
+#include "covsim/io/yaml_fields.hpp"
 
 #include <yaml-cpp/depthguard.h>
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "io/scene.hpp"
+#include "covsim/io/scene.hpp"
 
 namespace covsim::yaml_fields {
 

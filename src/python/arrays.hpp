@@ -8,9 +8,9 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/coverage_map.hpp"
-#include "core/geometry.hpp"
-#include "core/strategy.hpp"
+#include "covsim/core/coverage_map.hpp"
+#include "covsim/core/geometry.hpp"
+#include "covsim/core/strategy.hpp"
 
 namespace covsim::python {
 

@@ -6,7 +6,7 @@
 #include <memory>
 #include <vector>
 
-#include "io/scene.hpp"
+#include "covsim/io/scene.hpp"
 
 namespace covsim::python {
 

@@ -4,11 +4,11 @@
 #include <filesystem>
 #include <string>
 
-#include "app/simulation.hpp"
 #include "bindings.hpp"
-#include "io/assets.hpp"
-#include "io/output_dir.hpp"
-#include "io/scene.hpp"
+#include "covsim/app/simulation.hpp"
+#include "covsim/io/assets.hpp"
+#include "covsim/io/output_dir.hpp"
+#include "covsim/io/scene.hpp"
 
 namespace covsim::python {
 

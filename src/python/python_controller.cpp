@@ -9,7 +9,7 @@
 #include <stdexcept>
 
 #include "arrays.hpp"
-#include "io/run_log.hpp"
+#include "covsim/io/run_log.hpp"
 
 namespace covsim::python {
 

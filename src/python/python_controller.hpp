@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "app/simulation.hpp"
+#include "covsim/app/simulation.hpp"
 
 namespace covsim::python {
 

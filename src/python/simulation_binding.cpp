@@ -9,17 +9,17 @@
 #include <streambuf>
 #include <string>
 
-#include "app/render_options.hpp"
-#include "app/resources.hpp"
-#include "app/run.hpp"
-#include "app/scene_check.hpp"
-#include "app/simulation.hpp"
 #include "arrays.hpp"
 #include "bindings.hpp"
-#include "io/heatmap.hpp"
-#include "io/run_log.hpp"
+#include "covsim/app/render_options.hpp"
+#include "covsim/app/resources.hpp"
+#include "covsim/app/run.hpp"
+#include "covsim/app/scene_check.hpp"
+#include "covsim/app/simulation.hpp"
+#include "covsim/io/heatmap.hpp"
+#include "covsim/io/run_log.hpp"
+#include "covsim/render/renderer.hpp"
 #include "python_controller.hpp"
-#include "render/renderer.hpp"
 
 namespace covsim::python {
 

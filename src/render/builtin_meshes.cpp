@@ -1,9 +1,9 @@
-#include "render/builtin_meshes.hpp"
+#include "covsim/render/builtin_meshes.hpp"
 
 #include <cmath>
 #include <cstdint>
 
-#include "core/geometry.hpp"
+#include "covsim/core/geometry.hpp"
 
 namespace covsim::render {
 namespace {

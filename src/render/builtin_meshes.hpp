@@ -7,7 +7,7 @@
 #include <array>
 #include <vector>
 
-#include "core/mesh.hpp"
+#include "covsim/core/mesh.hpp"
 
 namespace covsim::render {
 

@@ -1,4 +1,4 @@
-#include "render/camera_math.hpp"
+#include "covsim/render/camera_math.hpp"
 
 #include <Eigen/Geometry>
 #include <algorithm>

@@ -5,8 +5,8 @@
 
 #include <Eigen/Core>
 
-#include "core/camera.hpp"
-#include "core/geometry.hpp"
+#include "covsim/core/camera.hpp"
+#include "covsim/core/geometry.hpp"
 
 namespace covsim::render {
 

@@ -1,4 +1,4 @@
-#include "render/egl_context.hpp"
+#include "covsim/render/egl_context.hpp"
 
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
@@ -13,7 +13,7 @@
 #include <sstream>
 #include <vector>
 
-#include "render/render_error.hpp"
+#include "covsim/render/render_error.hpp"
 
 namespace covsim::render {
 

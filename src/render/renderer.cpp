@@ -1,4 +1,4 @@
-#include "render/renderer.hpp"
+#include "covsim/render/renderer.hpp"
 
 #define GL_GLEXT_PROTOTYPES
 #include <GL/glcorearb.h>
@@ -13,12 +13,12 @@
 #include <sstream>
 #include <utility>
 
-#include "core/sector.hpp"
-#include "render/builtin_meshes.hpp"
-#include "render/camera_math.hpp"
-#include "render/egl_context.hpp"
-#include "render/gl_objects.hpp"
-#include "render/shaders.hpp"
+#include "covsim/core/sector.hpp"
+#include "covsim/render/builtin_meshes.hpp"
+#include "covsim/render/camera_math.hpp"
+#include "covsim/render/egl_context.hpp"
+#include "covsim/render/gl_objects.hpp"
+#include "covsim/render/shaders.hpp"
 
 namespace covsim {
 

@@ -9,12 +9,12 @@
 #include <string>
 #include <vector>
 
-#include "core/camera.hpp"
-#include "core/geometry.hpp"
-#include "core/image.hpp"
-#include "core/mesh.hpp"
-#include "core/sensing.hpp"
-#include "render/render_error.hpp"
+#include "covsim/core/camera.hpp"
+#include "covsim/core/geometry.hpp"
+#include "covsim/core/image.hpp"
+#include "covsim/core/mesh.hpp"
+#include "covsim/core/sensing.hpp"
+#include "covsim/render/render_error.hpp"
 
 namespace covsim {
 

@@ -1,4 +1,4 @@
-#include "render/shaders.hpp"
+#include "covsim/render/shaders.hpp"
 
 namespace covsim::render {
 

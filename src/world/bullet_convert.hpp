@@ -22,7 +22,7 @@
 #include <Eigen/Core>
 #include <cmath>
 
-#include "core/geometry.hpp"
+#include "covsim/core/geometry.hpp"
 
 static_assert(
     sizeof(btScalar) == sizeof(float),

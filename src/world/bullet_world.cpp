@@ -30,7 +30,7 @@
 //   bodies a ray may meet; each is then intersected exactly (see cast_rays).
 // - Bullet is single precision here (see bullet_convert.hpp): poses carry float rounding,
 //   ~1e-6 m per substep at 10-50 m from the origin; everything outside Bullet is double.
-#include "world/bullet_world.hpp"
+#include "covsim/world/bullet_world.hpp"
 
 #include <LinearMath/btConvexHullComputer.h>
 #include <btBulletCollisionCommon.h>
@@ -47,8 +47,8 @@
 #include <tuple>
 #include <utility>
 
-#include "core/robot_profile.hpp"  // kGravity, for the wheels' traction only
-#include "world/bullet_convert.hpp"
+#include "covsim/core/robot_profile.hpp"  // kGravity, for the wheels' traction only
+#include "covsim/world/bullet_convert.hpp"
 
 namespace covsim {
 

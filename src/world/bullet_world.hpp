@@ -7,8 +7,8 @@
 #include <optional>
 #include <vector>
 
-#include "core/mesh.hpp"
-#include "world/world.hpp"
+#include "covsim/core/mesh.hpp"
+#include "covsim/world/world.hpp"
 
 namespace covsim {
 

@@ -1,4 +1,4 @@
-#include "world/kinematic_world.hpp"
+#include "covsim/world/kinematic_world.hpp"
 
 #include <cmath>
 

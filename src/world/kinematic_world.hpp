@@ -7,9 +7,9 @@
 #include <optional>
 #include <vector>
 
-#include "core/disc_grid.hpp"
-#include "core/unicycle.hpp"
-#include "world/world.hpp"
+#include "covsim/core/disc_grid.hpp"
+#include "covsim/core/unicycle.hpp"
+#include "covsim/world/world.hpp"
 
 namespace covsim {
 

@@ -5,8 +5,8 @@
 #include <optional>
 #include <vector>
 
-#include "core/coverage_law.hpp"
-#include "core/geometry.hpp"
+#include "covsim/core/coverage_law.hpp"
+#include "covsim/core/geometry.hpp"
 
 namespace covsim {
 

@@ -1,6 +1,6 @@
 // Chatter: many label switches with little motion is a chattering stretch; as many switches
 // while driving on, or switches spread out in time, are not.
-#include "app/chatter.hpp"
+#include "covsim/app/chatter.hpp"
 
 #include <gtest/gtest.h>
 

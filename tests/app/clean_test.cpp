@@ -2,7 +2,7 @@
 // interrupted and failed run folders, below every folder it is given; keeps staging folders
 // of live runs and of other hosts, complete runs, and everything that is not covsim's;
 // --dry-run lists the same and removes nothing.
-#include "app/clean.hpp"
+#include "covsim/app/clean.hpp"
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -17,9 +17,9 @@
 #include <string>
 #include <vector>
 
-#include "app/cli.hpp"
-#include "io/output_dir.hpp"
-#include "io/target_lock.hpp"
+#include "covsim/app/cli.hpp"
+#include "covsim/io/output_dir.hpp"
+#include "covsim/io/target_lock.hpp"
 #include "support/child_process.hpp"
 #include "support/files.hpp"
 

@@ -1,4 +1,4 @@
-#include "app/cli.hpp"
+#include "covsim/app/cli.hpp"
 
 #include <gtest/gtest.h>
 

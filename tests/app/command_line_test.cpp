@@ -1,14 +1,14 @@
 // What every command shares: the suggestion for a mistyped name, and the one mapping from what
 // a command throws to its exit status and message.
-#include "app/command_line.hpp"
+#include "covsim/app/command_line.hpp"
 
 #include <gtest/gtest.h>
 
 #include <sstream>
 #include <stdexcept>
 
-#include "io/output_dir.hpp"
-#include "io/scene.hpp"
+#include "covsim/io/output_dir.hpp"
+#include "covsim/io/scene.hpp"
 
 namespace covsim {
 namespace {

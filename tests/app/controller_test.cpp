@@ -7,8 +7,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "app/simulation.hpp"
-#include "io/scene.hpp"
+#include "covsim/app/simulation.hpp"
+#include "covsim/io/scene.hpp"
 
 namespace covsim {
 namespace {

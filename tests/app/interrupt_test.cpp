@@ -20,9 +20,9 @@
 #include <string>
 #include <vector>
 
-#include "io/run_results.hpp"
-#include "io/summary_fields.hpp"
-#include "io/video.hpp"
+#include "covsim/io/run_results.hpp"
+#include "covsim/io/summary_fields.hpp"
+#include "covsim/io/video.hpp"
 #include "support/child_process.hpp"
 #include "support/files.hpp"
 

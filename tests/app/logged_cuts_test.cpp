@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "app/cli.hpp"
+#include "covsim/app/cli.hpp"
 #include "support/files.hpp"
 
 namespace covsim {

@@ -1,5 +1,5 @@
 // The colours a run's pictures share: the obstacles' in the overview, for the heatmaps.
-#include "app/render_options.hpp"
+#include "covsim/app/render_options.hpp"
 
 #include <gtest/gtest.h>
 

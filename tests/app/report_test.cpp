@@ -18,10 +18,10 @@
 #include <string>
 #include <vector>
 
-#include "app/cli.hpp"
-#include "io/output_dir.hpp"
-#include "io/plots.hpp"
-#include "io/run_log.hpp"
+#include "covsim/app/cli.hpp"
+#include "covsim/io/output_dir.hpp"
+#include "covsim/io/plots.hpp"
+#include "covsim/io/run_log.hpp"
 #include "support/files.hpp"
 
 namespace covsim {

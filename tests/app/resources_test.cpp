@@ -1,11 +1,11 @@
-#include "app/resources.hpp"
+#include "covsim/app/resources.hpp"
 
 #include <gtest/gtest.h>
 
 #include <string>
 #include <utility>
 
-#include "app/command_line.hpp"
+#include "covsim/app/command_line.hpp"
 
 namespace covsim {
 namespace {

@@ -1,4 +1,4 @@
-#include "app/scene_check.hpp"
+#include "covsim/app/scene_check.hpp"
 
 #include <gtest/gtest.h>
 

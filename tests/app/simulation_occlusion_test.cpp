@@ -4,8 +4,8 @@
 #include <string>
 #include <vector>
 
-#include "app/simulation.hpp"
-#include "io/scene.hpp"
+#include "covsim/app/simulation.hpp"
+#include "covsim/io/scene.hpp"
 
 namespace covsim {
 namespace {

@@ -1,11 +1,11 @@
-#include "app/simulation.hpp"
+#include "covsim/app/simulation.hpp"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 
-#include "app/run.hpp"
-#include "io/scene.hpp"
+#include "covsim/app/run.hpp"
+#include "covsim/io/scene.hpp"
 #include "support/files.hpp"
 
 namespace covsim {

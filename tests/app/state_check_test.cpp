@@ -1,4 +1,4 @@
-#include "app/state_check.hpp"
+#include "covsim/app/state_check.hpp"
 
 #include <gtest/gtest.h>
 

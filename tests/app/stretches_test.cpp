@@ -1,4 +1,4 @@
-#include "app/stretches.hpp"
+#include "covsim/app/stretches.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // --emit parallel and --emit slurm: the GNU parallel list and the Slurm script hold one
 // working command per run, quoted for the shell and for sbatch; a job submitted again skips the
 // complete runs and keeps their logs; slurm.setup runs before the run.
-#include "app/sweep_emit.hpp"
+#include "covsim/app/sweep_emit.hpp"
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "app/sweep_fixture.hpp"
-#include "app/sweep_plan.hpp"
+#include "covsim/app/sweep_plan.hpp"
 
 namespace covsim {
 namespace {

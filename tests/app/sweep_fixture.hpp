@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "io/output_dir.hpp"
+#include "covsim/io/output_dir.hpp"
 #include "support/child_process.hpp"
 #include "support/files.hpp"
 

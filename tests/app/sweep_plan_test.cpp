@@ -1,7 +1,7 @@
 // The plan of a sweep: its runs are named by their values in axis order, and a value (or a
 // `set` entry) that the base scene rejects is refused, with the sweep file's line, before
 // anything is written.
-#include "app/sweep_plan.hpp"
+#include "covsim/app/sweep_plan.hpp"
 
 #include <gtest/gtest.h>
 

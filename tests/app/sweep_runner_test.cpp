@@ -1,7 +1,7 @@
 // Local runs (--jobs): every run runs, a re-run skips the complete ones, a failed run is
 // reported while the others complete, and on SIGINT (or the sweep's own death) the runs stop
 // and save marked interrupted, and complete on the next invocation.
-#include "app/sweep_runner.hpp"
+#include "covsim/app/sweep_runner.hpp"
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "app/sweep_fixture.hpp"
-#include "app/sweep_plan.hpp"
+#include "covsim/app/sweep_plan.hpp"
 
 namespace covsim {
 namespace {

@@ -1,7 +1,7 @@
 // `covsim sweep` as a command: --dry-run lists the runs and writes nothing, --emit refuses to
 // replace what is not a plain file (or a file, without --overwrite) and options that do not go
 // together, and a folder that is not this sweep's is refused.
-#include "app/sweep.hpp"
+#include "covsim/app/sweep.hpp"
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>

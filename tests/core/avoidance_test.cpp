@@ -1,6 +1,6 @@
 // Pairwise avoidance functions (spec section 3): v, V, Omega, w, dw/dphi, sigma, A, the
 // bearing and the gain bound (27a).
-#include "core/avoidance.hpp"
+#include "covsim/core/avoidance.hpp"
 
 #include <gtest/gtest.h>
 

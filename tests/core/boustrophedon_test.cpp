@@ -1,6 +1,6 @@
 // The boustrophedon decomposition: its cells tile the free space exactly, split only at the
 // slice's critical points, and their lanes stay in the cell and out of the discs.
-#include "core/boustrophedon.hpp"
+#include "covsim/core/boustrophedon.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "core/coverage_law.hpp"
+#include "covsim/core/coverage_law.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,8 +8,8 @@
 #include <random>
 #include <vector>
 
-#include "core/team.hpp"
-#include "world/kinematic_world.hpp"
+#include "covsim/core/team.hpp"
+#include "covsim/world/kinematic_world.hpp"
 
 namespace covsim {
 namespace {

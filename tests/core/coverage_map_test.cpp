@@ -1,11 +1,11 @@
-#include "core/coverage_map.hpp"
+#include "covsim/core/coverage_map.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
-#include "core/coverage_law.hpp"
+#include "covsim/core/coverage_law.hpp"
 
 namespace covsim {
 namespace {

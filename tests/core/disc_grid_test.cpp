@@ -2,7 +2,7 @@
 // within reach, along() a superset of the discs meeting the widened segment, nearest_surface()
 // the brute-force minimum bit for bit; on both sides of the origin, with mixed radii, points
 // outside the grid's box, reach 0, and a far outlier that must not blow the grid up.
-#include "core/disc_grid.hpp"
+#include "covsim/core/disc_grid.hpp"
 
 #include <gtest/gtest.h>
 

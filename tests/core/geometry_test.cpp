@@ -1,5 +1,5 @@
 // wrap_angle: the one angle convention every layer relies on, (-pi, pi].
-#include "core/geometry.hpp"
+#include "covsim/core/geometry.hpp"
 
 #include <gtest/gtest.h>
 

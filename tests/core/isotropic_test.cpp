@@ -8,10 +8,10 @@
 #include <random>
 #include <vector>
 
-#include "core/coverage_law.hpp"
-#include "core/isotropic_controller.hpp"
-#include "core/team.hpp"
-#include "core/unicycle.hpp"
+#include "covsim/core/coverage_law.hpp"
+#include "covsim/core/isotropic_controller.hpp"
+#include "covsim/core/team.hpp"
+#include "covsim/core/unicycle.hpp"
 
 namespace covsim {
 namespace {

@@ -1,6 +1,6 @@
 // The lawnmower baseline: the sweep's spacing and speed against the sensing function, the plan
 // over the boustrophedon cells and its headlands, the shares, and the controller tracking them.
-#include "core/lawnmower.hpp"
+#include "covsim/core/lawnmower.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,8 +11,8 @@
 #include <utility>
 #include <vector>
 
-#include "core/team.hpp"
-#include "core/unicycle.hpp"
+#include "covsim/core/team.hpp"
+#include "covsim/core/unicycle.hpp"
 
 namespace covsim {
 namespace {

@@ -1,6 +1,6 @@
 // NeighbourGrid: every point within `cell`, none beyond, in increasing index order, on both
 // sides of the origin (negative cell indices).
-#include "core/neighbour_grid.hpp"
+#include "covsim/core/neighbour_grid.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // Camera perception on synthetic depth and id images: vertical cylinders ray-cast exactly at
 // each pixel centre through the pinhole model, so that the estimates' errors are the
 // method's own (pixel sampling), not a renderer's.
-#include "core/perception.hpp"
+#include "covsim/core/perception.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // Random placement: every pose keeps the margin inside D, the asked distance from the others
 // and from the obstacles' surfaces; the same seed gives the same poses; a request that D
 // cannot hold says why.
-#include "core/placement.hpp"
+#include "covsim/core/placement.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // The cells some footprint can reach from positions that keep a stand-off from obstacles.
-#include "core/reachable.hpp"
+#include "covsim/core/reachable.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // The shipped profiles hold their makers' published numbers; the drive's limits: wheel speeds
 // and velocity limits saturate together (the path's curvature is kept), the change per step is
 // cut to the acceleration limits, the ideal profile passes everything.
-#include "core/robot_profile.hpp"
+#include "covsim/core/robot_profile.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 #include <cmath>
 #include <random>
 
-#include "core/unicycle.hpp"
+#include "covsim/core/unicycle.hpp"
 
 namespace covsim {
 namespace {

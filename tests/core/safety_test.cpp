@@ -1,6 +1,6 @@
 // The barrier-certificate speed filter (mode: safe), and why the project has it: the paper's
 // switching strategy guards only neighbours inside the forward cone.
-#include "core/safety.hpp"
+#include "covsim/core/safety.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,9 +11,9 @@
 #include <random>
 #include <vector>
 
-#include "core/strategy.hpp"
-#include "core/unicycle.hpp"
-#include "world/kinematic_world.hpp"
+#include "covsim/core/strategy.hpp"
+#include "covsim/core/unicycle.hpp"
+#include "covsim/world/kinematic_world.hpp"
 
 namespace covsim {
 namespace {

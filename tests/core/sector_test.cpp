@@ -1,6 +1,6 @@
 // The sector's outline (drawn by the heatmaps and the overview) and the rear fan's bearings
 // (cast by the rear proximity sensor) against the sector that S and the coverage pass use.
-#include "core/sector.hpp"
+#include "covsim/core/sector.hpp"
 
 #include <gtest/gtest.h>
 

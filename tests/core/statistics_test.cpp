@@ -2,7 +2,7 @@
 // Student t's CDF and quantiles (not the normal 1.96 for small samples), type-7 quantiles,
 // the sample summary with its intervals (the mean's cut to what the values can be, the
 // median's from order statistics), and the band of series that end at different times.
-#include "core/statistics.hpp"
+#include "covsim/core/statistics.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // The switching strategy (26)-(27) and the rear-footprint rule, as single decisions and
 // in closed loop with the exact unicycle integrator and the kinematic world.
-#include "core/strategy.hpp"
+#include "covsim/core/strategy.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include <limits>
 #include <vector>
 
-#include "world/kinematic_world.hpp"
+#include "covsim/world/kinematic_world.hpp"
 
 namespace covsim {
 namespace {

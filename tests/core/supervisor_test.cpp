@@ -1,6 +1,6 @@
 // The supervisor (spec section 5): stall detection, waypoint choice, the go-to-goal leg,
 // the in-place turn, giving up, and the deterministic random fallback.
-#include "core/supervisor.hpp"
+#include "covsim/core/supervisor.hpp"
 
 #include <gtest/gtest.h>
 
@@ -12,8 +12,8 @@
 #include <utility>
 #include <vector>
 
-#include "core/unicycle.hpp"
-#include "world/kinematic_world.hpp"
+#include "covsim/core/unicycle.hpp"
+#include "covsim/world/kinematic_world.hpp"
 
 namespace covsim {
 namespace {

@@ -5,7 +5,7 @@
 // order; all() every candidate by index. Random maps on grids that are not multiples of the
 // 32-cell block, with specks below min_cells and obstacles, searched again and again as Q grows
 // (the blocks remembered as done).
-#include "core/uncovered_search.hpp"
+#include "covsim/core/uncovered_search.hpp"
 
 #include <gtest/gtest.h>
 
@@ -20,7 +20,7 @@
 #include <utility>
 #include <vector>
 
-#include "core/coverage_map.hpp"
+#include "covsim/core/coverage_map.hpp"
 
 namespace covsim {
 namespace {

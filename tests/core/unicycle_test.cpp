@@ -1,5 +1,5 @@
 // The exact unicycle step against fine forward Euler, known arcs and lines, and omega -> 0.
-#include "core/unicycle.hpp"
+#include "covsim/core/unicycle.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "core/visibility.hpp"
+#include "covsim/core/visibility.hpp"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <random>
 #include <vector>
 
-#include "core/team.hpp"
+#include "covsim/core/team.hpp"
 
 namespace covsim {
 namespace {

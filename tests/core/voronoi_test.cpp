@@ -5,7 +5,7 @@
 #include <cmath>
 #include <memory>
 
-#include "core/voronoi_controller.hpp"
+#include "covsim/core/voronoi_controller.hpp"
 
 namespace covsim {
 namespace {

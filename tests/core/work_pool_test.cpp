@@ -1,4 +1,4 @@
-#include "core/work_pool.hpp"
+#include "covsim/core/work_pool.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,8 +10,8 @@
 #include <thread>
 #include <vector>
 
-#include "core/team.hpp"
-#include "core/unicycle.hpp"
+#include "covsim/core/team.hpp"
+#include "covsim/core/unicycle.hpp"
 
 namespace covsim {
 namespace {

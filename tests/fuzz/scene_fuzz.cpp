@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "io/scene.hpp"
+#include "covsim/io/scene.hpp"
 
 namespace {
 

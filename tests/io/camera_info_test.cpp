@@ -1,7 +1,7 @@
 // The camera's ROS CameraInfo YAML: read back with yaml-cpp it holds camera_intrinsics, and a
 // world point taken through its mount, body_from_optical and K lands on the pixel where the
 // renderer's view and projection matrices put it.
-#include "io/camera_info.hpp"
+#include "covsim/io/camera_info.hpp"
 
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "render/camera_math.hpp"
+#include "covsim/render/camera_math.hpp"
 #include "support/files.hpp"
 
 namespace covsim {

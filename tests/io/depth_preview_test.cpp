@@ -1,6 +1,6 @@
 // The depth preview: its size, black where nothing was seen, the colour bar running from the
 // near colour to the far one with lightness falling, and the image's colours those of the bar.
-#include "io/depth_preview.hpp"
+#include "covsim/io/depth_preview.hpp"
 
 #include <gtest/gtest.h>
 

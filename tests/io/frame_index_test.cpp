@@ -1,5 +1,5 @@
 // frames/index.csv: its rows and file names, and that it only ever appears complete.
-#include "io/frame_index.hpp"
+#include "covsim/io/frame_index.hpp"
 
 #include <gtest/gtest.h>
 

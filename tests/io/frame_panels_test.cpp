@@ -1,4 +1,4 @@
-#include "io/frame_panels.hpp"
+#include "covsim/io/frame_panels.hpp"
 
 #include <gtest/gtest.h>
 

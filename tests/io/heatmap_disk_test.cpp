@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "io/heatmap.hpp"
+#include "covsim/io/heatmap.hpp"
 #include "support/files.hpp"
 
 namespace fs = std::filesystem;

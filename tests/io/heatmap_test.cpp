@@ -1,4 +1,4 @@
-#include "io/heatmap.hpp"
+#include "covsim/io/heatmap.hpp"
 
 #include <gtest/gtest.h>
 

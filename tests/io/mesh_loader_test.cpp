@@ -1,5 +1,5 @@
 // load_mesh: the shipped robot and obstacle meshes, and clear errors for bad files.
-#include "io/mesh_loader.hpp"
+#include "covsim/io/mesh_loader.hpp"
 
 #include <gtest/gtest.h>
 

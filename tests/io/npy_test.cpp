@@ -1,6 +1,6 @@
 // The .npy writer: the header byte by byte, the values read back by a reader written here
 // from the format's specification, and numpy.load itself where python3 has NumPy.
-#include "io/npy.hpp"
+#include "covsim/io/npy.hpp"
 
 #include <gtest/gtest.h>
 

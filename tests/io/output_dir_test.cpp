@@ -1,4 +1,4 @@
-#include "io/output_dir.hpp"
+#include "covsim/io/output_dir.hpp"
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>
@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "io/target_lock.hpp"
+#include "covsim/io/target_lock.hpp"
 #include "support/child_process.hpp"
 #include "support/files.hpp"
 

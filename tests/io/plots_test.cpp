@@ -2,7 +2,7 @@
 // activations, paths), its warnings and errors, with a stand-in gnuplot on PATH that writes
 // every `set output` file in each format; the real gnuplot's PNGs, SVGs and PDFs where it is
 // installed; and no gnuplot.
-#include "io/plots.hpp"
+#include "covsim/io/plots.hpp"
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>
@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "io/heatmap.hpp"
-#include "io/run_log.hpp"
+#include "covsim/io/heatmap.hpp"
+#include "covsim/io/run_log.hpp"
 #include "support/files.hpp"
 
 namespace covsim {

@@ -1,4 +1,4 @@
-#include "io/run_log.hpp"
+#include "covsim/io/run_log.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -13,7 +13,7 @@
 #include <string>
 #include <system_error>
 
-#include "io/plots.hpp"
+#include "covsim/io/plots.hpp"
 #include "support/files.hpp"
 
 namespace fs = std::filesystem;

@@ -1,6 +1,6 @@
 // Scene loading: values, defaults, placement, overrides, round trip, and one test per kind of
 // bad input, each checking that the message names the origin, the field and the reason.
-#include "io/scene.hpp"
+#include "covsim/io/scene.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "io/assets.hpp"
-#include "io/scene_keys.hpp"
+#include "covsim/io/assets.hpp"
+#include "covsim/io/scene_keys.hpp"
 #include "support/files.hpp"
 
 namespace covsim {

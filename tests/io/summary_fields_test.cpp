@@ -1,6 +1,6 @@
 // The table of summary.json's report fields: each declared once (no name, path or RunResult
 // member twice), read from its path by read_run_result, and the reference page made from it.
-#include "io/summary_fields.hpp"
+#include "covsim/io/summary_fields.hpp"
 
 #include <gtest/gtest.h>
 
@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "io/output_dir.hpp"
-#include "io/run_results.hpp"
+#include "covsim/io/output_dir.hpp"
+#include "covsim/io/run_results.hpp"
 #include "support/files.hpp"
 
 namespace covsim {

@@ -1,7 +1,7 @@
 // Sweep files: what a good file reads as (axes in order, ranges up and down, zip, set, Slurm
 // resources), the order of the runs plan_sweep expands them to, and one test per kind of bad
 // input, each checking that the message is `file:line: field: reason`.
-#include "io/sweep_file.hpp"
+#include "covsim/io/sweep_file.hpp"
 
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "app/sweep_plan.hpp"
+#include "covsim/app/sweep_plan.hpp"
 #include "support/files.hpp"
 
 namespace covsim {

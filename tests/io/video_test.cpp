@@ -1,4 +1,4 @@
-#include "io/video.hpp"
+#include "covsim/io/video.hpp"
 
 #include <gtest/gtest.h>
 #include <sys/resource.h>
@@ -17,8 +17,8 @@
 #include <string>
 #include <utility>
 
-#include "io/heatmap.hpp"
-#include "io/png.hpp"
+#include "covsim/io/heatmap.hpp"
+#include "covsim/io/png.hpp"
 #include "support/files.hpp"
 
 namespace fs = std::filesystem;

@@ -1,6 +1,6 @@
 // The renderer's camera matrices without GL: where the robot camera looks and how far it sees,
 // its pinhole intrinsics, the overview's window onto D, and depth read back into metres.
-#include "render/camera_math.hpp"
+#include "covsim/render/camera_math.hpp"
 
 #include <gtest/gtest.h>
 

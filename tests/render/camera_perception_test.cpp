@@ -1,7 +1,7 @@
 // Camera perception in the loop: detections from the renderer's depth and id images against
 // the poses they were rendered from, the strategy fed by them in a run, and the refusal of
 // perception without rendering.
-#include "app/camera_perception.hpp"
+#include "covsim/app/camera_perception.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,11 +11,11 @@
 #include <random>
 #include <sstream>
 
-#include "app/cli.hpp"
-#include "app/render_options.hpp"
-#include "app/run.hpp"
-#include "app/simulation.hpp"
-#include "core/statistics.hpp"
+#include "covsim/app/cli.hpp"
+#include "covsim/app/render_options.hpp"
+#include "covsim/app/run.hpp"
+#include "covsim/app/simulation.hpp"
+#include "covsim/core/statistics.hpp"
 #include "support/files.hpp"
 
 namespace covsim {

@@ -1,6 +1,6 @@
 // A run's camera outputs end to end: the paper scene for a few seconds writes the expected
 // frames and videos, which reopen; a run whose EGL cannot start fails cleanly.
-#include "app/frames.hpp"
+#include "covsim/app/frames.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,13 +9,13 @@
 #include <filesystem>
 #include <fstream>
 
-#include "app/run.hpp"
-#include "app/scene_check.hpp"
-#include "io/depth_preview.hpp"
-#include "io/frame_panels.hpp"
-#include "io/heatmap.hpp"
-#include "io/scene.hpp"
-#include "io/video.hpp"
+#include "covsim/app/run.hpp"
+#include "covsim/app/scene_check.hpp"
+#include "covsim/io/depth_preview.hpp"
+#include "covsim/io/frame_panels.hpp"
+#include "covsim/io/heatmap.hpp"
+#include "covsim/io/scene.hpp"
+#include "covsim/io/video.hpp"
 #include "support/files.hpp"
 
 namespace covsim {

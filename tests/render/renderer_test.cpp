@@ -4,7 +4,7 @@
 // needs the goldens' tolerance.
 //
 // COVSIM_UPDATE_GOLDEN=1 rewrites tests/render/golden/*.png from this machine's output.
-#include "render/renderer.hpp"
+#include "covsim/render/renderer.hpp"
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -20,10 +20,10 @@
 #include <optional>
 #include <string>
 
-#include "io/heatmap.hpp"
-#include "io/mesh_loader.hpp"
-#include "io/png.hpp"
-#include "render/camera_math.hpp"
+#include "covsim/io/heatmap.hpp"
+#include "covsim/io/mesh_loader.hpp"
+#include "covsim/io/png.hpp"
+#include "covsim/render/camera_math.hpp"
 #include "support/files.hpp"
 
 namespace fs = std::filesystem;

@@ -7,12 +7,12 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "core/camera.hpp"
-#include "core/coverage_map.hpp"
-#include "core/visibility.hpp"
-#include "io/mesh_loader.hpp"
-#include "render/camera_math.hpp"
-#include "render/renderer.hpp"
+#include "covsim/core/camera.hpp"
+#include "covsim/core/coverage_map.hpp"
+#include "covsim/core/visibility.hpp"
+#include "covsim/io/mesh_loader.hpp"
+#include "covsim/render/camera_math.hpp"
+#include "covsim/render/renderer.hpp"
 
 namespace fs = std::filesystem;
 

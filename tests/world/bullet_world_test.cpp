@@ -1,6 +1,6 @@
 // The Bullet world: unicycle motion against the exact solution, stopping at obstacles and
 // walls, rear ray casts against analytic ray-circle distances, contacts, determinism.
-#include "world/bullet_world.hpp"
+#include "covsim/world/bullet_world.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,8 +10,8 @@
 #include <optional>
 #include <vector>
 
-#include "core/robot_profile.hpp"
-#include "world/kinematic_world.hpp"
+#include "covsim/core/robot_profile.hpp"
+#include "covsim/world/kinematic_world.hpp"
 
 namespace covsim {
 namespace {

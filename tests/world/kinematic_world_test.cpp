@@ -1,5 +1,5 @@
 // The kinematic world: exact unicycle steps, velocities, ray casts against discs, contacts.
-#include "world/kinematic_world.hpp"
+#include "covsim/world/kinematic_world.hpp"
 
 #include <gtest/gtest.h>
 

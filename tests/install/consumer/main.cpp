@@ -1,13 +1,12 @@
 // Built against an installed covsim: loads a scene (its default meshes come from the installed
 // assets), steps it a little, then runs it briefly with its outputs.
 //   covsim_consumer SCENE OUT_DIR
+#include <covsim/app/run.hpp>
+#include <covsim/app/simulation.hpp>
+#include <covsim/io/assets.hpp>
+#include <covsim/io/scene.hpp>
 #include <cstdio>
 #include <exception>
-
-#include "app/run.hpp"
-#include "app/simulation.hpp"
-#include "io/assets.hpp"
-#include "io/scene.hpp"
 
 int main(int argc, char** argv) {
   if (argc != 3) {
