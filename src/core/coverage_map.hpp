@@ -35,6 +35,11 @@ struct Grid {
     return static_cast<std::size_t>(iy) * static_cast<std::size_t>(nx) +
            static_cast<std::size_t>(ix);
   }
+  /// The centre of cell k = index(ix, iy).
+  Eigen::Vector2d centre(std::size_t k) const {
+    const std::size_t n = static_cast<std::size_t>(nx);
+    return {centre_x(static_cast<int>(k % n)), centre_y(static_cast<int>(k / n))};
+  }
 };
 
 /// Grid of cell size h over D; D's sides must be multiples of h to within 1e-6 h.

@@ -85,13 +85,10 @@ Command IsotropicController::coverage_command_of(const RobotView& v) {
   if (!e.target && (vanished || wedged) && global_ != nullptr) {
     e.anchor_time = v.t;
     const Grid& g = global_->grid();
-    auto centre = [&](std::size_t c) {
-      return Eigen::Vector2d(g.centre_x(static_cast<int>(c % static_cast<std::size_t>(g.nx))),
-                             g.centre_y(static_cast<int>(c / static_cast<std::size_t>(g.nx))));
-    };
-    const bool worth = !e.searched_out ||
-                       std::any_of(e.near_only.begin(), e.near_only.end(),
-                                   [&](std::size_t c) { return (centre(c) - at).norm() >= rho0_; });
+    const bool worth =
+        !e.searched_out || std::any_of(e.near_only.begin(), e.near_only.end(), [&](std::size_t c) {
+          return (g.centre(c) - at).norm() >= rho0_;
+        });
     const std::vector<Eigen::Vector2d>& skip = given_up_[v.id];
     std::optional<std::size_t> k;
     if (worth) {
@@ -99,7 +96,7 @@ Command IsotropicController::coverage_command_of(const RobotView& v) {
       search_.begin(*global_);
       k = search_.nearest(at, [&](std::size_t c) {
         if (!aims_[c]) return false;
-        const Eigen::Vector2d p = centre(c);
+        const Eigen::Vector2d p = g.centre(c);
         for (const Eigen::Vector2d& s : skip)
           if ((p - s).norm() < p_.supervisor.give_up_progress) return false;
         if ((p - at).norm() < rho0_) {
@@ -111,7 +108,7 @@ Command IsotropicController::coverage_command_of(const RobotView& v) {
       e.searched_out = !k;
     }
     if (k) {
-      e.target = centre(*k);
+      e.target = g.centre(*k);
       e.best_distance = (*e.target - at).norm();
       e.best_time = v.t;
     }

@@ -86,10 +86,6 @@ void VoronoiController::begin_step(const TeamView& team) {
   const std::vector<Pose>& poses = *team.poses;
   const std::vector<std::optional<Eigen::Vector2d>> centroids = weighted_centroids(global, poses);
   search_.begin(global);
-  auto centre = [&](std::size_t k) {
-    return Eigen::Vector2d(g.centre_x(static_cast<int>(k % static_cast<std::size_t>(g.nx))),
-                           g.centre_y(static_cast<int>(k / static_cast<std::size_t>(g.nx))));
-  };
   auto nearest_robot = [&](const Eigen::Vector2d& p) {
     std::size_t best = 0;
     for (std::size_t j = 1; j < poses.size(); ++j)
@@ -105,13 +101,13 @@ void VoronoiController::begin_step(const TeamView& team) {
     std::optional<std::size_t> k;
     if (centroids[i])
       k = search_.nearest(*centroids[i],
-                          [&](std::size_t c) { return nearest_robot(centre(c)) == i; });
+                          [&](std::size_t c) { return nearest_robot(g.centre(c)) == i; });
     // Cortes et al.'s robot with no mass in its cell stays where it is, idle for good on a map
     // being covered; so would one whose cell holds only specks below min_region_area: it goes
     // to the nearest uncovered cell of D instead, and its cell follows it.
     fallback_[i] = !k;
     if (!k) k = search_.nearest(poses[i].position(), [](std::size_t) { return true; });
-    goals_[i] = k ? std::optional<Eigen::Vector2d>(centre(*k)) : std::nullopt;
+    goals_[i] = k ? std::optional<Eigen::Vector2d>(g.centre(*k)) : std::nullopt;
   }
 }
 

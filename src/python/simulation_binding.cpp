@@ -122,6 +122,11 @@ class PySimulation {
       opt.threads = a.threads;
       opt.device = a.device;
       opt.dense_own_maps = a.dense_own_maps;
+      // The camera perception renders on the renderer that render_camera and render_overview
+      // use: one EGL context.
+      if (scene_->scene.perception == PerceptionSource::camera)
+        renderer_ = open_renderer(scene_->scene, true, device_);
+      opt.renderer = renderer_;
       bare_ = std::make_unique<Simulation>(scene_->scene, opt);
       bare_over_ = total_steps_ <= 0;
     }
@@ -226,7 +231,7 @@ class PySimulation {
   std::shared_ptr<LoadedScene> loaded_scene() const { return scene_; }
 
   Renderer& renderer() {
-    if (!renderer_) renderer_ = std::make_unique<Renderer>(render_options(scene_->scene, device_));
+    if (!renderer_) renderer_ = open_renderer(scene_->scene, true, device_);
     return *renderer_;
   }
 
@@ -325,7 +330,7 @@ class PySimulation {
   std::string folder_;
   std::vector<std::string> warnings_;
   std::shared_ptr<PythonController> controller_;
-  std::unique_ptr<Renderer> renderer_;
+  std::shared_ptr<Renderer> renderer_;
 };
 
 py::array_t<double> command_array(const StepRecord& rec, bool wanted) {
