@@ -431,8 +431,6 @@ LawnmowerController::LawnmowerController(const LawnmowerParams& p, std::size_t r
       rear_turns_(robots),
       completion_(completion_params(p), robots, p.seed),
       look_from_(robots, -1.0),
-      backing_(robots, false),
-      wedged_until_(robots, -1.0),
       on_leg_(robots, false),
       last_send_(robots, -std::numeric_limits<double>::infinity()) {
   // Long enough for twice one pass's dose at the cell it looks at from the stand-off.
@@ -606,19 +604,17 @@ ControlOutput LawnmowerController::command(const RobotView& v) {
   // R_d, and one whose backing was refused (something behind it) keeps to its plan under the
   // barrier for avoidance.wedge_hold. Without them, 2 of 30 safe runs of the paper scene and
   // 1 of 30 of the crowded one chattered for 15 to 24 s: backing refused, the plan, backing.
-  const bool wedged = p_.safe_mode && v.t < wedged_until_[i];
+  const bool wedged = p_.safe_mode && rear_turns_.wedged(i, v.t);
   StrategyResult sr;
   if (p_.safe_mode && (transit || wedged)) {
     sr.cmd = nominal;
   } else {
-    AvoidanceParams ap = p_.avoidance;
-    if (p_.safe_mode && backing_[i]) ap.R_d += ap.hysteresis;
+    const AvoidanceParams ap = p_.safe_mode ? rear_turns_.held(i, p_.avoidance) : p_.avoidance;
     sr = switching_strategy(ap, q, nominal, robots_in_view_, *v.rear, p_.turn_rate,
                             rear_turns_.committed(i));
   }
-  backing_[i] = sr.which == StrategyCase::avoid || sr.which == StrategyCase::avoid_ahead;
-  sr = rear_turns_.settle(i, sr, nominal, p_.safe_mode, v.t, out.rear_refused);
-  if (out.rear_refused) wedged_until_[i] = v.t + p_.avoidance.wedge_hold;
+  sr = rear_turns_.settle(i, sr, nominal, p_.safe_mode, v.t, p_.avoidance.wedge_hold,
+                          out.rear_refused);
   out.strategy = sr.which;
   out.cmd = sr.cmd;
   out.law = nominal;

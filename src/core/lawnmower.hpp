@@ -156,8 +156,6 @@ class LawnmowerController : public Controller {
   Supervisor completion_;
   /// Completion: robot i looks at its target since look_from_[i] (s); < 0: it does not.
   std::vector<double> look_from_;
-  std::vector<bool> backing_;         ///< it gave way last step (avoidance.hysteresis)
-  std::vector<double> wedged_until_;  ///< s: its backing was refused (avoidance.wedge_hold)
   std::vector<bool> on_leg_;
   std::vector<double> last_send_;  ///< when robot i was last free and sent (s)
   double look_limit_ = 0.0;        ///< s

@@ -14,9 +14,7 @@ PaperController::PaperController(const PaperControllerParams& p, std::size_t rob
     : p_(p),
       supervisor_(p.supervisor, robots, p.seed),
       obstacle_grid_(p.avoidance.R_d + 1.0),
-      rear_turns_(robots),
-      backing_(robots, false),
-      wedged_until_(robots, -1.0) {
+      rear_turns_(robots) {
   obstacle_grid_.build(p.obstacles);
 }
 
@@ -64,22 +62,17 @@ ControlOutput PaperController::command(const RobotView& v) {
   // edge. Coverage is too, unless avoidance.safe_guard asks for the paper's strategy under it:
   // its cases switch a robot held at a barrier's edge back and forth.
   const bool leg = out.mode != AgentMode::coverage || out.returning;
-  // A wedged robot (safe mode refused its backing: something is behind it) may stay on the law
-  // under the barrier for avoidance.wedge_hold instead of trying to back away again the next
-  // step, which has it switch between the two a few times a second while it hardly moves.
-  const bool wedged = p_.safe_mode && v.t < wedged_until_[i];
+  const bool wedged = p_.safe_mode && rear_turns_.wedged(i, v.t);
   StrategyResult sr;
   if (p_.safe_mode && (leg || wedged || !p_.avoidance.strategy_in_safe_mode)) {
     sr.cmd = nominal;
   } else {
-    AvoidanceParams ap = p_.avoidance;
-    if (p_.safe_mode && backing_[i]) ap.R_d += ap.hysteresis;
+    const AvoidanceParams ap = p_.safe_mode ? rear_turns_.held(i, p_.avoidance) : p_.avoidance;
     sr = switching_strategy(ap, q, nominal, *v.neighbours, *v.rear, p_.supervisor.turn_rate,
                             rear_turns_.committed(i));
   }
-  backing_[i] = sr.which == StrategyCase::avoid || sr.which == StrategyCase::avoid_ahead;
-  sr = rear_turns_.settle(i, sr, nominal, p_.safe_mode, v.t, out.rear_refused);
-  if (out.rear_refused) wedged_until_[i] = v.t + p_.avoidance.wedge_hold;
+  sr = rear_turns_.settle(i, sr, nominal, p_.safe_mode, v.t, p_.avoidance.wedge_hold,
+                          out.rear_refused);
   out.strategy = sr.which;
   out.cmd = sr.cmd;
   out.law = nominal;

@@ -49,9 +49,6 @@ class PaperController : public Controller {
   std::vector<std::size_t> near_obstacles_;
   std::vector<Obstacle> leg_obstacles_;
   RearTurnMemory rear_turns_;
-  std::vector<bool> backing_;  ///< it backed away last step (avoidance's hysteresis)
-  /// Safe mode: until when a robot whose backing was refused stays on the law (s).
-  std::vector<double> wedged_until_;
 };
 
 /// How far q's centre is outside D, m (0 inside).

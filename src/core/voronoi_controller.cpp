@@ -164,7 +164,8 @@ ControlOutput VoronoiController::command(const RobotView& v) {
     sr = switching_strategy(p_.avoidance, q, nominal, *v.neighbours, *v.rear, p_.turn_rate,
                             rear_turns_.committed(i));
   }
-  sr = rear_turns_.settle(i, sr, nominal, p_.safe_mode, v.t, out.rear_refused);
+  sr = rear_turns_.settle(i, sr, nominal, p_.safe_mode, v.t, p_.avoidance.wedge_hold,
+                          out.rear_refused);
   out.strategy = sr.which;
   out.cmd = sr.cmd;
   out.law = nominal;
