@@ -62,6 +62,25 @@ Eigen::Vector2d via_point(const Eigen::Vector2d& from, const Eigen::Vector2d& to
   return via ? *via : to;
 }
 
+Eigen::Vector2d slide_round(const Eigen::Vector2d& at, Eigen::Vector2d dir,
+                            const std::vector<Obstacle>& obstacles, double clearance) {
+  // Breitenmoser et al.'s Voronoi robots follow boundaries with TangentBug. Without this a
+  // leg whose aim points partly at an obstacle it is parked beside (a robot
+  // that stopped r off its surface, inside the detour's circle) stops at the barrier there,
+  // where the obstacles' rule cuts u to nothing, turns back and forth, and gives up.
+  const double length = dir.norm();
+  for (const Obstacle& o : obstacles) {
+    const Eigen::Vector2d n = (o.centre - at).normalized();
+    if ((o.centre - at).norm() - o.radius >= clearance) continue;
+    const double in = dir.dot(n);
+    if (in <= 0.0) continue;
+    dir -= in * n;
+    if (!(dir.squaredNorm() > 1e-12 * length * length)) dir = Eigen::Vector2d(-n.y(), n.x());
+  }
+  const double left = dir.norm();
+  return left > 0.0 ? dir * (length / left) : dir;
+}
+
 Command Supervisor::leg_command(std::size_t i, const Pose& q,
                                 const std::vector<Obstacle>& obstacles) const {
   const Agent& a = agents_[i];
@@ -74,8 +93,10 @@ Command Supervisor::leg_command(std::size_t i, const Pose& q,
     return {0.0, p_.turn_rate};
   }
   if (a.mode != AgentMode::to_waypoint) return {};
-  const Eigen::Vector2d aim = via_point(q.position(), a.waypoint, obstacles, p_.obstacle_clearance);
-  return go_to(q, aim, p_.cruise_speed, p_.heading_gain);
+  const Eigen::Vector2d at = q.position();
+  const Eigen::Vector2d aim = via_point(at, a.waypoint, obstacles, p_.obstacle_clearance);
+  return go_to(q, at + slide_round(at, aim - at, obstacles, p_.obstacle_clearance),
+               p_.cruise_speed, p_.heading_gain);
 }
 
 bool Supervisor::stalled(double t, double E) const {

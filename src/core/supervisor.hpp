@@ -72,6 +72,12 @@ struct SupervisorEvent {
   bool random_pick = false;  ///< the closest-point search found nothing new
 };
 
+/// The way `dir` from `at`, less its parts towards the obstacles whose surface is within
+/// `clearance` of `at`, at the same length: within a detour's circle a leg goes round the
+/// obstacle, as a bug algorithm follows a boundary. Straight at one it goes round to the left.
+Eigen::Vector2d slide_round(const Eigen::Vector2d& at, Eigen::Vector2d dir,
+                            const std::vector<Obstacle>& obstacles, double clearance);
+
 /// Where a leg from `from` to `to` aims now: `to`, or, when the segment passes within
 /// radius + clearance of an obstacle's centre, the point at that distance from the first such
 /// obstacle on the side the segment passes (a tangent detour re-planned every step, so the
@@ -109,7 +115,7 @@ class Supervisor {
     return agents_[i].target;
   }
   /// Nominal command of an agent that is not in coverage mode. A leg aims at via_point's
-  /// detour around the obstacles in its way.
+  /// detour around the obstacles in its way, slid round those it is close to (slide_round).
   Command leg_command(std::size_t i, const Pose& q,
                       const std::vector<Obstacle>& obstacles = {}) const;
 

@@ -111,25 +111,6 @@ void VoronoiController::begin_step(const TeamView& team) {
   }
 }
 
-Eigen::Vector2d VoronoiController::slide(const Eigen::Vector2d& at, Eigen::Vector2d dir) const {
-  // Within obstacle_clearance of an obstacle a robot goes round it, as a bug algorithm follows
-  // a boundary (Breitenmoser et al. use TangentBug): the part of its way towards the obstacle
-  // is dropped. Without this a robot whose way passes beside an obstacle stops at the barrier
-  // r off its surface, where the obstacles' rule cuts u to nothing, for good.
-  const double length = dir.norm();
-  for (const Obstacle& o : p_.obstacles) {
-    const Eigen::Vector2d n = (o.centre - at).normalized();
-    if ((o.centre - at).norm() - o.radius >= p_.obstacle_clearance) continue;
-    const double in = dir.dot(n);
-    if (in <= 0.0) continue;
-    dir -= in * n;
-    // Straight at it: round it to the left.
-    if (!(dir.squaredNorm() > 1e-12 * length * length)) dir = Eigen::Vector2d(-n.y(), n.x());
-  }
-  const double left = dir.norm();
-  return left > 0.0 ? dir * (length / left) : dir;
-}
-
 ControlOutput VoronoiController::command(const RobotView& v) {
   const std::size_t i = v.id;
   const Pose& q = v.pose;
@@ -152,7 +133,8 @@ ControlOutput VoronoiController::command(const RobotView& v) {
     } else {
       const Eigen::Vector2d at = q.position();
       const Eigen::Vector2d aim = via_point(at, to, p_.obstacles, p_.obstacle_clearance);
-      nominal = go_to(q, at + slide(at, aim - at), p_.cruise_speed, p_.heading_gain);
+      nominal = go_to(q, at + slide_round(at, aim - at, p_.obstacles, p_.obstacle_clearance),
+                      p_.cruise_speed, p_.heading_gain);
     }
   }
   // In safe mode the safety layer alone guards it, as the paper's controller (unless

@@ -66,10 +66,6 @@ class VoronoiController : public Controller {
   std::optional<Eigen::Vector2d> goal(std::size_t i) const { return goals_[i]; }
 
  private:
-  /// The way `dir` from `at`, less its parts towards obstacles within obstacle_clearance; of
-  /// the same length.
-  Eigen::Vector2d slide(const Eigen::Vector2d& at, Eigen::Vector2d dir) const;
-
   VoronoiParams p_;
   std::vector<std::optional<Eigen::Vector2d>> goals_;
   /// Its cell has no uncovered region to aim at: its goal is the nearest uncovered cell of D.

@@ -340,6 +340,53 @@ TEST(SupervisorLeg, CommandDrivesTowardTheWaypoint) {
   EXPECT_NEAR(s.leg_command(0, {near.x(), near.y(), dir}).u, 0.2, 1e-9);
 }
 
+TEST(SupervisorLeg, InsideADetoursCircleTheLegSlidesRoundTheObstacle) {
+  // A robot parked beside an obstacle, inside the circle via_point detours on: the detour's
+  // point lies partly towards the obstacle, where the barrier (or the surface rule) holds a
+  // robot r off it. The leg drops that part and goes round.
+  const Rig rig;
+  const std::vector<Pose> poses = {{1.0, 5.0, 0.0}};
+  Supervisor s(params(2.0), 1, 1);
+  int k = 0;
+  run_until(s, rig, poses, {false}, k, 5.0, [&] { return s.activations() > 0; });
+  ASSERT_EQ(s.mode(0), AgentMode::to_waypoint);
+  const Eigen::Vector2d p0 = poses[0].position();
+  const Eigen::Vector2d ahead = *s.waypoint(0) - p0;
+  const double L = ahead.norm();
+  ASSERT_GT(L, 3.1);
+  ASSERT_LT(L, 8.0);
+  const Eigen::Vector2d d = ahead / L;
+  const Eigen::Vector2d lateral(-d.y(), d.x());
+  // 0.25 L < clearance (2 m) from the robot's centre to its surface; the waypoint is beyond
+  // the detour's circle.
+  const Obstacle o{p0 + 0.3 * L * d + 0.1 * lateral, 0.05 * L, 1.0};
+  const Eigen::Vector2d n = (o.centre - p0).normalized();
+  const double theta = std::atan2(d.y(), d.x());
+  const Eigen::Vector2d via = via_point(p0, *s.waypoint(0), {o}, 2.0);
+  ASSERT_GT((via - p0).dot(n), 0.0);  // the detour alone aims partly at the obstacle
+  const Command c = s.leg_command(0, {p0.x(), p0.y(), theta}, {o});
+  const double aim = theta + c.omega / 2.0;  // go_to's heading gain in params()
+  const Eigen::Vector2d way(std::cos(aim), std::sin(aim));
+  EXPECT_NEAR(way.dot(n), 0.0, 1e-9);
+  EXPECT_LT(c.omega, 0.0);  // away from the obstacle, which is on the left
+}
+
+TEST(SlideRound, DropsThePartTowardsCloseObstaclesAndKeepsTheLength) {
+  const std::vector<Obstacle> obs = {{Eigen::Vector2d(2.0, 0.0), 1.0, 1.0}};
+  // 1 m from the surface, within a 1.5 m clearance: the part towards it goes, the rest is
+  // stretched back to the way's length.
+  const Eigen::Vector2d slid = slide_round({0, 0}, {3.0, 4.0}, obs, 1.5);
+  EXPECT_NEAR(slid.x(), 0.0, 1e-12);
+  EXPECT_NEAR(slid.y(), 5.0, 1e-12);
+  // Away from it, or beyond the clearance: untouched.
+  EXPECT_EQ(slide_round({0, 0}, {-3.0, 4.0}, obs, 1.5), Eigen::Vector2d(-3.0, 4.0));
+  EXPECT_EQ(slide_round({0, 0}, {3.0, 4.0}, obs, 0.9), Eigen::Vector2d(3.0, 4.0));
+  // Straight at it: round it to the left.
+  const Eigen::Vector2d left = slide_round({0, 0}, {2.0, 0.0}, obs, 1.5);
+  EXPECT_NEAR(left.x(), 0.0, 1e-12);
+  EXPECT_NEAR(left.y(), 2.0, 1e-12);
+}
+
 TEST(SupervisorLeg, ArriveTurnResume) {
   const Rig rig;
   std::vector<Pose> poses = {{1.0, 5.0, 2.5}};  // facing away from the uncovered side
