@@ -95,8 +95,8 @@ Command Supervisor::leg_command(std::size_t i, const Pose& q,
   if (a.mode != AgentMode::to_waypoint) return {};
   const Eigen::Vector2d at = q.position();
   const Eigen::Vector2d aim = via_point(at, a.waypoint, obstacles, p_.obstacle_clearance);
-  return go_to(q, at + slide_round(at, aim - at, obstacles, p_.obstacle_clearance),
-               p_.cruise_speed, p_.heading_gain);
+  return go_to(q, at + slide_round(at, aim - at, obstacles, p_.obstacle_clearance), p_.cruise_speed,
+               p_.heading_gain);
 }
 
 bool Supervisor::stalled(double t, double E) const {
