@@ -57,6 +57,7 @@ struct Run::Impl {
   std::filesystem::path dir;
   std::vector<std::string> warnings;
   std::unique_ptr<Simulation> sim;
+  std::shared_ptr<Renderer> renderer;
   /// Every output, fed each step in this order: the frames (when rendering), the logs and
   /// heatmaps, the progress line.
   std::vector<std::unique_ptr<Recorder>> outputs;
@@ -110,15 +111,15 @@ Run::Run(const Scene& scene, const RunOptions& opt) : impl_(std::make_unique<Imp
 
   write_file_atomic(r.dir / "scene.yaml", scene_to_yaml(scene));
   const bool frames = scene.render.enabled && opt.render;
-  std::shared_ptr<Renderer> renderer = open_renderer(scene, frames, opt.device);
+  r.renderer = open_renderer(scene, frames, opt.device);
   r.sim = std::make_unique<Simulation>(
-      scene, SimulationOptions{opt.threads, opt.device, opt.dense_own_maps, renderer});
+      scene, SimulationOptions{opt.threads, opt.device, opt.dense_own_maps, r.renderer});
   r.reachable.init(scene, r.sim->team().global_map());
   if (r.sim->perception() && !opt.quiet)
     std::cerr << "covsim: camera perception on " << r.sim->perception()->device_line() << '\n';
   const StepRecord& first = r.sim->record();
   if (frames) {
-    auto out = std::make_unique<FramesOutput>(scene, r.dir, renderer, first);
+    auto out = std::make_unique<FramesOutput>(scene, r.dir, r.renderer, first);
     if (!opt.quiet) std::cerr << "covsim: rendering on " << out->device_line() << '\n';
     r.frames = out.get();
     r.outputs.push_back(std::move(out));
@@ -137,6 +138,8 @@ bool Run::skipped() const { return impl_->skipped; }
 bool Run::over() const { return impl_->over; }
 const std::filesystem::path& Run::folder() const { return impl_->out; }
 const std::vector<std::string>& Run::warnings() const { return impl_->warnings; }
+
+std::shared_ptr<Renderer> Run::renderer() const { return impl_->renderer; }
 
 Simulation& Run::simulation() {
   if (!impl_->sim) throw std::logic_error("a skipped run has no simulation");

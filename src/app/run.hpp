@@ -48,6 +48,7 @@ struct RunOutcome {
 /// Where a run of the scene goes when no folder is named.
 std::filesystem::path default_run_folder(const Scene& scene);
 
+class Renderer;
 class Simulation;
 
 /// A run taken step by step (what the Python API drives): the checks and the staged folder
@@ -79,6 +80,9 @@ class Run {
   /// (ControllerError when a controller failed), naming the folder.
   RunOutcome finish();
   Simulation& simulation();
+  /// The renderer the frames and the camera perception draw on (the perception needs frames
+  /// on); null without frames. Whatever else renders for this run draws on it: one EGL context.
+  std::shared_ptr<Renderer> renderer() const;
   const std::filesystem::path& folder() const;
   /// What the run warns of: the scene's checks (validate) and, once finished, the outputs'.
   const std::vector<std::string>& warnings() const;

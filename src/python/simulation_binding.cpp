@@ -231,6 +231,8 @@ class PySimulation {
   std::shared_ptr<LoadedScene> loaded_scene() const { return scene_; }
 
   Renderer& renderer() {
+    // A run that renders frames (a camera perception needs them) has its renderer: draw on it.
+    if (!renderer_ && run_) renderer_ = run_->renderer();
     if (!renderer_) renderer_ = open_renderer(scene_->scene, true, device_);
     return *renderer_;
   }

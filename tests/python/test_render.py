@@ -22,3 +22,18 @@ def test_camera_and_overview_images(source_dir):
     sim.step(100)
     assert not np.array_equal(sim.render_overview(), over)
     assert not np.array_equal(sim.render_camera(0), cam)
+
+
+def test_a_run_draws_on_its_frames_renderer_as_a_bare_simulation_draws(source_dir, tmp_path):
+    # With out= and frames on, render_camera draws on the renderer the run's frames use (one
+    # EGL context); what it draws is what a bare simulation draws in the same state.
+    scene = covsim.load_scene(source_dir / "tests" / "scenes" / "small_obstacle.yaml",
+                              {"render.camera.width": 160, "render.camera.height": 120,
+                               "render.overview_size.width": 200,
+                               "render.overview_size.height": 200})
+    bare = covsim.Simulation(scene)
+    bare.step(30)
+    with covsim.Simulation(scene, out=tmp_path / "run", render=True) as run:
+        run.step(30)
+        assert np.array_equal(run.render_camera(1), bare.render_camera(1))
+        assert np.array_equal(run.render_overview(), bare.render_overview())
