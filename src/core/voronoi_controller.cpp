@@ -71,7 +71,12 @@ std::optional<Eigen::Vector2d> viewpoint(const Domain& d, const std::vector<Obst
 }
 
 VoronoiController::VoronoiController(const VoronoiParams& p, std::size_t robots)
-    : p_(p), goals_(robots), fallback_(robots, false), search_(1), rear_turns_(robots) {}
+    : p_(p),
+      goals_(robots),
+      fallback_(robots, false),
+      search_(1),
+      specks_(1),
+      rear_turns_(robots) {}
 
 void VoronoiController::begin_step(const TeamView& team) {
   if (team.t < next_at_ - 1e-9) return;
@@ -86,6 +91,7 @@ void VoronoiController::begin_step(const TeamView& team) {
   const std::vector<Pose>& poses = *team.poses;
   const std::vector<std::optional<Eigen::Vector2d>> centroids = weighted_centroids(global, poses);
   search_.begin(global);
+  bool specks_begun = false;
   auto nearest_robot = [&](const Eigen::Vector2d& p) {
     std::size_t best = 0;
     for (std::size_t j = 1; j < poses.size(); ++j)
@@ -107,6 +113,18 @@ void VoronoiController::begin_step(const TeamView& team) {
     // to the nearest uncovered cell of D instead, and its cell follows it.
     fallback_[i] = !k;
     if (!k) k = search_.nearest(poses[i].position(), [](std::size_t) { return true; });
+    // Once nothing but specks below min_region_area is left anywhere, they are visited last,
+    // as the supervisor's end phase visits them, each by the robot whose cell holds it if
+    // there is one: without this the team parks with E > 0 for good.
+    if (!k) {
+      if (!specks_begun) {
+        specks_.begin(global);
+        specks_begun = true;
+      }
+      const Eigen::Vector2d at = poses[i].position();
+      k = specks_.nearest(at, [&](std::size_t c) { return nearest_robot(g.centre(c)) == i; });
+      if (!k) k = specks_.nearest(at, [](std::size_t) { return true; });
+    }
     goals_[i] = k ? std::optional<Eigen::Vector2d>(g.centre(*k)) : std::nullopt;
   }
 }

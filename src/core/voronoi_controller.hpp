@@ -62,7 +62,8 @@ class VoronoiController : public Controller {
 
   /// Robot i's goal as of the last computation: the uncovered cell of its Voronoi cell nearest
   /// to the cell's weighted centroid (the centroid itself when that is uncovered), or the
-  /// nearest uncovered cell of D when its cell has none.
+  /// nearest uncovered cell of D when its cell has none; when only specks below
+  /// min_region_area are left in D, the nearest speck of its cell, else of D.
   std::optional<Eigen::Vector2d> goal(std::size_t i) const { return goals_[i]; }
 
  private:
@@ -72,6 +73,7 @@ class VoronoiController : public Controller {
   std::vector<bool> fallback_;
   double next_at_ = 0.0;
   UncoveredSearch search_;
+  UncoveredSearch specks_;  ///< every uncovered cell, for the end: regions of any size
   bool search_sized_ = false;
   RearTurnMemory rear_turns_;
 };

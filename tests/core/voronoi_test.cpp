@@ -125,5 +125,26 @@ TEST(VoronoiController, AimsAtItsCellsCentroidOnUncoveredGround) {
   EXPECT_NEAR(goals[0]->x(), 4.025, 1e-9);
 }
 
+TEST(VoronoiController, VisitsTheSpecksBelowMinRegionAreaOnceNothingElseIsLeft) {
+  // Two specks of one cell each, far below min_region_area, one in each robot's cell: without
+  // an end phase every robot's goal is none and the team parks with E > 0 for good.
+  const Grid g = make_grid(Domain{0, 0, 10, 10}, 0.05);
+  CoverageMap m = map_of(g);
+  const Eigen::Vector2d left = g.centre(g.index(4, 100)), right = g.centre(g.index(190, 20));
+  cover(m, [&](double x, double y) {
+    const Eigen::Vector2d p(x, y);
+    return (p - left).norm() > 1e-6 && (p - right).norm() > 1e-6;
+  });
+  auto goals = goals_on(m, {{3.0, 5.0, 0.0}, {6.0, 5.0, 0.0}});
+  ASSERT_TRUE(goals[0] && goals[1]);
+  EXPECT_NEAR((*goals[0] - left).norm(), 0.0, 1e-12);  // each robot its own cell's speck
+  EXPECT_NEAR((*goals[1] - right).norm(), 0.0, 1e-12);
+  // Both in the first robot's cell: it takes the nearer, the other the nearest speck of D.
+  goals = goals_on(m, {{3.0, 5.0, 0.0}, {9.9, 9.9, 0.0}});
+  ASSERT_TRUE(goals[0] && goals[1]);
+  EXPECT_NEAR((*goals[0] - left).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((*goals[1] - right).norm(), 0.0, 1e-12);
+}
+
 }  // namespace
 }  // namespace covsim
