@@ -85,6 +85,7 @@ std::unique_ptr<Controller> make_controller(const Scene& s) {
     p.body_radius = s.profile.body_radius;
     p.obstacle_clearance = s.supervisor.obstacle_clearance;
     p.completion = s.supervisor;
+    p.completion.line_of_sight = s.occlusion;
     p.seed = s.seed;
     p.avoidance = s.avoidance;
     p.safe_mode = s.mode == ControlMode::safe;
@@ -110,6 +111,7 @@ std::unique_ptr<Controller> make_controller(const Scene& s) {
   p.coverage = s.coverage;
   p.avoidance = s.avoidance;
   p.supervisor = s.supervisor;
+  p.supervisor.line_of_sight = s.occlusion;
   p.sensing = s.sensing;
   p.domain = s.domain;
   p.obstacles = s.obstacles;

@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "covsim/core/unicycle.hpp"
+#include "covsim/core/visibility.hpp"
 
 namespace covsim {
 
@@ -219,6 +220,11 @@ std::optional<Eigen::Vector2d> Supervisor::waypoint_for(
     return w.x() >= g.xmin + m && w.x() <= g.xmin + g.nx * g.h - m && w.y() >= g.ymin + m &&
            w.y() <= g.ymin + g.ny * g.h - m;
   };
+  auto sees = [&](const Eigen::Vector2d& w, const Eigen::Vector2d& target) {
+    for (const Obstacle& o : obstacles)
+      if (blocks(Disc{o.centre, o.radius}, w, target)) return false;
+    return true;
+  };
   if (!(p_.standoff > 0.0)) {
     if (inside(p) && feasible(p, obstacles, taken)) return p;
     return std::nullopt;
@@ -235,7 +241,7 @@ std::optional<Eigen::Vector2d> Supervisor::waypoint_for(
       const int step = (k + 1) / 2 * (k % 2 == 0 ? 1 : -1);
       const double a = a0 + kTwoPi * step / kDirections;
       const Eigen::Vector2d w = p + reach * Eigen::Vector2d(std::cos(a), std::sin(a));
-      if (inside(w) && feasible(w, obstacles, taken)) return w;
+      if (inside(w) && feasible(w, obstacles, taken) && (!p_.line_of_sight || sees(w, p))) return w;
     }
   }
   return std::nullopt;

@@ -44,6 +44,10 @@ struct SupervisorParams {
   /// seconds (the paper's supervisor acts on E alone, which keeps falling while any robot
   /// still covers, so idle robots wait for the last one).
   bool send_idle_robots = true;
+  /// With a stand-off, a waypoint must see its point past every obstacle: on under
+  /// sensing.occlusion, where a point seen only through an obstacle is never covered from
+  /// there (make_controller sets it from the scene; it is not a key of its own).
+  bool line_of_sight = false;
 };
 
 enum class AgentMode : std::uint8_t {

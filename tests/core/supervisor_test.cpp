@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "covsim/core/unicycle.hpp"
+#include "covsim/core/visibility.hpp"
 #include "covsim/world/kinematic_world.hpp"
 
 namespace covsim {
@@ -637,6 +638,31 @@ TEST(SupervisorStandoff, WaypointStopsShortOfTheUncoveredPointAndTheTurnFacesIt)
   const Command c = s.leg_command(0, at[0]);
   EXPECT_EQ(c.u, 0.0);
   EXPECT_NE(c.omega, 0.0);
+}
+
+TEST(SupervisorStandoff, UnderOcclusionTheWaypointSeesItsPointPastTheObstacle) {
+  // All covered but a patch on the far side of the obstacle (centre (4.5, 5), radius 0.5)
+  // from the agent: the stand-off point on the agent's side looks at it through the obstacle.
+  Rig rig(std::vector<std::pair<int, int>>{});
+  rig.cover_rect(0, 50, 0, rig.g.ny);
+  rig.cover_rect(55, rig.g.nx, 0, rig.g.ny);
+  rig.cover_rect(50, 55, 0, 47);
+  rig.cover_rect(50, 55, 53, rig.g.ny);
+  const std::vector<Pose> poses = {{1.0, 5.0, 0.0}};
+  const Disc body{rig.obstacles[0].centre, rig.obstacles[0].radius};
+  for (const bool sight : {false, true}) {
+    SupervisorParams p = params(2.0);
+    p.standoff = 2.0;
+    p.edge_clearance = 0.5;
+    p.obstacle_clearance = 0.3;
+    p.line_of_sight = sight;
+    Supervisor s(p, 1, 1);
+    int k = 0;
+    run_until(s, rig, poses, {false}, k, 5.0, [&] { return s.activations() > 0; });
+    ASSERT_TRUE(s.waypoint(0) && s.target(0)) << sight;
+    EXPECT_GT(s.target(0)->x(), 5.0);
+    EXPECT_EQ(blocks(body, *s.waypoint(0), *s.target(0)), !sight) << s.waypoint(0)->transpose();
+  }
 }
 
 TEST(SupervisorIdle, ARobotWhoseFootprintMeetsNothingIsSentAlone) {
