@@ -105,6 +105,7 @@ std::unique_ptr<Controller> make_controller(const Scene& s) {
     p.edge_clearance = s.supervisor.edge_clearance;
     p.arrive_tolerance = s.supervisor.arrive_tolerance;
     p.min_region_area = s.supervisor.min_region_area;
+    p.line_of_sight = s.occlusion;
     return std::make_unique<VoronoiController>(p, s.robots.size());
   }
   PaperControllerParams p;

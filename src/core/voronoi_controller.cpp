@@ -6,6 +6,7 @@
 
 #include "covsim/core/supervisor.hpp"
 #include "covsim/core/unicycle.hpp"
+#include "covsim/core/visibility.hpp"
 
 namespace covsim {
 
@@ -47,13 +48,16 @@ std::vector<std::optional<Eigen::Vector2d>> weighted_centroids(const CoverageMap
 
 std::optional<Eigen::Vector2d> viewpoint(const Domain& d, const std::vector<Obstacle>& obstacles,
                                          const Eigen::Vector2d& goal, const Eigen::Vector2d& from,
-                                         double distance, double margin, double clearance) {
+                                         double distance, double margin, double clearance,
+                                         bool line_of_sight) {
   auto feasible = [&](const Eigen::Vector2d& w) {
     if (w.x() < d.xmin + margin || w.x() > d.xmax - margin || w.y() < d.ymin + margin ||
         w.y() > d.ymax - margin)
       return false;
-    for (const Obstacle& o : obstacles)
+    for (const Obstacle& o : obstacles) {
       if ((w - o.centre).norm() - o.radius < clearance) return false;
+      if (line_of_sight && blocks(Disc{o.centre, o.radius}, w, goal)) return false;
+    }
     return true;
   };
   const Eigen::Vector2d back = from - goal;
@@ -143,7 +147,7 @@ ControlOutput VoronoiController::command(const RobotView& v) {
     const Eigen::Vector2d& g = *goals_[i];
     const std::optional<Eigen::Vector2d> w =
         viewpoint(p_.domain, p_.obstacles, g, q.position(), 0.5 * p_.sensing.R, p_.edge_clearance,
-                  p_.obstacle_clearance);
+                  p_.obstacle_clearance, p_.line_of_sight);
     const Eigen::Vector2d to = w ? *w : g;
     if (w && (*w - q.position()).norm() <= p_.arrive_tolerance) {
       const Eigen::Vector2d ahead = g - q.position();

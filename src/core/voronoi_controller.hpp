@@ -34,6 +34,9 @@ struct VoronoiParams {
   double edge_clearance = 1.0;      ///< m: viewpoints at least this far inside D
   double arrive_tolerance = 0.25;   ///< m: at its viewpoint, it turns to face the goal
   double min_region_area = 0.05;    ///< m^2; smaller uncovered patches are not aimed at
+  /// A viewpoint must see its goal past every obstacle (sensing.occlusion; make_controller
+  /// sets it from the scene).
+  bool line_of_sight = false;
   /// s between two computations of the cells and their centroids (Lloyd's step is a discrete
   /// one; a pass over D every step would cost more than the rest of the step).
   double period = 0.1;
@@ -46,11 +49,13 @@ std::vector<std::optional<Eigen::Vector2d>> weighted_centroids(const CoverageMap
 
 /// Where a forward cone sees `goal` from: the point at `distance` from it nearest to `from`
 /// (24 directions, nearest first) that lies at least `margin` inside D and `clearance` off every
-/// obstacle surface; then the same at 1.5 `distance` (one at the edge of D or next to an
-/// obstacle may have none nearer); none if neither has one.
+/// obstacle surface, and with `line_of_sight` sees the goal past every obstacle; then the same
+/// at 1.5 `distance` (one at the edge of D or next to an obstacle may have none nearer); none
+/// if neither has one.
 std::optional<Eigen::Vector2d> viewpoint(const Domain& d, const std::vector<Obstacle>& obstacles,
                                          const Eigen::Vector2d& goal, const Eigen::Vector2d& from,
-                                         double distance, double margin, double clearance);
+                                         double distance, double margin, double clearance,
+                                         bool line_of_sight = false);
 
 class VoronoiController : public Controller {
  public:

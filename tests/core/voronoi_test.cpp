@@ -5,6 +5,7 @@
 #include <cmath>
 #include <memory>
 
+#include "covsim/core/visibility.hpp"
 #include "covsim/core/voronoi_controller.hpp"
 
 namespace covsim {
@@ -80,6 +81,16 @@ TEST(Viewpoint, SeesTheGoalFromInsideDAndOffTheObstacles) {
   ASSERT_TRUE(w.has_value());
   EXPECT_NEAR((*w - Eigen::Vector2d(11.0, 10.0)).norm(), 4.5, 1e-12);
   EXPECT_GE((*w - o[0].centre).norm() - 1.0, 3.5);
+  // A goal on the obstacle's far side from the robot: the nearest point at the distance looks
+  // at it through the obstacle; under occlusion the viewpoint sees it past the obstacle.
+  const Eigen::Vector2d far(11.05, 10.0);
+  w = viewpoint(d, o, far, {2.0, 10.0}, 3.0, 1.0, 0.5);
+  ASSERT_TRUE(w.has_value());
+  EXPECT_TRUE(blocks(Disc{o[0].centre, 1.0}, *w, far));
+  w = viewpoint(d, o, far, {2.0, 10.0}, 3.0, 1.0, 0.5, true);
+  ASSERT_TRUE(w.has_value());
+  EXPECT_FALSE(blocks(Disc{o[0].centre, 1.0}, *w, far));
+  EXPECT_NEAR((*w - far).norm(), 3.0, 1e-12);
   // Nowhere in a D too small for the margin.
   EXPECT_FALSE(viewpoint(Domain{0, 0, 1.5, 1.5}, {}, {0.7, 0.7}, {0.2, 0.2}, 3.0, 1.0, 3.5));
 }
