@@ -72,4 +72,18 @@ void fill_rear_ranges(const std::vector<RearReading>& rear, double* row) {
   }
 }
 
+CutFlags cut_flags(const StepRecord& rec, const std::vector<std::size_t>& ids) {
+  CutFlags f{py::array_t<bool>(static_cast<py::ssize_t>(ids.size())),
+             py::array_t<bool>(static_cast<py::ssize_t>(ids.size())), py::list()};
+  bool* safety = f.safety_modified.mutable_data();
+  bool* deadlock = f.deadlock.mutable_data();
+  for (std::size_t j = 0; j < ids.size(); ++j) {
+    const RobotStep& r = rec.robots[ids[j]];
+    safety[j] = r.safety_modified;
+    deadlock[j] = r.deadlock;
+    f.cuts.append(cut_labels(r));
+  }
+  return f;
+}
+
 }  // namespace covsim::python

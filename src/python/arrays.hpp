@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "covsim/app/step_record.hpp"
 #include "covsim/core/coverage_map.hpp"
 #include "covsim/core/geometry.hpp"
 #include "covsim/core/strategy.hpp"
@@ -37,5 +38,14 @@ py::dict grid_dict(const Grid& g, double c_star);
 /// Ranges of one rear fan, NaN where a ray has no return, into row `row` of `out` (rows of
 /// at least `rear.size()` values; the rest of the row stays NaN).
 void fill_rear_ranges(const std::vector<RearReading>& rear, double* row);
+
+/// What the rules after the controller did to the last command of the robots `ids` (rows in
+/// that order), read from the step record as timeseries.csv reads it.
+struct CutFlags {
+  py::array_t<bool> safety_modified;  ///< (k,): the safety layer changed the command
+  py::array_t<bool> deadlock;         ///< (k,): the deadlock rule steered the robot
+  py::list cuts;                      ///< k str: timeseries.csv's `cuts`, '+'-joined
+};
+CutFlags cut_flags(const StepRecord& rec, const std::vector<std::size_t>& ids);
 
 }  // namespace covsim::python

@@ -22,18 +22,28 @@ namespace {
 // copies), its maps, neighbours and scene commands are refused afterwards.
 class Observation {
  public:
+  // `last`: the step before this one (the record of t = 0 before the first), whose commands
+  // the cut flags describe.
   Observation(const TeamView& team, const std::vector<RobotView>& views,
               const std::function<ControlOutput(std::size_t)>& scene_command,
-              std::int64_t step_number, bool dense_own_maps, py::handle owner)
+              std::int64_t step_number, const StepRecord& last, double body_radius,
+              bool dense_own_maps, py::handle owner)
       : t(team.t),
         dt(team.dt),
         step(step_number),
         team_(&team),
         views_(&views),
         scene_command_(&scene_command),
+        body_radius_(body_radius),
         dense_own_maps_(dense_own_maps),
         owner_(owner) {
     const std::size_t k = views.size();
+    std::vector<std::size_t> robots;
+    for (const RobotView& v : views) robots.push_back(v.id);
+    CutFlags flags = cut_flags(last, robots);
+    safety_modified = flags.safety_modified;
+    deadlock = flags.deadlock;
+    cuts = flags.cuts;
     py::array_t<std::int64_t> id_array(static_cast<py::ssize_t>(k));
     py::array_t<double> e_array(static_cast<py::ssize_t>(k));
     py::array_t<double> pose_array = new_matrix(k, 3);
@@ -85,21 +95,30 @@ class Observation {
     return own_map_array(*view(k).own_map, dense_own_maps_, owner_);
   }
 
+  // Robots and obstacles apart: a robot is a body of the profile's radius that moves, an
+  // obstacle a cylinder that does not.
   py::list neighbours() const {
     check_live("neighbours");
     py::list all;
     for (const RobotView& v : *views_) {
-      py::list one;
+      py::list robots, obstacles;
       for (const Neighbour& n : *v.neighbours) {
         py::dict d;
         d["id"] = n.id;
-        d["obstacle"] = n.is_obstacle;
         d["position"] = py::make_tuple(n.position.x(), n.position.y());
-        d["velocity"] = py::make_tuple(n.velocity.x(), n.velocity.y());
-        d["radius"] = n.radius;
-        d["heading"] = n.heading;
-        one.append(d);
+        if (n.is_obstacle) {
+          d["radius"] = n.radius;
+          obstacles.append(d);
+        } else {
+          d["radius"] = body_radius_;
+          d["velocity"] = py::make_tuple(n.velocity.x(), n.velocity.y());
+          d["heading"] = n.heading;
+          robots.append(d);
+        }
       }
+      py::dict one;
+      one["robots"] = robots;
+      one["obstacles"] = obstacles;
       all.append(one);
     }
     return all;
@@ -124,7 +143,7 @@ class Observation {
 
   double t, dt;
   std::int64_t step;
-  py::object ids, e, poses, sums, rear, rear_bearings;
+  py::object ids, e, poses, sums, rear, rear_bearings, safety_modified, deadlock, cuts;
 
  private:
   void check_live(const char* what) const {
@@ -144,6 +163,7 @@ class Observation {
   const TeamView* team_;
   const std::vector<RobotView>* views_;
   const std::function<ControlOutput(std::size_t)>* scene_command_;
+  double body_radius_;
   bool dense_own_maps_;
   py::handle owner_;
   std::optional<py::array_t<double>> scene_;
@@ -193,7 +213,8 @@ void PythonController::command(const TeamView& team, const std::vector<RobotView
   };
 
   auto obs =
-      std::make_shared<Observation>(team, views, scene_command, step, dense_own_maps_, owner_);
+      std::make_shared<Observation>(team, views, scene_command, step, sim_.record(),
+                                    sim_.scene().profile.body_radius, dense_own_maps_, owner_);
   auto error_text = [](const py::error_already_set& e) {
     const std::string type = py::str(e.type().attr("__name__"));
     const std::string message = py::str(e.value());
@@ -258,7 +279,8 @@ void PythonController::command(const TeamView& team, const std::vector<RobotView
 void bind_observation(py::module_& m) {
   py::class_<Observation, std::shared_ptr<Observation>>(m, "Observation", R"doc(
 What a Python controller's command(obs) knows of its k robots at the start of a step
-[t, t + dt]; row j of every array is robot ids[j]. The arrays are copies; global_map,
+[t, t + dt]; row j of every array (and entry j of cuts, neighbours) is robot ids[j]. The
+arrays are copies; global_map,
 own_map(), neighbours and scene_commands() only work during the call.)doc")
       .def_readonly("t", &Observation::t, "The step's start, s.")
       .def_readonly("dt", &Observation::dt, "The step, s.")
@@ -278,10 +300,20 @@ own_map(), neighbours and scene_commands() only work during the call.)doc")
       .def("own_map", &Observation::own_map, py::arg("k"),
            "(ny, nx) float32 map Q_i of robot ids[k]: a read-only view with dense own maps, "
            "else a copy.")
+      .def_readonly("safety_modified", &Observation::safety_modified,
+                    "(k,) bool: the safety layer changed the robot's command of the last step "
+                    "(safe mode; `safety` in timeseries.csv's cuts).")
+      .def_readonly("deadlock", &Observation::deadlock,
+                    "(k,) bool: the safety layer's deadlock rule steered the robot over the "
+                    "last step (`deadlock` in the cuts).")
+      .def_readonly("cuts", &Observation::cuts,
+                    "k str: the rules that changed each robot's command of the last step, as "
+                    "timeseries.csv's `cuts` ('' when none did).")
       .def_property_readonly(
           "neighbours", &Observation::neighbours,
-          "Per robot, a list of dicts (id, obstacle, position, velocity, radius, heading): "
-          "the robots and obstacles within its detection radius, as it perceives them.")
+          "Per robot, a dict of what is within its detection radius, as it perceives it: "
+          "'robots', a list of dicts (id, position, velocity, heading, radius: the body's), "
+          "and 'obstacles', a list of dicts (id, position: the centre, radius).")
       .def("scene_commands", &Observation::scene_commands,
            "(k, 2) float64 [u, omega]: what the scene's own controller asks of these robots "
            "this step. A robot given back exactly this command keeps the scene controller's "

@@ -1,5 +1,8 @@
 #include <pybind11/stl.h>
 
+#include <algorithm>
+#include <optional>
+
 #include "bindings.hpp"
 
 namespace covsim::python {
@@ -15,6 +18,24 @@ std::vector<Override> parse_overrides(const std::vector<std::string>& texts) {
 
 std::shared_ptr<LoadedScene> loaded(Scene s, std::vector<Override> overrides) {
   return std::make_shared<LoadedScene>(LoadedScene{std::move(s), std::move(overrides)});
+}
+
+// The largest |u| and |omega| a robot can be given: the scene's limits, and a real drive's
+// top speeds (its wheels' and its maker's); None where nothing bounds them (the ideal
+// profile without limits).
+py::tuple command_bounds(const Scene& s) {
+  std::optional<double> u = s.limits.u_max, omega = s.limits.omega_max;
+  const RobotProfile& p = s.profile;
+  if (!p.ideal) {
+    const double wheel = p.max_wheel_speed * p.wheel_radius;
+    const double track = p.track_width * p.wheel_separation_multiplier;
+    const double u_drive = std::min(p.max_linear_velocity, wheel);
+    const double omega_drive = std::min(p.max_angular_velocity, 2.0 * wheel / track);
+    u = u ? std::min(*u, u_drive) : u_drive;
+    omega = omega ? std::min(*omega, omega_drive) : omega_drive;
+  }
+  auto value = [](const std::optional<double>& v) { return v ? py::cast(*v) : py::none(); };
+  return py::make_tuple(value(u), value(omega));
 }
 
 }  // namespace
@@ -38,6 +59,26 @@ poses, validated. Read-only; covsim.load_scene makes one.)doc")
       .def_property_readonly(
           "robot_count", [](const LoadedScene& s) { return s.scene.robots.size(); },
           "How many robots.")
+      .def_property_readonly(
+          "stop_when_covered", [](const LoadedScene& s) { return s.scene.stop_when_covered; },
+          "Whether a run ends once E <= covered_threshold.")
+      .def_property_readonly(
+          "covered_threshold", [](const LoadedScene& s) { return s.scene.covered_threshold; },
+          "The E at which D counts as covered.")
+      .def_property_readonly(
+          "body_radius", [](const LoadedScene& s) { return s.scene.profile.body_radius; },
+          "The robots' body radius, m (robots.body_radius, else the profile's).")
+      .def_property_readonly(
+          "sensing_range", [](const LoadedScene& s) { return s.scene.sensing.R; },
+          "R, m: the footprint's and the rear fan's range.")
+      .def_property_readonly(
+          "rear_rays", [](const LoadedScene& s) { return s.scene.rear_rays; },
+          "Rays of each robot's rear proximity fan.")
+      .def_property_readonly(
+          "command_bounds", [](const LoadedScene& s) { return command_bounds(s.scene); },
+          "(u_max, omega_max): the largest |u| (m/s) and |omega| (rad/s) a robot moves "
+          "with, from the scene's limits and the profile's wheels and top speeds; None where "
+          "nothing bounds it (the ideal profile without limits).")
       .def_property_readonly(
           "domain",
           [](const LoadedScene& s) {

@@ -1,10 +1,13 @@
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cmath>
 #include <exception>
 #include <iostream>
+#include <limits>
 #include <memory>
+#include <numeric>
 #include <optional>
 #include <streambuf>
 #include <string>
@@ -76,6 +79,114 @@ class Silence {
   static inline std::streambuf* err_ = nullptr;
 };
 
+// The commands of set_commands(): robots driven as a Python controller's would be, by
+// commands given ahead of the step instead of asked for during it.
+class GivenCommands : public ExternalController {
+ public:
+  void command(const TeamView&, const std::vector<RobotView>& views,
+               const std::function<ControlOutput(std::size_t)>&,
+               std::vector<ControlOutput>& out) override {
+    for (std::size_t k = 0; k < views.size(); ++k) out[k].cmd = commands[views[k].id];
+  }
+  std::vector<Command> commands;  ///< by robot index; read for the robots driven
+};
+
+std::string type_name(py::handle h) { return py::str(py::type::handle_of(h).attr("__name__")); }
+
+// set_commands' ids: robot indices, each a real integer (not a bool, not a float that happens
+// to be whole), each a robot of the scene, none twice.
+std::vector<std::size_t> robot_ids(py::handle ids, std::size_t n) {
+  const std::string robots =
+      "the scene has " + std::to_string(n) + " robots (0 to " + std::to_string(n - 1) + ")";
+  // A NumPy array of any shape has __index__; only a 0-d one is one number.
+  auto zero_d = [](py::handle h) {
+    return py::isinstance<py::array>(h) && py::reinterpret_borrow<py::array>(h).ndim() == 0;
+  };
+  if (py::isinstance<py::str>(ids) || py::isinstance<py::bytes>(ids) || zero_d(ids) ||
+      !py::isinstance<py::iterable>(ids)) {
+    throw py::type_error("set_commands(ids, commands): ids = " + py::repr(ids).cast<std::string>() +
+                         " (" + type_name(ids) +
+                         ") is not a sequence of robot indices such as [0, 2]");
+  }
+  const py::object numpy_bool = py::module_::import("numpy").attr("bool_");
+  std::vector<std::size_t> out;
+  std::vector<std::size_t> first(n, n);  // where each robot is first named
+  for (py::handle item : ids) {
+    const std::string at = "ids[" + std::to_string(out.size()) + "] = ";
+    const std::string text = py::repr(item);
+    if (PyBool_Check(item.ptr()) || py::isinstance(item, numpy_bool) ||
+        !PyIndex_Check(item.ptr()) || (py::isinstance<py::array>(item) && !zero_d(item))) {
+      throw py::type_error("set_commands(ids, commands): " + at + text + " (" + type_name(item) +
+                           ") is not a robot index (an int)");
+    }
+    const auto index = py::reinterpret_steal<py::object>(PyNumber_Index(item.ptr()));
+    if (!index) throw py::error_already_set();
+    int overflow = 0;
+    const long long v = PyLong_AsLongLongAndOverflow(index.ptr(), &overflow);
+    if (overflow < 0 || (overflow == 0 && v < 0)) {
+      throw py::value_error("set_commands(ids, commands): " + at + text +
+                            " is negative; robot indices count from 0: " + robots);
+    }
+    if (overflow > 0 || static_cast<unsigned long long>(v) >= n) {
+      throw py::value_error("set_commands(ids, commands): " + at + text +
+                            " is no robot: " + robots);
+    }
+    const auto i = static_cast<std::size_t>(v);
+    if (first[i] < n) {
+      throw py::value_error("set_commands(ids, commands): " + at + text +
+                            " is named twice (also ids[" + std::to_string(first[i]) +
+                            "]): each robot gets one command");
+    }
+    first[i] = out.size();
+    out.push_back(i);
+  }
+  return out;
+}
+
+// set_commands' commands: (k, 2) finite numbers, row j for ids[j].
+std::vector<Command> given_commands(py::handle commands, const std::vector<std::size_t>& ids) {
+  const std::string expected =
+      "expected (" + std::to_string(ids.size()) + ", 2) [u, omega], a row for each of ids";
+  py::module_ np = py::module_::import("numpy");
+  py::array a;
+  try {
+    a = np.attr("asarray")(commands);
+  } catch (py::error_already_set& e) {
+    throw py::type_error("set_commands(ids, commands): commands could not be read as an array (" +
+                         std::string(py::str(e.value())) + "); " + expected);
+  }
+  const char kind = a.dtype().kind();
+  // Text, objects and booleans are no speeds (NumPy would read "0.5" as 0.5 and True as 1).
+  if (kind != 'f' && kind != 'i' && kind != 'u') {
+    throw py::type_error("set_commands(ids, commands): commands holds " +
+                         std::string(py::str(a.dtype())) + " values, not numbers; " + expected);
+  }
+  const bool empty = ids.empty() && a.size() == 0;
+  if (!empty &&
+      (a.ndim() != 2 || a.shape(0) != static_cast<py::ssize_t>(ids.size()) || a.shape(1) != 2)) {
+    std::string shape = "(";
+    for (py::ssize_t d = 0; d < a.ndim(); ++d)
+      shape += (d ? ", " : "") + std::to_string(a.shape(d));
+    shape += a.ndim() == 1 ? ",)" : ")";
+    throw py::value_error("set_commands(ids, commands): commands has shape " + shape +
+                          " for len(ids) = " + std::to_string(ids.size()) + "; " + expected);
+  }
+  std::vector<Command> out;
+  if (empty) return out;
+  const auto m = py::array_t<double, py::array::forcecast>(a).unchecked<2>();
+  for (std::size_t j = 0; j < ids.size(); ++j) {
+    const double u = m(static_cast<py::ssize_t>(j), 0);
+    const double omega = m(static_cast<py::ssize_t>(j), 1);
+    if (!std::isfinite(u) || !std::isfinite(omega)) {
+      throw py::value_error("set_commands(ids, commands): commands[" + std::to_string(j) + "] = [" +
+                            format_double(u) + ", " + format_double(omega) + "] for robot " +
+                            std::to_string(ids[j]) + " is not finite: u in m/s and omega in rad/s");
+    }
+    out.push_back({u, omega});
+  }
+  return out;
+}
+
 struct SimulationArgs {
   int threads = 1;
   std::optional<std::string> out;
@@ -143,6 +254,7 @@ class PySimulation {
     if (n < 0)
       throw py::value_error("step(n): n = " + std::to_string(n) +
                             " is negative; n counts steps to take");
+    const CommandsLapse lapse(*this);
     for (std::int64_t k = 0; k < n; ++k) {
       if (!step_once()) return false;
       if (k % 256 == 255) check_signals();
@@ -164,6 +276,7 @@ class PySimulation {
       throw py::value_error(
           "run(until): until = " + format_double(end) +
           " s is before the simulation's time, t = " + format_double(sim().time()) + " s");
+    const CommandsLapse lapse(*this);
     std::int64_t k = 0;
     while (sim().time() < end - 1e-9 &&
            !(until_covered && sim().global_error() <= s.covered_threshold)) {
@@ -211,6 +324,10 @@ class PySimulation {
   void set_controller(py::handle self, py::object obj,
                       std::optional<std::vector<std::size_t>> robots) {
     refuse_nested("set_controller()");
+    if (commands_set_)
+      throw std::runtime_error(
+          "set_controller(): commands given by set_commands() wait for the next step() or "
+          "run(); take that step, or clear them with set_commands([], []), first");
     if (obj.is_none()) {
       sim().drive(nullptr);
       controller_.reset();
@@ -219,6 +336,28 @@ class PySimulation {
     auto c = std::make_shared<PythonController>(std::move(obj), sim(), dense_own_maps_, self);
     sim().drive(c, robots.value_or(std::vector<std::size_t>{}));
     controller_ = c;
+  }
+
+  /// The robots `ids` take `commands` over every step of the next step() or run() call, the
+  /// others the scene controller's; none (empty ids) clears commands given before.
+  void set_commands(py::handle ids, py::handle commands) {
+    refuse_nested("set_commands()");
+    check_open();
+    if (controller_) {
+      throw std::runtime_error("set_commands(): the Python controller " + controller_->name() +
+                               " drives robots (set_controller()); set_controller(None) gives "
+                               "them back first");
+    }
+    const std::vector<std::size_t> robots = robot_ids(ids, scene_->scene.robots.size());
+    const std::vector<Command> c = given_commands(commands, robots);
+    if (robots.empty()) {
+      clear_commands();
+      return;
+    }
+    given_->commands.assign(scene_->scene.robots.size(), Command{});
+    for (std::size_t j = 0; j < robots.size(); ++j) given_->commands[robots[j]] = c[j];
+    sim().drive(given_, robots);
+    commands_set_ = true;
   }
 
   std::optional<std::string> out() const {
@@ -297,6 +436,21 @@ class PySimulation {
     return !bare_over_;
   }
 
+  void clear_commands() {
+    if (!commands_set_) return;
+    sim().drive(nullptr);
+    commands_set_ = false;
+  }
+
+  // The commands of set_commands() hold for one stepping call, however it ends.
+  struct CommandsLapse {
+    explicit CommandsLapse(PySimulation& s) : s_(s) {}
+    ~CommandsLapse() { s_.clear_commands(); }
+    CommandsLapse(const CommandsLapse&) = delete;
+    CommandsLapse& operator=(const CommandsLapse&) = delete;
+    PySimulation& s_;
+  };
+
   struct InStep {
     explicit InStep(bool& flag) : flag_(flag) { flag_ = true; }
     ~InStep() { flag_ = false; }
@@ -330,6 +484,8 @@ class PySimulation {
   std::string folder_;
   std::vector<std::string> warnings_;
   std::shared_ptr<PythonController> controller_;
+  std::shared_ptr<GivenCommands> given_ = std::make_shared<GivenCommands>();
+  bool commands_set_ = false;
   std::shared_ptr<Renderer> renderer_;
 };
 
@@ -342,6 +498,12 @@ py::array_t<double> command_array(const StepRecord& rec, bool wanted) {
     m(static_cast<py::ssize_t>(i), 1) = c.omega;
   }
   return a;
+}
+
+std::vector<std::size_t> all_robots(const PySimulation& s) {
+  std::vector<std::size_t> ids(s.scene().robots.size());
+  std::iota(ids.begin(), ids.end(), std::size_t{0});
+  return ids;
 }
 
 // Construction, stepping, the controllers and closing: the run as a whole.
@@ -394,6 +556,19 @@ void bind_lifecycle(py::class_<PySimulation>& cls) {
           "From the next step on, controller.command(obs) drives `robots` (default all): it "
           "gets a covsim.Observation of its k robots and returns (k, 2) [u, omega]. None gives "
           "every robot back to the scene's controller.")
+      .def(
+          "set_commands",
+          [](PySimulation& s, py::handle ids, py::handle commands) {
+            s.set_commands(ids, commands);
+          },
+          py::arg("ids"), py::arg("commands"),
+          "Robots ids (a sequence of robot indices) take commands ((k, 2) [u, omega], row j "
+          "for ids[j]) as their nominal commands over every step of the next step() or "
+          "run() call, through the same safety layer, limits and world as any controller's; "
+          "the other robots follow the scene's controller. The commands then lapse: each "
+          "call needs its own set_commands(). A second call before stepping replaces the "
+          "first; empty ids clear them. Refused while a set_controller() object drives "
+          "robots.")
       .def_property_readonly("closed", &PySimulation::closed,
                              "True once the run's folder is written (always False when bare).")
       .def_property_readonly("scene", &PySimulation::loaded_scene)
@@ -432,6 +607,21 @@ void bind_state(py::class_<PySimulation>& cls) {
           },
           "Each robot's label over the last step, as timeseries.csv's `mode` column.")
       .def_property_readonly(
+          "safety_modified",
+          [](const PySimulation& s) {
+            return cut_flags(s.sim().record(), all_robots(s)).safety_modified;
+          },
+          "(n,) bool: the safety layer changed the robot's command over the last step.")
+      .def_property_readonly(
+          "deadlock",
+          [](const PySimulation& s) { return cut_flags(s.sim().record(), all_robots(s)).deadlock; },
+          "(n,) bool: the safety layer's deadlock rule steered the robot over the last step.")
+      .def_property_readonly(
+          "cuts",
+          [](const PySimulation& s) { return cut_flags(s.sim().record(), all_robots(s)).cuts; },
+          "Each robot's rules that changed its command over the last step, as timeseries.csv's "
+          "`cuts` column ('' when none did).")
+      .def_property_readonly(
           "e",
           [](const PySimulation& s) {
             const std::vector<double>& e = s.sim().record().e;
@@ -455,6 +645,19 @@ void bind_state(py::class_<PySimulation>& cls) {
           py::arg("i"),
           "Robot i's rear proximity fan of the last step as (ranges, bearings): ranges in m, "
           "NaN where a ray has no return; bearings in the body frame, rad.")
+      .def_property_readonly(
+          "rear_ranges",
+          [](const PySimulation& s) {
+            const std::size_t n = s.scene().robots.size();
+            const auto m = static_cast<std::size_t>(s.scene().rear_rays);
+            py::array_t<double> a = new_matrix(n, m);
+            std::fill_n(a.mutable_data(), n * m, std::numeric_limits<double>::quiet_NaN());
+            for (std::size_t i = 0; i < n; ++i)
+              fill_rear_ranges(s.sim().rear(i), a.mutable_data() + i * m);
+            return a;
+          },
+          "(n, m) float64: every robot's rear fan ranges of the last step, m (NaN: no return; "
+          "all NaN before the first step), rows as rear(i)'s.")
       .def_property_readonly(
           "contacts",
           [](const PySimulation& s) {

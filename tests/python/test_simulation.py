@@ -176,7 +176,8 @@ def test_observation_holds_the_robots_state():
     assert seen["rear"].shape[0] == 1
     # Robot 0 is a metre behind robot 1: its rear fan and its neighbours see it.
     assert np.nanmin(seen["rear"]) < 1.0
-    assert [n["id"] for n in seen["neighbours"][0] if not n["obstacle"]] == [0]
+    assert [n["id"] for n in seen["neighbours"][0]["robots"]] == [0]
+    assert seen["neighbours"][0]["robots"][0]["radius"] == 0.4  # robots.body_radius
     assert seen["q"].shape == (400, 400) and np.shares_memory(seen["q"], sim.global_map)
     assert np.shares_memory(seen["own"], sim.own_map(1))
     with pytest.raises(RuntimeError, match="only there during the command"):
