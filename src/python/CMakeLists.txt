@@ -54,7 +54,12 @@ add_custom_command(OUTPUT ${COVSIM_PYTHON_DIR}/covsim/__init__.py
   COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/covsim/__init__.py
     ${COVSIM_PYTHON_DIR}/covsim/__init__.py
   DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/covsim/__init__.py)
-add_custom_target(covsim_python_package ALL DEPENDS ${COVSIM_PYTHON_DIR}/covsim/__init__.py)
+add_custom_command(OUTPUT ${COVSIM_PYTHON_DIR}/covsim/env.py
+  COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/covsim/env.py
+    ${COVSIM_PYTHON_DIR}/covsim/env.py
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/covsim/env.py)
+add_custom_target(covsim_python_package ALL DEPENDS ${COVSIM_PYTHON_DIR}/covsim/__init__.py
+  ${COVSIM_PYTHON_DIR}/covsim/env.py)
 add_dependencies(covsim_python covsim_python_package)
 
 # Installed where the interpreter looks: its site folder relative to its prefix (Debian:
@@ -69,4 +74,4 @@ endif()
 set(COVSIM_PYTHON_INSTALL_DIR ${python_site} CACHE STRING
   "Where cmake --install puts the covsim package, relative to the prefix")
 install(TARGETS covsim_python LIBRARY DESTINATION ${COVSIM_PYTHON_INSTALL_DIR}/covsim)
-install(FILES covsim/__init__.py DESTINATION ${COVSIM_PYTHON_INSTALL_DIR}/covsim)
+install(FILES covsim/__init__.py covsim/env.py DESTINATION ${COVSIM_PYTHON_INSTALL_DIR}/covsim)

@@ -11,6 +11,8 @@
 #include <optional>
 #include <streambuf>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "arrays.hpp"
 #include "bindings.hpp"
@@ -500,6 +502,54 @@ py::array_t<double> command_array(const StepRecord& rec, bool wanted) {
   return a;
 }
 
+// covsim.env's observations, (n, 11 + m + 2k) (docs/python.md, "Environments"): per robot
+// x, y, cos theta, sin theta, the last step's u and omega, e_i, E, t / duration, the safety
+// and deadlock flags, the rear fan's m ranges (R where a ray has no return), and the offsets
+// (dx, dy) to its k nearest other robots, nearest first (ties by index). Made here, not in
+// NumPy: a dozen small array operations a step would cost the environment more than the
+// 10 % of a step it may add.
+py::array_t<double> env_observations(const PySimulation& s, std::size_t k) {
+  const Scene& scene = s.scene();
+  const StepRecord& rec = s.sim().record();
+  const std::size_t n = scene.robots.size();
+  if (k >= n)
+    throw py::value_error("_env_observations(k): k = " + std::to_string(k) + " nearest of " +
+                          std::to_string(n - 1) + " other robots");
+  const auto m = static_cast<std::size_t>(scene.rear_rays);
+  const std::size_t d = 11 + m + 2 * k;
+  py::array_t<double> a = new_matrix(n, d);
+  double* out = a.mutable_data();
+  const double fraction =
+      scene.duration > 0.0 ? std::min(s.sim().time() / scene.duration, 1.0) : 1.0;
+  std::vector<std::pair<double, std::size_t>> others;
+  for (std::size_t i = 0; i < n; ++i) {
+    double* row = out + i * d;
+    const Pose& q = rec.poses[i];
+    const RobotStep& r = rec.robots[i];
+    for (double v : {q.x, q.y, std::cos(q.theta), std::sin(q.theta), r.cmd.u, r.cmd.omega, rec.e[i],
+                     rec.E, fraction, r.safety_modified ? 1.0 : 0.0, r.deadlock ? 1.0 : 0.0})
+      *row++ = v;
+    const std::vector<RearReading>& rear = s.sim().rear(i);
+    for (std::size_t j = 0; j < m; ++j)
+      row[j] = j < rear.size() && rear[j].range ? *rear[j].range : scene.sensing.R;
+    row += m;
+    others.clear();
+    for (std::size_t j = 0; j < n; ++j) {
+      if (j == i) continue;
+      const double dx = rec.poses[j].x - q.x, dy = rec.poses[j].y - q.y;
+      others.emplace_back(dx * dx + dy * dy, j);
+    }
+    std::partial_sort(others.begin(), others.begin() + static_cast<std::ptrdiff_t>(k),
+                      others.end());
+    for (std::size_t j = 0; j < k; ++j) {
+      const Pose& p = rec.poses[others[j].second];
+      *row++ = p.x - q.x;
+      *row++ = p.y - q.y;
+    }
+  }
+  return a;
+}
+
 std::vector<std::size_t> all_robots(const PySimulation& s) {
   std::vector<std::size_t> ids(s.scene().robots.size());
   std::iota(ids.begin(), ids.end(), std::size_t{0});
@@ -658,6 +708,9 @@ void bind_state(py::class_<PySimulation>& cls) {
           },
           "(n, m) float64: every robot's rear fan ranges of the last step, m (NaN: no return; "
           "all NaN before the first step), rows as rear(i)'s.")
+      .def("_env_observations", &env_observations, py::arg("k"),
+           "covsim.env's observations with the k nearest other robots, (n, 11 + m + 2k) "
+           "float64 (docs/python.md, Environments).")
       .def_property_readonly(
           "contacts",
           [](const PySimulation& s) {

@@ -24,7 +24,7 @@ def test_installed_package_finds_its_assets(tmp_path, source_dir):
     env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "COVSIM_ASSET_PATH")}
     env["PYTHONPATH"] = str(site)
     script = (
-        "import covsim, sys\n"
+        "import covsim, covsim.env, sys\n"
         "print(covsim.__file__)\n"
         "print(covsim._covsim.asset_search_path())\n"
         f"s = covsim.load_scene({str(source_dir / 'scenes' / 'panagou2015.yaml')!r}, "
