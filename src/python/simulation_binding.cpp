@@ -98,8 +98,9 @@ std::string type_name(py::handle h) { return py::str(py::type::handle_of(h).attr
 // set_commands' ids: robot indices, each a real integer (not a bool, not a float that happens
 // to be whole), each a robot of the scene, none twice.
 std::vector<std::size_t> robot_ids(py::handle ids, std::size_t n) {
-  const std::string robots =
-      "the scene has " + std::to_string(n) + " robots (0 to " + std::to_string(n - 1) + ")";
+  auto robots = [n] {
+    return "the scene has " + std::to_string(n) + " robots (0 to " + std::to_string(n - 1) + ")";
+  };
   // A NumPy array of any shape has __index__; only a 0-d one is one number.
   auto zero_d = [](py::handle h) {
     return py::isinstance<py::array>(h) && py::reinterpret_borrow<py::array>(h).ndim() == 0;
@@ -114,11 +115,13 @@ std::vector<std::size_t> robot_ids(py::handle ids, std::size_t n) {
   std::vector<std::size_t> out;
   std::vector<std::size_t> first(n, n);  // where each robot is first named
   for (py::handle item : ids) {
-    const std::string at = "ids[" + std::to_string(out.size()) + "] = ";
-    const std::string text = py::repr(item);
+    // Made only for a message: a repr for every id would cost more than the rest of a call.
+    auto at = [&] {
+      return "ids[" + std::to_string(out.size()) + "] = " + py::repr(item).cast<std::string>();
+    };
     if (PyBool_Check(item.ptr()) || py::isinstance(item, numpy_bool) ||
         !PyIndex_Check(item.ptr()) || (py::isinstance<py::array>(item) && !zero_d(item))) {
-      throw py::type_error("set_commands(ids, commands): " + at + text + " (" + type_name(item) +
+      throw py::type_error("set_commands(ids, commands): " + at() + " (" + type_name(item) +
                            ") is not a robot index (an int)");
     }
     const auto index = py::reinterpret_steal<py::object>(PyNumber_Index(item.ptr()));
@@ -126,18 +129,16 @@ std::vector<std::size_t> robot_ids(py::handle ids, std::size_t n) {
     int overflow = 0;
     const long long v = PyLong_AsLongLongAndOverflow(index.ptr(), &overflow);
     if (overflow < 0 || (overflow == 0 && v < 0)) {
-      throw py::value_error("set_commands(ids, commands): " + at + text +
-                            " is negative; robot indices count from 0: " + robots);
+      throw py::value_error("set_commands(ids, commands): " + at() +
+                            " is negative; robot indices count from 0: " + robots());
     }
     if (overflow > 0 || static_cast<unsigned long long>(v) >= n) {
-      throw py::value_error("set_commands(ids, commands): " + at + text +
-                            " is no robot: " + robots);
+      throw py::value_error("set_commands(ids, commands): " + at() + " is no robot: " + robots());
     }
     const auto i = static_cast<std::size_t>(v);
     if (first[i] < n) {
-      throw py::value_error("set_commands(ids, commands): " + at + text +
-                            " is named twice (also ids[" + std::to_string(first[i]) +
-                            "]): each robot gets one command");
+      throw py::value_error("set_commands(ids, commands): " + at() + " is named twice (also ids[" +
+                            std::to_string(first[i]) + "]): each robot gets one command");
     }
     first[i] = out.size();
     out.push_back(i);

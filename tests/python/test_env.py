@@ -239,6 +239,10 @@ def test_single_agent_wrapper(paper):
         assert terminated is False and truncated is False and info == {}
     with pytest.raises(ValueError, match=r"action has shape \(2,\); expected \(5, 2\)"):
         team.step([0.1, 0.0])
+    with pytest.raises(TypeError, match=r"action = 'fast' is not numbers"):
+        team.step("fast")
+    with pytest.raises(ValueError, match=r"actions\['robot_4'\] = .* is not a finite"):
+        team.step(np.vstack((np.zeros((4, 2)), [[np.inf, 0.0]])))
 
     one = CoverageGymEnv(paper, robot=2, overrides=PAPER)
     obs, _ = one.reset(seed=4)

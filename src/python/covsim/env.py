@@ -101,6 +101,10 @@ def _box(low, high, shape):
     return Box(low, high, shape, np.float64)
 
 
+# Where e_i and E are in an observation (observation_fields).
+E_I, E_ALL = 6, 7
+
+
 def observation_fields(rear_rays, neighbours):
     """The names of an agent's observation entries, in order (docs/python.md)."""
     names = ["x", "y", "cos_theta", "sin_theta", "u", "omega", "e", "E", "t_fraction",
@@ -276,12 +280,12 @@ class CoverageEnv:
         self.sim = Simulation(scene, threads=self._threads, out=out, overwrite=True,
                               dense_own_maps=False)
         self.episode_seed = seed
-        self._scene = scene
+        self._covered = scene.covered_threshold if scene.stop_when_covered else -1.0
         self.agents = list(self.possible_agents)
-        self._e = self.sim.e
-        self._E = self.sim.E
-        observations = dict(zip(self.agents, self._observe()))
-        return observations, {a: {"seed": seed} for a in self.agents}
+        x = self._observe()
+        # As lists: the observations handed out are views of x, which their user may change.
+        self._e, self._E = x[:, E_I].tolist(), float(x[0, E_ALL])
+        return dict(zip(self.agents, x)), {a: {"seed": seed} for a in self.agents}
 
     def _observe(self):
         # (n, len(fields)); in C++, as the NumPy of it would cost more than the step.
@@ -316,14 +320,21 @@ class CoverageEnv:
             raise
 
     def _advance(self, actions):
-        # One step: (observations (n, d), rewards (n,), terminated, truncated).
+        # One step: (observations (n, d), rewards (a list of n floats), terminated, truncated).
+        # Lists, not arrays, for so few numbers: a step's NumPy calls add up.
         self._commands(actions)
         running = self.sim.step()
-        e, E = self.sim.e, self.sim.E
-        rewards = self._e - e if self.reward == "own" else np.full(len(e), self._E - E)
+        x = self._observe()
+        e, E = x[:, E_I].tolist(), float(x[0, E_ALL])
+        if self.reward == "own":
+            rewards = [before - now for before, now in zip(self._e, e)]
+        else:
+            rewards = [self._E - E] * len(e)
         self._e, self._E = e, E
-        covered = self._scene.stop_when_covered and E <= self._scene.covered_threshold
-        return self._observe(), rewards, not running and covered, not running and not covered
+        if running:
+            return x, rewards, False, False
+        covered = E <= self._covered
+        return x, rewards, covered, not covered
 
     def step(self, actions):
         """Takes one step with the agents' actions (agents left out follow the scene's
@@ -333,7 +344,7 @@ class CoverageEnv:
         agents = self.agents
         if terminated or truncated:
             self.agents = []
-        return (dict(zip(agents, observations)), dict(zip(agents, rewards.tolist())),
+        return (dict(zip(agents, observations)), dict(zip(agents, rewards)),
                 dict.fromkeys(agents, terminated), dict.fromkeys(agents, truncated),
                 {a: {} for a in agents})
 
@@ -401,7 +412,11 @@ class CoverageGymEnv(_GymBase):
 
     def step(self, action):
         env = self.env
-        a = np.asarray(action, dtype=np.float64)
+        try:
+            a = np.asarray(action, dtype=np.float64)
+        except (TypeError, ValueError) as e:
+            raise TypeError(f"step(action): action = {action!r} is not numbers ({e}); expected "
+                            f"{self.action_space.shape} [u, omega]") from e
         if a.shape != self.action_space.shape:
             raise ValueError(f"step(action): action has shape {a.shape}; expected "
                              f"{self.action_space.shape} [u, omega]")
@@ -413,10 +428,10 @@ class CoverageGymEnv(_GymBase):
         if self.robot is not None:
             reward = rewards[self.robot]
         elif env.reward == "own":
-            reward = rewards.sum()
+            reward = math.fsum(rewards)
         else:
             reward = rewards[0]
-        return self._pick(observations), float(reward), terminated, truncated, {}
+        return self._pick(observations), reward, terminated, truncated, {}
 
     def render(self):
         return self.env.render()
