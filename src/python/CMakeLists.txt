@@ -47,14 +47,23 @@ pybind11_add_module(covsim_python MODULE NO_EXTRAS
   python_controller.cpp
   arrays.cpp)
 target_link_libraries(covsim_python PRIVATE covsim_app covsim_warnings)
+# covsim.__version__ (module.cpp); pip's setup.py reads the same project(VERSION).
+set_source_files_properties(module.cpp PROPERTIES COMPILE_DEFINITIONS
+  "COVSIM_VERSION=\"${PROJECT_VERSION}\"")
 set_target_properties(covsim_python PROPERTIES OUTPUT_NAME _covsim
   LIBRARY_OUTPUT_DIRECTORY ${COVSIM_PYTHON_DIR}/covsim)
-# The package's Python half beside the compiled module, copied again whenever it changes.
-add_custom_command(OUTPUT ${COVSIM_PYTHON_DIR}/covsim/__init__.py
-  COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/covsim/__init__.py
-    ${COVSIM_PYTHON_DIR}/covsim/__init__.py
-  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/covsim/__init__.py)
-add_custom_target(covsim_python_package ALL DEPENDS ${COVSIM_PYTHON_DIR}/covsim/__init__.py)
+# The package's Python half (its code, type stubs and the py.typed marker) beside the compiled
+# module, each copied again whenever it changes.
+set(COVSIM_PYTHON_FILES __init__.py __init__.pyi py.typed)
+set(python_copies "")
+foreach(file ${COVSIM_PYTHON_FILES})
+  add_custom_command(OUTPUT ${COVSIM_PYTHON_DIR}/covsim/${file}
+    COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/covsim/${file}
+      ${COVSIM_PYTHON_DIR}/covsim/${file}
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/covsim/${file})
+  list(APPEND python_copies ${COVSIM_PYTHON_DIR}/covsim/${file})
+endforeach()
+add_custom_target(covsim_python_package ALL DEPENDS ${python_copies})
 add_dependencies(covsim_python covsim_python_package)
 
 # Installed where the interpreter looks: its site folder relative to its prefix (Debian:
@@ -69,4 +78,5 @@ endif()
 set(COVSIM_PYTHON_INSTALL_DIR ${python_site} CACHE STRING
   "Where cmake --install puts the covsim package, relative to the prefix")
 install(TARGETS covsim_python LIBRARY DESTINATION ${COVSIM_PYTHON_INSTALL_DIR}/covsim)
-install(FILES covsim/__init__.py DESTINATION ${COVSIM_PYTHON_INSTALL_DIR}/covsim)
+list(TRANSFORM COVSIM_PYTHON_FILES PREPEND covsim/ OUTPUT_VARIABLE python_sources)
+install(FILES ${python_sources} DESTINATION ${COVSIM_PYTHON_INSTALL_DIR}/covsim)

@@ -59,6 +59,8 @@ void bind_errors(py::module_& m) {
 PYBIND11_MODULE(_covsim, m) {
   namespace py = pybind11;
   m.doc() = "covsim's C++ core: scenes, simulations, runs; use the covsim package.";
+  // The CMake project's version, as `covsim --version` and summary.json give it.
+  m.attr("__version__") = COVSIM_VERSION;
   covsim::python::bind_errors(m);
   covsim::python::bind_scene(m);
   covsim::python::bind_simulation(m);

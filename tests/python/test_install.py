@@ -21,6 +21,9 @@ def test_installed_package_finds_its_assets(tmp_path, source_dir):
     sites = list(prefix.glob("lib*/**/covsim/__init__.py"))
     assert len(sites) == 1, sites
     site = sites[0].parent.parent
+    # A type checker finds the stubs only beside the code, under the py.typed marker.
+    assert (site / "covsim" / "__init__.pyi").is_file()
+    assert (site / "covsim" / "py.typed").is_file()
     env = {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "COVSIM_ASSET_PATH")}
     env["PYTHONPATH"] = str(site)
     script = (

@@ -7,7 +7,8 @@ arrays, drive robots with a Python controller, and write run folders as `covsim 
         sim.run()
     print(sim.summary()["coverage"])
 
-In the build tree: PYTHONPATH=build/<dir>/python python3 -c "import covsim".
+In the build tree: PYTHONPATH=build/<dir>/python python3 -c "import covsim". Type stubs:
+__init__.pyi.
 """
 
 import json
@@ -15,7 +16,7 @@ import os
 import sys
 
 from . import _covsim
-from ._covsim import ControllerError, Observation, Scene
+from ._covsim import ControllerError, Observation, Scene, __version__
 
 __all__ = ["load_scene", "Simulation", "Scene", "Observation", "ControllerError"]
 
