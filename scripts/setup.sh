@@ -2,7 +2,8 @@
 # Installs the Debian packages covsim builds and runs with, only if any is missing (a re-run
 # when all are installed takes well under a second); ccache and clang (libFuzzer and its
 # runtime) serve scripts/test.sh and scripts/fuzz.sh, parallel, slurm-wlm and munge the
-# cluster tests, python3-numpy the check that NumPy loads the .npy maps. Used by
+# cluster tests, python3-numpy the check that NumPy loads the .npy maps, python3-pip,
+# python3-venv, python3-setuptools and python3-wheel `pip install .` offline. Used by
 # scripts/run.sh, test.sh and fuzz.sh; set COVSIM_SKIP_SETUP=1 to skip it (e.g. on a
 # non-Debian system where you installed the equivalents yourself).
 set -euo pipefail
@@ -16,6 +17,7 @@ packages=(
   libegl-dev libopengl-dev libgl1-mesa-dri libegl-mesa0
   ccache clang libclang-rt-dev clang-format
   parallel slurm-wlm munge python3 python3-dev python3-numpy pybind11-dev python3-pytest python3-matplotlib
+  python3-pip python3-venv python3-setuptools python3-wheel
 )
 
 if [[ "${COVSIM_SKIP_SETUP:-0}" == 1 ]]; then

@@ -7,8 +7,8 @@ arrays, drive robots with a Python controller, and write run folders as `covsim 
         sim.run()
     print(sim.summary()["coverage"])
 
-In the build tree: PYTHONPATH=build/<dir>/python python3 -c "import covsim". Type stubs:
-__init__.pyi.
+In the build tree: PYTHONPATH=build/<dir>/python python3 -c "import covsim"; installed with
+`pip install .` from a checkout (docs/python.md). Type stubs: __init__.pyi.
 """
 
 import json
@@ -22,9 +22,13 @@ __all__ = ["load_scene", "Simulation", "Scene", "Observation", "ControllerError"
 
 
 def _add_assets():
-    # The build tree holds <build>/assets beside <build>/python/covsim; an install holds
+    # pip installs the assets inside the package (covsim/assets); the build tree holds
+    # <build>/assets beside <build>/python/covsim; cmake --install holds
     # <prefix>/share/covsim/assets above <prefix>/lib/python3/dist-packages/covsim.
     here = os.path.dirname(os.path.abspath(__file__))
+    if os.path.isfile(os.path.join(here, "assets", "robot.obj")):
+        _covsim.add_asset_folder(os.path.join(here, "assets"))
+        return
     up = here
     for _ in range(6):
         up = os.path.dirname(up)
