@@ -168,7 +168,8 @@ set_tests_properties(cluster.sweep_local cluster.sweep_parallel cluster.sweep_sl
 
 # The Python module's pytest files (tests/python/), one test each, run by the interpreter the
 # module was built for: label `python` (and `render` for the one that renders). The example
-# runs briefly too; test_install installs the build into a scratch prefix (label `install`).
+# runs briefly too; test_install installs the build into a scratch prefix and test_pip
+# pip-installs the checkout into a virtual environment, reusing this build (label `install`).
 if(TARGET covsim_python)
   set(python_env "${covsim_test_env}" "PYTHONPATH=${COVSIM_PYTHON_DIR}" "PYTHONDONTWRITEBYTECODE=1"
     "COVSIM_BINARY=$<TARGET_FILE:covsim>" "COVSIM_BUILD_DIR=${PROJECT_BINARY_DIR}"
@@ -179,7 +180,7 @@ if(TARGET covsim_python)
     set(labels python)
     if(stem STREQUAL "test_render")
       list(APPEND labels render)
-    elseif(stem STREQUAL "test_install")
+    elseif(stem STREQUAL "test_install" OR stem STREQUAL "test_pip")
       list(APPEND labels install)
     endif()
     add_test(NAME python.${stem}
