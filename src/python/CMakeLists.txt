@@ -52,9 +52,11 @@ set_source_files_properties(module.cpp PROPERTIES COMPILE_DEFINITIONS
   "COVSIM_VERSION=\"${PROJECT_VERSION}\"")
 set_target_properties(covsim_python PROPERTIES OUTPUT_NAME _covsim
   LIBRARY_OUTPUT_DIRECTORY ${COVSIM_PYTHON_DIR}/covsim)
-# The package's Python half (its code, type stubs and the py.typed marker) beside the compiled
-# module, each copied again whenever it changes.
-set(COVSIM_PYTHON_FILES __init__.py __init__.pyi py.typed)
+# The package's Python half (its modules, their type stubs and the py.typed marker) beside the
+# compiled module, each copied again whenever it changes; a module added is found at the next
+# build.
+file(GLOB COVSIM_PYTHON_FILES CONFIGURE_DEPENDS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/covsim
+  covsim/*.py covsim/*.pyi covsim/py.typed)
 set(python_copies "")
 foreach(file ${COVSIM_PYTHON_FILES})
   add_custom_command(OUTPUT ${COVSIM_PYTHON_DIR}/covsim/${file}

@@ -283,6 +283,14 @@ def test_every_stub_is_of_a_module():
     assert stale_stubs(covsim) == []
 
 
+def test_package_holds_every_file_of_its_sources(source_dir):
+    # A module left out of the build tree's package would escape the checks above.
+    sources = source_dir / "src" / "python" / "covsim"
+    package = pathlib.Path(covsim.__file__).parent
+    assert {p.name for p in sources.iterdir() if p.is_file()} <= {
+        p.name for p in package.iterdir()}
+
+
 def test_controller_error_sets_what_its_stub_declares():
     # The one thing the stub declares that dir() cannot show: a raised error's robot and step.
     class Raises:
