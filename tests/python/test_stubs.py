@@ -21,7 +21,14 @@ import pytest
 from conftest import kinematic_scene
 
 # Attributes set on each raised instance (module.cpp): in the stub, not in the class's dir().
-INSTANCE_ATTRIBUTES = {"covsim.ControllerError": {"robot", "step"}}
+INSTANCE_ATTRIBUTES = {
+    "covsim.ControllerError": {"robot", "step"},
+    "covsim.env.Box": {"low", "high", "shape", "dtype", "np_random"},
+    "covsim.env.CoverageEnv": {"reward", "neighbours", "u_max", "omega_max", "render_mode",
+                               "possible_agents", "agents", "fields", "sim", "episode_seed"},
+    "covsim.env.CoverageGymEnv": {"env", "robot", "render_mode", "observation_space",
+                                  "action_space"},
+}
 # The protocol methods a stub declares when a class of the package defines them: what `with`,
 # calls, iteration and indexing check; other dunders (__repr__) are object's for a checker.
 PROTOCOL = {"__init__", "__call__", "__enter__", "__exit__", "__iter__", "__next__", "__len__",
