@@ -5,11 +5,15 @@ import covsim
 import numpy as np
 
 
+def small_scene(source_dir):
+    return covsim.load_scene(source_dir / "tests" / "scenes" / "small_obstacle.yaml",
+                             {"render.camera.width": 160, "render.camera.height": 120,
+                              "render.overview_size.width": 200,
+                              "render.overview_size.height": 200})
+
+
 def test_camera_and_overview_images(source_dir):
-    scene = covsim.load_scene(source_dir / "tests" / "scenes" / "small_obstacle.yaml",
-                              {"render.camera.width": 160, "render.camera.height": 120,
-                               "render.overview_size.width": 200,
-                               "render.overview_size.height": 200})
+    scene = small_scene(source_dir)
     sim = covsim.Simulation(scene)
     sim.step(20)
     cam = sim.render_camera(0)
@@ -27,10 +31,7 @@ def test_camera_and_overview_images(source_dir):
 def test_a_run_draws_on_its_frames_renderer_as_a_bare_simulation_draws(source_dir, tmp_path):
     # With out= and frames on, render_camera draws on the renderer the run's frames use (one
     # EGL context); what it draws is what a bare simulation draws in the same state.
-    scene = covsim.load_scene(source_dir / "tests" / "scenes" / "small_obstacle.yaml",
-                              {"render.camera.width": 160, "render.camera.height": 120,
-                               "render.overview_size.width": 200,
-                               "render.overview_size.height": 200})
+    scene = small_scene(source_dir)
     bare = covsim.Simulation(scene)
     bare.step(30)
     with covsim.Simulation(scene, out=tmp_path / "run", render=True) as run:
