@@ -139,6 +139,9 @@ add_library(covsim_io STATIC
   src/io/plots.cpp
   src/io/gnuplot.cpp
   src/io/npy.cpp
+  src/io/coverage_keyframes.cpp
+  src/io/replay_html.cpp
+  src/io/replay_page.cpp
   src/io/camera_info.cpp
   src/io/frame_index.cpp
   src/io/depth_preview.cpp
@@ -176,6 +179,7 @@ add_library(covsim_app STATIC
   src/app/stretches.cpp
   src/app/chatter.cpp
   src/app/report.cpp
+  src/app/replay.cpp
   src/app/interrupt.cpp
   src/app/command_line.cpp
   src/app/run_command.cpp

@@ -4,6 +4,7 @@
 
 #include "covsim/app/clean.hpp"
 #include "covsim/app/command_options.hpp"
+#include "covsim/app/replay.hpp"
 #include "covsim/app/report.hpp"
 #include "covsim/app/run_command.hpp"
 #include "covsim/app/sweep.hpp"
@@ -50,6 +51,7 @@ std::vector<Subcommand> add_commands(CLI::App& covsim, const std::vector<std::st
       add_run_command(covsim, args),
       add_sweep_command(covsim),
       add_report_command(covsim),
+      add_replay_command(covsim),
       add_clean_command(covsim),
       printing(covsim, "defaults", "print a scene file with every key at its default",
                default_scene_yaml),

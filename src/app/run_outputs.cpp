@@ -10,6 +10,7 @@
 #include "covsim/app/render_options.hpp"
 #include "covsim/app/scene_check.hpp"
 #include "covsim/app/stretches.hpp"
+#include "covsim/io/coverage_keyframes.hpp"
 #include "covsim/io/heatmap.hpp"
 #include "covsim/io/npy.hpp"
 
@@ -225,6 +226,34 @@ class Heatmaps final : public Recorder {
   std::size_t next_ = 0;
 };
 
+// Q once every simulated second and at the end, for covsim replay (outputs.replay).
+class Keyframes final : public Recorder {
+ public:
+  explicit Keyframes(const std::filesystem::path& dir, const StepRecord& first) : dir_(dir) {
+    on_step(first);
+  }
+  void on_step(const StepRecord& rec) override {
+    if (rec.t_end < next_ - 1e-9) return;
+    take(rec);
+    next_ = std::floor(rec.t_end + 1e-9) + 1.0;
+  }
+  void on_close(const StepRecord& last, bool) override {
+    if (times_.empty() || last.t_end > times_.back() + 1e-9) take(last);
+    write_coverage_keyframes(dir_, last.team->global_map().grid(), times_, frames_);
+  }
+
+ private:
+  void take(const StepRecord& rec) {
+    const CoverageMap& m = rec.team->global_map();
+    times_.push_back(rec.t_end);
+    frames_.push_back(coverage_keyframe(m.grid(), m.values(), m.mask(), m.c_star()));
+  }
+  std::filesystem::path dir_;
+  double next_ = 0.0;
+  std::vector<double> times_;
+  std::vector<std::vector<std::uint8_t>> frames_;
+};
+
 }  // namespace
 
 std::vector<std::unique_ptr<Recorder>> make_run_outputs(const Scene& scene,
@@ -238,6 +267,7 @@ std::vector<std::unique_ptr<Recorder>> make_run_outputs(const Scene& scene,
   out.push_back(std::make_unique<ChatterCount>(scene.robots.size()));
   out.push_back(std::make_unique<EventsLog>(dir));
   out.push_back(std::make_unique<Heatmaps>(scene, dir, first));
+  if (scene.outputs.replay) out.push_back(std::make_unique<Keyframes>(dir, first));
   return out;
 }
 

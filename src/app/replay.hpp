@@ -1,0 +1,14 @@
+// `covsim replay RUN`: the run folder RUN played back as one HTML page (io/replay_page.hpp),
+// RUN/replay.html unless --out names another file.
+#pragma once
+
+#include "covsim/app/command_line.hpp"
+
+namespace covsim {
+
+/// Adds `replay` (RUN [--out FILE] [--overwrite]) to `covsim`. Its run returns 0 once the page
+/// is written whole (a temporary sibling renamed into place); bad input, exit 2: RUN is no run
+/// folder, one of its files is missing or does not read, or FILE exists without --overwrite.
+Subcommand add_replay_command(CLI::App& covsim);
+
+}  // namespace covsim
