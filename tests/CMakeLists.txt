@@ -107,7 +107,8 @@ add_executable(covsim_scenario_tests
   app/sweep_runner_test.cpp
   app/sweep_test.cpp
   app/clean_test.cpp
-  app/logged_cuts_test.cpp)
+  app/logged_cuts_test.cpp
+  app/replay_test.cpp)
 target_link_libraries(covsim_scenario_tests PRIVATE covsim_app covsim_test_support GTest::gtest_main
   covsim_warnings)
 target_compile_definitions(covsim_scenario_tests PRIVATE
