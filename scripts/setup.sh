@@ -18,6 +18,7 @@ packages=(
   ccache clang libclang-rt-dev clang-format
   parallel slurm-wlm munge python3 python3-dev python3-numpy pybind11-dev python3-pytest python3-matplotlib
   python3-pip python3-venv python3-setuptools python3-wheel
+  chromium python3-pil
 )
 
 if [[ "${COVSIM_SKIP_SETUP:-0}" == 1 ]]; then

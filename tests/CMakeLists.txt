@@ -95,6 +95,18 @@ target_compile_definitions(covsim_render_tests PRIVATE
 add_dependencies(covsim_render_tests covsim)
 gtest_discover_tests(covsim_render_tests PROPERTIES LABELS render DISCOVERY_TIMEOUT 60)
 
+# covsim replay's page in headless chromium (scripts/setup.sh installs it), checked on its
+# screenshots with PIL: label `render`; skipped when either is absent.
+find_program(covsim_system_python python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(covsim_system_python)
+  add_test(NAME render.replay_chromium
+    COMMAND ${covsim_system_python} ${CMAKE_CURRENT_SOURCE_DIR}/render/replay_chromium.py
+      $<TARGET_FILE:covsim> ${CMAKE_CURRENT_SOURCE_DIR}/scenes/small_obstacle.yaml
+      ${CMAKE_CURRENT_BINARY_DIR}/replay_chromium)
+  set_tests_properties(render.replay_chromium PROPERTIES LABELS render TIMEOUT 120
+    SKIP_RETURN_CODE 77 ENVIRONMENT "${covsim_test_env}")
+endif()
+
 # Whole runs in-process and through the covsim binary: label `scenario`.
 add_executable(covsim_scenario_tests
   app/simulation_test.cpp
