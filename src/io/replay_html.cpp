@@ -13,14 +13,14 @@ body{font:13px sans-serif;margin:8px;background:#f4f4f4;color:#222}
 canvas{background:#fff;border:1px solid #bbb;display:block}
 #side{display:flex;flex-direction:column;gap:6px;width:440px}
 #info,#events{background:#fff;border:1px solid #bbb;padding:4px 6px;white-space:pre;font:12px monospace;overflow:hidden}
-#info{height:150px}#events{height:110px}
+#info{height:130px}#events{height:110px}
 #tip{position:absolute;pointer-events:none;background:#fffe;border:1px solid #888;padding:3px 5px;font:12px monospace;white-space:pre;display:none}
 </style></head>
 <body data-ok="0">
 <div id="bar"><button id="play">play</button><button id="back" title="step back (left arrow)">&#9664;</button><button id="fwd" title="step forward (right arrow)">&#9654;</button>
 <label>speed <select id="speed"></select></label><input id="slider" type="range" min="0" step="any"><span id="clock"></span></div>
 <div id="main"><canvas id="map" width="640" height="640"></canvas>
-<div id="side"><canvas id="plots" width="440" height="360"></canvas><div id="info"></div><div id="events"></div></div></div>
+<div id="side"><canvas id="plots" width="440" height="380"></canvas><div id="info"></div><div id="events"></div></div></div>
 <div id="tip"></div>
 <script>
 "use strict";
@@ -86,7 +86,7 @@ const panels = [
   {key: "E", label: "E(t)", lo: 0, line: null},
   {key: "pair", label: "min pair distance [m]", lo: 0, line: D.r},
   {key: "clear", label: "min obstacle clearance [m]", lo: 0, line: D.r}];
-const PW = plots.width - 50, PH = plots.height / 3 - 26;
+const PW = plots.width - 50, PH = plots.height / 3 - 32;
 const backdrop = document.createElement("canvas");
 backdrop.width = plots.width; backdrop.height = plots.height;
 {
@@ -97,7 +97,7 @@ backdrop.width = plots.width; backdrop.height = plots.height;
     let hi = v.length ? Math.max(...v) : 1;
     if (p.line !== null) hi = Math.max(hi, p.line);
     p.hi = hi > p.lo ? hi * 1.05 : p.lo + 1;
-    p.top = k * (PH + 26) + 16;
+    p.top = k * (PH + 30) + 16;
     const X = t => 40 + t / tEnd * PW, Y = v => p.top + PH - (v - p.lo) / (p.hi - p.lo) * PH;
     b.strokeStyle = "#999"; b.strokeRect(40, p.top, PW, PH);
     b.fillStyle = "#222"; b.font = "12px sans-serif";
@@ -163,6 +163,8 @@ function drawMap(t) {
     for (let j = 0; j <= i; ++j) (j ? mc.lineTo : mc.moveTo).call(mc, px(R.x[j]), py(R.y[j]));
     mc.stroke();
   });
+  // The cones and waypoints within D, where the camera's footprint counts.
+  mc.save(); mc.beginPath(); mc.rect(px(X0), py(Y1), (X1 - X0) * S, (Y1 - Y0) * S); mc.clip();
   D.robots.forEach((R, r) => {
     const c = D.colours[r], x = px(R.x[i]), y = py(R.y[i]), th = R.theta[i];
     mc.fillStyle = rgb(c, 0.18); mc.strokeStyle = rgb(c, 0.9); mc.beginPath();
@@ -179,6 +181,7 @@ function drawMap(t) {
       mc.stroke(); mc.lineWidth = 1;
     }
   });
+  mc.restore();
   D.robots.forEach((R, r) => {
     const c = D.colours[r], x = px(R.x[i]), y = py(R.y[i]), th = R.theta[i];
     const b = Math.max(5, D.body * S);
