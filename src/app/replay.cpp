@@ -34,20 +34,22 @@ int replay(const ReplayArgs& a, std::ostream& out) {
   if (fs::exists(st) && !a.overwrite) {
     throw BadInput(quoted(file) + ": exists (--overwrite replaces it)");
   }
-  std::vector<Eigen::Vector3f> colours;
-  for (std::size_t i = 0; i < 10; ++i) colours.push_back(robot_colour(i));
-  std::string page;
   try {
-    page = replay_page(run, colours);
+    write_replay_page(run, file);
   } catch (const ReplayInputError& e) {
     throw BadInput(e.what());
   }
-  write_file_atomic(file, page);
-  out << "covsim: replay in " << file.string() << " (" << page.size() << " bytes)\n";
+  out << "covsim: replay in " << file.string() << " (" << fs::file_size(file) << " bytes)\n";
   return 0;
 }
 
 }  // namespace
+
+void write_replay_page(const fs::path& run, const fs::path& file) {
+  std::vector<Eigen::Vector3f> colours;
+  for (std::size_t i = 0; i < 10; ++i) colours.push_back(robot_colour(i));
+  write_file_atomic(file, replay_page(run, colours));
+}
 
 Subcommand add_replay_command(CLI::App& covsim) {
   CLI::App* app = covsim.add_subcommand(

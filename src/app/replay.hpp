@@ -2,6 +2,8 @@
 // RUN/replay.html unless --out names another file.
 #pragma once
 
+#include <filesystem>
+
 #include "covsim/app/command_line.hpp"
 
 namespace covsim {
@@ -10,5 +12,10 @@ namespace covsim {
 /// is written whole (a temporary sibling renamed into place); bad input, exit 2: RUN is no run
 /// folder, one of its files is missing or does not read, or FILE exists without --overwrite.
 Subcommand add_replay_command(CLI::App& covsim);
+
+/// Writes the page of the run folder `run` to `file` whole, its robots in covsim's palette
+/// (as in the videos and heatmaps); throws ReplayInputError (io/replay_page.hpp) when a file
+/// of the run is missing or does not read.
+void write_replay_page(const std::filesystem::path& run, const std::filesystem::path& file);
 
 }  // namespace covsim

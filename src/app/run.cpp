@@ -10,6 +10,7 @@
 #include "covsim/app/progress.hpp"
 #include "covsim/app/recorder.hpp"
 #include "covsim/app/render_options.hpp"
+#include "covsim/app/replay.hpp"
 #include "covsim/app/run_outputs.hpp"
 #include "covsim/app/run_summary.hpp"
 #include "covsim/app/scene_check.hpp"
@@ -17,6 +18,7 @@
 #include "covsim/app/state_check.hpp"
 #include "covsim/io/output_dir.hpp"
 #include "covsim/io/plots.hpp"
+#include "covsim/io/replay_page.hpp"
 #include "covsim/io/run_log.hpp"
 
 namespace covsim {
@@ -231,6 +233,16 @@ RunOutcome Run::Impl::write_outputs() {
     pi.domain = scene.domain;
     pi.formats = plot_extensions(scene.outputs.plot_formats);
     for (const std::string& w : write_plots(pi)) {
+      std::cerr << "covsim: warning: " << w << '\n';
+      warnings.push_back(w);
+    }
+  }
+  if (scene.outputs.replay) {
+    // A page that cannot be made costs the run nothing else: its logs are all there.
+    try {
+      write_replay_page(dir, dir / "replay.html");
+    } catch (const ReplayInputError& e) {
+      const std::string w = std::string("no replay.html: ") + e.what();
       std::cerr << "covsim: warning: " << w << '\n';
       warnings.push_back(w);
     }

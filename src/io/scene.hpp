@@ -86,7 +86,7 @@ struct Outputs {
   double record_every = 0.1;          ///< s of sim time between CSV rows
   std::vector<double> heatmap_times;  ///< s; the final map is always written
   bool robot_heatmaps = true;         ///< each robot's own map at the end
-  bool replay = true;                 ///< coverage keyframes each second, for covsim replay
+  bool replay = true;                 ///< replay.html and its coverage keyframes
   bool plots = true;
   PlotFormats plot_formats = PlotFormats::png_svg;  ///< the plots' files beside their PNGs
   int heatmap_pixels_per_metre = 20;

@@ -33,7 +33,8 @@ std::vector<Key> outputs_keys() {
        Kind::boolean,
        kNone,
        "",
-       "coverage keyframes each simulated second (coverage_keyframes.npy), for covsim replay",
+       "replay.html, the page that plays the run back, and the coverage keyframes it shows "
+       "(coverage_keyframes.npy, one a simulated second)",
        {},
        COVSIM_BOOL(outputs.replay)},
       {"outputs.plots",

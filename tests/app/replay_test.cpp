@@ -100,12 +100,16 @@ TEST_F(Replay, PageHoldsTheRunsLogs) {
   EXPECT_EQ(d["obstacles"].size(), 1u);
 }
 
-TEST_F(Replay, DefaultIsInTheRunFolderAndNotReplacedWithoutOverwrite) {
+TEST_F(Replay, RunWritesThePageAndReplayWritesItAgainOnlyWithOverwrite) {
   const fs::path copy = temp_.path() / "run";
   fs::copy(*run_, copy, fs::copy_options::recursive);
+  // The run wrote its page (outputs.replay), the same that covsim replay writes.
+  const std::string by_run = read_file(copy / "replay.html");
+  EXPECT_FALSE(by_run.empty());
+  fs::remove(copy / "replay.html");
   ASSERT_EQ(covsim("replay " + copy.string()), 0);
   const std::string first = read_file(copy / "replay.html");
-  EXPECT_FALSE(first.empty());
+  EXPECT_EQ(first, by_run);
   EXPECT_EQ(covsim("replay " + copy.string()), 2);
   EXPECT_EQ(covsim("replay " + copy.string() + " --overwrite"), 0);
   EXPECT_EQ(read_file(copy / "replay.html"), first);

@@ -52,7 +52,8 @@ def main():
     run = os.path.join(work, "run")
     subprocess.run([covsim, "run", scene, "--out", run, "--duration", "4", "--quiet",
                     "--no-render"], check=True)
-    subprocess.run([covsim, "replay", run], check=True)
+    # The run writes its page (outputs.replay); covsim replay writes the same one again.
+    subprocess.run([covsim, "replay", run, "--overwrite"], check=True)
     rows = list(csv.DictReader(open(os.path.join(run, "timeseries.csv"))))
     page = "file://" + os.path.join(run, "replay.html")
     html = open(os.path.join(run, "replay.html")).read()
