@@ -38,6 +38,51 @@ def browse(browser, url, *args):
     return subprocess.run(cmd, capture_output=True, text=True, timeout=30, env=env)
 
 
+# Drives the page's controls from a script added to a copy of it: a step forward, a speed up,
+# a click on robot 1, play; the page's state afterwards is read back from the DOM.
+PROBE = """<script>
+setTimeout(() => {
+  const out = {t0: t};
+  document.dispatchEvent(new KeyboardEvent("keydown", {key: "ArrowRight"}));
+  out.stepped = t;
+  document.dispatchEvent(new KeyboardEvent("keydown", {key: "ArrowUp"}));
+  out.speed = speed;
+  const i = at(T, t), b = map.getBoundingClientRect();
+  map.dispatchEvent(new MouseEvent("click", {clientX: b.left + 1 + px(D.robots[1].x[i]),
+                                             clientY: b.top + 1 + py(D.robots[1].y[i])}));
+  out.pinned = pinned;
+  out.info = document.getElementById("info").textContent;
+  document.dispatchEvent(new KeyboardEvent("keydown", {key: " "}));
+  out.playing = playing;
+  out.button = document.getElementById("play").textContent;
+  document.body.dataset.probe = JSON.stringify(out);
+}, 100);
+</script></body>"""
+
+
+def controls(browser, run, work):
+    probe = os.path.join(work, "probe.html")
+    html = open(os.path.join(run, "replay.html")).read()
+    open(probe, "w").write(html.replace("</body>", PROBE))
+    dom = browse(browser, "file://%s#t=1" % probe, "--dump-dom",
+                 "--virtual-time-budget=2000").stdout
+    m = re.search(r'data-probe="([^"]*)"', dom)
+    if not m:
+        return ["controls: the probe wrote nothing"]
+    got = json.loads(m.group(1).replace("&quot;", '"').replace("&amp;", "&"))
+    print("controls:", {k: v for k, v in got.items() if k != "info"})
+    wrong = []
+    if not (got["stepped"] > got["t0"] and got["speed"] == 2 and got["pinned"] == 1):
+        wrong.append("controls: step, speed or click did nothing: %s" % got)
+    if "robot 1" not in got["info"] or "mode" not in got["info"]:
+        wrong.append("controls: the clicked robot's state is not shown: %r" % got["info"])
+    # Only that play started: headless chromium's animation frames come too irregularly to
+    # time the playback by.
+    if not (got["playing"] and got["button"] == "pause"):
+        wrong.append("controls: space did not start playing: %s" % got)
+    return wrong
+
+
 def main():
     covsim, scene, work = sys.argv[1:4]
     browser = chromium()
@@ -90,6 +135,7 @@ def main():
                 failures.append("t = %g: robot %d not drawn in %s at pixel (%.0f, %.0f)"
                                 % (t, i, want, x, y))
         print("t = %g: shown %g, %d robots checked, %s" % (t, shown, len(at_t), shot))
+    failures += controls(browser, run, work)
     for f in failures:
         print("FAIL:", f)
     return 1 if failures else 0
