@@ -65,7 +65,8 @@ function keyframe(k) {
   const f = frames[k];
   for (let iy = 0; iy < K.ny; ++iy) for (let ix = 0; ix < K.nx; ++ix) {
     const v = f[iy * K.nx + ix], o = 4 * ((K.ny - 1 - iy) * K.nx + ix);
-    const c = v === 255 ? [150, 150, 150] : level[Math.min(v, K.top)];
+    // Blocks with no cell of D lie in an obstacle: its colour.
+    const c = v === 255 ? [85, 85, 85] : level[Math.min(v, K.top)];
     kimg.data[o] = c[0]; kimg.data[o + 1] = c[1]; kimg.data[o + 2] = c[2]; kimg.data[o + 3] = 255;
   }
   kctx.putImageData(kimg, 0, 0);
