@@ -21,6 +21,13 @@ struct ReplayArgs {
 
 std::string quoted(const fs::path& p) { return "'" + p.string() + "'"; }
 
+// covsim's robot colours, as in the videos and heatmaps.
+std::vector<Eigen::Vector3f> robot_palette() {
+  std::vector<Eigen::Vector3f> colours;
+  for (std::size_t i = 0; i < 10; ++i) colours.push_back(robot_colour(i));
+  return colours;
+}
+
 int replay(const ReplayArgs& a, std::ostream& out) {
   const fs::path run = a.run;
   if (!is_run_folder(run)) {
@@ -34,21 +41,29 @@ int replay(const ReplayArgs& a, std::ostream& out) {
   if (fs::exists(st) && !a.overwrite) {
     throw BadInput(quoted(file) + ": exists (--overwrite replaces it)");
   }
+  std::string page;
   try {
-    write_replay_page(run, file);
+    page = replay_page(run, robot_palette());
   } catch (const ReplayInputError& e) {
     throw BadInput(e.what());
   }
-  out << "covsim: replay in " << file.string() << " (" << fs::file_size(file) << " bytes)\n";
+  // A run folder's marker lists each file's size: a page of another size (or a new file) there
+  // would make covsim take the folder for not its own, and never replace or clean it.
+  const fs::path parent = file.parent_path().empty() ? fs::path(".") : file.parent_path();
+  if (check_folder(parent).state == FolderCheck::State::owned &&
+      (!fs::exists(st) || fs::file_size(file) != page.size())) {
+    throw BadInput(quoted(file) + ": would change the run folder " + quoted(parent) +
+                   " that covsim keeps a list of; name a file outside it with --out");
+  }
+  write_file_atomic(file, page);
+  out << "covsim: replay in " << file.string() << " (" << page.size() << " bytes)\n";
   return 0;
 }
 
 }  // namespace
 
 void write_replay_page(const fs::path& run, const fs::path& file) {
-  std::vector<Eigen::Vector3f> colours;
-  for (std::size_t i = 0; i < 10; ++i) colours.push_back(robot_colour(i));
-  write_file_atomic(file, replay_page(run, colours));
+  write_file_atomic(file, replay_page(run, robot_palette()));
 }
 
 Subcommand add_replay_command(CLI::App& covsim) {

@@ -129,6 +129,11 @@ TEST_F(Replay, BadInputIsRefusedAndNothingIsWritten) {
     EXPECT_EQ(covsim("replay " + copy.string() + " --out " + page.string()), 2) << file;
   }
   EXPECT_FALSE(fs::exists(page));
+  // A new file in a run folder would make covsim take the folder for not its own.
+  const fs::path into = temp_.path() / "run_kept";
+  fs::copy(*run_, into, fs::copy_options::recursive);
+  EXPECT_EQ(covsim("replay " + run_->string() + " --out " + (into / "other.html").string()), 2);
+  EXPECT_FALSE(fs::exists(into / "other.html"));
   for (const auto& e : fs::directory_iterator(temp_.path())) {
     EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();
   }
