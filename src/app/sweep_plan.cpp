@@ -102,6 +102,11 @@ SweepPlan plan_sweep(const fs::path& file, const std::optional<fs::path>& out,
     }
   }
   const MemoryLimit run_limit = limit ? *limit : memory_limit("", kMaxMemoryEnv);
+  // A sweep's runs are merged by its report, not watched one by one: each page and its
+  // keyframes (about 5 MB a paper-scene run) are written only where the sweep asks for them.
+  bool replay_named = false;
+  for (const Override& o : s.set) replay_named |= o.path == "outputs.replay";
+  for (const SweepAxis& a : s.axes) replay_named |= a.key == "outputs.replay";
   std::set<std::string> names;
   std::map<std::string, std::string> by_hash;  // scene hash -> the run's point
   for (const std::vector<std::size_t>& p : points(s)) {
@@ -114,6 +119,8 @@ SweepPlan plan_sweep(const fs::path& file, const std::optional<fs::path>& out,
       run.name += (a ? "_" : "") + name_word(s.axes[a].key) + "-" + name_word(v);
       point += (a ? ", " : "") + s.axes[a].key + " = " + v;
     }
+    // After the axes' values, which runs.csv reads by their place in the list.
+    if (!replay_named) run.overrides.push_back({"outputs.replay", "false"});
     if (!names.insert(run.name).second)
       throw SceneError(at(s.axes_line) + "axes: two runs would share the folder name '" + run.name +
                        "' (values that differ only in characters other than letters, digits, "

@@ -47,6 +47,26 @@ TEST_F(SweepTest, PlanNamesRunsByTheirValuesInAxisOrder) {
   EXPECT_EQ(p.runs[1].name, "coverage.k_u-2e-1");
 }
 
+TEST_F(SweepTest, RunsWriteNoReplayPageUnlessTheSweepAsks) {
+  auto replay_values = [](const SweepPlan& plan) {
+    std::vector<std::string> out;
+    for (const SweepRun& r : plan.runs)
+      for (const Override& o : r.overrides)
+        if (o.path == "outputs.replay") out.push_back(o.value);
+    return out;
+  };
+  const SweepPlan quiet = plan_sweep(small_sweep("quiet", "  seed: [1, 2]\n"), root_ / "q");
+  EXPECT_EQ(replay_values(quiet), (std::vector<std::string>{"false", "false"}));
+  const SweepPlan asked = plan_sweep(write("asked.yaml", "name: asked\nbase: " + kSmall +
+                                                             "\nset: {outputs.replay: true}\n"
+                                                             "axes:\n  seed: [1, 2]\n"),
+                                     root_ / "a");
+  EXPECT_EQ(replay_values(asked), (std::vector<std::string>{"true", "true"}));
+  const SweepPlan axis =
+      plan_sweep(small_sweep("axis", "  outputs.replay: [true, false]\n"), root_ / "x");
+  EXPECT_EQ(replay_values(axis), (std::vector<std::string>{"true", "false"}));
+}
+
 // The message names the sweep file and the value's line, the axis, the value and the scene's
 // reason, and the sweep writes nothing (its folder does not appear).
 void expect_refused(const fs::path& file, int line, const std::string& axis,

@@ -35,7 +35,8 @@ TEST_F(SweepTest, DryRunListsTheRunsAndWritesNothing) {
   std::ofstream(out / ".covsim-sweep") << "covsim sweep\nname: dry\n";
   ASSERT_EQ(exit_code(covsim({"run", kSmall, "--out", (out / "seed-2").string(), "--set",
                               "time.duration=2", "--set", "outputs.plots=false", "--set",
-                              "render.enabled=false", "--seed", "2", "--quiet"})),
+                              "render.enabled=false", "--set", "outputs.replay=false", "--seed",
+                              "2", "--quiet"})),
             0)
       << log();
   ASSERT_EQ(exit_code(covsim({"sweep", file.string(), "--out", out.string(), "--dry-run"})), 0);

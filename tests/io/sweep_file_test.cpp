@@ -193,9 +193,10 @@ axes:
                                 "seed-1_mode-safe_world-kinematic",
                                 "seed-1_mode-safe_world-bullet",
                             }));
-  // Each run's overrides: the set first, then its axis values in axis order.
+  // Each run's overrides: the set first, then its axis values in axis order, then no replay
+  // page (the sweep does not ask for one).
   const SweepRun& r = plan.runs[5];
-  ASSERT_EQ(r.overrides.size(), 4u);
+  ASSERT_EQ(r.overrides.size(), 5u);
   EXPECT_EQ(r.overrides[0].path, "time.duration");
   EXPECT_EQ(r.overrides[1].path, "seed");
   EXPECT_EQ(r.overrides[1].value, "1");
@@ -203,6 +204,8 @@ axes:
   EXPECT_EQ(r.overrides[2].value, "paper");
   EXPECT_EQ(r.overrides[3].path, "world");
   EXPECT_EQ(r.overrides[3].value, "bullet");
+  EXPECT_EQ(r.overrides[4].path, "outputs.replay");
+  EXPECT_EQ(r.overrides[4].value, "false");
   EXPECT_EQ(r.folder, (root_ / "out" / r.name));
   // Every run is a different scene.
   for (std::size_t i = 0; i < plan.runs.size(); ++i) {
