@@ -199,8 +199,10 @@ if(TARGET covsim_python)
     add_test(NAME python.${stem}
       COMMAND ${COVSIM_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${file}
       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    # test_pip builds the module's target in this build tree (cmake --build), which may copy
+    # the package's files again while another test imports them: one at a time.
     set_tests_properties(python.${stem} PROPERTIES LABELS "${labels}" TIMEOUT 300
-      ENVIRONMENT "${python_env}")
+      ENVIRONMENT "${python_env}" RESOURCE_LOCK covsim_python_package)
   endforeach()
   add_test(NAME python.example.custom_controller
     COMMAND ${COVSIM_PYTHON_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/custom_controller.py
