@@ -311,12 +311,21 @@ TEST(SupervisorWaypoints, IgnoresUncoveredSpecksBelowMinRegionArea) {
       << s.waypoint(0)->transpose();
 }
 
+// The rig's one agent, at (1, 5) facing +x, sent on a leg by its supervisor's activation.
+struct OnALeg {
+  Rig rig;
+  std::vector<Pose> poses = {{1.0, 5.0, 0.0}};
+  Supervisor s{params(2.0), 1, 1};
+  OnALeg() {
+    int k = 0;
+    run_until(s, rig, poses, {false}, k, 5.0, [&] { return s.activations() > 0; });
+  }
+};
+
 TEST(SupervisorLeg, CommandDrivesTowardTheWaypoint) {
-  const Rig rig;
-  const std::vector<Pose> poses = {{1.0, 5.0, 0.0}};
-  Supervisor s(params(2.0), 1, 1);
-  int k = 0;
-  run_until(s, rig, poses, {false}, k, 5.0, [&] { return s.activations() > 0; });
+  const OnALeg leg;
+  const Supervisor& s = leg.s;
+  const std::vector<Pose>& poses = leg.poses;
   ASSERT_EQ(s.mode(0), AgentMode::to_waypoint);
   const Eigen::Vector2d w = *s.waypoint(0);
   const Eigen::Vector2d p0 = poses[0].position();
@@ -345,13 +354,10 @@ TEST(SupervisorLeg, InsideADetoursCircleTheLegSlidesRoundTheObstacle) {
   // A robot parked beside an obstacle, inside the circle via_point detours on: the detour's
   // point lies partly towards the obstacle, where the barrier (or the surface rule) holds a
   // robot r off it. The leg drops that part and goes round.
-  const Rig rig;
-  const std::vector<Pose> poses = {{1.0, 5.0, 0.0}};
-  Supervisor s(params(2.0), 1, 1);
-  int k = 0;
-  run_until(s, rig, poses, {false}, k, 5.0, [&] { return s.activations() > 0; });
+  const OnALeg leg;
+  const Supervisor& s = leg.s;
   ASSERT_EQ(s.mode(0), AgentMode::to_waypoint);
-  const Eigen::Vector2d p0 = poses[0].position();
+  const Eigen::Vector2d p0 = leg.poses[0].position();
   const Eigen::Vector2d ahead = *s.waypoint(0) - p0;
   const double L = ahead.norm();
   ASSERT_GT(L, 3.1);
