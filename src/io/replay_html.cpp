@@ -191,6 +191,8 @@ function drawMap(t) {
     mc.fillStyle = rgb(c); mc.beginPath(); mc.arc(x, y, b, 0, 2 * Math.PI); mc.fill();
     mc.lineWidth = r === pinned ? 3 : 1; mc.strokeStyle = r === pinned ? "#000" : "#fff";
     mc.stroke(); mc.lineWidth = 1;
+    // Ids of a crowd cover the map and spill past it: then only the pinned robot's.
+    if (D.robots.length > 50 && r !== pinned) return;
     mc.font = "bold 13px sans-serif"; mc.fillStyle = "#000";
     mc.fillText(String(r), x + b + 2, y - b - 2);
   });
